@@ -52,10 +52,54 @@ void PlannerArgs::add(CLI::App& app, bool with_planner_flag) {
   g->add_option("--w2-min", w2_min, "improved: lower bound of w2");
   g->add_option("--w2-max", w2_max, "improved: upper bound of w2");
   g->add_option("--guideline-weight", guideline_weight, "reference8: weight k of the guideline distance");
+  g->add_option("--reading", reading,
+                "improved: 'physical' (default: Eq. 3-8 in physical units, docs/search.md) or 'paper' (the literal Eq. 3-8)")
+      ->check(CLI::IsMember({"physical", "paper"}))
+      ->capture_default_str();
+  auto* r = app.add_option_group("robot", "The robot the path is planned for (docs/real_maps.md)");
+  r->add_option("--robot-radius", robot_radius,
+                "Plan for a disc of this radius (m): the path keeps it from every obstacle, unknown cell (as --unknown "
+                "says) and the map edge; metrics are measured for it");
+  r->add_option("--footprint", footprint,
+                "Rectangular robot L,W (m): planned for its circumscribed disc, the rectangle checked by the metrics");
+  r->add_option("--endpoints", endpoints,
+                "A start/goal closer than the radius: 'reject' (error) or 'escape' (plan out of it)")
+      ->check(CLI::IsMember({"reject", "escape"}))
+      ->capture_default_str();
+  r->add_option("--max-expansions", max_expansions, "Stop the search after this many expansions (0 = no limit)")
+      ->capture_default_str();
+  r->add_option("--timeout", timeout_s, "Stop the search after this many seconds (0 = no limit)")
+      ->capture_default_str();
+}
+
+std::optional<RectFootprint> PlannerArgs::rect_footprint() const {
+  if (!footprint) return std::nullopt;
+  const Vec2 v = parse_xy(*footprint, "--footprint");
+  if (!(v.x > 0.0 && v.y > 0.0))
+    throw InvalidInput("--footprint: length and width must be positive metres, got '" + *footprint + "'");
+  return RectFootprint{v.x, v.y};
+}
+
+double PlannerArgs::planning_radius() const {
+  if (robot_radius && footprint)
+    throw InvalidInput("--robot-radius and --footprint both give the robot's size: pass one");
+  if (robot_radius) {
+    if (!std::isfinite(*robot_radius) || *robot_radius < 0.0)
+      throw InvalidInput("--robot-radius must be a finite radius >= 0 in metres, got " + fmt(*robot_radius, 6));
+    return *robot_radius;
+  }
+  if (const auto fp = rect_footprint()) return 0.5 * std::hypot(fp->length_m, fp->width_m);
+  return 0.0;
 }
 
 SearchOptions PlannerArgs::options_for(PlannerKind kind) const {
-  SearchOptions o = default_options(kind);
+  SearchOptions o = reading == "paper" ? paper_options(kind) : default_options(kind);
+  o.robot_radius_m = planning_radius();
+  o.endpoints = parse_endpoint_policy(endpoints);
+  o.max_expansions = max_expansions;
+  if (!std::isfinite(timeout_s) || timeout_s < 0.0)
+    throw InvalidInput("--timeout must be a finite number of seconds >= 0, got " + fmt(timeout_s, 6));
+  o.timeout_s = timeout_s;
   if (heuristic) {
     const std::string& h = *heuristic;
     o.heuristic = h == "manhattan" ? Heuristic::manhattan
@@ -90,9 +134,6 @@ SearchOptions PlannerArgs::options_for(PlannerKind kind) const {
 }
 
 void MetricArgs::add(CLI::App& app) {
-  app.add_option("--robot-radius", robot_radius,
-                 "Disc radius (m) the minimum safety distance is measured for; 0 = the path line itself")
-      ->capture_default_str();
   app.add_option("--cr-radius", cr_radius,
                  "Disc radius (m) of the collision rate; default a quarter of the map resolution");
   app.add_option("--sample-step", sample_step,
@@ -103,6 +144,8 @@ void MetricArgs::add(CLI::App& app) {
 MetricOptions MetricArgs::options() const {
   MetricOptions o;
   o.robot_radius_m = robot_radius;
+  // NB: a path planned for a disc keeps it from the map edge too (SearchOptions::robot_radius_m).
+  if (robot_radius > 0.0) o.outside = OutsideMap::blocked;
   o.sample_step_m = sample_step;
   validate_metric_options(o);
   return o;
@@ -110,7 +153,9 @@ MetricOptions MetricArgs::options() const {
 
 MetricOptions MetricArgs::collision_options(const GridMap& map) const {
   MetricOptions o = options();
-  o.robot_radius_m = cr_radius ? *cr_radius : 0.25 * map.resolution();
+  // NB: the planning disc when there is one (the path is judged for the robot it
+  // was planned for), else the quarter-cell disc of the paper-map tables.
+  o.robot_radius_m = cr_radius ? *cr_radius : robot_radius > 0.0 ? robot_radius : 0.25 * map.resolution();
   validate_metric_options(o);
   return o;
 }
@@ -148,6 +193,15 @@ void SmoothArgs::add(CLI::App& app, bool with_mode_flag) {
   g->add_option("--smooth-step", opt.sample_step_m, "Sample spacing (m) of the smoothed path")->capture_default_str();
   g->add_option("--right-angle-tol", opt.right_angle_tol_deg, "Right-angle detection tolerance (deg)")
       ->capture_default_str();
+}
+
+SmoothOptions SmoothArgs::options_for_radius(double robot_radius_m) const {
+  SmoothOptions o = opt;
+  if (robot_radius_m > 0.0) {
+    o.robot_radius_m = robot_radius_m;
+    o.outside = OutsideMap::blocked;
+  }
+  return o;
 }
 
 nlohmann::json smooth_json(const SmoothResult& r) {
@@ -251,6 +305,11 @@ nlohmann::json options_json(const SearchOptions& o) {
   j["corner_rule"] = corner_name(o.corner_rule);
   j["heuristic"] = heuristic_name(o.heuristic);
   j["heuristic_weight"] = o.heuristic_weight;
+  j["robot_radius_m"] = o.robot_radius_m;
+  j["effective_corner_rule"] = corner_name(effective_corner_rule(o));
+  j["endpoints"] = std::string(to_string(o.endpoints));
+  j["max_expansions"] = o.max_expansions;
+  j["timeout_s"] = o.timeout_s;
   if (o.planner == PlannerKind::improved) {
     const auto& i = o.improved;
     j["improved"] = {{"w_base1", i.w_base1},         {"w_base2", i.w_base2},
@@ -281,6 +340,7 @@ nlohmann::json metrics_json(const PathMetrics& m) {
           {"smoothness", num(m.smoothness)},
           {"max_tangent_jump_rad", m.max_tangent_jump_rad},
           {"min_clearance_m", num(m.min_clearance_m)},
+          {"mean_clearance_m", num(m.mean_clearance_m)},
           {"min_clearance_vertices_m", num(m.min_clearance_vertices_m)},
           {"collision_rate", m.collision_rate},
           {"segment_collision_rate", m.segment_collision_rate},

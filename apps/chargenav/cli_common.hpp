@@ -38,20 +38,37 @@ struct MapArgs {
 /// Unset flags keep default_options(planner).
 struct PlannerArgs {
   std::string planner = "improved";
+  /// Which defaults: "physical" (default_options: what a real map needs) or
+  /// "paper" (paper_options: the literal Eq. 3-8 of the paper's tables).
+  std::string reading = "physical";
+  std::optional<double> robot_radius;     ///< --robot-radius R: plan for a disc of radius R
+  std::optional<std::string> footprint;   ///< --footprint L,W: plan for its circumscribed disc
+  std::string endpoints = "reject";
+  std::uint64_t max_expansions = 0;
+  double timeout_s = 0.0;
   std::optional<std::string> heuristic, connectivity, corners, ob_placement, progress;
   std::optional<double> heuristic_weight, density_radius, ob_radius, w1_min, w1_max, w2_min, w2_max,
       w_base1, w_base2, delta_w, guideline_weight;
   void add(CLI::App& app, bool with_planner_flag = true);
-  /// default_options(kind) with the flags given on top (throws InvalidInput).
+  /// default_options(kind) (or paper_options) with the flags given on top (throws InvalidInput).
   SearchOptions options_for(PlannerKind kind) const;
+  /// The disc radius planned for: --robot-radius, else the circumscribed radius of
+  /// --footprint (half its diagonal: the disc that holds the rectangle at every
+  /// heading, so a Mecanum base may turn anywhere on the path), else 0.
+  double planning_radius() const;
+  /// The --footprint rectangle, when given.
+  std::optional<RectFootprint> rect_footprint() const;
 };
 
 /// Metric flags. Two radii, because the paper reports both a minimum safety
 /// distance of the path line (0.5 m on 1 m cells for its improved A*) and a
 /// non-zero collision rate, which a point robot cannot have (docs/metrics.md):
-/// clearance is measured for a disc of --robot-radius (default 0: the path line),
+/// clearance is measured for the planning disc (--robot-radius / --footprint, default 0: the path line),
 /// collisions for a disc of --cr-radius (default a quarter cell).
 struct MetricArgs {
+  /// The disc the clearance is measured for: set by the command to the planning
+  /// radius (PlannerArgs::planning_radius), so a path is judged for the robot it
+  /// was planned for. With a radius > 0 the map edge counts as an obstacle.
   double robot_radius = 0.0;
   std::optional<double> cr_radius;
   double sample_step = 0.0;
@@ -71,6 +88,9 @@ struct SmoothArgs {
   SmoothOptions opt{};
   void add(CLI::App& app, bool with_mode_flag = true);
   bool enabled() const { return mode == "bezier"; }
+  /// The smoother's options for a path planned for a disc of radius R: with R > 0
+  /// it keeps R (not --smooth-clearance) and the map edge counts as an obstacle.
+  SmoothOptions options_for_radius(double robot_radius_m) const;
 };
 nlohmann::json smooth_json(const SmoothResult& r);
 
@@ -118,5 +138,6 @@ Action add_scen_command(CLI::App& app);
 Action add_sweep_command(CLI::App& app);
 Action add_reproduce_command(CLI::App& app);
 Action add_simulate_command(CLI::App& app);
+Action add_facility_command(CLI::App& app);
 
 }  // namespace chargenav::cli

@@ -26,10 +26,12 @@ struct CompareArgs {
 
 int run_compare(const CompareArgs& a) {
   LoadedMap loaded = a.map.load();
-  (void)a.metrics.options();  // validate before planning
+  MetricArgs metrics = a.metrics;
+  metrics.robot_radius = a.planner.planning_radius();
+  (void)metrics.options();  // validate before planning
   const Cell start = resolve_cell(loaded, a.start, a.cells, loaded.start, "start");
   const Cell goal = resolve_cell(loaded, a.goal, a.cells, loaded.goal, "goal");
-  const MapRuns runs = run_all_planners(std::move(loaded), a.planner, a.metrics, a.smooth, start, goal);
+  const MapRuns runs = run_all_planners(std::move(loaded), a.planner, metrics, a.smooth, start, goal);
   const LoadedMap& map = runs.map;
 
   Table t({"planner", "search time s", "length m", "searched nodes", "min safe dist m", "collision rate %",
@@ -73,8 +75,8 @@ int run_compare(const CompareArgs& a) {
   } else {
     std::cout << "map: " << describe_map(map) << "\n"
               << "start cell (" << start.x << "," << start.y << "), goal cell (" << goal.x << "," << goal.y
-              << "); min safe dist for a disc of " << a.metrics.robot_radius
-              << " m, collision rate for a disc of " << a.metrics.collision_options(map.grid).robot_radius_m
+              << "); min safe dist for a disc of " << metrics.robot_radius
+              << " m, collision rate for a disc of " << metrics.collision_options(map.grid).robot_radius_m
               << " m\n"
               << (a.markdown ? t.markdown() : t.str());
   }

@@ -1,4 +1,5 @@
 /// `chargenav plan MAP --start X,Y --goal X,Y --planner NAME [options]`
+#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -20,34 +21,68 @@ struct PlanArgs {
   std::optional<std::string> figure;
 };
 
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 int run_plan(const PlanArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  const auto t_load = Clock::now();
   const LoadedMap map = a.map.load();
+  const double load_time_s = seconds_since(t_load);
   const PlannerKind kind = parse_planner_kind(a.planner.planner);
   const SearchOptions opt = a.planner.options_for(kind);
-  (void)a.metrics.options();  // validate before planning
+  MetricArgs metric_args = a.metrics;
+  metric_args.robot_radius = opt.robot_radius_m;
+  (void)metric_args.options();  // validate before planning
+  const std::optional<RectFootprint> rect = a.planner.rect_footprint();
   const Cell start = resolve_cell(map, a.start, a.cells, map.start, "start");
   const Cell goal = resolve_cell(map, a.goal, a.cells, map.goal, "goal");
 
+  // 1. Fields, once per map (the clearance every query and metric reads; Ob and E for improved).
+  const auto t_fields = Clock::now();
   const MapFields fields = MapFields::compute(map.grid, opt);
   Planner planner(map.grid, opt, &fields);
+  const double fields_time_s = seconds_since(t_fields);
+  // 2. The search.
   const PlanResult r = planner.plan(start, goal);
   if (!r.found) {
-    std::cerr << "chargenav: no path: " << r.message << "\n";
+    std::cerr << "chargenav: no path (" << to_string(r.status) << "): " << r.message << "\n";
+    if (a.json) {
+      nlohmann::json j;
+      j["map"] = map.source;
+      j["found"] = false;
+      j["status"] = std::string(to_string(r.status));
+      j["message"] = r.message;
+      j["options"] = options_json(opt);
+      j["expanded"] = r.stats.expanded;
+      j["search_time_s"] = r.stats.search_time_s;
+      j["fields_time_s"] = fields_time_s;
+      if (r.bottleneck.reachable)
+        j["bottleneck"] = {{"clearance_m", r.bottleneck.clearance_m},
+                           {"width_m", r.bottleneck.width_m},
+                           {"point", {r.bottleneck.point.x, r.bottleneck.point.y}}};
+      std::cout << j.dump() << "\n";
+    }
     return kExitNoPath;
   }
-  // The path returned is the smoothed one when smoothing is on (its status says
-  // whether it is smooth or the grid path returned as a fallback).
+  // 3. Smoothing. The path returned is the smoothed one when smoothing is on (its
+  //    status says whether it is smooth or the grid path returned as a fallback).
   std::optional<SmoothResult> sm;
-  if (a.smooth.enabled()) sm = smooth_segmented_bezier(map.grid, fields.clearance, r.path, a.smooth.opt);
+  if (a.smooth.enabled())
+    sm = smooth_segmented_bezier(map.grid, fields.clearance, r.path, a.smooth.options_for_radius(opt.robot_radius_m));
   const std::vector<Vec2>& path = sm ? sm->path : r.path;
-  PathMetrics m = a.metrics.measure(map.grid, fields.clearance, path);
+  PathMetrics m = metric_args.measure(map.grid, fields.clearance, path);
   m.search_time_s = r.stats.search_time_s;
   m.expanded = r.stats.expanded;
+  std::optional<double> rect_clearance;
+  if (rect) rect_clearance = min_footprint_clearance(map.grid, fields.clearance, path, *rect, metric_args.options());
 
   if (a.figure) {
     Figure f;
     f.map = &map.grid;
     f.title = map.source + ": " + std::string(to_string(kind)) + (sm ? " A* + Bezier" : " A*");
+    if (opt.robot_radius_m > 0.0) f.title += " (robot radius " + fmt(opt.robot_radius_m, 2) + " m)";
     const Rgb color = kind == PlannerKind::traditional ? colors::yellow
                       : kind == PlannerKind::improved  ? colors::purple
                                                        : colors::blue;
@@ -61,8 +96,10 @@ int run_plan(const PlanArgs& a) {
   if (a.json) {
     nlohmann::json j = metrics_json(m);
     j["map"] = map.source;
+    j["found"] = true;
+    j["status"] = std::string(to_string(r.status));
     j["options"] = options_json(opt);
-    j["metrics"] = metric_settings_json(a.metrics, map.grid);
+    j["metrics"] = metric_settings_json(metric_args, map.grid);
     j["start_cell"] = {start.x, start.y};
     j["goal_cell"] = {goal.x, goal.y};
     j["path"] = path_json(path);
@@ -74,6 +111,14 @@ int run_plan(const PlanArgs& a) {
     j["expanded"] = r.stats.expanded;
     j["generated"] = r.stats.generated;
     j["search_time_s"] = r.stats.search_time_s;
+    j["fields_time_s"] = fields_time_s;
+    j["load_time_s"] = load_time_s;
+    j["robot_radius_m"] = opt.robot_radius_m;
+    j["grid_min_cell_clearance_m"] = num(r.path_min_cell_clearance_m);
+    if (rect) {
+      j["footprint"] = {{"length_m", rect->length_m}, {"width_m", rect->width_m}};
+      j["footprint_min_clearance_m"] = num(*rect_clearance);
+    }
     std::cout << j.dump() << "\n";
     return kExitOk;
   }
@@ -94,12 +139,15 @@ int run_plan(const PlanArgs& a) {
   t.row({"smoothness", fmt(m.smoothness)});
   t.row({"max_tangent_jump_rad", fmt(m.max_tangent_jump_rad, 4)});
   t.row({"min_clearance_m", fmt(m.min_clearance_m)});
+  t.row({"mean_clearance_m", fmt(m.mean_clearance_m)});
+  if (rect_clearance) t.row({"footprint_min_clearance_m", fmt(*rect_clearance)});
   t.row({"collision_rate_%", fmt(100.0 * m.collision_rate, 2)});
   t.row({"segment_collision_rate_%", fmt(100.0 * m.segment_collision_rate, 2)});
   t.row({"corner_touches", std::to_string(m.corner_touches)});
   t.row({"expanded", std::to_string(r.stats.expanded)});
   t.row({"generated", std::to_string(r.stats.generated)});
   t.row({"search_time_s", fmt(r.stats.search_time_s, 6)});
+  t.row({"fields_time_s", fmt(fields_time_s, 6)});
   std::cout << t.str();
   return kExitOk;
 }

@@ -54,7 +54,9 @@ int run_reproduce(const ReproduceArgs& a) {
   fs::create_directories(a.out);
   const fs::path figdir = fs::path(a.out) / "figures";
   fs::create_directories(figdir);
-  ReportContext ctx{a.out, figdir.string(), a.data_dir, a.planner, a.metrics, a.smooth};
+  MetricArgs metrics = a.metrics;
+  metrics.robot_radius = a.planner.planning_radius();
+  ReportContext ctx{a.out, figdir.string(), a.data_dir, a.planner, metrics, a.smooth};
 
   const int sim_steps = a.no_sim ? 0 : 2;
   const int sweep_steps = a.no_sweep ? 0 : 1;
@@ -107,6 +109,7 @@ Action add_reproduce_command(CLI::App& app) {
   sub->add_option("--data", a->data_dir, "The repo's data directory (maps, scenarios)")->capture_default_str();
   sub->add_flag("--no-sweep", a->no_sweep, "Skip the sweep beyond the paper");
   sub->add_flag("--no-sim", a->no_sim, "Skip the closed-loop experiments (Table 5, Figures 8-9)");
+  a->planner.reading = "paper";  // NB: the paper's tables use the literal Eq. 3-8
   a->planner.add(*sub, /*with_planner_flag=*/false);
   a->metrics.add(*sub);
   a->smooth.add(*sub, /*with_mode_flag=*/false);

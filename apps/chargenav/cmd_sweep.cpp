@@ -112,7 +112,9 @@ int run_sweep_command(const SweepArgs& a) {
     p.search = a.planner.options_for(n == "bezier" ? PlannerKind::improved : p.search.planner);
     cfg.planners.push_back(std::move(p));
   }
-  cfg.metrics = a.metrics.options();
+  MetricArgs metrics = a.metrics;
+  metrics.robot_radius = a.planner.planning_radius();
+  cfg.metrics = metrics.options();
   cfg.collision_radius_m = a.metrics.cr_radius ? *a.metrics.cr_radius : -1.0;
   if (a.metrics.cr_radius && *a.metrics.cr_radius < 0.0) {
     throw InvalidInput("--cr-radius must be >= 0, got " + fmt(*a.metrics.cr_radius, 3));
@@ -224,6 +226,7 @@ Action add_sweep_command(CLI::App& app) {
   sub->add_flag("--no-png", a->no_png, "Do not write PNG charts");
   sub->add_flag("--no-svg", a->no_svg, "Do not write SVG charts");
   sub->add_flag("--quiet", a->quiet, "No progress lines on stderr");
+  a->planner.reading = "paper";  // NB: the sweep tests the paper's claims on its kind of grid
   a->planner.add(*sub, /*with_planner_flag=*/false);
   a->metrics.add(*sub);
   return [a] { return run_sweep_command(*a); };

@@ -44,7 +44,8 @@ MapRuns run_all_planners(LoadedMap map, const PlannerArgs& planner, const Metric
   if (imp && imp->found) {
     RunRow row;
     row.name = "bezier";
-    row.smooth = smooth_segmented_bezier(g, out.fields.clearance, imp->path, smooth.opt);
+    row.smooth = smooth_segmented_bezier(g, out.fields.clearance, imp->path,
+                                         smooth.options_for_radius(metrics.robot_radius));
     row.found = true;
     row.path = row.smooth->path;
     row.time_s = imp->time_s + row.smooth->time_s;

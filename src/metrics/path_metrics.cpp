@@ -387,12 +387,94 @@ PathMetrics measure_path(const GridMap& map, const DistanceField& field, std::sp
   m.collisions = c.stats;
   m.min_clearance_m = c.min_segment_distance - opt.robot_radius_m;
   m.min_clearance_vertices_m = min_clearance_vertices(map, field, path, opt);
+  m.mean_clearance_m = path.empty() ? std::numeric_limits<double>::infinity() : mean_clearance(map, field, path, opt);
   m.collision_rate = c.stats.collision_rate;
   m.segment_collision_rate = c.stats.segment_collision_rate;
   m.corner_touches = c.stats.corner_touches;
   m.obstacle_cells_touched = c.stats.obstacle_cells_touched;
   m.collision_free = c.collision_free;
   return m;
+}
+
+double mean_clearance(const GridMap& map, const DistanceField& field, std::span<const Vec2> path,
+                      const MetricOptions& opt) {
+  validate_metric_options(opt);
+  check_map_field(map, field, "mean_clearance");
+  validate_path(path, "mean_clearance");
+  if (path.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const ClearanceQuery q(map, field, opt.outside);
+  const double length = detail::polyline_length(path);
+  const double step = effective_sample_step(map, opt);
+  detail::check_sample_step(step, length, "mean_clearance");
+  if (!(length > 0.0)) return q.point(path.front());
+  // Trapezoid rule over consecutive samples (s_k, c_k).
+  double sum = 0.0, prev_s = 0.0, prev_c = 0.0;
+  bool first = true;
+  detail::for_each_arclength_sample(path, step, length, [&](Vec2 p, double s) {
+    const double c = q.point(p);
+    if (!first) sum += 0.5 * (prev_c + c) * (s - prev_s);
+    first = false;
+    prev_s = s;
+    prev_c = c;
+  });
+  return sum / length;
+}
+
+double min_footprint_clearance(const GridMap& map, const DistanceField& field, std::span<const Vec2> path,
+                               const RectFootprint& fp, const MetricOptions& opt) {
+  validate_metric_options(opt);
+  check_map_field(map, field, "min_footprint_clearance");
+  validate_path(path, "min_footprint_clearance");
+  if (!(std::isfinite(fp.length_m) && fp.length_m > 0.0 && std::isfinite(fp.width_m) && fp.width_m > 0.0))
+    throw InvalidInput("min_footprint_clearance: footprint length and width must be positive finite metres");
+  const double inf = std::numeric_limits<double>::infinity();
+  if (path.empty()) return inf;
+  const ClearanceQuery q(map, field, opt.outside);
+  const double length = detail::polyline_length(path);
+  const double step = effective_sample_step(map, opt);
+  detail::check_sample_step(step, length, "min_footprint_clearance");
+  const double hl = 0.5 * fp.length_m, hw = 0.5 * fp.width_m;
+  double best = inf;
+  // The direction of the segment a sample lies on (the first one for s = 0).
+  std::size_t seg = 0;
+  double seg_end = path.size() > 1 ? distance(path[0], path[1]) : 0.0;
+  double cum = 0.0;
+  Vec2 dir{1.0, 0.0};
+  auto set_dir = [&](std::size_t i) {
+    const Vec2 d = path[i + 1] - path[i];
+    const double n = std::hypot(d.x, d.y);
+    if (n > 0.0) dir = d * (1.0 / n);
+  };
+  if (path.size() > 1) set_dir(0);
+  detail::for_each_arclength_sample(path, step, length, [&](Vec2 p, double s) {
+    while (seg + 2 < path.size() && s > cum + seg_end) {
+      cum += seg_end;
+      ++seg;
+      seg_end = distance(path[seg], path[seg + 1]);
+      set_dir(seg);
+    }
+    const Vec2 u = dir, v{-dir.y, dir.x};
+    const Vec2 c[4] = {p + u * hl + v * hw, p - u * hl + v * hw, p - u * hl - v * hw, p + u * hl - v * hw};
+    double d = inf;
+    for (int k = 0; k < 4; ++k) d = std::min(d, q.segment(c[k], c[(k + 1) % 4], best));
+    if (d > 0.0) {
+      // An obstacle square wholly inside the rectangle touches none of its edges:
+      // look for obstacle cell centres inside it.
+      const double rx = std::abs(u.x) * hl + std::abs(v.x) * hw, ry = std::abs(u.y) * hl + std::abs(v.y) * hw;
+      const Cell lo = map.world_to_cell({p.x - rx, p.y - ry}), hi = map.world_to_cell({p.x + rx, p.y + ry});
+      for (int y = std::max(lo.y, 0); y <= std::min(hi.y, map.height() - 1) && d > 0.0; ++y)
+        for (int x = std::max(lo.x, 0); x <= std::min(hi.x, map.width() - 1); ++x) {
+          if (!map.blocked({x, y})) continue;
+          const Vec2 w = map.cell_center({x, y}) - p;
+          if (std::abs(dot(w, u)) <= hl && std::abs(dot(w, v)) <= hw) {
+            d = 0.0;
+            break;
+          }
+        }
+    }
+    best = std::min(best, d);
+  });
+  return best;
 }
 
 }  // namespace chargenav

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/search/config_space.hpp"
 #include "chargenav/search/engine.hpp"
 
 namespace chargenav {
@@ -45,6 +46,21 @@ std::string_view to_string(ProgressReading p) {
   return p == ProgressReading::remaining_ratio ? "remaining_ratio" : "one_minus_remaining";
 }
 
+std::string_view to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::found: return "found";
+    case PlanStatus::no_path: return "no_path";
+    case PlanStatus::max_expansions: return "max_expansions";
+    case PlanStatus::timeout: return "timeout";
+  }
+  return "?";
+}
+std::string_view to_string(EndpointPolicy p) { return p == EndpointPolicy::reject ? "reject" : "escape"; }
+
+CornerRule effective_corner_rule(const SearchOptions& opt) noexcept {
+  return opt.robot_radius_m > 0.0 ? CornerRule::need_both : opt.corner_rule;
+}
+
 namespace {
 
 [[noreturn]] void bad_name(std::string_view what, std::string_view name, std::string_view expected) {
@@ -78,6 +94,11 @@ ObPlacement parse_ob_placement(std::string_view name) {
   if (name == "heuristic") return ObPlacement::heuristic;
   if (name == "cost") return ObPlacement::cost;
   bad_name("Ob placement", name, "heuristic, cost");
+}
+EndpointPolicy parse_endpoint_policy(std::string_view name) {
+  if (name == "reject") return EndpointPolicy::reject;
+  if (name == "escape") return EndpointPolicy::escape;
+  bad_name("endpoint policy", name, "reject, escape");
 }
 ProgressReading parse_progress_reading(std::string_view name) {
   if (name == "remaining_ratio") return ProgressReading::remaining_ratio;
@@ -120,6 +141,8 @@ SearchOptions default_options(PlannerKind kind) {
   return o;
 }
 
+SearchOptions paper_options(PlannerKind kind) { return default_options(kind); }
+
 SearchOptions movingai_options() {
   SearchOptions o = default_options(PlannerKind::traditional);
   o.heuristic = Heuristic::octile;
@@ -143,10 +166,6 @@ std::string num(double v) {
 void need_finite_nonneg(double v, const char* field) {
   if (!std::isfinite(v) || v < 0.0)
     throw InvalidInput(std::string("search option ") + field + " must be a finite number >= 0, got " + num(v));
-}
-void need_finite(double v, const char* field) {
-  if (!std::isfinite(v))
-    throw InvalidInput(std::string("search option ") + field + " must be finite, got " + num(v));
 }
 void need_range(double lo, double hi, const char* lo_name, const char* hi_name) {
   if (lo > hi)
@@ -172,7 +191,16 @@ void validate(const SearchOptions& opt) {
   if (!std::isfinite(im.density_radius_m) || im.density_radius_m <= 0.0)
     throw InvalidInput("search option improved.density_radius_m must be a positive finite radius in metres, got " +
                        num(im.density_radius_m));
-  need_finite_nonneg(im.ob.truncation_radius_m, "improved.ob.truncation_radius_m");
+  // NB: +infinity is allowed and means the literal all-cells sum (fields.hpp).
+  if (std::isnan(im.ob.truncation_radius_m) || im.ob.truncation_radius_m < 0.0)
+    throw InvalidInput("search option improved.ob.truncation_radius_m must be >= 0 (0 or +inf: every cell), got " +
+                       num(im.ob.truncation_radius_m));
+  need_finite_nonneg(opt.robot_radius_m, "robot_radius_m");
+  need_finite_nonneg(opt.timeout_s, "timeout_s");
+  switch (opt.endpoints) {
+    case EndpointPolicy::reject: case EndpointPolicy::escape: break;
+    default: throw InvalidInput("search option endpoints has an invalid value");
+  }
   need_finite_nonneg(opt.reference8.guideline_weight, "reference8.guideline_weight");
   const auto& gl = opt.reference8.guideline;
   if (gl.size() == 1)
@@ -296,13 +324,58 @@ detail::ImprovedWeights make_weights(const GridMap& map, const MapFields& fields
   return w;
 }
 
-PlanResult plan_checked(const GridMap& map, const MapFields* fields, const SearchOptions& opt, Cell start, Cell goal,
-                        SearchWorkspace& ws) {
+/// The parts of a query that do not depend on the policies.
+struct QueryContext {
+  const GridMap* map = nullptr;           ///< the map as given (endpoint checks, cell centres)
+  const GridMap* search_grid = nullptr;   ///< what the engine searches: the map or its configuration space
+  const MapFields* fields = nullptr;      ///< Ob and E (improved)
+  const DistanceField* clearance = nullptr;  ///< R > 0 only
+};
+
+std::string xy_str(Vec2 p) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(3);
+  o << "(" << p.x << ", " << p.y << ") m";
+  return o.str();
+}
+std::string m_str(double v) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(3);
+  o << v << " m";
+  return o.str();
+}
+
+/// The clearance rule for a robot of radius R at one endpoint (R > 0).
+void check_endpoint_clearance(const QueryContext& q, const SearchOptions& opt, Cell c, const char* which,
+                              double& clearance_out) {
+  clearance_out = cell_clearance_with_edge(*q.map, *q.clearance, c);
+  if (opt.endpoints == EndpointPolicy::escape) return;
+  if (clearance_out + kClearanceSlackM < opt.robot_radius_m)
+    throw InvalidInput(std::string(which) + " " + xy_str(q.map->cell_center(c)) + " (cell " + cell_str(c) + ") is " +
+                       m_str(clearance_out) + " from the nearest obstacle or the map edge, closer than the robot radius " +
+                       m_str(opt.robot_radius_m) +
+                       ": move it, plan for a smaller robot, or let the planner drive out of it (endpoints escape)");
+}
+
+PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, Cell goal, SearchWorkspace& ws) {
+  const GridMap& map = *q.map;
+  const GridMap& grid = *q.search_grid;
+  const MapFields* fields = q.fields;
   check_endpoint(map, start, "start");
   check_endpoint(map, goal, "goal");
   check_fields(map, fields, opt);
+  PlanResult r;
+  if (opt.robot_radius_m > 0.0) {
+    check_endpoint_clearance(q, opt, start, "start", r.start_clearance_m);
+    check_endpoint_clearance(q, opt, goal, "goal", r.goal_clearance_m);
+  }
   const double res = map.resolution();
   ws.begin(map.padded_size());
+  const detail::SearchLimits limits{opt.max_expansions, opt.timeout_s};
+  SearchOptions eff = opt;
+  eff.corner_rule = effective_corner_rule(opt);
 
   // Guideline of reference8 in cell coordinates (cell centres at integers).
   std::vector<detail::GuideSegment> guide;
@@ -322,7 +395,7 @@ PlanResult plan_checked(const GridMap& map, const MapFields* fields, const Searc
   }
 
   // One dispatch per query: moves x heuristic x (cost, evaluation).
-  const detail::SearchOutcome out = with_moves(opt, [&](auto moves) {
+  const detail::SearchOutcome out = with_moves(eff, [&](auto moves) {
     using Moves = decltype(moves);
     return with_heuristic(opt, goal, res, [&](const auto& heur) -> detail::SearchOutcome {
       switch (opt.planner) {
@@ -330,31 +403,55 @@ PlanResult plan_checked(const GridMap& map, const MapFields* fields, const Searc
           const detail::ImprovedWeights w = make_weights(map, *fields, opt.improved, start, goal);
           if (opt.improved.ob_placement == ObPlacement::cost) {
             detail::ObstacleCost cost{w};
-            return detail::run_search<Moves>(map, start, goal, ws, heur, cost, detail::ImprovedCostEval{w});
+            return detail::run_search<Moves>(grid, start, goal, ws, heur, cost, detail::ImprovedCostEval{w}, limits);
           }
           detail::ImprovedEval eval{w};
-          return detail::run_search<Moves>(map, start, goal, ws, heur, detail::LengthCost{}, eval);
+          return detail::run_search<Moves>(grid, start, goal, ws, heur, detail::LengthCost{}, eval, limits);
         }
         case PlannerKind::reference8: {
           detail::GuidelineEval eval{opt.heuristic_weight, opt.reference8.guideline_weight * res, guide.data(),
                                      static_cast<int>(guide.size())};
-          return detail::run_search<Moves>(map, start, goal, ws, heur, detail::LengthCost{}, eval);
+          return detail::run_search<Moves>(grid, start, goal, ws, heur, detail::LengthCost{}, eval, limits);
         }
         case PlannerKind::traditional:
         case PlannerKind::dijkstra:
           break;
       }
-      return detail::run_search<Moves>(map, start, goal, ws, heur, detail::LengthCost{},
-                                       detail::PlainEval{opt.heuristic_weight});
+      return detail::run_search<Moves>(grid, start, goal, ws, heur, detail::LengthCost{},
+                                       detail::PlainEval{opt.heuristic_weight}, limits);
     });
   });
 
-  PlanResult r;
   r.stats = out.stats;
+  r.status = out.status;
   if (!out.found) {
+    const std::string where = "from start " + cell_str(start) + " to goal " + cell_str(goal) + " (" +
+                              std::to_string(out.stats.expanded) + " cells expanded)";
+    if (out.status == PlanStatus::max_expansions) {
+      r.message = "stopped at max_expansions = " + std::to_string(opt.max_expansions) + " before reaching the goal " +
+                  where;
+      return r;
+    }
+    if (out.status == PlanStatus::timeout) {
+      r.message = "stopped at timeout_s = " + num(opt.timeout_s) + " s before reaching the goal " + where;
+      return r;
+    }
+    if (opt.robot_radius_m > 0.0) {
+      r.bottleneck = find_bottleneck(map, *q.clearance, start, goal);
+      if (!r.bottleneck.reachable) {
+        r.message = "goal " + cell_str(goal) + " is unreachable from start " + cell_str(start) +
+                    " even for a point robot (no free 8-connected route without corner cutting)";
+      } else {
+        r.message = "no path keeps the robot radius " + m_str(opt.robot_radius_m) + " " + where +
+                    ": the widest route's narrowest passage is about " + m_str(r.bottleneck.width_m) +
+                    " wide (cell-centre clearance " + m_str(r.bottleneck.clearance_m) + " at " +
+                    xy_str(r.bottleneck.point) + "); the robot needs " + m_str(2.0 * opt.robot_radius_m);
+      }
+      return r;
+    }
     r.message = "goal " + cell_str(goal) + " is unreachable from start " + cell_str(start) + " (" +
                 std::to_string(out.stats.expanded) + " cells expanded, connectivity " +
-                std::string(to_string(opt.connectivity)) + ", corner rule " + std::string(to_string(opt.corner_rule)) +
+                std::string(to_string(opt.connectivity)) + ", corner rule " + std::string(to_string(eff.corner_rule)) +
                 ")";
     return r;
   }
@@ -372,15 +469,65 @@ PlanResult plan_checked(const GridMap& map, const MapFields* fields, const Searc
     const bool diag = r.cells[i].x != r.cells[i - 1].x && r.cells[i].y != r.cells[i - 1].y;
     r.length_m += diag ? res * std::numbers::sqrt2 : res;
   }
+  if (q.clearance != nullptr)
+    for (Cell c : r.cells)
+      r.path_min_cell_clearance_m = std::min(r.path_min_cell_clearance_m, cell_clearance_with_edge(map, *q.clearance, c));
   return r;
 }
 
+/// Lets the escape zones of start and goal into a configuration space for one
+/// query and blocks them again afterwards (RAII), so a Planner's space is reused.
+class CarveGuard {
+ public:
+  CarveGuard(GridMap& cspace, const GridMap& map, const SearchOptions& opt, Cell start, Cell goal) : cs_(cspace) {
+    if (opt.robot_radius_m <= 0.0 || opt.endpoints != EndpointPolicy::escape) return;
+    const double zone = opt.robot_radius_m + 2.0 * map.resolution();
+    for (Cell e : {start, goal}) {
+      if (!map.in_bounds(e)) continue;
+      for (Cell c : escape_zone(map, e, zone))
+        if (cs_.blocked(c)) {
+          cs_.set_blocked(c, false);
+          carved_.push_back(c);
+        }
+    }
+  }
+  ~CarveGuard() {
+    for (Cell c : carved_) cs_.set_blocked(c, true);
+  }
+  CarveGuard(const CarveGuard&) = delete;
+  CarveGuard& operator=(const CarveGuard&) = delete;
+
+ private:
+  GridMap& cs_;
+  std::vector<Cell> carved_;
+};
+
+}  // namespace
+
+namespace {
+/// The clearance field a radius-R query reads: the caller's (MapFields::compute
+/// fills it) or, when absent, one computed into `own`.
+const DistanceField* clearance_for(const GridMap& map, const MapFields* fields, const SearchOptions& opt,
+                                   std::optional<DistanceField>& own) {
+  if (opt.robot_radius_m <= 0.0) return nullptr;
+  if (fields != nullptr && fields->clearance.values().size() == map.padded_size()) return &fields->clearance;
+  own = DistanceField::compute(map);
+  return &*own;
+}
 }  // namespace
 
 PlanResult plan_with_workspace(const GridMap& map, const MapFields* fields, const SearchOptions& opt, Cell start,
                                Cell goal, SearchWorkspace& ws) {
   validate(opt);
-  return plan_checked(map, fields, opt, start, goal, ws);
+  QueryContext q{&map, &map, fields, nullptr};
+  std::optional<DistanceField> own;
+  q.clearance = clearance_for(map, fields, opt, own);
+  if (q.clearance == nullptr) return plan_checked(q, opt, start, goal, ws);
+  ConfigurationSpace cs = ConfigurationSpace::build(map, *q.clearance, opt.robot_radius_m);
+  GridMap grid = cs.grid();
+  CarveGuard carve(grid, map, opt, start, goal);
+  q.search_grid = &grid;
+  return plan_checked(q, opt, start, goal, ws);
 }
 
 // ---------------------------------------------------------------- Planner ---
@@ -390,6 +537,9 @@ struct Planner::Impl {
   SearchOptions opt;
   std::optional<MapFields> owned;
   const MapFields* fields = nullptr;
+  std::optional<DistanceField> own_clearance;
+  const DistanceField* clearance = nullptr;
+  GridMap cspace;  ///< the configuration space (R > 0), built once
   SearchWorkspace ws;
 };
 
@@ -406,6 +556,9 @@ Planner::Planner(const GridMap& map, const SearchOptions& opt, const MapFields* 
     impl_->fields = fields;
   }
   check_fields(map, impl_->fields, opt);
+  impl_->clearance = clearance_for(map, impl_->fields, opt, impl_->own_clearance);
+  if (impl_->clearance != nullptr)
+    impl_->cspace = ConfigurationSpace::build(map, *impl_->clearance, opt.robot_radius_m).grid();
 }
 
 Planner::~Planner() = default;
@@ -413,7 +566,12 @@ Planner::Planner(Planner&&) noexcept = default;
 Planner& Planner::operator=(Planner&&) noexcept = default;
 
 PlanResult Planner::plan(Cell start, Cell goal) {
-  return plan_checked(*impl_->map, impl_->fields, impl_->opt, start, goal, impl_->ws);
+  Impl& im = *impl_;
+  QueryContext q{im.map, im.map, im.fields, im.clearance};
+  if (im.clearance == nullptr) return plan_checked(q, im.opt, start, goal, im.ws);
+  CarveGuard carve(im.cspace, *im.map, im.opt, start, goal);
+  q.search_grid = &im.cspace;
+  return plan_checked(q, im.opt, start, goal, im.ws);
 }
 
 PlanResult Planner::plan_world(Vec2 start, Vec2 goal) {

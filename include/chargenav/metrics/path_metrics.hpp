@@ -89,6 +89,9 @@ struct PathMetrics {
   // Clearance (m), minus the robot radius; +inf for an empty path or a map without obstacles.
   double min_clearance_m = std::numeric_limits<double>::infinity();           ///< continuous path
   double min_clearance_vertices_m = std::numeric_limits<double>::infinity();  ///< vertices only
+  /// Mean distance (m) from the path line to the nearest obstacle square (NOT
+  /// minus the radius), weighted by arc length (mean_clearance()).
+  double mean_clearance_m = std::numeric_limits<double>::infinity();
   // Collisions.
   CollisionStats collisions;
   double collision_rate = 0.0;          ///< = collisions.collision_rate (the tables' "CR")
@@ -124,6 +127,29 @@ double min_clearance(const GridMap& map, const DistanceField& field, std::span<c
 /// min over vertices of ClearanceQuery::point, minus the robot radius (+inf when empty).
 double min_clearance_vertices(const GridMap& map, const DistanceField& field,
                               std::span<const Vec2> path, const MetricOptions& opt = {});
+
+/// Arc-length mean of the distance from the path line to the nearest obstacle
+/// square (edge counted as opt.outside says), NOT minus the robot radius: the
+/// trapezoid rule over the samples of effective_sample_step(). A single point:
+/// its clearance. +inf on a map without obstacles (and no blocked edge), NaN for
+/// an empty path.
+double mean_clearance(const GridMap& map, const DistanceField& field, std::span<const Vec2> path,
+                      const MetricOptions& opt = {});
+
+/// A rectangular footprint (m) centred on the path, its length along the
+/// direction of travel.
+struct RectFootprint {
+  double length_m = 0.0;
+  double width_m = 0.0;
+};
+
+/// Smallest distance (m) between the oriented rectangle and any obstacle square
+/// over the path's arc-length samples (effective_sample_step()), the rectangle
+/// centred on each sample and aligned with the direction of the segment it lies
+/// on; 0 where they overlap (edge counted as opt.outside says). The rectangle
+/// the planner's circumscribed disc stands for, checked as it is.
+double min_footprint_clearance(const GridMap& map, const DistanceField& field, std::span<const Vec2> path,
+                               const RectFootprint& fp, const MetricOptions& opt = {});
 
 /// All collision figures (CollisionStats) of `path`.
 CollisionStats collision_stats(const GridMap& map, const DistanceField& field,

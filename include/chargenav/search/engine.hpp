@@ -543,15 +543,26 @@ struct GuidelineEval {
 /// What the loop returns; the path is read from the workspace's parents.
 struct SearchOutcome {
   bool found = false;
+  PlanStatus status = PlanStatus::no_path;
   double goal_g = 0.0;
   SearchStats stats;
 };
+
+/// Cut-offs of one search (SearchOptions::max_expansions, timeout_s).
+struct SearchLimits {
+  std::uint64_t max_expansions = 0;  ///< 0 = unlimited
+  double timeout_s = 0.0;            ///< 0 = unlimited
+};
+
+/// Expansions between two reads of the clock when a timeout is set (a clock read
+/// costs ~20 ns, an expansion ~100 ns: 1/4096 of the reads keeps the check free).
+inline constexpr std::uint64_t kClockCheckInterval = 4096;
 
 /// The A* loop. NB: start and goal must be free in-bounds cells (the caller
 /// checks); `ws.begin()` must have been called for this map.
 template <class Moves, class Heur, class Cost, class Eval>
 SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorkspace& ws,
-                         const Heur& heur, const Cost& cost, const Eval& eval) {
+                         const Heur& heur, const Cost& cost, const Eval& eval, const SearchLimits& limits = {}) {
   SearchOutcome out;
   const std::uint8_t* occ = map.occupancy();
   const int stride = map.stride();
@@ -570,6 +581,14 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
   open.push(OpenEntry::make(quantize_key(eval(0.0, heur(start.x, start.y), s_idx, start.x, start.y), inv_q),
                             0.0f, static_cast<std::uint32_t>(s_idx)));
   std::uint64_t expanded = 0, generated = 0;
+  // NB: one unsigned compare per expansion for both cut-offs: the next expansion
+  // count at which to stop or to read the clock (UINT64_MAX when neither is set).
+  const std::uint64_t max_exp = limits.max_expansions > 0 ? limits.max_expansions
+                                                          : std::numeric_limits<std::uint64_t>::max();
+  const bool timed = limits.timeout_s > 0.0;
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(timed ? limits.timeout_s : 0.0));
+  std::uint64_t next_check = timed ? std::min(max_exp, kClockCheckInterval) : max_exp;
   while (!open.empty()) {
     // 2. Pop the best entry; skip stale ones (their node was closed by a better entry).
     const OpenEntry top = open.pop();
@@ -580,8 +599,20 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
     // 3. The goal is final once popped (not when generated): that keeps A* optimal.
     if (u == g_idx) {
       out.found = true;
+      out.status = PlanStatus::found;
       out.goal_g = ur.g;
       break;
+    }
+    if (expanded >= next_check) [[unlikely]] {
+      if (expanded >= max_exp) {
+        out.status = PlanStatus::max_expansions;
+        break;
+      }
+      if (std::chrono::steady_clock::now() >= deadline) {
+        out.status = PlanStatus::timeout;
+        break;
+      }
+      next_check = std::min(max_exp, expanded + kClockCheckInterval);
     }
     ++expanded;
     const double gu = ur.g;

@@ -8,6 +8,7 @@
 /// Units: every cost, heuristic and length is in world metres; a cardinal move
 /// costs `res` and a diagonal `res * sqrt(2)` (res = GridMap::resolution()).
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -79,6 +80,20 @@ struct Reference8Options {
   std::vector<Vec2> guideline;
 };
 
+/// What a planner does with a start or goal that is free but closer than the
+/// robot radius to an obstacle or the map edge (robot_radius_m > 0).
+enum class EndpointPolicy {
+  /// InvalidInput naming the point and its clearance (default: a robot placed
+  /// there already overlaps an obstacle, or the goal pose cannot be reached safely).
+  reject,
+  /// Plan out of it, as Nav2's planners do: the free cells within
+  /// robot_radius_m + 2 cells of that endpoint are let into the configuration
+  /// space, so the path leaves the tight spot by the shortest way. The part of
+  /// the path inside that carved zone keeps less than the radius (reported as
+  /// PlanResult::endpoint_clearance_m).
+  escape,
+};
+
 struct SearchOptions {
   PlannerKind planner = PlannerKind::traditional;
   Connectivity connectivity = Connectivity::eight;
@@ -87,7 +102,26 @@ struct SearchOptions {
   double heuristic_weight = 1.0;  ///< plain multiplier w on H (traditional, dijkstra, reference8)
   ImprovedOptions improved;       ///< used by `improved` only
   Reference8Options reference8;   ///< used by `reference8` only
+  /// Radius R (m) of the disc robot the path is planned for. 0 (default): a point
+  /// (the paper's grids). R > 0: the search runs on the configuration space: a
+  /// free cell is usable only when its centre keeps >= R from every obstacle
+  /// square (the exact DistanceField) and from the map's edge; unknown cells are
+  /// obstacles or not as the map was loaded (`--unknown`). NB: on the
+  /// configuration space every diagonal needs both side cells usable (the
+  /// corner rule is raised to need_both), which makes every segment of the grid
+  /// path keep R exactly (docs/search.md "Planning for the robot's size").
+  double robot_radius_m = 0.0;
+  EndpointPolicy endpoints = EndpointPolicy::reject;
+  /// Cut-offs (Nav2's max_iterations / max_planning_time): stop after this many
+  /// expansions (0 = unlimited) or this much wall time (s; 0 = unlimited). A
+  /// search that stops returns found = false with status max_expansions / timeout.
+  std::uint64_t max_expansions = 0;
+  double timeout_s = 0.0;
 };
+
+/// The corner rule a search actually uses: `opt.corner_rule`, raised to need_both
+/// when robot_radius_m > 0 (see SearchOptions::robot_radius_m).
+CornerRule effective_corner_rule(const SearchOptions& opt) noexcept;
 
 /// Search statistics.
 struct SearchStats {
@@ -96,9 +130,38 @@ struct SearchStats {
   double search_time_s = 0.0;   ///< wall time of the search loop only (steady_clock)
 };
 
+/// How a query ended.
+enum class PlanStatus {
+  found,           ///< a path was found
+  no_path,         ///< the open list emptied: the goal is unreachable for this robot
+  max_expansions,  ///< SearchOptions::max_expansions reached first
+  timeout,         ///< SearchOptions::timeout_s reached first
+};
+std::string_view to_string(PlanStatus s);
+
+/// Where a path for the robot's disc cannot pass (filled when status is no_path
+/// with robot_radius_m > 0): the route from start to goal over free cells that
+/// keeps the most clearance (a widest-path search), and its narrowest point.
+struct Bottleneck {
+  bool reachable = false;   ///< the goal is reachable at all for a point robot
+  double clearance_m = 0.0; ///< the narrowest point's clearance (cell centre to obstacle or edge)
+  Vec2 point{};             ///< that cell's centre (world m)
+  /// Approximate width (m) of that passage: 2 * clearance_m + one cell (the cell
+  /// centre can lie up to half a cell off the passage's middle on each side).
+  double width_m = 0.0;
+};
+
 struct PlanResult {
   bool found = false;
+  PlanStatus status = PlanStatus::no_path;
   std::string message;           ///< why not found (empty when found)
+  Bottleneck bottleneck;         ///< where the robot does not fit (status no_path, R > 0)
+  /// Smallest cell-centre clearance (m) on the grid path (edge counted): >= R
+  /// except inside the zones carved by EndpointPolicy::escape. +inf when unknown (R = 0).
+  double path_min_cell_clearance_m = std::numeric_limits<double>::infinity();
+  /// Clearance of the start and goal cells (m, edge counted; R > 0 only, else +inf).
+  double start_clearance_m = std::numeric_limits<double>::infinity();
+  double goal_clearance_m = std::numeric_limits<double>::infinity();
   std::vector<Cell> cells;       ///< start..goal inclusive
   std::vector<Vec2> path;        ///< cell centres in world metres
   double cost = 0.0;             ///< G(goal): the path cost the search minimised
@@ -123,6 +186,9 @@ CornerRule parse_corner_rule(std::string_view name);
 Heuristic parse_heuristic(std::string_view name);
 /// "heuristic", "cost".
 ObPlacement parse_ob_placement(std::string_view name);
+/// "reject", "escape".
+EndpointPolicy parse_endpoint_policy(std::string_view name);
+std::string_view to_string(EndpointPolicy p);
 /// "remaining_ratio", "one_minus_remaining".
 ProgressReading parse_progress_reading(std::string_view name);
 
@@ -133,6 +199,11 @@ ProgressReading parse_progress_reading(std::string_view name);
 /// - dijkstra: 8-connected, allow, zero heuristic.
 /// - reference8: 8-connected, allow, Manhattan, guideline weight 1.
 SearchOptions default_options(PlannerKind kind);
+/// The paper's literal configuration of each planner, as the reproduction of its
+/// Tables 1-5 uses it. Today identical to default_options() except for `improved`,
+/// whose literal Eq. 3-8 (Ob summed over every obstacle cell, per cell, in F) is
+/// kept here while default_options() gives the physical-units reading.
+SearchOptions paper_options(PlannerKind kind);
 /// The MovingAI benchmark rule: traditional A*, octile, 8-connected, need_both.
 SearchOptions movingai_options();
 
