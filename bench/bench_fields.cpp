@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <vector>
@@ -86,8 +87,8 @@ void BM_ObstacleDensity(benchmark::State& state) {
   std::size_t bytes = 0;
   for (auto _ : state) {
     ObstacleDensity f = ObstacleDensity::compute(m, r, method);
-    bytes = f.values().size() * sizeof(double);
-    benchmark::DoNotOptimize(f.values().data());
+    bytes = f.counts().size() * sizeof(std::uint32_t);
+    benchmark::DoNotOptimize(f.counts().data());
   }
   set_counters(state, m, bytes);
 }
@@ -156,6 +157,144 @@ void BM_ClearancePointSparse(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// --- Fields at scale: a synthetic warehouse, 1000 x 1700 cells at 0.03 m (1.7 M cells) ---
+
+constexpr double kWarehouseRes = 0.03;
+
+/// 30 x 51 m: a 2-cell outer wall, three halls split by 1-cell walls with 1-pixel
+/// gaps and 1.2 m doors, racks 0.6 m x 9 m with 1.8 m aisles, seeded pallets.
+const GridMap& warehouse_map() {
+  static const GridMap m = [] {
+    const int w = 1000;
+    const int h = 1700;
+    GridMap g(w, h, kWarehouseRes);
+    auto box = [&](int x0, int y0, int x1, int y1) {
+      for (int y = std::max(0, y0); y < std::min(h, y1); ++y)
+        for (int x = std::max(0, x0); x < std::min(w, x1); ++x) g.set_blocked({x, y});
+    };
+    box(0, 0, w, 2);
+    box(0, h - 2, w, h);
+    box(0, 0, 2, h);
+    box(w - 2, 0, w, h);
+    for (int wy : {560, 1130}) {  // hall walls, 1 cell thick
+      box(0, wy, w, wy + 1);
+      for (int x = 37; x < w; x += 61) g.set_blocked({x, wy}, false);  // 1-pixel gaps
+      box(470, wy, 510, wy + 1);
+      for (int x = 470; x < 510; ++x) g.set_blocked({x, wy}, false);  // 1.2 m door
+    }
+    for (int hall = 0; hall < 3; ++hall) {
+      const int y0 = 40 + hall * 570;
+      for (int x = 60; x + 20 < w - 60; x += 80) box(x, y0, x + 20, y0 + 300);  // racks
+      for (int x = 60; x + 20 < w - 60; x += 80) box(x, y0 + 360, x + 20, y0 + 480);
+    }
+    Rng rng(2025);
+    for (int i = 0; i < 400; ++i) {  // pallets 0.3..0.9 m
+      const int x = static_cast<int>(rng.uniform_int(2, w - 40));
+      const int y = static_cast<int>(rng.uniform_int(2, h - 40));
+      const int sx = static_cast<int>(rng.uniform_int(10, 30));
+      const int sy = static_cast<int>(rng.uniform_int(10, 30));
+      box(x, y, x + sx, y + sy);
+    }
+    return g;
+  }();
+  return m;
+}
+
+ObstacleInfluenceOptions warehouse_ob() {
+  ObstacleInfluenceOptions o;
+  o.truncation_radius_m = 1.0;
+  o.scaling = ObScaling::area_fraction;
+  o.outside_is_obstacle = true;
+  return o;
+}
+
+DensityOptions warehouse_density() { return DensityOptions{1.0, FieldMethod::automatic, true}; }
+
+void BM_WarehouseDistanceField(benchmark::State& state) {
+  const GridMap& m = warehouse_map();
+  for (auto _ : state) {
+    DistanceField f = DistanceField::compute(m);
+    benchmark::DoNotOptimize(f.values().data());
+  }
+  set_counters(state, m, m.padded_size() * sizeof(double));
+}
+
+/// Ob area_fraction, r_t = 1 m, outside_is_obstacle; range(0): FieldMethod.
+void BM_WarehouseInfluence(benchmark::State& state) {
+  const GridMap& m = warehouse_map();
+  ObstacleInfluenceOptions o = warehouse_ob();
+  o.method = static_cast<FieldMethod>(state.range(0));
+  for (auto _ : state) {
+    ObstacleInfluence f = ObstacleInfluence::compute(m, o);
+    benchmark::DoNotOptimize(f.values().data());
+  }
+  set_counters(state, m, m.padded_size() * sizeof(double));
+}
+
+/// E, r = 1 m, outside_is_obstacle; range(0): FieldMethod.
+void BM_WarehouseDensity(benchmark::State& state) {
+  const GridMap& m = warehouse_map();
+  DensityOptions o = warehouse_density();
+  o.method = static_cast<FieldMethod>(state.range(0));
+  for (auto _ : state) {
+    ObstacleDensity f = ObstacleDensity::compute(m, o);
+    benchmark::DoNotOptimize(f.counts().data());
+  }
+  set_counters(state, m, m.padded_size() * sizeof(std::uint32_t));
+}
+
+/// Ob + E sharing one forward FFT.
+void BM_WarehouseInfluenceAndDensity(benchmark::State& state) {
+  const GridMap& m = warehouse_map();
+  for (auto _ : state) {
+    InfluenceAndDensity f = compute_influence_and_density(m, warehouse_ob(), warehouse_density());
+    benchmark::DoNotOptimize(f.influence.values().data());
+  }
+  set_counters(state, m, m.padded_size() * (sizeof(double) + sizeof(std::uint32_t)));
+}
+
+/// The goal: DistanceField + Ob + E of the 1.7 M-cell map.
+void BM_WarehouseAllFields(benchmark::State& state) {
+  const GridMap& m = warehouse_map();
+  for (auto _ : state) {
+    DistanceField d = DistanceField::compute(m);
+    InfluenceAndDensity f = compute_influence_and_density(m, warehouse_ob(), warehouse_density());
+    benchmark::DoNotOptimize(d.values().data());
+    benchmark::DoNotOptimize(f.influence.values().data());
+  }
+  set_counters(state, m, m.padded_size() * (2 * sizeof(double) + sizeof(std::uint32_t)));
+}
+
+/// Local update of all three fields after range(0) cells (in one batch) became
+/// obstacles: DistanceField exact below cap 1 m, Ob (1 m), E (1 m). The same cells
+/// are re-applied every iteration (the cost does not depend on the values).
+void BM_WarehouseUpdate(benchmark::State& state) {
+  const GridMap& base = warehouse_map();
+  static const DistanceField d0 = DistanceField::compute(base);
+  static const InfluenceAndDensity f0 = compute_influence_and_density(base, warehouse_ob(), warehouse_density());
+  GridMap after = base;
+  Rng rng(77);
+  std::vector<Cell> cells;
+  while (cells.size() < static_cast<std::size_t>(state.range(0))) {
+    const Cell c{static_cast<int>(rng.uniform_int(0, base.width() - 1)), static_cast<int>(rng.uniform_int(0, base.height() - 1))};
+    if (after.blocked(c)) continue;
+    after.set_blocked(c);
+    cells.push_back(c);
+  }
+  DistanceField d = d0;
+  ObstacleInfluence ob = f0.influence;
+  ObstacleDensity e = f0.density;
+  for (auto _ : state) {
+    d.update(after, cells, 1.0);
+    ob.update(after, cells);
+    e.update(after, cells);
+    benchmark::DoNotOptimize(d.values().data());
+  }
+  state.counters["cells_changed"] = static_cast<double>(cells.size());
+  state.counters["changed_cells_per_s"] =
+      benchmark::Counter(static_cast<double>(cells.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 constexpr auto kAuto = static_cast<std::int64_t>(FieldMethod::automatic);
 constexpr auto kDirect = static_cast<std::int64_t>(FieldMethod::direct);
 constexpr auto kFft = static_cast<std::int64_t>(FieldMethod::fft);
@@ -176,6 +315,12 @@ BENCHMARK(BM_ObstacleDensity)
     ->Args({256, 2, kAuto})->Args({1024, 2, kAuto})->Args({4096, 2, kAuto})
     ->Args({1024, 40, kDirect})->Args({1024, 40, kFft})->Args({4096, 40, kAuto})
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WarehouseDistanceField)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WarehouseInfluence)->ArgNames({"method"})->Arg(kAuto)->Arg(kDirect)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WarehouseDensity)->ArgNames({"method"})->Arg(kAuto)->Arg(kDirect)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WarehouseInfluenceAndDensity)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WarehouseAllFields)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WarehouseUpdate)->ArgNames({"cells"})->Arg(1)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ClearancePoint)->Arg(256)->Arg(1024)->Arg(4096);
 BENCHMARK(BM_ClearanceSegment)->ArgNames({"n", "len"})->Args({1024, 2})->Args({1024, 10})->Args({4096, 10})->Args({1024, 50});
 BENCHMARK(BM_ClearancePointSparse);

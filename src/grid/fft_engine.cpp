@@ -1,6 +1,9 @@
 #include "fft_engine.hpp"
 
 #include <fftw3.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +17,19 @@
 #include "chargenav/grid/fields.hpp"
 
 namespace chargenav::detail {
+
+void advise_huge_pages(void* p, std::size_t bytes) noexcept {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t huge = std::uintptr_t{1} << 21;
+  if (p == nullptr || bytes < huge) return;
+  const auto lo = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
+  const auto hi = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
+  if (hi > lo) (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
 
 int fft_even_size(int n) {
   n = std::max(n, 2);
@@ -143,6 +159,7 @@ template <class Real>
 Real* fft_alloc(std::size_t n) {
   auto* p = static_cast<Real*>(Fftw<Real>::alloc(sizeof(Real) * n));
   if (p == nullptr) throw std::bad_alloc();
+  advise_huge_pages(p, sizeof(Real) * n);
   return p;
 }
 

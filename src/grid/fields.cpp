@@ -95,7 +95,11 @@ class Plan {
 };
 
 /// The padded-layout vector of a map, all zero (borders included).
-std::vector<double> zero_padded(const GridMap& map) { return std::vector<double>(map.padded_size(), 0.0); }
+std::vector<double> zero_padded(const GridMap& map) {
+  std::vector<double> v;
+  detail::assign_zeros(v, map.padded_size());
+  return v;
+}
 
 /// Number of obstacle cells (in-map only).
 std::int64_t count_obstacles(const GridMap& map) { return static_cast<std::int64_t>(map.obstacle_count()); }
@@ -164,7 +168,7 @@ void fft_convolve_even(const GridMap& map, Kernel kernel, std::vector<double>& o
   }
   kbuf.reset();  // NB: lowers the peak: the result is allocated only now
   inv.execute();
-  out.assign(map.padded_size(), 0.0);
+  detail::assign_zeros(out, map.padded_size());
   const double scale = 1.0 / (static_cast<double>(px) * static_cast<double>(py));
   for (int y = 0; y < h; ++y) {
     const double* src = a + static_cast<std::size_t>(y) * rs;
@@ -322,7 +326,7 @@ DistanceField DistanceField::compute(const GridMap& map) {
   const int h = map.height();
   const int ms = map.stride();
   const std::uint8_t* occ = map.occupancy();
-  df.values_.assign(map.padded_size(), 0.0);
+  detail::assign_zeros(df.values_, map.padded_size());
   double* val = df.values_.data();
   auto row_of = [&](int y) { return val + static_cast<std::size_t>((y + 1) * ms + 1); };
   auto occ_row = [&](int y) { return occ + static_cast<std::size_t>((y + 1) * ms + 1); };
@@ -514,8 +518,9 @@ KernelRows kernel_rows(const ObSetup& s, double norm) {
   return kr;
 }
 
-/// out (padded) += norm * kernel disc around each cell of `cells` (clipped to the map).
-void scatter(const GridMap& map, const KernelRows& kr, std::span<const Cell> cells, double* out) {
+/// out (padded) += kernel disc around each cell of `cells` (clipped to the map),
+/// each sum clamped to at most `cap`.
+void scatter(const GridMap& map, const KernelRows& kr, std::span<const Cell> cells, double* out, double cap = kInf) {
   const int w = map.width();
   const int h = map.height();
   const int ms = map.stride();
@@ -531,7 +536,7 @@ void scatter(const GridMap& map, const KernelRows& kr, std::span<const Cell> cel
       const double* k = kr.rows[dy].data() + (x_lo - o.x + hw);
       double* dst = out + static_cast<std::size_t>((y + 1) * ms + 1 + x_lo);
       const int len = x_hi - x_lo + 1;
-      for (int i = 0; i < len; ++i) dst[i] += k[i];
+      for (int i = 0; i < len; ++i) dst[i] = std::min(dst[i] + k[i], cap);
     }
   }
 }
@@ -660,7 +665,7 @@ FieldMethod resolve_ob_method(const GridMap& map, const ObSetup& s, FieldMethod 
 }
 
 void ob_direct(const GridMap& map, const ObSetup& s, std::vector<double>& values) {
-  values.assign(map.padded_size(), 0.0);
+  detail::assign_zeros(values, map.padded_size());
   const KernelRows kr = kernel_rows(s, 1.0);
   std::vector<Cell> obs;
   obs.reserve(static_cast<std::size_t>(count_obstacles(map)));
@@ -753,10 +758,7 @@ void ObstacleInfluence::update(const GridMap& map, std::span<const Cell> new_obs
     return;
   }
   const KernelRows kr = kernel_rows(s, s.area ? 1.0 / s.z_full : 1.0);
-  scatter(map, kr, cells, values_.data());
-  if (s.area) {
-    for (double& v : values_) v = std::min(v, 1.0);
-  }
+  scatter(map, kr, cells, values_.data(), s.area ? 1.0 : kInf);
 }
 
 // ---------------------------------------------------------------------------
@@ -921,7 +923,7 @@ ObstacleDensity ObstacleDensity::compute(const GridMap& map, const DensityOption
   od.options_ = opt;
   od.scale_ = s.scale;
   if (map.empty()) return od;
-  od.counts_.assign(map.padded_size(), 0u);
+  detail::assign_zeros(od.counts_, map.padded_size());
   const FieldMethod method = resolve_density_method(map, s, opt.method);
   if (method == FieldMethod::direct) {
     density_direct(map, s, opt.outside_is_obstacle, od.counts_.data());
@@ -994,8 +996,8 @@ InfluenceAndDensity compute_influence_and_density(const GridMap& map, const Obst
   const int rx = std::max(kob.ex, ke.ex);
   const int ry = std::max(kob.ey, ke.ey);
   double max_dev = 0.0;
-  ob_values.assign(map.padded_size(), 0.0);
-  counts.assign(map.padded_size(), 0u);
+  detail::assign_zeros(ob_values, map.padded_size());
+  detail::assign_zeros(counts, map.padded_size());
   if (os.area) {
     detail::MaskSpectrum<float> spec(map, kind, rx, ry);
     spec.convolve(kob, false, ob_sink<float>(map, os, kind, ob_values.data()));
