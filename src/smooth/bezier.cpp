@@ -13,8 +13,27 @@ namespace chargenav {
 namespace {
 
 constexpr int kStackOrder = 64;     // de Casteljau buffer size on the stack
-constexpr int kCasteljauOrder = 12;  // point(): de Casteljau up to this order, the O(n) Bernstein sum above
+constexpr int kHornerOrder = detail::kHornerMaxOrder;  // point(): Bernstein-Horner up to this order (O(n))
 constexpr int kBernsteinOrder = 1000;  // the end-started recurrence is exact to this order
+
+/// Binomial coefficients C(n, i) for n <= kHornerOrder (exact in double to n = 56,
+/// relative error <= 1 ulp beyond).
+struct BinomialTable {
+  std::array<std::array<double, kHornerOrder + 1>, kHornerOrder + 1> c{};
+  BinomialTable() {
+    for (int n = 0; n <= kHornerOrder; ++n) {
+      c[static_cast<std::size_t>(n)][0] = 1.0;
+      for (int i = 1; i <= n; ++i)
+        c[static_cast<std::size_t>(n)][static_cast<std::size_t>(i)] =
+            c[static_cast<std::size_t>(n) - 1][static_cast<std::size_t>(i) - 1] +
+            (i < n ? c[static_cast<std::size_t>(n) - 1][static_cast<std::size_t>(i)] : 0.0);
+    }
+  }
+};
+const BinomialTable& binomials() {
+  static const BinomialTable t;
+  return t;
+}
 
 // 8-point Gauss-Legendre nodes and weights on [-1, 1].
 constexpr std::array<double, 8> kGlX = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
@@ -29,7 +48,8 @@ double clamp01(double t) noexcept { return t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t); 
 Vec2 eval_points(std::span<const Vec2> p, double t) noexcept {
   if (p.empty()) return {};
   const int n = static_cast<int>(p.size()) - 1;
-  if (n <= kCasteljauOrder || n > kBernsteinOrder) return detail::de_casteljau(p, t);
+  if (n <= kHornerOrder) return detail::bernstein_horner(p, t);
+  if (n > kBernsteinOrder) return detail::de_casteljau(p, t);
   return detail::bernstein_sum(p, t);
 }
 
@@ -97,6 +117,35 @@ void bernstein_basis(int n, double t, std::span<double> out) noexcept {
       out[i - 1] = b;
     }
   }
+}
+
+Vec2 bernstein_horner(std::span<const Vec2> p, double t) noexcept {
+  if (p.empty()) return {};
+  const int n = static_cast<int>(p.size()) - 1;
+  if (n == 0) return p[0];
+  if (n > kHornerOrder) return bernstein_sum(p, t);
+  const auto& c = binomials().c[static_cast<std::size_t>(n)];
+  const double s = 1.0 - t;
+  const auto pt = [&](int i) { return p[static_cast<std::size_t>(i)]; };
+  // NB: B(t) = s^n sum_i C(n,i) u^i P_i with u = t/s <= 1 for t <= 1/2 (and the
+  // mirror image for t > 1/2), summed by Horner's rule in u. Every term is a
+  // non-negative multiple of a control point, so the rounding error stays at
+  // O(n eps) max|P_i| like the ratio recurrence (no cancellation); the power
+  // s^n >= 2^-n cannot underflow for n <= kHornerMaxOrder.
+  double scale = 1.0;
+  Vec2 acc;
+  if (t <= 0.5) {
+    const double u = t / s;
+    acc = pt(n) * c[static_cast<std::size_t>(n)];
+    for (int i = n - 1; i >= 0; --i) acc = acc * u + pt(i) * c[static_cast<std::size_t>(i)];
+    for (int i = 0; i < n; ++i) scale *= s;
+  } else {
+    const double u = s / t;
+    acc = pt(0) * c[0];
+    for (int i = 1; i <= n; ++i) acc = acc * u + pt(i) * c[static_cast<std::size_t>(i)];
+    for (int i = 0; i < n; ++i) scale *= t;
+  }
+  return acc * scale;
 }
 
 Vec2 bernstein_sum(std::span<const Vec2> p, double t) noexcept {

@@ -49,7 +49,8 @@ struct Param {
 /// Penalty and (optionally) its gradient with respect to the control points.
 class Penalty {
  public:
-  Penalty(int n, double target) : n_(n), target_(target), b1_(static_cast<std::size_t>(n) + 1), b2_(static_cast<std::size_t>(n) + 1) {}
+  Penalty(int n, double target, const ClearanceTerm* clear = nullptr)
+      : n_(n), target_(target), clear_(clear), b0_(static_cast<std::size_t>(n) + 1), b1_(static_cast<std::size_t>(n) + 1), b2_(static_cast<std::size_t>(n) + 1) {}
 
   double value(const std::vector<Vec2>& p, std::span<const double> ts, std::vector<Vec2>* grad) {
     if (grad) std::fill(grad->begin(), grad->end(), Vec2{});
@@ -59,6 +60,21 @@ class Penalty {
       // 1. Basis of orders n-1 and n-2, and the derivative weights of every P_i.
       detail::bernstein_basis(n_ - 1, t, b1_);
       detail::bernstein_basis(n_ - 2, t, b2_);
+      if (clear_) {
+        // The clearance hinge at B(t): d/dP_i d(B(t)) = b_{n,i}(t) grad d.
+        detail::bernstein_basis(n_, t, b0_);
+        Vec2 q{};
+        for (int i = 0; i <= n_; ++i) q += p[static_cast<std::size_t>(i)] * b0_[static_cast<std::size_t>(i)];
+        Vec2 g{};
+        const double d = clear_->distance(q, grad ? &g : nullptr);
+        const double h = clear_->target - d;
+        if (h > 0.0) {
+          phi += clear_->weight * h * h;
+          if (grad)
+            for (int i = 0; i <= n_; ++i)
+              (*grad)[static_cast<std::size_t>(i)] -= g * (2.0 * clear_->weight * h * b0_[static_cast<std::size_t>(i)]);
+        }
+      }
       Vec2 a{}, b{};
       for (int i = 0; i <= n_; ++i) {
         const double db = n * (w1(i - 1) - w1(i));
@@ -96,12 +112,13 @@ class Penalty {
   double w2(int i) const noexcept { return (i < 0 || i > n_ - 2) ? 0.0 : b2_[static_cast<std::size_t>(i)]; }
   int n_;
   double target_;
-  std::vector<double> b1_, b2_;
+  const ClearanceTerm* clear_;
+  std::vector<double> b0_, b1_, b2_;
 };
 
 }  // namespace
 
-CurvatureLimitResult limit_curvature(std::vector<Vec2>& ctrl, const CurvatureLimitOptions& opt) {
+CurvatureLimitResult limit_curvature(std::vector<Vec2>& ctrl, const CurvatureLimitOptions& opt, const ClearanceTerm* clearance) {
   if (ctrl.size() < 2) throw InvalidInput("limit_curvature: at least 2 control points are required");
   if (!(opt.kappa_max > 0.0) || !std::isfinite(opt.kappa_max))
     throw InvalidInput("CurvatureLimitOptions.kappa_max must be positive and finite, got " + std::to_string(opt.kappa_max));
@@ -112,11 +129,14 @@ CurvatureLimitResult limit_curvature(std::vector<Vec2>& ctrl, const CurvatureLim
   CurvatureMax cm = max_abs_curvature(Bezier(ctrl), vsamples);
   res.max_curvature = cm.value;
   res.t_at_max = cm.t;
-  if (cm.value <= opt.kappa_max) {
+  if (cm.value <= opt.kappa_max && !clearance) {
     res.ok = true;
     return res;
   }
-  if (n < 3) return res;  // nothing can move (see header)
+  if (n < 3) {  // nothing can move (see header)
+    res.ok = cm.value <= opt.kappa_max && !clearance;
+    return res;
+  }
 
   // 1. The free coordinates.
   Param par;
@@ -136,11 +156,15 @@ CurvatureLimitResult limit_curvature(std::vector<Vec2>& ctrl, const CurvatureLim
   for (int j = 0; j <= m; ++j) ts[static_cast<std::size_t>(j)] = static_cast<double>(j) / m;
   ts.push_back(cm.t);
   const double target = opt.kappa_max * (1.0 - opt.target_margin);
-  Penalty pen(n, target);
+  Penalty pen(n, target, clearance);
   std::vector<Vec2> p = ctrl, grad(ctrl.size());
   double mean_leg = Bezier(ctrl).control_polygon_length() / n;
   double step = 0.05 * mean_leg;
   double phi = pen.value(p, ts, &grad);
+  if (clearance && phi <= 0.0 && cm.value <= opt.kappa_max) {
+    res.ok = true;
+    return res;
+  }
 
   for (int iter = 1; iter <= opt.max_iterations; ++iter) {
     res.iterations = iter;
@@ -182,7 +206,7 @@ CurvatureLimitResult limit_curvature(std::vector<Vec2>& ctrl, const CurvatureLim
     // 5. Independent check whenever the sampled penalty vanished or no move helped.
     if (phi <= 0.0 || !moved) {
       cm = max_abs_curvature(Bezier(p), vsamples);
-      if (cm.value <= opt.kappa_max) {
+      if (cm.value <= opt.kappa_max && (!clearance || phi <= 0.0)) {
         ctrl = p;
         res.ok = true;
         res.max_curvature = cm.value;
@@ -200,7 +224,7 @@ CurvatureLimitResult limit_curvature(std::vector<Vec2>& ctrl, const CurvatureLim
   cm = max_abs_curvature(Bezier(ctrl), vsamples);
   res.max_curvature = cm.value;
   res.t_at_max = cm.t;
-  res.ok = cm.value <= opt.kappa_max;
+  res.ok = cm.value <= opt.kappa_max && (!clearance || phi <= 0.0);
   return res;
 }
 

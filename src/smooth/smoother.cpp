@@ -65,13 +65,26 @@ struct CurveCacheEntry {
 
 Vec2 left_normal(Vec2 d) noexcept { return {-d.y, d.x}; }
 
+/// Distance from p to the segment [a, b].
+double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) noexcept {
+  const Vec2 d = b - a;
+  const double l2 = dot(d, d);
+  const double t = l2 > 0.0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  return distance(p, a + d * t);
+}
+
 class Smoother {
  public:
   Smoother(const GridMap& map, const DistanceField& field, const SmoothOptions& opt)
-      : cq_(map, field, opt.outside), opt_(opt) {
+      : cq_(map, field, opt.outside), opt_(opt), map_(&map), field_(&field) {
     kappa_max_ = 1.0 / opt.min_turning_radius_m;
     fillet_r_ = opt.fillet_radius_m > 0.0 ? opt.fillet_radius_m : opt.min_turning_radius_m;
     R_ = opt.robot_radius_m;
+    res_ = map.resolution();
+    fine_ = res_ < opt.fine_grid_resolution_m;
+    mode_ = opt.collinear_nodes;
+    if (mode_ == CollinearNodes::automatic) mode_ = fine_ ? CollinearNodes::simplify : CollinearNodes::keep;
+    cap_ = (opt.max_order >= 2 && (fine_ || opt.cap_order_on_coarse_grids)) ? opt.max_order : 0;
   }
 
   SmoothResult run(std::span<const Vec2> grid_path);
@@ -88,6 +101,29 @@ class Smoother {
   }
   void add_chunks(int a, int b, bool straight, std::vector<Chunk>& out) const;
   std::vector<Chunk> initial_chunks() const;
+  /// The polygon: every input node, or the simplified vertices (CollinearNodes::simplify).
+  void build_polygon(bool simplify);
+  /// Polygon legs: directions, lengths, exact clearances, cumulative length.
+  /// `ratios`: also the input-per-polygon arc-length ratios (else kept: split points).
+  void compute_legs(bool ratios = true);
+  /// The order cap: splits curve chunks with more than cap_ control legs at leg midpoints.
+  void cap_orders(std::vector<Chunk>& chunks);
+  /// Input arc length of the point u (m) after node a on leg a / before node b on leg b-1.
+  /// NB: on a polygon leg that is one input leg (or part of one) the map is the
+  /// identity shift s + u, so unsimplified paths get exactly the old stretches.
+  double s_after(int a, double u) const {
+    const std::size_t i = static_cast<std::size_t>(a);
+    if (u <= 0.0) return node_s_[i];
+    return leg_ratio_[i] == 1.0 ? node_s_[i] + u : node_s_[i] + u * leg_ratio_[i];
+  }
+  double s_before(int b, double u) const {
+    const std::size_t i = static_cast<std::size_t>(b);
+    if (u <= 0.0) return node_s_[i];
+    return leg_ratio_[i - 1] == 1.0 ? node_s_[i] - u : node_s_[i] - u * leg_ratio_[i - 1];
+  }
+  /// min(R, reference clearance of the input stretch [s0, s1]) (ClearanceReference).
+  double required_for(double s0, double s1) const;
+  bool mergeable(int k) const { return mode_ == CollinearNodes::merge && turn_at(k) <= kNoTurn; }
 
   // --- construction ---
   void build_corners(const std::vector<Chunk>& chunks);
@@ -95,6 +131,10 @@ class Smoother {
   Piece make_line(const Chunk& c) const;
   Piece make_curve(const Chunk& c);
   Piece make_fillet(int k) const;
+  /// Fine grids: the adjustment with a clearance term (may move the curve outward).
+  void push_from_obstacles(const std::vector<Vec2>& ctrl, Piece& p) const;
+  /// Bilinear interpolation of the DistanceField (and the map edge when blocked), with its gradient.
+  double field_distance(Vec2 q, Vec2* grad) const;
   Vec2 start_of(int a) const { return u_[static_cast<std::size_t>(a)] > 0.0 ? node(a) + dir(a) * u_[static_cast<std::size_t>(a)] : node(a); }
   Vec2 end_of(int b) const { return u_[static_cast<std::size_t>(b)] > 0.0 ? node(b) - dir(b - 1) * u_[static_cast<std::size_t>(b)] : node(b); }
 
@@ -106,16 +146,27 @@ class Smoother {
   void check_piece(Piece& p) const;
   /// Continuous clearance lower bound of a Bezier (and of the output chords on it), and the t of its worst spot.
   std::pair<double, double> bezier_clearance(const Bezier& b, double kappa_bound) const;
-  /// The reference clearance of the input between nodes a and b (trimmed ends).
-  double stretch_clearance(int a, int b, bool whole_legs = false) const;
-
   ClearanceQuery cq_;
   SmoothOptions opt_;
-  double kappa_max_ = 2.0, fillet_r_ = 0.5, R_ = 0.3;
+  const GridMap* map_;
+  const DistanceField* field_;
+  double kappa_max_ = 2.0, fillet_r_ = 0.5, R_ = 0.3, res_ = 1.0;
+  bool fine_ = false;
+  CollinearNodes mode_ = CollinearNodes::keep;
+  int cap_ = 0;  // order cap in force (0 = none)
 
+  // The de-duplicated input: nodes, cumulative arc length, exact leg clearances.
+  std::vector<Vec2> in_;
+  std::vector<double> in_cum_, in_clear_;
+  // The polygon (what every node index below refers to): nodes, their input node
+  // (-1 for a split point), their input arc length; per leg: direction, length,
+  // exact clearance, reference (min clearance of the input legs it replaces).
   std::vector<Vec2> nodes_;
+  std::vector<int> node_in_;
+  std::vector<double> node_s_;
   std::vector<Vec2> dirs_;
-  std::vector<double> leg_len_, leg_clear_, cum_s_;
+  std::vector<double> leg_len_, leg_clear_, leg_ref_, cum_s_;
+  std::vector<double> leg_ratio_;  // input arc length per polygon arc length (1 exactly on input legs)
   std::vector<double> shrink_;   // per node: fillet tangent-length factor (repairs)
   std::vector<double> u_;        // per node: fillet tangent length (0 = no fillet)
   std::vector<double> turn_;     // per node: turn angle at a chunk boundary
@@ -150,12 +201,27 @@ std::vector<Chunk> Smoother::initial_chunks() const {
   //    robot radius (it stays the input's own straight leg).
   std::vector<char> cut(static_cast<std::size_t>(n), 0);
   for (int leg = 0; leg + 1 < n; ++leg)
-    if (leg_clear_[static_cast<std::size_t>(leg)] < R_ - opt_.clearance_tol_m) {
+    if (leg_ref_[static_cast<std::size_t>(leg)] < R_ - opt_.clearance_tol_m) {
       cut[static_cast<std::size_t>(leg)] = 1;
       cut[static_cast<std::size_t>(leg) + 1] = 1;
     }
   SegmentationOptions so{opt_.right_angle_tol_deg, opt_.straight_tol_deg, opt_.straight_test};
-  const Segmentation seg = segment_path(nodes_, so);
+  Segmentation seg = segment_path(nodes_, so);
+  if (mode_ == CollinearNodes::simplify && seg.segments.size() > 1) {
+    // Fine grids: a right-angle point splits only where its fillet fits (tangent
+    // length r tan(turn/2) <= half of each neighbouring leg); elsewhere (a short
+    // jog of the simplified staircase) it stays a control point of the curve
+    // through it, whose curvature the adjustment then limits.
+    std::vector<GridPathSegment> merged{seg.segments.front()};
+    for (std::size_t j = 1; j < seg.segments.size(); ++j) {
+      const int k = seg.segments[j].first;
+      const double u = fillet_r_ * std::tan(0.5 * turn_at(k));
+      const bool fits = u <= 0.5 * std::min(leg_len_[static_cast<std::size_t>(k) - 1], leg_len_[static_cast<std::size_t>(k)]);
+      if (fits) merged.push_back(seg.segments[j]);
+      else merged.back().last = seg.segments[j].last;
+    }
+    seg.segments = std::move(merged);
+  }
   std::vector<Chunk> out;
   for (const GridPathSegment& s : seg.segments) {
     int a = s.first;
@@ -209,8 +275,8 @@ Piece Smoother::make_line(const Chunk& c) const {
   p.pub.first_node = c.first;
   p.pub.last_node = c.last;
   p.pub.control = {start_of(c.first), end_of(c.last)};
-  p.pub.input_s_begin = cum_s_[static_cast<std::size_t>(c.first)] + u_[static_cast<std::size_t>(c.first)];
-  p.pub.input_s_end = cum_s_[static_cast<std::size_t>(c.last)] - u_[static_cast<std::size_t>(c.last)];
+  p.pub.input_s_begin = s_after(c.first, u_[static_cast<std::size_t>(c.first)]);
+  p.pub.input_s_end = s_before(c.last, u_[static_cast<std::size_t>(c.last)]);
   p.pub.length_m = distance(p.pub.control[0], p.pub.control[1]);
   p.pub.max_curvature = 0.0;
   p.pub.curvature_ok = true;
@@ -235,8 +301,8 @@ Piece Smoother::make_fillet(int k) const {
   p.pub.length_m = r * th;
   p.pub.max_curvature = r > 0.0 ? 1.0 / r : kInf;
   p.pub.curvature_ok = p.pub.max_curvature <= kappa_max_ * (1.0 + 1e-9);
-  p.pub.input_s_begin = cum_s_[static_cast<std::size_t>(k)] - u;
-  p.pub.input_s_end = cum_s_[static_cast<std::size_t>(k)] + u;
+  p.pub.input_s_begin = s_before(k, u);
+  p.pub.input_s_end = s_after(k, u);
   return p;
 }
 
@@ -275,18 +341,216 @@ std::pair<double, double> Smoother::curve_clearance(double length, double kappa_
   return {std::max(best, 0.0), worst_u};
 }
 
-double Smoother::stretch_clearance(int a, int b, bool whole_legs) const {
-  if (whole_legs || opt_.clearance_reference == ClearanceReference::legs) {
-    double c = kInf;
-    for (int leg = a; leg < b; ++leg) c = std::min(c, leg_clear_[static_cast<std::size_t>(leg)]);
-    return c;
+double Smoother::required_for(double s0, double s1) const {
+  // NB: the same rule the tests recompute from the input polyline: `legs` takes
+  // every input leg the stretch overlaps with positive length (the leg(s) holding
+  // s0 for an empty stretch), `stretch` the exact clearance of the stretch.
+  const std::size_t legs = in_clear_.size();
+  // The first leg whose end is beyond s0 - 1e-12.
+  std::size_t i = static_cast<std::size_t>(std::lower_bound(in_cum_.begin() + 1, in_cum_.end(), s0 - 1e-12) - (in_cum_.begin() + 1));
+  i = std::min(i, legs - 1);
+  double c = kInf;
+  if (opt_.clearance_reference == ClearanceReference::legs) {
+    if (s1 > s0) {
+      for (std::size_t l = i; l < legs && in_cum_[l] < s1; ++l)
+        if (std::min(in_cum_[l + 1], s1) - std::max(in_cum_[l], s0) > 1e-12) c = std::min(c, in_clear_[l]);
+    } else {
+      for (std::size_t l = i; l < legs && in_cum_[l] <= s0 + 1e-12; ++l)
+        if (s0 >= in_cum_[l] - 1e-12 && s0 <= in_cum_[l + 1] + 1e-12) c = std::min(c, in_clear_[l]);
+    }
+    if (!std::isfinite(c)) c = in_clear_[i];
+    return std::min(R_, c);
   }
-  const Vec2 s = start_of(a), e = end_of(b);
-  if (b - a == 1) return seg_clear(s, e);
-  double c = std::min(seg_clear(s, node(a + 1)), seg_clear(node(b - 1), e));
-  for (int leg = a + 1; leg + 1 < b; ++leg) c = std::min(c, leg_clear_[static_cast<std::size_t>(leg)]);
-  return c;
+  // Exact: the stretch's end points, its whole interior legs, its partial end legs.
+  auto at = [&](double s) {
+    std::size_t l = static_cast<std::size_t>(std::lower_bound(in_cum_.begin() + 1, in_cum_.end(), s) - (in_cum_.begin() + 1));
+    l = std::min(l, legs - 1);
+    const double len = in_cum_[l + 1] - in_cum_[l];
+    return std::pair{l, len > 0.0 ? in_[l] + (in_[l + 1] - in_[l]) * std::clamp((s - in_cum_[l]) / len, 0.0, 1.0) : in_[l]};
+  };
+  const auto [l0, p0] = at(s0);
+  const auto [l1, p1] = at(std::max(s0, s1));
+  c = cq_.point(p0);
+  if (l0 == l1) return std::min(R_, std::min(c, seg_clear(p0, p1)));
+  c = std::min(c, seg_clear(p0, in_[l0 + 1]));
+  for (std::size_t l = l0 + 1; l < l1; ++l) c = std::min(c, in_clear_[l]);
+  c = std::min(c, seg_clear(in_[l1], p1));
+  return std::min(R_, c);
 }
+
+void Smoother::build_polygon(bool simplify) {
+  const int n = static_cast<int>(in_.size());
+  std::vector<int> keep;
+  auto unsafe = [&](int leg) { return in_clear_[static_cast<std::size_t>(leg)] < R_ - opt_.clearance_tol_m; };
+  if (!simplify) {
+    keep.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) keep[static_cast<std::size_t>(i)] = i;
+  } else {
+    // 1. The vertices: the ends, every turning node, and both ends of every
+    //    unsafe input leg (it must stay a polygon leg of its own, see initial_chunks).
+    std::vector<int> v{0};
+    for (int k = 1; k + 1 < n; ++k)
+      if (turn_angle(in_[static_cast<std::size_t>(k) - 1], in_[static_cast<std::size_t>(k)], in_[static_cast<std::size_t>(k) + 1]) > kNoTurn ||
+          unsafe(k - 1) || unsafe(k))
+        v.push_back(k);
+    v.push_back(n - 1);
+    // 2. Near-collinear runs: greedy chords from each kept vertex, as far as every
+    //    skipped vertex stays within tol of the chord (at most simplify_max_span
+    //    vertices), then backed off until the chord keeps the radius.
+    // NB: a chord only covers safe input legs (>= R), and it must keep >= R
+    // itself, so every sub-stretch of it meets min(R, reference) of the input.
+    const double tol = opt_.simplify_tolerance_cells * res_;
+    const auto vpt = [&](std::size_t j) { return in_[static_cast<std::size_t>(v[j])]; };
+    const auto leg_unsafe = [&](std::size_t j) {  // polygon leg v[j] -> v[j+1]: one collinear run
+      for (int l = v[j]; l < v[j + 1]; ++l)
+        if (unsafe(l)) return true;
+      return false;
+    };
+    keep.push_back(v[0]);
+    std::size_t a = 0;
+    while (a + 1 < v.size()) {
+      std::size_t best = a + 1;
+      if (tol > 0.0 && !leg_unsafe(a)) {
+        std::size_t far = a + 1;
+        for (std::size_t b = a + 2; b < v.size() && b - a <= static_cast<std::size_t>(opt_.simplify_max_span); ++b) {
+          if (leg_unsafe(b - 1)) break;
+          bool within = true;
+          for (std::size_t j = a + 1; j < b && within; ++j) within = point_segment_distance(vpt(j), vpt(a), vpt(b)) <= tol;
+          if (!within) break;
+          far = b;
+        }
+        for (std::size_t b = far; b > a + 1; --b)
+          if (seg_clear(vpt(a), vpt(b)) >= R_) {
+            best = b;
+            break;
+          }
+      }
+      keep.push_back(v[best]);
+      a = best;
+    }
+  }
+  const std::size_t m = keep.size();
+  nodes_.resize(m);
+  node_in_ = keep;
+  node_s_.resize(m);
+  leg_ref_.assign(m - 1, kInf);
+  for (std::size_t j = 0; j < m; ++j) {
+    nodes_[j] = in_[static_cast<std::size_t>(keep[j])];
+    node_s_[j] = in_cum_[static_cast<std::size_t>(keep[j])];
+    if (j + 1 < m)
+      for (int l = keep[j]; l < keep[j + 1]; ++l) leg_ref_[j] = std::min(leg_ref_[j], in_clear_[static_cast<std::size_t>(l)]);
+  }
+  compute_legs();
+}
+
+void Smoother::compute_legs(bool ratios) {
+  const std::size_t m = nodes_.size();
+  dirs_.resize(m - 1);
+  leg_ratio_.resize(m - 1);
+  leg_len_.resize(m - 1);
+  leg_clear_.resize(m - 1);
+  cum_s_.assign(m, 0.0);
+  for (std::size_t i = 0; i + 1 < m; ++i) {
+    const Vec2 d = nodes_[i + 1] - nodes_[i];
+    leg_len_[i] = norm(d);
+    dirs_[i] = d / leg_len_[i];
+    // A polygon leg that is one input leg has its clearance already.
+    const bool same = node_in_[i] >= 0 && node_in_[i + 1] == node_in_[i] + 1;
+    leg_clear_[i] = same ? in_clear_[static_cast<std::size_t>(node_in_[i])] : seg_clear(nodes_[i], nodes_[i + 1]);
+    cum_s_[i + 1] = cum_s_[i] + leg_len_[i];
+    if (!ratios) continue;
+    // One input leg: the ratio is 1 exactly (then s_after/s_before shift by u).
+    leg_ratio_[i] = same ? 1.0 : (node_s_[i + 1] - node_s_[i]) / leg_len_[i];
+  }
+}
+
+void Smoother::cap_orders(std::vector<Chunk>& chunks) {
+  if (cap_ < 2) return;
+  // 1. Split requests: (polygon leg, distance from its first node) per split point.
+  struct Split {
+    int leg;
+    double x;
+  };
+  std::vector<Split> splits;
+  std::vector<std::vector<std::size_t>> chunk_splits(chunks.size());  // indices into splits
+  for (std::size_t ci = 0; ci < chunks.size(); ++ci) {
+    const Chunk& c = chunks[ci];
+    if (!c.curve) continue;
+    std::vector<int> ctrl{c.first};
+    for (int k = c.first + 1; k < c.last; ++k)
+      if (!mergeable(k)) ctrl.push_back(k);
+    ctrl.push_back(c.last);
+    const int order = static_cast<int>(ctrl.size()) - 1;
+    if (order <= cap_) continue;
+    // NB: parts = ceil(N / (cap - 1)) and split control legs l_j = floor(j N / parts)
+    // give every part at most cap control legs (the split legs count half on each side).
+    const int parts = (order + cap_ - 2) / (cap_ - 1);
+    for (int j = 1; j < parts; ++j) {
+      const int l = static_cast<int>((static_cast<long long>(j) * order) / parts);
+      const int a = ctrl[static_cast<std::size_t>(l)], b = ctrl[static_cast<std::size_t>(l) + 1];
+      // The control leg's midpoint, on the polygon leg that holds it (merge: the
+      // control leg may span several collinear polygon legs).
+      const double half = 0.5 * (cum_s_[static_cast<std::size_t>(b)] - cum_s_[static_cast<std::size_t>(a)]);
+      int leg = a;
+      while (leg + 1 < b && cum_s_[static_cast<std::size_t>(leg) + 1] - cum_s_[static_cast<std::size_t>(a)] < half) ++leg;
+      chunk_splits[ci].push_back(splits.size());
+      splits.push_back({leg, half - (cum_s_[static_cast<std::size_t>(leg)] - cum_s_[static_cast<std::size_t>(a)])});
+    }
+  }
+  if (splits.empty()) return;
+  // 2. The new polygon (splits are in leg order: chunks are, and so is each chunk's list).
+  const std::size_t m = nodes_.size();
+  std::vector<Vec2> nn;
+  std::vector<int> nin;
+  std::vector<double> ns, nref, nratio;
+  std::vector<int> new_index(m);
+  std::vector<int> split_node(splits.size());
+  std::size_t si = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    new_index[i] = static_cast<int>(nn.size());
+    nn.push_back(nodes_[i]);
+    nin.push_back(node_in_[i]);
+    ns.push_back(node_s_[i]);
+    if (i + 1 == m) break;
+    nref.push_back(leg_ref_[i]);
+    nratio.push_back(leg_ratio_[i]);
+    for (; si < splits.size() && splits[si].leg == static_cast<int>(i); ++si) {
+      const double x = std::clamp(splits[si].x, 0.0, leg_len_[i]);
+      split_node[si] = static_cast<int>(nn.size());
+      // NB: the exact midpoint of a control leg when it is one polygon leg (so the
+      // turn there is 0 up to rounding, far below kNoTurn).
+      nn.push_back(x == 0.5 * leg_len_[i] ? (nodes_[i] + nodes_[i + 1]) * 0.5 : nodes_[i] + dirs_[i] * x);
+      nin.push_back(-1);
+      ns.push_back(s_after(static_cast<int>(i), x));
+      nref.push_back(leg_ref_[i]);  // both halves replace (part of) the same input legs
+      nratio.push_back(leg_ratio_[i]);
+    }
+  }
+  // 3. The chunks in the new numbering; capped curves cut at their split points.
+  std::vector<Chunk> out;
+  for (std::size_t ci = 0; ci < chunks.size(); ++ci) {
+    const Chunk& c = chunks[ci];
+    int a = new_index[static_cast<std::size_t>(c.first)];
+    for (std::size_t k : chunk_splits[ci]) {
+      out.push_back({a, split_node[k], true});
+      a = split_node[k];
+    }
+    out.push_back({a, new_index[static_cast<std::size_t>(c.last)], c.curve});
+  }
+  nodes_ = std::move(nn);
+  node_in_ = std::move(nin);
+  node_s_ = std::move(ns);
+  leg_ref_ = std::move(nref);
+  leg_ratio_ = std::move(nratio);
+  compute_legs(false);
+  // A part whose nodes are collinear is a line (add_chunks decides as for any chunk).
+  chunks.clear();
+  for (const Chunk& c : out) {
+    if (c.curve) add_chunks(c.first, c.last, false, chunks);
+    else chunks.push_back(c);
+  }
+}
+
 
 std::pair<double, double> Smoother::bezier_clearance(const Bezier& b, double kappa_bound) const {
   // NB: sampled uniformly in t (no arc-length inversion: ~30x cheaper). On
@@ -316,18 +580,79 @@ std::pair<double, double> Smoother::bezier_clearance(const Bezier& b, double kap
   return {std::max(best - sag_t - sag_out, 0.0), worst_t};
 }
 
+void Smoother::push_from_obstacles(const std::vector<Vec2>& ctrl, Piece& p) const {
+  // Fine grids, beyond the paper: a grid path that wraps around an obstacle at
+  // the robot radius leaves no curve of bounded curvature inside its own hull,
+  // so the adjustment gets a clearance term and may move the interior control
+  // points outward. Its distance is the bilinear interpolation of the
+  // cell-centre DistanceField (cheap, smooth, within ~res of the truth), aimed at
+  // the requirement plus a margin of one cell; the result is then verified with
+  // the exact continuous check like any curve, and kept only if it passes.
+  const double need = p.pub.required_clearance_m;
+  for (double margin : {1.0, 2.0}) {
+    ClearanceTerm term;
+    term.target = need + margin * res_;
+    term.weight = std::pow(kappa_max_ / res_, 2.0);
+    term.distance = [this](Vec2 q, Vec2* g) { return field_distance(q, g); };
+    std::vector<Vec2> adj = ctrl;
+    const CurvatureLimitResult r =
+        limit_curvature(adj, {.kappa_max = kappa_max_, .max_iterations = opt_.max_curvature_iterations}, &term);
+    if (!r.ok) continue;
+    auto geom = std::make_shared<const CurveGeom>(adj);
+    const auto [cl, wt] = bezier_clearance(geom->bez, r.max_curvature);
+    if (cl < need - opt_.clearance_tol_m) continue;
+    p.geom = std::move(geom);
+    p.pub.control = std::move(adj);
+    p.pub.max_curvature = r.max_curvature;
+    p.pub.curvature_ok = true;
+    p.pub.curvature_iterations = r.iterations;
+    p.pub.clearance_m = cl;
+    p.worst_u = wt;
+    p.safe = true;
+    return;
+  }
+}
+
+double Smoother::field_distance(Vec2 q, Vec2* grad) const {
+  const int w = map_->width(), h = map_->height();
+  const Vec2 o = map_->origin();
+  double fx = std::clamp((q.x - o.x) / res_ - 0.5, 0.0, static_cast<double>(w - 1));
+  double fy = std::clamp((q.y - o.y) / res_ - 0.5, 0.0, static_cast<double>(h - 1));
+  const int x0 = std::min(static_cast<int>(fx), std::max(w - 2, 0)), y0 = std::min(static_cast<int>(fy), std::max(h - 2, 0));
+  const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+  const double ax = fx - x0, ay = fy - y0;
+  const double v00 = field_->clearance({x0, y0}), v10 = field_->clearance({x1, y0});
+  const double v01 = field_->clearance({x0, y1}), v11 = field_->clearance({x1, y1});
+  double d = (v00 * (1 - ax) + v10 * ax) * (1 - ay) + (v01 * (1 - ax) + v11 * ax) * ay;
+  Vec2 g{((v10 - v00) * (1 - ay) + (v11 - v01) * ay) / res_, ((v01 - v00) * (1 - ax) + (v11 - v10) * ax) / res_};
+  if (!std::isfinite(d)) {  // a map without obstacles
+    d = 1e9;
+    g = {};
+  }
+  if (opt_.outside == OutsideMap::blocked) {
+    const double ex0 = q.x - o.x, ex1 = o.x + w * res_ - q.x, ey0 = q.y - o.y, ey1 = o.y + h * res_ - q.y;
+    const double e = std::min({ex0, ex1, ey0, ey1});
+    if (e < d) {
+      d = e;
+      g = e == ex0 ? Vec2{1, 0} : e == ex1 ? Vec2{-1, 0} : e == ey0 ? Vec2{0, 1} : Vec2{0, -1};
+    }
+  }
+  if (grad) *grad = g;
+  return d;
+}
+
 Piece Smoother::make_curve(const Chunk& c) {
   Piece p;
   p.pub.kind = PieceKind::bezier;
   p.pub.first_node = c.first;
   p.pub.last_node = c.last;
-  p.pub.input_s_begin = cum_s_[static_cast<std::size_t>(c.first)] + u_[static_cast<std::size_t>(c.first)];
-  p.pub.input_s_end = cum_s_[static_cast<std::size_t>(c.last)] - u_[static_cast<std::size_t>(c.last)];
+  p.pub.input_s_begin = s_after(c.first, u_[static_cast<std::size_t>(c.first)]);
+  p.pub.input_s_end = s_before(c.last, u_[static_cast<std::size_t>(c.last)]);
   // 1. Control points: the (trimmed) end points and the interior nodes.
   std::vector<Vec2> ctrl{start_of(c.first)};
   p.ctrl_nodes = {c.first};
   for (int k = c.first + 1; k < c.last; ++k) {
-    if (opt_.collinear_nodes == CollinearNodes::merge && turn_at(k) <= kNoTurn) continue;
+    if (mergeable(k)) continue;
     ctrl.push_back(node(k));
     p.ctrl_nodes.push_back(k);
   }
@@ -337,7 +662,7 @@ Piece Smoother::make_curve(const Chunk& c) {
   std::vector<CurveCacheEntry>& slot = cache_[{c.first, c.last}];
   for (const CurveCacheEntry& e : slot)
     if (e.input == ctrl) return e.piece;
-  p.pub.required_clearance_m = std::min(R_, stretch_clearance(c.first, c.last));
+  p.pub.required_clearance_m = required_for(p.pub.input_s_begin, p.pub.input_s_end);
   auto clearance_of = [&](const CurveGeom& g, double kappa_bound) { return bezier_clearance(g.bez, kappa_bound); };
   // 3. The raw curve's clearance first: an unsafe raw curve is split at once
   //    (adjusting its curvature would be wasted work).
@@ -374,6 +699,9 @@ Piece Smoother::make_curve(const Chunk& c) {
     p.safe = p.pub.clearance_m >= p.pub.required_clearance_m - opt_.clearance_tol_m;
     if (p.safe && !r.ok) p.worst_u = r.t_at_max;  // split where the curvature peaks
   }
+  if ((!p.safe || !p.pub.curvature_ok) && opt_.clearance_push && mode_ == CollinearNodes::simplify &&
+      ctrl.size() >= 4)
+    push_from_obstacles(ctrl, p);
   p.pub.length_m = p.geom->table().total_length();
   slot.push_back({ctrl, p});
   return p;
@@ -395,11 +723,7 @@ void Smoother::check_piece(Piece& p) const {
   if (q.kind == PieceKind::bezier) return;  // checked (and cached) by make_curve
   // 1. The required clearance: min(radius, clearance of the replaced input stretch).
   if (q.kind == PieceKind::fillet) {
-    const int k = q.first_node;
-    q.required_clearance_m =
-        opt_.clearance_reference == ClearanceReference::legs
-            ? std::min({R_, leg_clear_[static_cast<std::size_t>(k) - 1], leg_clear_[static_cast<std::size_t>(k)]})
-            : std::min(R_, std::min(seg_clear(q.control[0], q.control[1]), seg_clear(q.control[1], q.control[2])));
+    q.required_clearance_m = required_for(q.input_s_begin, q.input_s_end);
     // 2. The arc's continuous clearance.
     const auto [c, wu] = curve_clearance(q.length_m, q.max_curvature, [&](double s) {
       return piece_point(q, q.length_m > 0.0 ? s / q.length_m : 0.0);
@@ -409,9 +733,7 @@ void Smoother::check_piece(Piece& p) const {
   } else {
     // A line is the input's own (trimmed) stretch: it meets its requirement exactly.
     q.clearance_m = seg_clear(q.control[0], q.control[1]);
-    q.required_clearance_m = std::min(R_, opt_.clearance_reference == ClearanceReference::legs
-                                              ? stretch_clearance(q.first_node, q.last_node, true)
-                                              : q.clearance_m);
+    q.required_clearance_m = required_for(q.input_s_begin, q.input_s_end);
     p.worst_u = 0.5;
   }
   p.safe = q.clearance_m >= q.required_clearance_m - opt_.clearance_tol_m;
@@ -445,34 +767,37 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
   };
 
   // 1. Input: de-duplicated nodes, legs, their exact clearance.
-  nodes_ = dedup_path(grid_path);
-  const int n = static_cast<int>(nodes_.size());
-  if (n < 2) {
+  in_ = dedup_path(grid_path);
+  const int n_in = static_cast<int>(in_.size());
+  if (n_in < 2) {
     res.status = SmoothStatus::trivial;
-    res.path = nodes_;
-    res.min_clearance_m = cq_.point(nodes_.front());
+    res.path = in_;
+    res.min_clearance_m = cq_.point(in_.front());
     res.input_min_clearance_m = res.min_clearance_m;
     return finish();
   }
-  dirs_.resize(static_cast<std::size_t>(n) - 1);
-  leg_len_.resize(static_cast<std::size_t>(n) - 1);
-  leg_clear_.resize(static_cast<std::size_t>(n) - 1);
-  cum_s_.assign(static_cast<std::size_t>(n), 0.0);
+  in_clear_.resize(static_cast<std::size_t>(n_in) - 1);
+  in_cum_.assign(static_cast<std::size_t>(n_in), 0.0);
   res.input_min_clearance_m = kInf;
-  for (int i = 0; i + 1 < n; ++i) {
-    const Vec2 d = node(i + 1) - node(i);
-    leg_len_[static_cast<std::size_t>(i)] = norm(d);
-    dirs_[static_cast<std::size_t>(i)] = d / norm(d);
-    leg_clear_[static_cast<std::size_t>(i)] = seg_clear(node(i), node(i + 1));
-    cum_s_[static_cast<std::size_t>(i) + 1] = cum_s_[static_cast<std::size_t>(i)] + leg_len_[static_cast<std::size_t>(i)];
-    res.input_min_clearance_m = std::min(res.input_min_clearance_m, leg_clear_[static_cast<std::size_t>(i)]);
+  for (std::size_t i = 0; i + 1 < in_.size(); ++i) {
+    in_clear_[i] = seg_clear(in_[i], in_[i + 1]);
+    in_cum_[i + 1] = in_cum_[i] + distance(in_[i], in_[i + 1]);
+    res.input_min_clearance_m = std::min(res.input_min_clearance_m, in_clear_[i]);
   }
-  res.input_length_m = cum_s_.back();
-  res.segmentation = segment_path(nodes_, {opt_.right_angle_tol_deg, opt_.straight_tol_deg, opt_.straight_test});
-  shrink_.assign(static_cast<std::size_t>(n), 1.0);
+  res.input_length_m = in_cum_.back();
+  res.fine_grid = fine_;
+  // 1b. The polygon (fine grids: the simplified vertex path).
+  res.simplified = mode_ == CollinearNodes::simplify;
+  build_polygon(res.simplified);
 
   // 2. Build, verify, repair (bounded rounds).
   std::vector<Chunk> chunks = initial_chunks();
+  cap_orders(chunks);
+  const int n = static_cast<int>(nodes_.size());
+  res.segmentation = segment_path(nodes_, {opt_.right_angle_tol_deg, opt_.straight_tol_deg, opt_.straight_test});
+  res.polygon = nodes_;
+  res.polygon_input_node = node_in_;
+  shrink_.assign(static_cast<std::size_t>(n), 1.0);
   std::vector<Piece> pieces;
   bool last_resort = false;
   for (int round = 0;; ++round) {
@@ -572,8 +897,8 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
     }
     owner.push_back(static_cast<int>(cur));
   }
-  res.path.front() = nodes_.front();
-  res.path.back() = nodes_.back();
+  res.path.front() = in_.front();
+  res.path.back() = in_.back();
 
   // 5. Verify the merged path: clearance at every sample against its piece's
   //    requirement, the curvature of every piece, the tangent continuity.
@@ -657,6 +982,12 @@ void validate_smooth_options(const SmoothOptions& o) {
   if (o.max_repair_iterations < 0) bad("max_repair_iterations", ">= 0", o.max_repair_iterations);
   if (!std::isfinite(o.sample_step_m) || o.sample_step_m <= 0.0) bad("sample_step_m", "positive and finite (m)", o.sample_step_m);
   if (!std::isfinite(o.clearance_tol_m) || o.clearance_tol_m < 0.0) bad("clearance_tol_m", ">= 0 and finite (m)", o.clearance_tol_m);
+  if (!std::isfinite(o.fine_grid_resolution_m) || o.fine_grid_resolution_m < 0.0)
+    bad("fine_grid_resolution_m", ">= 0 and finite (m)", o.fine_grid_resolution_m);
+  if (!std::isfinite(o.simplify_tolerance_cells) || o.simplify_tolerance_cells < 0.0 || o.simplify_tolerance_cells > 2.0)
+    bad("simplify_tolerance_cells", "in [0, 2] (cells)", o.simplify_tolerance_cells);
+  if (o.simplify_max_span < 2) bad("simplify_max_span", ">= 2", o.simplify_max_span);
+  if (o.max_order != 0 && o.max_order < 2) bad("max_order", "0 (no cap) or >= 2", o.max_order);
 }
 
 std::string_view to_string(SmoothStatus s) {

@@ -155,6 +155,28 @@ TEST(Bezier, HighOrderEvaluationMatchesLongDoubleReference) {
   }
 }
 
+// The Horner form used for capped orders (<= 64) against the long double reference.
+TEST(Bezier, HornerEvaluationMatchesLongDoubleReference) {
+  Rng rng(11);
+  for (int n = 1; n <= detail::kHornerMaxOrder; ++n) {
+    const auto p = random_polygon(rng, n + 1, 100.0);
+    double worst = 0.0;
+    for (int j = 0; j <= 200; ++j) {
+      const double t = j / 200.0;
+      const LongVec r = bernstein_ref(p, t);
+      const Vec2 h = detail::bernstein_horner(p, t);
+      worst = std::max({worst, std::abs(h.x - static_cast<double>(r.x)), std::abs(h.y - static_cast<double>(r.y))});
+    }
+    // O(n eps) of the control points' size (100 m).
+    EXPECT_LE(worst, 4e-16 * 100.0 * (n + 1)) << "order " << n;
+  }
+  // Exact at the ends and for a single point.
+  const std::vector<Vec2> q{{1, 2}, {3, -1}, {5, 7}};
+  EXPECT_EQ(detail::bernstein_horner(q, 0.0), q.front());
+  EXPECT_EQ(detail::bernstein_horner(q, 1.0), q.back());
+  EXPECT_EQ(detail::bernstein_horner(std::vector<Vec2>{{4, 4}}, 0.3), (Vec2{4, 4}));
+}
+
 TEST(Bezier, BernsteinBasisIsAPartitionOfUnity) {
   for (int n : {0, 1, 5, 50, 999, 1500}) {
     std::vector<double> b(static_cast<std::size_t>(n) + 1);

@@ -5,12 +5,15 @@
 /// The smoother builds one Bezier per curved path segment, whose order is the
 /// segment's node count - 1 ("dynamic order"), so orders of 50 and more occur.
 /// Everything here is numerically stable at such orders:
-/// - evaluation: de Casteljau (convex combinations only, O(n^2)) up to order 12,
-///   and for higher orders the O(n) Bernstein sum with the basis computed by a
+/// - evaluation, O(n) per point: up to order 64 the Bernstein form summed by
+///   Horner's rule in u = t/(1-t) (or (1-t)/t for t > 1/2, so u <= 1) with
+///   tabulated binomials; above, the Bernstein sum with the basis computed by a
 ///   ratio recurrence started at the end nearer to t (every basis value stays in
-///   [0, 1], no binomial ever overflows), up to order 1000; de Casteljau again
-///   beyond. All keep the error at O(n eps) times the control points' size
-///   (tested against a long double reference at orders 20 to 200).
+///   [0, 1], no binomial ever overflows), up to order 1000; de Casteljau
+///   (O(n^2), convex combinations only) beyond. All keep the error at O(n eps)
+///   times the control points' size (tested against a long double reference at
+///   orders 1 to 200). The smoother caps the order on fine grids (max_order,
+///   default 12), so its inner loops run the Horner form.
 /// - derivatives through the hodographs (the derivative curves' control points,
 ///   computed once per curve), never by finite differences;
 /// - arc length by adaptive 8-point Gauss-Legendre quadrature of |B'(t)|;
@@ -122,6 +125,10 @@ namespace detail {
 Vec2 de_casteljau(std::span<const Vec2> p, double t) noexcept;
 /// Bernstein-sum evaluation (O(n)); valid for order <= 1000 (see bezier.hpp).
 Vec2 bernstein_sum(std::span<const Vec2> p, double t) noexcept;
+/// The highest order evaluated by bernstein_horner (above it falls back to bernstein_sum).
+inline constexpr int kHornerMaxOrder = 64;
+/// Bernstein form by Horner's rule (O(n), no allocation, no pow); order <= kHornerMaxOrder.
+Vec2 bernstein_horner(std::span<const Vec2> p, double t) noexcept;
 /// The Bernstein basis values b_{n,i}(t), i = 0..n, into `out` (size n + 1).
 void bernstein_basis(int n, double t, std::span<double> out) noexcept;
 }  // namespace detail

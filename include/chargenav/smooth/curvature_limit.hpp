@@ -19,6 +19,7 @@
 ///   leg length, so the end tangent directions are preserved exactly;
 /// - a quadratic (order 2) has no free coordinate: its P_1 is the intersection of
 ///   both tangents. It is reported as not adjustable when it violates the limit.
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -39,6 +40,21 @@ struct CurvatureLimitOptions {
   double min_end_leg_fraction = 0.1;  ///< P_1 / P_{n-1} keep this share of their initial leg
 };
 
+/// Beyond the paper (fine grids): an optional clearance term in the same
+/// penalty, so the adjustment can also push a curve *away* from obstacles (a grid
+/// path that wraps around an obstacle at the robot radius leaves no room for a
+/// curve inside its own hull):
+///     Phi += weight * sum_j max(0, target - d(B(t_j)))^2,
+/// with d and its gradient from `distance` (any smooth-enough approximation: the
+/// caller verifies the result with exact clearances). NB: like the curvature
+/// term it moves only the free coordinates, so ends and end tangents stay.
+struct ClearanceTerm {
+  /// d(p) (m) and its gradient (unit-ish vector pointing away from the nearest obstacle).
+  std::function<double(Vec2, Vec2*)> distance;
+  double target = 0.0;  ///< m: the required clearance plus a margin
+  double weight = 1.0;  ///< relative to the curvature term ((1/m)^2 per m^2)
+};
+
 struct CurvatureLimitResult {
   bool ok = false;            ///< max |kappa| <= kappa_max at the end (checked independently)
   int iterations = 0;         ///< adjustment iterations used (0: the curve already met the limit)
@@ -47,8 +63,11 @@ struct CurvatureLimitResult {
 };
 
 /// Adjusts `ctrl` in place. Throws InvalidInput for fewer than 2 control points or
-/// a non-positive / non-finite kappa_max.
-CurvatureLimitResult limit_curvature(std::vector<Vec2>& ctrl, const CurvatureLimitOptions& opt);
+/// a non-positive / non-finite kappa_max. With `clearance`, the penalty also holds
+/// the clearance term and `ok` additionally means every penalty sample met its
+/// target (the descent also runs when the curvature already meets the limit).
+CurvatureLimitResult limit_curvature(std::vector<Vec2>& ctrl, const CurvatureLimitOptions& opt,
+                                     const ClearanceTerm* clearance = nullptr);
 
 /// The number of uniform samples used to verify a curve of order n (also used by
 /// the smoother): clamp(32 n, 256, 8192).

@@ -46,10 +46,27 @@
 
 namespace chargenav {
 
-/// Which nodes of a curve segment become control points.
+/// Which nodes of the grid path become the smoother's polygon (its control points).
 enum class CollinearNodes {
-  keep,   ///< every node (the paper: "its nodes are extracted as the control points"); default
-  merge,  ///< only the segment's ends and its turning nodes (turn > straight_tol_deg)
+  /// Every node (the paper: "its nodes are extracted as the control points").
+  keep,
+  /// Curves use only the segment's ends and its turning nodes (interior nodes
+  /// with turn > 1e-9 rad); the segmentation still sees every node.
+  merge,
+  /// Fine grids: the path is first reduced to its *vertices*: exactly collinear
+  /// runs are merged to their turning nodes, then the staircase ("jaggies") of
+  /// short cardinal and diagonal runs an 8-connected path makes along a slanted
+  /// line is merged too: a vertex is dropped when it lies within
+  /// simplify_tolerance_cells * resolution of the chord joining its kept
+  /// neighbours AND that chord keeps min(robot_radius_m, clearance of the input
+  /// legs it replaces) (exact ClearanceQuery::segment). Every kept node is a
+  /// node of the grid path, so the paper's rule "the nodes are the control
+  /// points" holds for the path's vertices. Segmentation, curves and lines are
+  /// then made on the reduced polygon (docs/smoothing.md, "Fine grids").
+  simplify,
+  /// `simplify` on fine grids (resolution < fine_grid_resolution_m), `keep`
+  /// otherwise: the paper's behaviour on its 1 m grids is unchanged. Default.
+  automatic,
 };
 
 /// What the output's clearance is compared with where the input itself came
@@ -71,7 +88,36 @@ struct SmoothOptions {
   double straight_tol_deg = 5.0;
   /// How a segment is classified straight (segmentation.hpp); default collinear.
   StraightTest straight_test = StraightTest::collinear;
-  CollinearNodes collinear_nodes = CollinearNodes::keep;
+  /// Which nodes become control points (see CollinearNodes); default automatic.
+  CollinearNodes collinear_nodes = CollinearNodes::automatic;
+  /// A map whose resolution is below this (m per cell) is a *fine* grid: there
+  /// `automatic` simplifies the path and max_order applies. Default 0.5 m: the
+  /// paper's maps (1 m cells) and the random test maps are coarse, SLAM maps
+  /// (0.03-0.1 m) are fine.
+  double fine_grid_resolution_m = 0.5;
+  /// Near-collinear tolerance of `simplify`, in cells (default 0.5: half a cell,
+  /// the rounding error of a grid path approximating a straight line). 0 merges
+  /// exactly collinear runs only.
+  double simplify_tolerance_cells = 0.5;
+  /// `simplify` looks at most this many vertices ahead for one chord (bounds
+  /// its cost at O(N * span) for N nodes); default 64.
+  int simplify_max_span = 64;
+  /// Cap on the order of one Bezier (>= 2; 0 = no cap, the paper's unlimited
+  /// dynamic order). A curve segment with more control legs is split at the
+  /// midpoints of evenly spaced control legs into ceil(n / (max_order - 1))
+  /// parts; the split point becomes the end control point of both parts, so
+  /// both end tangents lie along that leg (G1 by construction, no fillet).
+  /// Default 12. Applies on fine grids, or everywhere with cap_order_on_coarse_grids.
+  int max_order = 12;
+  /// Also cap the order on coarse grids (default false: the paper maps keep
+  /// their dynamic orders, up to 15 on 45x45, and identical results).
+  bool cap_order_on_coarse_grids = false;
+  /// Fine grids (simplified polygons): a curve that fails its clearance or
+  /// curvature check gets a second adjustment whose penalty also holds a
+  /// clearance term, so its interior control points may move away from the
+  /// obstacles (curvature_limit.hpp, ClearanceTerm), before it is split. Kept
+  /// only when the exact checks pass. Default true.
+  bool clearance_push = true;
   /// Minimum turning radius (m); kappa_max = 1 / min_turning_radius_m. Default
   /// 0.5 m (kappa_max = 2 1/m): the largest radius whose 90 deg fillet fits
   /// between two unit legs of a 1 m grid (tangent length r tan 45 deg = half a
@@ -101,7 +147,10 @@ struct SmoothOptions {
   ClearanceReference clearance_reference = ClearanceReference::legs;
   /// Slack (m) of every clearance comparison (rounding only).
   double clearance_tol_m = 1e-9;
-  /// What lies beyond the map edge for the clearance checks.
+  /// What lies beyond the map edge for the clearance checks. With
+  /// OutsideMap::blocked the map's outer edge counts as an obstacle in every
+  /// check (input legs, curves, merged path), so the output keeps
+  /// robot_radius_m from the edge wherever the input did. Default ignored.
   OutsideMap outside = OutsideMap::ignored;
 };
 
@@ -139,7 +188,8 @@ struct SmoothPiece {
   double radius = 0.0;        ///< m
   double start_angle = 0.0;   ///< rad, of control[0] around center
   double sweep = 0.0;         ///< rad, signed (positive = counter-clockwise)
-  /// Input nodes it came from (indices into the de-duplicated input path):
+  /// Polygon nodes it came from (indices into SmoothResult::polygon, which is
+  /// the de-duplicated input unless simplified or split for the order cap):
   /// line/bezier: nodes first..last; fillet: the corner node (first == last).
   int first_node = 0;
   int last_node = 0;
@@ -168,7 +218,16 @@ struct SmoothResult {
   /// exact start and goal; the input (as given) for fallback_input.
   std::vector<Vec2> path;
   std::vector<SmoothPiece> pieces;  ///< empty for fallback_input / trivial
-  Segmentation segmentation;        ///< the paper's segmentation of the de-duplicated input
+  /// The paper's segmentation of `polygon` (split points have turn 0: they never split).
+  Segmentation segmentation;
+  /// The polygon the smoother worked on: the de-duplicated input (keep, merge),
+  /// or its kept vertices (simplify), plus the order-cap split points.
+  std::vector<Vec2> polygon;
+  /// For each polygon node, its index in the de-duplicated input; -1 for an
+  /// order-cap split point (the midpoint of a polygon leg).
+  std::vector<int> polygon_input_node;
+  bool fine_grid = false;           ///< resolution < fine_grid_resolution_m
+  bool simplified = false;          ///< the polygon is the simplified vertex path
   /// Arc length (m) of the continuous smoothed curve (the sum of the pieces'
   /// exact lengths). The polyline `path` is shorter by the chords' sagittas:
   /// relatively about (kappa h)^2 / 24, under 0.05 % at the defaults.
