@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   reg(&cli::add_reproduce_command);
   reg(&cli::add_simulate_command);
   reg(&cli::add_sweep_command);
+  reg(&cli::add_facility_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -349,7 +349,16 @@ LoadedMap load_ros_map(const std::string& yaml_path, const MapLoadOptions& opt) 
 }
 
 void write_ros_map(const std::string& yaml_path, const GridMap& map) {
+  write_ros_map(yaml_path, map, std::vector<std::uint8_t>{});
+}
+
+void write_ros_map(const std::string& yaml_path, const GridMap& map, const std::vector<std::uint8_t>& unknown) {
   namespace fs = std::filesystem;
+  // NB: an empty `unknown` comes only from the two-argument overload (no unknown cells).
+  if (!unknown.empty() && unknown.size() != map.cell_count()) {
+    throw InvalidInput("write_ros_map: unknown has " + std::to_string(unknown.size()) +
+                       " entries; expected one per cell (" + std::to_string(map.cell_count()) + ")");
+  }
   if (map.empty()) throw InvalidInput("write_ros_map: the map is empty (0x0)");
   fs::path pgm(yaml_path);
   pgm.replace_extension(".pgm");
@@ -357,11 +366,17 @@ void write_ros_map(const std::string& yaml_path, const GridMap& map) {
     throw InvalidInput("write_ros_map: the yaml path '" + yaml_path + "' must not end in .pgm");
   }
   // 1. The image: P5, 8-bit, top row first, 0 = occupied, 254 = free.
-  std::string img = "P5\n# chargenav map: 0 = occupied, 254 = free\n" + std::to_string(map.width()) + " " +
+  std::string img = std::string("P5\n# chargenav map: 0 = occupied, 254 = free") +
+                    (unknown.empty() ? "" : ", 205 = unknown") + "\n" + std::to_string(map.width()) + " " +
                     std::to_string(map.height()) + "\n255\n";
   img.reserve(img.size() + map.cell_count());
-  for (int y = map.height() - 1; y >= 0; --y)
-    for (int x = 0; x < map.width(); ++x) img += static_cast<char>(map.blocked({x, y}) ? 0 : 254);
+  for (int y = map.height() - 1; y >= 0; --y) {
+    const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(map.width());
+    for (int x = 0; x < map.width(); ++x) {
+      const bool unk = !unknown.empty() && unknown[row + static_cast<std::size_t>(x)] != 0;
+      img += static_cast<char>(unk ? 205 : map.blocked({x, y}) ? 0 : 254);
+    }
+  }
   detail::write_file_atomic(pgm.string(), img);
   // 2. The yaml, naming the image relative to itself.
   std::string y;

@@ -6,6 +6,7 @@
 /// NB: every top-down file format (MovingAI, PGM, BARN npy, text grid) stores its
 /// top row first; the loaders flip it so that grid row 0 is the *bottom* row
 /// (grid_map.hpp conventions): file row r becomes grid row height-1-r.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -81,5 +82,12 @@ std::string format_text_grid(const LoadedMap& map);
 /// 254 = free, thresholds 0.65 / 0.196 (the ROS map_saver conventions). The PGM is
 /// written first, so the yaml never names a missing image.
 void write_ros_map(const std::string& yaml_path, const GridMap& map);
+/// The same with unknown cells: `unknown` has one byte per cell, row-major from
+/// row 0 (the bottom), nonzero = unknown, written as 205 (the ROS map_saver value:
+/// p = 50/255 = 0.196078 lies between free_thresh 0.196 and occupied_thresh 0.65, so
+/// map_server and load_ros_map read it as unknown). Unknown wins over blocked; load
+/// with UnknownCells::blocked gives back `map` when every unknown cell is blocked in
+/// it. Throws InvalidInput unless unknown.size() == map.cell_count().
+void write_ros_map(const std::string& yaml_path, const GridMap& map, const std::vector<std::uint8_t>& unknown);
 
 }  // namespace chargenav
