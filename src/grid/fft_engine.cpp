@@ -170,6 +170,43 @@ std::vector<double> cos_table(int n) {
   return c;
 }
 
+/// out[u] = sum_j c[j] * t[j * n + u], u < n (the kernel spectrum's rows: the hot
+/// loop of the compact-kernel product). An AVX2+FMA build is picked at run time
+/// when the CPU has it (the project compiles for baseline x86-64).
+template <class Real>
+void combine_rows_generic(Real* out, const Real* t, const Real* c, int nc, int n) {
+  std::fill(out, out + n, Real(0));
+  for (int j = 0; j < nc; ++j) {
+    const Real cj = c[j];
+    const Real* row = t + static_cast<std::size_t>(j) * static_cast<std::size_t>(n);
+    for (int u = 0; u < n; ++u) out[u] += cj * row[u];
+  }
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+template <class Real>
+__attribute__((target("avx2,fma"))) void combine_rows_avx2(Real* out, const Real* t, const Real* c, int nc, int n) {
+  std::fill(out, out + n, Real(0));
+  for (int j = 0; j < nc; ++j) {
+    const Real cj = c[j];
+    const Real* row = t + static_cast<std::size_t>(j) * static_cast<std::size_t>(n);
+    for (int u = 0; u < n; ++u) out[u] += cj * row[u];
+  }
+}
+#endif
+
+template <class Real>
+void combine_rows(Real* out, const Real* t, const Real* c, int nc, int n) {
+#if defined(__GNUC__) && defined(__x86_64__)
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (avx2) {
+    combine_rows_avx2(out, t, c, nc, n);
+    return;
+  }
+#endif
+  combine_rows_generic(out, t, c, nc, n);
+}
+
 }  // namespace
 
 template <class Real>
@@ -193,14 +230,23 @@ MaskSpectrum<Real>::MaskSpectrum(const GridMap& map, MaskKind kind, int reach_x,
   const int h = map.height();
   const int ms = map.stride();
   const std::uint8_t* occ = map.occupancy();
-  const Real one_if_blocked = kind == MaskKind::obstacles ? Real(1) : Real(0);
+  const bool count_blocked = kind == MaskKind::obstacles;
+  std::int64_t ones = 0;
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* src = occ + static_cast<std::size_t>((y + 1) * ms + 1);
+    for (int x = 0; x < w; ++x) ones += (src[x] != 0) == count_blocked ? 1 : 0;
+  }
+  const auto mu = static_cast<Real>(static_cast<double>(ones) / (static_cast<double>(px_) * static_cast<double>(py_)));
+  mu_ = static_cast<double>(mu);
+  const Real on = Real(1) - mu;
+  const Real off = -mu;
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* src = occ + static_cast<std::size_t>((y + 1) * ms + 1);
     Real* dst = a_ + static_cast<std::size_t>(y) * static_cast<std::size_t>(rs_);
-    for (int x = 0; x < w; ++x) dst[x] = src[x] ? one_if_blocked : Real(1) - one_if_blocked;
-    std::fill(dst + w, dst + rs_, Real(0));
+    for (int x = 0; x < w; ++x) dst[x] = (src[x] != 0) == count_blocked ? on : off;
+    std::fill(dst + w, dst + rs_, off);
   }
-  std::fill(a_ + static_cast<std::size_t>(h) * static_cast<std::size_t>(rs_), a_ + n, Real(0));
+  std::fill(a_ + static_cast<std::size_t>(h) * static_cast<std::size_t>(rs_), a_ + n, off);
   PlanCache<Real>::run(PlanKind::r2c, py_, px_, a_);
 }
 
@@ -234,6 +280,10 @@ void MaskSpectrum<Real>::multiply_into(const EvenKernel& k, Real* dst) {
     throw InvalidInput("MaskSpectrum: kernel reach exceeds the padding");
   const double scale = 1.0 / (static_cast<double>(px_) * static_cast<double>(py_));
   const int hv = py_ / 2;  // rows v and Py - v share K's row
+  double ksum = 0.0;  // the periodic kernel's sum (its DC coefficient)
+  for (int dy = 0; dy <= ey; ++dy)
+    for (int dx = 0; dx <= ex; ++dx) ksum += (dx == 0 ? 1.0 : 2.0) * (dy == 0 ? 1.0 : 2.0) * k.value(dx, dy);
+  offset_ = mu_ * ksum;
   std::vector<Real> krow(static_cast<std::size_t>(cx_));
   auto apply = [&](int v, const Real* kr) {
     const Real* src = a_ + static_cast<std::size_t>(v) * static_cast<std::size_t>(rs_);
@@ -250,6 +300,7 @@ void MaskSpectrum<Real>::multiply_into(const EvenKernel& k, Real* dst) {
     const std::vector<double> cu = cos_table(px_);
     const std::vector<double> cv = cos_table(py_);
     std::vector<Real> t(static_cast<std::size_t>(ey + 1) * static_cast<std::size_t>(cx_));
+    std::vector<Real> coef(static_cast<std::size_t>(ey + 1));
     std::vector<double> kd(static_cast<std::size_t>(ex) + 1);
     for (int dy = 0; dy <= ey; ++dy) {
       for (int dx = 0; dx <= ex; ++dx)
@@ -267,16 +318,13 @@ void MaskSpectrum<Real>::multiply_into(const EvenKernel& k, Real* dst) {
       }
     }
     for (int v = 0; v <= hv; ++v) {
-      std::fill(krow.begin(), krow.end(), Real(0));
       std::int64_t m = 0;  // v * dy mod Py
       for (int dy = 0; dy <= ey; ++dy) {
-        const auto c = static_cast<Real>(cv[static_cast<std::size_t>(m)]);
-        const Real* trow = t.data() + static_cast<std::size_t>(dy) * static_cast<std::size_t>(cx_);
-        Real* kr = krow.data();
-        for (int u = 0; u < cx_; ++u) kr[u] += c * trow[u];
+        coef[static_cast<std::size_t>(dy)] = static_cast<Real>(cv[static_cast<std::size_t>(m)]);
         m += v;
         if (m >= py_) m -= py_;
       }
+      combine_rows(krow.data(), t.data(), coef.data(), ey + 1, cx_);
       apply(v, krow.data());
       if (v != 0 && v != py_ - v) apply(py_ - v, krow.data());
     }

@@ -63,8 +63,10 @@ class MaskSpectrum {
   MaskSpectrum(const MaskSpectrum&) = delete;
   MaskSpectrum& operator=(const MaskSpectrum&) = delete;
 
-  /// Convolves the mask with `k` and calls sink(y, row) for every map row y, row[x]
-  /// = the convolution at (x, y) (already scaled by 1/(Px Py)). `last` = true lets
+  /// Convolves the mask with `k` and calls sink(y, row, offset) for every map row y:
+  /// row[x] + offset = the convolution at (x, y). NB: the transformed mask is
+  /// mask - mu (mu = its mean over the padded array, so the spectrum has no DC term
+  /// and the round-off is ~sqrt(1 - mu) smaller); offset = mu * sum(k) restores it. `last` = true lets
   /// the spectrum be consumed in place (no second buffer); afterwards the object is
   /// spent. NB: k.ex <= reach_x, k.ey <= reach_y.
   template <class Sink>
@@ -83,6 +85,8 @@ class MaskSpectrum {
   int px_, py_, cx_, rs_;
   Real* a_ = nullptr;  ///< in-place r2c array, Py x rs_
   Real* b_ = nullptr;  ///< second buffer (allocated on demand)
+  double mu_ = 0.0;     ///< the mean subtracted from the mask (as rounded to Real)
+  double offset_ = 0.0; ///< mu * sum of the last kernel
   bool spent_ = false;
 };
 
@@ -97,7 +101,7 @@ void MaskSpectrum<Real>::convolve(const EvenKernel& k, bool last, Sink&& sink) {
   inverse(dst);
   if (last) spent_ = true;
   const int h = map_->height();
-  for (int y = 0; y < h; ++y) sink(y, dst + static_cast<std::size_t>(y) * static_cast<std::size_t>(rs_));
+  for (int y = 0; y < h; ++y) sink(y, dst + static_cast<std::size_t>(y) * static_cast<std::size_t>(rs_), offset_);
 }
 
 }  // namespace chargenav::detail

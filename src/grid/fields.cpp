@@ -399,21 +399,23 @@ void DistanceField::update(const GridMap& map, std::span<const Cell> new_obstacl
   const std::int64_t q_lim = qd < static_cast<double>(q_max) ? static_cast<std::int64_t>(qd) : q_max;
   const auto ry = static_cast<int>(std::min<std::int64_t>(h - 1, (isqrt(q_lim) + 1) / 2));
   const auto rx_max = static_cast<int>(std::min<std::int64_t>(w - 1, (isqrt(q_lim) + 1) / 2));
-  std::vector<std::int64_t> qx(static_cast<std::size_t>(rx_max) + 1);
-  for (int a = 0; a <= rx_max; ++a) qx[static_cast<std::size_t>(a)] = quarter_sq(a);
+  // NB: (double)qx + (double)qy is the exact integer, so every value is the very
+  // double compute() produces.
+  std::vector<double> qx(static_cast<std::size_t>(rx_max) + 1);
+  for (int a = 0; a <= rx_max; ++a) qx[static_cast<std::size_t>(a)] = static_cast<double>(quarter_sq(a));
   double* val = values_.data();
+  const double* qxs = qx.data();
   for (Cell c : cells) {
     for (int y = std::max(0, c.y - ry); y <= std::min(h - 1, c.y + ry); ++y) {
       const std::int64_t qy = quarter_sq(std::abs(y - c.y));
       if (qy > q_lim) continue;
       const auto hw = static_cast<int>(std::min<std::int64_t>(rx_max, (isqrt(q_lim - qy) + 1) / 2));
-      const int x_lo = std::max(0, c.x - hw);
-      const int x_hi = std::min(w - 1, c.x + hw);
-      double* row = val + static_cast<std::size_t>((y + 1) * ms + 1);
-      for (int x = x_lo; x <= x_hi; ++x) {
-        const double d = std::sqrt(static_cast<double>(qx[static_cast<std::size_t>(std::abs(x - c.x))] + qy)) * half_res;
-        row[x] = std::min(row[x], d);
-      }
+      const auto qyd = static_cast<double>(qy);
+      double* centre = val + static_cast<std::size_t>((y + 1) * ms + 1 + c.x);
+      const int right = std::min(hw, w - 1 - c.x);  // x = c.x .. c.x + right
+      for (int i = 0; i <= right; ++i) centre[i] = std::min(centre[i], std::sqrt(qxs[i] + qyd) * half_res);
+      const int left = std::min(hw, c.x);  // x = c.x - 1 .. c.x - left
+      for (int i = 1; i <= left; ++i) centre[-i] = std::min(centre[-i], std::sqrt(qxs[i] + qyd) * half_res);
     }
   }
   has_obstacles_ = true;
@@ -622,15 +624,15 @@ detail::EvenKernel disc_kernel(const GridMap& map, std::int64_t lim_sq) {
 /// Sink writing Ob from a convolution row (obstacle or free mask).
 template <class Real>
 auto ob_sink(const GridMap& map, const ObSetup& s, detail::MaskKind kind, double* out) {
-  return [&map, &s, kind, out](int y, const Real* row) {
+  return [&map, &s, kind, out](int y, const Real* row, double offset) {
     double* dst = out + static_cast<std::size_t>((y + 1) * map.stride() + 1);
     const int w = map.width();
     if (kind == detail::MaskKind::obstacles) {
-      for (int x = 0; x < w; ++x) dst[x] = ob_value(s, static_cast<double>(row[x]));
+      for (int x = 0; x < w; ++x) dst[x] = ob_value(s, static_cast<double>(row[x]) + offset);
     } else {
       // S = Z - (sum over free in-map cells); no free cell in range: S = Z exactly.
       for (int x = 0; x < w; ++x) {
-        const auto v = static_cast<double>(row[x]);
+        const auto v = static_cast<double>(row[x]) + offset;
         dst[x] = ob_value(s, v < 0.5 * s.k_min ? s.z_full : s.z_full - v);
       }
     }
@@ -826,16 +828,18 @@ FieldMethod resolve_density_method(const GridMap& map, const DensitySetup& s, Fi
 template <class Real>
 auto density_sink(const GridMap& map, const DensitySetup& s, detail::MaskKind kind, std::uint32_t* out,
                   double& max_dev) {
-  return [&map, &s, kind, out, &max_dev](int y, const Real* row) {
+  return [&map, &s, kind, out, &max_dev](int y, const Real* row, double offset) {
     std::uint32_t* dst = out + static_cast<std::size_t>((y + 1) * map.stride() + 1);
     const int w = map.width();
     double dev = max_dev;
     for (int x = 0; x < w; ++x) {
-      const auto v = static_cast<double>(row[x]);
-      const double n = std::nearbyint(v);
-      dev = std::max(dev, std::abs(v - n));
-      const double c = kind == detail::MaskKind::obstacles ? n : static_cast<double>(s.full_cells) - n;
-      dst[x] = static_cast<std::uint32_t>(std::max(0.0, c));
+      // NB: counts are >= 0, so truncating v + 1/2 rounds every relevant value
+      // (no nearbyint: without SSE4.1 it is a library call).
+      const double v = std::max(0.0, static_cast<double>(row[x]) + offset);
+      const auto n = static_cast<std::int64_t>(v + 0.5);
+      dev = std::max(dev, std::abs(v - static_cast<double>(n)));
+      const std::int64_t c = kind == detail::MaskKind::obstacles ? n : s.full_cells - n;
+      dst[x] = static_cast<std::uint32_t>(std::max<std::int64_t>(0, c));
     }
     max_dev = dev;
   };
