@@ -9,6 +9,11 @@
 //   across a seeded 10 % random 420x420 map (about 500 nodes), field
 //   precomputed; the repairs (splits) run here.
 // - Maze: the improved A* path of the first problem of maze512-1-0's last bucket.
+// - RosDepot / RosDepotUpsampled25mm: fine grids (docs/smoothing.md "Fine grids"):
+//   the longest of 40 seeded grid paths on the shared ROS map depot.yaml (0.05 m)
+//   and on its 2x upsampled copy (0.025 m), planned in the configuration space of
+//   R = 0.3 m (cells closer than R to an obstacle or the edge blocked; traditional
+//   A*, need_both, octile), smoothed with R = 0.3 m and the edge blocked.
 // Counters: nodes (input), pieces, curves, max_order, repair_rounds, status (0 = ok).
 //
 //   build-smooth/bench/bench_smooth --benchmark_min_time=1
@@ -104,14 +109,59 @@ const Case& maze() {
   return c;
 }
 
-void run(benchmark::State& state, const Case& c) {
+GridMap upsample(const GridMap& m, int factor) {
+  GridMap out(m.width() * factor, m.height() * factor, m.resolution() / factor, m.origin());
+  for (int y = 0; y < out.height(); ++y)
+    for (int x = 0; x < out.width(); ++x)
+      if (m.blocked({x / factor, y / factor})) out.set_blocked({x, y});
+  return out;
+}
+
+SmoothOptions ros_options() {
+  SmoothOptions o;
+  o.robot_radius_m = 0.3;
+  o.outside = OutsideMap::blocked;
+  return o;
+}
+
+const Case& ros_depot(int factor) {
+  static std::map<int, Case> cache;
+  auto it = cache.find(factor);
+  if (it != cache.end()) return it->second;
+  Case k;
+  k.map = load_ros_map(std::string(CHARGENAV_SHARED_DATA) + "/ros/depot.yaml").grid;
+  if (factor > 1) k.map = upsample(k.map, factor);
+  k.field = DistanceField::compute(k.map);
+  GridMap cs(k.map.width(), k.map.height(), k.map.resolution(), k.map.origin());
+  const double r = 0.3, w = k.map.width() * k.map.resolution(), h = k.map.height() * k.map.resolution();
+  for (int y = 0; y < k.map.height(); ++y)
+    for (int x = 0; x < k.map.width(); ++x) {
+      const Vec2 p = k.map.cell_center({x, y}) - k.map.origin();
+      if (k.map.blocked({x, y}) || k.field.clearance({x, y}) < r || std::min({p.x, w - p.x, p.y, h - p.y}) < r)
+        cs.set_blocked({x, y});
+    }
+  SearchOptions so = default_options(PlannerKind::traditional);
+  so.corner_rule = CornerRule::need_both;
+  so.heuristic = Heuristic::octile;
+  Planner planner(cs, so);
+  Rng rng(7);
+  for (int i = 0; i < 40; ++i) {
+    const auto pr = pick_connected_pair(cs, rng, cs.width() / 2);
+    if (!pr || k.field.clearance(pr->first) < 0.5 || k.field.clearance(pr->second) < 0.5) continue;
+    const PlanResult pl = planner.plan(pr->first, pr->second);
+    if (pl.found && pl.path.size() > k.path.size()) k.path = pl.path;
+  }
+  return cache.emplace(factor, std::move(k)).first->second;
+}
+
+void run(benchmark::State& state, const Case& c, const SmoothOptions& opt = {}) {
   if (c.path.size() < 2) {
     state.SkipWithError("no path");
     return;
   }
   SmoothResult r;
   for (auto _ : state) {
-    r = smooth_segmented_bezier(c.map, c.field, c.path, {});
+    r = smooth_segmented_bezier(c.map, c.field, c.path, opt);
     benchmark::DoNotOptimize(r.path.data());
   }
   state.counters["nodes"] = static_cast<double>(c.path.size());
@@ -121,6 +171,8 @@ void run(benchmark::State& state, const Case& c) {
   state.counters["repair_rounds"] = r.repair_rounds;
   state.counters["status"] = static_cast<double>(r.status);
   state.counters["len_ratio"] = r.length_m / r.input_length_m;
+  state.counters["length_m"] = r.input_length_m;
+  state.counters["polygon"] = static_cast<double>(r.polygon.size());
 }
 
 void BM_Staircase500(benchmark::State& s) { run(s, staircase()); }
@@ -128,6 +180,8 @@ void BM_Wave500(benchmark::State& s) { run(s, wave()); }
 void BM_ImprovedRandom420(benchmark::State& s) { run(s, random_case(PlannerKind::improved)); }
 void BM_TraditionalRandom420(benchmark::State& s) { run(s, random_case(PlannerKind::traditional)); }
 void BM_ImprovedMaze512(benchmark::State& s) { run(s, maze()); }
+void BM_RosDepot(benchmark::State& s) { run(s, ros_depot(1), ros_options()); }
+void BM_RosDepotUpsampled25mm(benchmark::State& s) { run(s, ros_depot(2), ros_options()); }
 
 }  // namespace
 
@@ -136,5 +190,7 @@ BENCHMARK(BM_Wave500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ImprovedRandom420)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TraditionalRandom420)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ImprovedMaze512)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RosDepot)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RosDepotUpsampled25mm)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -25,6 +25,8 @@ constexpr double kNoTurn = 1e-9;
 constexpr double kReversal = 1e-9;
 /// The smallest fillet shrink factor tried before giving up on a corner.
 constexpr double kMinShrink = 1.0 / 1024.0;
+/// Iterations of the clearance-aware adjustment (push_from_obstacles) per curve.
+constexpr int kPushIterations = 60;
 /// Each repair round multiplies a failing fillet's tangent length by this.
 constexpr double kShrinkStep = 0.8;
 
@@ -85,6 +87,7 @@ class Smoother {
     mode_ = opt.collinear_nodes;
     if (mode_ == CollinearNodes::automatic) mode_ = fine_ ? CollinearNodes::simplify : CollinearNodes::keep;
     cap_ = (opt.max_order >= 2 && (fine_ || opt.cap_order_on_coarse_grids)) ? opt.max_order : 0;
+    cap_m_ = R_ + 10.0 * res_;
   }
 
   SmoothResult run(std::span<const Vec2> grid_path);
@@ -139,7 +142,11 @@ class Smoother {
   Vec2 end_of(int b) const { return u_[static_cast<std::size_t>(b)] > 0.0 ? node(b) - dir(b - 1) * u_[static_cast<std::size_t>(b)] : node(b); }
 
   // --- checks ---
-  double seg_clear(Vec2 a, Vec2 b) const { return cq_.segment(a, b); }
+  /// NB: every clearance is capped at cap_m_ = robot_radius_m + 10 cells: only
+  /// comparisons with requirements <= robot_radius_m are ever made, and the cap
+  /// bounds the work of each query in open space (ClearanceQuery looks no further).
+  double seg_clear(Vec2 a, Vec2 b) const { return cq_.segment(a, b, cap_m_); }
+  double pt_clear(Vec2 a) const { return cq_.point(a, cap_m_); }
   /// Continuous clearance lower bound of a curve sampled at uniform arc length.
   template <class PointAt>
   std::pair<double, double> curve_clearance(double length, double kappa_bound, PointAt point_at) const;
@@ -154,6 +161,7 @@ class Smoother {
   bool fine_ = false;
   CollinearNodes mode_ = CollinearNodes::keep;
   int cap_ = 0;  // order cap in force (0 = none)
+  double cap_m_ = kInf;  // clearance cap (see seg_clear)
 
   // The de-duplicated input: nodes, cumulative arc length, exact leg clearances.
   std::vector<Vec2> in_;
@@ -370,7 +378,7 @@ double Smoother::required_for(double s0, double s1) const {
   };
   const auto [l0, p0] = at(s0);
   const auto [l1, p1] = at(std::max(s0, s1));
-  c = cq_.point(p0);
+  c = pt_clear(p0);
   if (l0 == l1) return std::min(R_, std::min(c, seg_clear(p0, p1)));
   c = std::min(c, seg_clear(p0, in_[l0 + 1]));
   for (std::size_t l = l0 + 1; l < l1; ++l) c = std::min(c, in_clear_[l]);
@@ -388,12 +396,27 @@ void Smoother::build_polygon(bool simplify) {
   } else {
     // 1. The vertices: the ends, every turning node, and both ends of every
     //    unsafe input leg (it must stay a polygon leg of its own, see initial_chunks).
+    //    Runs longer than simplify_max_leg_m keep a node every <= that length (the
+    //    paper's collinear control points, which pull a curve toward the run).
+    const double max_leg = opt_.simplify_max_leg_m > 0.0 ? opt_.simplify_max_leg_m : kInf;
     std::vector<int> v{0};
-    for (int k = 1; k + 1 < n; ++k)
-      if (turn_angle(in_[static_cast<std::size_t>(k) - 1], in_[static_cast<std::size_t>(k)], in_[static_cast<std::size_t>(k) + 1]) > kNoTurn ||
-          unsafe(k - 1) || unsafe(k))
-        v.push_back(k);
-    v.push_back(n - 1);
+    for (int k = 1; k < n; ++k) {
+      const bool vertex = k + 1 == n || unsafe(k - 1) || unsafe(k) ||
+                          turn_angle(in_[static_cast<std::size_t>(k) - 1], in_[static_cast<std::size_t>(k)],
+                                     in_[static_cast<std::size_t>(k) + 1]) > kNoTurn;
+      if (!vertex) continue;
+      const double run = in_cum_[static_cast<std::size_t>(k)] - in_cum_[static_cast<std::size_t>(v.back())];
+      if (run > max_leg) {
+        const int pieces = static_cast<int>(std::ceil(run / max_leg));
+        const double s0 = in_cum_[static_cast<std::size_t>(v.back())];
+        for (int j = v.back() + 1, q = 1; j < k && q < pieces; ++j)
+          if (in_cum_[static_cast<std::size_t>(j) + 1] - s0 > run * q / pieces) {
+            v.push_back(j);
+            ++q;
+          }
+      }
+      v.push_back(k);
+    }
     // 2. Near-collinear runs: greedy chords from each kept vertex, as far as every
     //    skipped vertex stays within tol of the chord (at most simplify_max_span
     //    vertices), then backed off until the chord keeps the radius.
@@ -413,7 +436,7 @@ void Smoother::build_polygon(bool simplify) {
       if (tol > 0.0 && !leg_unsafe(a)) {
         std::size_t far = a + 1;
         for (std::size_t b = a + 2; b < v.size() && b - a <= static_cast<std::size_t>(opt_.simplify_max_span); ++b) {
-          if (leg_unsafe(b - 1)) break;
+          if (leg_unsafe(b - 1) || distance(vpt(a), vpt(b)) > max_leg) break;
           bool within = true;
           for (std::size_t j = a + 1; j < b && within; ++j) within = point_segment_distance(vpt(j), vpt(a), vpt(b)) <= tol;
           if (!within) break;
@@ -589,18 +612,21 @@ void Smoother::push_from_obstacles(const std::vector<Vec2>& ctrl, Piece& p) cons
   // the requirement plus a margin of one cell; the result is then verified with
   // the exact continuous check like any curve, and kept only if it passes.
   const double need = p.pub.required_clearance_m;
-  for (double margin : {1.0, 2.0}) {
+  {
+    const double margin = 1.0;
     ClearanceTerm term;
     term.target = need + margin * res_;
     term.weight = std::pow(kappa_max_ / res_, 2.0);
     term.distance = [this](Vec2 q, Vec2* g) { return field_distance(q, g); };
     std::vector<Vec2> adj = ctrl;
     const CurvatureLimitResult r =
-        limit_curvature(adj, {.kappa_max = kappa_max_, .max_iterations = opt_.max_curvature_iterations}, &term);
-    if (!r.ok) continue;
+        limit_curvature(adj, {.kappa_max = kappa_max_, .max_iterations = std::min(opt_.max_curvature_iterations, kPushIterations)}, &term);
+    if (!r.ok) return;
     auto geom = std::make_shared<const CurveGeom>(adj);
     const auto [cl, wt] = bezier_clearance(geom->bez, r.max_curvature);
-    if (cl < need - opt_.clearance_tol_m) continue;
+    if (cl < need - opt_.clearance_tol_m) return;
+    // Never longer than the input stretch it replaces (the push may bulge the curve).
+    if (geom->table().total_length() > p.pub.input_s_end - p.pub.input_s_begin) return;
     p.geom = std::move(geom);
     p.pub.control = std::move(adj);
     p.pub.max_curvature = r.max_curvature;
@@ -772,7 +798,7 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
   if (n_in < 2) {
     res.status = SmoothStatus::trivial;
     res.path = in_;
-    res.min_clearance_m = cq_.point(in_.front());
+    res.min_clearance_m = pt_clear(in_.front());
     res.input_min_clearance_m = res.min_clearance_m;
     return finish();
   }
@@ -905,7 +931,7 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
   res.min_clearance_m = kInf;
   for (std::size_t i = 0; i < res.path.size(); ++i) {
     const SmoothPiece& q = pieces[static_cast<std::size_t>(owner[i])].pub;
-    if (cq_.point(res.path[i]) < q.required_clearance_m - opt_.clearance_tol_m) {
+    if (pt_clear(res.path[i]) < q.required_clearance_m - opt_.clearance_tol_m) {
       std::ostringstream os;
       os << "merged-path verification: sample " << i << " violates the clearance of its " << to_string(q.kind) << " piece";
       return fallback(os.str());
@@ -921,7 +947,7 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
       }
     }
   }
-  if (res.path.size() == 1) res.min_clearance_m = cq_.point(res.path[0]);
+  if (res.path.size() == 1) res.min_clearance_m = pt_clear(res.path[0]);
   res.max_curvature = 0.0;
   for (const Piece& p : pieces) {
     res.max_curvature = std::max(res.max_curvature, p.pub.max_curvature);

@@ -102,6 +102,11 @@ struct SmoothOptions {
   /// `simplify` looks at most this many vertices ahead for one chord (bounds
   /// its cost at O(N * span) for N nodes); default 64.
   int simplify_max_span = 64;
+  /// `simplify` keeps polygon legs at most this long (m; 0 = no limit): a long
+  /// run keeps a grid node every <= this length, so a Bezier over it stays near
+  /// the path (the role the paper's collinear control points play). Default 1 m
+  /// (twice the default turning radius).
+  double simplify_max_leg_m = 1.0;
   /// Cap on the order of one Bezier (>= 2; 0 = no cap, the paper's unlimited
   /// dynamic order). A curve segment with more control legs is split at the
   /// midpoints of evenly spaced control legs into ceil(n / (max_order - 1))
