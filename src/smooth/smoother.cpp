@@ -56,6 +56,7 @@ struct Piece {
   std::shared_ptr<const CurveGeom> geom;  // bezier only (shared with the adjustment cache)
   std::vector<int> ctrl_nodes;            // bezier: the input node of every control point
   bool safe = true;
+  bool too_long = false;  // fine grids: a curve longer than the input stretch it replaces (split like a failure)
   double worst_u = 0.5;  // where to split (bezier: t of the worst clearance, else of the curvature peak)
 };
 
@@ -729,6 +730,9 @@ Piece Smoother::make_curve(const Chunk& c) {
       ctrl.size() >= 4)
     push_from_obstacles(ctrl, p);
   p.pub.length_m = p.geom->table().total_length();
+  // Fine grids: never longer than the replaced input stretch (the curvature
+  // adjustment can lengthen a curve); such a curve is split like a failing one.
+  p.too_long = mode_ == CollinearNodes::simplify && p.pub.length_m > p.pub.input_s_end - p.pub.input_s_begin;
   slot.push_back({ctrl, p});
   return p;
 }
@@ -833,7 +837,7 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
     for (Piece& p : pieces) {
       check_piece(p);
       const bool curv_fail = p.pub.kind == PieceKind::bezier && !p.pub.curvature_ok && opt_.split_on_curvature_failure;
-      if (!p.safe || curv_fail) all_good = false;
+      if (!p.safe || curv_fail || p.too_long) all_good = false;
     }
     if (all_good) break;
     if (last_resort) {
@@ -860,7 +864,7 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
       // Find this chunk's piece (pieces are in chunk order, fillets between).
       while (pi < pieces.size() && !(pieces[pi].pub.kind != PieceKind::fillet && pieces[pi].pub.first_node == c.first)) ++pi;
       const Piece& p = pieces[pi];
-      const bool fail = !p.safe || (c.curve && !p.pub.curvature_ok && opt_.split_on_curvature_failure);
+      const bool fail = !p.safe || p.too_long || (c.curve && !p.pub.curvature_ok && opt_.split_on_curvature_failure);
       if (!c.curve || !fail) {
         next.push_back(c);
         continue;
