@@ -137,6 +137,10 @@ int run_simulate(const SimulateArgs& a) {
       t.row({"no_admissible_cycles", std::to_string(r.no_admissible_cycles)});
       t.row({"revealed_cells", std::to_string(r.revealed_cells)});
       t.row({"final_goal_distance_m", fmt(r.final_goal_distance_m)});
+      t.row({"final_heading_error_deg", fmt(r.final_heading_error_rad * 180.0 / 3.14159265358979323846, 2) +
+                                            (r.goal_heading_checked ? " (checked)" : " (not a goal condition)")});
+      t.row({"approach_cycles", std::to_string(r.approach_cycles) + " straight, " + std::to_string(r.rotate_cycles) +
+                                    " rotating"});
       t.row({"cycles", std::to_string(r.cycles)});
       t.row({"cycle_time_mean_ms", fmt(1e3 * r.cycle_time_mean_s)});
       t.row({"cycle_time_max_ms", fmt(1e3 * r.cycle_time_max_s)});

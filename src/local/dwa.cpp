@@ -280,4 +280,57 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   return res;
 }
 
+DwaResult DwaPlanner::check(const DwaContext& ctx, const Twist2& twist) {
+  finite(ctx.pose.x, "pose.x");
+  finite(ctx.pose.y, "pose.y");
+  finite(ctx.pose.theta, "pose.theta");
+  finite(twist.vx, "twist.vx");
+  finite(twist.vy, "twist.vy");
+  finite(twist.wz, "twist.wz");
+  DwaResult res;
+  const CriticContext cc = critic_context(ctx, res.path_s0);
+  const double dt = options_.rollout.dt_s;
+  const auto n_pose = static_cast<std::size_t>(steps_ + 1);
+  const Pose2 here = ctx.pose;
+  const Trajectory start_only{Twist2{}, dt, std::span<const Pose2>(&here, 1)};
+  const bool start_unsafe = critics_.dist.evaluate(start_only, cc).first_unsafe == 0;
+
+  candidates_.resize(1);
+  const std::span<Pose2> buf(poses_.data(), n_pose);
+  rollout(ctx.pose, twist, dt, buf, options_.rollout.integrator);
+  const Trajectory tr{twist, dt, buf};
+  DwaCandidate& cand = candidates_[0];
+  cand = DwaCandidate{};
+  cand.twist = twist;
+  const ClearanceEval ce = critics_.dist.evaluate(tr, cc);
+  cand.min_clearance = ce.min_clearance;
+  cand.safe_time = ce.safe_time;
+  cand.stop_time = stopping_time_on_rollout(robot_, twist, options_.control_period_s);
+  cand.admissible = !start_unsafe && ce.safe_time >= 0.0 && cand.stop_time <= ce.safe_time + 1e-12 &&
+                    robot_.feasible(twist);
+  cand.raw[static_cast<int>(CriticId::head)] = critics_.head.score(tr, cc);
+  cand.raw[static_cast<int>(CriticId::dist)] = std::clamp(ce.min_clearance, 0.0, cc.clearance_cap_m);
+  cand.raw[static_cast<int>(CriticId::vel)] = critics_.vel.score(tr, cc);
+  cand.raw[static_cast<int>(CriticId::goal)] = cc.path != nullptr ? critics_.goal.score(tr, cc) : 0.0;
+  cand.normalised = cand.raw;
+
+  res.heading_weight = options_.weights.alpha;
+  if (cand.admissible) {
+    res.status = DwaStatus::ok;
+    res.chosen = 0;
+    res.command = twist;
+  } else {
+    res.status = start_unsafe ? DwaStatus::start_in_collision : DwaStatus::no_admissible;
+    res.command = options_.stop_mode == StopMode::proportional
+                      ? brake_proportional(robot_, ctx.velocity, options_.control_period_s)
+                      : brake_per_axis(robot_, ctx.velocity, options_.control_period_s);
+    if (!robot_.holonomic()) res.command.vy = 0.0;
+  }
+  res.candidates = candidates_;
+  res.poses = std::span<const Pose2>(poses_.data(), n_pose);
+  res.poses_per_trajectory = static_cast<int>(n_pose);
+  res.dt = dt;
+  return res;
+}
+
 }  // namespace chargenav

@@ -18,6 +18,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/local/global_path.hpp"
+#include "chargenav/local/goal_approach.hpp"
 #include "chargenav/robot/kinematics.hpp"
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/sim/sensing.hpp"
@@ -200,9 +201,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   World world(sc.truth(), sc.moving, seed, eo.world);
   if (world.static_distance(place_footprint(robot.footprint, sc.start)) <= eo.contact_tolerance_m)
     throw InvalidInput("scenario: the robot's footprint at the start touches an obstacle or the map edge");
-  const int dwa_factor = eo.dwa_map_resolution_m > 0.0
-                             ? std::max(1, static_cast<int>(std::ceil(sc.known.resolution() / eo.dwa_map_resolution_m - 1e-9)))
-                             : 1;
+  const int dwa_factor = dwa_map_factor(sc.known, eo.dwa_map);
   KnownMap known(sc.known, world.grid(), dwa_factor);
   DwaPlanner dwa(robot, opt.dwa);
   const double r_infl = inflation_radius(robot, opt.inflation);
@@ -210,6 +209,16 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
                            ? opt.reach_radius_m
                            : std::max(2.0 * sc.known.resolution(), bounding_radius(covering_circles(robot.footprint)));
   const Vec2 goal = sc.goal.position();
+  // NB: the goal is reached when the position is within tolerance and, if the
+  // scenario's goal has a heading, the heading too.
+  auto heading_error = [&](const Pose2& p) { return std::abs(wrap_angle(p.theta - sc.goal.theta)); };
+  auto at_goal = [&](const Pose2& p) {
+    return distance(p.position(), goal) <= eo.goal_tolerance_m &&
+           (!sc.goal_heading || heading_error(p) <= eo.goal_heading_tolerance_rad);
+  };
+  const GoalApproachOptions& ap = opt.approach;
+  const double settle = robot.holonomic() ? ap.settle_share * eo.goal_tolerance_m : eo.goal_tolerance_m;
+  bool rotating = false;
   const double range = eo.sensor.range_m;
   const double T = eo.control_period_s;
   const double h = T / eo.physics_substeps;
@@ -217,6 +226,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   EpisodeResult res;
   res.preset = opt.preset;
   res.seed = seed;
+  res.goal_heading_checked = sc.goal_heading;
   const double cap = eo.world.clearance_cap_m;
   res.min_static_clearance_m = cap;
   res.min_moving_clearance_m = cap;
@@ -264,7 +274,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   while (!done) {
     // 1. End checks.
     const double dgoal = distance(pose.position(), goal);
-    if (dgoal <= eo.goal_tolerance_m) {
+    if (at_goal(pose)) {
       end_with(Outcome::goal, "reached the goal");
       break;
     }
@@ -347,7 +357,42 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     ctx.path_hint_s = path_s;
     ctx.obstacles = ObstacleView{&known.dwa_grid(), &known.dwa_field(), seen};
     const auto d0 = Clock::now();
-    const DwaResult dr = dwa.plan(ctx);
+    // Final approach (local/goal_approach.hpp): rotate in place at the goal position,
+    // or (holonomic) translate straight to it when the line is clear; else the DWA.
+    const char* mode = "dwa";
+    DwaResult dr;
+    bool decided = false;
+    if (ap.enabled) {
+      if (rotating && dgoal > eo.goal_tolerance_m) rotating = false;  // pushed away: approach again
+      if (!rotating && sc.goal_heading && dgoal <= settle && heading_error(pose) > eo.goal_heading_tolerance_rad)
+        rotating = true;
+      if (rotating) {
+        dr = dwa.check(ctx, rotate_in_place_twist(robot, pose, twist, sc.goal.theta, T));
+        if (dr.status == DwaStatus::ok) {
+          decided = true;
+          mode = "rotate";
+          ++res.rotate_cycles;
+        }
+      } else if (robot.holonomic() && dgoal <= ap.distance_m && dgoal > settle) {
+        // The whole segment to the goal must be safe (the footprint swept along it at
+        // the current heading: a rollout of the twist that ends at the goal), and the
+        // command admissible.
+        const double hz = opt.dwa.rollout.horizon_s;
+        const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+        const Vec2 dw = goal - pose.position();
+        const Twist2 line{(c * dw.x + sn * dw.y) / hz, (-sn * dw.x + c * dw.y) / hz, 0.0};
+        const DwaResult lr = dwa.check(ctx, line);
+        if (lr.candidates[0].safe_time >= hz - 1e-9) {
+          dr = dwa.check(ctx, straight_line_twist(robot, pose, twist, goal, T));
+          if (dr.status == DwaStatus::ok) {
+            decided = true;
+            mode = "approach";
+            ++res.approach_cycles;
+          }
+        }
+      }
+    }
+    if (!decided) dr = dwa.plan(ctx);
     const auto c1 = Clock::now();
     const Twist2 cmd = dr.command;
     if (dr.status != DwaStatus::ok) {
@@ -380,6 +425,8 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
       s["plan_index"] = plans.size() - 1;
       s["path_s"] = rd(path_s);
       s["dwa_status"] = std::string(to_string(dr.status));
+      s["mode"] = mode;
+      s["heading_error"] = rd(heading_error(pose));
       s["heading_weight"] = rd(dr.heading_weight);
       json mv = json::array();
       for (const MovingObstacle& o : truth_moving)
@@ -441,7 +488,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
                                            (ds <= eo.contact_tolerance_m ? "static" : "moving") + " obstacle");
       }
       in_contact = contact;
-      if (!done && distance(pose.position(), goal) <= eo.goal_tolerance_m) end_with(Outcome::goal, "reached the goal");
+      if (!done && at_goal(pose)) end_with(Outcome::goal, "reached the goal");
     }
   }
 
@@ -451,7 +498,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   res.cycle_time_mean_s = res.cycles > 0 ? cycle_sum / res.cycles : 0.0;
   res.dwa_time_mean_s = res.cycles > 0 ? dwa_sum / res.cycles : 0.0;
   res.final_goal_distance_m = distance(pose.position(), goal);
-  res.final_heading_error_rad = std::abs(wrap_angle(pose.theta - sc.goal.theta));
+  res.final_heading_error_rad = heading_error(pose);
   res.mean_speed_mps = t > 0.0 ? res.travel_length_m / t : 0.0;
   res.wall_time_s = seconds(wall0, Clock::now());
 
@@ -485,6 +532,9 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     j["inflation_radius_m"] = r_infl;
     j["reach_radius_m"] = reach;
     j["dwa_map_factor"] = dwa_factor;
+    j["goal_tolerance_m"] = eo.goal_tolerance_m;
+    j["goal_heading"] = sc.goal_heading;
+    j["goal_heading_tolerance_rad"] = eo.goal_heading_tolerance_rad;
     j["global_paths"] = std::move(plans);
     j["events"] = std::move(events);
     j["steps"] = std::move(steps);
@@ -523,6 +573,9 @@ json episode_result_json(const EpisodeResult& r) {
   j["revealed_cells"] = r.revealed_cells;
   j["final_goal_distance_m"] = r.final_goal_distance_m;
   j["final_heading_error_rad"] = r.final_heading_error_rad;
+  j["goal_heading_checked"] = r.goal_heading_checked;
+  j["approach_cycles"] = r.approach_cycles;
+  j["rotate_cycles"] = r.rotate_cycles;
   j["mean_speed_mps"] = r.mean_speed_mps;
   j["wall_time_s"] = r.wall_time_s;
   j["realtime_factor"] = r.wall_time_s > 0.0 ? json(r.travel_time_s / r.wall_time_s) : json(nullptr);

@@ -65,6 +65,7 @@ void FusionOptions::validate() const {
           "a non-negative distance (m; 0 = automatic)", reach_radius_m);
   inflation.validate();
   replan.validate();
+  approach.validate();
 }
 
 FusionOptions fusion_preset(Preset p, double control_period_s) {

@@ -42,9 +42,15 @@ void EpisodeOptions::validate() const {
     bad("stuck.min_progress_m", "a non-negative distance (m)", stuck_min_progress_m);
   if (!(std::isfinite(contact_tolerance_m) && contact_tolerance_m >= 0.0))
     bad("contact_tolerance_m", "a non-negative distance (m)", contact_tolerance_m);
+  if (!(std::isfinite(goal_heading_tolerance_rad) && goal_heading_tolerance_rad > 0.0 &&
+        goal_heading_tolerance_rad <= std::numbers::pi))
+    bad("goal_heading_tolerance_rad", "an angle in (0, pi]", goal_heading_tolerance_rad);
   sensor.validate();
-  if (!(std::isfinite(dwa_map_resolution_m) && dwa_map_resolution_m >= 0.0))
-    bad("dwa_map_resolution_m", "a non-negative resolution (m; 0 = the map's own)", dwa_map_resolution_m);
+  try {
+    dwa_map.validate();
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("episode.") + e.what());
+  }
   if (!(std::isfinite(world.clearance_cap_m) && world.clearance_cap_m > 0.0))
     bad("world.clearance_cap_m", "a positive distance (m)", world.clearance_cap_m);
 }
@@ -352,7 +358,15 @@ void read_dwa(const Reader& rd, const YAML::Node& n, const std::string& p, DwaOp
 
 void read_fusion(const Reader& rd, const YAML::Node& n, const std::string& p, FusionOptions& f) {
   rd.keys(n, p, {"key_turn_deg", "key_spacing_m", "reach_radius_m", "inflation_radius_m", "inflation_margin_m",
-                 "inflation_fallback", "carve_endpoints", "replan"});
+                 "inflation_fallback", "carve_endpoints", "replan", "approach"});
+  if (const YAML::Node a = n["approach"]) {
+    const std::string q = join(p, "approach");
+    rd.keys(a, q, {"enabled", "distance_m", "settle_share"});
+    if (a["enabled"]) f.approach.enabled = rd.boolean(a["enabled"], join(q, "enabled"));
+    if (a["distance_m"]) f.approach.distance_m = rd.non_negative(a["distance_m"], join(q, "distance_m"));
+    if (a["settle_share"])
+      f.approach.settle_share = rd.number_in(a["settle_share"], join(q, "settle_share"), 1e-9, 1.0, "a share in (0, 1]");
+  }
   if (n["key_turn_deg"]) f.key_points.turn_deg = rd.number_in(n["key_turn_deg"], join(p, "key_turn_deg"), 1e-9, 180.0, "an angle in (0, 180] deg");
   if (n["key_spacing_m"]) f.key_points.spacing_m = rd.non_negative(n["key_spacing_m"], join(p, "key_spacing_m"));
   if (n["reach_radius_m"]) f.reach_radius_m = rd.non_negative(n["reach_radius_m"], join(p, "reach_radius_m"));
@@ -505,7 +519,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
   rd.keys(root, "", {"name", "description", "map", "map_options", "barn_path", "start", "goal", "robot", "preset",
                      "overrides", "sensor", "control_period_s", "physics_substeps", "time_limit_s", "goal_tolerance_m",
                      "on_collision", "stuck", "seed", "unknown_obstacles", "moving_obstacles",
-                     "dwa_map_resolution_m", "actuation"});
+                     "dwa_map_resolution_m", "dwa_map_native_below_m", "dwa_map_max_cells", "actuation",
+                     "goal_heading_tolerance_deg"});
   Scenario sc;
   sc.source = name;
   sc.name = root["name"] ? rd.string(root["name"], "name") : fs::path(name).stem().string();
@@ -579,7 +594,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
         if (!loaded_cell_ok(cc)) rd.fail(c, std::string(field) + ".cell", "lies off the map");
         cell = cc;
       }
-      if (n["theta_deg"]) p.theta = wrap_angle(rd.number(n["theta_deg"], std::string(field) + ".theta_deg") * std::numbers::pi / 180.0);
+      if (n["theta_deg"]) {
+        p.theta = wrap_angle(rd.number(n["theta_deg"], std::string(field) + ".theta_deg") * std::numbers::pi / 180.0);
+        if (std::string(field) == "goal") sc.goal_heading = true;
+      }
     }
     if (!have_xy && !cell) cell = from_barn ? from_barn : from_map;
     if (!have_xy) {
@@ -602,6 +620,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
   if (root["physics_substeps"]) eo.physics_substeps = static_cast<int>(rd.integer(root["physics_substeps"], "physics_substeps", 1, 1000));
   if (root["time_limit_s"]) eo.time_limit_s = rd.positive(root["time_limit_s"], "time_limit_s");
   if (root["goal_tolerance_m"]) eo.goal_tolerance_m = rd.positive(root["goal_tolerance_m"], "goal_tolerance_m");
+  if (root["goal_heading_tolerance_deg"])
+    eo.goal_heading_tolerance_rad = rd.number_in(root["goal_heading_tolerance_deg"], "goal_heading_tolerance_deg",
+                                                 1e-9, 180.0, "an angle in (0, 180] deg") *
+                                    std::numbers::pi / 180.0;
   if (root["on_collision"])
     eo.on_collision = rd.choice(root["on_collision"], "on_collision", {"stop", "count"}) == "stop" ? CollisionPolicy::stop
                                                                                                  : CollisionPolicy::count;
@@ -609,7 +631,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
     eo.actuation = rd.choice(root["actuation"], "actuation", {"ramp", "immediate"}) == "ramp" ? Actuation::ramp
                                                                                          : Actuation::immediate;
   if (root["dwa_map_resolution_m"])
-    eo.dwa_map_resolution_m = rd.non_negative(root["dwa_map_resolution_m"], "dwa_map_resolution_m");
+    eo.dwa_map.resolution_m = rd.non_negative(root["dwa_map_resolution_m"], "dwa_map_resolution_m");
+  if (root["dwa_map_native_below_m"])
+    eo.dwa_map.native_below_m = rd.non_negative(root["dwa_map_native_below_m"], "dwa_map_native_below_m");
+  if (root["dwa_map_max_cells"])
+    eo.dwa_map.max_cells = static_cast<std::size_t>(rd.integer(root["dwa_map_max_cells"], "dwa_map_max_cells", 1, 1LL << 30));
   if (const YAML::Node st = root["stuck"]) {
     rd.keys(st, "stuck", {"time_s", "min_progress_m"});
     if (st["time_s"]) eo.stuck_time_s = rd.positive(st["time_s"], "stuck.time_s");
@@ -822,6 +848,10 @@ json fusion_options_json(const FusionOptions& o) {
                  {"inflation_margin_m", o.inflation.margin_m},
                  {"inflation_fallback", o.inflation.fallback},
                  {"carve_endpoints", o.inflation.carve_endpoints},
+                 {"approach",
+                  {{"enabled", o.approach.enabled},
+                   {"distance_m", o.approach.distance_m},
+                   {"settle_share", o.approach.settle_share}}},
                  {"replan",
                   {{"on_blocked", o.replan.on_blocked},
                    {"no_admissible_cycles", o.replan.no_admissible_cycles},
@@ -859,7 +889,10 @@ json scenario_json(const Scenario& sc) {
                   {"time_limit_s", e.time_limit_s},         {"goal_tolerance_m", e.goal_tolerance_m},
                   {"on_collision", std::string(to_string(e.on_collision))},
                   {"stuck_time_s", e.stuck_time_s},         {"stuck_min_progress_m", e.stuck_min_progress_m},
-                  {"sensor_range_m", e.sensor.range_m},      {"dwa_map_resolution_m", e.dwa_map_resolution_m}};
+                  {"sensor_range_m", e.sensor.range_m},      {"dwa_map_resolution_m", e.dwa_map.resolution_m},
+                  {"dwa_map_native_below_m", e.dwa_map.native_below_m}, {"dwa_map_max_cells", e.dwa_map.max_cells},
+                  {"goal_heading_tolerance_rad", e.goal_heading_tolerance_rad}};
+  j["goal_heading"] = sc.goal_heading;
   j["seed"] = sc.seed;
   j["preset"] = std::string(to_string(sc.preset));
   json mv = json::array();

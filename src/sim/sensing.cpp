@@ -1,5 +1,6 @@
 #include "chargenav/sim/sensing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -27,6 +28,31 @@ void sense_moving(std::span<const MovingObstacle> truth, Vec2 from, double range
   out.clear();
   for (const MovingObstacle& o : truth)
     if (moving_in_range(o, from, range)) out.push_back(o);
+}
+
+void DwaMapOptions::validate() const {
+  if (!(std::isfinite(resolution_m) && resolution_m >= 0.0))
+    throw InvalidInput("dwa_map_resolution_m: expected a non-negative resolution (m; 0 = the map's own), got " +
+                       std::to_string(resolution_m));
+  if (!(std::isfinite(native_below_m) && native_below_m >= 0.0))
+    throw InvalidInput("dwa_map_native_below_m: expected a non-negative resolution (m), got " +
+                       std::to_string(native_below_m));
+  if (max_cells < 1) throw InvalidInput("dwa_map_max_cells: expected >= 1");
+}
+
+int dwa_map_factor(const GridMap& map, const DwaMapOptions& opt) {
+  opt.validate();
+  const double res = map.resolution();
+  if (opt.resolution_m <= 0.0 || res <= opt.native_below_m * (1.0 + 1e-9)) return 1;
+  const double want = std::ceil(res / opt.resolution_m - 1e-9);
+  int k = static_cast<int>(std::clamp(want, 1.0, 1000.0));
+  constexpr double kGridLimit = static_cast<double>(1LL << 30);  // GridMap's cell limit
+  const double budget = std::min(static_cast<double>(opt.max_cells), kGridLimit);
+  auto cells = [&](int f) {
+    return (static_cast<double>(map.width()) * f + 2.0) * (static_cast<double>(map.height()) * f + 2.0);
+  };
+  while (k > 1 && cells(k) > budget) --k;
+  return k;
 }
 
 GridMap upsample_map(const GridMap& map, int k) {

@@ -82,6 +82,72 @@ TEST(Sensing, UpsampledMapHasTheSameObstacleRegion) {
   EXPECT_THROW(upsample_map(m, 0), InvalidInput);
 }
 
+TEST(Sensing, DwaMapFactorIsNativeOnFineMapsAndFitsTheCellBudget) {
+  const DwaMapOptions def{};
+  // Coarse maps are split to about 0.05 m; fine maps are read as they are.
+  EXPECT_EQ(dwa_map_factor(GridMap(20, 20, 1.0), def), 20);
+  EXPECT_EQ(dwa_map_factor(GridMap(38, 30, 0.15), def), 3);
+  EXPECT_EQ(dwa_map_factor(GridMap(200, 138, 0.2), def), 4);
+  EXPECT_EQ(dwa_map_factor(GridMap(100, 100, 0.1), def), 1);
+  EXPECT_EQ(dwa_map_factor(GridMap(604, 307, 0.05), def), 1);
+  DwaMapOptions own = def;
+  own.resolution_m = 0.0;
+  EXPECT_EQ(dwa_map_factor(GridMap(20, 20, 1.0), own), 1);
+  // A 1 m map wider than 1638 cells: 20 x would pass GridMap's 2^30 cells (and the
+  // default budget long before); the factor is the largest one that fits.
+  for (const int w : {1639, 2000, 4096}) {
+    const GridMap m(w, 64, 1.0);
+    const int k = dwa_map_factor(m, def);
+    auto cells = [&](int f) { return (static_cast<double>(w) * f + 2) * (64.0 * f + 2); };
+    EXPECT_GE(k, 1);
+    EXPECT_LT(k, 20);
+    EXPECT_LE(cells(k), static_cast<double>(def.max_cells)) << w;
+    EXPECT_GT(cells(k + 1), static_cast<double>(def.max_cells)) << w;
+  }
+  // A 4096 x 4096 map at 1 m: no finer copy fits; at 0.05 m it is native anyway.
+  EXPECT_EQ(dwa_map_factor(GridMap(4096, 4096, 1.0), def), 1);
+  EXPECT_EQ(dwa_map_factor(GridMap(4096, 4096, 0.05), def), 1);
+  // With an unlimited budget the factor still never passes GridMap's limit.
+  DwaMapOptions big = def;
+  big.max_cells = std::size_t{1} << 40;
+  const GridMap wide(1639, 1639, 1.0);
+  const int kb = dwa_map_factor(wide, big);
+  EXPECT_LE((1639.0 * kb + 2) * (1639.0 * kb + 2), static_cast<double>(1LL << 30));
+  EXPECT_EQ(kb, 19);
+}
+
+TEST(Sensing, KnownMapOnLargeMapsStaysWithinTheLimit) {
+  // 4096 x 4096 cells of 0.05 m: the DWA reads the map itself (no copy), and sensing
+  // keeps the field exact.
+  {
+    GridMap known(4096, 4096, 0.05);
+    for (int y = 100; y < 4000; y += 97) known.set_blocked(Cell{2048, y}, true);
+    GridMap truth = known;
+    for (int x = 10; x < 20; ++x) truth.set_blocked(Cell{x, 10}, true);
+    const int k = dwa_map_factor(known, DwaMapOptions{});
+    ASSERT_EQ(k, 1);
+    KnownMap km(known, truth, k);
+    EXPECT_EQ(&km.dwa_grid(), &km.grid());
+    EXPECT_EQ(km.pending(), 10u);
+    const auto rev = km.sense(Vec2{0.75, 0.75}, 0.5);
+    EXPECT_EQ(rev.size(), 10u);
+    EXPECT_EQ(km.dwa_field().clearance(Cell{15, 12}), DistanceField::compute(km.grid()).clearance(Cell{15, 12}));
+    EXPECT_DOUBLE_EQ(km.dwa_field().clearance(Cell{15, 12}), 0.05 * 1.5);
+  }
+  // A 1 m map 2000 cells wide: the copy is as fine as the budget allows.
+  {
+    GridMap known(2000, 16, 1.0);
+    known.set_blocked(Cell{1000, 8}, true);
+    const int k = dwa_map_factor(known, DwaMapOptions{});
+    ASSERT_GT(k, 1);
+    KnownMap km(known, known, k);
+    EXPECT_EQ(km.dwa_grid().width(), 2000 * k);
+    EXPECT_LE(km.dwa_grid().padded_size(), DwaMapOptions{}.max_cells);
+    EXPECT_TRUE(km.dwa_grid().blocked_world(Vec2{1000.5, 8.5}));
+    EXPECT_FALSE(km.dwa_grid().blocked_world(Vec2{999.5, 8.5}));
+  }
+}
+
 TEST(Sensing, MovingObstaclesOnlyWithinRange) {
   Rng rng(33);
   std::vector<MovingObstacle> truth;

@@ -198,6 +198,13 @@ class DwaPlanner {
   /// map/field mismatch in ctx.obstacles.
   DwaResult plan(const DwaContext& ctx);
 
+  /// Checks one given twist (e.g. the final approach's, local/goal_approach.hpp) with
+  /// exactly plan()'s rollout, footprint clearance and admissibility test. The result
+  /// holds that one candidate (raw critic scores; normalised = raw, total = 0): status
+  /// ok and command = `twist` when it is admissible, else plan()'s braking command and
+  /// status. NB: no allocation after the first plan() (the same buffers).
+  DwaResult check(const DwaContext& ctx, const Twist2& twist);
+
   /// The CriticContext plan() scores with (exposed for tests, tools and drawing).
   CriticContext critic_context(const DwaContext& ctx, double& path_s0);
 

@@ -69,6 +69,9 @@ struct EpisodeResult {
   int revealed_cells = 0;             ///< unknown obstacle cells sensed
   double final_goal_distance_m = 0.0;
   double final_heading_error_rad = 0.0;  ///< |wrap(theta - goal.theta)| at the end
+  bool goal_heading_checked = false;     ///< the heading was a goal condition (Scenario::goal_heading)
+  int approach_cycles = 0;  ///< cycles driven by the straight final approach (local/goal_approach.hpp)
+  int rotate_cycles = 0;    ///< cycles rotating in place to the goal heading
   double mean_speed_mps = 0.0;           ///< travel_length / travel_time
   double wall_time_s = 0.0;              ///< wall time of the whole episode
 };

@@ -19,6 +19,7 @@
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/local/dwa.hpp"
+#include "chargenav/local/goal_approach.hpp"
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/smooth/smoother.hpp"
@@ -112,6 +113,9 @@ struct FusionOptions {
   double reach_radius_m = 0.0;
   InflationOptions inflation{};
   ReplanOptions replan{};
+  /// The final approach and the rotation to the goal heading (docs/simulation.md,
+  /// "Final approach"); the same for both presets.
+  GoalApproachOptions approach{};
   /// Throws InvalidInput naming the first bad field (search, smooth, dwa, ...).
   void validate() const;
 };

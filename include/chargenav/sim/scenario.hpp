@@ -55,6 +55,9 @@ struct EpisodeOptions {
   Actuation actuation = Actuation::immediate;
   double time_limit_s = 300.0;  ///< simulated seconds; outcome `timeout` after it
   double goal_tolerance_m = 0.3;  ///< success when the robot's centre is this close to the goal
+  /// ... and, when the scenario's goal has a heading (Scenario::goal_heading), its
+  /// heading is this close to the goal's (rad; YAML goal_heading_tolerance_deg, 10 deg).
+  double goal_heading_tolerance_rad = 10.0 * 3.14159265358979323846 / 180.0;
   CollisionPolicy on_collision = CollisionPolicy::stop;
   /// Outcome `stuck` when the distance to the goal has not improved by
   /// stuck_min_progress_m for stuck_time_s simulated seconds.
@@ -64,10 +67,9 @@ struct EpisodeOptions {
   double contact_tolerance_m = 1e-9;
   SensorOptions sensor{};
   WorldOptions world{};
-  /// The DWA reads the known map at a resolution no coarser than this (m): the map is
-  /// split k = ceil(res / dwa_map_resolution_m) times per axis for it (KnownMap);
-  /// 0 = always the map's own resolution.
-  double dwa_map_resolution_m = 0.05;
+  /// The DWA's copy of the known map (KnownMap, dwa_map_factor()): split to about
+  /// 0.05 m on coarse maps, the map itself on maps of 0.1 m or finer, within a cell budget.
+  DwaMapOptions dwa_map{};
   /// Throws InvalidInput naming the first bad field.
   void validate() const;
 };
@@ -84,7 +86,11 @@ struct Scenario {
   std::vector<MovingObstacleSpec> moving;
   RobotModel robot = default_mecanum_robot();
   Pose2 start{};
-  Pose2 goal{};  ///< only the position is a goal condition; the heading is reported
+  Pose2 goal{};
+  /// The goal's heading is a goal condition (within goal_heading_tolerance_rad); set
+  /// when the file gives goal.theta_deg. Otherwise only the position is, and the heading
+  /// error is only reported.
+  bool goal_heading = false;
   EpisodeOptions episode{};
   std::uint64_t seed = 1;
   Preset preset = Preset::improved;  ///< the scenario's default preset

@@ -43,6 +43,26 @@ void sense_moving(std::span<const MovingObstacle> truth, Vec2 from, double range
 /// same obstacle set as a region of the plane). Throws InvalidInput for k < 1.
 GridMap upsample_map(const GridMap& map, int k);
 
+/// How fine the DWA's copy of the map is (KnownMap's dwa_factor).
+struct DwaMapOptions {
+  /// Target resolution (m): the map is split k = ceil(res / resolution_m) times per
+  /// axis; 0 = always the map's own cells.
+  double resolution_m = 0.05;
+  /// Maps whose cells are at most this large (m) are read as they are (k = 1): on them
+  /// the DWA's half-diagonal loss is already <= 0.071 m.
+  double native_below_m = 0.1;
+  /// Upper bound on the fine grid's padded cell count ((W k + 2) (H k + 2)); k is
+  /// lowered until it fits (never below 1; never above GridMap's 2^30 cells). The
+  /// default 2^25 keeps the fine grid and its DistanceField under ~300 MB.
+  std::size_t max_cells = std::size_t{1} << 25;
+  /// Throws InvalidInput naming the field.
+  void validate() const;
+};
+
+/// The factor k >= 1 of the DWA's copy of `map` under `opt` (see DwaMapOptions).
+/// NB: (W k + 2) (H k + 2) <= min(max_cells, 2^30) whenever k > 1.
+int dwa_map_factor(const GridMap& map, const DwaMapOptions& opt);
+
 /// The robot's static map: the map it planned on plus what it has sensed since.
 ///
 /// It is kept at two resolutions: the planning grid (the map's own cells, which the

@@ -1,0 +1,47 @@
+# The parking robot on Nav2's smoothers_world (shared data ros/smoothers_world.yaml:
+# a 15 x 15 m walled world at 0.05 m per cell with wall segments, a U-shaped room,
+# an ellipse and crosses, ROS map_server format): from the south-west corridor round
+# the long wall into the north-east bay, past a crate that is not in the map, with
+# three people walking in the open middle (docs/scenarios.md, "ROS maps").
+name: ros_smoothers_world
+description: >
+  Nav2 smoothers_world (300 x 300 cells of 0.05 m). Mecanum robot 0.6 x 0.5 m from
+  (3.5, 1.2) facing east to (13.9, 11.2) facing east in the bay behind the east wall
+  segments; an unknown 1 x 1 m crate in the middle; three moving obstacles.
+map: ${CHARGENAV_SHARED_DATA}/ros/smoothers_world.yaml
+start: {x: 3.5, y: 1.2, theta_deg: 0}
+goal: {x: 13.9, y: 11.2, theta_deg: 0}
+robot:
+  kind: mecanum
+  footprint: {shape: rectangle, length_m: 0.6, width_m: 0.5}
+  velocity: {vx_min: -0.5, vx_max: 1.0, vy_max: 0.6, wz_max: 1.5}
+  accel: {ax: 1.0, ay: 1.0, awz: 2.0}
+  mecanum: {wheel_radius_m: 0.076, half_length_m: 0.25, half_width_m: 0.22}
+  wheel_speed_max: 15
+preset: improved
+sensor: {range_m: 5.0}
+control_period_s: 0.1
+time_limit_s: 120
+goal_tolerance_m: 0.1
+goal_heading_tolerance_deg: 5
+on_collision: stop
+seed: 1
+unknown_obstacles:
+  - {name: crate, box: [9.5, 5.5, 10.5, 6.5]}
+moving_obstacles:
+  - {name: walker1, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.6], phase: random,
+     waypoints: [[10.5, 4.4], [10.5, 9.2]]}
+  - {name: walker2, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.6], phase: random,
+     waypoints: [[6.5, 9.4], [11.8, 9.4]]}
+  - {name: cart, shape: square, size: 0.35, motion: ping_pong, speed: [0.2, 0.4], phase: random,
+     waypoints: [[7.0, 4.6], [12.0, 4.6]]}
+overrides:
+  common:
+    # 7 x 5 x 7 velocity samples, as the parking scenario (docs/scenarios.md).
+    dwa: {samples: {vx: 7, vy: 5, wz: 7}}
+  improved:
+    # On 0.05 m cells the literal Eq. 3 sums 400 obstacle cells per square metre:
+    # truncated at 1 m and charged as a cost, as on the parking facility.
+    global:
+      improved: {ob_radius_m: 1.0, ob_placement: cost}
+    smoothing: {collinear_nodes: merge}
