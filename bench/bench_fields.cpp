@@ -11,12 +11,15 @@
 #include <algorithm>
 #include <cstdint>
 #include <map>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/clearance.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/grid_map.hpp"
+#include "chargenav/grid/map_io.hpp"
 
 using namespace chargenav;
 
@@ -295,6 +298,41 @@ void BM_WarehouseUpdate(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(cells.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+/// ../shared/data/ros/depot.yaml (604 x 307 at 0.05 m, unknown = blocked) upsampled 3x:
+/// 1812 x 921 = 1.67 M cells at 1/60 m. Null when the data is missing.
+const GridMap* depot_map() {
+  static const std::optional<GridMap> m = []() -> std::optional<GridMap> {
+    try {
+      const LoadedMap src = load_ros_map(std::string(CHARGENAV_SHARED_DATA) + "/ros/depot.yaml");
+      const GridMap& g = src.grid;
+      GridMap up(3 * g.width(), 3 * g.height(), g.resolution() / 3.0, g.origin());
+      for (int y = 0; y < up.height(); ++y)
+        for (int x = 0; x < up.width(); ++x)
+          if (g.blocked({x / 3, y / 3})) up.set_blocked({x, y});
+      return up;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }();
+  return m ? &*m : nullptr;
+}
+
+/// DistanceField + Ob (area_fraction, 1 m = 60 cells, outside) + E (1 m, outside) of the depot.
+void BM_DepotAllFields(benchmark::State& state) {
+  const GridMap* m = depot_map();
+  if (m == nullptr) {
+    state.SkipWithError("../shared/data/ros/depot.yaml not found");
+    return;
+  }
+  for (auto _ : state) {
+    DistanceField d = DistanceField::compute(*m);
+    InfluenceAndDensity f = compute_influence_and_density(*m, warehouse_ob(), warehouse_density());
+    benchmark::DoNotOptimize(d.values().data());
+    benchmark::DoNotOptimize(f.influence.values().data());
+  }
+  set_counters(state, *m, m->padded_size() * (2 * sizeof(double) + sizeof(std::uint32_t)));
+}
+
 constexpr auto kAuto = static_cast<std::int64_t>(FieldMethod::automatic);
 constexpr auto kDirect = static_cast<std::int64_t>(FieldMethod::direct);
 constexpr auto kFft = static_cast<std::int64_t>(FieldMethod::fft);
@@ -320,6 +358,7 @@ BENCHMARK(BM_WarehouseInfluence)->ArgNames({"method"})->Arg(kAuto)->Arg(kDirect)
 BENCHMARK(BM_WarehouseDensity)->ArgNames({"method"})->Arg(kAuto)->Arg(kDirect)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WarehouseInfluenceAndDensity)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WarehouseAllFields)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DepotAllFields)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WarehouseUpdate)->ArgNames({"cells"})->Arg(1)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ClearancePoint)->Arg(256)->Arg(1024)->Arg(4096);
 BENCHMARK(BM_ClearanceSegment)->ArgNames({"n", "len"})->Args({1024, 2})->Args({1024, 10})->Args({4096, 10})->Args({1024, 50});

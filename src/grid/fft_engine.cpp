@@ -304,7 +304,7 @@ void MaskSpectrum<Real>::multiply_into(const EvenKernel& k, Real* dst) {
     }
   };
   const double logp = std::log2(static_cast<double>(px_) * py_ / 4.0 + 2.0);
-  if (ey + 1 <= 3.0 * logp) {
+  if (ey + 1 <= 6.0 * logp) {
     // Cosine sums: T(u, dy) = sum_dx c_dx k(dx, dy) cos(2 pi u dx / Px), then per row
     // K(u, v) = sum_dy c_dy cos(2 pi v dy / Py) T(u, dy): (ey+1) axpys of length Px/2+1.
     const std::vector<double> cu = cos_table(px_);
