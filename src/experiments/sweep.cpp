@@ -251,12 +251,12 @@ SweepPlanner sweep_planner(std::string_view name) {
   SweepPlanner p;
   p.name = std::string(name);
   if (name == "bezier") {
-    p.search = default_options(PlannerKind::improved);
+    p.search = paper_options(PlannerKind::improved);
     p.smooth = true;
     return p;
   }
   try {
-    p.search = default_options(parse_planner_kind(name));
+    p.search = paper_options(parse_planner_kind(name));
   } catch (const InvalidInput&) {
     throw InvalidInput("sweep planner '" + std::string(name) +
                        "': expected traditional, improved, bezier, dijkstra or reference8");

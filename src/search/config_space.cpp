@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <queue>
 #include <string>
 #include <utility>
@@ -83,19 +84,29 @@ Bottleneck find_bottleneck(const GridMap& map, const DistanceField& field, Cell 
   if (!map.in_bounds(start) || !map.in_bounds(goal) || map.blocked(start) || map.blocked(goal)) return b;
   const int stride = map.stride();
   const std::uint8_t* occ = map.occupancy();
+  // NB: lexicographic labels (bottleneck, then length): among the widest routes the
+  // shortest, so the route does not wander and its narrowest point is the real one.
+  // Both parts are monotone along a path, so label-setting (Dijkstra) is exact.
   std::vector<double> best(map.padded_size(), -1.0);
+  std::vector<double> len(map.padded_size(), std::numeric_limits<double>::infinity());
   std::vector<int> parent(map.padded_size(), -1);
   std::vector<std::uint8_t> done(map.padded_size(), 0);
   auto clr = [&](int idx) { return cell_clearance_with_edge(map, field, map.cell_of(idx)); };
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item> open;  // max-heap on the bottleneck value
+  struct Item {
+    double b, neg_len;
+    int idx;
+    bool operator<(const Item& o) const { return b != o.b ? b < o.b : neg_len < o.neg_len; }
+  };
+  std::priority_queue<Item> open;  // largest bottleneck first, then shortest
   const int s = map.index(start), g = map.index(goal);
   best[static_cast<std::size_t>(s)] = clr(s);
-  open.push({best[static_cast<std::size_t>(s)], s});
+  len[static_cast<std::size_t>(s)] = 0.0;
+  open.push({best[static_cast<std::size_t>(s)], 0.0, s});
   const int d[8][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
   while (!open.empty()) {
-    const auto [bu, u] = open.top();
+    const Item it = open.top();
     open.pop();
+    const int u = it.idx;
     if (done[static_cast<std::size_t>(u)]) continue;
     done[static_cast<std::size_t>(u)] = 1;
     if (u == g) break;
@@ -104,11 +115,14 @@ Bottleneck find_bottleneck(const GridMap& map, const DistanceField& field, Cell 
       if (occ[v] != 0 || done[static_cast<std::size_t>(v)]) continue;
       // NB: the blocked border makes every neighbour index of an in-map cell valid.
       if (k >= 4 && (occ[u + d[k][0]] != 0 || occ[u + d[k][1] * stride] != 0)) continue;
-      const double bv = std::min(bu, clr(v));
-      if (bv > best[static_cast<std::size_t>(v)]) {
-        best[static_cast<std::size_t>(v)] = bv;
-        parent[static_cast<std::size_t>(v)] = u;
-        open.push({bv, v});
+      const double bv = std::min(it.b, clr(v));
+      const double lv = -it.neg_len + (k >= 4 ? std::numbers::sqrt2 : 1.0);
+      const auto vi = static_cast<std::size_t>(v);
+      if (bv > best[vi] || (bv == best[vi] && lv < len[vi])) {
+        best[vi] = bv;
+        len[vi] = lv;
+        parent[vi] = u;
+        open.push({bv, -lv, v});
       }
     }
   }
@@ -119,7 +133,7 @@ Bottleneck find_bottleneck(const GridMap& map, const DistanceField& field, Cell 
   int arg = g;
   for (int i = g; i >= 0; i = parent[static_cast<std::size_t>(i)]) {
     const double c = clr(i);
-    if (c < lo) {
+    if (c <= lo) {  // NB: <=: of equal narrow cells, the one nearest the start
       lo = c;
       arg = i;
     }

@@ -109,6 +109,27 @@ ProgressReading parse_progress_reading(std::string_view name) {
 // --------------------------------------------------------------- defaults ---
 
 SearchOptions default_options(PlannerKind kind) {
+  SearchOptions o = paper_options(kind);
+  if (kind != PlannerKind::improved) return o;
+  // The physical-units reading of Eq. 3-8 (docs/search.md): every quantity in
+  // metres or as a share of area, so the planner behaves the same at any cell size.
+  // 1. Octile H: admissible for the length, so only w1 in [1, 1.2] (Eq. 5) inflates it.
+  o.heuristic = Heuristic::octile;
+  ImprovedOptions& im = o.improved;
+  // 2. Ob: the 1/(1+d)-weighted obstacle share of the 1.5 m disc, the edge (and the
+  //    unknown cells, blocked by default) counted, in [0, 1].
+  im.ob.scaling = ObScaling::area_fraction;
+  im.ob.truncation_radius_m = kPhysicalRadiusM;
+  im.ob.outside_is_obstacle = true;
+  // 3. Ob along G: it shapes the path (a cost per metre), not only the expansion order.
+  im.ob_placement = ObPlacement::cost;
+  im.ob_scale = kPhysicalObScale;
+  // 4. E over the same disc (one FFT pass computes both).
+  im.density_radius_m = kPhysicalRadiusM;
+  return o;
+}
+
+SearchOptions paper_options(PlannerKind kind) {
   SearchOptions o;
   o.planner = kind;
   o.connectivity = Connectivity::eight;
@@ -120,10 +141,10 @@ SearchOptions default_options(PlannerKind kind) {
       o.heuristic = Heuristic::manhattan;
       break;
     case PlannerKind::improved:
-      // SPEC Eq. 3-8. need_both: the paper's improved paths never graze a corner
-      // and keep >= 0.5 m (half a cell) from every obstacle (Table 1, Fig. 5a); a
-      // path of cell centres under need_both keeps exactly that (docs/search.md).
-      // Manhattan: Eq. 4's H is Eq. 2's.
+      // SPEC Eq. 3-8 as printed. need_both: the paper's improved paths never graze a
+      // corner and keep >= 0.5 m (half a cell) from every obstacle (Table 1, Fig. 5a);
+      // a path of cell centres under need_both keeps exactly that (docs/search.md).
+      // Manhattan: Eq. 4's H is Eq. 2's. ImprovedOptions{}: Ob over all cells, in F.
       o.corner_rule = CornerRule::need_both;
       o.heuristic = Heuristic::manhattan;
       break;
@@ -140,8 +161,6 @@ SearchOptions default_options(PlannerKind kind) {
   }
   return o;
 }
-
-SearchOptions paper_options(PlannerKind kind) { return default_options(kind); }
 
 SearchOptions movingai_options() {
   SearchOptions o = default_options(PlannerKind::traditional);
@@ -181,6 +200,7 @@ void validate(const SearchOptions& opt) {
   need_finite_nonneg(im.w_base1, "improved.w_base1");
   need_finite_nonneg(im.w_base2, "improved.w_base2");
   need_finite_nonneg(im.delta_w, "improved.delta_w");
+  need_finite_nonneg(im.ob_scale, "improved.ob_scale");
   need_finite_nonneg(im.w1_min, "improved.w1_min");
   need_finite_nonneg(im.w1_max, "improved.w1_max");
   // NB: w2 >= 0 keeps every move cost positive under ObPlacement::cost.
@@ -222,16 +242,21 @@ MapFields MapFields::compute_for_search(const GridMap& map, const SearchOptions&
   MapFields f;
   f.padded_size = map.padded_size();
   if (needs_obstacle_fields(opt)) {
-    f.influence = ObstacleInfluence::compute(map, opt.improved.ob);
-    f.influence_options = opt.improved.ob;
-    f.density = ObstacleDensity::compute(map, opt.improved.density_radius_m);
-    const auto& e = f.density.values();
-    const auto& ob = f.influence.values();
+    const ImprovedOptions& im = opt.improved;
+    DensityOptions dopt;
+    dopt.radius_m = im.density_radius_m;
+    dopt.outside_is_obstacle = im.ob.outside_is_obstacle;
+    InfluenceAndDensity both = compute_influence_and_density(map, im.ob, dopt);
+    f.influence = std::move(both.influence);
+    f.density = std::move(both.density);
+    f.influence_options = im.ob;
+    f.ob_scale = im.ob_scale;
     f.improved_terms.assign(map.padded_size(), MapFields::ImprovedTerms{1.0, 0.0});
     for (int y = 0; y < map.height(); ++y)
       for (int x = 0; x < map.width(); ++x) {
-        const auto i = static_cast<std::size_t>(map.index({x, y}));
-        f.improved_terms[i] = {std::exp(-e[i] * e[i]), ob[i]};
+        const int i = map.index({x, y});
+        const double e = f.density.at_index(i);
+        f.improved_terms[static_cast<std::size_t>(i)] = {std::exp(-e * e), im.ob_scale * f.influence.at_index(i)};
       }
   }
   return f;
@@ -274,8 +299,17 @@ void check_fields(const GridMap& map, const MapFields* fields, const SearchOptio
   if (fields->density.radius_m() != opt.improved.density_radius_m)
     throw InvalidInput("MapFields density radius " + num(fields->density.radius_m()) +
                        " m differs from improved.density_radius_m = " + num(opt.improved.density_radius_m));
-  if (fields->influence_options.truncation_radius_m != opt.improved.ob.truncation_radius_m)
+  const ObstacleInfluenceOptions& a = fields->influence_options;
+  const ObstacleInfluenceOptions& b = opt.improved.ob;
+  const auto literal = [](double r) { return r == 0.0 || std::isinf(r); };
+  if (a.truncation_radius_m != b.truncation_radius_m &&
+      !(literal(a.truncation_radius_m) && literal(b.truncation_radius_m)))
     throw InvalidInput("MapFields Ob truncation radius differs from improved.ob.truncation_radius_m");
+  if (a.scaling != b.scaling || a.outside_is_obstacle != b.outside_is_obstacle)
+    throw InvalidInput("MapFields Ob were computed with another scaling or edge rule than improved.ob");
+  if (fields->ob_scale != opt.improved.ob_scale)
+    throw InvalidInput("MapFields were computed with improved.ob_scale = " + num(fields->ob_scale) + ", the options say " +
+                       num(opt.improved.ob_scale));
 }
 
 /// Calls f with the move policy of the options (4 variants).

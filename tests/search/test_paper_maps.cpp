@@ -58,8 +58,8 @@ TEST(PaperMaps, ImprovedIsAtLeastAsSafeAsTraditional) {
   for (const std::string& path : maps) {
     const LoadedMap lm = load_text_grid(path);
     ASSERT_TRUE(lm.start && lm.goal) << path << " has no S/G marks";
-    const PlanResult tr = plan_path(lm.grid, *lm.start, *lm.goal, default_options(PlannerKind::traditional));
-    const PlanResult im = plan_path(lm.grid, *lm.start, *lm.goal, default_options(PlannerKind::improved));
+    const PlanResult tr = plan_path(lm.grid, *lm.start, *lm.goal, paper_options(PlannerKind::traditional));
+    const PlanResult im = plan_path(lm.grid, *lm.start, *lm.goal, paper_options(PlannerKind::improved));
     ASSERT_TRUE(tr.found) << path;
     ASSERT_TRUE(im.found) << path;
     const Safety st = safety(lm.grid, tr), si = safety(lm.grid, im);
@@ -67,7 +67,7 @@ TEST(PaperMaps, ImprovedIsAtLeastAsSafeAsTraditional) {
     EXPECT_GE(si.min_clearance, 0.5 * lm.grid.resolution() - 1e-12) << path;  // half a cell (Table 1: 0.5 m)
     EXPECT_LE(si.touching_share, st.touching_share) << path;
     // The cost placement reading keeps the same guarantees.
-    SearchOptions oc = default_options(PlannerKind::improved);
+    SearchOptions oc = paper_options(PlannerKind::improved);
     oc.improved.ob_placement = ObPlacement::cost;
     const PlanResult ic = plan_path(lm.grid, *lm.start, *lm.goal, oc);
     ASSERT_TRUE(ic.found) << path;

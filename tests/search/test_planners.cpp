@@ -52,7 +52,7 @@ void expect_valid_path(const GridMap& m, const PlanResult& r, Cell s, Cell g, co
     const double l = test::move_length(a, b, m.resolution());
     len += l;
     if (o.planner == PlannerKind::improved && o.improved.ob_placement == ObPlacement::cost)
-      cost += l * (1.0 + independent_w2(*fields, o.improved, b, s, g) * fields->influence.at(b));
+      cost += l * (1.0 + independent_w2(*fields, o.improved, b, s, g) * o.improved.ob_scale * fields->influence.at(b));
     else
       cost += l;
   }
@@ -122,7 +122,8 @@ TEST(Planners, ImprovedCostPlacementIsOptimalForItsCost) {
     const MapFields f = MapFields::compute_for_search(m, o);
     const PlanResult r = Planner(m, o, &f).plan(s, g);
     const double ref = test::reference_dijkstra(m, s, g, o.connectivity, o.corner_rule, [&](Cell a, Cell b) {
-      return test::move_length(a, b, 1.0) * (1.0 + independent_w2(f, o.improved, b, s, g) * f.influence.at(b));
+      return test::move_length(a, b, 1.0) *
+             (1.0 + independent_w2(f, o.improved, b, s, g) * o.improved.ob_scale * f.influence.at(b));
     });
     ASSERT_EQ(r.found, std::isfinite(ref));
     if (r.found) EXPECT_NEAR(r.cost, ref, 1e-9 * ref) << map_i;
@@ -351,7 +352,9 @@ TEST(Planners, ImprovedMovesAwayFromObstacleMass) {
     for (int y = 0; y < 8; ++y) m.set_blocked({x, y});  // a block below the straight line
   const Cell s{0, 9}, g{39, 9};
   const PlanResult tr = plan_path(m, s, g, default_options(PlannerKind::traditional));
-  const PlanResult im = plan_path(m, s, g, default_options(PlannerKind::improved));
+  // NB: the literal Eq. 3 (paper_options): on 1 m cells the physical reading's 1.5 m
+  // disc does not reach the block from the straight line.
+  const PlanResult im = plan_path(m, s, g, paper_options(PlannerKind::improved));
   ASSERT_TRUE(tr.found && im.found);
   auto mean_y = [](const PlanResult& r) {
     double sy = 0;
@@ -359,7 +362,7 @@ TEST(Planners, ImprovedMovesAwayFromObstacleMass) {
     return sy / static_cast<double>(r.cells.size());
   };
   EXPECT_GT(mean_y(im), mean_y(tr));
-  SearchOptions oc = default_options(PlannerKind::improved);
+  SearchOptions oc = paper_options(PlannerKind::improved);
   oc.improved.ob_placement = ObPlacement::cost;
   const PlanResult ic = plan_path(m, s, g, oc);
   ASSERT_TRUE(ic.found);

@@ -23,7 +23,7 @@ void check_paper_map(const std::string& name) {
                                              << " (written by the data task; this test needs it)";
   const LoadedMap lm = load_text_grid(path);
   ASSERT_TRUE(lm.start && lm.goal) << path << " must mark a start S and a goal G";
-  const PlanResult plan = plan_path(lm.grid, *lm.start, *lm.goal, default_options(PlannerKind::improved));
+  const PlanResult plan = plan_path(lm.grid, *lm.start, *lm.goal, paper_options(PlannerKind::improved));
   ASSERT_TRUE(plan.found) << name << ": " << plan.message;
   const DistanceField field = DistanceField::compute(lm.grid);
   const SmoothOptions opt;

@@ -41,7 +41,7 @@ struct SweepPlanner {
   bool smooth = false;
 };
 
-/// "traditional", "improved", "dijkstra", "reference8" (default_options of that
+/// "traditional", "improved", "dijkstra", "reference8" (paper_options of that
 /// planner), or "bezier" (improved defaults + smoothing). Throws InvalidInput otherwise.
 SweepPlanner sweep_planner(std::string_view name);
 /// traditional, improved, bezier, dijkstra, reference8 (the order of every table).

@@ -61,9 +61,17 @@ struct ImprovedOptions {
   double w1_min = 0.5, w1_max = 2.0;  ///< bounds on w1 (the paper gives none)
   double w2_min = 0.0, w2_max = 2.0;  ///< bounds on w2 (the paper gives none)
   double density_radius_m = 2.0;      ///< r of Eq. 7 (the paper gives none)
-  ObstacleInfluenceOptions ob;        ///< exact (default) or truncated Ob
+  /// How Ob is computed (Eq. 3): the struct's defaults are the literal all-cells
+  /// sum; default_options(improved) sets the physical-units reading (area_fraction,
+  /// 1 m truncation, the edge counted). E (Eq. 7) counts the cells outside the map
+  /// as obstacles exactly when ob.outside_is_obstacle does.
+  ObstacleInfluenceOptions ob;
   ObPlacement ob_placement = ObPlacement::heuristic;
   ProgressReading progress = ProgressReading::remaining_ratio;
+  /// lambda: Ob enters as lambda * Ob. Placement cost: dimensionless, a move of
+  /// length l into n costs l (1 + w2 lambda Ob(n)); placement heuristic: metres
+  /// added to F per unit of Ob. 1 (the literal Eq. 4) by default.
+  double ob_scale = 1.0;
 };
 
 /// Options of `reference8`, our reading of Erke et al. (2020), "An improved
@@ -194,8 +202,11 @@ ProgressReading parse_progress_reading(std::string_view name);
 
 /// The defaults of each planner (docs/search.md):
 /// - traditional: 8-connected, corner rule allow, Manhattan, w = 1 (SPEC Eq. 1-2).
-/// - improved: 8-connected, corner rule need_both, Manhattan, Eq. 3-8 with the
-///   ImprovedOptions defaults (Ob in F, the literal Eq. 4).
+/// - improved: Eq. 3-8 in physical units (docs/search.md "The physical-units
+///   reading"): 8-connected, need_both, octile H; Ob = the area_fraction reading
+///   truncated at kPhysicalRadiusM with the map edge counted, placed in the cost
+///   with lambda = kPhysicalObScale; E with r = kPhysicalRadiusM, edge counted. Means the same on a
+///   0.03 m SLAM map as on the paper's 1 m grid. paper_options() has the literal form.
 /// - dijkstra: 8-connected, allow, zero heuristic.
 /// - reference8: 8-connected, allow, Manhattan, guideline weight 1.
 SearchOptions default_options(PlannerKind kind);
@@ -204,6 +215,13 @@ SearchOptions default_options(PlannerKind kind);
 /// whose literal Eq. 3-8 (Ob summed over every obstacle cell, per cell, in F) is
 /// kept here while default_options() gives the physical-units reading.
 SearchOptions paper_options(PlannerKind kind);
+
+/// lambda of the physical-units reading (ImprovedOptions::ob_scale): a metre driven
+/// where the weighted obstacle share of the surrounding disc is Ob costs
+/// 1 + w2 lambda Ob metres (docs/search.md says how it was chosen).
+inline constexpr double kPhysicalObScale = 6.0;
+/// Ob's truncation radius and E's r (m) in the physical-units reading.
+inline constexpr double kPhysicalRadiusM = 1.5;
 /// The MovingAI benchmark rule: traditional A*, octile, 8-connected, need_both.
 SearchOptions movingai_options();
 
@@ -229,12 +247,13 @@ struct MapFields {
   /// one 16-byte record per successor instead of two arrays (improved only).
   struct ImprovedTerms {
     double exp_neg_e2;  ///< exp(-E^2): the E factor of Eq. 6 (border entries 1)
-    double ob;          ///< Ob of Eq. 3 (= influence; border entries 0)
+    double ob;          ///< ob_scale * Ob of Eq. 3 (border entries 0)
   };
   /// ImprovedTerms per padded index.
   std::vector<ImprovedTerms> improved_terms;
   /// The options Ob was computed with, so a Planner can refuse mismatched fields.
   ObstacleInfluenceOptions influence_options;
+  double ob_scale = 1.0;  ///< ImprovedOptions::ob_scale folded into improved_terms
   std::size_t padded_size = 0;  ///< GridMap::padded_size() of the map they belong to
 
   /// Computes clearance always, and Ob, E and the improved terms with the options of
