@@ -334,8 +334,11 @@ DistanceField DistanceField::compute(const GridMap& map) {
   // The nearest point of obstacle square (a, b) to the centre of cell (x, y) is at
   // (max(|x-a| - 1/2, 0), max(|y-b| - 1/2, 0)) cells: in quarter cells^2,
   // 4 d^2 = (2|dx| - 1)_+^2 + (2|dy| - 1)_+^2, separable (docs/fields.md).
-  // 1. Columns: k = |y - nearest obstacle row| in the cell's column (cells), stored
-  //    in the output array itself (+inf: none). Two row-major sweeps.
+  // 1. Columns: k = |y - nearest obstacle row| in the cell's column (cells). The
+  //    downward sweep stores the distance to the nearest obstacle at or below in the
+  //    output array itself (+inf: none); the upward sweep takes the min with the
+  //    nearest at or above and, row by row, immediately runs step 2 on the finished
+  //    row (one pass over the array less).
   {
     std::vector<int> last(static_cast<std::size_t>(w), -1);
     for (int y = 0; y < h; ++y) {
@@ -347,27 +350,24 @@ DistanceField DistanceField::compute(const GridMap& map) {
         r[x] = l[x] < 0 ? kInf : static_cast<double>(y - l[x]);
       }
     }
-    std::vector<int> next(static_cast<std::size_t>(w), -1);
-    for (int y = h - 1; y >= 0; --y) {
-      const std::uint8_t* o = occ_row(y);
-      double* r = row_of(y);
-      int* nx = next.data();
-      for (int x = 0; x < w; ++x) {
-        nx[x] = o[x] ? y : nx[x];
-        if (nx[x] >= 0) r[x] = std::min(r[x], static_cast<double>(nx[x] - y));
-      }
-    }
   }
   // 2. Rows: g(x) = (2k - 1)_+^2; the row's squared clearance is the min of g(x)
   //    (the cell's own column) and the lower envelope of the W+1 parabolas
   //    (2x+1 - 2j)^2 + min(g(j-1), g(j)) of the cell edges j, in exact integers.
   EnvelopeScratch s(w);
+  std::vector<int> next(static_cast<std::size_t>(w), -1);
   const double half_res = 0.5 * map.resolution();
   bool any = false;
-  for (int y = 0; y < h; ++y) {
+  for (int y = h - 1; y >= 0; --y) {
+    const std::uint8_t* o = occ_row(y);
     double* r = row_of(y);
+    int* nx = next.data();
     std::int64_t* g = s.g.data();
-    for (int x = 0; x < w; ++x) g[x] = r[x] == kInf ? kNone : quarter_sq(static_cast<std::int64_t>(r[x]));
+    for (int x = 0; x < w; ++x) {
+      nx[x] = o[x] ? y : nx[x];
+      const double k = nx[x] >= 0 ? std::min(r[x], static_cast<double>(nx[x] - y)) : r[x];
+      g[x] = k == kInf ? kNone : quarter_sq(static_cast<std::int64_t>(k));
+    }
     envelope_row(w, s);
     const std::int64_t* d = s.d.data();
     for (int x = 0; x < w; ++x) {

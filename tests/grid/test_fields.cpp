@@ -767,3 +767,35 @@ TEST(Fields, UpdateRejectsBadInput) {
   EXPECT_THROW(ob.update(other, ok), InvalidInput);
   EXPECT_THROW(e.update(other, ok), InvalidInput);
 }
+
+TEST(Fields, ConcurrentEngineComputesAreSafe) {
+  // The compact-kernel engine caches FFTW plans process-wide: concurrent first uses
+  // of new sizes must plan safely and give the serial results.
+  Rng rng(2468);
+  std::vector<GridMap> maps;
+  for (int i = 0; i < 8; ++i) maps.push_back(random_map(rng, 40 + 7 * i, 60 - 3 * i, 0.05, 0.3));
+  ObstacleInfluenceOptions o;
+  o.truncation_radius_m = 0.4;
+  o.scaling = ObScaling::area_fraction;
+  o.outside_is_obstacle = true;
+  o.method = FieldMethod::fft;
+  const DensityOptions d{0.3, FieldMethod::fft, true};
+  std::vector<std::vector<double>> got_ob(maps.size());
+  std::vector<std::vector<std::uint32_t>> got_e(maps.size());
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int rep = 0; rep < 5; ++rep)
+        for (std::size_t i = static_cast<std::size_t>(t); i < maps.size(); i += 4) {
+          const InfluenceAndDensity f = compute_influence_and_density(maps[i], o, d);
+          got_ob[i] = f.influence.values();
+          got_e[i] = f.density.counts();
+        }
+    });
+  for (auto& th : threads) th.join();
+  for (std::size_t i = 0; i < maps.size(); ++i) {
+    const InfluenceAndDensity want = compute_influence_and_density(maps[i], o, d);
+    EXPECT_EQ(got_ob[i], want.influence.values()) << "map " << i;
+    EXPECT_EQ(got_e[i], want.density.counts()) << "map " << i;
+  }
+}
