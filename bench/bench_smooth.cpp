@@ -14,6 +14,9 @@
 //   and on its 2x upsampled copy (0.025 m), planned in the configuration space of
 //   R = 0.3 m (cells closer than R to an obstacle or the edge blocked; traditional
 //   A*, need_both, octile), smoothed with R = 0.3 m and the edge blocked.
+// - RosDepotTour: a ~100 m patrol on depot.yaml (0.05 m, ~2000 nodes): the grid
+//   paths between the free cells (>= 0.5 m clearance) nearest to the four map
+//   corners, in order and back to the first, concatenated.
 // Counters: nodes (input), pieces, curves, max_order, repair_rounds, status (0 = ok).
 //
 //   build-smooth/bench/bench_smooth --benchmark_min_time=1
@@ -124,14 +127,8 @@ SmoothOptions ros_options() {
   return o;
 }
 
-const Case& ros_depot(int factor) {
-  static std::map<int, Case> cache;
-  auto it = cache.find(factor);
-  if (it != cache.end()) return it->second;
-  Case k;
-  k.map = load_ros_map(std::string(CHARGENAV_SHARED_DATA) + "/ros/depot.yaml").grid;
-  if (factor > 1) k.map = upsample(k.map, factor);
-  k.field = DistanceField::compute(k.map);
+/// The configuration space of R = 0.3 m (and the map edge) of k.map.
+GridMap ros_cspace(const Case& k) {
   GridMap cs(k.map.width(), k.map.height(), k.map.resolution(), k.map.origin());
   const double r = 0.3, w = k.map.width() * k.map.resolution(), h = k.map.height() * k.map.resolution();
   for (int y = 0; y < k.map.height(); ++y)
@@ -140,10 +137,26 @@ const Case& ros_depot(int factor) {
       if (k.map.blocked({x, y}) || k.field.clearance({x, y}) < r || std::min({p.x, w - p.x, p.y, h - p.y}) < r)
         cs.set_blocked({x, y});
     }
+  return cs;
+}
+
+SearchOptions ros_search() {
   SearchOptions so = default_options(PlannerKind::traditional);
   so.corner_rule = CornerRule::need_both;
   so.heuristic = Heuristic::octile;
-  Planner planner(cs, so);
+  return so;
+}
+
+const Case& ros_depot(int factor) {
+  static std::map<int, Case> cache;
+  auto it = cache.find(factor);
+  if (it != cache.end()) return it->second;
+  Case k;
+  k.map = load_ros_map(std::string(CHARGENAV_SHARED_DATA) + "/ros/depot.yaml").grid;
+  if (factor > 1) k.map = upsample(k.map, factor);
+  k.field = DistanceField::compute(k.map);
+  const GridMap cs = ros_cspace(k);
+  Planner planner(cs, ros_search());
   Rng rng(7);
   for (int i = 0; i < 40; ++i) {
     const auto pr = pick_connected_pair(cs, rng, cs.width() / 2);
@@ -152,6 +165,36 @@ const Case& ros_depot(int factor) {
     if (pl.found && pl.path.size() > k.path.size()) k.path = pl.path;
   }
   return cache.emplace(factor, std::move(k)).first->second;
+}
+
+const Case& ros_depot_tour() {
+  static const Case c = [] {
+    Case k;
+    k.map = load_ros_map(std::string(CHARGENAV_SHARED_DATA) + "/ros/depot.yaml").grid;
+    k.field = DistanceField::compute(k.map);
+    const GridMap cs = ros_cspace(k);
+    Planner planner(cs, ros_search());
+    std::vector<Cell> wp;
+    for (Cell corner : {Cell{0, 0}, Cell{cs.width() - 1, 0}, Cell{cs.width() - 1, cs.height() - 1}, Cell{0, cs.height() - 1}}) {
+      Cell best{-1, -1};
+      long best_d = -1;
+      for (int y = 0; y < cs.height(); ++y)
+        for (int x = 0; x < cs.width(); ++x) {
+          if (cs.blocked({x, y}) || k.field.clearance({x, y}) < 0.5) continue;
+          const long d = static_cast<long>(x - corner.x) * (x - corner.x) + static_cast<long>(y - corner.y) * (y - corner.y);
+          if (best_d < 0 || d < best_d) best_d = d, best = {x, y};
+        }
+      wp.push_back(best);
+    }
+    wp.push_back(wp.front());
+    for (std::size_t i = 0; i + 1 < wp.size(); ++i) {
+      const PlanResult pl = planner.plan(wp[i], wp[i + 1]);
+      if (!pl.found) return Case{};
+      k.path.insert(k.path.end(), pl.path.begin() + (k.path.empty() ? 0 : 1), pl.path.end());
+    }
+    return k;
+  }();
+  return c;
 }
 
 void run(benchmark::State& state, const Case& c, const SmoothOptions& opt = {}) {
@@ -182,6 +225,7 @@ void BM_TraditionalRandom420(benchmark::State& s) { run(s, random_case(PlannerKi
 void BM_ImprovedMaze512(benchmark::State& s) { run(s, maze()); }
 void BM_RosDepot(benchmark::State& s) { run(s, ros_depot(1), ros_options()); }
 void BM_RosDepotUpsampled25mm(benchmark::State& s) { run(s, ros_depot(2), ros_options()); }
+void BM_RosDepotTour(benchmark::State& s) { run(s, ros_depot_tour(), ros_options()); }
 
 }  // namespace
 
@@ -192,5 +236,6 @@ BENCHMARK(BM_TraditionalRandom420)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ImprovedMaze512)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RosDepot)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RosDepotUpsampled25mm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RosDepotTour)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -88,7 +88,7 @@ class Smoother {
     mode_ = opt.collinear_nodes;
     if (mode_ == CollinearNodes::automatic) mode_ = fine_ ? CollinearNodes::simplify : CollinearNodes::keep;
     cap_ = (opt.max_order >= 2 && (fine_ || opt.cap_order_on_coarse_grids)) ? opt.max_order : 0;
-    cap_m_ = R_ + 10.0 * res_;
+    cap_m_ = R_ + 2.0 * res_;
   }
 
   SmoothResult run(std::span<const Vec2> grid_path);
@@ -143,7 +143,7 @@ class Smoother {
   Vec2 end_of(int b) const { return u_[static_cast<std::size_t>(b)] > 0.0 ? node(b) - dir(b - 1) * u_[static_cast<std::size_t>(b)] : node(b); }
 
   // --- checks ---
-  /// NB: every clearance is capped at cap_m_ = robot_radius_m + 10 cells: only
+  /// NB: every clearance is capped at cap_m_ = robot_radius_m + 2 cells: only
   /// comparisons with requirements <= robot_radius_m are ever made, and the cap
   /// bounds the work of each query in open space (ClearanceQuery looks no further).
   double seg_clear(Vec2 a, Vec2 b) const { return cq_.segment(a, b, cap_m_); }
@@ -932,23 +932,32 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
 
   // 5. Verify the merged path: clearance at every sample against its piece's
   //    requirement, the curvature of every piece, the tangent continuity.
+  // NB: a chord's clearance bounds its end points' from below, so a sample's own
+  //    point query is only needed when neither of its chords already meets its
+  //    piece's requirement (half the queries of the old point-and-chord check).
   res.min_clearance_m = kInf;
-  for (std::size_t i = 0; i < res.path.size(); ++i) {
+  const std::size_t ns = res.path.size();
+  std::vector<double> chord(ns, kInf);  // chord[i]: clearance of [path[i-1], path[i]]
+  for (std::size_t i = 1; i < ns; ++i) {
+    const double c = seg_clear(res.path[i - 1], res.path[i]);
+    chord[i] = c;
+    res.min_clearance_m = std::min(res.min_clearance_m, c);
+    const double need = std::min(pieces[static_cast<std::size_t>(owner[i])].pub.required_clearance_m,
+                                 pieces[static_cast<std::size_t>(owner[i - 1])].pub.required_clearance_m);
+    if (c < need - opt_.clearance_tol_m) {
+      std::ostringstream os;
+      os << "merged-path verification: the chord ending at sample " << i << " keeps " << c << " m < " << need << " m";
+      return fallback(os.str());
+    }
+  }
+  for (std::size_t i = 0; i < ns; ++i) {
     const SmoothPiece& q = pieces[static_cast<std::size_t>(owner[i])].pub;
-    if (pt_clear(res.path[i]) < q.required_clearance_m - opt_.clearance_tol_m) {
+    const double need = q.required_clearance_m - opt_.clearance_tol_m;
+    const bool covered = (i > 0 && chord[i] >= need) || (i + 1 < ns && chord[i + 1] >= need);
+    if (!covered && pt_clear(res.path[i]) < need) {
       std::ostringstream os;
       os << "merged-path verification: sample " << i << " violates the clearance of its " << to_string(q.kind) << " piece";
       return fallback(os.str());
-    }
-    if (i > 0) {
-      const double c = seg_clear(res.path[i - 1], res.path[i]);
-      res.min_clearance_m = std::min(res.min_clearance_m, c);
-      const double need = std::min(q.required_clearance_m, pieces[static_cast<std::size_t>(owner[i - 1])].pub.required_clearance_m);
-      if (c < need - opt_.clearance_tol_m) {
-        std::ostringstream os;
-        os << "merged-path verification: the chord ending at sample " << i << " keeps " << c << " m < " << need << " m";
-        return fallback(os.str());
-      }
     }
   }
   if (res.path.size() == 1) res.min_clearance_m = pt_clear(res.path[0]);

@@ -112,7 +112,12 @@ MapStats run_map(const GridMap& map, const std::string& name, int pairs, std::ui
   SmoothOptions opt;
   opt.robot_radius_m = kR;
   opt.outside = OutsideMap::blocked;
+  // Exploration knobs (docs/smoothing.md "Fine grids" reports their effect);
+  // the test runs with the defaults unless they are set.
   if (const char* e = std::getenv("SMOOTH_RMIN")) opt.min_turning_radius_m = std::atof(e);
+  if (const char* e = std::getenv("SMOOTH_TOL")) opt.simplify_tolerance_cells = std::atof(e);
+  if (const char* e = std::getenv("SMOOTH_ORDER")) opt.max_order = std::atoi(e);
+  if (const char* e = std::getenv("SMOOTH_LEG")) opt.simplify_max_leg_m = std::atof(e);
   const ClearanceQuery cq(map, field, OutsideMap::blocked);
   Rng rng(seed);
   const int min_cells = std::max(map.width(), map.height()) / 4;
