@@ -399,23 +399,40 @@ void DistanceField::update(const GridMap& map, std::span<const Cell> new_obstacl
   const std::int64_t q_lim = qd < static_cast<double>(q_max) ? static_cast<std::int64_t>(qd) : q_max;
   const auto ry = static_cast<int>(std::min<std::int64_t>(h - 1, (isqrt(q_lim) + 1) / 2));
   const auto rx_max = static_cast<int>(std::min<std::int64_t>(w - 1, (isqrt(q_lim) + 1) / 2));
-  // NB: (double)qx + (double)qy is the exact integer, so every value is the very
-  // double compute() produces.
-  std::vector<double> qx(static_cast<std::size_t>(rx_max) + 1);
-  for (int a = 0; a <= rx_max; ++a) qx[static_cast<std::size_t>(a)] = static_cast<double>(quarter_sq(a));
+  // NB: every value is sqrt((double)(qx + qy)) * half_res, the very double compute()
+  // produces. For a batch, distances are tabulated once on the quadrant (when it is
+  // small) so the per-cell loops are plain vectorisable mins; else one row at a time.
+  const auto tw = static_cast<std::size_t>(rx_max) + 1;
+  const bool tabulate = cells.size() > 1 && static_cast<double>(tw) * (ry + 1) <= static_cast<double>(1 << 20);
+  std::vector<double> tab;
+  if (tabulate) {
+    tab.assign(tw * static_cast<std::size_t>(ry + 1), kInf);
+    for (int dy = 0; dy <= ry; ++dy)
+      for (int a = 0; a <= rx_max; ++a)
+        tab[static_cast<std::size_t>(dy) * tw + static_cast<std::size_t>(a)] =
+            std::sqrt(static_cast<double>(quarter_sq(a) + quarter_sq(dy))) * half_res;
+  }
+  std::vector<double> row_tab(tabulate ? 0 : tw);
   double* val = values_.data();
-  const double* qxs = qx.data();
   for (Cell c : cells) {
     for (int y = std::max(0, c.y - ry); y <= std::min(h - 1, c.y + ry); ++y) {
-      const std::int64_t qy = quarter_sq(std::abs(y - c.y));
+      const int dy = std::abs(y - c.y);
+      const std::int64_t qy = quarter_sq(dy);
       if (qy > q_lim) continue;
       const auto hw = static_cast<int>(std::min<std::int64_t>(rx_max, (isqrt(q_lim - qy) + 1) / 2));
-      const auto qyd = static_cast<double>(qy);
+      const double* t = nullptr;
+      if (tabulate) {
+        t = tab.data() + static_cast<std::size_t>(dy) * tw;
+      } else {
+        for (int a = 0; a <= hw; ++a)
+          row_tab[static_cast<std::size_t>(a)] = std::sqrt(static_cast<double>(quarter_sq(a) + qy)) * half_res;
+        t = row_tab.data();
+      }
       double* centre = val + static_cast<std::size_t>((y + 1) * ms + 1 + c.x);
       const int right = std::min(hw, w - 1 - c.x);  // x = c.x .. c.x + right
-      for (int i = 0; i <= right; ++i) centre[i] = std::min(centre[i], std::sqrt(qxs[i] + qyd) * half_res);
+      for (int i = 0; i <= right; ++i) centre[i] = std::min(centre[i], t[i]);
       const int left = std::min(hw, c.x);  // x = c.x - 1 .. c.x - left
-      for (int i = 1; i <= left; ++i) centre[-i] = std::min(centre[-i], std::sqrt(qxs[i] + qyd) * half_res);
+      for (int i = 1; i <= left; ++i) centre[-i] = std::min(centre[-i], t[i]);
     }
   }
   has_obstacles_ = true;

@@ -745,6 +745,33 @@ TEST(Fields, LocalUpdatesEqualFullRecompute) {
   }
 }
 
+TEST(Fields, DistanceFieldUpdatesOneCellAtATime) {
+  Rng rng(1357);
+  for (int i = 0; i < 6; ++i) {
+    GridMap m = random_map(rng, 30 + 5 * i, 41 - 3 * i, 0.2, 0.05);
+    DistanceField exact = DistanceField::compute(m);
+    DistanceField capped = exact;
+    const double cap = 1.1;
+    for (int k = 0; k < 25; ++k) {
+      const Cell c{static_cast<int>(rng.uniform_int(0, m.width() - 1)), static_cast<int>(rng.uniform_int(0, m.height() - 1))};
+      if (m.blocked(c)) continue;
+      m.set_blocked(c);
+      const std::vector<Cell> one = {c};
+      exact.update(m, one, kInf);
+      capped.update(m, one, cap);
+      const DistanceField want = DistanceField::compute(m);
+      ASSERT_EQ(exact.values(), want.values()) << i << " " << k;
+      for (std::size_t j = 0; j < want.values().size(); ++j) {
+        if (want.values()[j] < cap) {
+          ASSERT_EQ(capped.values()[j], want.values()[j]);
+        } else {
+          ASSERT_GE(capped.values()[j], cap);
+        }
+      }
+    }
+  }
+}
+
 TEST(Fields, UpdateRejectsBadInput) {
   GridMap m(6, 5, 0.5);
   m.set_blocked({2, 2});
