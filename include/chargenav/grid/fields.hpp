@@ -34,10 +34,11 @@ enum class FieldMethod {
 /// obstacles has +infinity everywhere.
 ///
 /// NB: computed exactly with a separable squared EDT (Felzenszwalb & Huttenlocher
-/// 2012) on the doubled lattice of obstacle corners and edge midpoints, which holds the
-/// nearest square point of every cell centre. O(W*H) time, no memory beyond the
-/// result and O(W) scratch. The squared distances are exact integers (in half
-/// cells); the only rounding is the final sqrt and the scaling by res/2.
+/// 2012) on the cell lattice: with integer offsets (dx, dy) to an obstacle cell,
+/// 4 (d/res)^2 = (2|dx|-1)_+^2 + (2|dy|-1)_+^2, so each row is the min of the cell's
+/// own column term and the lower envelope of the W+1 cell-edge parabolas, in exact
+/// int64 arithmetic (no division). O(W*H) time, no memory beyond the result and O(W)
+/// scratch; the only rounding is the final sqrt and the scaling by res/2.
 class DistanceField {
  public:
   DistanceField() = default;
