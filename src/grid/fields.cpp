@@ -821,16 +821,24 @@ DensitySetup density_setup(const GridMap& map, const DensityOptions& opt) {
   return s;
 }
 
-/// Bound on the single-precision FFT error of a count (the 2-norm bound
-/// eps log2(P) ||mask|| ||kernel||): single precision only when far below 0.5.
+/// Estimate of the single-precision FFT error of a count: eps log2(P) ||a||_2 ||k||_2
+/// (the root-mean-square growth of FFT round-off; a = the transformed mask minus its
+/// mean, ||a||^2 = ones (1 - ones/P)). Single precision only when it is <= 0.125.
+/// NB: an estimate, not a proof: on the 1.7 M-cell warehouse it is 0.05 while the
+/// largest measured distance of a float result to its integer is 6e-4; the sinks
+/// also check that distance (<= 0.25, else the counts are redone in double).
 bool counts_fit_single(const GridMap& map, const DensitySetup& s, double ones) {
   const detail::EvenKernel k = disc_kernel(map, s.lim_sq);
   double kc = 0.0;
-  for (double v : k.table) kc += v;
-  kc *= 4.0;
+  for (std::size_t i = 0; i < k.table.size(); ++i) {
+    const std::size_t dx = i % static_cast<std::size_t>(k.ex + 1);
+    const std::size_t dy = i / static_cast<std::size_t>(k.ex + 1);
+    kc += (dx == 0 ? 1.0 : 2.0) * (dy == 0 ? 1.0 : 2.0) * k.table[i];
+  }
   const double p = detail::MaskSpectrum<float>::padded_cells(map, k.ex, k.ey);
-  const double bound = 6e-8 * std::log2(p) * std::sqrt(std::max(ones, 1.0) * kc);
-  return bound <= 0.125;
+  const double a2 = std::max(ones, 1.0) * std::max(1.0 - ones / p, 1e-3);
+  const double estimate = 6e-8 * std::log2(p) * std::sqrt(a2 * kc);
+  return estimate <= 0.125;
 }
 
 FieldMethod resolve_density_method(const GridMap& map, const DensitySetup& s, FieldMethod m) {
