@@ -174,17 +174,27 @@ GlobalPlan plan_global(const GridMap& known, const DistanceField& field, Vec2 st
     ladder.push_back(0.5 * r);
     ladder.push_back(0.0);
   }
-  const Vec2 ends[2]{start, goal};
+  // NB: the search plans on the configuration space of a disc of the inflation radius
+  // (SearchOptions::robot_radius_m: cell centres keep >= R from every known obstacle
+  // and the map edge, diagonals need both side cells), leaving a tight start or goal
+  // the way Nav2 does (EndpointPolicy::escape). Ob and E (improved) are computed once
+  // on the known map and shared by every radius of the ladder.
+  SearchOptions so = opt.search;
+  so.endpoints = opt.inflation.carve_endpoints ? EndpointPolicy::escape : EndpointPolicy::reject;
+  MapFields fields = MapFields::compute_for_search(known, so);
+  fields.clearance = field;
   PlanResult pr;
   for (const double radius : ladder) {
-    // 1. Inflate (keeping the endpoints reachable).
-    const GridMap inflated =
-        inflate_map(known, field, radius, opt.inflation.carve_endpoints ? std::span<const Vec2>(ends) : std::span<const Vec2>{},
-                    radius + known.resolution());
-    if (inflated.blocked(sc) || inflated.blocked(gc)) continue;
-    // 2. Search.
-    Planner planner(inflated, opt.search);
-    pr = planner.plan(sc, gc);
+    so.robot_radius_m = radius;
+    try {
+      Planner planner(known, so, &fields);
+      pr = planner.plan(sc, gc);
+    } catch (const InvalidInput& e) {
+      // reject policy: the start or goal keeps less than the radius; try a smaller one.
+      pr = PlanResult{};
+      pr.message = e.what();
+      continue;
+    }
     gp.stats.expanded += pr.stats.expanded;
     gp.stats.generated += pr.stats.generated;
     gp.stats.search_time_s += pr.stats.search_time_s;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "chargenav/core/error.hpp"
@@ -66,8 +67,10 @@ GridMap upsample_map(const GridMap& map, int k) {
   return out;
 }
 
-KnownMap::KnownMap(GridMap known, const GridMap& truth, int dwa_factor) : grid_(std::move(known)), factor_(dwa_factor) {
+KnownMap::KnownMap(GridMap known, const GridMap& truth, int dwa_factor, double exact_below_m)
+    : grid_(std::move(known)), exact_below_m_(exact_below_m), factor_(dwa_factor) {
   if (factor_ < 1 || factor_ > 1000) throw InvalidInput("known map: dwa_factor must be 1..1000");
+  if (!(exact_below_m_ > 0.0)) throw InvalidInput("known map: exact_below_m must be > 0");
   if (grid_.width() != truth.width() || grid_.height() != truth.height() ||
       grid_.resolution() != truth.resolution() || !(grid_.origin() == truth.origin()))
     throw InvalidInput("known map: size, resolution and origin must match the true map");
@@ -81,10 +84,20 @@ KnownMap::KnownMap(GridMap known, const GridMap& truth, int dwa_factor) : grid_(
   }
 }
 
+void KnownMap::refresh_(DistanceField& f, const GridMap& g, std::span<const Cell> cells) const {
+  if (cells.empty()) return;
+  // A local update touches about pi (cap / res)^2 cells per new cell; a recompute all.
+  const double per = std::numbers::pi * std::pow(std::min(exact_below_m_, 1e6) / g.resolution(), 2.0);
+  if (std::isfinite(exact_below_m_) && static_cast<double>(cells.size()) * per < static_cast<double>(g.cell_count()))
+    f.update(g, cells, exact_below_m_);
+  else
+    f = DistanceField::compute(g);
+}
+
 const DistanceField& KnownMap::field() const {
-  if (field_stale_) {
-    field_ = DistanceField::compute(grid_);
-    field_stale_ = false;
+  if (!stale_.empty()) {
+    refresh_(field_, grid_, stale_);
+    stale_.clear();
   }
   return field_;
 }
@@ -107,10 +120,14 @@ std::span<const Cell> KnownMap::sense(Vec2 from, double range) {
   pending_.resize(keep);
   if (!revealed_.empty()) {
     if (factor_ > 1) {
-      fine_field_ = DistanceField::compute(fine_);
-      field_stale_ = true;
+      fine_revealed_.clear();
+      for (const Cell& c : revealed_)
+        for (int j = 0; j < factor_; ++j)
+          for (int k = 0; k < factor_; ++k) fine_revealed_.push_back(Cell{c.x * factor_ + k, c.y * factor_ + j});
+      refresh_(fine_field_, fine_, fine_revealed_);
+      stale_.insert(stale_.end(), revealed_.begin(), revealed_.end());  // the planning field: lazily
     } else {
-      field_ = DistanceField::compute(grid_);
+      refresh_(field_, grid_, revealed_);
     }
     ++version_;
   }

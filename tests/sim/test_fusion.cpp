@@ -131,12 +131,13 @@ TEST(GlobalPlan, PathIsDrivableAndEndsExactly) {
       EXPECT_EQ(gp.path.back(), b);
       EXPECT_EQ(gp.key_points.back().point, b);
       EXPECT_EQ(gp.smoothed, p == Preset::improved && gp.smooth_status != SmoothStatus::fallback_input);
-      // Every raw vertex but the (carved) endpoints' neighbourhoods keeps the inflation
-      // radius actually used.
+      // Every raw vertex but the endpoints' escape zones (EndpointPolicy::escape: radius
+      // + 2 cells) keeps the inflation radius actually used.
       const ClearanceQuery q(map, f, OutsideMap::blocked);
+      const double zone = gp.inflation_m + 2 * 0.25 + 0.25 * std::sqrt(0.5) + 1e-9;  // + half a cell diagonal
       for (std::size_t i = 0; i < gp.raw.size(); ++i) {
         const Vec2 v = gp.raw[i];
-        if (distance(v, a) <= gp.inflation_m + 0.25 + 1e-9 || distance(v, b) <= gp.inflation_m + 0.25 + 1e-9) continue;
+        if (distance(v, a) <= zone || distance(v, b) <= zone) continue;
         EXPECT_GE(q.point(v) + 1e-9, gp.inflation_m) << "vertex " << i;
       }
     }

@@ -1,6 +1,8 @@
 // Scenario files: every shipped scenario loads; malformed files give a ParseError naming
 // the file, the line and the field.
 #include <gtest/gtest.h>
+
+#include <numbers>
 #include <unistd.h>
 
 #include <filesystem>
@@ -24,6 +26,7 @@ TEST(Scenario, EveryShippedScenarioLoads) {
     std::snprintf(b, sizeof b, "barn/barn_%03d.yaml", i);
     files.push_back(b);
   }
+  for (const char* m : {"depot", "smoothers_world", "tb3_sandbox", "map_circular"}) files.push_back(std::string("ros/") + m + ".yaml");
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
     Scenario sc;
@@ -105,6 +108,34 @@ TEST_F(BadScenario, ValidBaseLoads) {
   EXPECT_EQ(sc.name, "ok");
   EXPECT_EQ(sc.known.width(), 10);
   EXPECT_EQ(sc.robot.footprint.radius_m, 0.3);
+}
+
+TEST_F(BadScenario, GoalHeadingAndTheNewFields) {
+  // Without goal.theta_deg the heading is not a goal condition.
+  std::ofstream(dir_ / "ok.yaml") << base();
+  const Scenario a = load_scenario((dir_ / "ok.yaml").string());
+  EXPECT_FALSE(a.goal_heading);
+  EXPECT_NEAR(a.episode.goal_heading_tolerance_rad, 10.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(a.episode.dwa_map.resolution_m, 0.05);
+  EXPECT_TRUE(a.improved.approach.enabled);
+  // With it, it is; the tolerance, the DWA map and the approach options are read.
+  std::string t = base();
+  t.replace(t.find("goal: {x: 9.5, y: 4.5}"), 22, "goal: {x: 9.5, y: 4.5, theta_deg: 90}");
+  std::ofstream(dir_ / "h.yaml") << t + "goal_heading_tolerance_deg: 4\ndwa_map_native_below_m: 0.2\ndwa_map_max_cells: 1000\n"
+                                        "overrides:\n  common:\n    fusion: {approach: {distance_m: 0.5, settle_share: 0.25}}\n";
+  const Scenario b = load_scenario((dir_ / "h.yaml").string());
+  EXPECT_TRUE(b.goal_heading);
+  EXPECT_NEAR(b.goal.theta, std::numbers::pi / 2, 1e-15);
+  EXPECT_NEAR(b.episode.goal_heading_tolerance_rad, 4.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(b.episode.dwa_map.native_below_m, 0.2);
+  EXPECT_EQ(b.episode.dwa_map.max_cells, 1000u);
+  EXPECT_EQ(b.traditional.approach.distance_m, 0.5);
+  EXPECT_EQ(b.improved.approach.settle_share, 0.25);
+  expect_error(base() + "goal_heading_tolerance_deg: 0\n", 7, "field 'goal_heading_tolerance_deg': expected an angle in (0, 180] deg");
+  expect_error(base() + "overrides:\n  common:\n    fusion: {approach: {settle_share: 2}}\n", 9,
+               "field 'overrides.common.fusion.approach.settle_share': expected a share in (0, 1]");
+  expect_error(base() + "overrides:\n  common:\n    fusion: {approach: {distanc_m: 2}}\n", 9,
+               "field 'overrides.common.fusion.approach.distanc_m': unknown field");
 }
 
 TEST_F(BadScenario, UnknownFieldNamesTheFieldAndItsLine) {

@@ -60,12 +60,21 @@ TEST(Sensing, RevealsExactlyTheUnknownCellsWithinRange) {
       for (const auto& [x, y] : unknown) EXPECT_EQ(km.grid().blocked(Cell{x, y}), seen.count({x, y}) == 1);
       EXPECT_EQ(km.pending(), unknown.size() - seen.size());
     }
-    // The field is the field of the current known map, and the DWA copy agrees.
+    // The field is the field of the current known map below the exactness cap (locally
+    // updated fields may keep stale values above it, never below), and the DWA copy agrees.
+    const double cap = 5.0;
+    auto same_below_cap = [&](const std::vector<double>& got, const std::vector<double>& want) {
+      ASSERT_EQ(got.size(), want.size());
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        if (want[i] < cap) ASSERT_EQ(got[i], want[i]) << i;
+        else ASSERT_GE(got[i], cap) << i;
+      }
+    };
     const DistanceField ref = DistanceField::compute(km.grid());
-    EXPECT_EQ(km.field().values(), ref.values());
+    same_below_cap(km.field().values(), ref.values());
     EXPECT_TRUE(km.dwa_grid() == upsample_map(km.grid(), km.dwa_factor()));
     const DistanceField fine_ref = DistanceField::compute(km.dwa_grid());
-    EXPECT_EQ(km.dwa_field().values(), fine_ref.values());
+    same_below_cap(km.dwa_field().values(), fine_ref.values());
   }
 }
 

@@ -29,12 +29,12 @@ unknown_obstacles:
   - {name: pallet, box: [7.5, 8.6, 8.5, 9.6]}
 moving_obstacles:
   # A forklift (0.9 m box) shuttling along the west aisle y = 7.
-  - {name: forklift, shape: square, size: 0.45, motion: ping_pong, speed: [0.3, 0.6], phase: random,
+  - {name: forklift, shape: square, size: 0.45, motion: ping_pong, speed: [0.2, 0.4], phase: random,
      waypoints: [[4.0, 7.0], [11.5, 7.0]]}
   # Two people crossing the hall north-south and east-west.
-  - {name: walker1, shape: circle, size: 0.3, motion: ping_pong, speed: [0.4, 0.8], phase: random,
+  - {name: walker1, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
      waypoints: [[10.5, 1.5], [10.5, 13.5]]}
-  - {name: walker2, shape: circle, size: 0.3, motion: ping_pong, speed: [0.4, 0.8], phase: random,
+  - {name: walker2, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
      waypoints: [[9.0, 10.2], [20.0, 10.2]]}
 overrides:
   common:

@@ -29,12 +29,15 @@ seed: 1
 unknown_obstacles:
   - {name: crate, box: [9.5, 5.5, 10.5, 6.5]}
 moving_obstacles:
-  - {name: walker1, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.6], phase: random,
-     waypoints: [[10.5, 4.4], [10.5, 9.2]]}
-  - {name: walker2, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.6], phase: random,
-     waypoints: [[6.5, 9.4], [11.8, 9.4]]}
+  # NB: every line is crossed by the route near its middle, never near an end: an
+  # obstacle that turns round at its end straight into the robot defeats the DWA's
+  # constant-velocity prediction (docs/simulation.md, "Known limitations").
+  - {name: walker1, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
+     waypoints: [[9.6, 7.0], [14.5, 7.0]]}
+  - {name: walker2, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
+     waypoints: [[8.5, 9.4], [14.3, 9.4]]}
   - {name: cart, shape: square, size: 0.35, motion: ping_pong, speed: [0.2, 0.4], phase: random,
-     waypoints: [[7.0, 4.6], [12.0, 4.6]]}
+     waypoints: [[8.0, 5.9], [8.0, 7.1]]}
 overrides:
   common:
     # 7 x 5 x 7 velocity samples, as the parking scenario (docs/scenarios.md).

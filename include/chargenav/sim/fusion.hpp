@@ -55,9 +55,10 @@ struct KeyPoint {
 /// The key points of `path` (at least one, the last vertex, for a non-empty path).
 std::vector<KeyPoint> extract_key_points(std::span<const Vec2> path, const KeyPointOptions& opt);
 
-/// How the planning map is made drivable: every known-free cell whose centre is
-/// closer than the inflation radius to a known obstacle (or to the map edge) is
-/// blocked for the grid planner, so a cell-centre path keeps that clearance.
+/// How the global path keeps the robot's size: the grid planner searches the
+/// configuration space of a disc of the inflation radius (SearchOptions::robot_radius_m:
+/// every cell centre, and every segment, keeps that clearance from the known obstacles
+/// and the map edge).
 struct InflationOptions {
   /// Inflation radius (m); < 0 (default): the radius of the DWA's footprint discs
   /// (robot/footprint.hpp covering_circles: the disc radius for a circle, the slice
@@ -67,8 +68,9 @@ struct InflationOptions {
   /// When nothing is found with the full radius, try half of it, then no inflation
   /// (a narrow passage the DWA may still be able to drive, slowly).
   bool fallback = true;
-  /// Known-free cells within (radius + one cell) of the start and of the goal are
-  /// never inflated, so a robot that stands close to an obstacle can still leave.
+  /// A start or goal closer than the radius to an obstacle is planned out of
+  /// (EndpointPolicy::escape, like Nav2), so a robot that stands close to an obstacle
+  /// can still leave; false: such an endpoint fails that radius (EndpointPolicy::reject).
   bool carve_endpoints = true;
   void validate() const;
 };
@@ -141,8 +143,10 @@ struct GlobalPlan {
   double plan_time_s = 0.0;     ///< wall time of the whole call (inflation, fields, search, smoothing)
 };
 
-/// Plans from `start` to `goal` (world points) on the known map: inflation (with
-/// the fallback ladder), the configured grid planner, smoothing, key points.
+/// Plans from `start` to `goal` (world points) on the known map: the configured grid
+/// planner on the configuration space of the inflation radius (with the fallback
+/// ladder of smaller radii), smoothing, key points. `field` must be the known map's
+/// DistanceField (exact at least below the inflation radius).
 /// Returns found = false when no radius of the ladder gives a path (or when the
 /// start or goal lies in a known obstacle or off the map).
 GlobalPlan plan_global(const GridMap& known, const DistanceField& field, Vec2 start, Vec2 goal,

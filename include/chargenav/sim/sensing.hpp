@@ -74,7 +74,11 @@ class KnownMap {
  public:
   /// `known` and `truth` must have the same size, resolution and origin (InvalidInput).
   /// The cells blocked in `truth` and free in `known` are the pending unknown obstacles.
-  KnownMap(GridMap known, const GridMap& truth, int dwa_factor = 1);
+  /// `exact_below_m`: sensing updates the fields locally (DistanceField::update) when
+  /// that is cheaper than recomputing them; every value below this distance (m) is then
+  /// exact, values at or above it may be stale but stay >= it (the DWA caps its
+  /// clearance at 1.5 m, the planner reads radii below 1 m). +infinity: always exact.
+  KnownMap(GridMap known, const GridMap& truth, int dwa_factor = 1, double exact_below_m = 5.0);
 
   const GridMap& grid() const noexcept { return grid_; }
   /// The planning grid's field. NB: with dwa_factor > 1 it is recomputed lazily, on the
@@ -91,14 +95,23 @@ class KnownMap {
   std::uint64_t version() const noexcept { return version_; }
 
   /// Reveals every pending cell within range of `from`, marks it blocked and, when
-  /// anything was revealed, recomputes the field. Returns the newly revealed cells
+  /// anything was revealed, updates the fields (locally around the new cells, or by a
+  /// full recompute when that is cheaper). Returns the newly revealed cells
   /// (valid until the next call). O(pending cells) when nothing is revealed.
   std::span<const Cell> sense(Vec2 from, double range);
 
  private:
+  /// Brings `f` (the field of `g` before `cells` were blocked) up to date.
+  void refresh_(DistanceField& f, const GridMap& g, std::span<const Cell> cells) const;
+
+ public:
+
+ private:
   GridMap grid_;
   mutable DistanceField field_;
-  mutable bool field_stale_ = false;
+  mutable std::vector<Cell> stale_;  ///< revealed cells not yet in field_ (dwa_factor > 1)
+  double exact_below_m_ = 5.0;
+  std::vector<Cell> fine_revealed_;
   int factor_ = 1;
   GridMap fine_;
   DistanceField fine_field_;
