@@ -1027,6 +1027,8 @@ void validate_smooth_options(const SmoothOptions& o) {
     bad("simplify_tolerance_cells", "in [0, 2] (cells)", o.simplify_tolerance_cells);
   if (o.simplify_max_span < 2) bad("simplify_max_span", ">= 2", o.simplify_max_span);
   if (o.max_order != 0 && o.max_order < 2) bad("max_order", "0 (no cap) or >= 2", o.max_order);
+  if (!std::isfinite(o.simplify_max_leg_m) || o.simplify_max_leg_m < 0.0)
+    bad("simplify_max_leg_m", ">= 0 and finite (m)", o.simplify_max_leg_m);
 }
 
 std::string_view to_string(SmoothStatus s) {

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -229,3 +230,131 @@ TEST(FineGrids, RosTb3Sandbox) { check_ros_map("tb3_sandbox.yaml"); }
 TEST(FineGrids, RosMapCircular) { check_ros_map("map_circular.yaml"); }
 TEST(FineGrids, RosSmoothersWorld) { check_ros_map("smoothers_world.yaml"); }
 TEST(FineGrids, RosDepotUpsampledTo25mm) { check_ros_map("depot.yaml", 2); }
+
+namespace {
+
+/// Checks joins: consecutive pieces meet with equal points and tangents.
+void expect_g1(const SmoothResult& r) {
+  for (std::size_t i = 0; i + 1 < r.pieces.size(); ++i) {
+    const SmoothPiece &a = r.pieces[i], &b = r.pieces[i + 1];
+    EXPECT_LT(distance(piece_point(a, 1.0), piece_point(b, 0.0)), 1e-9) << "gap after piece " << i;
+    if (a.length_m > 1e-12 && b.length_m > 1e-12)
+      EXPECT_LT(distance(piece_tangent(a, 1.0), piece_tangent(b, 0.0)), 1e-7) << "G1 break after piece " << i;
+  }
+}
+
+/// An 8-connected grid path (cell centres) from cell (0, y0) along the line of slope `k`.
+std::vector<Vec2> grid_line(const GridMap& m, int y0, double k, int steps) {
+  std::vector<Vec2> p;
+  for (int x = 0; x <= steps; ++x) p.push_back(m.cell_center({x, y0 + static_cast<int>(std::lround(k * x))}));
+  return p;
+}
+
+}  // namespace
+
+// A slanted line on a 0.05 m grid is a staircase of short runs; the vertex polygon
+// drops it to about one node per metre, every kept node a grid-path node.
+TEST(FineGrids, JaggyLineBecomesAFewGridVertices) {
+  const GridMap map(420, 200, 0.05);
+  const DistanceField field = DistanceField::compute(map);
+  const std::vector<Vec2> p = grid_line(map, 10, 0.37, 400);  // 20 m, 401 nodes
+  int exact_vertices = 2;
+  for (std::size_t k = 1; k + 1 < p.size(); ++k) exact_vertices += turn_angle(p[k - 1], p[k], p[k + 1]) > 1e-9;
+  const SmoothResult r = smooth_segmented_bezier(map, field, p, {});
+  ASSERT_EQ(r.status, SmoothStatus::ok) << r.message;
+  EXPECT_TRUE(r.fine_grid && r.simplified);
+  EXPECT_GT(exact_vertices, 200);  // merging exact runs alone leaves most nodes
+  EXPECT_LE(r.polygon.size(), 40u);
+  for (std::size_t j = 0; j < r.polygon.size(); ++j)
+    if (r.polygon_input_node[j] >= 0) EXPECT_EQ(r.polygon[j], p[static_cast<std::size_t>(r.polygon_input_node[j])]);
+  // The output stays within the tolerance (one cell) plus the curve's sweep of the grid line.
+  for (const Vec2& q : r.path) {
+    double best = 1e9;
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      const Vec2 d = p[i] - p[i - 1];
+      const double t = std::clamp(dot(q - p[i - 1], d) / dot(d, d), 0.0, 1.0);
+      best = std::min(best, distance(q, p[i - 1] + d * t));
+    }
+    EXPECT_LT(best, 0.1) << q.x << " " << q.y;
+  }
+  EXPECT_LE(r.length_m, r.input_length_m);
+  expect_g1(r);
+}
+
+// The order cap: one segment of 45 deg turns (the dynamic-order worst case) on a
+// fine grid with every node kept is cut at leg midpoints into curves of order <= 12,
+// joined with equal points and tangents and no fillet.
+TEST(FineGrids, OrderCapSplitsAtLegMidpointsWithG1Joins) {
+  const GridMap map(200, 100, 0.05);
+  const DistanceField field = DistanceField::compute(map);
+  std::vector<Vec2> p{map.cell_center({2, 50})};
+  const int pattern[8] = {0, 0, 1, 1, 0, 0, 7, 7};  // E E NE NE E E SE SE
+  for (int i = 0; i < 160; ++i) {
+    const double a = pattern[i % 8] * std::numbers::pi / 4.0;
+    p.push_back(p.back() + Vec2{std::round(std::cos(a)), std::round(std::sin(a))} * 0.05);
+  }
+  SmoothOptions opt;
+  opt.collinear_nodes = CollinearNodes::keep;  // the paper's rule: every node a control point
+  opt.min_turning_radius_m = 0.05;             // tiny legs: a limit they can meet
+  const SmoothResult r = smooth_segmented_bezier(map, field, p, opt);
+  ASSERT_NE(r.status, SmoothStatus::fallback_input) << r.message;
+  EXPECT_FALSE(r.simplified);
+  EXPECT_LE(r.max_order, 12);
+  EXPECT_GE(r.curve_count, (160 + 10) / 11);
+  int splits = 0;
+  for (std::size_t j = 0; j < r.polygon.size(); ++j) {
+    if (r.polygon_input_node[j] >= 0) continue;
+    ++splits;
+    ASSERT_TRUE(j > 0 && j + 1 < r.polygon.size());
+    EXPECT_LT(distance(r.polygon[j], (r.polygon[j - 1] + r.polygon[j + 1]) * 0.5), 1e-12) << "not a leg midpoint";
+  }
+  EXPECT_GE(splits, r.curve_count - 1);
+  for (const SmoothPiece& q : r.pieces) EXPECT_NE(q.kind, PieceKind::fillet);
+  expect_g1(r);
+  // Without the cap (the paper's dynamic order): one curve of order 160.
+  SmoothOptions paper = opt;
+  paper.max_order = 0;
+  const SmoothResult u = smooth_segmented_bezier(map, field, p, paper);
+  EXPECT_EQ(u.max_order, 160);
+}
+
+// OutsideMap::blocked: the map edge is an obstacle for every check, so a path
+// 0.35 m from the bottom edge that turns there keeps >= 0.3 m from the edge.
+TEST(FineGrids, MapEdgeIsAnObstacleWhenBlocked) {
+  const GridMap map(120, 120, 0.05);
+  const DistanceField field = DistanceField::compute(map);
+  std::vector<Vec2> p;
+  for (int x = 20; x <= 80; ++x) p.push_back(map.cell_center({x, 6}));   // y = 0.325 m
+  for (int y = 7; y <= 60; ++y) p.push_back(map.cell_center({80, y}));  // turn north
+  SmoothOptions opt;
+  opt.outside = OutsideMap::blocked;
+  const SmoothResult r = smooth_segmented_bezier(map, field, p, opt);
+  ASSERT_NE(r.status, SmoothStatus::fallback_input) << r.message;
+  EXPECT_NEAR(r.input_min_clearance_m, 0.325, 1e-9);  // the edge, not an obstacle (there is none)
+  double edge = 1e9;
+  for (const Vec2& q : r.path) edge = std::min({edge, q.x, q.y, 6.0 - q.x, 6.0 - q.y});
+  EXPECT_GE(edge, 0.3 - 1e-9);
+  EXPECT_GE(polyline_brute_clearance(map, r.path, 0.5, 0.005), 0.3 - 1e-9);
+  expect_g1(r);
+}
+
+TEST(FineGrids, RejectsInvalidFineGridOptions) {
+  const GridMap map(20, 20, 0.05);
+  const DistanceField field = DistanceField::compute(map);
+  const std::vector<Vec2> p{{0.1, 0.1}, {0.6, 0.6}};
+  auto bad = [&](auto mutate, const char* field_name) {
+    SmoothOptions o;
+    mutate(o);
+    try {
+      smooth_segmented_bezier(map, field, p, o);
+      ADD_FAILURE() << field_name << " accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find(field_name), std::string::npos) << e.what();
+    }
+  };
+  bad([](SmoothOptions& o) { o.max_order = 1; }, "max_order");
+  bad([](SmoothOptions& o) { o.simplify_tolerance_cells = 3.0; }, "simplify_tolerance_cells");
+  bad([](SmoothOptions& o) { o.simplify_max_span = 1; }, "simplify_max_span");
+  bad([](SmoothOptions& o) { o.fine_grid_resolution_m = NAN; }, "fine_grid_resolution_m");
+  bad([](SmoothOptions& o) { o.simplify_max_leg_m = -1.0; }, "simplify_max_leg_m");
+}

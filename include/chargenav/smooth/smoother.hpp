@@ -57,7 +57,7 @@ enum class CollinearNodes {
   /// runs are merged to their turning nodes, then the staircase ("jaggies") of
   /// short cardinal and diagonal runs an 8-connected path makes along a slanted
   /// line is merged too: a vertex is dropped when it lies within
-  /// simplify_tolerance_cells * resolution of the chord joining its kept
+  /// simplify_tolerance_cells * resolution (default one cell) of the chord joining its kept
   /// neighbours AND that chord keeps min(robot_radius_m, clearance of the input
   /// legs it replaces) (exact ClearanceQuery::segment). Every kept node is a
   /// node of the grid path, so the paper's rule "the nodes are the control
@@ -95,10 +95,12 @@ struct SmoothOptions {
   /// paper's maps (1 m cells) and the random test maps are coarse, SLAM maps
   /// (0.03-0.1 m) are fine.
   double fine_grid_resolution_m = 0.5;
-  /// Near-collinear tolerance of `simplify`, in cells (default 0.5: half a cell,
-  /// the rounding error of a grid path approximating a straight line). 0 merges
-  /// exactly collinear runs only.
-  double simplify_tolerance_cells = 0.5;
+  /// Near-collinear tolerance of `simplify`, in cells. Default 1: the nodes of an
+  /// 8-connected digital straight line lie within a strip one cell wide (each is
+  /// within half a cell of the true line, so up to one cell from a chord between
+  /// two of them); half a cell merged only ~45 % of a slanted line's vertices in
+  /// the tests. The chord must still keep the radius. 0 merges exact runs only.
+  double simplify_tolerance_cells = 1.0;
   /// `simplify` looks at most this many vertices ahead for one chord (bounds
   /// its cost at O(N * span) for N nodes); default 64.
   int simplify_max_span = 64;
