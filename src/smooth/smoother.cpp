@@ -875,7 +875,28 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
         continue;
       }
       const int nn = static_cast<int>(p.ctrl_nodes.size()) - 1;
-      const int k = p.ctrl_nodes[static_cast<std::size_t>(dominant_index(nn, p.worst_u))];
+      int di = dominant_index(nn, p.worst_u);
+      if (mode_ == CollinearNodes::simplify) {
+        // Fine grids: the simplified polygon's legs are short, so among the
+        // dominant node and its two neighbours on each side, split where the
+        // fillet fits best (room / needed tangent length; a node without a turn
+        // needs no fillet at all); ties go to the dominant node.
+        double best = -1.0;
+        int pick = di;
+        for (int i = std::max(1, di - 2); i <= std::min(nn - 1, di + 2); ++i) {
+          const int k = p.ctrl_nodes[static_cast<std::size_t>(i)];
+          const double th = turn_at(k);
+          const double need = th <= kNoTurn ? 0.0 : fillet_r_ * std::tan(0.5 * th);
+          const double room = 0.5 * std::min(leg_len_[static_cast<std::size_t>(k) - 1], leg_len_[static_cast<std::size_t>(k)]);
+          const double score = need > 0.0 ? room / need : kInf;
+          if (score > best || (score == best && std::abs(i - di) < std::abs(pick - di))) {
+            best = score;
+            pick = i;
+          }
+        }
+        di = pick;
+      }
+      const int k = p.ctrl_nodes[static_cast<std::size_t>(di)];
       add_chunks(c.first, k, is_straight(nodes_, c.first, k, {opt_.right_angle_tol_deg, opt_.straight_tol_deg, opt_.straight_test}), next);
       add_chunks(k, c.last, is_straight(nodes_, k, c.last, {opt_.right_angle_tol_deg, opt_.straight_tol_deg, opt_.straight_test}), next);
     }
