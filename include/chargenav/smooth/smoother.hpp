@@ -23,6 +23,13 @@
 ///    input is returned with status fallback_input.
 /// 6. The merged path is sampled uniformly in arc length and verified again.
 ///
+/// Fine grids (resolution < fine_grid_resolution_m, e.g. 0.05 m SLAM maps), beyond
+/// the paper: the path is first reduced to its vertices (exact and near-collinear
+/// runs merged, every kept node a grid node), each Bezier's order is capped
+/// (max_order, 12) by splitting at control-leg midpoints (G1 by construction),
+/// failing curves get a clearance-aware adjustment before they are split, so the
+/// cost grows about linearly with the path (docs/smoothing.md, "Fine grids").
+///
 /// Safety contract (NB: checked, never assumed): every piece p records the
 /// stretch [input_s_begin, input_s_end] of the input polyline (arc length from
 /// the start) that it replaces; the stretches tile the input in order. Its
