@@ -8,8 +8,9 @@
 /// crossing aisles between free bays.
 ///
 /// NB: the scenario does not depend on --resolution: the trolley is placed on the
-/// route planned on the facility rasterised at the design lattice (0.2 m), and the
-/// moving obstacles are drawn from the seed and the layout only.
+/// robot's own first route (plan_global with the scenario's robot and options) on the
+/// facility rasterised at 0.2, 0.1 and 0.05 m, and the moving obstacles are drawn
+/// from the seed and the layout only.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -24,6 +25,8 @@
 #include "chargenav/grid/facility.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/search/planner.hpp"
+#include "chargenav/sim/fusion.hpp"
+#include "chargenav/sim/scenario.hpp"
 #include "cli_common.hpp"
 
 namespace chargenav::cli {
@@ -39,8 +42,6 @@ struct FacilityArgs {
   double trolley_at = 0.5;
   bool json = false;
 };
-
-constexpr double kRouteRadius = 0.35;  ///< disc the trolley's route is planned for (m)
 
 std::string f3(double v) {
   std::ostringstream s;
@@ -84,34 +85,56 @@ FacilityEntrance parse_entrance(const std::string& text) {
 
 /// The scenario's obstacles, from the layout and the seed only.
 struct Traffic {
+  bool has_trolley = false;
   AxisRect trolley;
   std::vector<std::string> moving;  ///< one YAML flow mapping each
   double route_length_m = 0.0;
 };
 
-Traffic make_traffic(const FacilityArgs& a, const Facility& fac) {
-  Traffic tr;
-  // 1. The route: plan on the facility at the design lattice (the same for every
-  //    output resolution), cells closer than kRouteRadius to an obstacle blocked.
-  FacilityOptions coarse = fac.options;
-  coarse.resolution_m = coarse.snap_m > 0.0 ? coarse.snap_m : coarse.resolution_m;
-  const Facility cf = generate_parking_facility(coarse);
-  const DistanceField df = DistanceField::compute(cf.grid);
-  GridMap inflated = cf.grid;
-  for (int y = 0; y < inflated.height(); ++y)
-    for (int x = 0; x < inflated.width(); ++x)
-      if (df.clearance({x, y}) < kRouteRadius) inflated.set_blocked({x, y});
-  SearchOptions so = default_options(PlannerKind::improved);
-  so.improved.ob.truncation_radius_m = 1.0;
-  so.improved.ob_placement = ObPlacement::cost;
-  const Cell s = inflated.world_to_cell(cf.start.position());
-  const Cell g = inflated.world_to_cell(cf.goal.position());
-  const PlanResult route = plan_path(inflated, s, g, so);
-  if (!route.found) {
-    throw InvalidInput("facility: no route from the start to the goal for a " + f3(kRouteRadius) +
-                       " m disc (" + route.message + "); change --seed or the layout options");
+/// The resolutions of the design lattice's refinements (snap, snap/2, snap/4) that
+/// divide the map's size; else only the facility's own resolution.
+std::vector<double> route_resolutions(const FacilityOptions& o) {
+  const auto divides = [](double len, double res) {
+    const double n = len / res;
+    return std::abs(n - std::round(n)) <= 1e-6 * std::max(1.0, n);
+  };
+  std::vector<double> r;
+  if (o.snap_m > 0.0) {
+    for (const double k : {1.0, 2.0, 4.0}) {
+      const double res = o.snap_m / k;
+      if (divides(o.width_m, res) && divides(o.height_m, res)) r.push_back(res);
+    }
   }
-  tr.route_length_m = route.length_m;
+  if (r.empty()) r.push_back(o.resolution_m);
+  return r;
+}
+
+Traffic make_traffic(const FacilityArgs& a, const Facility& fac, const RobotModel& robot, const FusionOptions& fopt) {
+  Traffic tr;
+  // 1. The route the simulated robot plans first (plan_global with the scenario's own
+  //    robot and options), on the facility rasterised at the lattice resolutions
+  //    0.2, 0.1 and 0.05 m; the first (coarsest) also gives the clearances.
+  const std::vector<double> resolutions = route_resolutions(fac.options);
+  std::vector<std::vector<Vec2>> routes;
+  Facility cf;
+  DistanceField df;
+  for (std::size_t k = 0; k < resolutions.size(); ++k) {
+    FacilityOptions o = fac.options;
+    o.resolution_m = resolutions[k];
+    Facility f = generate_parking_facility(o);
+    DistanceField d = DistanceField::compute(f.grid);
+    const GlobalPlan gp = plan_global(f.grid, d, f.start.position(), f.goal.position(), robot, fopt);
+    if (!gp.found) {
+      throw InvalidInput("facility: the robot finds no route from the start to the goal at " +
+                         f3(resolutions[k]) + " m (" + gp.message + "); change --seed or the layout options");
+    }
+    routes.push_back(gp.path);
+    if (k == 0) {
+      cf = std::move(f);
+      df = std::move(d);
+      tr.route_length_m = gp.length_m;
+    }
+  }
 
   // 2. Cars: one-way loops round the islands between main aisles k and k+1
   //    (right-hand traffic: eastbound on aisle k's south half, westbound on aisle k+1's
@@ -134,7 +157,7 @@ Traffic make_traffic(const FacilityArgs& a, const Facility& fac) {
   // 3. The trolley: on the route, in an aisle, >= 1.5 m from every static obstacle,
   //    >= 8 m from the start and the goal and clear of the car loops; the route point
   //    nearest to --trolley-at of its length that qualifies.
-  const std::vector<Vec2>& path = route.path;
+  const std::vector<Vec2>& path = routes.front();
   std::vector<double> arc(path.size(), 0.0);
   for (std::size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + distance(path[i - 1], path[i]);
   const double want = a.trolley_at * arc.back();
@@ -144,23 +167,34 @@ Traffic make_traffic(const FacilityArgs& a, const Facility& fac) {
     return std::abs(arc[i] - want) < std::abs(arc[j] - want);
   });
   const double tw = 0.8, th = 0.6;  // trolley footprint (m)
-  bool placed = false;
-  for (const std::size_t i : order) {
-    const Vec2 p = path[i];
-    if (distance(p, cf.start.position()) < 8.0 || distance(p, cf.goal.position()) < 8.0) continue;
-    if (df.clearance(cf.grid.world_to_cell(p)) < 1.5) continue;
+  const auto qualifies = [&](Vec2 p, bool on_every_route) {
+    if (distance(p, cf.start.position()) < 8.0 || distance(p, cf.goal.position()) < 8.0) return false;
+    if (df.clearance(cf.grid.world_to_cell(p)) < 1.5) return false;
     bool in_aisle = false;
     for (const FacilityAisle& al : fac.aisles) in_aisle = in_aisle || al.area.contains(p);
-    if (!in_aisle) continue;
-    bool clear = true;
-    for (const auto& l : loops) clear = clear && poly_dist(p, l, true) > 0.9 + 0.5 + 0.3;
-    if (!clear) continue;
-    const double lat = 0.2;
-    const double cx = std::round(p.x / lat) * lat, cy = std::round(p.y / lat) * lat;
-    tr.trolley = {cx - tw / 2.0, cy - th / 2.0, cx + tw / 2.0, cy + th / 2.0};
-    placed = true;
-    break;
+    if (!in_aisle) return false;
+    for (const auto& l : loops)
+      if (poly_dist(p, l, true) <= 0.9 + 0.5 + 0.3) return false;
+    if (on_every_route)
+      for (std::size_t k = 1; k < routes.size(); ++k)
+        if (poly_dist(p, routes[k], false) > 0.25) return false;
+    return true;
+  };
+  bool placed = false;
+  // NB: preferably on the routes of every resolution (so the trolley is in the way at
+  // each), else on the coarsest route only.
+  for (const bool every : {true, false}) {
+    for (const std::size_t i : order) {
+      if (placed) break;
+      const Vec2 p = path[i];
+      if (!qualifies(p, every)) continue;
+      const double lat = 0.2;
+      const double cx = std::round(p.x / lat) * lat, cy = std::round(p.y / lat) * lat;
+      tr.trolley = {cx - tw / 2.0, cy - th / 2.0, cx + tw / 2.0, cy + th / 2.0};
+      placed = true;
+    }
   }
+  tr.has_trolley = placed;
   if (!placed) {
     throw InvalidInput("facility: no place for the trolley on the route (aisle, >= 1.5 m clearance, >= 8 m "
                        "from start and goal); change --seed or --trolley-at");
@@ -250,10 +284,12 @@ std::string scenario_yaml(const Facility& fac, const Traffic& tr) {
     << "time_limit_s: " << f3(std::max(150.0, std::ceil(tr.route_length_m * 3.0 / 10.0) * 10.0)) << "\n"
     << "goal_tolerance_m: 0.2\n"
     << "on_collision: stop\n"
-    << "seed: " << o.seed << "\n"
-    << "unknown_obstacles:\n"
-    << "  - {name: trolley, box: [" << f3(t.x0) << ", " << f3(t.y0) << ", " << f3(t.x1) << ", " << f3(t.y1)
-    << "]}\n";
+    << "seed: " << o.seed << "\n";
+  if (tr.has_trolley) {
+    y << "unknown_obstacles:\n"
+      << "  - {name: trolley, box: [" << f3(t.x0) << ", " << f3(t.y0) << ", " << f3(t.x1) << ", " << f3(t.y1)
+      << "]}\n";
+  }
   if (!tr.moving.empty()) {
     y << "moving_obstacles:\n";
     for (const std::string& m : tr.moving) y << "  - " << m << "\n";
@@ -278,7 +314,6 @@ int run_facility(FacilityArgs& a) {
     throw InvalidInput("--trolley-at must be in [0, 1], got " + f3(a.trolley_at));
   }
   const Facility fac = generate_parking_facility(a.opt);  // validates the options
-  const Traffic tr = make_traffic(a, fac);
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec || !fs::is_directory(a.out)) {
@@ -287,6 +322,10 @@ int run_facility(FacilityArgs& a) {
   const fs::path dir(a.out);
   write_ros_map((dir / "facility.yaml").string(), fac.grid, fac.unknown);
   const std::string scen = (dir / "facility_scenario.yaml").string();
+  // The scenario without obstacles first, read back for the robot and the planner
+  // options the simulation will use; the trolley goes on the route they plan.
+  const Scenario bare = parse_scenario(scenario_yaml(fac, Traffic{}), scen, dir.string());
+  const Traffic tr = make_traffic(a, fac, bare.robot, bare.options(bare.preset));
   write_text_atomic(scen, scenario_yaml(fac, tr));  // a temporary file beside it, then rename
   const FacilityBay& gb = fac.bays[static_cast<std::size_t>(fac.goal_bay)];
   if (a.json) {

@@ -69,7 +69,7 @@ struct FacilityOptions {
   /// Rows of bays, even, >= 2: one single row along the bottom wall, (rows-2)/2
   /// back-to-back double rows, one single row along the top wall; rows/2 main aisles.
   int bay_rows = 6;
-  int bays_per_group = 3;        ///< bays between two pillar lines, >= 1
+  int bays_per_group = 3;        ///< bays between two pillar lines, >= 2 (the goal pair lies in one group)
   double pillar_size_m = 0.6;    ///< square pillars, > 0
   /// Gap between bay groups that holds the pillars (>= pillar_size_m); the bays keep
   /// their full width. The pillars stand in it at the aisle end of each row.

@@ -19,12 +19,12 @@ preset: improved
 sensor: {range_m: 5.0}
 control_period_s: 0.1
 dwa_map_resolution_m: 0.1
-time_limit_s: 300
+time_limit_s: 280
 goal_tolerance_m: 0.2
 on_collision: stop
 seed: 1
 unknown_obstacles:
-  - {name: trolley, box: [15.6, 30.1, 16.4, 30.7]}
+  - {name: trolley, box: [30, 30.1, 30.8, 30.7]}
 moving_obstacles:
   - {name: car1, shape: square, size: 0.9, motion: loop, speed: [0.7, 1.0], phase: 0.41, train: {count: 3, spacing_m: 1.4}, waypoints: [[3.05, 8.65], [96.9, 8.65], [96.9, 32.15], [3.05, 32.15]]}
   - {name: car2, shape: square, size: 0.9, motion: loop, speed: [0.7, 1.0], phase: 0.371, train: {count: 3, spacing_m: 1.4}, waypoints: [[3.05, 27.65], [96.9, 27.65], [96.9, 51.3], [3.05, 51.3]]}
