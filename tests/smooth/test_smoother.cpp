@@ -532,3 +532,62 @@ TEST(Smoother, ArbitraryPolylinesKeepTheContract) {
   std::cout << "[ smooth  ] arbitrary polylines: " << c.total << ", ok " << c.ok << ", curvature_limited_failed "
             << c.curvature_failed << ", fallback_input " << c.fallback << "\n";
 }
+
+// The fine-grid mode (vertex polygon, order cap, clearance push) under the same
+// independent checks: planned grid paths on seeded 0.05 m maps with blocky
+// obstacles, and arbitrary polylines over them. Every piece's requirement is
+// recomputed from the input polyline, so the chord-to-input stretch mapping is
+// checked too. NB: these grid paths are planned in the map itself, not in a
+// configuration space, so they run half a cell from walls; a corner of such a
+// path cannot be cut by any curve or output chord without coming closer than the
+// input, so about half of them end fallback_input (the contract, not a defect;
+// the ROS-map tests plan in the configuration space as the grid planner will).
+TEST(Smoother, FineGridPathsAndPolylinesKeepTheContract) {
+  Counts c;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    // 12 x 12 m at 0.05 m: a coarse random map upsampled 10x (obstacles 0.5 m squares).
+    const GridMap coarse = make_random_map({.width = 24, .height = 24, .obstacle_ratio = 0.12, .seed = seed});
+    GridMap map(240, 240, 0.05);
+    for (int y = 0; y < 240; ++y)
+      for (int x = 0; x < 240; ++x)
+        if (coarse.blocked({x / 10, y / 10})) map.set_blocked({x, y});
+    const auto field = DistanceField::compute(map);
+    Rng rng(seed * 31u + 7u);
+    std::vector<Vec2> input;
+    if (seed % 2 == 0) {
+      const auto pair = pick_connected_pair(map, rng, 80);
+      if (!pair) continue;
+      SearchOptions so = default_options(PlannerKind::traditional);
+      so.corner_rule = CornerRule::need_both;
+      so.heuristic = Heuristic::octile;
+      const PlanResult plan = plan_path(map, pair->first, pair->second, so);
+      if (!plan.found) continue;
+      input = plan.path;
+    } else {
+      input.push_back({rng.uniform(1, 11), rng.uniform(1, 11)});
+      double heading = rng.uniform(-3.14, 3.14);
+      const int n = 2 + static_cast<int>(rng.uniform_int(0, 40));
+      for (int i = 0; i < n; ++i) {
+        heading += rng.bernoulli(0.3) ? rng.uniform(-3.1, 3.1) : rng.uniform(-0.5, 0.5);
+        input.push_back(input.back() + Vec2{std::cos(heading), std::sin(heading)} * rng.uniform(0.02, 1.5));
+      }
+    }
+    SmoothOptions opt;  // grid paths: the defaults; polylines: fewer rounds (as above)
+    if (seed % 2 == 1) opt.max_repair_iterations = 16;
+    const SmoothResult r = smooth_segmented_bezier(map, field, input, opt);
+    EXPECT_TRUE(r.fine_grid);
+    if (r.status != SmoothStatus::fallback_input && r.status != SmoothStatus::trivial) {
+      EXPECT_TRUE(r.simplified);
+      EXPECT_LE(r.max_order, opt.max_order);
+    }
+    check_result(map, field, input, opt, r, seed % 8 == 0, "fine seed " + std::to_string(seed));
+    if (::testing::Test::HasFatalFailure()) return;
+    ++c.total;
+    c.ok += r.status == SmoothStatus::ok;
+    c.curvature_failed += r.status == SmoothStatus::curvature_limited_failed;
+    c.fallback += r.status == SmoothStatus::fallback_input;
+  }
+  std::cout << "[ smooth  ] fine-grid paths and polylines: " << c.total << ", ok " << c.ok
+            << ", curvature_limited_failed " << c.curvature_failed << ", fallback_input " << c.fallback << "\n";
+  EXPECT_GE(c.total, 30);
+}
