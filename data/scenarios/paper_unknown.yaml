@@ -35,3 +35,7 @@ unknown_obstacles:
 overrides:
   common:
     dwa: {safety_margin_m: 0.05}
+  improved:
+    # The paper's own improved A* (the literal Eq. 3-8), as Table 5 used it; without
+    # this line the preset plans with the physical-units reading (docs/search.md).
+    global: {reading: paper}

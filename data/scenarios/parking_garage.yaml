@@ -48,11 +48,9 @@ overrides:
     # 0.067 rad/s grid over the 0.1 s window, at an eighth of the cycle time.
     dwa: {samples: {vx: 7, vy: 5, wz: 7}}
   improved:
-    # On fine cells the literal Eq. 3 sums 25 (0.2 m) to 100 (0.1 m) obstacle cells per
-    # square metre, so Ob dwarfs G and H; truncated at 1 m and charged as a cost it keeps
-    # the path about a metre from cars and pillars (docs/scenarios.md, "Parking facility").
-    global:
-      improved: {ob_radius_m: 1.0, ob_placement: cost}
+    # NB: the improved planner's default is the physical-units reading of Eq. 3-8
+    # (docs/search.md): the literal Eq. 3 sums 25 (0.2 m) to 100 (0.1 m) obstacle cells
+    # per square metre, so Ob would dwarf G and H on these cells.
     # Control points at the grid path's turning nodes only: a fine grid path has
     # hundreds of collinear nodes, which as Bezier control points cost seconds.
     smoothing: {collinear_nodes: merge}

@@ -229,12 +229,22 @@ void checked(const Reader& rd, const YAML::Node& n, const std::string& field, F&
 // --- planner overrides -----------------------------------------------------
 
 void read_global(const Reader& rd, const YAML::Node& n, const std::string& p, SearchOptions& o) {
-  rd.keys(n, p, {"planner", "heuristic", "connectivity", "corner_rule", "heuristic_weight", "improved",
+  rd.keys(n, p, {"planner", "reading", "heuristic", "connectivity", "corner_rule", "heuristic_weight", "improved",
                  "guideline_weight"});
-  if (n["planner"]) {
-    const std::string s = rd.choice(n["planner"], join(p, "planner"), {"traditional", "improved", "dijkstra", "reference8"});
-    // NB: choosing a planner starts from its defaults; the other keys apply on top.
-    o = default_options(parse_planner_kind(s));
+  // NB: choosing a planner or a reading starts from that planner's defaults
+  // (default_options: physical units; paper_options: the paper's literal Eq. 3-8);
+  // the other keys apply on top. The robot radius and cut-offs are kept.
+  const bool paper = n["reading"] && rd.choice(n["reading"], join(p, "reading"), {"physical", "paper"}) == "paper";
+  if (n["planner"] || n["reading"]) {
+    const PlannerKind k = n["planner"] ? parse_planner_kind(rd.choice(n["planner"], join(p, "planner"),
+                                                                     {"traditional", "improved", "dijkstra", "reference8"}))
+                                       : o.planner;
+    const SearchOptions keep = o;
+    o = paper ? paper_options(k) : default_options(k);
+    o.robot_radius_m = keep.robot_radius_m;
+    o.endpoints = keep.endpoints;
+    o.max_expansions = keep.max_expansions;
+    o.timeout_s = keep.timeout_s;
   }
   if (n["heuristic"])
     o.heuristic = parse_heuristic(rd.choice(n["heuristic"], join(p, "heuristic"),
@@ -248,7 +258,7 @@ void read_global(const Reader& rd, const YAML::Node& n, const std::string& p, Se
   if (const YAML::Node im = n["improved"]) {
     const std::string q = join(p, "improved");
     rd.keys(im, q, {"w_base1", "w_base2", "delta_w", "w1_min", "w1_max", "w2_min", "w2_max", "density_radius_m",
-                    "ob_radius_m", "ob_placement", "progress"});
+                    "ob_radius_m", "ob_placement", "progress", "ob_scale", "ob_scaling", "ob_outside_is_obstacle"});
     ImprovedOptions& i = o.improved;
     if (im["w_base1"]) i.w_base1 = rd.number(im["w_base1"], join(q, "w_base1"));
     if (im["w_base2"]) i.w_base2 = rd.number(im["w_base2"], join(q, "w_base2"));
@@ -261,6 +271,13 @@ void read_global(const Reader& rd, const YAML::Node& n, const std::string& p, Se
     if (im["ob_radius_m"]) i.ob.truncation_radius_m = rd.non_negative(im["ob_radius_m"], join(q, "ob_radius_m"));
     if (im["ob_placement"])
       i.ob_placement = parse_ob_placement(rd.choice(im["ob_placement"], join(q, "ob_placement"), {"heuristic", "cost"}));
+    if (im["ob_scale"]) i.ob_scale = rd.non_negative(im["ob_scale"], join(q, "ob_scale"));
+    if (im["ob_scaling"])
+      i.ob.scaling = rd.choice(im["ob_scaling"], join(q, "ob_scaling"), {"per_cell", "area_fraction"}) == "per_cell"
+                         ? ObScaling::per_cell
+                         : ObScaling::area_fraction;
+    if (im["ob_outside_is_obstacle"])
+      i.ob.outside_is_obstacle = rd.boolean(im["ob_outside_is_obstacle"], join(q, "ob_outside_is_obstacle"));
     if (im["progress"])
       i.progress = parse_progress_reading(
           rd.choice(im["progress"], join(q, "progress"), {"remaining_ratio", "one_minus_remaining"}));
