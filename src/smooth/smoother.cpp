@@ -88,7 +88,7 @@ class Smoother {
     mode_ = opt.collinear_nodes;
     if (mode_ == CollinearNodes::automatic) mode_ = fine_ ? CollinearNodes::simplify : CollinearNodes::keep;
     cap_ = (opt.max_order >= 2 && (fine_ || opt.cap_order_on_coarse_grids)) ? opt.max_order : 0;
-    cap_m_ = R_ + 2.0 * res_;
+    cap_m_ = R_ + std::max(2.0 * res_, opt.sample_step_m);
   }
 
   SmoothResult run(std::span<const Vec2> grid_path);
@@ -143,9 +143,11 @@ class Smoother {
   Vec2 end_of(int b) const { return u_[static_cast<std::size_t>(b)] > 0.0 ? node(b) - dir(b - 1) * u_[static_cast<std::size_t>(b)] : node(b); }
 
   // --- checks ---
-  /// NB: every clearance is capped at cap_m_ = robot_radius_m + 2 cells: only
-  /// comparisons with requirements <= robot_radius_m are ever made, and the cap
-  /// bounds the work of each query in open space (ClearanceQuery looks no further).
+  /// NB: every clearance is capped at cap_m_ = robot_radius_m + max(2 cells,
+  /// sample_step_m): only comparisons with requirements <= robot_radius_m are ever
+  /// made, the continuous checks subtract at most sample_step_m / 2 + 0.25 mm of
+  /// sagitta (so a capped value still passes), and the cap bounds the work of each
+  /// query in open space (ClearanceQuery looks no further).
   double seg_clear(Vec2 a, Vec2 b) const { return cq_.segment(a, b, cap_m_); }
   double pt_clear(Vec2 a) const { return cq_.point(a, cap_m_); }
   /// Continuous clearance lower bound of a curve sampled at uniform arc length.
