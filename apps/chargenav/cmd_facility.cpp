@@ -24,7 +24,6 @@
 #include "chargenav/experiments/sweep_report.hpp"
 #include "chargenav/grid/facility.hpp"
 #include "chargenav/grid/fields.hpp"
-#include "chargenav/search/planner.hpp"
 #include "chargenav/sim/fusion.hpp"
 #include "chargenav/sim/scenario.hpp"
 #include "cli_common.hpp"
@@ -386,6 +385,8 @@ Action add_facility_command(CLI::App& app) {
   sub->add_option("--margin-m", o.margin_m, "Unknown band outside the walls (m)")->capture_default_str();
   sub->add_option("--wall-thickness-m", o.wall_thickness_m, "Outer wall thickness (m)")->capture_default_str();
   sub->add_option("--pillar-size-m", o.pillar_size_m, "Pillar side (m)")->capture_default_str();
+  sub->add_option("--pillar-gap-m", o.pillar_gap_m, "Gap between bay groups holding the pillars (m, >= pillar side)")
+      ->capture_default_str();
   sub->add_option("--entrance", a->entrances, "Entrance SIDE:AISLE (west|east, main aisle from 0 at the bottom); "
                                               "repeat for several (default west:0)");
   sub->add_option("--cars", a->cars, "Moving cars in the scenario")->check(CLI::Range(0, 8))->capture_default_str();
