@@ -7,5 +7,6 @@ foreach(src IN LISTS bench_srcs)
   target_link_libraries(${n} PRIVATE chargenav::chargenav benchmark::benchmark Boost::headers)
   target_compile_definitions(${n} PRIVATE
     CHARGENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CHARGENAV_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+    CHARGENAV_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    CHARGENAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
 endforeach()

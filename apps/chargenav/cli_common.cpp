@@ -187,6 +187,9 @@ void SmoothArgs::add(CLI::App& app, bool with_mode_flag) {
   auto* g = app.add_option_group("smoothing options", "Bezier smoother (docs/smoothing.md)");
   g->add_option("--min-turn-radius", opt.min_turning_radius_m, "Minimum turning radius (m); kappa_max = 1/radius")
       ->capture_default_str();
+  g->add_option("--fine-min-turn-radius", opt.fine_grid_min_turning_radius_m,
+                "Minimum turning radius (m) on fine grids (< 0.5 m cells); 0 = --min-turn-radius")
+      ->capture_default_str();
   g->add_option("--smooth-clearance", opt.robot_radius_m,
                 "Clearance (m) the smoothed path keeps wherever the grid path had it")
       ->capture_default_str();

@@ -80,11 +80,13 @@ class Smoother {
  public:
   Smoother(const GridMap& map, const DistanceField& field, const SmoothOptions& opt)
       : cq_(map, field, opt.outside), opt_(opt), map_(&map), field_(&field) {
-    kappa_max_ = 1.0 / opt.min_turning_radius_m;
-    fillet_r_ = opt.fillet_radius_m > 0.0 ? opt.fillet_radius_m : opt.min_turning_radius_m;
     R_ = opt.robot_radius_m;
     res_ = map.resolution();
     fine_ = res_ < opt.fine_grid_resolution_m;
+    const double turn = fine_ && opt.fine_grid_min_turning_radius_m > 0.0 ? opt.fine_grid_min_turning_radius_m
+                                                                          : opt.min_turning_radius_m;
+    kappa_max_ = 1.0 / turn;
+    fillet_r_ = opt.fillet_radius_m > 0.0 ? std::max(opt.fillet_radius_m, turn) : turn;
     mode_ = opt.collinear_nodes;
     if (mode_ == CollinearNodes::automatic) mode_ = fine_ ? CollinearNodes::simplify : CollinearNodes::keep;
     cap_ = (opt.max_order >= 2 && (fine_ || opt.cap_order_on_coarse_grids)) ? opt.max_order : 0;
@@ -1044,6 +1046,8 @@ void validate_smooth_options(const SmoothOptions& o) {
   if (o.max_repair_iterations < 0) bad("max_repair_iterations", ">= 0", o.max_repair_iterations);
   if (!std::isfinite(o.sample_step_m) || o.sample_step_m <= 0.0) bad("sample_step_m", "positive and finite (m)", o.sample_step_m);
   if (!std::isfinite(o.clearance_tol_m) || o.clearance_tol_m < 0.0) bad("clearance_tol_m", ">= 0 and finite (m)", o.clearance_tol_m);
+  if (!std::isfinite(o.fine_grid_min_turning_radius_m) || o.fine_grid_min_turning_radius_m < 0.0)
+    bad("fine_grid_min_turning_radius_m", "0 or a positive finite radius (m)", o.fine_grid_min_turning_radius_m);
   if (!std::isfinite(o.fine_grid_resolution_m) || o.fine_grid_resolution_m < 0.0)
     bad("fine_grid_resolution_m", ">= 0 and finite (m)", o.fine_grid_resolution_m);
   if (!std::isfinite(o.simplify_tolerance_cells) || o.simplify_tolerance_cells < 0.0 || o.simplify_tolerance_cells > 2.0)

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -67,8 +66,6 @@ TEST_P(RealMap, PlansForTheRobotAndStaysNearTheShortestPath) {
   const GridMap& m = lm.grid;
   SearchOptions imp = default_options(PlannerKind::improved);
   imp.robot_radius_m = kR;
-  if (const char* e = std::getenv("TUNE_OBSCALE")) imp.improved.ob_scale = std::atof(e);
-  if (const char* e = std::getenv("TUNE_OBR")) imp.improved.ob.truncation_radius_m = std::atof(e);
   const MapFields fields = MapFields::compute(m, imp);
   const std::vector<Pair> pairs = seeded_pairs(m, fields.clearance, 7);
   ASSERT_EQ(pairs.size(), 20u) << GetParam();

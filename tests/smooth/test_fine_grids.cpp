@@ -187,7 +187,12 @@ MapStats run_map(const GridMap& map, const std::string& name, int pairs, std::ui
     EXPECT_GE(got, need - 1e-9) << "brute-force clearance " << got << " < " << need;
     // 3. Curvature and G1 from the samples (metrics/): Menger curvature and chord turns.
     if (r.status == SmoothStatus::ok) {
-      const double kmax = 1.0 / opt.min_turning_radius_m;
+      // NB: fine grids use fine_grid_min_turning_radius_m (smoother.hpp).
+      const double turn = map.resolution() < opt.fine_grid_resolution_m && opt.fine_grid_min_turning_radius_m > 0.0
+                              ? opt.fine_grid_min_turning_radius_m
+                              : opt.min_turning_radius_m;
+      const double kmax = 1.0 / turn;
+      EXPECT_DOUBLE_EQ(r.kappa_max, kmax);
       EXPECT_LE(r.max_curvature, kmax + 1e-6);
       EXPECT_LE(max_curvature(r.path), kmax * 1.01 + 1e-6);
       EXPECT_LE(max_tangent_jump(r.path), kmax * r.sample_spacing_m * 1.01 + 1e-6);

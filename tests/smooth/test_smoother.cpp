@@ -113,7 +113,10 @@ void check_result(const GridMap& map, const DistanceField& field, const std::vec
     return;
   }
   if (r.status == SmoothStatus::trivial) return;
-  const double kmax = 1.0 / opt.min_turning_radius_m;
+  // NB: fine grids use fine_grid_min_turning_radius_m (smoother.hpp).
+  const bool fine = map.resolution() < opt.fine_grid_resolution_m && opt.fine_grid_min_turning_radius_m > 0.0;
+  const double kmax = 1.0 / (fine ? opt.fine_grid_min_turning_radius_m : opt.min_turning_radius_m);
+  EXPECT_DOUBLE_EQ(r.kappa_max, kmax);
   // 1. Spacing and the curvature limit.
   for (std::size_t i = 1; i < r.path.size(); ++i) ASSERT_LE(distance(r.path[i - 1], r.path[i]), opt.sample_step_m + 1e-9);
   const double h = r.sample_spacing_m;

@@ -138,6 +138,14 @@ struct SmoothOptions {
   /// leg), so every 4-connected staircase of the paper's maps can be blended
   /// without breaking the limit. Any positive value is allowed.
   double min_turning_radius_m = 0.5;
+  /// The minimum turning radius (m) on fine grids (resolution < fine_grid_resolution_m);
+  /// 0 = min_turning_radius_m. Default 0.25 m (kappa_max = 4 1/m): the 0.5 m above is
+  /// a property of 1 m cells; a path planned for a 0.3 m disc between Nav2's
+  /// TurtleBot3 pillars (0.9 m apart) has 3-7 cm of slack, where no 0.5 m fillet fits
+  /// (status ok on 2/20 of tb3_sandbox's seeded pairs) and a 0.25 m one does (19/20;
+  /// docs/smoothing.md). A Mecanum base follows such a curve by translating; for a
+  /// differential drive the DWA's speed limits keep the yaw rate feasible.
+  double fine_grid_min_turning_radius_m = 0.25;
   /// Radius (m) of the corner fillets; 0 = min_turning_radius_m. Must be 0 or
   /// >= min_turning_radius_m. A fillet that does not fit its legs is made as
   /// large as fits (it then may break the curvature limit: reported per piece).

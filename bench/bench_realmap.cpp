@@ -1,0 +1,141 @@
+// Planning and driving on a real-size facility map (docs/performance.md, "Real maps"):
+// the generated 100 x 60 m parking facility at 0.05 m (2.4 M cells,
+// data/scenarios/facility/res_0.05), the parking robot (0.6 x 0.5 m, planned for its
+// 0.39 m circumscribed disc), the scenario's start and goal (~100 m of path).
+//
+//   build/bench/bench_realmap
+//
+// - BM_PlanProcess: one `chargenav plan ... --smooth bezier --json` process, wall time
+//   (load + fields + search + Bezier + JSON), target <= 0.3 s.
+// - BM_LoadFieldsSearchSmooth: the same work in-process.
+// - BM_Fields: distance field + Ob + E (the improved planner's MapFields).
+// - BM_SearchSmooth: one query with the fields computed once, target <= 50 ms.
+// - BM_Episode: the facility scenario, improved preset; realtime_x target >= 50.
+// No number here is asserted anywhere.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+
+#include "chargenav/grid/map_io.hpp"
+#include "chargenav/search/planner.hpp"
+#include "chargenav/sim/episode.hpp"
+#include "chargenav/sim/scenario.hpp"
+#include "chargenav/smooth/smoother.hpp"
+
+namespace {
+
+using namespace chargenav;
+
+const std::string kDir = std::string(CHARGENAV_SOURCE_DIR) + "/data/scenarios/facility/res_0.05/";
+constexpr double kRadius = 0.39;  // hypot(0.6, 0.5) / 2, rounded down to the cm
+
+Scenario scenario() {
+  ScenarioLoadOptions o;
+  o.shared_data_dir = CHARGENAV_SHARED_DATA;
+  return load_scenario(kDir + "facility_scenario.yaml", o);
+}
+
+SearchOptions options() {
+  SearchOptions o = default_options(PlannerKind::improved);
+  o.robot_radius_m = kRadius;
+  return o;
+}
+
+SmoothOptions smooth_options() {
+  SmoothOptions s;
+  s.robot_radius_m = kRadius;
+  s.outside = OutsideMap::blocked;
+  return s;
+}
+
+void BM_PlanProcess(benchmark::State& state) {
+  const Scenario sc = scenario();
+  const std::string cmd = std::string("'") + CHARGENAV_BINARY_DIR + "/chargenav' plan '" + kDir +
+                          "facility.yaml' --start " + std::to_string(sc.start.x) + "," + std::to_string(sc.start.y) +
+                          " --goal " + std::to_string(sc.goal.x) + "," + std::to_string(sc.goal.y) +
+                          " --robot-radius " + std::to_string(kRadius) + " --smooth bezier --json > /dev/null";
+  for (auto _ : state) {
+    if (std::system(cmd.c_str()) != 0) {
+      state.SkipWithError(("failed: " + cmd).c_str());
+      break;
+    }
+  }
+}
+
+void BM_LoadFieldsSearchSmooth(benchmark::State& state) {
+  const Scenario sc = scenario();
+  double length = 0.0;
+  for (auto _ : state) {
+    const LoadedMap m = load_map(kDir + "facility.yaml");
+    const MapFields f = MapFields::compute(m.grid, options());
+    Planner p(m.grid, options(), &f);
+    const PlanResult r = p.plan_world(sc.start.position(), sc.goal.position());
+    const SmoothResult s = smooth_segmented_bezier(m.grid, f.clearance, r.path, smooth_options());
+    length = s.length_m;
+    benchmark::DoNotOptimize(s);
+  }
+  state.counters["length_m"] = length;
+}
+
+void BM_Fields(benchmark::State& state) {
+  const LoadedMap m = load_map(kDir + "facility.yaml");
+  for (auto _ : state) benchmark::DoNotOptimize(MapFields::compute(m.grid, options()));
+  state.counters["cells"] = static_cast<double>(m.grid.cell_count());
+}
+
+void BM_SearchSmooth(benchmark::State& state) {
+  const Scenario sc = scenario();
+  const LoadedMap m = load_map(kDir + "facility.yaml");
+  const MapFields f = MapFields::compute(m.grid, options());
+  Planner p(m.grid, options(), &f);
+  double length = 0.0, grid_len = 0.0, exp = 0.0, search = 0.0, smooth = 0.0;
+  int n = 0;
+  for (auto _ : state) {
+    const PlanResult r = p.plan_world(sc.start.position(), sc.goal.position());
+    const SmoothResult s = smooth_segmented_bezier(m.grid, f.clearance, r.path, smooth_options());
+    length = s.length_m;
+    grid_len = r.length_m;
+    exp = static_cast<double>(r.stats.expanded);
+    search += r.stats.search_time_s;
+    smooth += s.time_s;
+    ++n;
+    benchmark::DoNotOptimize(s);
+  }
+  state.counters["length_m"] = length;
+  state.counters["grid_length_m"] = grid_len;
+  state.counters["expanded"] = exp;
+  state.counters["search_ms"] = 1e3 * search / n;
+  state.counters["smooth_ms"] = 1e3 * smooth / n;
+}
+
+void BM_Episode(benchmark::State& state) {
+  const Scenario sc = scenario();
+  double sim = 0.0, wall = 0.0, plan = 0.0;
+  bool ok = true;
+  int n = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const EpisodeResult r = run_episode(sc, sc.options(Preset::improved), sc.seed);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sim += r.travel_time_s;
+    plan += r.initial_plan_time_s;
+    ok = ok && r.success;
+    ++n;
+  }
+  state.counters["sim_s"] = sim / n;
+  state.counters["realtime_x"] = sim / wall;
+  state.counters["initial_plan_ms"] = 1e3 * plan / n;
+  state.counters["success"] = ok ? 1.0 : 0.0;
+}
+
+BENCHMARK(BM_PlanProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+BENCHMARK(BM_LoadFieldsSearchSmooth)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+BENCHMARK(BM_Fields)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_SearchSmooth)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(BM_Episode)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();
