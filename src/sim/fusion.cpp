@@ -217,9 +217,9 @@ GlobalPlan plan_global(const GridMap& known, const DistanceField& field, Vec2 st
   // 4. Smoothing (the clearance the smoother preserves is the inflation radius).
   gp.path = gp.raw;
   if (opt.smoothing) {
-    SmoothOptions so = opt.smooth;
-    so.robot_radius_m = std::max(gp.inflation_m, 1e-3);
-    const SmoothResult sr = smooth_segmented_bezier(known, field, gp.raw, so);
+    SmoothOptions smo = opt.smooth;
+    smo.robot_radius_m = std::max(gp.inflation_m, 1e-3);
+    const SmoothResult sr = smooth_segmented_bezier(known, field, gp.raw, smo);
     gp.smooth_status = sr.status;
     gp.smooth_message = sr.message;
     if (sr.status != SmoothStatus::fallback_input && sr.path.size() >= 2) {

@@ -41,8 +41,8 @@ overrides:
     # 7 x 5 x 7 velocity samples, as the parking scenario (docs/scenarios.md).
     dwa: {samples: {vx: 7, vy: 5, wz: 7}}
   improved:
-    # On 0.05 m cells the literal Eq. 3 sums 400 obstacle cells per square metre:
-    # truncated at 1 m and charged as a cost, as on the parking facility.
-    global:
-      improved: {ob_radius_m: 1.0, ob_placement: cost}
+    # NB: the improved planner plans with its default, the physical-units reading of
+    # Eq. 3-8 (docs/search.md; the literal Eq. 3 would sum 400 obstacle cells per square
+    # metre here). Control points at the grid path's turning nodes only, as on the
+    # parking facility.
     smoothing: {collinear_nodes: merge}

@@ -2,12 +2,12 @@
 # a 15 x 15 m walled world at 0.05 m per cell with wall segments, a U-shaped room,
 # an ellipse and crosses, ROS map_server format): from the south-west corridor round
 # the long wall into the north-east bay, past a crate that is not in the map, with
-# three people walking in the open middle (docs/scenarios.md, "ROS maps").
+# two people walking in the open middle (docs/scenarios.md, "ROS maps").
 name: ros_smoothers_world
 description: >
   Nav2 smoothers_world (300 x 300 cells of 0.05 m). Mecanum robot 0.6 x 0.5 m from
   (3.5, 1.2) facing east to (13.9, 11.2) facing east in the bay behind the east wall
-  segments; an unknown 1 x 1 m crate in the middle; three moving obstacles.
+  segments; an unknown 1 x 1 m crate in the middle; two people crossing the route.
 map: ${CHARGENAV_SHARED_DATA}/ros/smoothers_world.yaml
 start: {x: 3.5, y: 1.2, theta_deg: 0}
 goal: {x: 13.9, y: 11.2, theta_deg: 0}
@@ -33,18 +33,16 @@ moving_obstacles:
   # obstacle that turns round at its end straight into the robot defeats the DWA's
   # constant-velocity prediction (docs/simulation.md, "Known limitations").
   - {name: walker1, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
-     waypoints: [[9.6, 7.0], [14.5, 7.0]]}
+     waypoints: [[7.0, 7.0], [13.5, 7.0]]}
   - {name: walker2, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
-     waypoints: [[8.5, 9.4], [14.3, 9.4]]}
-  - {name: cart, shape: square, size: 0.35, motion: ping_pong, speed: [0.2, 0.4], phase: random,
-     waypoints: [[8.0, 5.9], [8.0, 7.1]]}
+     waypoints: [[8.5, 9.4], [13.8, 9.4]]}
 overrides:
   common:
     # 7 x 5 x 7 velocity samples, as the parking scenario (docs/scenarios.md).
     dwa: {samples: {vx: 7, vy: 5, wz: 7}}
   improved:
-    # On 0.05 m cells the literal Eq. 3 sums 400 obstacle cells per square metre:
-    # truncated at 1 m and charged as a cost, as on the parking facility.
-    global:
-      improved: {ob_radius_m: 1.0, ob_placement: cost}
+    # NB: the improved planner plans with its default, the physical-units reading of
+    # Eq. 3-8 (docs/search.md; the literal Eq. 3 would sum 400 obstacle cells per square
+    # metre here). Control points at the grid path's turning nodes only, as on the
+    # parking facility.
     smoothing: {collinear_nodes: merge}

@@ -42,8 +42,8 @@ overrides:
     # 0.5 m wide robot on the ring round the posts, where it can pass the small robots.
     fusion: {inflation_radius_m: 0.4}
   improved:
-    # On 0.05 m cells the literal Eq. 3 sums 400 obstacle cells per square metre:
-    # truncated at 1 m and charged as a cost, as on the parking facility.
-    global:
-      improved: {ob_radius_m: 1.0, ob_placement: cost}
+    # NB: the improved planner plans with its default, the physical-units reading of
+    # Eq. 3-8 (docs/search.md; the literal Eq. 3 would sum 400 obstacle cells per square
+    # metre here). Control points at the grid path's turning nodes only, as on the
+    # parking facility.
     smoothing: {collinear_nodes: merge}
