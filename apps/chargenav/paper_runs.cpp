@@ -88,6 +88,8 @@ Figure paths_figure(const MapRuns& runs, const std::vector<std::string>& names, 
   }
   f.markers.push_back(start_marker(runs.map.grid.cell_center(runs.start)));
   f.markers.push_back(goal_marker(runs.map.grid.cell_center(runs.goal)));
+  // NB: the paper's 1-based cell axes for its small grids, metres for real maps.
+  if (runs.map.grid.width() > 64 || runs.map.grid.height() > 64) f.opt.axis_units = AxisUnits::metres;
   return f;
 }
 

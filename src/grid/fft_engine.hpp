@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "chargenav/core/memory.hpp"
 #include "chargenav/grid/grid_map.hpp"
 
 namespace chargenav::detail {
@@ -25,26 +26,6 @@ struct EvenKernel {
 
 /// Which 0/1 mask of the map is transformed.
 enum class MaskKind { obstacles, free_cells };
-
-/// Asks the kernel to back [p, p + bytes) with transparent huge pages (Linux
-/// madvise(MADV_HUGEPAGE) on the 2 MB-aligned interior; a no-op elsewhere). Call it
-/// before the first touch: on VMs where a 4 KB page fault costs ~10-20 us, first-
-/// touching a field of 1.7 M cells otherwise costs more than computing it.
-void advise_huge_pages(void* p, std::size_t bytes) noexcept;
-
-/// v = n zeros, newly allocated arrays advised to huge pages before the first touch.
-template <class T>
-void assign_zeros(std::vector<T>& v, std::size_t n) {
-  if (v.capacity() >= n) {
-    v.assign(n, T{});
-    return;
-  }
-  std::vector<T> fresh;
-  fresh.reserve(n);
-  advise_huge_pages(fresh.data(), n * sizeof(T));
-  fresh.resize(n);
-  v.swap(fresh);
-}
 
 /// Smallest n' >= n that is even and 2^a 3^b 5^c 7^d (FFTW's fast sizes).
 int fft_even_size(int n);

@@ -1,5 +1,7 @@
 #include "chargenav/grid/grid_map.hpp"
 
+#include "chargenav/core/memory.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -26,7 +28,7 @@ GridMap::GridMap(int width, int height, double resolution, Vec2 origin)
     throw InvalidInput("map of " + std::to_string(width) + "x" + std::to_string(height) +
                        " cells is larger than the supported 2^30 cells");
   }
-  occ_.assign(static_cast<std::size_t>(width + 2) * static_cast<std::size_t>(height + 2), 0);
+  detail::assign_zeros(occ_, static_cast<std::size_t>(width + 2) * static_cast<std::size_t>(height + 2));
   const int s = stride();
   for (int x = 0; x < s; ++x) {
     occ_[static_cast<std::size_t>(x)] = 1;

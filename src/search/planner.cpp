@@ -1,11 +1,15 @@
 #include "chargenav/search/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
 #include <sstream>
 #include <string>
 #include <utility>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/memory.hpp"
 #include "chargenav/search/config_space.hpp"
 #include "chargenav/search/engine.hpp"
 
@@ -251,18 +255,53 @@ MapFields MapFields::compute_for_search(const GridMap& map, const SearchOptions&
     f.density = std::move(both.density);
     f.influence_options = im.ob;
     f.ob_scale = im.ob_scale;
-    f.improved_terms.assign(map.padded_size(), MapFields::ImprovedTerms{1.0, 0.0});
+    detail::assign_filled(f.improved_terms, map.padded_size(), MapFields::ImprovedTerms{1.0, 0.0});
+    // NB: E = count * scale with an integer count (grid/fields.hpp), so exp(-E^2) is
+    // a table over the counts that occur: no exp() per cell.
+    std::uint32_t max_count = 0;
+    for (int y = 0; y < map.height(); ++y)
+      for (int x = 0; x < map.width(); ++x) max_count = std::max(max_count, f.density.count_at_index(map.index({x, y})));
+    std::vector<double> exp_table(static_cast<std::size_t>(max_count) + 1);
+    for (std::uint32_t k = 0; k <= max_count; ++k) {
+      const double e = static_cast<double>(k) * f.density.scale();
+      exp_table[k] = std::exp(-e * e);
+    }
     for (int y = 0; y < map.height(); ++y)
       for (int x = 0; x < map.width(); ++x) {
         const int i = map.index({x, y});
-        const double e = f.density.at_index(i);
-        f.improved_terms[static_cast<std::size_t>(i)] = {std::exp(-e * e), im.ob_scale * f.influence.at_index(i)};
+        f.improved_terms[static_cast<std::size_t>(i)] = {exp_table[f.density.count_at_index(i)],
+                                                         im.ob_scale * f.influence.at_index(i)};
       }
   }
   return f;
 }
 
 MapFields MapFields::compute(const GridMap& map, const SearchOptions& opt) {
+  // NB: on large maps the distance field is computed on a second thread while Ob and
+  // E are (both read the map only); below 2^20 cells a thread costs more than it saves.
+  if (needs_obstacle_fields(opt) && map.cell_count() >= (std::size_t{1} << 20)) {
+    validate(opt);
+    DistanceField clearance;
+    std::exception_ptr error;
+    std::thread t([&] {
+      try {
+        clearance = DistanceField::compute(map);
+      } catch (...) {
+        error = std::current_exception();
+      }
+    });
+    MapFields f;
+    try {
+      f = compute_for_search(map, opt);
+    } catch (...) {
+      t.join();
+      throw;
+    }
+    t.join();
+    if (error) std::rethrow_exception(error);
+    f.clearance = std::move(clearance);
+    return f;
+  }
   MapFields f = compute_for_search(map, opt);
   f.clearance = DistanceField::compute(map);
   return f;
@@ -437,7 +476,8 @@ PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell st
           const detail::ImprovedWeights w = make_weights(map, *fields, opt.improved, start, goal);
           if (opt.improved.ob_placement == ObPlacement::cost) {
             detail::ObstacleCost cost{w};
-            return detail::run_search<Moves>(grid, start, goal, ws, heur, cost, detail::ImprovedCostEval{w}, limits);
+            return detail::run_search<Moves>(grid, start, goal, ws, heur, cost, detail::ImprovedCostEval{w, &cost},
+                                             limits);
           }
           detail::ImprovedEval eval{w};
           return detail::run_search<Moves>(grid, start, goal, ws, heur, detail::LengthCost{}, eval, limits);

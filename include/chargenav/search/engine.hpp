@@ -38,6 +38,7 @@
 #include <numbers>
 #include <vector>
 
+#include "chargenav/core/memory.hpp"
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/search/planner.hpp"
 
@@ -283,7 +284,9 @@ class SearchWorkspace {
   /// Prepares a query on a map with `padded_size` cells.
   void begin(std::size_t padded_size) {
     if (nodes_.size() < padded_size) {
-      nodes_.assign(padded_size, detail::NodeRecord{0.0, -1, 0u});
+      // NB: huge pages, populated at once: first-touching 16 B x 2.4 M cells page by
+      // page costs ~150 ms on VMs (core/memory.hpp), more than a long query.
+      detail::assign_filled(nodes_, padded_size, detail::NodeRecord{0.0, -1, 0u});
       gen_ = 0;
     }
     if (gen_ >= std::numeric_limits<std::uint32_t>::max() - 4u) {
@@ -475,9 +478,14 @@ struct LengthCost {
 struct ObstacleCost {
   static constexpr bool kLengthOnly = false;
   ImprovedWeights w;
+  /// s(E, P) of the last successor costed: ImprovedCostEval reads it instead of
+  /// computing it again (one sqrt and one division per successor saved).
+  /// NB: the loop evaluates F right after costing the same successor.
+  mutable double last_s = 0.0;
   void prefetch(int u, int stride) const noexcept { w.prefetch(u, stride); }
   [[gnu::always_inline]] double operator()(int v, int x, int y, double length) const noexcept {
-    return length * (1.0 + w.w2(w.s(v, x, y)) * w.ob(v));
+    last_s = w.s(v, x, y);
+    return length * (1.0 + w.w2(last_s) * w.ob(v));
   }
 };
 
@@ -502,12 +510,16 @@ struct ImprovedEval {
   }
 };
 
-/// SPEC Eq. 4 with Ob along G (ObstacleCost): F = G + w1 H.
+/// SPEC Eq. 4 with Ob along G (ObstacleCost): F = G + w1 H. `cost` (optional) is
+/// the ObstacleCost of the same search: its s of the successor just costed is reused.
 struct ImprovedCostEval {
   ImprovedWeights w;
+  const ObstacleCost* cost = nullptr;
   void prefetch(int, int) const noexcept {}  // ObstacleCost prefetches
   [[gnu::always_inline]] double operator()(double g, double h, int v, int x, int y) const noexcept {
-    return g + w.w1(w.s(v, x, y)) * h;
+    // NB: the start is evaluated before any successor is costed.
+    const double s = cost != nullptr && g > 0.0 ? cost->last_s : w.s(v, x, y);
+    return g + w.w1(s) * h;
   }
 };
 
