@@ -93,7 +93,8 @@ TEST_P(RosScenario, ImprovedReachesTheGoalPoseWithoutContactOn20Seeds) {
   RecordProperty("traditional_goal", tt.goal);
 }
 
-INSTANTIATE_TEST_SUITE_P(Maps, RosScenario, ::testing::Values("depot", "smoothers_world"));
+// NB: tb3_sandbox is not solved yet (docs/simulation.md, "Known limitations").
+INSTANTIATE_TEST_SUITE_P(Maps, RosScenario, ::testing::Values("depot", "smoothers_world", "map_circular"));
 
 }  // namespace
 }  // namespace chargenav

@@ -7,7 +7,8 @@ name: ros_map_circular
 description: >
   Nav2 map_circular (384 x 384 cells of 0.05 m; the arena is the free hexagon around
   the origin). Mecanum robot 0.6 x 0.5 m from (0.58, -1.9) facing east to (-2.0, 0.03)
-  facing west; an unknown 0.3 m box in the south-west ring; three 0.1 m robots.
+  facing west; an unknown 0.3 m box in the south-west ring; three 0.1 m robots in
+  the aisles between the posts.
 map: ${CHARGENAV_SHARED_DATA}/ros/map_circular.yaml
 start: {x: 0.58, y: -1.9, theta_deg: 0}
 goal: {x: -2.0, y: 0.03, theta_deg: 180}
@@ -29,18 +30,22 @@ seed: 1
 unknown_obstacles:
   - {name: box, box: [-1.3, -1.95, -1.0, -1.65]}
 moving_obstacles:
+  # Three small robots shuttling in the aisles between the posts (they turn round
+  # inside the post block, not where the route crosses the aisles).
   - {name: robot_a, shape: circle, size: 0.1, motion: ping_pong, speed: [0.1, 0.25], phase: random,
-     waypoints: [[0.55, -1.6], [0.55, 1.6]]}
+     waypoints: [[0.55, -0.45], [0.55, 0.45]]}
   - {name: robot_b, shape: circle, size: 0.1, motion: ping_pong, speed: [0.1, 0.25], phase: random,
-     waypoints: [[-1.6, 0.55], [1.6, 0.55]]}
+     waypoints: [[-0.45, 0.55], [0.45, 0.55]]}
   - {name: robot_c, shape: circle, size: 0.1, motion: ping_pong, speed: [0.1, 0.2], phase: random,
-     waypoints: [[-0.55, -1.6], [-0.55, 1.6]]}
+     waypoints: [[-0.55, -0.45], [-0.55, 0.45]]}
 overrides:
   common:
     # 7 x 5 x 7 velocity samples, as the parking scenario (docs/scenarios.md).
-    dwa: {samples: {vx: 7, vy: 5, wz: 7}}
-    # The aisles between the posts are 0.75 m wide: a 0.4 m inflation keeps the
-    # 0.5 m wide robot on the ring round the posts, where it can pass the small robots.
+    # In the tight arena the sum-normalised clearance term makes standing still win
+    # (docs/simulation.md, "Known limitations"): half its weight, twice the guidance's.
+    dwa: {samples: {vx: 7, vy: 5, wz: 7}, weights: {beta: 0.1, delta: 0.4}}
+    # The aisles between the posts are 0.75 m wide: plan with 0.4 m where it fits; the
+    # fallback ladder's 0.2 m leads through the wider diagonal gaps between the posts.
     fusion: {inflation_radius_m: 0.4}
   improved:
     # NB: the improved planner plans with its default, the physical-units reading of
