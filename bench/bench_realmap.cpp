@@ -8,7 +8,8 @@
 // - BM_PlanProcess: one `chargenav plan ... --smooth bezier --json` process, wall time
 //   (load + fields + search + Bezier + JSON), target <= 0.3 s.
 // - BM_LoadFieldsSearchSmooth: the same work in-process.
-// - BM_Fields: distance field + Ob + E (the improved planner's MapFields).
+// - BM_Fields: distance field + Ob + E (the improved planner's MapFields), wall time
+//   (the distance field runs on a second thread); BM_FieldsOneCore: the same on one core.
 // - BM_SearchSmooth: one query with the fields computed once, target <= 50 ms.
 // - BM_Episode: the facility scenario, improved preset; realtime_x target >= 50.
 // No number here is asserted anywhere.
@@ -79,10 +80,23 @@ void BM_LoadFieldsSearchSmooth(benchmark::State& state) {
   state.counters["length_m"] = length;
 }
 
+/// MapFields::compute as `plan` calls it: the distance field on a second thread.
 void BM_Fields(benchmark::State& state) {
   const LoadedMap m = load_map(kDir + "facility.yaml");
   for (auto _ : state) benchmark::DoNotOptimize(MapFields::compute(m.grid, options()));
   state.counters["cells"] = static_cast<double>(m.grid.cell_count());
+}
+
+/// The same work on one core: Ob, E and the improved terms, then the distance field.
+void BM_FieldsOneCore(benchmark::State& state) {
+  const LoadedMap m = load_map(kDir + "facility.yaml");
+  for (auto _ : state) {
+    MapFields f = MapFields::compute_for_search(m.grid, options());
+    f.clearance = DistanceField::compute(m.grid);
+    benchmark::DoNotOptimize(f);
+  }
+  state.counters["bytes_per_cell"] =
+      static_cast<double>(sizeof(double) * 2 + sizeof(std::uint32_t) + sizeof(MapFields::ImprovedTerms));
 }
 
 void BM_SearchSmooth(benchmark::State& state) {
@@ -132,7 +146,8 @@ void BM_Episode(benchmark::State& state) {
 
 BENCHMARK(BM_PlanProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_LoadFieldsSearchSmooth)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
-BENCHMARK(BM_Fields)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_Fields)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+BENCHMARK(BM_FieldsOneCore)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_SearchSmooth)->Unit(benchmark::kMillisecond)->Iterations(10);
 BENCHMARK(BM_Episode)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 

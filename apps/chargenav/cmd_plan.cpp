@@ -1,5 +1,6 @@
 /// `chargenav plan MAP --start X,Y --goal X,Y --planner NAME [options]`
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -81,7 +82,8 @@ int run_plan(const PlanArgs& a) {
   if (a.figure) {
     Figure f;
     f.map = &map.grid;
-    f.title = map.source + ": " + std::string(to_string(kind)) + (sm ? " A* + Bezier" : " A*");
+    f.title = std::filesystem::path(map.source).filename().string() + ": " + std::string(to_string(kind)) +
+              (sm ? " A* + Bezier" : " A*");
     if (opt.robot_radius_m > 0.0) f.title += " (robot radius " + fmt(opt.robot_radius_m, 2) + " m)";
     const Rgb color = kind == PlannerKind::traditional ? colors::yellow
                       : kind == PlannerKind::improved  ? colors::purple

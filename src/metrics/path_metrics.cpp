@@ -404,7 +404,10 @@ double mean_clearance(const GridMap& map, const DistanceField& field, std::span<
   if (path.empty()) return std::numeric_limits<double>::quiet_NaN();
   const ClearanceQuery q(map, field, opt.outside);
   const double length = detail::polyline_length(path);
-  const double step = effective_sample_step(map, opt);
+  // NB: half a cell, not effective_sample_step() (a tenth): the clearance is
+  // 1-Lipschitz, so the trapezoid rule errs by far less than a cell either way, and
+  // each exact query costs O(clearance / res) cells.
+  const double step = std::max(effective_sample_step(map, opt), 0.5 * map.resolution());
   detail::check_sample_step(step, length, "mean_clearance");
   if (!(length > 0.0)) return q.point(path.front());
   // Trapezoid rule over consecutive samples (s_k, c_k).

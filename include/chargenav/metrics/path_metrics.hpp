@@ -130,7 +130,8 @@ double min_clearance_vertices(const GridMap& map, const DistanceField& field,
 
 /// Arc-length mean of the distance from the path line to the nearest obstacle
 /// square (edge counted as opt.outside says), NOT minus the robot radius: the
-/// trapezoid rule over the samples of effective_sample_step(). A single point:
+/// trapezoid rule over arc-length samples max(effective_sample_step(), res / 2)
+/// apart. A single point:
 /// its clearance. +inf on a map without obstacles (and no blocked edge), NaN for
 /// an empty path.
 double mean_clearance(const GridMap& map, const DistanceField& field, std::span<const Vec2> path,
