@@ -140,12 +140,8 @@ GridMap ros_cspace(const Case& k) {
   return cs;
 }
 
-SearchOptions ros_search() {
-  SearchOptions so = default_options(PlannerKind::traditional);
-  so.corner_rule = CornerRule::need_both;
-  so.heuristic = Heuristic::octile;
-  return so;
-}
+/// The MovingAI rule (traditional, octile, no corner cutting).
+SearchOptions ros_search() { return movingai_options(); }
 
 const Case& ros_depot(int factor) {
   static std::map<int, Case> cache;

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "grid_test_util.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/grid/facility.hpp"
 #include "chargenav/grid/fields.hpp"
@@ -22,24 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "chargenav_facility_XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using test::TempDir;
 
 std::string read_bytes(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -73,7 +57,7 @@ void expect_invalid(Fn fn, const std::string& field) {
 }  // namespace
 
 TEST(Facility, SameSeedGivesTheSameBytesAndAnotherSeedAnotherFacility) {
-  TempDir d;
+  TempDir d("chargenav_facility");
   const Facility a = make(0.1, 5), b = make(0.1, 5), c = make(0.1, 6);
   for (const char* sub : {"a", "b", "c"}) fs::create_directory(d.path() / sub);
   const auto file = [&](const char* sub, const char* name) { return d.path() / sub / name; };
@@ -242,7 +226,7 @@ TEST(Facility, LayoutInvariants) {
 }
 
 TEST(Facility, UnknownOutsideTheWallsRoundTripsThroughTheRosWriter) {
-  TempDir d;
+  TempDir d("chargenav_facility");
   const Facility f = make(0.2, 2);
   const std::string yaml = (d.path() / "f.yaml").string();
   write_ros_map(yaml, f.grid, f.unknown);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "grid_test_util.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/map_io.hpp"
@@ -30,40 +31,7 @@ namespace {
 const fs::path kShared = CHARGENAV_SHARED_DATA;
 const fs::path kSource = CHARGENAV_SOURCE_DIR;
 
-/// A fresh directory under the system temp dir, removed with everything in it.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "chargenav_map_io_XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  /// Writes `content` byte for byte to path()/name and returns the full path.
-  std::string write(const std::string& name, const std::string& content) const {
-    const fs::path p = path_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream out(p, std::ios::binary);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    return p.string();
-  }
-  /// Names of the entries in the directory (to check no temp files are left).
-  std::vector<std::string> entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path_)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-
- private:
-  fs::path path_;
-};
+using test::TempDir;
 
 /// Runs f, expects a ParseError, checks its line (-1: any) and that the message
 /// contains `needle`; returns the message.
@@ -213,7 +181,7 @@ TEST(MovingAi, BerlinHasCrlfAndNoFinalNewline) {
 }
 
 TEST(MovingAi, SmallMapRowFlipAndCharacters) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   // top row "@.T", bottom row "GSW"; CRLF everywhere and no final newline
   const auto p = d.write("a.map", "type octile\r\nheight 2\r\nwidth 3\r\nmap\r\n@.T\r\nGSW");
   const LoadedMap m = load_movingai_map(p);
@@ -234,7 +202,7 @@ TEST(MovingAi, SmallMapRowFlipAndCharacters) {
 }
 
 TEST(MovingAi, Errors) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   const auto load = [&](const std::string& name, const std::string& text) {
     const auto p = d.write(name, text);
     return [p] { load_movingai_map(p); };
@@ -309,7 +277,7 @@ TEST(TextGrid, Errors) {
   expect_parse_error(parse("..\n\n..\n"), 2, "blank line inside the grid");
   expect_parse_error(parse("..\n# late\n..\n"), 2, "comments are allowed only before");
   expect_parse_error(parse("#resolution: 1\n..\n"), 1, "unexpected character 'r'");
-  TempDir d;
+  TempDir d("chargenav_map_io");
   expect_parse_error([&] { load_text_grid((d.path() / "nope.txt").string()); }, 0, "cannot open");
   expect_parse_error([&] { load_text_grid(d.write("e.txt", "")); }, 0, "empty text grid");
   expect_parse_error([&] { load_text_grid(d.path().string()); }, 0, "directory");
@@ -343,7 +311,7 @@ TEST(TextGrid, FormatParseRoundTripOnRandomMaps) {
   GridMap g(4, 3, 0.1 + 0.2, {-1.0 / 3.0, 1e-7});
   g.set_blocked({3, 2});
   const LoadedMap m{g, Cell{0, 0}, Cell{2, 2}, ""};
-  TempDir d;
+  TempDir d("chargenav_map_io");
   const std::string p = (d.path() / "rt.grid").string();
   write_text_grid(p, m);
   const LoadedMap back = load_map(p);
@@ -367,7 +335,7 @@ TEST(TextGrid, FormatRejectsUnrepresentableStartGoal) {
 // ===========================================================================
 
 TEST(AtomicWrite, FailuresLeaveNoTargetAndNoTempFile) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   const LoadedMap m{GridMap(2, 2), std::nullopt, std::nullopt, ""};
   // 1. missing folder: mkstemp fails, nothing is created
   expect_parse_error([&] { write_text_grid((d.path() / "no/such/dir/x.txt").string(), m); }, 0,
@@ -437,7 +405,7 @@ TEST(RosMap, BarnPgmIsTheNpyGridTransposedAndShifted) {
 }
 
 TEST(RosMap, TrinaryThresholdsNegateAndUnknown) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   // P2 with comments, maxval 255: 0 -> p=1 occupied, 255 -> p=0 free, 128 -> p=0.498 unknown
   d.write("img.pgm", "P2\n# a comment\n3 # inline comment\n2\n255\n0 255 128\n# between\n255 0 255\n");
   d.write("a.yaml", ros_yaml("img.pgm"));
@@ -472,7 +440,7 @@ TEST(RosMap, TrinaryThresholdsNegateAndUnknown) {
 }
 
 TEST(RosMap, SixteenBitP5AndImagePaths) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   std::string px;
   for (unsigned v : {0u, 65535u, 40000u, 1000u}) {  // big-endian samples
     px += static_cast<char>(v >> 8);
@@ -491,7 +459,7 @@ TEST(RosMap, SixteenBitP5AndImagePaths) {
 }
 
 TEST(RosMap, WriteLoadRoundTrip) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     RandomMapOptions o;
     o.width = static_cast<int>(3 + seed * 5 % 37);
@@ -512,7 +480,7 @@ TEST(RosMap, WriteLoadRoundTrip) {
 }
 
 TEST(RosMap, YamlErrors) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   d.write("ok.pgm", "P2 2 1 255 0 255\n");
   const auto yaml = [&](const std::string& name, const std::string& text) {
     const auto p = d.write(name, text);
@@ -569,7 +537,7 @@ TEST(RosMap, YamlErrors) {
 }
 
 TEST(RosMap, PgmErrors) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   d.write("a.yaml", ros_yaml("x.pgm"));
   const std::string yaml = (d.path() / "a.yaml").string();
   const auto with_image = [&](const std::string& bytes) {
@@ -661,7 +629,7 @@ TEST(Npy, BarnPathsAreFreeEightConnectedAndSpanTheGrid) {
 }
 
 TEST(Npy, DtypesVersionsAndOrders) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   // 2x3 array [[1,0,0],[0,0,2]] in several encodings
   const auto check = [](const LoadedMap& m) {
     ASSERT_EQ(m.grid.width(), 3);
@@ -689,7 +657,7 @@ TEST(Npy, DtypesVersionsAndOrders) {
 }
 
 TEST(Npy, Errors) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   const auto npy = [&](const std::string& name, const std::string& bytes) {
     const auto p = d.write(name, bytes);
     return [p] { load_npy_grid(p); };
@@ -736,7 +704,7 @@ TEST(Npy, Errors) {
 // ===========================================================================
 
 TEST(LoadMap, DispatchesOnTheExtension) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   const auto a = d.write("x.MAP", "type octile\nheight 1\nwidth 2\nmap\n@.\n");
   EXPECT_EQ(load_map(a).grid.obstacle_count(), 1u);
   const auto t = d.write("x.txt", "S#G\n");
@@ -926,7 +894,7 @@ TEST(PaperMaps, TwentyByTwentyClearancePathCanTurnAtFigure6Points) {
 // ===========================================================================
 
 TEST(MapIoRobustness, MutatedFilesFailCleanly) {
-  TempDir d;
+  TempDir d("chargenav_map_io");
   const std::string pgm = "P5\n# c\n4 3\n255\n" + std::string("\x00\xff\x80\x10\xfe\x00\x01\x02\x03\x04\x05\x06", 12);
   d.write("m.pgm", pgm);
   const std::vector<std::pair<std::string, std::string>> seeds = {
