@@ -285,6 +285,16 @@ void read_global(const Reader& rd, const YAML::Node& n, const std::string& p, Se
   checked(rd, n, p, [&] { validate(o); });
 }
 
+const char* collinear_name(CollinearNodes c) {
+  switch (c) {
+    case CollinearNodes::keep: return "keep";
+    case CollinearNodes::merge: return "merge";
+    case CollinearNodes::simplify: return "simplify";
+    case CollinearNodes::automatic: break;
+  }
+  return "automatic";
+}
+
 void read_smoothing(const Reader& rd, const YAML::Node& n, const std::string& p, FusionOptions& f) {
   rd.keys(n, p, {"enabled", "min_turning_radius_m", "fillet_radius_m", "right_angle_tol_deg", "straight_tol_deg",
                  "sample_step_m", "collinear_nodes", "max_curvature_iterations", "max_repair_iterations"});
@@ -295,10 +305,14 @@ void read_smoothing(const Reader& rd, const YAML::Node& n, const std::string& p,
   if (n["right_angle_tol_deg"]) s.right_angle_tol_deg = rd.number_in(n["right_angle_tol_deg"], join(p, "right_angle_tol_deg"), 0.0, 44.999, "an angle in [0, 45) deg");
   if (n["straight_tol_deg"]) s.straight_tol_deg = rd.number_in(n["straight_tol_deg"], join(p, "straight_tol_deg"), 0.0, 44.999, "an angle in [0, 45) deg");
   if (n["sample_step_m"]) s.sample_step_m = rd.positive(n["sample_step_m"], join(p, "sample_step_m"));
-  if (n["collinear_nodes"])
-    s.collinear_nodes = rd.choice(n["collinear_nodes"], join(p, "collinear_nodes"), {"keep", "merge"}) == "keep"
-                            ? CollinearNodes::keep
-                            : CollinearNodes::merge;
+  if (n["collinear_nodes"]) {
+    const std::string c =
+        rd.choice(n["collinear_nodes"], join(p, "collinear_nodes"), {"keep", "merge", "simplify", "automatic"});
+    s.collinear_nodes = c == "keep"       ? CollinearNodes::keep
+                        : c == "merge"    ? CollinearNodes::merge
+                        : c == "simplify" ? CollinearNodes::simplify
+                                          : CollinearNodes::automatic;
+  }
   if (n["max_curvature_iterations"])
     s.max_curvature_iterations = static_cast<int>(rd.integer(n["max_curvature_iterations"], join(p, "max_curvature_iterations"), 0, 100000));
   if (n["max_repair_iterations"])
@@ -828,7 +842,7 @@ json fusion_options_json(const FusionOptions& o) {
                     {"right_angle_tol_deg", o.smooth.right_angle_tol_deg},
                     {"straight_tol_deg", o.smooth.straight_tol_deg},
                     {"sample_step_m", o.smooth.sample_step_m},
-                    {"collinear_nodes", o.smooth.collinear_nodes == CollinearNodes::keep ? "keep" : "merge"}};
+                    {"collinear_nodes", collinear_name(o.smooth.collinear_nodes)}};
   const DwaOptions& d = o.dwa;
   j["dwa"] = {
       {"control_period_s", d.control_period_s},

@@ -178,6 +178,28 @@ TEST_F(BadScenario, OverridesAreChecked) {
                "field 'overrides.common.global.heuristic': expected one of manhattan");
 }
 
+TEST_F(BadScenario, PlannerReadingAndSmootherModes) {
+  // Default: the physical-units improved planner; `reading: paper` gives the literal one.
+  std::ofstream(dir_ / "ok.yaml") << base();
+  const Scenario a = load_scenario((dir_ / "ok.yaml").string());
+  EXPECT_EQ(a.improved.search.improved.ob.scaling, ObScaling::area_fraction);
+  EXPECT_EQ(a.improved.search.improved.ob_placement, ObPlacement::cost);
+  std::ofstream(dir_ / "p.yaml") << base() +
+                                        "overrides:\n  improved:\n    global: {reading: paper, improved: {ob_scale: 2}}\n"
+                                        "    smoothing: {collinear_nodes: simplify}\n";
+  const Scenario b = load_scenario((dir_ / "p.yaml").string());
+  const SearchOptions lit = paper_options(PlannerKind::improved);
+  EXPECT_EQ(b.improved.search.improved.ob.scaling, lit.improved.ob.scaling);
+  EXPECT_EQ(b.improved.search.improved.ob_placement, lit.improved.ob_placement);
+  EXPECT_EQ(b.improved.search.heuristic, lit.heuristic);
+  EXPECT_EQ(b.improved.search.improved.ob_scale, 2.0);
+  EXPECT_EQ(b.improved.smooth.collinear_nodes, CollinearNodes::simplify);
+  expect_error(base() + "overrides:\n  improved:\n    global: {reading: literal}\n", 9,
+               "field 'overrides.improved.global.reading': expected one of physical, paper");
+  expect_error(base() + "overrides:\n  improved:\n    smoothing: {collinear_nodes: all}\n", 9,
+               "field 'overrides.improved.smoothing.collinear_nodes': expected one of keep, merge, simplify, automatic");
+}
+
 TEST_F(BadScenario, StartGoalAndObstacles) {
   // (4.5, 2.5) is inside the 2x2 block.
   expect_error("map: map.txt\nstart: {x: 4.5, y: 2.5}\ngoal: {x: 9.5, y: 4.5}\nrobot: {kind: mecanum, footprint: "
