@@ -32,6 +32,7 @@
 #include "chargenav/grid/map_io.hpp"
 #include "chargenav/grid/movingai_scen.hpp"
 #include "chargenav/grid/random_map.hpp"
+#include "chargenav/search/config_space.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/smooth/smoother.hpp"
 
@@ -128,17 +129,7 @@ SmoothOptions ros_options() {
 }
 
 /// The configuration space of R = 0.3 m (and the map edge) of k.map.
-GridMap ros_cspace(const Case& k) {
-  GridMap cs(k.map.width(), k.map.height(), k.map.resolution(), k.map.origin());
-  const double r = 0.3, w = k.map.width() * k.map.resolution(), h = k.map.height() * k.map.resolution();
-  for (int y = 0; y < k.map.height(); ++y)
-    for (int x = 0; x < k.map.width(); ++x) {
-      const Vec2 p = k.map.cell_center({x, y}) - k.map.origin();
-      if (k.map.blocked({x, y}) || k.field.clearance({x, y}) < r || std::min({p.x, w - p.x, p.y, h - p.y}) < r)
-        cs.set_blocked({x, y});
-    }
-  return cs;
-}
+GridMap ros_cspace(const Case& k) { return ConfigurationSpace::build(k.map, k.field, 0.3).grid(); }
 
 /// The MovingAI rule (traditional, octile, no corner cutting).
 SearchOptions ros_search() { return movingai_options(); }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <sstream>
 
 #include "chargenav/core/error.hpp"
@@ -219,6 +220,13 @@ nlohmann::json smooth_json(const SmoothResult& r) {
           {"curves", r.curve_count},
           {"max_order", r.max_order},
           {"time_s", r.time_s}};
+}
+
+void note_point_robot(const GridMap& map, double robot_radius_m) {
+  if (robot_radius_m > 0.0 || map.resolution() >= 0.5) return;
+  std::cerr << "chargenav: note: planning for a point robot on a " << fmt(map.resolution(), 3)
+            << " m map: the path may pass " << fmt(0.5 * map.resolution(), 3)
+            << " m from walls; pass --robot-radius R or --footprint L,W (docs/real_maps.md)\n";
 }
 
 Vec2 parse_xy(const std::string& text, const std::string& what) {

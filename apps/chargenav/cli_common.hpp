@@ -94,6 +94,10 @@ struct SmoothArgs {
 };
 nlohmann::json smooth_json(const SmoothResult& r);
 
+/// On a fine map (< 0.5 m cells) without a robot size, tells the user on stderr that
+/// the path is planned for a point (it may pass half a cell from walls).
+void note_point_robot(const GridMap& map, double robot_radius_m);
+
 /// Parses "X,Y" into two doubles; throws InvalidInput naming `what`.
 Vec2 parse_xy(const std::string& text, const std::string& what);
 /// Start/goal from flags: world metres, or with `cells` 0-based column,row;

@@ -29,6 +29,7 @@ int run_compare(const CompareArgs& a) {
   MetricArgs metrics = a.metrics;
   metrics.robot_radius = a.planner.planning_radius();
   (void)metrics.options();  // validate before planning
+  note_point_robot(loaded.grid, metrics.robot_radius);
   const Cell start = resolve_cell(loaded, a.start, a.cells, loaded.start, "start");
   const Cell goal = resolve_cell(loaded, a.goal, a.cells, loaded.goal, "goal");
   const MapRuns runs = run_all_planners(std::move(loaded), a.planner, metrics, a.smooth, start, goal);

@@ -2,10 +2,12 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/render/figure.hpp"
+#include "chargenav/search/config_space.hpp"
 #include "cli_common.hpp"
 
 namespace chargenav::cli {
@@ -37,6 +39,7 @@ int run_plan(const PlanArgs& a) {
   metric_args.robot_radius = opt.robot_radius_m;
   (void)metric_args.options();  // validate before planning
   const std::optional<RectFootprint> rect = a.planner.rect_footprint();
+  note_point_robot(map.grid, opt.robot_radius_m);
   const Cell start = resolve_cell(map, a.start, a.cells, map.start, "start");
   const Cell goal = resolve_cell(map, a.goal, a.cells, map.goal, "goal");
 
@@ -84,7 +87,7 @@ int run_plan(const PlanArgs& a) {
     f.map = &map.grid;
     f.title = std::filesystem::path(map.source).filename().string() + ": " + std::string(to_string(kind)) +
               (sm ? " A* + Bezier" : " A*");
-    if (opt.robot_radius_m > 0.0) f.title += " (robot radius " + fmt(opt.robot_radius_m, 2) + " m)";
+    if (opt.robot_radius_m > 0.0) f.title += ", R " + fmt(opt.robot_radius_m, 2) + " m (grey: no-go)";
     const Rgb color = kind == PlannerKind::traditional ? colors::yellow
                       : kind == PlannerKind::improved  ? colors::purple
                                                        : colors::blue;
@@ -93,6 +96,24 @@ int run_plan(const PlanArgs& a) {
     f.markers.push_back(start_marker(map.grid.cell_center(start)));
     f.markers.push_back(goal_marker(map.grid.cell_center(goal)));
     if (map.grid.width() > 64 || map.grid.height() > 64) f.opt.axis_units = AxisUnits::metres;
+    if (opt.robot_radius_m > 0.0) {
+      // Shade the free cells the robot's centre may not enter (closer than R to an
+      // obstacle, an unknown cell or the edge), so the figure shows where it fits.
+      const ConfigurationSpace cs = ConfigurationSpace::build(map.grid, fields.clearance, opt.robot_radius_m);
+      HeatLayer h;
+      h.values.assign(map.grid.cell_count(), std::numeric_limits<double>::quiet_NaN());
+      for (int y = 0; y < map.grid.height(); ++y)
+        for (int x = 0; x < map.grid.width(); ++x)
+          if (map.grid.is_free({x, y}) && cs.grid().blocked({x, y}))
+            h.values[static_cast<std::size_t>(y) * static_cast<std::size_t>(map.grid.width()) +
+                     static_cast<std::size_t>(x)] = 1.0;
+      h.lo = 0.0;
+      h.hi = 1.0;
+      h.ramp = ColorRamp::greys;
+      h.alpha = 0.35;
+      h.show_scale = false;
+      f.heat = std::move(h);
+    }
     render_figure(f, *a.figure);
   }
   if (a.json) {

@@ -191,9 +191,7 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
                                                 use_goal ? options_.weights.delta : 0.0};
 
   // 1. Is the current pose already unsafe? (Then every sample is inadmissible.)
-  const Pose2 here = ctx.pose;
-  const Trajectory start_only{Twist2{}, dt, std::span<const Pose2>(&here, 1)};
-  const bool start_unsafe = critics_.dist.evaluate(start_only, cc).first_unsafe == 0;
+  const bool unsafe_now = start_unsafe(ctx, cc);
 
   // 2. Sample the dynamic window.
   const DynamicWindow window = dynamic_window(robot_, ctx.velocity, options_.control_period_s);
@@ -204,23 +202,9 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   candidates_.resize(samples_.size());
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const Twist2 tw = samples_[i];
-    const std::span<Pose2> buf(poses_.data() + i * n_pose, n_pose);
-    rollout(ctx.pose, tw, dt, buf, options_.rollout.integrator);
-    const Trajectory tr{tw, dt, buf};
     DwaCandidate& cand = candidates_[i];
-    cand = DwaCandidate{};
-    cand.twist = tw;
+    evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, unsafe_now, use_goal);
     cand.brake_sample = options_.sampling.include_brake_sample && i + 1 == samples_.size() && tw == brake;
-    const ClearanceEval ce = critics_.dist.evaluate(tr, cc);
-    cand.min_clearance = ce.min_clearance;
-    cand.safe_time = ce.safe_time;
-    cand.stop_time = stopping_time_on_rollout(robot_, tw, options_.control_period_s);
-    // NB: admissible = it can stop (on its own curve) before the first unsafe pose.
-    cand.admissible = !start_unsafe && ce.safe_time >= 0.0 && cand.stop_time <= ce.safe_time + 1e-12;
-    cand.raw[static_cast<int>(CriticId::head)] = critics_.head.score(tr, cc);
-    cand.raw[static_cast<int>(CriticId::dist)] = std::clamp(ce.min_clearance, 0.0, cc.clearance_cap_m);
-    cand.raw[static_cast<int>(CriticId::vel)] = critics_.vel.score(tr, cc);
-    cand.raw[static_cast<int>(CriticId::goal)] = use_goal ? critics_.goal.score(tr, cc) : 0.0;
   }
 
   // 4. Normalise (sigma) over the admissible samples and weight.
@@ -267,11 +251,8 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
     res.status = DwaStatus::ok;
     res.command = candidates_[static_cast<std::size_t>(best)].twist;
   } else {
-    res.status = start_unsafe ? DwaStatus::start_in_collision : DwaStatus::no_admissible;
-    res.command = options_.stop_mode == StopMode::proportional
-                      ? brake
-                      : brake_per_axis(robot_, ctx.velocity, options_.control_period_s);
-    if (!robot_.holonomic()) res.command.vy = 0.0;
+    res.status = unsafe_now ? DwaStatus::start_in_collision : DwaStatus::no_admissible;
+    res.command = stop_command(ctx);
   }
   res.candidates = candidates_;
   res.poses = std::span<const Pose2>(poses_.data(), candidates_.size() * n_pose);
@@ -289,48 +270,62 @@ DwaResult DwaPlanner::check(const DwaContext& ctx, const Twist2& twist) {
   finite(twist.wz, "twist.wz");
   DwaResult res;
   const CriticContext cc = critic_context(ctx, res.path_s0);
-  const double dt = options_.rollout.dt_s;
   const auto n_pose = static_cast<std::size_t>(steps_ + 1);
-  const Pose2 here = ctx.pose;
-  const Trajectory start_only{Twist2{}, dt, std::span<const Pose2>(&here, 1)};
-  const bool start_unsafe = critics_.dist.evaluate(start_only, cc).first_unsafe == 0;
-
+  const bool unsafe_now = start_unsafe(ctx, cc);
   candidates_.resize(1);
-  const std::span<Pose2> buf(poses_.data(), n_pose);
-  rollout(ctx.pose, twist, dt, buf, options_.rollout.integrator);
-  const Trajectory tr{twist, dt, buf};
   DwaCandidate& cand = candidates_[0];
-  cand = DwaCandidate{};
-  cand.twist = twist;
-  const ClearanceEval ce = critics_.dist.evaluate(tr, cc);
-  cand.min_clearance = ce.min_clearance;
-  cand.safe_time = ce.safe_time;
-  cand.stop_time = stopping_time_on_rollout(robot_, twist, options_.control_period_s);
-  cand.admissible = !start_unsafe && ce.safe_time >= 0.0 && cand.stop_time <= ce.safe_time + 1e-12 &&
-                    robot_.feasible(twist);
-  cand.raw[static_cast<int>(CriticId::head)] = critics_.head.score(tr, cc);
-  cand.raw[static_cast<int>(CriticId::dist)] = std::clamp(ce.min_clearance, 0.0, cc.clearance_cap_m);
-  cand.raw[static_cast<int>(CriticId::vel)] = critics_.vel.score(tr, cc);
-  cand.raw[static_cast<int>(CriticId::goal)] = cc.path != nullptr ? critics_.goal.score(tr, cc) : 0.0;
+  const bool use_goal = options_.guidance.enabled && cc.path != nullptr;
+  evaluate(cand, twist, std::span<Pose2>(poses_.data(), n_pose), ctx, cc, unsafe_now, use_goal);
+  // NB: a sampled twist is feasible by construction; a given one must be checked.
+  cand.admissible = cand.admissible && robot_.feasible(twist);
   cand.normalised = cand.raw;
-
   res.heading_weight = options_.weights.alpha;
   if (cand.admissible) {
     res.status = DwaStatus::ok;
     res.chosen = 0;
     res.command = twist;
   } else {
-    res.status = start_unsafe ? DwaStatus::start_in_collision : DwaStatus::no_admissible;
-    res.command = options_.stop_mode == StopMode::proportional
-                      ? brake_proportional(robot_, ctx.velocity, options_.control_period_s)
-                      : brake_per_axis(robot_, ctx.velocity, options_.control_period_s);
-    if (!robot_.holonomic()) res.command.vy = 0.0;
+    res.status = unsafe_now ? DwaStatus::start_in_collision : DwaStatus::no_admissible;
+    res.command = stop_command(ctx);
   }
   res.candidates = candidates_;
   res.poses = std::span<const Pose2>(poses_.data(), n_pose);
   res.poses_per_trajectory = static_cast<int>(n_pose);
-  res.dt = dt;
+  res.dt = options_.rollout.dt_s;
   return res;
+}
+
+bool DwaPlanner::start_unsafe(const DwaContext& ctx, const CriticContext& cc) const {
+  const Pose2 here = ctx.pose;
+  const Trajectory start_only{Twist2{}, options_.rollout.dt_s, std::span<const Pose2>(&here, 1)};
+  return critics_.dist.evaluate(start_only, cc).first_unsafe == 0;
+}
+
+void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
+                          const CriticContext& cc, bool unsafe_now, bool use_goal) const {
+  const double dt = options_.rollout.dt_s;
+  rollout(ctx.pose, tw, dt, buf, options_.rollout.integrator);
+  const Trajectory tr{tw, dt, buf};
+  cand = DwaCandidate{};
+  cand.twist = tw;
+  const ClearanceEval ce = critics_.dist.evaluate(tr, cc);
+  cand.min_clearance = ce.min_clearance;
+  cand.safe_time = ce.safe_time;
+  cand.stop_time = stopping_time_on_rollout(robot_, tw, options_.control_period_s);
+  // NB: admissible = it can stop (on its own curve) before the first unsafe pose.
+  cand.admissible = !unsafe_now && ce.safe_time >= 0.0 && cand.stop_time <= ce.safe_time + 1e-12;
+  cand.raw[static_cast<int>(CriticId::head)] = critics_.head.score(tr, cc);
+  cand.raw[static_cast<int>(CriticId::dist)] = std::clamp(ce.min_clearance, 0.0, cc.clearance_cap_m);
+  cand.raw[static_cast<int>(CriticId::vel)] = critics_.vel.score(tr, cc);
+  cand.raw[static_cast<int>(CriticId::goal)] = use_goal ? critics_.goal.score(tr, cc) : 0.0;
+}
+
+Twist2 DwaPlanner::stop_command(const DwaContext& ctx) const {
+  Twist2 c = options_.stop_mode == StopMode::proportional
+                 ? brake_proportional(robot_, ctx.velocity, options_.control_period_s)
+                 : brake_per_axis(robot_, ctx.velocity, options_.control_period_s);
+  if (!robot_.holonomic()) c.vy = 0.0;
+  return c;
 }
 
 }  // namespace chargenav

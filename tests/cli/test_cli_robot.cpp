@@ -60,6 +60,15 @@ TEST(CliRobot, StartTooCloseIsExit2UnlessEscaping) {
   EXPECT_NE(neg.err.find("--robot-radius"), std::string::npos) << neg.err;
   const CliRun both = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius 0.3 --footprint 1,1");
   EXPECT_EQ(both.code, 2);
+  EXPECT_NE(both.err.find("pass one"), std::string::npos) << both.err;
+  const CliRun fp = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --footprint 0.6,-1");
+  EXPECT_EQ(fp.code, 2);
+  EXPECT_NE(fp.err.find("--footprint: length and width must be positive"), std::string::npos) << fp.err;
+  // Without a robot size on a fine map the user is told what the path keeps.
+  const CliRun point = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --json");
+  EXPECT_EQ(point.code, 0) << point.err;
+  EXPECT_NE(point.err.find("planning for a point robot"), std::string::npos) << point.err;
+  EXPECT_NO_THROW((void)nlohmann::json::parse(point.out));
 }
 
 TEST(CliRobot, CutoffsGiveAClearResult) {

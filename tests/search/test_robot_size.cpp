@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "chargenav/core/error.hpp"
@@ -150,6 +151,23 @@ TEST(RobotRadius, EndpointTooCloseIsRejectedOrEscaped) {
     if (distance(p, m.cell_center({58, 10})) <= zone || distance(p, m.cell_center({100, 1})) <= zone) continue;
     EXPECT_GE(test::brute_force_min_clearance(m, std::span<const Vec2>(&p, 1), 1.0), 0.3 - 1e-9);
   }
+}
+
+TEST(RobotRadius, MismatchedInputsAreRejected) {
+  const GridMap m = room_with_gap(20);
+  const DistanceField f = DistanceField::compute(m);
+  EXPECT_THROW((void)ConfigurationSpace::build(m, f, -0.1), InvalidInput);
+  EXPECT_THROW((void)ConfigurationSpace::build(m, f, std::numeric_limits<double>::infinity()), InvalidInput);
+  const GridMap other(30, 30, 0.05);
+  EXPECT_THROW((void)ConfigurationSpace::build(other, f, 0.3), InvalidInput);
+  // Fields of the literal reading do not serve the physical one (and vice versa).
+  const MapFields lit = MapFields::compute(m, paper_options(PlannerKind::improved));
+  EXPECT_THROW(Planner(m, default_options(PlannerKind::improved), &lit), InvalidInput);
+  SearchOptions scaled = default_options(PlannerKind::improved);
+  const MapFields phys = MapFields::compute(m, scaled);
+  scaled.improved.ob_scale = 2.0;
+  EXPECT_THROW(Planner(m, scaled, &phys), InvalidInput);
+  EXPECT_NO_THROW(Planner(m, default_options(PlannerKind::improved), &phys));
 }
 
 TEST(Cutoffs, MaxExpansionsAndTimeoutStopTheSearch) {

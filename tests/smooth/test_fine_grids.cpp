@@ -27,6 +27,7 @@
 #include "chargenav/grid/map_io.hpp"
 #include "chargenav/grid/random_map.hpp"
 #include "chargenav/metrics/polyline.hpp"
+#include "chargenav/search/config_space.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/smooth/smoother.hpp"
 
@@ -45,20 +46,6 @@ GridMap upsample(const GridMap& m, int factor) {
     for (int x = 0; x < out.width(); ++x)
       if (m.blocked({x / factor, y / factor})) out.set_blocked({x, y});
   return out;
-}
-
-/// The configuration space of a disc of radius r: blocked where the cell centre
-/// is closer than r to an obstacle square (DistanceField) or to the map edge.
-GridMap configuration_space(const GridMap& m, const DistanceField& f, double r) {
-  GridMap c(m.width(), m.height(), m.resolution(), m.origin());
-  const double w = m.width() * m.resolution(), h = m.height() * m.resolution();
-  for (int y = 0; y < m.height(); ++y)
-    for (int x = 0; x < m.width(); ++x) {
-      const Vec2 p = m.cell_center({x, y});
-      const double edge = std::min({p.x - m.origin().x, m.origin().x + w - p.x, p.y - m.origin().y, m.origin().y + h - p.y});
-      if (m.blocked({x, y}) || f.clearance({x, y}) < r || edge < r) c.set_blocked({x, y});
-    }
-  return c;
 }
 
 /// Brute-force distance from p to the obstacle squares within `window` of it
@@ -105,7 +92,8 @@ struct MapStats {
 MapStats run_map(const GridMap& map, const std::string& name, int pairs, std::uint64_t seed) {
   MapStats st;
   const DistanceField field = DistanceField::compute(map);
-  const GridMap cs = configuration_space(map, field, kR);
+  // The search module's configuration space (tested against its definition there).
+  const GridMap cs = ConfigurationSpace::build(map, field, kR).grid();
   SearchOptions so = default_options(PlannerKind::traditional);
   so.corner_rule = CornerRule::need_both;
   so.heuristic = Heuristic::octile;

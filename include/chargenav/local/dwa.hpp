@@ -209,6 +209,16 @@ class DwaPlanner {
   CriticContext critic_context(const DwaContext& ctx, double& path_s0);
 
  private:
+  /// True when the current pose is already unsafe (then every sample is inadmissible).
+  bool start_unsafe(const DwaContext& ctx, const CriticContext& cc) const;
+  /// Rolls `tw` out into `buf` and fills `cand`: clearance, stop time, admissibility
+  /// (NB: it can stop on its own curve before the first unsafe pose) and raw scores.
+  /// The one evaluation plan() and check() share.
+  void evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
+                const CriticContext& cc, bool start_unsafe, bool use_goal) const;
+  /// The command when nothing is admissible: braking by stop_mode.
+  Twist2 stop_command(const DwaContext& ctx) const;
+
   RobotModel robot_;
   DwaOptions options_;
   DwaCritics critics_;
