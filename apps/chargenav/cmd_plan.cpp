@@ -3,11 +3,14 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <exception>
 #include <memory>
+#include <thread>
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/render/figure.hpp"
 #include "chargenav/search/config_space.hpp"
+#include "chargenav/search/engine.hpp"
 #include "cli_common.hpp"
 
 namespace chargenav::cli {
@@ -44,9 +47,30 @@ int run_plan(const PlanArgs& a) {
   const Cell goal = resolve_cell(map, a.goal, a.cells, map.goal, "goal");
 
   // 1. Fields, once per map (the clearance every query and metric reads; Ob and E for improved).
+  //    NB: meanwhile another thread populates the search's node records (16 B per
+  //    cell: on a 2.4 M-cell map their first touch costs as much as the EDT), so the
+  //    search does not start by faulting them in (docs/performance.md, "Real maps").
   const auto t_fields = Clock::now();
-  const MapFields fields = MapFields::compute(map.grid, opt);
+  SearchWorkspace ws;
+  std::exception_ptr ws_error;
+  std::thread warm([&] {
+    try {
+      ws.reserve(map.grid.padded_size());
+    } catch (...) {
+      ws_error = std::current_exception();
+    }
+  });
+  MapFields fields;
+  try {
+    fields = MapFields::compute(map.grid, opt);
+  } catch (...) {
+    warm.join();
+    throw;
+  }
+  warm.join();
+  if (ws_error) std::rethrow_exception(ws_error);
   Planner planner(map.grid, opt, &fields);
+  planner.set_workspace(std::move(ws));
   const double fields_time_s = seconds_since(t_fields);
   // 2. The search.
   const PlanResult r = planner.plan(start, goal);

@@ -36,6 +36,26 @@ std::string read_file_bytes(const std::string& path) {
     throw ParseError(path, 0, std::string("cannot open file: ") +
                                   (err != 0 ? std::strerror(err) : "unknown error"));
   }
+  // NB: a regular file is read in one call into a buffer of its size (a 2.4 MB map
+  // through an ostringstream costs several copies and regrowths); anything else
+  // (a pipe, /dev/stdin) is streamed.
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec) {
+      std::string bytes(static_cast<std::size_t>(size), '\0');
+      in.read(bytes.data(), static_cast<std::streamsize>(size));
+      if (in.bad()) throw ParseError(path, 0, "read error");
+      bytes.resize(static_cast<std::size_t>(in.gcount()));
+      // The file may have grown since file_size(): read the rest too.
+      if (in.peek() != std::char_traits<char>::eof()) {
+        std::ostringstream rest;
+        rest << in.rdbuf();
+        bytes += std::move(rest).str();
+      }
+      if (in.bad()) throw ParseError(path, 0, "read error");
+      return bytes;
+    }
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw ParseError(path, 0, "read error");

@@ -332,18 +332,23 @@ LoadedMap load_ros_map(const std::string& yaml_path, const MapLoadOptions& opt) 
   GridMap grid(img.width, img.height, resolution, {origin[0], origin[1]});
   const double maxv = static_cast<double>(img.maxval);
   const bool unknown_blocked = opt.unknown == UnknownCells::blocked;
+  // NB: the rule per pixel value, tabulated once (maxval + 1 <= 65536 entries), so the
+  // per-pixel work is one lookup: the same doubles and comparisons as map_server.
+  std::vector<std::uint8_t> blocked_of(static_cast<std::size_t>(img.maxval) + 1);
+  for (std::size_t v = 0; v < blocked_of.size(); ++v) {
+    const double dv = static_cast<double>(v);
+    const double occ = negate ? dv / maxv : (maxv - dv) / maxv;
+    bool blocked;
+    if (occ > occ_th) blocked = true;
+    else if (occ < free_th) blocked = false;
+    else blocked = unknown_blocked;
+    blocked_of[v] = blocked ? 1 : 0;
+  }
   for (int r = 0; r < img.height; ++r) {
     const int y = img.height - 1 - r;
-    for (int x = 0; x < img.width; ++x) {
-      const double v = img.pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(img.width) +
-                                  static_cast<std::size_t>(x)];
-      const double occ = negate ? v / maxv : (maxv - v) / maxv;
-      bool blocked;
-      if (occ > occ_th) blocked = true;
-      else if (occ < free_th) blocked = false;
-      else blocked = unknown_blocked;
-      if (blocked) grid.set_blocked({x, y});
-    }
+    const std::uint16_t* row = img.pixels.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(img.width);
+    for (int x = 0; x < img.width; ++x)
+      if (blocked_of[row[x]] != 0) grid.set_blocked({x, y});
   }
   return LoadedMap{std::move(grid), std::nullopt, std::nullopt, yaml_path};
 }

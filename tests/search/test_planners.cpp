@@ -299,13 +299,19 @@ TEST(Planners, WorkspaceReuseMatchesFreshPlanners) {
     const SearchOptions o = default_options(k);
     const MapFields f = MapFields::compute_for_search(m, o);
     Planner reused(m, o, &f);
+    // A workspace reserved beforehand (bigger or smaller than this map) and handed over.
+    Planner adopted(m, o, &f);
+    SearchWorkspace given;
+    given.reserve(static_cast<std::size_t>(rng.uniform_int(1, 4000)));
+    adopted.set_workspace(std::move(given));
     for (int q = 0; q < 4; ++q) {
       const Cell s = test::random_free_cell(rng, m), g = test::random_free_cell(rng, m);
       if (s.x < 0 || g.x < 0) continue;
       const PlanResult a = plan_with_workspace(m, &f, o, s, g, ws);
       const PlanResult b = Planner(m, o).plan(s, g);
       const PlanResult c = reused.plan(s, g);
-      for (const PlanResult* x : {&b, &c}) {
+      const PlanResult d = adopted.plan(s, g);
+      for (const PlanResult* x : {&b, &c, &d}) {
         EXPECT_EQ(a.found, x->found);
         EXPECT_EQ(a.cells, x->cells);
         EXPECT_EQ(a.cost, x->cost);
@@ -394,4 +400,24 @@ TEST(Planners, Reference8FollowsItsGuideline) {
   int max_y = 0;
   for (Cell c : bent.cells) max_y = std::max(max_y, c.y);
   EXPECT_GE(max_y, 25);
+}
+
+// On maps of >= 2^20 cells MapFields::compute runs the distance field (and populates
+// the improved terms' storage) on a second thread: the fields equal the one-thread
+// compute_for_search + DistanceField::compute bit for bit.
+TEST(Planners, ThreadedFieldsEqualSequentialOnes) {
+  Rng rng(77);
+  const GridMap m = test::random_map(rng, 1030, 1030, 0.2);
+  ASSERT_GE(m.cell_count(), std::size_t{1} << 20);
+  const SearchOptions o = default_options(PlannerKind::improved);
+  const MapFields threaded = MapFields::compute(m, o);
+  const MapFields one = MapFields::compute_for_search(m, o);
+  const DistanceField edt = DistanceField::compute(m);
+  ASSERT_EQ(threaded.improved_terms.size(), one.improved_terms.size());
+  for (std::size_t i = 0; i < one.improved_terms.size(); ++i) {
+    ASSERT_EQ(threaded.improved_terms[i].exp_neg_e2, one.improved_terms[i].exp_neg_e2) << i;
+    ASSERT_EQ(threaded.improved_terms[i].ob, one.improved_terms[i].ob) << i;
+  }
+  EXPECT_EQ(threaded.clearance.values(), edt.values());
+  EXPECT_EQ(threaded.influence.values(), one.influence.values());
 }

@@ -236,6 +236,9 @@ class OpenList {
       heap_.push(e);
     }
   }
+  /// The padded index of the heap's first entry, or -1: the node popped next unless
+  /// the coming expansion fills the slot (the loop prefetches its neighbourhood).
+  int heap_top_index() const noexcept { return heap_.empty() ? -1 : static_cast<int>(heap_.top().idx()); }
   /// NB: must not be empty.
   OpenEntry pop() noexcept {
     if (has_slot_) {
@@ -281,14 +284,21 @@ class SearchWorkspace {
  public:
   SearchWorkspace() = default;
 
-  /// Prepares a query on a map with `padded_size` cells.
-  void begin(std::size_t padded_size) {
+  /// Grows the node records to `padded_size` cells now, so the first query does not
+  /// pay for it (a caller may do this on another thread while the fields are computed:
+  /// populating 16 B x 2.4 M cells costs ~30 ms on the VMs measured). Idempotent.
+  void reserve(std::size_t padded_size) {
     if (nodes_.size() < padded_size) {
       // NB: huge pages, populated at once: first-touching 16 B x 2.4 M cells page by
       // page costs ~150 ms on VMs (core/memory.hpp), more than a long query.
       detail::assign_filled(nodes_, padded_size, detail::NodeRecord{0.0, -1, 0u});
       gen_ = 0;
     }
+  }
+
+  /// Prepares a query on a map with `padded_size` cells.
+  void begin(std::size_t padded_size) {
+    reserve(padded_size);
     if (gen_ >= std::numeric_limits<std::uint32_t>::max() - 4u) {
       for (auto& n : nodes_) n.stamp = 0u;
       gen_ = 0;
@@ -478,14 +488,25 @@ struct LengthCost {
 struct ObstacleCost {
   static constexpr bool kLengthOnly = false;
   ImprovedWeights w;
-  /// s(E, P) of the last successor costed: ImprovedCostEval reads it instead of
-  /// computing it again (one sqrt and one division per successor saved).
+  /// s(E, P) of the last successor costed, when last_s_valid: ImprovedCostEval reads
+  /// it instead of computing it again (one sqrt and one division per successor saved).
   /// NB: the loop evaluates F right after costing the same successor.
   mutable double last_s = 0.0;
+  /// False when the last successor had Ob = 0: its cost is then the length whatever s
+  /// is (bit for bit), so s is left to ImprovedCostEval, which needs it only when G
+  /// improved (most successors of an expansion do not improve, and on a facility
+  /// most cells keep more than the truncation radius from every obstacle).
+  mutable bool last_s_valid = false;
   void prefetch(int u, int stride) const noexcept { w.prefetch(u, stride); }
   [[gnu::always_inline]] double operator()(int v, int x, int y, double length) const noexcept {
+    const double ob = w.ob(v);
+    if (ob == 0.0) {
+      last_s_valid = false;
+      return length;
+    }
     last_s = w.s(v, x, y);
-    return length * (1.0 + w.w2(last_s) * w.ob(v));
+    last_s_valid = true;
+    return length * (1.0 + w.w2(last_s) * ob);
   }
 };
 
@@ -518,7 +539,7 @@ struct ImprovedCostEval {
   void prefetch(int, int) const noexcept {}  // ObstacleCost prefetches
   [[gnu::always_inline]] double operator()(double g, double h, int v, int x, int y) const noexcept {
     // NB: the start is evaluated before any successor is costed.
-    const double s = cost != nullptr && g > 0.0 ? cost->last_s : w.s(v, x, y);
+    const double s = cost != nullptr && g > 0.0 && cost->last_s_valid ? cost->last_s : w.s(v, x, y);
     return g + w.w1(s) * h;
   }
 };
@@ -569,6 +590,9 @@ struct SearchLimits {
 /// Expansions between two reads of the clock when a timeout is set (a clock read
 /// costs ~20 ns, an expansion ~100 ns: 1/4096 of the reads keeps the check free).
 inline constexpr std::uint64_t kClockCheckInterval = 4096;
+
+/// Prefetch the neighbourhood of the heap's first entry at each expansion.
+inline constexpr bool kPrefetchNext = true;
 
 /// The A* loop. NB: start and goal must be free in-bounds cells (the caller
 /// checks); `ws.begin()` must have been called for this map.
@@ -636,6 +660,17 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
     //    NB: the blocked border makes every neighbour index of an in-map cell valid.
     cost.prefetch(u, stride);
     eval.prefetch(u, stride);
+    if constexpr (kPrefetchNext) {
+      const int nx = open.heap_top_index();
+      if (nx >= 0) {
+        for (int r = -1; r <= 1; ++r) {
+          __builtin_prefetch(nodes + nx + r * stride - 1);
+          __builtin_prefetch(nodes + nx + r * stride + 1);
+          __builtin_prefetch(occ + nx + r * stride);
+        }
+        cost.prefetch(nx, stride);
+      }
+    }
     unsigned cand = Moves::legal(occ, u, table);
     for (int k = 0; k < Moves::kCount; ++k)
       cand &= ~(static_cast<unsigned>(nodes[u + table.m[k].offset].stamp == closed_s) << k);

@@ -294,6 +294,9 @@ class Planner {
   PlanResult plan_world(Vec2 start, Vec2 goal);
   const SearchOptions& options() const noexcept;
   const GridMap& map() const noexcept;
+  /// Replaces the planner's scratch state by `ws` (e.g. one reserved for this map on
+  /// another thread: SearchWorkspace::reserve). Results never depend on it.
+  void set_workspace(SearchWorkspace&& ws);
 
  private:
   struct Impl;
