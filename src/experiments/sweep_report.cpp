@@ -16,6 +16,7 @@
 #include <system_error>
 #include <vector>
 
+#include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
 
 namespace chargenav {
@@ -135,10 +136,6 @@ class MdTable {
   std::vector<std::vector<std::string>> rows_;
 };
 
-std::string temp_name_for(const std::string& path) {
-  static std::atomic<unsigned> counter{0};
-  return path + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(counter.fetch_add(1));
-}
 
 // --- charts ---
 
@@ -473,34 +470,7 @@ Chart sweep_metric_chart(const SweepResult& r, SweepMetric metric, int size) {
   return chart;
 }
 
-void write_text_atomic(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path parent = fs::path(path).parent_path();
-  if (parent.empty()) parent = ".";
-  if (!fs::is_directory(parent, ec)) {
-    throw ParseError(path, 0, "cannot write: directory '" + parent.string() + "' does not exist");
-  }
-  if (fs::is_directory(fs::path(path), ec)) throw ParseError(path, 0, "cannot write: the path is a directory");
-  const std::string tmp = detail::temp_name_for(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw ParseError(path, 0, "cannot write: cannot create the temporary file '" + tmp + "'");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      throw ParseError(path, 0, "cannot write: writing the temporary file failed (disk full?)");
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code rm;
-    fs::remove(tmp, rm);
-    throw ParseError(path, 0, "cannot write: cannot rename the temporary file: " + ec.message());
-  }
-}
+void write_text_atomic(const std::string& path, const std::string& text) { write_file_atomic(path, text); }
 
 std::vector<std::string> write_sweep_outputs(const SweepResult& r, const std::string& dir,
                                              const SweepOutputOptions& opt) {

@@ -13,11 +13,6 @@ namespace chargenav::detail {
 /// opened or read (naming the OS reason).
 std::string read_file_bytes(const std::string& path);
 
-/// Writes `content` to `target.tmp.XXXXXX` (mkstemp) beside the target, flushes
-/// it and renames it over the target. On any failure the temporary file is
-/// removed and ParseError(target, 0, reason) is thrown.
-void write_file_atomic(const std::string& target, std::string_view content);
-
 /// One text line without its terminator (`\n`, `\r\n`; a lone trailing `\r` is
 /// stripped too) and its 1-based number.
 struct TextLine {

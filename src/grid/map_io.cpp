@@ -18,6 +18,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
 #include "io_detail.hpp"
 
@@ -60,48 +61,6 @@ std::string read_file_bytes(const std::string& path) {
   ss << in.rdbuf();
   if (in.bad()) throw ParseError(path, 0, "read error");
   return std::move(ss).str();
-}
-
-void write_file_atomic(const std::string& target, std::string_view content) {
-  std::string tmp = target + ".tmp.XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) {
-    throw ParseError(target, 0, std::string("cannot create temporary file ") + tmp + ": " +
-                                    std::strerror(errno));
-  }
-  const auto fail = [&](const std::string& what) {
-    const std::string reason = what + ": " + std::strerror(errno);
-    ::close(fd);  // harmless if already closed (EBADF)
-    ::unlink(tmp.c_str());
-    throw ParseError(target, 0, reason);
-  };
-  // 1. Write everything (write() may write less than asked).
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("cannot write temporary file " + tmp);
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  // 2. Make it durable and readable like an ordinary file (mkstemp uses 0600).
-  if (::fchmod(fd, 0644) != 0) fail("cannot set permissions of " + tmp);
-  if (::fsync(fd) != 0) fail("cannot flush " + tmp);
-  if (::close(fd) != 0) {
-    const std::string reason = std::string("cannot close ") + tmp + ": " + std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw ParseError(target, 0, reason);
-  }
-  // 3. Atomically replace the target.
-  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
-    const std::string reason =
-        std::string("cannot rename ") + tmp + " to the target: " + std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw ParseError(target, 0, reason);
-  }
 }
 
 std::vector<TextLine> split_lines(std::string_view text) {
@@ -473,7 +432,7 @@ std::string format_text_grid(const LoadedMap& map) {
 }
 
 void write_text_grid(const std::string& path, const LoadedMap& map) {
-  detail::write_file_atomic(path, format_text_grid(map));
+  write_file_atomic(path, format_text_grid(map));
 }
 
 // ---------------------------------------------------------------------------

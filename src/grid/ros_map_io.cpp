@@ -17,6 +17,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/grid/map_io.hpp"
 #include "io_detail.hpp"
@@ -382,7 +383,7 @@ void write_ros_map(const std::string& yaml_path, const GridMap& map, const std::
       img += static_cast<char>(unk ? 205 : map.blocked({x, y}) ? 0 : 254);
     }
   }
-  detail::write_file_atomic(pgm.string(), img);
+  write_file_atomic(pgm.string(), img);
   // 2. The yaml, naming the image relative to itself.
   std::string y;
   y += "image: " + yaml_scalar(pgm.filename().string()) + "\n";
@@ -393,7 +394,7 @@ void write_ros_map(const std::string& yaml_path, const GridMap& map, const std::
   y += "negate: 0\n";
   y += "occupied_thresh: 0.65\n";
   y += "free_thresh: 0.196\n";
-  detail::write_file_atomic(yaml_path, y);
+  write_file_atomic(yaml_path, y);
 }
 
 }  // namespace chargenav

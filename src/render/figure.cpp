@@ -24,6 +24,7 @@
 #include <system_error>
 #include <utility>
 
+#include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
 
 namespace chargenav {
@@ -1141,11 +1142,6 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-std::string temp_name_for(const std::string& path) {
-  static std::atomic<unsigned> counter{0};
-  return path + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" +
-         std::to_string(counter.fetch_add(1));
-}
 
 }  // namespace
 
@@ -1178,63 +1174,43 @@ void detail::write_drawing(const std::string& path, const char* what, int width_
   const FigureFormat format = figure_format_for(path);
   const std::string prefix = std::string("cannot write ") + what + ": ";
 
-  // 1. The directory must exist (cairo's own error would not name it).
-  fs::path parent = fs::path(path).parent_path();
-  if (parent.empty()) parent = ".";
-  std::error_code ec;
-  if (!fs::is_directory(parent, ec)) {
-    throw ParseError(path, 0, prefix + "directory '" + parent.string() + "' does not exist");
-  }
-  if (fs::is_directory(fs::path(path), ec)) throw ParseError(path, 0, prefix + "the path is a directory");
-
-  // 2. Write a temporary file beside the target; remove it on any failure.
-  const std::string tmp = temp_name_for(path);
-  auto fail = [&](const std::string& why) {
-    std::error_code rm;
-    fs::remove(tmp, rm);
-    throw ParseError(path, 0, prefix + why);
+  // 1. The drawing, in memory (a failure here touches no file).
+  std::string bytes;
+  const auto sink = [](void* closure, const unsigned char* data, unsigned int length) -> cairo_status_t {
+    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+    return CAIRO_STATUS_SUCCESS;
   };
-  try {
-    if (format == FigureFormat::png) {
-      detail::SurfacePtr surf(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width_px, height_px));
-      if (cairo_surface_status(surf.get()) != CAIRO_STATUS_SUCCESS) {
-        throw InvalidInput(std::string(what) + ": cannot create a " + std::to_string(width_px) + "x" +
-                           std::to_string(height_px) + " image: " +
-                           cairo_status_to_string(cairo_surface_status(surf.get())));
-      }
-      {
-        detail::ContextPtr cr(cairo_create(surf.get()));
-        draw(cr.get());
-      }
-      cairo_surface_flush(surf.get());
-      const cairo_status_t st = cairo_surface_write_to_png(surf.get(), tmp.c_str());
-      if (st != CAIRO_STATUS_SUCCESS) fail(cairo_status_to_string(st));
-    } else {
-      detail::SurfacePtr surf(cairo_svg_surface_create(tmp.c_str(), width_px, height_px));
-      if (cairo_surface_status(surf.get()) != CAIRO_STATUS_SUCCESS) {
-        fail(cairo_status_to_string(cairo_surface_status(surf.get())));
-      }
-      cairo_svg_surface_set_document_unit(surf.get(), CAIRO_SVG_UNIT_PX);
-      {
-        detail::ContextPtr cr(cairo_create(surf.get()));
-        draw(cr.get());
-      }
-      cairo_surface_finish(surf.get());
-      if (cairo_surface_status(surf.get()) != CAIRO_STATUS_SUCCESS) {
-        fail(cairo_status_to_string(cairo_surface_status(surf.get())));
-      }
+  if (format == FigureFormat::png) {
+    detail::SurfacePtr surf(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width_px, height_px));
+    if (cairo_surface_status(surf.get()) != CAIRO_STATUS_SUCCESS) {
+      throw InvalidInput(std::string(what) + ": cannot create a " + std::to_string(width_px) + "x" +
+                         std::to_string(height_px) + " image: " +
+                         cairo_status_to_string(cairo_surface_status(surf.get())));
     }
-  } catch (const ParseError&) {
-    throw;
-  } catch (...) {
-    std::error_code rm;
-    fs::remove(tmp, rm);
-    throw;
+    {
+      detail::ContextPtr cr(cairo_create(surf.get()));
+      draw(cr.get());
+    }
+    cairo_surface_flush(surf.get());
+    const cairo_status_t st = cairo_surface_write_to_png_stream(surf.get(), sink, &bytes);
+    if (st != CAIRO_STATUS_SUCCESS) throw ParseError(path, 0, prefix + cairo_status_to_string(st));
+  } else {
+    detail::SurfacePtr surf(cairo_svg_surface_create_for_stream(sink, &bytes, width_px, height_px));
+    if (cairo_surface_status(surf.get()) != CAIRO_STATUS_SUCCESS) {
+      throw ParseError(path, 0, prefix + cairo_status_to_string(cairo_surface_status(surf.get())));
+    }
+    cairo_svg_surface_set_document_unit(surf.get(), CAIRO_SVG_UNIT_PX);
+    {
+      detail::ContextPtr cr(cairo_create(surf.get()));
+      draw(cr.get());
+    }
+    cairo_surface_finish(surf.get());
+    if (cairo_surface_status(surf.get()) != CAIRO_STATUS_SUCCESS) {
+      throw ParseError(path, 0, prefix + cairo_status_to_string(cairo_surface_status(surf.get())));
+    }
   }
-
-  // 3. Atomic replace.
-  fs::rename(tmp, path, ec);
-  if (ec) fail("cannot rename the temporary file: " + ec.message());
+  // 2. All or nothing on disk (core/atomic_file.hpp).
+  write_file_atomic(path, bytes);
 }
 
 void render_figure(const Figure& fig, const std::string& path) {

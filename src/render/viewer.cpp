@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
 
 namespace chargenav {
@@ -295,40 +296,7 @@ void write_viewer(const nlohmann::json& trace, const std::string& html_path, con
   if (html_path.empty()) throw InvalidInput("write_viewer: empty output path");
   const std::string html = viewer_html(trace, opt);  // validates before touching the disk
 
-  std::string tmpl = html_path + ".tmp.XXXXXX";
-  std::vector<char> buf(tmpl.begin(), tmpl.end());
-  buf.push_back('\0');
-  const int fd = ::mkstemp(buf.data());
-  if (fd < 0)
-    throw ParseError(html_path, 0, "cannot create a temporary file beside it: " + std::string(std::strerror(errno)));
-  const std::string tmp(buf.data());
-  std::size_t off = 0;
-  bool ok = true;
-  std::string why = "write failed";
-  while (off < html.size()) {
-    const ssize_t n = ::write(fd, html.data() + off, html.size() - off);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ok = false;
-      why = std::strerror(errno);
-      break;
-    }
-    off += static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0 && ok) {
-    ok = false;
-    why = std::strerror(errno);
-  }
-  if (!ok) {
-    ::unlink(tmp.c_str());
-    throw ParseError(html_path, 0, "cannot write the viewer: " + why);
-  }
-  ::chmod(tmp.c_str(), 0644);
-  if (std::rename(tmp.c_str(), html_path.c_str()) != 0) {
-    why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw ParseError(html_path, 0, "cannot rename the temporary file onto it: " + why);
-  }
+  write_file_atomic(html_path, html);
 }
 
 }  // namespace chargenav

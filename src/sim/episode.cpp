@@ -16,6 +16,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/local/global_path.hpp"
 #include "chargenav/local/goal_approach.hpp"
@@ -582,36 +583,6 @@ json episode_result_json(const EpisodeResult& r) {
   return j;
 }
 
-void write_json_atomic(const std::string& path, const json& j) {
-  const std::string text = j.dump();
-  std::string tmpl = path + ".tmp.XXXXXX";
-  std::vector<char> buf(tmpl.begin(), tmpl.end());
-  buf.push_back('\0');
-  const int fd = ::mkstemp(buf.data());
-  if (fd < 0) throw ParseError(path, 0, "cannot create a temporary file beside it: " + std::string(std::strerror(errno)));
-  const std::string tmp(buf.data());
-  std::size_t off = 0;
-  bool ok = true;
-  while (off < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
-    if (n <= 0) {
-      ok = false;
-      break;
-    }
-    off += static_cast<std::size_t>(n);
-  }
-  if (ok && ::write(fd, "\n", 1) != 1) ok = false;
-  if (::close(fd) != 0) ok = false;
-  if (!ok) {
-    ::unlink(tmp.c_str());
-    throw ParseError(path, 0, "cannot write the trace");
-  }
-  ::chmod(tmp.c_str(), 0644);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw ParseError(path, 0, "cannot rename the temporary file onto it: " + why);
-  }
-}
+void write_json_atomic(const std::string& path, const json& j) { write_file_atomic(path, j.dump() + "\n"); }
 
 }  // namespace chargenav

@@ -337,15 +337,15 @@ TEST(TextGrid, FormatRejectsUnrepresentableStartGoal) {
 TEST(AtomicWrite, FailuresLeaveNoTargetAndNoTempFile) {
   TempDir d("chargenav_map_io");
   const LoadedMap m{GridMap(2, 2), std::nullopt, std::nullopt, ""};
-  // 1. missing folder: mkstemp fails, nothing is created
+  // 1. missing folder: refused before anything is created
   expect_parse_error([&] { write_text_grid((d.path() / "no/such/dir/x.txt").string(), m); }, 0,
-                     "cannot create temporary file");
+                     "does not exist");
   EXPECT_TRUE(d.entries().empty());
-  // 2. the target is a directory: rename fails, the temp file is removed
+  // 2. the target is a directory: refused, no temporary file left
   fs::create_directory(d.path() / "target.txt");
-  expect_parse_error([&] { write_text_grid((d.path() / "target.txt").string(), m); }, 0, "cannot rename");
+  expect_parse_error([&] { write_text_grid((d.path() / "target.txt").string(), m); }, 0, "is a folder");
   EXPECT_EQ(d.entries(), std::vector<std::string>{"target.txt"});
-  expect_parse_error([&] { write_ros_map((d.path() / "target.txt").string(), m.grid); }, 0, "cannot rename");
+  expect_parse_error([&] { write_ros_map((d.path() / "target.txt").string(), m.grid); }, 0, "is a folder");
   // the PGM (written first) succeeded; the yaml failed and left no temp file
   EXPECT_EQ(d.entries(), (std::vector<std::string>{"target.pgm", "target.txt"}));
   // 3. overwriting an existing file replaces it completely
