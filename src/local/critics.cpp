@@ -19,6 +19,7 @@ std::string_view critic_name(CriticId id) noexcept {
     case CriticId::dist: return "dist";
     case CriticId::vel: return "vel";
     case CriticId::goal: return "goal";
+    case CriticId::align: return "align";
   }
   return "?";
 }
@@ -315,6 +316,31 @@ double GuidanceCritic::score(const Trajectory& t, const CriticContext& c) const 
   const PathProjection pr = c.path_window.empty() ? c.path->project(end, c.path_s_lo, c.path_s_hi)
                                                   : GlobalPath::project_onto(c.path_window, end);
   return progress_weight * (pr.s - c.path_s0) - deviation_weight * pr.distance;
+}
+
+double PassageAlignCritic::score(const Trajectory& t, const CriticContext& c) const noexcept {
+  if (c.path == nullptr || c.path->empty() || t.poses.empty() || c.static_clearance.empty()) return cap_m;
+  const Pose2& end = t.poses.back();
+  const PathProjection pr = c.path_window.empty() ? c.path->project(end.position(), c.path_s_lo, c.path_s_hi)
+                                                  : GlobalPath::project_onto(c.path_window, end.position());
+  const double cs = std::cos(end.theta), sn = std::sin(end.theta);
+  const double length = c.path->length();
+  const int k_max = step_m > 0.0 ? static_cast<int>(std::floor(lookahead_m / step_m + 1e-9)) : 0;
+  double sum = 0.0;
+  int count = 0;
+  for (int k = 0; k <= k_max; ++k) {
+    const double s = pr.s + k * step_m;
+    if (k > 0 && s > length + 1e-9) break;
+    const Vec2 q = c.path->point_at(s);
+    double cl = 1e300;
+    for (const Circle& d : c.footprint) {
+      const Vec2 p{q.x + cs * d.center.x - sn * d.center.y, q.y + sn * d.center.x + cs * d.center.y};
+      cl = std::min(cl, c.static_clearance.lower_bound(p) - d.radius);
+    }
+    sum += std::clamp(cl, 0.0, cap_m);
+    ++count;
+  }
+  return count > 0 ? sum / count : cap_m;
 }
 
 }  // namespace chargenav

@@ -54,6 +54,7 @@ void DwaOptions::validate() const {
   non_negative(weights.beta, "weights.beta");
   non_negative(weights.gamma, "weights.gamma");
   non_negative(weights.delta, "weights.delta");
+  non_negative(weights.epsilon, "weights.epsilon");
   non_negative(dynamic_heading.gain, "dynamic_heading.gain");
   positive(dynamic_heading.decay_m, "dynamic_heading.decay_m");
   non_negative(guidance.progress_weight, "guidance.progress_weight");
@@ -61,6 +62,13 @@ void DwaOptions::validate() const {
   non_negative(guidance.lookback_m, "guidance.lookback_m");
   non_negative(guidance.lookahead_margin_m, "guidance.lookahead_margin_m");
   positive(guidance.hint_window_m, "guidance.hint_window_m");
+  non_negative(align.lookahead_m, "align.lookahead_m");
+  positive(align.step_m, "align.step_m");
+  positive(align.cap_m, "align.cap_m");
+  non_negative(stand_still.min_progress_m, "stand_still.min_progress_m");
+  require(escape.steps >= 1 && escape.steps <= 10000, "escape.steps", "1..10000", escape.steps);
+  require(align.lookahead_m / align.step_m <= 1000.0, "align.lookahead_m", "at most 1000 steps of align.step_m",
+          align.lookahead_m);
 }
 
 DwaOptions traditional_dwa() {
@@ -100,7 +108,14 @@ DwaPlanner::DwaPlanner(RobotModel robot, DwaOptions options)
   critics_.vel.measure = options_.velocity_measure;
   critics_.goal.progress_weight = options_.guidance.progress_weight;
   critics_.goal.deviation_weight = options_.guidance.deviation_weight;
+  critics_.align.lookahead_m = options_.align.lookahead_m;
+  critics_.align.step_m = options_.align.step_m;
+  critics_.align.cap_m = options_.align.cap_m;
   footprint_ = covering_circles(robot_.footprint);
+  // NB: alignment means something only for a base that can choose its heading
+  // independently of its motion and a footprint whose extent depends on the heading.
+  align_active_ = options_.align.enabled && robot_.holonomic() &&
+                  !(footprint_.size() == 1 && footprint_[0].center == Vec2{});
   steps_ = rollout_steps(options_.rollout);
   const auto max_samples = static_cast<std::size_t>(max_sample_count(robot_, options_.sampling));
   samples_.reserve(max_samples);
@@ -187,8 +202,10 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   const double alpha = heading_weight(options_.weights.alpha, options_.dynamic_heading,
                                       distance(ctx.pose.position(), alpha_ref));
   const bool use_goal = options_.guidance.enabled && cc.path != nullptr;
+  const bool use_align = align_active_ && cc.path != nullptr;
   const std::array<double, kCriticCount> weight{alpha, options_.weights.beta, options_.weights.gamma,
-                                                use_goal ? options_.weights.delta : 0.0};
+                                                use_goal ? options_.weights.delta : 0.0,
+                                                use_align ? options_.weights.epsilon : 0.0};
 
   // 1. Is the current pose already unsafe? (Then every sample is inadmissible.)
   const bool unsafe_now = start_unsafe(ctx, cc);
@@ -203,7 +220,8 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const Twist2 tw = samples_[i];
     DwaCandidate& cand = candidates_[i];
-    evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, unsafe_now, use_goal);
+    evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, unsafe_now, use_goal,
+             use_align);
     cand.brake_sample = options_.sampling.include_brake_sample && i + 1 == samples_.size() && tw == brake;
   }
 
@@ -231,6 +249,22 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
       cand.normalised[k] = y;
     }
   }
+  // NB: a sample "progresses" when it translates and its goal critic (progress along
+  // the path minus deviation) exceeds min_progress_m; the way is free when an admissible
+  // one does, and then only those are selected (standing, turning on the spot or
+  // backing off win only when the robot is blocked).
+  constexpr double kStill = 1e-9;
+  const double min_progress = options_.stand_still.min_progress_m;
+  auto progresses = [&](const DwaCandidate& cand) {
+    return std::hypot(cand.twist.vx, cand.twist.vy) > kStill && cand.raw[static_cast<int>(CriticId::goal)] > min_progress;
+  };
+  bool way_free = false;
+  if (options_.stand_still.only_when_blocked && use_goal)
+    for (const DwaCandidate& cand : candidates_)
+      if (cand.admissible && progresses(cand)) {
+        way_free = true;
+        break;
+      }
   int best = -1;
   double best_total = -1e300;
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
@@ -238,7 +272,7 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
     double g = 0.0;
     for (int k = 0; k < kCriticCount; ++k) g += weight[k] * cand.normalised[k];
     cand.total = g;
-    if (cand.admissible && g > best_total) {
+    if (cand.admissible && g > best_total && (!way_free || progresses(cand))) {
       best_total = g;
       best = static_cast<int>(i);
     }
@@ -253,6 +287,30 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   } else {
     res.status = unsafe_now ? DwaStatus::start_in_collision : DwaStatus::no_admissible;
     res.command = stop_command(ctx);
+    if (options_.escape.enabled) {
+      // NB: the clearance of poses 1..m of each rollout (pose 0, today's, is shared);
+      // the brake sample is among them, so braking is chosen when nothing does better.
+      const auto m = static_cast<std::size_t>(std::min(options_.escape.steps, steps_));
+      double best_cl = -1e300;
+      // The rollouts from pose 1 on, with the moving obstacles one step on as well.
+      CriticContext shifted = cc;
+      shifted.start_cache.valid = false;
+      shifted.sweep_margin = false;
+      escape_moving_.assign(cc.moving.begin(), cc.moving.end());
+      if (cc.predict_moving)
+        for (MovingObstacle& o : escape_moving_) o.position = o.position_at(dt);
+      shifted.moving = escape_moving_;
+      for (std::size_t i = 0; i < candidates_.size(); ++i) {
+        const std::span<const Pose2> ahead(poses_.data() + i * n_pose + 1, m);
+        const Trajectory tr{candidates_[i].twist, dt, ahead};
+        const double cl = critics_.dist.evaluate(tr, shifted).min_clearance;
+        if (cl > best_cl + 1e-12) {
+          best_cl = cl;
+          res.escape = static_cast<int>(i);
+        }
+      }
+      if (res.escape >= 0) res.command = candidates_[static_cast<std::size_t>(res.escape)].twist;
+    }
   }
   res.candidates = candidates_;
   res.poses = std::span<const Pose2>(poses_.data(), candidates_.size() * n_pose);
@@ -275,7 +333,8 @@ DwaResult DwaPlanner::check(const DwaContext& ctx, const Twist2& twist) {
   candidates_.resize(1);
   DwaCandidate& cand = candidates_[0];
   const bool use_goal = options_.guidance.enabled && cc.path != nullptr;
-  evaluate(cand, twist, std::span<Pose2>(poses_.data(), n_pose), ctx, cc, unsafe_now, use_goal);
+  const bool use_align = align_active_ && cc.path != nullptr;
+  evaluate(cand, twist, std::span<Pose2>(poses_.data(), n_pose), ctx, cc, unsafe_now, use_goal, use_align);
   // NB: a sampled twist is feasible by construction; a given one must be checked.
   cand.admissible = cand.admissible && robot_.feasible(twist);
   cand.normalised = cand.raw;
@@ -302,7 +361,7 @@ bool DwaPlanner::start_unsafe(const DwaContext& ctx, const CriticContext& cc) co
 }
 
 void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
-                          const CriticContext& cc, bool unsafe_now, bool use_goal) const {
+                          const CriticContext& cc, bool unsafe_now, bool use_goal, bool use_align) const {
   const double dt = options_.rollout.dt_s;
   rollout(ctx.pose, tw, dt, buf, options_.rollout.integrator);
   const Trajectory tr{tw, dt, buf};
@@ -318,6 +377,7 @@ void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2>
   cand.raw[static_cast<int>(CriticId::dist)] = std::clamp(ce.min_clearance, 0.0, cc.clearance_cap_m);
   cand.raw[static_cast<int>(CriticId::vel)] = critics_.vel.score(tr, cc);
   cand.raw[static_cast<int>(CriticId::goal)] = use_goal ? critics_.goal.score(tr, cc) : 0.0;
+  cand.raw[static_cast<int>(CriticId::align)] = use_align ? critics_.align.score(tr, cc) : 0.0;
 }
 
 Twist2 DwaPlanner::stop_command(const DwaContext& ctx) const {

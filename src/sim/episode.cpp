@@ -443,12 +443,16 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
       json cands = json::array();
       for (const int i : pick_candidates(dr, topt.max_candidates)) {
         const DwaCandidate& c = dr.candidates[static_cast<std::size_t>(i)];
+        json raw = json::array(), nrm = json::array();
+        for (int k = 0; k < kCriticCount; ++k) {
+          raw.push_back(rd(c.raw[static_cast<std::size_t>(k)]));
+          nrm.push_back(rd(c.normalised[static_cast<std::size_t>(k)]));
+        }
         cands.push_back({{"twist", twist_json(c.twist, rd)},
                          {"total", rd(c.total)},
                          {"admissible", c.admissible},
-                         {"raw", json::array({rd(c.raw[0]), rd(c.raw[1]), rd(c.raw[2]), rd(c.raw[3])})},
-                         {"normalised", json::array({rd(c.normalised[0]), rd(c.normalised[1]), rd(c.normalised[2]),
-                                                     rd(c.normalised[3])})},
+                         {"raw", std::move(raw)},
+                         {"normalised", std::move(nrm)},
                          {"clearance", num(rd(std::min(c.min_clearance, 1e6)))},
                          {"poses", trajectory_json(dr.trajectory(i), topt.pose_stride, rd)}});
       }
@@ -513,7 +517,9 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     j["options"] = fusion_options_json(opt);
     j["trace_options"] = {{"max_candidates", topt.max_candidates}, {"pose_stride", topt.pose_stride},
                           {"decimals", topt.decimals}};
-    j["critics"] = json::array({"head", "dist", "vel", "goal"});
+    json critic_names = json::array();
+    for (int k = 0; k < kCriticCount; ++k) critic_names.push_back(std::string(critic_name(static_cast<CriticId>(k))));
+    j["critics"] = std::move(critic_names);
     j["map"] = map_json(sc.known);
     json uc = json::array();
     for (const Cell& c : sc.unknown_cells) uc.push_back(json::array({c.x, c.y}));

@@ -322,15 +322,16 @@ void read_smoothing(const Reader& rd, const YAML::Node& n, const std::string& p,
 
 void read_dwa(const Reader& rd, const YAML::Node& n, const std::string& p, DwaOptions& d) {
   rd.keys(n, p, {"weights", "horizon_s", "dt_s", "samples", "clearance_cap_m", "safety_margin_m", "sweep_margin",
-                 "dynamic_heading", "guidance", "predict_moving", "normalisation", "heading_reference",
+                 "dynamic_heading", "guidance", "align", "stand_still", "escape", "predict_moving", "normalisation", "heading_reference",
                  "velocity_measure", "stop_mode"});
   if (const YAML::Node w = n["weights"]) {
     const std::string q = join(p, "weights");
-    rd.keys(w, q, {"alpha", "beta", "gamma", "delta"});
+    rd.keys(w, q, {"alpha", "beta", "gamma", "delta", "epsilon"});
     if (w["alpha"]) d.weights.alpha = rd.non_negative(w["alpha"], join(q, "alpha"));
     if (w["beta"]) d.weights.beta = rd.non_negative(w["beta"], join(q, "beta"));
     if (w["gamma"]) d.weights.gamma = rd.non_negative(w["gamma"], join(q, "gamma"));
     if (w["delta"]) d.weights.delta = rd.non_negative(w["delta"], join(q, "delta"));
+    if (w["epsilon"]) d.weights.epsilon = rd.non_negative(w["epsilon"], join(q, "epsilon"));
   }
   if (n["horizon_s"]) d.rollout.horizon_s = rd.positive(n["horizon_s"], join(p, "horizon_s"));
   if (n["dt_s"]) d.rollout.dt_s = rd.positive(n["dt_s"], join(p, "dt_s"));
@@ -364,6 +365,26 @@ void read_dwa(const Reader& rd, const YAML::Node& n, const std::string& p, DwaOp
     if (g["lookback_m"]) d.guidance.lookback_m = rd.non_negative(g["lookback_m"], join(q, "lookback_m"));
     if (g["lookahead_margin_m"]) d.guidance.lookahead_margin_m = rd.non_negative(g["lookahead_margin_m"], join(q, "lookahead_margin_m"));
     if (g["hint_window_m"]) d.guidance.hint_window_m = rd.positive(g["hint_window_m"], join(q, "hint_window_m"));
+  }
+  if (const YAML::Node a = n["align"]) {
+    const std::string q = join(p, "align");
+    rd.keys(a, q, {"enabled", "lookahead_m", "step_m", "cap_m"});
+    if (a["enabled"]) d.align.enabled = rd.boolean(a["enabled"], join(q, "enabled"));
+    if (a["lookahead_m"]) d.align.lookahead_m = rd.non_negative(a["lookahead_m"], join(q, "lookahead_m"));
+    if (a["step_m"]) d.align.step_m = rd.positive(a["step_m"], join(q, "step_m"));
+    if (a["cap_m"]) d.align.cap_m = rd.positive(a["cap_m"], join(q, "cap_m"));
+  }
+  if (const YAML::Node a = n["stand_still"]) {
+    const std::string q = join(p, "stand_still");
+    rd.keys(a, q, {"only_when_blocked", "min_progress_m"});
+    if (a["only_when_blocked"]) d.stand_still.only_when_blocked = rd.boolean(a["only_when_blocked"], join(q, "only_when_blocked"));
+    if (a["min_progress_m"]) d.stand_still.min_progress_m = rd.non_negative(a["min_progress_m"], join(q, "min_progress_m"));
+  }
+  if (const YAML::Node a = n["escape"]) {
+    const std::string q = join(p, "escape");
+    rd.keys(a, q, {"enabled", "steps"});
+    if (a["enabled"]) d.escape.enabled = rd.boolean(a["enabled"], join(q, "enabled"));
+    if (a["steps"]) d.escape.steps = static_cast<int>(rd.integer(a["steps"], join(q, "steps"), 1, 10000));
   }
   if (n["predict_moving"]) d.predict_moving_obstacles = rd.boolean(n["predict_moving"], join(p, "predict_moving"));
   if (n["normalisation"]) {
@@ -846,7 +867,12 @@ json fusion_options_json(const FusionOptions& o) {
   const DwaOptions& d = o.dwa;
   j["dwa"] = {
       {"control_period_s", d.control_period_s},
-      {"weights", {{"alpha", d.weights.alpha}, {"beta", d.weights.beta}, {"gamma", d.weights.gamma}, {"delta", d.weights.delta}}},
+      {"weights",
+       {{"alpha", d.weights.alpha},
+        {"beta", d.weights.beta},
+        {"gamma", d.weights.gamma},
+        {"delta", d.weights.delta},
+        {"epsilon", d.weights.epsilon}}},
       {"horizon_s", d.rollout.horizon_s},
       {"dt_s", d.rollout.dt_s},
       {"samples", {{"vx", d.sampling.vx_samples}, {"vy", d.sampling.vy_samples}, {"wz", d.sampling.wz_samples}}},
@@ -865,6 +891,13 @@ json fusion_options_json(const FusionOptions& o) {
         {"lookback_m", d.guidance.lookback_m},
         {"lookahead_margin_m", d.guidance.lookahead_margin_m},
         {"hint_window_m", d.guidance.hint_window_m}}},
+      {"align",
+       {{"enabled", d.align.enabled},
+        {"lookahead_m", d.align.lookahead_m},
+        {"step_m", d.align.step_m},
+        {"cap_m", d.align.cap_m}}},
+      {"escape", {{"enabled", d.escape.enabled}, {"steps", d.escape.steps}}},
+      {"stand_still", {{"only_when_blocked", d.stand_still.only_when_blocked}, {"min_progress_m", d.stand_still.min_progress_m}}},
       {"predict_moving", d.predict_moving_obstacles},
       {"normalisation", d.normalisation == Normalisation::sum       ? "sum"
                         : d.normalisation == Normalisation::min_max ? "min_max"

@@ -311,3 +311,73 @@ TEST(GlobalPath, WindowedProjectionMatchesDenseSampling) {
   }
   EXPECT_THROW(GlobalPath({{0, 0}, {std::nan(""), 1}}), InvalidInput);
 }
+
+// The passage-alignment critic alone, on a hand-made context: a wall across x in
+// [3.0, 3.3] with a 0.75 m gap round y = 2 (0.05 m cells), a straight path through the
+// gap, the parking robot's 0.6 x 0.5 m rectangle (two covering discs).
+TEST(PassageAlignCritic, PrefersTheHeadingThatFitsTheGapAhead) {
+  GridMap m(120, 80, 0.05);  // 6 x 4 m
+  for (int y = 0; y < m.height(); ++y)
+    for (int x = 0; x < m.width(); ++x) {
+      const Vec2 p = m.cell_center({x, y});
+      if (p.x > 3.0 && p.x < 3.3 && std::abs(p.y - 2.0) > 0.375) m.set_blocked({x, y});
+    }
+  const DistanceField f = DistanceField::compute(m);
+  Footprint fp;
+  fp.shape = FootprintShape::rectangle;
+  fp.length_m = 0.6;
+  fp.width_m = 0.5;
+  const std::vector<Circle> discs = covering_circles(fp);
+  ASSERT_EQ(discs.size(), 2u);
+  const GlobalPath path({{0.5, 2.0}, {5.5, 2.0}});
+  CriticContext c;
+  c.static_clearance = StaticClearance(&m, &f, true);
+  c.footprint = discs;
+  c.path = &path;
+  c.path_s_lo = 0.0;
+  c.path_s_hi = path.length();
+  const PassageAlignCritic a{1.0, 0.1, 0.1};
+  std::vector<Pose2> buf;
+  auto at = [&](double x, double theta) { return a.score(make_trajectory({x, 2.0, theta}, {}, 0.1, 2, buf), c); };
+  // 0.5 m before the gap: along the path the footprint fits (the discs' half width
+  // 0.29 + the bound's 0.035 leave ~0.05 m), 32 deg across it does not.
+  const double along = at(2.7, 0.0), across = at(2.7, 0.5585);
+  EXPECT_GT(along, 0.0);
+  EXPECT_LE(along, 0.1);
+  EXPECT_GT(along, across + 0.02);
+  EXPECT_NEAR(at(2.7, std::numbers::pi), along, 1e-12);  // the rectangle is symmetric
+  for (const double th : {0.4, 0.8, 1.2, 1.5708}) EXPECT_GT(along, at(2.7, th) + 0.02) << th;
+  // By hand: the mean over the 11 path points of clamp(min disc clearance, 0, cap).
+  {
+    const double th = 0.3;
+    double sum = 0.0;
+    for (int k = 0; k <= 10; ++k) {
+      const Vec2 q{2.7 + 0.1 * k, 2.0};
+      double cl = 1e300;
+      for (const Circle& d : discs) {
+        const Vec2 p{q.x + std::cos(th) * d.center.x - std::sin(th) * d.center.y,
+                     q.y + std::sin(th) * d.center.x + std::cos(th) * d.center.y};
+        cl = std::min(cl, c.static_clearance.lower_bound(p) - d.radius);
+      }
+      sum += std::clamp(cl, 0.0, 0.1);
+    }
+    EXPECT_NEAR(at(2.7, th), sum / 11.0, 1e-12);
+  }
+  // Far from the wall (the lookahead ends 1 m before it) every heading fits: cap.
+  EXPECT_NEAR(at(1.0, 0.0), 0.1, 1e-12);
+  EXPECT_NEAR(at(1.0, 1.2), 0.1, 1e-12);
+  // It judges the path ahead of the trajectory's END: a rollout that ends before the gap
+  // turned into line scores like the pose it ends at.
+  std::vector<Pose2> buf2;
+  const Trajectory turn = make_trajectory({2.7, 2.0, 0.6}, {0.0, 0.0, -0.3}, 0.1, 20, buf2);
+  const double end_theta = turn.poses.back().theta;
+  EXPECT_NEAR(a.score(turn, c), at(2.7, end_theta), 1e-12);
+  // A centred disc is the same at every heading.
+  const Circle disc{{0, 0}, 0.25};
+  c.footprint = std::span<const Circle>(&disc, 1);
+  EXPECT_NEAR(at(2.7, 0.0), at(2.7, 1.0), 1e-12);
+  // No path, or no map: cap.
+  c.footprint = discs;
+  c.path = nullptr;
+  EXPECT_EQ(at(2.7, 0.5585), 0.1);
+}

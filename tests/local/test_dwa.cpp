@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/local/dwa.hpp"
+#include "chargenav/robot/motion.hpp"
 #include "local/closed_loop.hpp"
 #include "local/local_test_util.hpp"
 
@@ -124,7 +126,9 @@ TEST(Dwa, ScoresAreNormalisedOverTheAdmissibleSetAndBuffersAreReused) {
       }
     }
     if (norm_kind == Normalisation::sum)
-      for (int k = 0; k < kCriticCount; ++k) EXPECT_NEAR(sum[k], 1.0, 1e-9) << critic_name(static_cast<CriticId>(k));
+      for (int k = 0; k < kCriticCount; ++k)
+        if (k != static_cast<int>(CriticId::align))  // off in the preset: raw 0
+          EXPECT_NEAR(sum[k], 1.0, 1e-9) << critic_name(static_cast<CriticId>(k));
     // The chosen trajectory starts at the pose, and the total is the weighted sum.
     const DwaCandidate& best = r.candidates[static_cast<std::size_t>(r.chosen)];
     EXPECT_EQ(r.trajectory(r.chosen).poses.front().x, 1.0);
@@ -365,4 +369,189 @@ TEST(Dwa, GlobalGuidanceGetsOutOfAUTrap) {
   const LoopResult a = run_loop(ablated, m, start, goal, &path, {}, 600, 0.5);
   std::cout << "[ info ] U trap, improved without guidance: reached=" << a.reached << ", ended at ("
             << a.trace.back().x << ", " << a.trace.back().y << ")\n";
+}
+
+namespace {
+
+/// The parking robot (Mecanum, 0.6 x 0.5 m, the ROS scenarios' limits) and a wall
+/// across x in [2.0, 2.3] with a 0.75 m gap round y = 2 on 0.05 m cells.
+RobotModel parking_robot() {
+  RobotModel r = default_mecanum_robot();
+  r.footprint.shape = FootprintShape::rectangle;
+  r.footprint.length_m = 0.6;
+  r.footprint.width_m = 0.5;
+  r.velocity.vx_min = -0.5;
+  r.velocity.vx_max = 1.0;
+  r.velocity.vy_max = 0.6;
+  r.velocity.wz_max = 1.5;
+  r.accel = {1.0, 1.0, 2.0};
+  return r;
+}
+
+GridMap gap_map() {
+  GridMap m(100, 80, 0.05);
+  for (int y = 0; y < m.height(); ++y)
+    for (int x = 0; x < m.width(); ++x) {
+      const Vec2 p = m.cell_center({x, y});
+      if (p.x > 2.0 && p.x < 2.3 && std::abs(p.y - 2.0) > 0.375) m.set_blocked({x, y});
+    }
+  return m;
+}
+
+DwaOptions parking_options() {
+  DwaOptions o = improved_dwa();
+  o.sampling.vx_samples = 7;
+  o.sampling.vy_samples = 5;
+  o.sampling.wz_samples = 7;
+  return o;
+}
+
+}  // namespace
+
+// The passage-alignment term in the planner: in front of the gap with the body 32 deg
+// across the path, the improved DWA with align turns the body toward the gap's
+// direction; the term is inactive for a differential drive and for a disc.
+TEST(Dwa, PassageAlignTurnsTheBodyIntoLineBeforeTheGap) {
+  const GridMap m = gap_map();
+  const DistanceField f = DistanceField::compute(m);
+  const GlobalPath path(densify({{0.5, 2.0}, {4.5, 2.0}}, 0.05));
+  DwaOptions o = parking_options();
+  o.align.enabled = true;
+  o.weights.epsilon = 0.2;
+  o.stand_still.only_when_blocked = true;  // (else it may stand in front of the gap)
+  DwaPlanner with(parking_robot(), o);
+  DwaContext ctx = context({1.45, 2.0, 0.5585}, {}, {2.6, 2.0}, &m, &f);
+  ctx.goal = Vec2{4.5, 2.0};
+  ctx.path = &path;
+  const DwaResult r = with.plan(ctx);
+  ASSERT_EQ(r.status, DwaStatus::ok);
+  const DwaCandidate& best = r.candidates[static_cast<std::size_t>(r.chosen)];
+  EXPECT_LT(best.twist.wz, 0.0);  // turning toward heading 0
+  EXPECT_GT(best.raw[static_cast<int>(CriticId::align)], 0.0);
+  // The weight is used; the total is the weighted sum with epsilon.
+  const double g = r.heading_weight * best.normalised[0] + o.weights.beta * best.normalised[1] +
+                   o.weights.gamma * best.normalised[2] + o.weights.delta * best.normalised[3] +
+                   o.weights.epsilon * best.normalised[4];
+  EXPECT_NEAR(best.total, g, 1e-12);
+  // Closed loop on the same context (immediate actuation): with align the body is in
+  // line (|theta| < 10 deg) by the time its centre reaches the gap; then it passes.
+  auto drive = [&](DwaPlanner& dwa, double& theta_at_gap) {
+    Pose2 p{1.45, 2.0, 0.5585};
+    Twist2 v{};
+    theta_at_gap = 1e9;
+    for (int i = 0; i < 300 && p.x < 2.8; ++i) {
+      DwaContext c = context(p, v, {std::min(4.5, p.x + 1.0), 2.0}, &m, &f);
+      c.goal = Vec2{4.5, 2.0};
+      c.path = &path;
+      const DwaResult d = dwa.plan(c);
+      v = accelerate_toward(dwa.robot(), v, d.command, 0.1);
+      p = integrate_twist(p, v, 0.1);
+      if (p.x >= 2.0 && theta_at_gap > 1e8) theta_at_gap = p.theta;
+    }
+    return p.x;
+  };
+  double th_with = 0.0, th_without = 0.0;
+  const double x_with = drive(with, th_with);
+  DwaOptions off = o;
+  off.align.enabled = false;
+  DwaPlanner without(parking_robot(), off);
+  const double x_without = drive(without, th_without);
+  std::cout << "[ gap 0.75 m, start 32 deg across ] with align: x = " << x_with << ", heading at the gap "
+            << th_with << " rad; without: x = " << x_without << "\n";
+  EXPECT_GE(x_with, 2.8);
+  EXPECT_LT(std::abs(wrap_angle(th_with)), 10.0 * std::numbers::pi / 180.0);
+  // Inactive (raw 0) for a differential drive and for a disc footprint.
+  DwaPlanner diff(default_diff_drive_robot(), o);
+  DwaContext dc = context({1.45, 2.0, 0.0}, {}, {2.6, 2.0}, &m, &f);
+  dc.path = &path;
+  for (const DwaCandidate& c : diff.plan(dc).candidates) EXPECT_EQ(c.raw[static_cast<int>(CriticId::align)], 0.0);
+  RobotModel round = parking_robot();
+  round.footprint = Footprint{};
+  round.footprint.radius_m = 0.2;
+  DwaPlanner disc(round, o);
+  for (const DwaCandidate& c : disc.plan(dc).candidates) EXPECT_EQ(c.raw[static_cast<int>(CriticId::align)], 0.0);
+}
+
+// stand_still.only_when_blocked: while some admissible sample translates and makes
+// progress along the path, the chosen one does too (no standing or turning on the spot
+// in front of a passage narrower than the robot's surroundings).
+TEST(Dwa, StandStillOnlyWhenBlocked) {
+  const GridMap m = gap_map();
+  const DistanceField f = DistanceField::compute(m);
+  const GlobalPath path(densify({{0.5, 2.0}, {4.5, 2.0}}, 0.05));
+  DwaOptions o = parking_options();
+  auto goal_raw = [](const DwaResult& r) {
+    return r.candidates[static_cast<std::size_t>(r.chosen)].raw[static_cast<int>(CriticId::goal)];
+  };
+  int stood_without = 0, checked = 0;
+  for (double x = 1.2; x <= 1.65; x += 0.05) {
+    DwaContext ctx = context({x, 2.0, 0.5585}, {}, {2.6, 2.0}, &m, &f);
+    ctx.goal = Vec2{4.5, 2.0};
+    ctx.path = &path;
+    o.stand_still.only_when_blocked = false;
+    DwaPlanner plain(parking_robot(), o);
+    const DwaResult a = plain.plan(ctx);
+    ASSERT_EQ(a.status, DwaStatus::ok);
+    stood_without += goal_raw(a) <= o.stand_still.min_progress_m;
+    o.stand_still.only_when_blocked = true;
+    DwaPlanner rule(parking_robot(), o);
+    const DwaResult b = rule.plan(ctx);
+    ASSERT_EQ(b.status, DwaStatus::ok);
+    bool some = false;
+    for (const DwaCandidate& c : b.candidates)
+      some = some || (c.admissible && std::hypot(c.twist.vx, c.twist.vy) > 0 &&
+                      c.raw[static_cast<int>(CriticId::goal)] > o.stand_still.min_progress_m);
+    if (!some) continue;
+    ++checked;
+    EXPECT_GT(goal_raw(b), o.stand_still.min_progress_m) << x;
+    EXPECT_GT(std::hypot(b.command.vx, b.command.vy), 0.0) << x;
+  }
+  std::cout << "[ in front of a 0.75 m gap ] without the rule the DWA stood (no progress) at " << stood_without
+            << " of 10 poses; with it, progressed at all " << checked << " where it could\n";
+  EXPECT_GE(checked, 5);
+}
+
+// escape: the pose is already unsafe (a robot-size obstacle coming at 0.3 m/s is inside
+// the safety margin): braking keeps the robot in its way; with escape it moves away.
+TEST(Dwa, EscapeMovesAwayWhenNothingIsAdmissible) {
+  DwaOptions o = parking_options();
+  o.safety.safety_margin_m = 0.1;
+  // 0.05 m from the front disc (the robot's covering discs reach 0.44 m ahead).
+  const MovingObstacle ob{{1.0 + 0.15 + std::hypot(0.15, 0.25) + 0.05 + 0.2, 1.0}, {-0.3, 0.0}, ObstacleShape::circle, 0.2};
+  const std::vector<MovingObstacle> moving{ob};
+  DwaContext ctx = context({1.0, 1.0, 0.0}, {}, {3.0, 1.0}, nullptr, nullptr, moving);
+  DwaPlanner brake(parking_robot(), o);
+  const DwaResult a = brake.plan(ctx);
+  EXPECT_EQ(a.status, DwaStatus::start_in_collision);
+  EXPECT_EQ(a.escape, -1);
+  EXPECT_EQ(a.command, Twist2{});
+  o.escape.enabled = true;
+  DwaPlanner esc(parking_robot(), o);
+  const DwaResult b = esc.plan(ctx);
+  EXPECT_EQ(b.status, DwaStatus::start_in_collision);
+  EXPECT_EQ(b.chosen, -1);
+  ASSERT_GE(b.escape, 0);
+  EXPECT_EQ(b.command, b.candidates[static_cast<std::size_t>(b.escape)].twist);
+  EXPECT_LT(b.command.vx, 0.0);  // backs away from the obstacle ahead
+  // Closed loop: braking is hit, escaping is not (within 3 s).
+  auto run = [&](DwaPlanner& dwa) {
+    Pose2 p{1.0, 1.0, 0.0};
+    Twist2 v{};
+    MovingObstacle o2 = ob;
+    double worst = 1e9;
+    const auto discs = covering_circles(dwa.robot().footprint);
+    for (int i = 0; i < 30; ++i) {
+      const std::vector<MovingObstacle> mv{o2};
+      const DwaResult d = dwa.plan(context(p, v, {3.0, 1.0}, nullptr, nullptr, mv));
+      v = accelerate_toward(dwa.robot(), v, d.command, 0.1);
+      p = integrate_twist(p, v, 0.1);
+      o2.position = o2.position_at(0.1);
+      worst = std::min(worst, exact_footprint_clearance(nullptr, {}, false, discs, p, mv, std::vector<Vec2>{o2.position}));
+    }
+    return worst;
+  };
+  const double hit = run(brake), away = run(esc);
+  std::cout << "[ obstacle coming at 0.3 m/s ] worst disc clearance: braking " << hit << " m, escaping " << away << " m\n";
+  EXPECT_LT(hit, 0.0);
+  EXPECT_GT(away, 0.0);
 }

@@ -20,8 +20,8 @@
 
 namespace chargenav {
 
-enum class CriticId : int { head = 0, dist = 1, vel = 2, goal = 3 };
-inline constexpr int kCriticCount = 4;
+enum class CriticId : int { head = 0, dist = 1, vel = 2, goal = 3, align = 4 };
+inline constexpr int kCriticCount = 5;
 std::string_view critic_name(CriticId id) noexcept;
 
 /// Clearances at the start pose, which every candidate of a cycle shares: filled once
@@ -145,6 +145,31 @@ struct GuidanceCritic {
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
 };
 
+// ---------------------------------------------------------------------------
+// align (footprint alignment with the passage ahead; holonomic bases)
+
+/// align = the mean, over the global path ahead of the trajectory's end, of the
+/// clearance the footprint would have there if it kept the end's heading:
+///   s_N = projection of the end point onto the path (within [path_s_lo, path_s_hi]),
+///   q_k = path point at s_N + k step_m, k = 0..K, K = floor(lookahead_m / step_m),
+///         stopping at the path's end (at least q_0),
+///   c_k = min over the footprint discs placed at (q_k, theta_N) of
+///         StaticClearance::lower_bound(disc centre) - radius (the dist critic's bound),
+///   align = mean_k clamp(c_k, 0, cap_m)   (m, in [0, cap_m]).
+/// A heading that fits the passage ahead scores up to cap_m; where every heading leaves
+/// at least cap_m the critic is constant (cap_m) and so chooses nothing: it only acts in
+/// passages narrower than the footprint's widest cross-section + 2 cap_m. Why: a
+/// holonomic base's heading critic judges the velocity direction, so nothing else turns
+/// a rectangular body into line with a gap it must pass (it stops in front of it with
+/// the body across). cap_m when there is no path or no static map; the planner does not
+/// call it for a single centred disc (every heading is the same).
+struct PassageAlignCritic {
+  double lookahead_m = 1.0;
+  double step_m = 0.1;
+  double cap_m = 0.1;
+  double score(const Trajectory& t, const CriticContext& c) const noexcept;
+};
+
 /// Whether a critic's raw score can be negative (then the sum normalisation shifts it).
 constexpr bool critic_is_signed(CriticId id) noexcept { return id == CriticId::goal; }
 
@@ -154,6 +179,7 @@ struct DwaCritics {
   ClearanceCritic dist{};
   VelocityCritic vel{};
   GuidanceCritic goal{};
+  PassageAlignCritic align{};
 };
 
 }  // namespace chargenav

@@ -12,8 +12,10 @@
 ///   4. raw critic scores, normalised over the admissible samples (sigma), weighted:
 ///        traditional  G   = alpha head + beta dist + gamma vel
 ///        improved     G_N = alpha(d) head + beta dist + gamma vel + delta goal
+///                           (+ epsilon align: the footprint's fit in the passage ahead)
 ///      (+ constant-velocity prediction of moving obstacles in dist/admissibility);
-///   5. the admissible sample with the highest G (ties: lowest index); none -> stop.
+///   5. the admissible sample with the highest G (ties: lowest index); none -> stop
+///      (with stand_still.only_when_blocked, not a standing one while the way is free).
 #include <array>
 #include <optional>
 #include <span>
@@ -53,6 +55,7 @@ struct DwaWeights {
   double beta = 0.2;    ///< dist
   double gamma = 0.1;   ///< vel
   double delta = 0.0;   ///< goal (global guidance); used only when guidance.enabled
+  double epsilon = 0.0; ///< align (passage alignment); used only when align.enabled
 };
 
 /// What "the distance d to the target" of alpha(d) is measured to.
@@ -84,6 +87,47 @@ struct GuidanceOptions {
   double hint_window_m = 2.0;
 };
 
+/// The passage-alignment term (PassageAlignCritic, weight DwaWeights::epsilon): turns a
+/// holonomic base with a non-round footprint into line with a narrow passage on the
+/// global path ahead before it gets there. Used only when enabled, with a path, for a
+/// holonomic robot (a differential drive's heading is its direction of travel, which
+/// head and guidance already steer) whose footprint is not one centred disc.
+struct PassageAlignOptions {
+  bool enabled = false;
+  double lookahead_m = 1.0;  ///< how far along the path past the trajectory's end (m)
+  double step_m = 0.1;       ///< path sample spacing (m)
+  /// Clearance above which a heading counts as fitting (m): where every heading leaves
+  /// this much, the term is constant and chooses nothing.
+  double cap_m = 0.1;
+};
+
+/// When standing still may win. With the sum normalisation the dist critic rewards the
+/// clearance a robot already has, so in front of a passage narrower than its
+/// surroundings the zero twist (which keeps today's clearance) beats every sample that
+/// enters it, cycle after cycle, although nothing blocks the way. With
+/// only_when_blocked, a sample that neither translates nor turns is not selected while
+/// some admissible sample translates and makes progress along the global path (its
+/// goal critic, progress minus deviation, exceeds min_progress_m): the robot stops only
+/// when it is blocked (every sample that would progress is inadmissible). Nav2's DWB
+/// gets the same by never generating twists below its minimum speeds. Needs the guidance
+/// term (a path); otherwise inactive.
+struct StandStillOptions {
+  bool only_when_blocked = false;
+  double min_progress_m = 0.05;  ///< goal critic (m over the horizon) that counts as progress
+};
+
+/// What to do when no sample is admissible (or the pose itself is unsafe). Off: brake
+/// (stop_mode). On: the sample whose first escape_steps rollout poses keep the largest
+/// clearance (footprint discs vs the static bound and the moving obstacles, predicted
+/// when predict_moving_obstacles) is commanded; the brake sample is one of the samples,
+/// so it brakes when nothing keeps more. A Mecanum base thus strafes or backs away
+/// from an obstacle that keeps coming (or from a wall it is too close to) instead of
+/// waiting to be hit.
+struct EscapeOptions {
+  bool enabled = false;
+  int steps = 3;  ///< rollout poses (after the start) the clearance is judged over
+};
+
 /// sigma, the per-critic normalisation over the admissible samples.
 enum class Normalisation {
   /// x_i / sum_j x_j (Fox et al.; the MATLAB DWA the paper follows). Signed critics
@@ -111,6 +155,9 @@ struct DwaOptions {
   StopMode stop_mode = StopMode::proportional;  ///< the command when nothing is admissible
   DynamicHeadingOptions dynamic_heading{};      ///< improvement 1 (off)
   GuidanceOptions guidance{};                   ///< improvement 2 (off)
+  PassageAlignOptions align{};                  ///< passage alignment (off)
+  StandStillOptions stand_still{};              ///< when the zero twist may win (always)
+  EscapeOptions escape{};                       ///< when nothing is admissible (brake)
   /// Improvement 3: moving obstacles at position + velocity * t along the rollout
   /// (off: at their current positions, the traditional "as seen now").
   bool predict_moving_obstacles = false;
@@ -144,8 +191,8 @@ struct DwaContext {
 
 enum class DwaStatus {
   ok,                  ///< `command` is the best admissible sample
-  no_admissible,       ///< no sample can stop before its first unsafe pose: braking
-  start_in_collision,  ///< the current pose is already unsafe (clearance bound < margin): braking
+  no_admissible,       ///< no sample can stop before its first unsafe pose: braking (or escaping)
+  start_in_collision,  ///< the current pose is already unsafe (clearance bound < margin): braking (or escaping)
 };
 std::string_view to_string(DwaStatus s) noexcept;
 
@@ -167,7 +214,8 @@ struct DwaCandidate {
 struct DwaResult {
   DwaStatus status = DwaStatus::no_admissible;
   Twist2 command{};  ///< the twist to apply for the next control period
-  int chosen = -1;   ///< index into candidates, -1 when braking
+  int chosen = -1;   ///< index into candidates, -1 when braking or escaping
+  int escape = -1;   ///< index of the escape sample commanded (EscapeOptions), else -1
   double heading_weight = 0.0;  ///< the alpha (or alpha(d)) used this cycle
   double path_s0 = 0.0;         ///< projection of the pose on the path (feed back as path_hint_s)
   std::span<const DwaCandidate> candidates{};
@@ -215,7 +263,7 @@ class DwaPlanner {
   /// (NB: it can stop on its own curve before the first unsafe pose) and raw scores.
   /// The one evaluation plan() and check() share.
   void evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
-                const CriticContext& cc, bool start_unsafe, bool use_goal) const;
+                const CriticContext& cc, bool start_unsafe, bool use_goal, bool use_align) const;
   /// The command when nothing is admissible: braking by stop_mode.
   Twist2 stop_command(const DwaContext& ctx) const;
 
@@ -224,10 +272,12 @@ class DwaPlanner {
   DwaCritics critics_;
   std::vector<Circle> footprint_;
   int steps_ = 0;  ///< rollout steps per trajectory
+  bool align_active_ = false;  ///< align enabled, holonomic, footprint not one centred disc
   std::vector<Twist2> samples_;
   std::vector<Pose2> poses_;
   std::vector<DwaCandidate> candidates_;
   std::vector<MovingObstacle> moving_;  ///< the cycle's relevant moving obstacles
+  std::vector<MovingObstacle> escape_moving_;  ///< moving_ one rollout step on (escape)
   std::vector<PathSegment> path_window_;  ///< the cycle's guidance window
   std::vector<double> start_static_, start_moving_;  ///< the cycle's StartCache storage
 };
