@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "chargenav/core/error.hpp"
@@ -24,7 +25,8 @@ GridMap::GridMap(int width, int height, double resolution, Vec2 origin)
     throw InvalidInput("map origin must be finite");
   }
   constexpr long long kMaxCells = 1LL << 30;
-  if (static_cast<long long>(width + 2) * (height + 2) > kMaxCells) {
+  // NB: in 64 bits before anything else: width + 2 overflows int for width > INT_MAX - 2.
+  if ((static_cast<long long>(width) + 2) * (static_cast<long long>(height) + 2) > kMaxCells) {
     throw InvalidInput("map of " + std::to_string(width) + "x" + std::to_string(height) +
                        " cells is larger than the supported 2^30 cells");
   }
@@ -53,10 +55,43 @@ Cell GridMap::world_to_cell(Vec2 p) const noexcept {
   const double fx = std::floor((p.x - origin_.x) / resolution_);
   const double fy = std::floor((p.y - origin_.y) / resolution_);
   // Clamp to a safe int range; anything far outside stays out of bounds.
+  // NB: NaN is not ordered, so std::clamp would pass it through and the int cast
+  // would be undefined behaviour: a NaN coordinate maps to a cell far off the map.
   const auto clampi = [](double v) {
+    if (std::isnan(v)) return -1'000'000'000;
     return static_cast<int>(std::clamp(v, -1.0e9, 1.0e9));
   };
   return {clampi(fx), clampi(fy)};
+}
+
+std::uint64_t GridMap::fingerprint() const noexcept {
+  // FNV-1a style mixing of 8-byte words (a multiply per word), then a final avalanche.
+  constexpr std::uint64_t kPrime = 0x100000001b3ULL;
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto mix = [&](std::uint64_t w) { h = (h ^ w) * kPrime; };
+  std::uint64_t rb = 0, ox = 0, oy = 0;
+  std::memcpy(&rb, &resolution_, sizeof rb);
+  std::memcpy(&ox, &origin_.x, sizeof ox);
+  std::memcpy(&oy, &origin_.y, sizeof oy);
+  mix(static_cast<std::uint64_t>(static_cast<std::uint32_t>(width_)) << 32 | static_cast<std::uint32_t>(height_));
+  mix(rb);
+  mix(ox);
+  mix(oy);
+  const std::uint8_t* d = occ_.data();
+  const std::size_t n = occ_.size();
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, d + i, sizeof w);
+    mix(w);
+  }
+  std::uint64_t tail = 0;
+  if (n > i) std::memcpy(&tail, d + i, n - i);
+  mix(tail ^ (static_cast<std::uint64_t>(n - i) << 56));
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  return h;
 }
 
 bool GridMap::contains(Vec2 p) const noexcept {

@@ -288,6 +288,7 @@ MapFields MapFields::compute_for_search(const GridMap& map, const SearchOptions&
   validate(opt);
   MapFields f;
   f.padded_size = map.padded_size();
+  f.map_fingerprint = map.fingerprint();
   if (needs_obstacle_fields(opt)) {
     compute_obstacle_fields(map, opt, f);
     fold_improved_terms(map, opt, f, {});
@@ -316,6 +317,7 @@ MapFields MapFields::compute(const GridMap& map, const SearchOptions& opt) {
     });
     MapFields f;
     f.padded_size = map.padded_size();
+    f.map_fingerprint = map.fingerprint();
     try {
       compute_obstacle_fields(map, opt, f);
     } catch (...) {
@@ -375,6 +377,16 @@ void check_fields(const GridMap& map, const MapFields* fields, const SearchOptio
   if (fields->ob_scale != opt.improved.ob_scale)
     throw InvalidInput("MapFields were computed with improved.ob_scale = " + num(fields->ob_scale) + ", the options say " +
                        num(opt.improved.ob_scale));
+}
+
+/// Refuses fields recorded for another map (MapFields::map_fingerprint), once per
+/// Planner or one-shot query (O(W*H)).
+void check_fields_belong(const GridMap& map, const MapFields* fields) {
+  if (fields == nullptr || fields->map_fingerprint == 0) return;
+  if (fields->padded_size != map.padded_size() || fields->map_fingerprint != map.fingerprint())
+    throw InvalidInput("MapFields were computed for another map (a map of " +
+                       std::to_string(fields->padded_size) + " padded cells with other contents or geometry); "
+                       "compute them for this map (MapFields::compute)");
 }
 
 /// Calls f with the move policy of the options (4 variants).
@@ -619,6 +631,7 @@ const DistanceField* clearance_for(const GridMap& map, const MapFields* fields, 
 PlanResult plan_with_workspace(const GridMap& map, const MapFields* fields, const SearchOptions& opt, Cell start,
                                Cell goal, SearchWorkspace& ws) {
   validate(opt);
+  check_fields_belong(map, fields);
   QueryContext q{&map, &map, fields, nullptr};
   std::optional<DistanceField> own;
   q.clearance = clearance_for(map, fields, opt, own);
@@ -656,6 +669,7 @@ Planner::Planner(const GridMap& map, const SearchOptions& opt, const MapFields* 
     impl_->fields = fields;
   }
   check_fields(map, impl_->fields, opt);
+  check_fields_belong(map, impl_->fields);
   impl_->clearance = clearance_for(map, impl_->fields, opt, impl_->own_clearance);
   if (impl_->clearance != nullptr)
     impl_->cspace = ConfigurationSpace::build(map, *impl_->clearance, opt.robot_radius_m).grid();

@@ -44,3 +44,49 @@ TEST(GridMap, RejectsBadSizeAndResolution) {
   GridMap m(3, 3);
   EXPECT_THROW(m.set_blocked({3, 0}), InvalidInput);
 }
+
+namespace chargenav {
+namespace {
+
+// Issue 9 review faults: a NaN or infinite world point must map to a cell off the
+// map (std::clamp passes NaN through, and casting NaN to int is undefined).
+TEST(GridMap, NonFiniteWorldPointsMapOffTheMap) {
+  const GridMap m(10, 10, 0.5, {-1.0, 2.0});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const Vec2 p : {Vec2{nan, 0.0}, Vec2{0.0, nan}, Vec2{inf, 3.0}, Vec2{-inf, 3.0}, Vec2{0.0, 1e300}}) {
+    const Cell c = m.world_to_cell(p);
+    EXPECT_FALSE(m.in_bounds(c)) << p.x << "," << p.y;
+    EXPECT_FALSE(m.contains(p));
+  }
+  EXPECT_EQ(m.world_to_cell({nan, nan}).x, -1'000'000'000);
+}
+
+// width + 2 must not overflow int before the size check.
+TEST(GridMap, HugeSizesAreRefusedWithoutOverflow) {
+  const int big = std::numeric_limits<int>::max();
+  EXPECT_THROW(GridMap(big, 1), InvalidInput);
+  EXPECT_THROW(GridMap(1, big), InvalidInput);
+  EXPECT_THROW(GridMap(big - 1, big - 1), InvalidInput);
+  EXPECT_THROW(GridMap(40000, 40000), InvalidInput);  // 1.6e9 > 2^30
+}
+
+// The fingerprint tells maps apart by contents and geometry, and copies agree.
+TEST(GridMap, FingerprintSeesEveryCellAndTheGeometry) {
+  GridMap a(37, 23, 0.05, {1.0, 2.0});
+  a.set_blocked({5, 5});
+  const GridMap copy = a;
+  EXPECT_EQ(a.fingerprint(), copy.fingerprint());
+  for (const Cell c : {Cell{0, 0}, Cell{36, 22}, Cell{17, 11}, Cell{5, 5}}) {
+    GridMap b = a;
+    b.set_blocked(c, !b.blocked(c));
+    EXPECT_NE(a.fingerprint(), b.fingerprint()) << c.x << "," << c.y;
+  }
+  EXPECT_NE(a.fingerprint(), GridMap(37, 23, 0.1, {1.0, 2.0}).fingerprint());
+  EXPECT_NE(GridMap(37, 23, 0.05, {1.0, 2.0}).fingerprint(), GridMap(37, 23, 0.05, {1.0, 2.5}).fingerprint());
+  EXPECT_NE(GridMap(23, 37).fingerprint(), GridMap(37, 23).fingerprint());
+  (void)GridMap().fingerprint();  // empty map: no read
+}
+
+}  // namespace
+}  // namespace chargenav

@@ -181,3 +181,98 @@ TEST(Engine, HeapPopsInOrder) {
   detail::DaryHeap<4> c2 = copy;
   EXPECT_EQ(c2.pop().idx(), 1u);
 }
+
+namespace chargenav {
+namespace {
+
+// Issue 9 review fault: a moved-from heap (and open list, and workspace) is empty and
+// usable; with the defaulted move its next push wrote through a null buffer.
+TEST(Engine, MovedFromHeapsAndWorkspacesAreEmptyAndUsable) {
+  using detail::OpenEntry;
+  detail::DaryHeap<4> a;
+  for (std::uint32_t i = 0; i < 100; ++i) a.push(OpenEntry::make(100.0 - i, 0.0f, i));
+  detail::DaryHeap<4> b(std::move(a));
+  EXPECT_TRUE(a.empty());  // NOLINT(bugprone-use-after-move): the point of the test
+  a.push(OpenEntry::make(1.0, 0.0f, 7));
+  EXPECT_EQ(a.pop().idx(), 7u);
+  EXPECT_TRUE(a.empty());
+  detail::DaryHeap<4> c;
+  c = std::move(b);
+  EXPECT_TRUE(b.empty());  // NOLINT(bugprone-use-after-move)
+  b.push(OpenEntry::make(2.0, 0.0f, 8));
+  EXPECT_EQ(b.pop().idx(), 8u);
+  EXPECT_EQ(c.size(), 100u);
+  EXPECT_EQ(c.pop().idx(), 99u);
+
+  detail::OpenList<4> l;
+  l.push(OpenEntry::make(1.0, 0.0f, 1));  // goes to the slot
+  l.push(OpenEntry::make(2.0, 0.0f, 2));
+  detail::OpenList<4> m(std::move(l));
+  EXPECT_TRUE(l.empty());  // NOLINT(bugprone-use-after-move)
+  l.push(OpenEntry::make(3.0, 0.0f, 3));
+  EXPECT_EQ(l.pop().idx(), 3u);
+  EXPECT_EQ(m.pop().idx(), 1u);
+  EXPECT_EQ(m.pop().idx(), 2u);
+
+  // A workspace moved away (Planner::set_workspace moves) and the one left behind
+  // both give what a fresh planner gives.
+  Rng rng(5);
+  const GridMap map = test::random_map(rng, 40, 30, 0.25);
+  const SearchOptions o = default_options(PlannerKind::traditional);
+  const Cell s = test::random_free_cell(rng, map), g = test::random_free_cell(rng, map);
+  ASSERT_GE(s.x, 0);
+  ASSERT_GE(g.x, 0);
+  SearchWorkspace w1;
+  const PlanResult r0 = plan_with_workspace(map, nullptr, o, s, g, w1);
+  SearchWorkspace w2(std::move(w1));
+  const PlanResult r1 = plan_with_workspace(map, nullptr, o, s, g, w1);  // NOLINT(bugprone-use-after-move)
+  const PlanResult r2 = plan_with_workspace(map, nullptr, o, s, g, w2);
+  EXPECT_EQ(r0.cells, r1.cells);
+  EXPECT_EQ(r0.cells, r2.cells);
+  EXPECT_EQ(r0.stats.expanded, r1.stats.expanded);
+}
+
+// Issue 9 review fault: fields of another map of the same size were read silently.
+TEST(Engine, FieldsOfAnotherMapOfTheSameSizeAreRefused) {
+  Rng rng(6);
+  const GridMap a = test::random_map(rng, 30, 20, 0.2);
+  GridMap b = a;
+  b.set_blocked({3, 4}, !b.blocked({3, 4}));
+  for (const PlannerKind k : {PlannerKind::improved, PlannerKind::traditional}) {
+    SearchOptions o = default_options(k);
+    o.robot_radius_m = 0.4;
+    const MapFields fa = MapFields::compute(a, o);
+    EXPECT_NO_THROW(Planner(a, o, &fa));
+    const GridMap copy = a;
+    EXPECT_NO_THROW(Planner(copy, o, &fa));  // the same contents: accepted
+    try {
+      Planner p(b, o, &fa);
+      ADD_FAILURE() << "accepted fields of another map";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("another map"), std::string::npos) << e.what();
+    }
+    SearchWorkspace ws;
+    EXPECT_THROW(plan_with_workspace(b, &fa, o, {0, 0}, {1, 1}, ws), InvalidInput);
+  }
+}
+
+// Issue 9 review fault: the fields' docs call truncation_radius_m = +inf "exact"
+// (the literal sum, like 0); the planner accepts it and plans as with 0.
+TEST(Engine, InfiniteTruncationRadiusIsTheLiteralSum) {
+  Rng rng(8);
+  const GridMap m = test::random_map(rng, 25, 25, 0.2);
+  SearchOptions zero = paper_options(PlannerKind::improved);
+  zero.improved.ob.truncation_radius_m = 0.0;
+  SearchOptions inf = zero;
+  inf.improved.ob.truncation_radius_m = std::numeric_limits<double>::infinity();
+  const Cell s = test::random_free_cell(rng, m), g = test::random_free_cell(rng, m);
+  ASSERT_GE(s.x, 0);
+  const PlanResult a = Planner(m, zero).plan(s, g);
+  const PlanResult b = Planner(m, inf).plan(s, g);
+  EXPECT_EQ(a.found, b.found);
+  EXPECT_EQ(a.cells, b.cells);
+  EXPECT_EQ(a.stats.expanded, b.stats.expanded);
+}
+
+}  // namespace
+}  // namespace chargenav

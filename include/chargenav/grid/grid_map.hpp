@@ -41,6 +41,11 @@ class GridMap {
   double resolution() const noexcept { return resolution_; }
   Vec2 origin() const noexcept { return origin_; }
   bool empty() const noexcept { return width_ == 0 || height_ == 0; }
+  /// A 64-bit hash of the size, resolution, origin and every cell's state: two maps
+  /// with different contents differ here with overwhelming probability. Fields
+  /// record it so a planner can refuse fields computed for another map of the same
+  /// size. O(W*H), about 1 ms for 2.4 M cells; not cached (the map is mutable).
+  std::uint64_t fingerprint() const noexcept;
   std::size_t cell_count() const noexcept {
     return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   }

@@ -36,6 +36,7 @@
 #include <memory>
 #include <new>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "chargenav/core/memory.hpp"
@@ -111,8 +112,18 @@ class DaryHeap {
     if (this != &o) { clear(); reserve(o.n_); for (std::size_t i = 0; i < o.n_; ++i) push(o.at(i)); }
     return *this;
   }
-  DaryHeap(DaryHeap&&) noexcept = default;
-  DaryHeap& operator=(DaryHeap&&) noexcept = default;
+  /// NB: the moved-from heap is empty with no storage (a defaulted move would keep
+  /// its capacity, and its next push would write through the moved-away buffer).
+  DaryHeap(DaryHeap&& o) noexcept
+      : buf_(std::move(o.buf_)), cap_(std::exchange(o.cap_, 0)), n_(std::exchange(o.n_, 0)) {}
+  DaryHeap& operator=(DaryHeap&& o) noexcept {
+    if (this != &o) {
+      buf_ = std::move(o.buf_);
+      cap_ = std::exchange(o.cap_, 0);
+      n_ = std::exchange(o.n_, 0);
+    }
+    return *this;
+  }
 
   bool empty() const noexcept { return n_ == 0; }
   std::size_t size() const noexcept { return n_; }
@@ -218,6 +229,20 @@ inline constexpr int kHeapArity = 4;
 template <int Arity>
 class OpenList {
  public:
+  OpenList() = default;
+  OpenList(const OpenList&) = default;
+  OpenList& operator=(const OpenList&) = default;
+  /// NB: the moved-from list is empty (its slot too).
+  OpenList(OpenList&& o) noexcept
+      : heap_(std::move(o.heap_)), slot_(o.slot_), has_slot_(std::exchange(o.has_slot_, false)) {}
+  OpenList& operator=(OpenList&& o) noexcept {
+    if (this != &o) {
+      heap_ = std::move(o.heap_);
+      slot_ = o.slot_;
+      has_slot_ = std::exchange(o.has_slot_, false);
+    }
+    return *this;
+  }
   bool empty() const noexcept { return !has_slot_ && heap_.empty(); }
   std::size_t size() const noexcept { return heap_.size() + (has_slot_ ? 1 : 0); }
   void clear() noexcept {

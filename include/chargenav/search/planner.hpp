@@ -255,6 +255,10 @@ struct MapFields {
   ObstacleInfluenceOptions influence_options;
   double ob_scale = 1.0;  ///< ImprovedOptions::ob_scale folded into improved_terms
   std::size_t padded_size = 0;  ///< GridMap::padded_size() of the map they belong to
+  /// GridMap::fingerprint() of the map they were computed for (0: not recorded, e.g.
+  /// fields assembled by hand). A Planner refuses fields whose fingerprint is set and
+  /// differs from its map's: same-size fields of another map would be read silently.
+  std::uint64_t map_fingerprint = 0;
 
   /// Computes clearance always, and Ob, E and the improved terms with the options of
   /// `opt.improved` when `opt.planner` needs them. Throws InvalidInput for bad options.
