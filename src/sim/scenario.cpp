@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -558,9 +560,44 @@ GridMap pad_map(const GridMap& g, int l, int r, int b, int t) {
 
 // ---------------------------------------------------------------------------
 
+namespace {
+/// Byte offset of the first byte that is not part of valid UTF-8 (RFC 3629: no
+/// overlong forms, surrogates or code points above U+10FFFF), or npos.
+std::size_t first_invalid_utf8(const std::string& s) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned c = p[i];
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+    if (c < 0x80) len = 1;
+    else if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c >= 0xE0 && c <= 0xEF) { len = 3; if (c == 0xE0) lo = 0xA0; if (c == 0xED) hi = 0x9F; }
+    else if (c >= 0xF0 && c <= 0xF4) { len = 4; if (c == 0xF0) lo = 0x90; if (c == 0xF4) hi = 0x8F; }
+    else return i;
+    if (len > n - i) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      const unsigned b = p[i + k];
+      if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xBF)) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
+}
+}  // namespace
+
 Scenario parse_scenario(const std::string& yaml_text, const std::string& name, const std::string& base_dir,
                         const ScenarioLoadOptions& opt) {
   const Reader rd(name);
+  // NB: YAML text is Unicode; invalid UTF-8 in a name would otherwise reach the
+  // JSON of traces and --json output, whose writer refuses it (found by fuzz_scenario).
+  if (const std::size_t bad = first_invalid_utf8(yaml_text); bad != std::string::npos) {
+    const int line = 1 + static_cast<int>(std::count(yaml_text.begin(), yaml_text.begin() + static_cast<std::ptrdiff_t>(bad), '\n'));
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(yaml_text[bad]));
+    throw ParseError(name, line, std::string("invalid UTF-8 (byte ") + byte + "): scenario files must be UTF-8 text");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
