@@ -7,6 +7,7 @@ PKGS=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libcairo2-dev libfftw3-dev libboost-graph-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  clang libclang-rt-14-dev llvm   # fuzz targets (libFuzzer, ASan/UBSan runtimes, llvm-symbolizer)
   python3
   chromium
 )

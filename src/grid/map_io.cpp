@@ -25,7 +25,7 @@
 namespace chargenav {
 namespace detail {
 
-std::string read_file_bytes(const std::string& path) {
+std::string read_file_bytes(const std::string& path, std::size_t max_bytes) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw ParseError(path, 0, "cannot open file: it is a directory");
@@ -37,30 +37,55 @@ std::string read_file_bytes(const std::string& path) {
     throw ParseError(path, 0, std::string("cannot open file: ") +
                                   (err != 0 ? std::strerror(err) : "unknown error"));
   }
+  const auto too_long = [&](const std::string& size) {
+    return ParseError(path, 0,
+                      "file is " + size + " than the limit of " + std::to_string(max_bytes) +
+                          " bytes (MapLoadOptions::max_file_bytes)");
+  };
   // NB: a regular file is read in one call into a buffer of its size (a 2.4 MB map
   // through an ostringstream costs several copies and regrowths); anything else
-  // (a pipe, /dev/stdin) is streamed.
+  // (a pipe, /dev/stdin, /dev/zero) is streamed in chunks, up to the limit.
+  std::string bytes;
   if (std::filesystem::is_regular_file(path, ec)) {
     const auto size = std::filesystem::file_size(path, ec);
     if (!ec) {
-      std::string bytes(static_cast<std::size_t>(size), '\0');
+      if (size > max_bytes) throw too_long(std::to_string(size) + " bytes, larger");
+      bytes.resize(static_cast<std::size_t>(size));
       in.read(bytes.data(), static_cast<std::streamsize>(size));
       if (in.bad()) throw ParseError(path, 0, "read error");
       bytes.resize(static_cast<std::size_t>(in.gcount()));
-      // The file may have grown since file_size(): read the rest too.
-      if (in.peek() != std::char_traits<char>::eof()) {
-        std::ostringstream rest;
-        rest << in.rdbuf();
-        bytes += std::move(rest).str();
+      // The file may have grown since file_size(): then the rest is read below.
+      if (in.peek() == std::char_traits<char>::eof()) {
+        if (in.bad()) throw ParseError(path, 0, "read error");
+        return bytes;
       }
-      if (in.bad()) throw ParseError(path, 0, "read error");
-      return bytes;
     }
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::vector<char> chunk(std::size_t{1} << 16);
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got > max_bytes - bytes.size()) throw too_long("longer");
+    bytes.append(chunk.data(), got);
+  }
   if (in.bad()) throw ParseError(path, 0, "read error");
-  return std::move(ss).str();
+  return bytes;
+}
+
+void check_map_cells(const std::string& path, int line, const std::string& fields, long long width,
+                     long long height, std::size_t max_cells) {
+  const std::string size = std::to_string(width) + " x " + std::to_string(height) + " cells (" + fields + ")";
+  const auto w = static_cast<unsigned long long>(width), h = static_cast<unsigned long long>(height);
+  if (w > max_cells / h) {
+    throw ParseError(path, line,
+                     "map of " + size + " is larger than the limit of " + std::to_string(max_cells) +
+                         " cells (MapLoadOptions::max_cells)");
+  }
+  constexpr auto kPadded = static_cast<unsigned long long>(kGridMapMaxPaddedCells);
+  if (w > kPadded || h > kPadded || (w + 2) * (h + 2) > kPadded) {
+    throw ParseError(path, line,
+                     "map of " + size + " is larger than GridMap's limit of 2^30 cells including its one-cell border");
+  }
 }
 
 std::vector<TextLine> split_lines(std::string_view text) {
@@ -150,9 +175,6 @@ std::vector<std::string_view> words(std::string_view s) {
   return out;
 }
 
-/// Largest map the loaders accept before allocating (GridMap's own limit).
-constexpr long long kMaxCells = (1LL << 30) - (1LL << 20);
-
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -160,7 +182,7 @@ constexpr long long kMaxCells = (1LL << 30) - (1LL << 20);
 // ---------------------------------------------------------------------------
 
 LoadedMap load_movingai_map(const std::string& path, const MapLoadOptions& opt) {
-  const std::string bytes = detail::read_file_bytes(path);
+  const std::string bytes = detail::read_file_bytes(path, opt.max_file_bytes);
   if (bytes.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw ParseError(path, 0, "empty file; expected a MovingAI header starting with 'type octile'");
   }
@@ -205,11 +227,7 @@ LoadedMap load_movingai_map(const std::string& path, const MapLoadOptions& opt) 
   if (!have_type) throw ParseError(path, map_line, "header has no 'type octile' line before 'map'");
   if (height < 0) throw ParseError(path, map_line, "header has no 'height H' line before 'map'");
   if (width < 0) throw ParseError(path, map_line, "header has no 'width W' line before 'map'");
-  if (width > kMaxCells / height) {
-    throw ParseError(path, map_line,
-                     "map of " + std::to_string(width) + "x" + std::to_string(height) +
-                         " cells is larger than the supported 2^30 cells");
-  }
+  detail::check_map_cells(path, map_line, "header fields 'width' and 'height'", width, height, opt.max_cells);
   const int W = static_cast<int>(width), H = static_cast<int>(height);
 
   // 2. Exactly H rows of exactly W cell characters.
@@ -256,7 +274,7 @@ LoadedMap load_movingai_map(const std::string& path, const MapLoadOptions& opt) 
 // chargenav text grid
 // ---------------------------------------------------------------------------
 
-LoadedMap parse_text_grid(const std::string& text, const std::string& name) {
+LoadedMap parse_text_grid(const std::string& text, const std::string& name, const MapLoadOptions& opt) {
   const std::vector<TextLine> lines = detail::split_lines(text);
   double resolution = 1.0;
   Vec2 origin{0.0, 0.0};
@@ -371,9 +389,8 @@ LoadedMap parse_text_grid(const std::string& text, const std::string& name) {
   }
   const long long W = static_cast<long long>(rows.front().text.size());
   const long long H = static_cast<long long>(rows.size());
-  if (W > kMaxCells / H) {
-    throw ParseError(name, rows.front().number, "text grid larger than the supported 2^30 cells");
-  }
+  detail::check_map_cells(name, rows.front().number, "the text grid's row length and row count", W, H,
+                          opt.max_cells);
   // 3. Fill the grid; file row r is grid row H-1-r (NB: top row first).
   GridMap grid(static_cast<int>(W), static_cast<int>(H), resolution, origin);
   for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -389,9 +406,9 @@ LoadedMap parse_text_grid(const std::string& text, const std::string& name) {
   return LoadedMap{std::move(grid), start, goal, name};
 }
 
-LoadedMap load_text_grid(const std::string& path) {
-  const std::string bytes = detail::read_file_bytes(path);
-  return parse_text_grid(bytes, path);
+LoadedMap load_text_grid(const std::string& path, const MapLoadOptions& opt) {
+  const std::string bytes = detail::read_file_bytes(path, opt.max_file_bytes);
+  return parse_text_grid(bytes, path, opt);
 }
 
 std::string format_text_grid(const LoadedMap& map) {
@@ -449,7 +466,7 @@ LoadedMap load_map(const std::string& path, const MapLoadOptions& opt) {
   if (ext == ".map") return load_movingai_map(path, opt);
   if (ext == ".yaml" || ext == ".yml") return load_ros_map(path, opt);
   if (ext == ".npy") return load_npy_grid(path, opt);
-  if (ext == ".txt" || ext == ".grid") return load_text_grid(path);
+  if (ext == ".txt" || ext == ".grid") return load_text_grid(path, opt);
   throw ParseError(path, 0,
                    (ext.empty() ? std::string("file name has no extension")
                                 : "unsupported map extension '" + ext + "'") +

@@ -16,7 +16,11 @@
 namespace chargenav {
 namespace {
 
-constexpr long long kMaxElements = (1LL << 30) - (1LL << 20);
+std::string shape_text(const std::vector<long long>& s) {
+  std::string t = "(";
+  for (std::size_t i = 0; i < s.size(); ++i) t += (i ? ", " : "") + std::to_string(s[i]);
+  return t + (s.size() == 1 ? ",)" : ")");
+}
 
 /// A parsed array header plus a view of its data bytes.
 struct NpyArray {
@@ -64,7 +68,8 @@ struct NpyArray {
 /// Minimal parser for the header's Python dict literal.
 class HeaderParser {
  public:
-  HeaderParser(std::string_view h, const std::string& path) : h_(h), path_(path) {}
+  HeaderParser(std::string_view h, const std::string& path, std::size_t max_elements)
+      : h_(h), path_(path), max_elements_(max_elements) {}
 
   [[noreturn]] void fail(const std::string& what) const {
     throw ParseError(path_, 0,
@@ -107,7 +112,12 @@ class HeaderParser {
       while (pos_ < h_.size() && h_[pos_] >= '0' && h_[pos_] <= '9') ++pos_;
       if (pos_ == b) fail("expected a non-negative integer in the shape tuple");
       const auto v = detail::parse_int(h_.substr(b, pos_ - b));
-      if (!v || *v > kMaxElements) fail("shape dimension too large");
+      if (!v || static_cast<unsigned long long>(*v) > max_elements_) {
+        throw ParseError(path_, 0,
+                         "NPY header field 'shape': dimension " + std::string(h_.substr(b, pos_ - b)) +
+                             " is larger than the limit of " + std::to_string(max_elements_) +
+                             " elements (MapLoadOptions::max_cells)");
+      }
       out.push_back(*v);
       if (peek(',')) ++pos_;
       else if (!peek(')')) fail("expected ',' or ')' in the shape tuple");
@@ -120,6 +130,7 @@ class HeaderParser {
  private:
   std::string_view h_;
   const std::string& path_;
+  std::size_t max_elements_;
   std::size_t pos_ = 0;
 };
 
@@ -143,7 +154,7 @@ void parse_descr(NpyArray& a, const std::string& d, const std::string& path) {
 }
 
 /// Reads and validates an NPY file; `bytes` must outlive the result.
-NpyArray parse_npy(const std::string& bytes, const std::string& path) {
+NpyArray parse_npy(const std::string& bytes, const std::string& path, std::size_t max_elements) {
   // 1. Magic and version.
   if (bytes.empty()) throw ParseError(path, 0, "empty file; expected an NPY array (magic \\x93NUMPY)");
   if (bytes.size() < 6 || std::memcmp(bytes.data(), "\x93NUMPY", 6) != 0) {
@@ -173,7 +184,7 @@ NpyArray parse_npy(const std::string& bytes, const std::string& path) {
   // 2. The dict.
   NpyArray a;
   const std::string_view h(bytes.data() + header_start, header_len);
-  HeaderParser hp(h, path);
+  HeaderParser hp(h, path, max_elements);
   bool have_descr = false, have_order = false, have_shape = false;
   hp.expect('{', "'{' opening the header dict");
   while (!hp.peek('}')) {
@@ -201,10 +212,18 @@ NpyArray parse_npy(const std::string& bytes, const std::string& path) {
                          (!have_descr ? "descr" : !have_order ? "fortran_order" : "shape") + "'");
   }
   // 3. Data size.
-  long long n = 1;
+  std::size_t n = 1;
   for (long long s : a.shape) {
-    if (s != 0 && n > kMaxElements / s) throw ParseError(path, 0, "NPY array larger than the supported 2^30 elements");
-    n *= s;
+    const auto d = static_cast<std::size_t>(s);
+    if (d != 0 && n > max_elements / d) {
+      throw ParseError(path, 0,
+                       "NPY header field 'shape' " + shape_text(a.shape) + " has more than the limit of " +
+                           std::to_string(max_elements) + " elements (MapLoadOptions::max_cells)");
+    }
+    n *= d;
+  }
+  if (n > SIZE_MAX / static_cast<std::size_t>(a.itemsize)) {
+    throw ParseError(path, 0, "NPY header field 'shape' " + shape_text(a.shape) + ": the data size overflows");
   }
   const std::size_t data_start = header_start + header_len;
   const std::size_t need = static_cast<std::size_t>(n) * static_cast<std::size_t>(a.itemsize);
@@ -223,17 +242,11 @@ NpyArray parse_npy(const std::string& bytes, const std::string& path) {
   return a;
 }
 
-std::string shape_text(const std::vector<long long>& s) {
-  std::string t = "(";
-  for (std::size_t i = 0; i < s.size(); ++i) t += (i ? ", " : "") + std::to_string(s[i]);
-  return t + (s.size() == 1 ? ",)" : ")");
-}
-
 }  // namespace
 
 LoadedMap load_npy_grid(const std::string& path, const MapLoadOptions& opt) {
-  const std::string bytes = detail::read_file_bytes(path);
-  const NpyArray a = parse_npy(bytes, path);
+  const std::string bytes = detail::read_file_bytes(path, opt.max_file_bytes);
+  const NpyArray a = parse_npy(bytes, path, opt.max_cells);
   if (a.shape.size() != 2) {
     throw ParseError(path, 0, "NPY grid must be 2-D (rows, cols), got shape " + shape_text(a.shape));
   }
@@ -242,6 +255,7 @@ LoadedMap load_npy_grid(const std::string& path, const MapLoadOptions& opt) {
   if (!(opt.npy_resolution_m > 0.0)) {
     throw InvalidInput("MapLoadOptions::npy_resolution_m must be positive");
   }
+  detail::check_map_cells(path, 0, "NPY header field 'shape' (rows, cols)", W, H, opt.max_cells);
   GridMap grid(static_cast<int>(W), static_cast<int>(H), opt.npy_resolution_m, {0.0, 0.0});
   for (long long r = 0; r < H; ++r)
     for (long long c = 0; c < W; ++c)
@@ -250,10 +264,10 @@ LoadedMap load_npy_grid(const std::string& path, const MapLoadOptions& opt) {
   return LoadedMap{std::move(grid), std::nullopt, std::nullopt, path};
 }
 
-std::vector<Cell> load_barn_path(const std::string& path, int grid_height) {
+std::vector<Cell> load_barn_path(const std::string& path, int grid_height, const MapLoadOptions& opt) {
   if (grid_height <= 0) throw InvalidInput("load_barn_path: grid_height must be positive");
-  const std::string bytes = detail::read_file_bytes(path);
-  const NpyArray a = parse_npy(bytes, path);
+  const std::string bytes = detail::read_file_bytes(path, opt.max_file_bytes);
+  const NpyArray a = parse_npy(bytes, path, opt.max_cells);
   if (a.shape.size() != 2 || a.shape[1] != 2) {
     throw ParseError(path, 0, "BARN path must have shape (N, 2) of (row, col), got " + shape_text(a.shape));
   }

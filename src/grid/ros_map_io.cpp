@@ -25,8 +25,6 @@
 namespace chargenav {
 namespace {
 
-constexpr long long kMaxCells = (1LL << 30) - (1LL << 20);
-
 /// A decoded greyscale image, top row first.
 struct PgmImage {
   int width = 0;
@@ -92,7 +90,7 @@ class PgmReader {
   std::size_t pos_ = 0;
 };
 
-PgmImage parse_pgm(const std::string& bytes, const std::string& path) {
+PgmImage parse_pgm(const std::string& bytes, const std::string& path, std::size_t max_cells) {
   if (bytes.empty()) throw ParseError(path, 0, "empty file; expected a PGM image (P5 or P2)");
   // 1. Magic.
   if (bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) {
@@ -120,7 +118,7 @@ PgmImage parse_pgm(const std::string& bytes, const std::string& path) {
   if (w <= 0 || h <= 0) {
     rd.fail(wpos, "image size " + std::to_string(w) + "x" + std::to_string(h) + " must be positive");
   }
-  if (w > kMaxCells / h) rd.fail(wpos, "image larger than the supported 2^30 pixels");
+  detail::check_map_cells(path, rd.line_at(wpos), "PGM header fields width and height", w, h, max_cells);
   rd.skip_space_and_comments();
   const std::size_t mpos = rd.pos();
   const long long maxval = rd.read_uint("maxval");
@@ -242,7 +240,7 @@ std::string yaml_scalar(const std::string& s) {
 
 LoadedMap load_ros_map(const std::string& yaml_path, const MapLoadOptions& opt) {
   // 1. The yaml document.
-  const std::string text = detail::read_file_bytes(yaml_path);
+  const std::string text = detail::read_file_bytes(yaml_path, opt.max_file_bytes);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw ParseError(yaml_path, 0, "empty file; expected a ROS map_server yaml (image, resolution, origin, ...)");
   }
@@ -321,13 +319,13 @@ LoadedMap load_ros_map(const std::string& yaml_path, const MapLoadOptions& opt) 
   if (img_path.is_relative()) img_path = fs::path(yaml_path).parent_path() / img_path;
   std::string img_bytes;
   try {
-    img_bytes = detail::read_file_bytes(img_path.string());
+    img_bytes = detail::read_file_bytes(img_path.string(), opt.max_file_bytes);
   } catch (const ParseError& e) {
     throw ParseError(yaml_path, image_line,
                      "cannot read the image '" + image + "' (resolved to '" + img_path.string() +
                          "'): " + e.what());
   }
-  const PgmImage img = parse_pgm(img_bytes, img_path.string());
+  const PgmImage img = parse_pgm(img_bytes, img_path.string(), opt.max_cells);
 
   // 4. Threshold each pixel; image row 0 (top) becomes grid row height-1.
   GridMap grid(img.width, img.height, resolution, {origin[0], origin[1]});

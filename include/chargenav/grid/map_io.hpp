@@ -6,6 +6,7 @@
 /// NB: every top-down file format (MovingAI, PGM, BARN npy, text grid) stores its
 /// top row first; the loaders flip it so that grid row 0 is the *bottom* row
 /// (grid_map.hpp conventions): file row r becomes grid row height-1-r.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,9 +19,26 @@ namespace chargenav {
 enum class UnknownCells { blocked, free };
 
 struct MapLoadOptions {
+  /// Default of max_cells: 2^30 - 2^20 cells (GridMap adds a one-cell border and
+  /// holds at most 2^30 cells with it; grid_map.hpp).
+  static constexpr std::size_t kDefaultMaxCells = (std::size_t{1} << 30) - (std::size_t{1} << 20);
+  /// Default of max_file_bytes: 4 GiB.
+  static constexpr std::size_t kDefaultMaxFileBytes = std::size_t{1} << 32;
+
   UnknownCells unknown = UnknownCells::blocked;  ///< ROS maps: unknown cells are blocked by default
   double npy_resolution_m = 0.15;                 ///< BARN .npy grids carry no resolution; BARN's is 0.15 m
   double movingai_resolution_m = 1.0;             ///< MovingAI maps: 1 m per cell
+  /// Largest map accepted, in cells (width x height, or the product of an .npy
+  /// shape). Every loader checks the size its header declares (MovingAI
+  /// width/height, PGM width/height, .npy shape, the text grid's rows) against it
+  /// before allocating anything for the map, and throws ParseError naming the file,
+  /// the field and the limit. May be lowered freely; above the default GridMap's own
+  /// limit (2^30 cells with the border) still applies. docs/reliability.md.
+  std::size_t max_cells = kDefaultMaxCells;
+  /// Largest file (map, yaml or image) a loader reads, in bytes; checked before the
+  /// file is read (regular files) or while it is read (pipes, devices). ParseError
+  /// names the file and the limit. Raise it for int64 .npy grids above 2^29 cells.
+  std::size_t max_file_bytes = kDefaultMaxFileBytes;
 };
 
 /// MovingAI `.map` (Sturtevant 2012): header `type octile`, `height H`, `width W`
@@ -49,17 +67,20 @@ LoadedMap load_npy_grid(const std::string& path, const MapLoadOptions& opt = {})
 /// (row, col) cells of the matching grid. Returns Cell{col, grid_height-1-row}
 /// in order, with consecutive duplicates dropped (BARN duplicates the first
 /// point). Throws ParseError for a bad file or a row outside [0, grid_height)
-/// or a negative column, InvalidInput for grid_height <= 0.
-std::vector<Cell> load_barn_path(const std::string& path, int grid_height);
+/// or a negative column, InvalidInput for grid_height <= 0. `opt`: max_cells
+/// (bounds the number of array elements) and max_file_bytes apply.
+std::vector<Cell> load_barn_path(const std::string& path, int grid_height, const MapLoadOptions& opt = {});
 
 /// chargenav's text grid (docs/formats.md): optional header lines before the
 /// grid (`# resolution: 0.5`, `# origin: x y`, other `# ` comments), then rows
 /// top to bottom of `.` free, `#` blocked, `S` start (free), `G` goal (free), at
-/// most one S and one G. Rows must have equal length.
-LoadedMap load_text_grid(const std::string& path);
+/// most one S and one G. Rows must have equal length. `opt`: only max_cells and
+/// max_file_bytes apply.
+LoadedMap load_text_grid(const std::string& path, const MapLoadOptions& opt = {});
 /// Parses text-grid content from a string (for tests and embedded maps); `name`
 /// is the file name used in error messages and stored in LoadedMap::source.
-LoadedMap parse_text_grid(const std::string& text, const std::string& name = "<string>");
+LoadedMap parse_text_grid(const std::string& text, const std::string& name = "<string>",
+                          const MapLoadOptions& opt = {});
 
 /// The map file extensions load_map understands, with the format of each.
 std::string supported_map_extensions();

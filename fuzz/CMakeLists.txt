@@ -1,0 +1,33 @@
+# libFuzzer targets, one per reader (docs/reliability.md). Configured by the top
+# level with -DCHARGENAV_FUZZ=ON and clang, which also builds every library with
+# -fsanitize=fuzzer-no-link plus CHARGENAV_SANITIZE (address,undefined by default):
+#   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCHARGENAV_FUZZ=ON \
+#         -DCHARGENAV_BUILD_TESTS=OFF -DCHARGENAV_BUILD_BENCH=OFF
+#   ninja -C build-fuzz fuzz_all
+#   build-fuzz/fuzz/fuzz_npy -max_total_time=20 fuzz/corpus/fuzz_npy
+# Seed corpora: fuzz/corpus/<target>/ (committed, small).
+set(CHARGENAV_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "External benchmark data")
+
+add_custom_target(fuzz_all)
+function(chargenav_fuzz_target name)
+  cmake_parse_arguments(F "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${F_LIBS})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${name} PRIVATE
+    CHARGENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CHARGENAV_SHARED_DATA="${CHARGENAV_SHARED_DATA}")
+  add_dependencies(fuzz_all ${name})
+endfunction()
+
+chargenav_fuzz_target(fuzz_movingai_map LIBS chargenav::grid)
+chargenav_fuzz_target(fuzz_movingai_scen LIBS chargenav::search)
+chargenav_fuzz_target(fuzz_ros_yaml LIBS chargenav::grid)
+chargenav_fuzz_target(fuzz_pgm LIBS chargenav::grid)
+chargenav_fuzz_target(fuzz_npy LIBS chargenav::grid)
+chargenav_fuzz_target(fuzz_text_grid LIBS chargenav::grid)
+chargenav_fuzz_target(fuzz_scenario LIBS chargenav::sim)
+chargenav_fuzz_target(fuzz_trace LIBS chargenav::render)
+chargenav_fuzz_target(fuzz_cli_parse LIBS chargenav::chargenav CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_sources(fuzz_cli_parse PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_common.cpp)

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Builds every libFuzzer target (fuzz/) with clang, ASan and UBSan, and runs each
+# for a bounded time on a copy of its seed corpus fuzz/corpus/<target>/; fails when
+# any target crashes, hangs (> 5 s on one input), leaks, exceeds 2 GB or trips a
+# sanitizer. Prints the inputs each target executed (docs/reliability.md).
+#   BUILD_DIR   build folder (default build-fuzz)
+#   FUZZ_TIME   seconds per target (default 20)
+#   FUZZ_TARGETS  space-separated subset (default: all)
+# A crashing input is left in $BUILD_DIR/fuzz-artifacts/; reproduce it with
+#   $BUILD_DIR/fuzz/<target> $BUILD_DIR/fuzz-artifacts/<target>-crash-...
+#   CHARGENAV_CMAKE_ARGS  extra configure arguments (e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR="${BUILD_DIR:-build-fuzz}"
+FUZZ_TIME="${FUZZ_TIME:-20}"
+CXX_CLANG="${CXX_CLANG:-clang++}"
+ALL="fuzz_movingai_map fuzz_movingai_scen fuzz_ros_yaml fuzz_pgm fuzz_npy fuzz_text_grid fuzz_scenario fuzz_trace fuzz_cli_parse"
+TARGETS="${FUZZ_TARGETS:-$ALL}"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX_CLANG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCHARGENAV_FUZZ=ON -DCHARGENAV_BUILD_TESTS=OFF -DCHARGENAV_BUILD_BENCH=OFF ${CHARGENAV_CMAKE_ARGS:-}
+# shellcheck disable=SC2086
+cmake --build "$BUILD_DIR" -j "$(nproc)" --target $TARGETS
+rm -rf "$BUILD_DIR/fuzz-work" "$BUILD_DIR/fuzz-artifacts"
+mkdir -p "$BUILD_DIR/fuzz-artifacts"
+failed=()
+summary=""
+for t in $TARGETS; do
+  work="$BUILD_DIR/fuzz-work/$t"
+  mkdir -p "$work"
+  log="$BUILD_DIR/fuzz-work/$t.log"
+  echo "fuzz: $t for ${FUZZ_TIME} s"
+  # NB: new inputs go to the work folder (the first corpus folder), never into the repo.
+  if "$BUILD_DIR/fuzz/$t" -max_total_time="$FUZZ_TIME" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$BUILD_DIR/fuzz-artifacts/$t-" "$work" "fuzz/corpus/$t" >"$log" 2>&1; then
+    status=ok
+  else
+    status=FAILED
+    failed+=("$t")
+    tail -n 60 "$log"
+  fi
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  cov=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$log" | tail -n 1 | sed -E 's/.*cov: ([0-9]+).*/\1/')
+  summary+=$(printf '%-20s %-7s execs %-10s cov %s' "$t" "$status" "${execs:-?}" "${cov:-?}")$'\n'
+done
+echo "fuzz summary (${FUZZ_TIME} s per target):"
+printf '%s' "$summary"
+if ((${#failed[@]})); then
+  echo "fuzz: FAILED: ${failed[*]} (inputs in $BUILD_DIR/fuzz-artifacts/)"
+  exit 1
+fi

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer in its own
+# folder and runs it; any sanitizer report aborts the test that made it, so the run
+# fails (docs/reliability.md). Run after scripts/setup.sh (scripts/test.sh runs it).
+#   BUILD_DIR  build folder (default build-asan)
+#   SANITIZE   the -fsanitize= list (default address,undefined)
+#   CHARGENAV_CMAKE_ARGS  extra configure arguments (e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR="${BUILD_DIR:-build-asan}"
+SANITIZE="${SANITIZE:-address,undefined}"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
+# NB: -O1 keeps the instrumented suite fast to build and run; the benchmarks are
+# not built (they are not tests).
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCHARGENAV_SANITIZE="$SANITIZE" -DCHARGENAV_BUILD_BENCH=OFF ${CHARGENAV_CMAKE_ARGS:-}
+cmake --build "$BUILD_DIR" -j "$(nproc)"
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900
