@@ -93,8 +93,7 @@ TEST_P(RosScenario, ImprovedReachesTheGoalPoseWithoutContactOn20Seeds) {
   RecordProperty("traditional_goal", tt.goal);
 }
 
-// NB: tb3_sandbox is not solved yet (docs/simulation.md, "Known limitations").
-INSTANTIATE_TEST_SUITE_P(Maps, RosScenario, ::testing::Values("depot", "smoothers_world", "map_circular"));
+INSTANTIATE_TEST_SUITE_P(Maps, RosScenario, ::testing::Values("depot", "smoothers_world", "map_circular", "tb3_sandbox"));
 
 }  // namespace
 }  // namespace chargenav
