@@ -138,6 +138,9 @@ int run_plan(const PlanArgs& a) {
       h.show_scale = false;
       f.heat = std::move(h);
     }
+    std::vector<Vec2> drawn = r.path;
+    if (sm) drawn.insert(drawn.end(), sm->path.begin(), sm->path.end());
+    f.opt.view = content_view(map.grid, drawn);  // the mapped area, not the unknown around it
     render_figure(f, *a.figure);
   }
   if (a.json) {

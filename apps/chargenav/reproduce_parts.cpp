@@ -244,6 +244,10 @@ Figure episode_figure(const nlohmann::json& tr, const GridMap& map, const std::s
     f.markers.push_back(goal_marker({g[0].get<double>(), g[1].get<double>()}));
   }
   if (map.width() > 64 || map.height() > 64) f.opt.axis_units = AxisUnits::metres;
+  // The mapped area, not the unknown space around it (SLAM maps; paper maps: all of it).
+  std::vector<Vec2> drawn;
+  for (const PathLayer& l : f.paths) drawn.insert(drawn.end(), l.points.begin(), l.points.end());
+  f.opt.view = content_view(map, drawn);
   return f;
 }
 

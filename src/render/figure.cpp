@@ -1213,6 +1213,38 @@ void detail::write_drawing(const std::string& path, const char* what, int width_
   write_file_atomic(path, bytes);
 }
 
+std::optional<WorldRect> content_view(const GridMap& map, const std::vector<Vec2>& points) {
+  if (map.empty()) return std::nullopt;
+  int x0 = map.width(), y0 = map.height(), x1 = -1, y1 = -1;
+  for (int y = 0; y < map.height(); ++y)
+    for (int x = 0; x < map.width(); ++x)
+      if (map.is_free({x, y})) {
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+      }
+  if (x1 < 0) return std::nullopt;
+  const double res = map.resolution();
+  WorldRect r{map.origin().x + x0 * res, map.origin().y + y0 * res, map.origin().x + (x1 + 1) * res,
+              map.origin().y + (y1 + 1) * res};
+  for (const Vec2& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    r.x0 = std::min(r.x0, p.x);
+    r.x1 = std::max(r.x1, p.x);
+    r.y0 = std::min(r.y0, p.y);
+    r.y1 = std::max(r.y1, p.y);
+  }
+  const double mw = map.width() * res, mh = map.height() * res;
+  const double margin = std::max(0.05 * std::max(r.width(), r.height()), 2.0 * res);
+  r.x0 = std::max(map.origin().x, r.x0 - margin);
+  r.y0 = std::max(map.origin().y, r.y0 - margin);
+  r.x1 = std::min(map.origin().x + mw, r.x1 + margin);
+  r.y1 = std::min(map.origin().y + mh, r.y1 + margin);
+  if (r.width() * r.height() >= 0.6 * mw * mh) return std::nullopt;
+  return r;
+}
+
 void render_figure(const Figure& fig, const std::string& path) {
   (void)figure_format_for(path);              // an unsupported extension fails first
   const FigureLayout L = figure_layout(fig);  // validates before touching the disk

@@ -678,3 +678,35 @@ TEST(Figure, DistinctColoursAndRamps) {
 
 }  // namespace
 }  // namespace chargenav
+
+namespace chargenav {
+namespace {
+
+// content_view: the free cells' box (plus the drawn points) grown by a margin, inside
+// the map; nothing when that is most of the map.
+TEST(ContentView, CropsTheMappedAreaOfAMostlyUnknownMap) {
+  GridMap m(200, 100, 0.1, {-5.0, 2.0});
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 200; ++x) m.set_blocked({x, y}, !(x >= 50 && x < 70 && y >= 40 && y < 60));
+  const auto v = content_view(m);
+  ASSERT_TRUE(v.has_value());
+  // Every free cell is inside, with a margin of max(5 % of 2 m, 2 cells) = 0.2 m.
+  EXPECT_NEAR(v->x0, -5.0 + 5.0 - 0.2, 1e-9);
+  EXPECT_NEAR(v->x1, -5.0 + 7.0 + 0.2, 1e-9);
+  EXPECT_NEAR(v->y0, 2.0 + 4.0 - 0.2, 1e-9);
+  EXPECT_NEAR(v->y1, 2.0 + 6.0 + 0.2, 1e-9);
+  // A drawn point outside the free box extends it; the map's edge clips it.
+  const auto w = content_view(m, {Vec2{-20.0, 5.0}});
+  ASSERT_TRUE(w.has_value());
+  EXPECT_DOUBLE_EQ(w->x0, -5.0);
+  // A mostly free map, or one with nothing free, is drawn whole.
+  EXPECT_FALSE(content_view(GridMap(50, 50)).has_value());
+  GridMap full(10, 10);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 10; ++x) full.set_blocked({x, y});
+  EXPECT_FALSE(content_view(full).has_value());
+  EXPECT_FALSE(content_view(GridMap()).has_value());
+}
+
+}  // namespace
+}  // namespace chargenav

@@ -283,6 +283,13 @@ void write_drawing(const std::string& path, const char* what, int width_px, int 
 /// written (e.g. its directory does not exist).
 void render_figure(const Figure& fig, const std::string& path);
 
+/// The part of `map` worth drawing: the bounding box of its free cells and of
+/// `points` (paths, markers), grown by 5 % of its larger side (at least two cells)
+/// and kept inside the map. nullopt when that box covers most of the map (>= 60 % of
+/// its area) or nothing is free: SLAM maps are mostly unknown space around a small
+/// mapped area (the TurtleBot3 sandbox: 5.5 m of arena in a 19.2 m image).
+std::optional<WorldRect> content_view(const GridMap& map, const std::vector<Vec2>& points = {});
+
 // --- conveniences for building figures ---
 
 /// World cell centres of a cell path (e.g. PlanResult::cells).
