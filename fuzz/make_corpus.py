@@ -151,7 +151,7 @@ def main():
     for n in ["paper_moving.yaml", "paper_unknown.yaml", "parking_garage.yaml"]:
         put("fuzz_scenario", n, read(os.path.join(sc, n)))
     put("fuzz_scenario", "barn_000.yaml", read(os.path.join(sc, "barn", "barn_000.yaml")))
-    for n in ["depot.yaml", "smoothers_world.yaml"]:
+    for n in ["smoothers_world.yaml"]:  # NB: the depot map (185k cells) makes each input slow
         p = os.path.join(sc, "ros", n)
         if os.path.exists(p):
             put("fuzz_scenario", "ros_" + n, read(p))

@@ -17,7 +17,8 @@ inline constexpr long long kGridMapMaxPaddedCells = 1LL << 30;
 /// The whole file as bytes. Throws ParseError(path, 0, ...) when it cannot be
 /// opened or read (naming the OS reason), or when it is longer than `max_bytes`
 /// (MapLoadOptions::max_file_bytes): a regular file is refused before anything is
-/// allocated, a pipe or device (/dev/zero) once `max_bytes` have been read.
+/// allocated, a pipe or a file of unknown size (/proc) once `max_bytes` have been read;
+/// a device (/dev/zero) is refused before it is read.
 std::string read_file_bytes(const std::string& path, std::size_t max_bytes = std::size_t{1} << 32);
 
 /// Refuses a map of `width` x `height` cells, as declared by `fields` (e.g. "header

@@ -30,6 +30,10 @@ std::string read_file_bytes(const std::string& path, std::size_t max_bytes) {
   if (std::filesystem::is_directory(path, ec)) {
     throw ParseError(path, 0, "cannot open file: it is a directory");
   }
+  // NB: a device (/dev/zero, /dev/urandom) never ends: refused before it is read.
+  if (std::filesystem::is_character_file(path, ec) || std::filesystem::is_block_file(path, ec)) {
+    throw ParseError(path, 0, "cannot read a device as a map file; expected a regular file");
+  }
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -163,9 +163,11 @@ TEST(MapLimits, FilesLongerThanMaxFileBytes) {
               {p + ":", "file is 48 bytes, larger than the limit of 10 bytes (MapLoadOptions::max_file_bytes)"});
   o.max_file_bytes = 48;
   EXPECT_NO_THROW(load_map(p, o));
-  // A yaml naming an endless device: refused once the limit has been read.
+  // A yaml naming an endless device: refused before anything is read.
   const auto yaml = d.write("z.yaml", ros_yaml("/dev/zero"));
-  o.max_file_bytes = 1 << 20;
-  parse_error([&] { load_ros_map(yaml, o); },
-              {"/dev/zero", "file is longer than the limit of 1048576 bytes (MapLoadOptions::max_file_bytes)"});
+  parse_error([&] { load_ros_map(yaml); }, {"/dev/zero", "cannot read a device as a map file"});
+  // A file whose size is not known in advance (/proc reports 0) is streamed, up to the limit.
+  o.max_file_bytes = 10;
+  parse_error([&] { load_text_grid("/proc/self/maps", o); },
+              {"/proc/self/maps: file is longer than the limit of 10 bytes (MapLoadOptions::max_file_bytes)"});
 }
