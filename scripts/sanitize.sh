@@ -11,6 +11,7 @@ BUILD_DIR="${BUILD_DIR:-build-asan}"
 SANITIZE="${SANITIZE:-address,undefined}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}"
 # NB: -O1 keeps the instrumented suite fast to build and run; the benchmarks are
 # not built (they are not tests).
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

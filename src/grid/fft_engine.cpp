@@ -122,8 +122,10 @@ class PlanCache {
 
  private:
   static std::map<std::tuple<int, int, int>, plan>& instance() {
-    static std::map<std::tuple<int, int, int>, plan> m;
-    return m;
+    // NB: never destroyed, like the plans: a static map would be destroyed at exit
+    // and leave the plans unreachable, which LeakSanitizer reports as leaks.
+    static auto* m = new std::map<std::tuple<int, int, int>, plan>();
+    return *m;
   }
   static plan make(PlanKind kind, int n0, int n1, Real* buf) {
     switch (kind) {
