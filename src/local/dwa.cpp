@@ -48,6 +48,24 @@ void DwaOptions::validate() const {
   positive(rollout.dt_s, "rollout.dt_s");
   const int steps = rollout_steps(rollout);
   require(steps >= 1 && steps <= 10000, "rollout.horizon_s", "1..10000 rollout steps", steps);
+  // NB: sizes before any allocation (DwaPlanner sizes its buffers from these).
+  require(limits.max_samples >= 1, "limits.max_samples", ">= 1", static_cast<double>(limits.max_samples));
+  require(limits.max_rollout_poses >= 1, "limits.max_rollout_poses", ">= 1",
+          static_cast<double>(limits.max_rollout_poses));
+  const long long samples = static_cast<long long>(sampling.vx_samples) * sampling.vy_samples *
+                                sampling.wz_samples + (sampling.include_brake_sample ? 1 : 0);
+  if (samples > limits.max_samples)
+    throw InvalidInput("dwa.sampling: " + std::to_string(sampling.vx_samples) + " x " +
+                       std::to_string(sampling.vy_samples) + " x " + std::to_string(sampling.wz_samples) +
+                       " samples (vx_samples x vy_samples x wz_samples) is more than the limit of " +
+                       std::to_string(limits.max_samples) + " samples (dwa.limits.max_samples)");
+  const long long poses = samples * (static_cast<long long>(steps) + 1);
+  if (poses > limits.max_rollout_poses)
+    throw InvalidInput("dwa.rollout: " + std::to_string(samples) + " samples x " + std::to_string(steps + 1) +
+                       " poses (horizon_s / dt_s + 1) = " + std::to_string(poses) + " rollout poses (" +
+                       std::to_string(poses * static_cast<long long>(sizeof(Pose2)) >> 20) +
+                       " MiB) is more than the limit of " + std::to_string(limits.max_rollout_poses) +
+                       " poses (dwa.limits.max_rollout_poses)");
   positive(safety.clearance_cap_m, "safety.clearance_cap_m");
   non_negative(safety.safety_margin_m, "safety.safety_margin_m");
   non_negative(weights.alpha, "weights.alpha");
@@ -67,6 +85,9 @@ void DwaOptions::validate() const {
   positive(align.cap_m, "align.cap_m");
   non_negative(stand_still.min_progress_m, "stand_still.min_progress_m");
   require(escape.steps >= 1 && escape.steps <= 10000, "escape.steps", "1..10000", escape.steps);
+  require(escape.vx_targets >= 1 && escape.vx_targets <= 100, "escape.vx_targets", "1..100", escape.vx_targets);
+  require(escape.vy_targets >= 1 && escape.vy_targets <= 100, "escape.vy_targets", "1..100", escape.vy_targets);
+  require(escape.wz_targets >= 1 && escape.wz_targets <= 100, "escape.wz_targets", "1..100", escape.wz_targets);
   require(align.lookahead_m / align.step_m <= 1000.0, "align.lookahead_m", "at most 1000 steps of align.step_m",
           align.lookahead_m);
 }
@@ -83,6 +104,9 @@ DwaOptions improved_dwa() {
   o.dynamic_heading.enabled = true;
   o.guidance.enabled = true;
   o.predict_moving_obstacles = true;
+  // NB: when nothing is admissible, the sample that keeps the most clearance instead of
+  // the brake (a Mecanum base strafes or backs away from what keeps coming; issue 9).
+  o.escape.enabled = true;
   return o;
 }
 
@@ -118,9 +142,27 @@ DwaPlanner::DwaPlanner(RobotModel robot, DwaOptions options)
                   !(footprint_.size() == 1 && footprint_[0].center == Vec2{});
   steps_ = rollout_steps(options_.rollout);
   const auto max_samples = static_cast<std::size_t>(max_sample_count(robot_, options_.sampling));
+  // NB: + 1 for the escape manoeuvre, appended after the samples.
   samples_.reserve(max_samples);
-  candidates_.reserve(max_samples);
-  poses_.resize(max_samples * static_cast<std::size_t>(steps_ + 1));
+  candidates_.reserve(max_samples + 1);
+  poses_.resize((max_samples + 1) * static_cast<std::size_t>(steps_ + 1));
+  if (options_.escape.enabled) {
+    // The target grid over Vs (the zero twist first, so that it wins ties), feasible only.
+    const VelocityLimits& v = robot_.velocity;
+    auto axis = [](double lo, double hi, int n, int i) { return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1); };
+    const EscapeOptions& e = options_.escape;
+    const int ny = robot_.holonomic() ? e.vy_targets : 1;
+    escape_targets_.push_back(Twist2{});
+    for (int i = 0; i < e.vx_targets; ++i)
+      for (int j = 0; j < ny; ++j)
+        for (int k = 0; k < e.wz_targets; ++k) {
+          const Twist2 t{axis(v.vx_min, v.vx_max, e.vx_targets, i),
+                         robot_.holonomic() ? axis(-v.vy_max, v.vy_max, e.vy_targets, j) : 0.0,
+                         axis(-v.wz_max, v.wz_max, e.wz_targets, k)};
+          if (robot_.feasible(t) && !(t == Twist2{})) escape_targets_.push_back(t);
+        }
+    escape_poses_.resize(static_cast<std::size_t>(steps_ + 1));
+  }
 }
 
 CriticContext DwaPlanner::critic_context(const DwaContext& ctx, double& path_s0) {
@@ -288,11 +330,10 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
     res.status = unsafe_now ? DwaStatus::start_in_collision : DwaStatus::no_admissible;
     res.command = stop_command(ctx);
     if (options_.escape.enabled) {
-      // NB: the clearance of poses 1..m of each rollout (pose 0, today's, is shared);
-      // the brake sample is among them, so braking is chosen when nothing does better.
+      // NB: each manoeuvre is judged on poses 1..m (pose 0, today's, is shared), with
+      // the moving obstacles one step on as well: first the time to its first unsafe
+      // pose, then its smallest clearance. The zero target comes first (ties: stop).
       const auto m = static_cast<std::size_t>(std::min(options_.escape.steps, steps_));
-      double best_cl = -1e300;
-      // The rollouts from pose 1 on, with the moving obstacles one step on as well.
       CriticContext shifted = cc;
       shifted.start_cache.valid = false;
       shifted.sweep_margin = false;
@@ -300,16 +341,36 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
       if (cc.predict_moving)
         for (MovingObstacle& o : escape_moving_) o.position = o.position_at(dt);
       shifted.moving = escape_moving_;
-      for (std::size_t i = 0; i < candidates_.size(); ++i) {
-        const std::span<const Pose2> ahead(poses_.data() + i * n_pose + 1, m);
-        const Trajectory tr{candidates_[i].twist, dt, ahead};
-        const double cl = critics_.dist.evaluate(tr, shifted).min_clearance;
-        if (cl > best_cl + 1e-12) {
-          best_cl = cl;
-          res.escape = static_cast<int>(i);
+      const std::span<Pose2> buf(escape_poses_.data(), m + 1);
+      int best_safe = -1;
+      double best_cl = -1e300;
+      const Twist2* best_target = nullptr;
+      for (const Twist2& target : escape_targets_) {
+        manoeuvre(ctx.pose, ctx.velocity, target, buf);
+        const Trajectory tr{target, dt, std::span<const Pose2>(buf.data() + 1, m)};
+        const ClearanceEval ev = critics_.dist.evaluate(tr, shifted);
+        if (ev.first_unsafe > best_safe || (ev.first_unsafe == best_safe && ev.min_clearance > best_cl + 1e-12)) {
+          best_safe = ev.first_unsafe;
+          best_cl = ev.min_clearance;
+          best_target = &target;
         }
       }
-      if (res.escape >= 0) res.command = candidates_[static_cast<std::size_t>(res.escape)].twist;
+      if (best_target != nullptr) {
+        // The manoeuvre becomes the last candidate (its whole horizon, for drawing).
+        const std::size_t i = candidates_.size();
+        candidates_.emplace_back();
+        const std::span<Pose2> all(poses_.data() + i * n_pose, n_pose);
+        manoeuvre(ctx.pose, ctx.velocity, *best_target, all);
+        DwaCandidate& cand = candidates_.back();
+        cand.twist = accelerate_toward(robot_, ctx.velocity, *best_target, options_.control_period_s);
+        if (!robot_.holonomic()) cand.twist.vy = 0.0;
+        cand.escape_manoeuvre = true;
+        cand.min_clearance = best_cl;
+        cand.safe_time = dt * (best_safe - 1);
+        res.escape = static_cast<int>(i);
+        res.escape_target = *best_target;
+        res.command = cand.twist;
+      }
     }
   }
   res.candidates = candidates_;
@@ -378,6 +439,26 @@ void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2>
   cand.raw[static_cast<int>(CriticId::vel)] = critics_.vel.score(tr, cc);
   cand.raw[static_cast<int>(CriticId::goal)] = use_goal ? critics_.goal.score(tr, cc) : 0.0;
   cand.raw[static_cast<int>(CriticId::align)] = use_align ? critics_.align.score(tr, cc) : 0.0;
+}
+
+void DwaPlanner::manoeuvre(const Pose2& pose, const Twist2& v0, const Twist2& target, std::span<Pose2> out) const {
+  if (out.empty()) return;
+  const double dt = options_.rollout.dt_s;
+  const double period = options_.control_period_s;
+  out[0] = pose;
+  Twist2 v = v0;
+  double t = 0.0, next_change = 0.0;
+  for (std::size_t k = 1; k < out.size(); ++k) {
+    // NB: the twist changes once per control period (as the command is executed), by
+    // at most a_i T per axis.
+    if (t >= next_change - 1e-12) {
+      v = accelerate_toward(robot_, v, target, period);
+      if (!robot_.holonomic()) v.vy = 0.0;
+      next_change += period;
+    }
+    out[k] = integrate_twist(out[k - 1], v, dt);
+    t += dt;
+  }
 }
 
 Twist2 DwaPlanner::stop_command(const DwaContext& ctx) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "chargenav/core/error.hpp"
@@ -25,6 +26,13 @@ GlobalPath::GlobalPath(std::vector<Vec2> points) {
   }
 }
 
+PathProjection GlobalPath::empty_projection() noexcept {
+  PathProjection none;
+  none.distance = std::numeric_limits<double>::infinity();
+  none.segment = -1;
+  return none;
+}
+
 Vec2 GlobalPath::point_at(double s) const noexcept {
   if (points_.empty()) return {};
   if (points_.size() == 1 || s <= 0.0) return points_.front();
@@ -42,6 +50,7 @@ PathProjection GlobalPath::project(Vec2 p) const noexcept {
 
 PathProjection GlobalPath::project(Vec2 p, double s_lo, double s_hi) const noexcept {
   PathProjection best;
+  if (points_.empty()) return empty_projection();
   if (points_.size() == 1) {
     best.point = points_[0];
     best.distance = distance(p, points_[0]);
@@ -114,6 +123,7 @@ void GlobalPath::window_segments(double s_lo, double s_hi, std::vector<PathSegme
 }
 
 PathProjection GlobalPath::project_onto(std::span<const PathSegment> segments, Vec2 p) noexcept {
+  if (segments.empty()) return empty_projection();
   PathProjection best;
   double best_d2 = 1e300;
   for (const PathSegment& seg : segments) {

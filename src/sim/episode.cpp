@@ -181,6 +181,7 @@ void TraceOptions::validate() const {
   if (max_candidates < 0 || max_candidates > 100000) throw InvalidInput("trace.max_candidates: expected 0..100000");
   if (pose_stride < 1) throw InvalidInput("trace.pose_stride: expected >= 1");
   if (decimals < 0 || decimals > 12) throw InvalidInput("trace.decimals: expected 0..12");
+  if (max_steps < 1) throw InvalidInput("trace.max_steps: expected >= 1");
 }
 
 EpisodeResult run_episode(const Scenario& sc, Preset preset) {
@@ -196,6 +197,10 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   opt.dwa.control_period_s = eo.control_period_s;  // NB: the DWA's window is the episode's period
   opt.validate();
   topt.validate();
+  if (trace != nullptr && eo.max_cycle_count() > static_cast<double>(topt.max_steps))
+    throw InvalidInput("trace: time_limit_s / control_period_s = " + std::to_string(std::llround(eo.max_cycle_count())) +
+                       " cycles is more than the limit of " + std::to_string(topt.max_steps) +
+                       " trace steps (TraceOptions::max_steps); shorten time_limit_s to trace this episode");
   const Rounder rd{std::pow(10.0, topt.decimals)};
   const RobotModel& robot = sc.robot;
 
@@ -239,13 +244,14 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   double t = 0.0;
   std::vector<MovingObstacle> seen;
   std::vector<int> seen_idx;
+  std::vector<MovingObstacle> prev_moving;  // the moving obstacles before a physics step
 
   // 0. Look around, then plan.
   {
     const auto rev = known.sense(pose.position(), range);
     res.revealed_cells += static_cast<int>(rev.size());
   }
-  GlobalPlan plan = plan_global(known.grid(), known.field(), pose.position(), goal, robot, opt);
+  GlobalPlan plan = plan_global(known.grid(), known.update_field(), pose.position(), goal, robot, opt);
   res.initial_plan_time_s = plan.plan_time_s;
   if (trace) plans.push_back(plan_json(plan, 0.0, ReplanReason::none, rd));
   bool done = false;
@@ -315,7 +321,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     else if (may && opt.replan.no_progress_s > 0.0 && t - t_best_s >= opt.replan.no_progress_s)
       why = ReplanReason::no_progress;
     if (why != ReplanReason::none) {
-      GlobalPlan np = plan_global(known.grid(), known.field(), pose.position(), goal, robot, opt);
+      GlobalPlan np = plan_global(known.grid(), known.update_field(), pose.position(), goal, robot, opt);
       last_replan = t;
       ++res.replans;
       if (why == ReplanReason::blocked) ++res.replans_blocked;
@@ -464,6 +470,8 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
 
     // 6. Physics.
     for (int k = 0; k < eo.physics_substeps && !done; ++k) {
+      const Pose2 prev_pose = pose;
+      prev_moving.assign(world.moving().begin(), world.moving().end());
       if (eo.actuation == Actuation::ramp) twist = accelerate_toward(robot, twist, cmd, h);
       else if (k == 0) twist = accelerate_toward(robot, twist, cmd, T);
       if (!robot.holonomic()) twist.vy = 0.0;
@@ -483,10 +491,22 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
       const bool contact = std::min(ds, dm) <= eo.contact_tolerance_m;
       if (contact && !in_contact) {
         ++res.collisions;
+        // Active or passive (docs/simulation.md): did the robot's own motion over this
+        // step bring it closer to an obstacle it now touches?
+        const ContactCause why_hit = contact_cause(place_footprint(robot.footprint, prev_pose), fp,
+                                                   ds <= eo.contact_tolerance_m, prev_moving, world.moving(),
+                                                   eo.contact_tolerance_m);
+        const bool active = why_hit.active;
+        const double closing = why_hit.closing_m;
+        if (active) ++res.collisions_active;
+        else ++res.collisions_passive;
         if (trace)
           events.push_back({{"t", rd(t)},
                             {"type", "collision"},
                             {"with", ds <= eo.contact_tolerance_m ? "static" : "moving"},
+                            {"kind", active ? "active" : "passive"},
+                            {"robot_closing_m", rd(closing)},
+                            {"twist", twist_json(twist, rd)},
                             {"pose", pose_json(pose, rd)}});
         if (eo.on_collision == CollisionPolicy::stop)
           end_with(Outcome::collision, std::string("collision with a ") +
@@ -559,6 +579,8 @@ json episode_result_json(const EpisodeResult& r) {
   j["preset"] = std::string(to_string(r.preset));
   j["seed"] = r.seed;
   j["collisions"] = r.collisions;
+  j["collisions_active"] = r.collisions_active;
+  j["collisions_passive"] = r.collisions_passive;
   j["travel_length_m"] = r.travel_length_m;
   j["travel_time_s"] = r.travel_time_s;
   j["min_clearance_m"] = num(r.min_clearance_m);

@@ -26,6 +26,15 @@ using json = nlohmann::json;
 // ---------------------------------------------------------------------------
 // Scenario basics
 
+namespace {
+/// A number as %g would print it (1e-09, 3e+11, 0.1).
+std::string fmt_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+}  // namespace
+
 std::string_view to_string(CollisionPolicy p) noexcept { return p == CollisionPolicy::stop ? "stop" : "count"; }
 std::string_view to_string(Actuation a) noexcept { return a == Actuation::ramp ? "ramp" : "immediate"; }
 
@@ -33,10 +42,26 @@ void EpisodeOptions::validate() const {
   auto bad = [](const std::string& f, const std::string& want, double v) {
     throw InvalidInput("episode." + f + ": expected " + want + ", got " + std::to_string(v));
   };
-  if (!(std::isfinite(control_period_s) && control_period_s > 0.0 && control_period_s <= 10.0))
-    bad("control_period_s", "a period in (0, 10] s", control_period_s);
+  if (!(std::isfinite(control_period_s) && control_period_s >= kMinControlPeriod && control_period_s <= 10.0))
+    throw InvalidInput("episode.control_period_s: expected a period in [" + fmt_g(kMinControlPeriod) +
+                       ", 10] s (the limit: " + fmt_g(kMinControlPeriod) + " s), got " + fmt_g(control_period_s));
   if (physics_substeps < 1 || physics_substeps > 1000) bad("physics_substeps", "1..1000", physics_substeps);
   if (!(std::isfinite(time_limit_s) && time_limit_s > 0.0)) bad("time_limit_s", "a positive time (s)", time_limit_s);
+  if (limits.max_cycles < 1) bad("limits.max_cycles", ">= 1", static_cast<double>(limits.max_cycles));
+  if (limits.max_physics_steps < 1)
+    bad("limits.max_physics_steps", ">= 1", static_cast<double>(limits.max_physics_steps));
+  // NB: the episode's length before it runs (double: no overflow whatever the values).
+  const double cycles = max_cycle_count();
+  if (cycles > static_cast<double>(limits.max_cycles))
+    throw InvalidInput("episode.time_limit_s: " + fmt_g(time_limit_s) + " s / control_period_s " +
+                       fmt_g(control_period_s) + " s = " + fmt_g(cycles) +
+                       " control cycles is more than the limit of " + std::to_string(limits.max_cycles) +
+                       " cycles (limits.max_cycles)");
+  if (cycles * physics_substeps > static_cast<double>(limits.max_physics_steps))
+    throw InvalidInput("episode.physics_substeps: " + fmt_g(cycles) + " cycles x " +
+                       std::to_string(physics_substeps) + " physics_substeps = " + fmt_g(cycles * physics_substeps) +
+                       " physics steps is more than the limit of " + std::to_string(limits.max_physics_steps) +
+                       " steps (limits.max_physics_steps)");
   if (!(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0.0))
     bad("goal_tolerance_m", "a positive distance (m)", goal_tolerance_m);
   if (!(std::isfinite(stuck_time_s) && stuck_time_s > 0.0)) bad("stuck.time_s", "a positive time (s)", stuck_time_s);
@@ -55,6 +80,10 @@ void EpisodeOptions::validate() const {
   }
   if (!(std::isfinite(world.clearance_cap_m) && world.clearance_cap_m > 0.0))
     bad("world.clearance_cap_m", "a positive distance (m)", world.clearance_cap_m);
+}
+
+double EpisodeOptions::max_cycle_count() const noexcept {
+  return std::ceil(time_limit_s / control_period_s - 1e-9);
 }
 
 GridMap Scenario::truth() const {
@@ -325,7 +354,7 @@ void read_smoothing(const Reader& rd, const YAML::Node& n, const std::string& p,
 void read_dwa(const Reader& rd, const YAML::Node& n, const std::string& p, DwaOptions& d) {
   rd.keys(n, p, {"weights", "horizon_s", "dt_s", "samples", "clearance_cap_m", "safety_margin_m", "sweep_margin",
                  "dynamic_heading", "guidance", "align", "stand_still", "escape", "predict_moving", "normalisation", "heading_reference",
-                 "velocity_measure", "stop_mode"});
+                 "velocity_measure", "stop_mode", "limits"});
   if (const YAML::Node w = n["weights"]) {
     const std::string q = join(p, "weights");
     rd.keys(w, q, {"alpha", "beta", "gamma", "delta", "epsilon"});
@@ -384,9 +413,24 @@ void read_dwa(const Reader& rd, const YAML::Node& n, const std::string& p, DwaOp
   }
   if (const YAML::Node a = n["escape"]) {
     const std::string q = join(p, "escape");
-    rd.keys(a, q, {"enabled", "steps"});
+    rd.keys(a, q, {"enabled", "steps", "targets"});
     if (a["enabled"]) d.escape.enabled = rd.boolean(a["enabled"], join(q, "enabled"));
     if (a["steps"]) d.escape.steps = static_cast<int>(rd.integer(a["steps"], join(q, "steps"), 1, 10000));
+    if (const YAML::Node t = a["targets"]) {
+      const std::string qt = join(q, "targets");
+      rd.keys(t, qt, {"vx", "vy", "wz"});
+      if (t["vx"]) d.escape.vx_targets = static_cast<int>(rd.integer(t["vx"], join(qt, "vx"), 1, 100));
+      if (t["vy"]) d.escape.vy_targets = static_cast<int>(rd.integer(t["vy"], join(qt, "vy"), 1, 100));
+      if (t["wz"]) d.escape.wz_targets = static_cast<int>(rd.integer(t["wz"], join(qt, "wz"), 1, 100));
+    }
+  }
+  if (const YAML::Node a = n["limits"]) {
+    const std::string q = join(p, "limits");
+    rd.keys(a, q, {"max_samples", "max_rollout_poses"});
+    constexpr long long kMax = std::numeric_limits<long long>::max();
+    if (a["max_samples"]) d.limits.max_samples = rd.integer(a["max_samples"], join(q, "max_samples"), 1, kMax);
+    if (a["max_rollout_poses"])
+      d.limits.max_rollout_poses = rd.integer(a["max_rollout_poses"], join(q, "max_rollout_poses"), 1, kMax);
   }
   if (n["predict_moving"]) d.predict_moving_obstacles = rd.boolean(n["predict_moving"], join(p, "predict_moving"));
   if (n["normalisation"]) {
@@ -609,7 +653,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
                      "overrides", "sensor", "control_period_s", "physics_substeps", "time_limit_s", "goal_tolerance_m",
                      "on_collision", "stuck", "seed", "unknown_obstacles", "moving_obstacles",
                      "dwa_map_resolution_m", "dwa_map_native_below_m", "dwa_map_max_cells", "actuation",
-                     "goal_heading_tolerance_deg"});
+                     "goal_heading_tolerance_deg", "limits"});
   Scenario sc;
   sc.source = name;
   sc.name = root["name"] ? rd.string(root["name"], "name") : fs::path(name).stem().string();
@@ -705,7 +749,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
   // 3. Robot and episode settings.
   sc.robot = read_robot(rd, root["robot"]);
   EpisodeOptions& eo = sc.episode;
-  if (root["control_period_s"]) eo.control_period_s = rd.number_in(root["control_period_s"], "control_period_s", 1e-4, 10.0, "a period in (0, 10] s");
+  if (root["control_period_s"])
+    eo.control_period_s = rd.number_in(root["control_period_s"], "control_period_s", EpisodeOptions::kMinControlPeriod,
+                                       10.0, "a period in [0.0001, 10] s (the limit: 0.0001 s)");
   if (root["physics_substeps"]) eo.physics_substeps = static_cast<int>(rd.integer(root["physics_substeps"], "physics_substeps", 1, 1000));
   if (root["time_limit_s"]) eo.time_limit_s = rd.positive(root["time_limit_s"], "time_limit_s");
   if (root["goal_tolerance_m"]) eo.goal_tolerance_m = rd.positive(root["goal_tolerance_m"], "goal_tolerance_m");
@@ -733,6 +779,25 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
   if (const YAML::Node se = root["sensor"]) {
     rd.keys(se, "sensor", {"range_m"});
     if (se["range_m"]) eo.sensor.range_m = rd.positive(se["range_m"], "sensor.range_m");
+  }
+  if (const YAML::Node li = root["limits"]) {
+    rd.keys(li, "limits", {"max_cycles", "max_physics_steps"});
+    constexpr long long kMax = std::numeric_limits<long long>::max();
+    if (li["max_cycles"]) eo.limits.max_cycles = rd.integer(li["max_cycles"], "limits.max_cycles", 1, kMax);
+    if (li["max_physics_steps"])
+      eo.limits.max_physics_steps = rd.integer(li["max_physics_steps"], "limits.max_physics_steps", 1, kMax);
+  }
+  // NB: the episode's length (cycles, physics steps) is checked here, before anything
+  // is planned or allocated for it, at the line of the field that is out of bounds.
+  try {
+    eo.validate();
+  } catch (const InvalidInput& e) {
+    const std::string m = e.what();
+    const std::size_t colon = m.find(": ");
+    if (m.rfind("episode.", 0) != 0 || colon == std::string::npos) throw ParseError(name, 0, m);
+    const std::string field = m.substr(8, colon - 8);
+    const YAML::Node at = root[field.substr(0, field.find('.'))];
+    throw ParseError(name, Reader::line_of(at), "field '" + field + "': " + m.substr(colon + 2));
   }
   if (root["seed"]) sc.seed = static_cast<std::uint64_t>(rd.integer(root["seed"], "seed", 0, std::numeric_limits<long long>::max()));
 
@@ -933,7 +998,11 @@ json fusion_options_json(const FusionOptions& o) {
         {"lookahead_m", d.align.lookahead_m},
         {"step_m", d.align.step_m},
         {"cap_m", d.align.cap_m}}},
-      {"escape", {{"enabled", d.escape.enabled}, {"steps", d.escape.steps}}},
+      {"escape",
+       {{"enabled", d.escape.enabled},
+        {"steps", d.escape.steps},
+        {"targets", {{"vx", d.escape.vx_targets}, {"vy", d.escape.vy_targets}, {"wz", d.escape.wz_targets}}}}},
+      {"limits", {{"max_samples", d.limits.max_samples}, {"max_rollout_poses", d.limits.max_rollout_poses}}},
       {"stand_still", {{"only_when_blocked", d.stand_still.only_when_blocked}, {"min_progress_m", d.stand_still.min_progress_m}}},
       {"predict_moving", d.predict_moving_obstacles},
       {"normalisation", d.normalisation == Normalisation::sum       ? "sum"
@@ -992,7 +1061,8 @@ json scenario_json(const Scenario& sc) {
                   {"stuck_time_s", e.stuck_time_s},         {"stuck_min_progress_m", e.stuck_min_progress_m},
                   {"sensor_range_m", e.sensor.range_m},      {"dwa_map_resolution_m", e.dwa_map.resolution_m},
                   {"dwa_map_native_below_m", e.dwa_map.native_below_m}, {"dwa_map_max_cells", e.dwa_map.max_cells},
-                  {"goal_heading_tolerance_rad", e.goal_heading_tolerance_rad}};
+                  {"goal_heading_tolerance_rad", e.goal_heading_tolerance_rad},
+                  {"limits", {{"max_cycles", e.limits.max_cycles}, {"max_physics_steps", e.limits.max_physics_steps}}}};
   j["goal_heading"] = sc.goal_heading;
   j["seed"] = sc.seed;
   j["preset"] = std::string(to_string(sc.preset));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 
 #include "chargenav/core/error.hpp"
@@ -58,6 +59,12 @@ int dwa_map_factor(const GridMap& map, const DwaMapOptions& opt) {
 
 GridMap upsample_map(const GridMap& map, int k) {
   if (k < 1 || k > 1000) throw InvalidInput("upsample_map: factor must be 1..1000, got " + std::to_string(k));
+  // NB: in 64 bits before GridMap (W k overflows int on wide maps); GridMap's own limit.
+  const long long fw = static_cast<long long>(map.width()) * k, fh = static_cast<long long>(map.height()) * k;
+  if ((fw + 2) * (fh + 2) > (1LL << 30))
+    throw InvalidInput("upsample_map: a fine grid of " + std::to_string(fw) + " x " + std::to_string(fh) + " cells (" +
+                       std::to_string(map.width()) + " x " + std::to_string(map.height()) + " cells split " +
+                       std::to_string(k) + " times) is larger than GridMap's limit of 2^30 cells");
   GridMap out(map.width() * k, map.height() * k, map.resolution() / k, map.origin());
   for (int y = 0; y < map.height(); ++y)
     for (int x = 0; x < map.width(); ++x)
@@ -95,6 +102,13 @@ void KnownMap::refresh_(DistanceField& f, const GridMap& g, std::span<const Cell
 }
 
 const DistanceField& KnownMap::field() const {
+  if (!stale_.empty())
+    throw std::logic_error("known map: the planning field is stale (sense() revealed " + std::to_string(stale_.size()) +
+                           " cells since the last update_field()); call update_field() first");
+  return field_;
+}
+
+const DistanceField& KnownMap::update_field() {
   if (!stale_.empty()) {
     refresh_(field_, grid_, stale_);
     stale_.clear();
@@ -125,7 +139,7 @@ std::span<const Cell> KnownMap::sense(Vec2 from, double range) {
         for (int j = 0; j < factor_; ++j)
           for (int k = 0; k < factor_; ++k) fine_revealed_.push_back(Cell{c.x * factor_ + k, c.y * factor_ + j});
       refresh_(fine_field_, fine_, fine_revealed_);
-      stale_.insert(stale_.end(), revealed_.begin(), revealed_.end());  // the planning field: lazily
+      stale_.insert(stale_.end(), revealed_.begin(), revealed_.end());  // the planning field: update_field()
     } else {
       refresh_(field_, grid_, revealed_);
     }

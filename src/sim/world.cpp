@@ -304,6 +304,23 @@ double World::static_lower_bound(const PlacedFootprint& f) const noexcept {
   return std::max(0.0, d - f.bounding_radius());
 }
 
+ContactCause contact_cause(const PlacedFootprint& before, const PlacedFootprint& after, bool static_contact,
+                           std::span<const MovingObstacle> moving_before, std::span<const MovingObstacle> moving_after,
+                           double contact_tolerance_m) noexcept {
+  ContactCause c;
+  c.active = static_contact;
+  const std::size_t n = std::min(moving_before.size(), moving_after.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (footprint_obstacle_distance(after, moving_after[i]) > contact_tolerance_m) continue;
+    // NB: the robot's motion alone: its new footprint against the obstacle where it was.
+    const double d_before = footprint_obstacle_distance(before, moving_before[i]);
+    const double d_robot = footprint_obstacle_distance(after, moving_before[i]);
+    c.closing_m = std::max(c.closing_m, d_before - d_robot);
+    if (d_robot < d_before - 1e-9) c.active = true;
+  }
+  return c;
+}
+
 double World::moving_distance(const PlacedFootprint& f) const noexcept {
   double d = opt_.clearance_cap_m;
   for (const MovingObstacle& o : moving_) {

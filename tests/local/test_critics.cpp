@@ -312,6 +312,35 @@ TEST(GlobalPath, WindowedProjectionMatchesDenseSampling) {
   EXPECT_THROW(GlobalPath({{0, 0}, {std::nan(""), 1}}), InvalidInput);
 }
 
+// Issue 9: project() and window_segments() on an empty path read s_.back() of an empty
+// vector. An empty path has nothing to project onto: distance +inf, segment -1, s 0; no
+// window segments; project_onto of no segments says the same.
+TEST(GlobalPath, EmptyPathProjectsOntoNothing) {
+  for (const GlobalPath& path : {GlobalPath(), GlobalPath(std::vector<Vec2>{})}) {
+    ASSERT_TRUE(path.empty());
+    EXPECT_EQ(path.length(), 0.0);
+    for (const PathProjection& pr : {path.project(Vec2{1, 2}), path.project(Vec2{1, 2}, -1.0, 5.0),
+                                     path.project(Vec2{0, 0}, 3.0, 1.0)}) {
+      EXPECT_TRUE(std::isinf(pr.distance));
+      EXPECT_GT(pr.distance, 0.0);
+      EXPECT_EQ(pr.segment, -1);
+      EXPECT_EQ(pr.s, 0.0);
+    }
+    std::vector<PathSegment> window(3);  // cleared
+    path.window_segments(-1.0, 10.0, window);
+    EXPECT_TRUE(window.empty());
+    const PathProjection none = GlobalPath::project_onto(window, Vec2{1, 1});
+    EXPECT_TRUE(std::isinf(none.distance));
+    EXPECT_EQ(none.segment, -1);
+    EXPECT_EQ(path.point_at(1.0), (Vec2{0, 0}));
+  }
+  // A one-point path (all duplicates) still projects onto its point.
+  const GlobalPath one({{2, 3}, {2, 3}});
+  EXPECT_EQ(one.points().size(), 1u);
+  EXPECT_DOUBLE_EQ(one.project(Vec2{5, 7}).distance, 5.0);
+  EXPECT_EQ(one.project(Vec2{5, 7}).segment, 0);
+}
+
 // The passage-alignment critic alone, on a hand-made context: a wall across x in
 // [3.0, 3.3] with a 0.75 m gap round y = 2 (0.05 m cells), a straight path through the
 // gap, the parking robot's 0.6 x 0.5 m rectangle (two covering discs).

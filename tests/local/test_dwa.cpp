@@ -75,6 +75,41 @@ TEST(DwaOptions, PresetsAndValidation) {
   EXPECT_THROW(DwaPlanner(default_mecanum_robot(), bad), InvalidInput);
 }
 
+// Issue 9: the validator accepted 1000 x 1000 x 1000 samples, whose pose buffer
+// (21 poses each) needs 500 GB: the planner failed with bad_alloc. Sizes are checked
+// before the planner allocates, naming the field and the limit (raisable).
+TEST(DwaOptions, RefusesBuffersPastTheLimitsBeforeAllocating) {
+  auto message = [](const DwaOptions& o) -> std::string {
+    try {
+      DwaPlanner p(default_mecanum_robot(), o);
+    } catch (const InvalidInput& e) {
+      return e.what();
+    }
+    return "";
+  };
+  DwaOptions o = improved_dwa();
+  o.sampling.vx_samples = o.sampling.vy_samples = o.sampling.wz_samples = 1000;
+  std::string m = message(o);
+  EXPECT_NE(m.find("dwa.sampling: 1000 x 1000 x 1000 samples"), std::string::npos) << m;
+  EXPECT_NE(m.find("limit of 100000 samples (dwa.limits.max_samples)"), std::string::npos) << m;
+  o = improved_dwa();
+  o.rollout.horizon_s = 1000.0;  // 10000 steps: 2001 x 10001 poses
+  m = message(o);
+  EXPECT_NE(m.find("dwa.rollout: 2001 samples x 10001 poses"), std::string::npos) << m;
+  EXPECT_NE(m.find("(dwa.limits.max_rollout_poses)"), std::string::npos) << m;
+  // Raised, the same options are accepted.
+  o.limits.max_rollout_poses = 25000000;
+  EXPECT_EQ(message(o), "");
+  o = improved_dwa();
+  o.sampling.vx_samples = 200;
+  o.sampling.wz_samples = 200;  // 200 x 5 x 200 + 1 = 200001
+  EXPECT_NE(message(o).find("dwa.limits.max_samples"), std::string::npos);
+  o.limits.max_samples = 200001;
+  EXPECT_EQ(message(o), "");
+  o.limits.max_samples = 0;
+  EXPECT_NE(message(o).find("dwa.limits.max_samples"), std::string::npos);
+}
+
 TEST(DwaOptions, DynamicHeadingWeightGrowsAsTheTargetGetsCloser) {
   DynamicHeadingOptions o;
   EXPECT_EQ(heading_weight(0.4, o, 0.0), 0.4);  // disabled
@@ -270,6 +305,11 @@ TEST(Dwa, NeverPicksACollidingTrajectoryWhileASafeOneIsAmongTheSamples) {
     bool robust_exists = false;
     for (std::size_t i = 0; i < res.candidates.size(); ++i) {
       const DwaCandidate& c = res.candidates[i];
+      if (c.escape_manoeuvre) {  // not a sample: the escape (never admissible)
+        EXPECT_FALSE(c.admissible);
+        EXPECT_EQ(static_cast<int>(i), res.escape);
+        continue;
+      }
       const Trajectory tr = res.trajectory(static_cast<int>(i));
       const int last = std::min(static_cast<int>(tr.poses.size()) - 1,
                                 static_cast<int>(std::ceil(c.stop_time / dt - 1e-9)));
@@ -516,6 +556,8 @@ TEST(Dwa, StandStillOnlyWhenBlocked) {
 TEST(Dwa, EscapeMovesAwayWhenNothingIsAdmissible) {
   DwaOptions o = parking_options();
   o.safety.safety_margin_m = 0.1;
+  EXPECT_TRUE(o.escape.enabled);  // the improved preset's default
+  o.escape.enabled = false;
   // 0.05 m from the front disc (the robot's covering discs reach 0.44 m ahead).
   const MovingObstacle ob{{1.0 + 0.15 + std::hypot(0.15, 0.25) + 0.05 + 0.2, 1.0}, {-0.3, 0.0}, ObstacleShape::circle, 0.2};
   const std::vector<MovingObstacle> moving{ob};

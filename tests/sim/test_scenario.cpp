@@ -138,6 +138,55 @@ TEST_F(BadScenario, GoalHeadingAndTheNewFields) {
                "field 'overrides.common.fusion.approach.distanc_m': unknown field");
 }
 
+// Issue 9: sizes a scenario asks for are refused before anything is allocated or run,
+// naming the field and the limit; the limits can be raised in the file.
+TEST_F(BadScenario, SizeLimitsAreRefusedBeforeAllocation) {
+  // 10^9 DWA samples (a 24 GB pose buffer) and an absurd rollout.
+  expect_error(base() + "overrides:\n  common:\n    dwa: {samples: {vx: 1000, vy: 1000, wz: 1000}}\n", 9,
+               "field 'overrides.common.dwa': dwa.sampling: 1000 x 1000 x 1000 samples (vx_samples x vy_samples x "
+               "wz_samples) is more than the limit of 100000 samples (dwa.limits.max_samples)");
+  expect_error(base() + "overrides:\n  improved:\n    dwa: {horizon_s: 1000, dt_s: 0.1}\n", 9,
+               "2001 samples x 10001 poses (horizon_s / dt_s + 1) = 20012001 rollout poses (458 MiB) is more than the "
+               "limit of 16777216 poses (dwa.limits.max_rollout_poses)");
+  // A 10^-9 s control period; a time limit giving 10^10 cycles; too many physics steps.
+  expect_error(base() + "control_period_s: 1e-9\n", 7,
+               "field 'control_period_s': expected a period in [0.0001, 10] s (the limit: 0.0001 s), got 1e-09");
+  expect_error(base() + "time_limit_s: 1e9\n", 7,
+               "field 'time_limit_s': 1e+09 s / control_period_s 0.1 s = 1e+10 control cycles is more than the limit "
+               "of 1000000 cycles (limits.max_cycles)");
+  expect_error(base() + "physics_substeps: 1000\ntime_limit_s: 3000\n", 7,
+               "field 'physics_substeps': 30000 cycles x 1000 physics_substeps = 3e+07 physics steps is more than the "
+               "limit of 20000000 steps (limits.max_physics_steps)");
+  expect_error(base() + "limits: {max_cycles: 0}\n", 7, "field 'limits.max_cycles': expected an integer in 1..");
+  // Raised where more is really needed.
+  std::ofstream(dir_ / "long.yaml") << base() + "time_limit_s: 1e6\nlimits: {max_cycles: 20000000, max_physics_steps: 100000000}\n"
+                                              "overrides:\n  common:\n    dwa: {samples: {vx: 200, vy: 5, wz: 200}, "
+                                              "limits: {max_samples: 300000}}\n";
+  const Scenario sc = load_scenario((dir_ / "long.yaml").string());
+  EXPECT_EQ(sc.episode.limits.max_cycles, 20000000);
+  EXPECT_EQ(sc.episode.max_cycle_count(), 1e7);
+  EXPECT_EQ(sc.improved.dwa.limits.max_samples, 300000);
+  EXPECT_EQ(sc.traditional.dwa.sampling.vx_samples, 200);
+  // The library refuses the same (the exception names the field and the limit).
+  EpisodeOptions eo;
+  eo.control_period_s = 1e-9;
+  try {
+    eo.validate();
+    ADD_FAILURE();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("episode.control_period_s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the limit: 0.0001 s"), std::string::npos) << e.what();
+  }
+  eo = EpisodeOptions{};
+  eo.time_limit_s = 1e12;
+  try {
+    eo.validate();
+    ADD_FAILURE();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("limits.max_cycles"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(BadScenario, UnknownFieldNamesTheFieldAndItsLine) {
   expect_error(base() + "sensr: {range_m: 3}\n", 7, "field 'sensr': unknown field");
   expect_error(base() + "sensor: {rang_m: 3}\n", 7, "field 'sensor.rang_m': unknown field");

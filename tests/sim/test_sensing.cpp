@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
+#include <thread>
+#include <type_traits>
 #include <utility>
 
 #include "chargenav/core/error.hpp"
@@ -71,7 +74,7 @@ TEST(Sensing, RevealsExactlyTheUnknownCellsWithinRange) {
       }
     };
     const DistanceField ref = DistanceField::compute(km.grid());
-    same_below_cap(km.field().values(), ref.values());
+    same_below_cap(km.update_field().values(), ref.values());
     EXPECT_TRUE(km.dwa_grid() == upsample_map(km.grid(), km.dwa_factor()));
     const DistanceField fine_ref = DistanceField::compute(km.dwa_grid());
     same_below_cap(km.dwa_field().values(), fine_ref.values());
@@ -155,6 +158,76 @@ TEST(Sensing, KnownMapOnLargeMapsStaysWithinTheLimit) {
     EXPECT_TRUE(km.dwa_grid().blocked_world(Vec2{1000.5, 8.5}));
     EXPECT_FALSE(km.dwa_grid().blocked_world(Vec2{999.5, 8.5}));
   }
+}
+
+// Issue 9: KnownMap::field() was const but recomputed the planning field lazily through
+// mutable members, so two threads reading one const KnownMap raced (both writing the
+// field). Now the state is explicit: sense() marks the planning field stale,
+// update_field() (non-const) brings it up to date, and the const API only reads: on a
+// stale map field() refuses (and changes nothing) instead of computing.
+TEST(Sensing, KnownMapConstApiNeverMutates) {
+  static_assert(!std::is_invocable_v<decltype(&KnownMap::update_field), const KnownMap&>,
+                "update_field() writes: it must not be callable on a const KnownMap");
+  Rng rng(35);
+  const GridMap known = test::random_map(rng, 30, 20, 1.0, 0.1);
+  GridMap truth = known;
+  for (int x = 5; x < 25; ++x)
+    if (known.is_free(Cell{x, 10})) truth.set_blocked(Cell{x, 10}, true);
+  KnownMap km(known, truth, /*dwa_factor=*/4);
+  ASSERT_TRUE(km.field_current());
+  ASSERT_FALSE(km.sense(Vec2{15.5, 10.5}, 6.0).empty());
+  // The DWA's copy is current at once; the planning field is stale until update_field().
+  EXPECT_FALSE(km.field_current());
+  const KnownMap& view = km;
+  EXPECT_THROW((void)view.field(), std::logic_error);
+  EXPECT_FALSE(km.field_current());  // the const call changed nothing
+  const DistanceField& updated = km.update_field();
+  EXPECT_TRUE(km.field_current());
+  EXPECT_EQ(&updated, &view.field());
+  const DistanceField ref = DistanceField::compute(km.grid());
+  // Two threads read the same const KnownMap at once: each sees the up-to-date field at
+  // the same address, and nothing changes under them (the field's values are compared
+  // against the reference after both ran, and the version did not move).
+  const std::uint64_t version = km.version();
+  const DistanceField* seen[2] = {nullptr, nullptr};
+  bool equal[2] = {false, false};
+  auto reader = [&](int i) {
+    for (int k = 0; k < 200; ++k) {
+      const DistanceField& f = view.field();
+      seen[i] = &f;
+      equal[i] = view.field_current() && &view.dwa_field() != nullptr && f.values().size() == ref.values().size();
+    }
+  };
+  std::thread a(reader, 0), b(reader, 1);
+  a.join();
+  b.join();
+  EXPECT_EQ(seen[0], &updated);
+  EXPECT_EQ(seen[1], &updated);
+  EXPECT_TRUE(equal[0] && equal[1]);
+  EXPECT_EQ(km.version(), version);
+  for (std::size_t i = 0; i < ref.values().size(); ++i)
+    if (ref.values()[i] < 5.0) ASSERT_EQ(updated.values()[i], ref.values()[i]) << i;
+  // dwa_factor 1: the planning field is the DWA's and always current.
+  KnownMap one(known, truth, 1);
+  ASSERT_FALSE(one.sense(Vec2{15.5, 10.5}, 6.0).empty());
+  EXPECT_TRUE(one.field_current());
+  EXPECT_NO_THROW((void)static_cast<const KnownMap&>(one).field());
+}
+
+// Issue 9: upsample_map multiplied width * k in int before GridMap's size check (a
+// 3 * 10^6-cell-wide map split 1000 times overflowed); the fine grid's size is checked in
+// 64 bits first, naming the limit.
+TEST(Sensing, UpsampleRefusesAFineGridPastGridMapsLimit) {
+  const GridMap wide(3000000, 1, 1.0);  // 3 * 10^9 fine columns: past INT_MAX
+  try {
+    (void)upsample_map(wide, 1000);
+    FAIL() << "no exception";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("2^30"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("3000000000 x 1000"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)upsample_map(GridMap(1639, 1639, 1.0), 20), InvalidInput);  // 32782^2 > 2^30
+  EXPECT_EQ(upsample_map(GridMap(1639, 16, 1.0), 20).width(), 32780);
 }
 
 TEST(Sensing, MovingObstaclesOnlyWithinRange) {

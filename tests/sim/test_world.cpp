@@ -371,3 +371,60 @@ TEST(MovingObstacles, InvalidSpecsAreRejected) {
 
 }  // namespace
 }  // namespace chargenav
+
+namespace chargenav {
+namespace {
+
+// Issue 9: contacts are active (the robot's own motion over the step brought it closer
+// to what it touches) or passive (only the obstacle moved in: the robot at rest, moving
+// away or along it).
+TEST(World, ContactCauseActiveOrPassive) {
+  Footprint rect;
+  rect.shape = FootprintShape::rectangle;
+  rect.length_m = 0.6;
+  rect.width_m = 0.5;
+  const double tol = 1e-9;
+  auto disc = [](Vec2 p, Vec2 v) { return MovingObstacle{p, v, ObstacleShape::circle, 0.3}; };
+  const PlacedFootprint at0 = place_footprint(rect, Pose2{0.0, 0.0, 0.0});
+  // The robot front is at x = 0.3; a disc of radius 0.3 touches it with its centre at 0.6.
+  {  // robot at rest, the disc walks into it: passive
+    const std::vector<MovingObstacle> b{disc({0.62, 0.0}, {-1.0, 0.0})}, a{disc({0.6, 0.0}, {-1.0, 0.0})};
+    const ContactCause c = contact_cause(at0, at0, false, b, a, tol);
+    EXPECT_FALSE(c.active);
+    EXPECT_EQ(c.closing_m, 0.0);
+  }
+  {  // the robot drives 2 cm into a standing disc: active
+    const std::vector<MovingObstacle> o{disc({0.62, 0.0}, {0.0, 0.0})};
+    const ContactCause c = contact_cause(place_footprint(rect, Pose2{0.0, 0.0, 0.0}),
+                                         place_footprint(rect, Pose2{0.02, 0.0, 0.0}), false, o, o, tol);
+    EXPECT_TRUE(c.active);
+    EXPECT_NEAR(c.closing_m, 0.02, 1e-12);
+  }
+  {  // both toward each other: active (the robot's share alone closes the gap)
+    const std::vector<MovingObstacle> b{disc({0.64, 0.0}, {-1.0, 0.0})}, a{disc({0.62, 0.0}, {-1.0, 0.0})};
+    EXPECT_TRUE(contact_cause(at0, place_footprint(rect, Pose2{0.02, 0.0, 0.0}), false, b, a, tol).active);
+  }
+  {  // the robot flees at 0.5 m/s, the disc overtakes it at 1 m/s: passive
+    const std::vector<MovingObstacle> b{disc({-0.62, 0.0}, {1.0, 0.0})}, a{disc({-0.59, 0.0}, {1.0, 0.0})};
+    const ContactCause c = contact_cause(at0, place_footprint(rect, Pose2{0.01, 0.0, 0.0}), false, b, a, tol);
+    EXPECT_FALSE(c.active);
+    EXPECT_LE(c.closing_m, 0.0);
+  }
+  {  // moving along the obstacle (sideways, at constant distance): passive
+    const std::vector<MovingObstacle> b{disc({0.61, 0.0}, {-1.0, 0.0})}, a{disc({0.6, 0.02}, {-1.0, 0.0})};
+    EXPECT_FALSE(contact_cause(at0, place_footprint(rect, Pose2{0.0, 0.02, 0.0}), false, b, a, tol).active);
+  }
+  {  // turning on the spot (clockwise) swings the front-left corner into the disc: active
+    const std::vector<MovingObstacle> o{disc({0.65, 0.15}, {0.0, 0.0})};
+    const ContactCause c = contact_cause(at0, place_footprint(rect, Pose2{0.0, 0.0, -0.3}), false, o, o, tol);
+    EXPECT_TRUE(c.active);
+    EXPECT_NEAR(c.closing_m, 0.05, 1e-9);
+  }
+  // A static contact is always active; an untouched obstacle plays no part.
+  const std::vector<MovingObstacle> far{disc({5.0, 0.0}, {-1.0, 0.0})};
+  EXPECT_TRUE(contact_cause(at0, at0, true, far, far, tol).active);
+  EXPECT_FALSE(contact_cause(at0, at0, false, far, far, tol).active);
+}
+
+}  // namespace
+}  // namespace chargenav

@@ -117,15 +117,38 @@ struct StandStillOptions {
 };
 
 /// What to do when no sample is admissible (or the pose itself is unsafe). Off: brake
-/// (stop_mode). On: the sample whose first escape_steps rollout poses keep the largest
-/// clearance (footprint discs vs the static bound and the moving obstacles, predicted
-/// when predict_moving_obstacles) is commanded; the brake sample is one of the samples,
-/// so it brakes when nothing keeps more. A Mecanum base thus strafes or backs away
-/// from an obstacle that keeps coming (or from a wall it is too close to) instead of
-/// waiting to be hit.
+/// (stop_mode). On: an evasive manoeuvre, "the motion that gains clearance fastest".
+/// Targets v* on a grid over the robot's whole velocity bounds (Vs, not only the
+/// window; targets the wheel limit forbids are dropped, the zero twist is always one)
+/// are each driven to at the acceleration limits (the twist moves toward v* by a_i dt
+/// per axis every rollout step, accelerate_toward, then holds it; exact arcs), and
+/// judged over rollout poses 1..steps against the static bound and the moving
+/// obstacles (predicted when predict_moving_obstacles): first by how long the
+/// manoeuvre stays safe (its time to the first unsafe pose, by the DWA's conservative
+/// clearance), then by its smallest clearance. The command is the manoeuvre's first
+/// step, which lies in the dynamic window. A Mecanum base thus strafes out of the way
+/// of what keeps coming, or flees along its path when it cannot get out of it, and
+/// backs away from a wall it is too close to, instead of waiting to be hit.
 struct EscapeOptions {
   bool enabled = false;
-  int steps = 3;  ///< rollout poses (after the start) the clearance is judged over
+  int steps = 20;  ///< rollout poses (after the start) a manoeuvre is judged over (capped at the horizon)
+  int vx_targets = 7;  ///< target values per axis, evenly spaced over Vs including both ends
+  int vy_targets = 7;  ///< holonomic robots only
+  /// Three: -wz_max, 0, wz_max. Finer turning targets made it worse: turning swings a
+  /// rectangle's corners, which the covering discs the clearance is judged on only bound.
+  int wz_targets = 3;
+};
+
+/// Size limits, checked by DwaOptions::validate() (so before DwaPlanner allocates its
+/// buffers): a scenario asking for 10^9 samples is refused with the field and the limit
+/// named instead of failing with bad_alloc. Raise them when more is really needed.
+struct DwaLimits {
+  /// vx_samples * vy_samples * wz_samples (+ the brake sample); vy counts for every robot.
+  /// Default 100000 (the presets use 2001; a candidate is about 130 bytes).
+  long long max_samples = 100000;
+  /// samples * (horizon_s / dt_s + 1): the rollout pose buffer (24 bytes a pose).
+  /// Default 2^24 = 16,777,216 poses (384 MiB; the presets use 42,021).
+  long long max_rollout_poses = 1LL << 24;
 };
 
 /// sigma, the per-critic normalisation over the admissible samples.
@@ -161,8 +184,9 @@ struct DwaOptions {
   /// Improvement 3: moving obstacles at position + velocity * t along the rollout
   /// (off: at their current positions, the traditional "as seen now").
   bool predict_moving_obstacles = false;
+  DwaLimits limits{};  ///< buffer sizes validate() accepts
 
-  /// Throws InvalidInput naming the first bad field.
+  /// Throws InvalidInput naming the first bad field (and, for sizes, the limit).
   void validate() const;
 };
 
@@ -207,6 +231,9 @@ struct DwaCandidate {
   double safe_time = 0.0;      ///< ClearanceEval::safe_time (s)
   double stop_time = 0.0;      ///< stopping_time_on_rollout (s)
   bool brake_sample = false;   ///< the appended brake_proportional sample
+  /// The escape manoeuvre (EscapeOptions): twist = its first command, poses = the
+  /// manoeuvre's (not a constant-twist rollout); never admissible, total 0.
+  bool escape_manoeuvre = false;
 };
 
 /// The output of one cycle. NB: `candidates` and `poses` view the planner's buffers and
@@ -215,7 +242,10 @@ struct DwaResult {
   DwaStatus status = DwaStatus::no_admissible;
   Twist2 command{};  ///< the twist to apply for the next control period
   int chosen = -1;   ///< index into candidates, -1 when braking or escaping
-  int escape = -1;   ///< index of the escape sample commanded (EscapeOptions), else -1
+  /// Index into candidates of the escape manoeuvre commanded (EscapeOptions; the last
+  /// candidate, `escape_manoeuvre` set, its poses the manoeuvre's), else -1.
+  int escape = -1;
+  Twist2 escape_target{};  ///< the manoeuvre's target twist v* (when escape >= 0)
   double heading_weight = 0.0;  ///< the alpha (or alpha(d)) used this cycle
   double path_s0 = 0.0;         ///< projection of the pose on the path (feed back as path_hint_s)
   std::span<const DwaCandidate> candidates{};
@@ -266,6 +296,8 @@ class DwaPlanner {
                 const CriticContext& cc, bool start_unsafe, bool use_goal, bool use_align) const;
   /// The command when nothing is admissible: braking by stop_mode.
   Twist2 stop_command(const DwaContext& ctx) const;
+  /// Drives from `v0` toward `target` at the acceleration limits into `out` (out[0] = pose).
+  void manoeuvre(const Pose2& pose, const Twist2& v0, const Twist2& target, std::span<Pose2> out) const;
 
   RobotModel robot_;
   DwaOptions options_;
@@ -278,6 +310,8 @@ class DwaPlanner {
   std::vector<DwaCandidate> candidates_;
   std::vector<MovingObstacle> moving_;  ///< the cycle's relevant moving obstacles
   std::vector<MovingObstacle> escape_moving_;  ///< moving_ one rollout step on (escape)
+  std::vector<Twist2> escape_targets_;  ///< the escape's target grid (fixed per planner)
+  std::vector<Pose2> escape_poses_;     ///< scratch: one manoeuvre's poses
   std::vector<PathSegment> path_window_;  ///< the cycle's guidance window
   std::vector<double> start_static_, start_moving_;  ///< the cycle's StartCache storage
 };

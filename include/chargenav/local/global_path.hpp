@@ -13,7 +13,7 @@ struct PathProjection {
   double s = 0.0;         ///< arc length (m) of the nearest path point from the path start
   double distance = 0.0;  ///< Euclidean distance (m) from the query to that point
   Vec2 point{};           ///< the nearest path point
-  int segment = 0;        ///< index of the segment [p_i, p_i+1] it lies on
+  int segment = 0;        ///< index of the segment [p_i, p_i+1] it lies on (-1: empty path)
 };
 
 /// One segment of a path window, precomputed for division-free projections.
@@ -39,22 +39,24 @@ class GlobalPath {
   std::span<const double> arc_lengths() const noexcept { return s_; }
   double length() const noexcept { return s_.empty() ? 0.0 : s_.back(); }
 
-  /// The point at arc length s (clamped to [0, length()]).
+  /// The point at arc length s (clamped to [0, length()]); {0, 0} on an empty path.
   Vec2 point_at(double s) const noexcept;
-  /// Nearest point over the whole path (O(n)). Requires !empty().
+  /// Nearest point over the whole path (O(n)). On an empty path: empty_projection().
   PathProjection project(Vec2 p) const noexcept;
   /// Nearest point among the path points with arc length in [s_lo, s_hi]
   /// (the window is clamped to the path; O(log n + segments in the window)).
-  /// Requires !empty().
+  /// On an empty path: empty_projection().
   PathProjection project(Vec2 p, double s_lo, double s_hi) const noexcept;
 
   /// The part of the path with arc length in [s_lo, s_hi] as segments (first and last
   /// clipped to the window), so that many points can be projected onto the same window
   /// without a division each: project_onto(window_segments(lo, hi), p) equals
-  /// project(p, lo, hi) up to round-off. Clears `out`; requires !empty().
+  /// project(p, lo, hi) up to round-off. Clears `out`; an empty path gives no segments.
   void window_segments(double s_lo, double s_hi, std::vector<PathSegment>& out) const;
-  /// Nearest point among the segments. Requires a non-empty span.
+  /// Nearest point among the segments; no segments: empty_projection().
   static PathProjection project_onto(std::span<const PathSegment> segments, Vec2 p) noexcept;
+  /// "Nothing to project onto": s = 0, distance = +infinity, point = {0, 0}, segment = -1.
+  static PathProjection empty_projection() noexcept;
 
  private:
   std::vector<Vec2> points_;

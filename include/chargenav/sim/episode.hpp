@@ -37,6 +37,10 @@ struct TraceOptions {
   int pose_stride = 4;
   /// Numbers are rounded to this many decimals (the trace stays a few MB).
   int decimals = 4;
+  /// Longest episode a trace is recorded for, in control cycles (EpisodeOptions::
+  /// max_cycle_count(): time_limit_s / control_period_s); run_episode refuses a longer
+  /// one before it starts (a step takes a few kB of JSON). Default 100000.
+  long long max_steps = 100000;
   void validate() const;
 };
 
@@ -47,7 +51,15 @@ struct EpisodeResult {
   std::string message;          ///< human-readable reason of the outcome
   Preset preset = Preset::improved;
   std::uint64_t seed = 0;
-  int collisions = 0;           ///< contact events (a contact lasting several steps is one)
+  /// Contact events (a contact lasting several steps is one): collisions_active +
+  /// collisions_passive (docs/simulation.md, "Collisions: active and passive").
+  int collisions = 0;
+  /// Events in which the robot's own motion over the physics step where the contact
+  /// began brought it closer to an obstacle it touches (every static contact is one).
+  int collisions_active = 0;
+  /// Events in which only moving obstacles closed the gap: the robot was at rest or
+  /// moving away from (or along) every obstacle it touches.
+  int collisions_passive = 0;
   double travel_length_m = 0.0; ///< length of the robot centre's trajectory
   double travel_time_s = 0.0;   ///< simulated time at the end of the episode
   /// Smallest exact distance from the footprint to any true obstacle (static or

@@ -44,10 +44,23 @@ enum class Actuation {
 };
 std::string_view to_string(Actuation a) noexcept;
 
+/// How long an episode may be, checked by EpisodeOptions::validate() before anything
+/// runs: a 10^-9 s control period or a 10^12 s time limit is refused, naming the fields
+/// and the limit, instead of running for ever. Raise them for really long episodes.
+struct EpisodeLimits {
+  /// ceil(time_limit_s / control_period_s). Default 10^6 (28 h at 0.1 s; the shipped
+  /// scenarios need at most 3000).
+  long long max_cycles = 1000000;
+  /// cycles * physics_substeps. Default 2 * 10^7.
+  long long max_physics_steps = 20000000;
+};
+
 /// The closed-loop settings of an episode.
 struct EpisodeOptions {
-  /// Control period T (s): the DWA plans once per period and its command is held
-  /// (ramped under the acceleration limits) for the period.
+  /// The smallest control period accepted (s): 10 kHz.
+  static constexpr double kMinControlPeriod = 1e-4;
+  /// Control period T (s), in [kMinControlPeriod, 10]: the DWA plans once per period
+  /// and its command is held (ramped under the acceleration limits) for the period.
   double control_period_s = 0.1;
   /// Physics sub-steps per control period: the robot, the moving obstacles and the
   /// collision checks advance in steps of T / substeps.
@@ -70,7 +83,10 @@ struct EpisodeOptions {
   /// The DWA's copy of the known map (KnownMap, dwa_map_factor()): split to about
   /// 0.05 m on coarse maps, the map itself on maps of 0.1 m or finer, within a cell budget.
   DwaMapOptions dwa_map{};
-  /// Throws InvalidInput naming the first bad field.
+  EpisodeLimits limits{};
+  /// ceil(time_limit_s / control_period_s - 1e-9): the most control cycles the episode can run.
+  double max_cycle_count() const noexcept;
+  /// Throws InvalidInput naming the first bad field (and, for sizes, the limit).
   void validate() const;
 };
 

@@ -81,9 +81,17 @@ class KnownMap {
   KnownMap(GridMap known, const GridMap& truth, int dwa_factor = 1, double exact_below_m = 5.0);
 
   const GridMap& grid() const noexcept { return grid_; }
-  /// The planning grid's field. NB: with dwa_factor > 1 it is recomputed lazily, on the
-  /// first call after a change (only the global planner reads it).
+  /// The planning grid's field. NB: with dwa_factor > 1, sense() leaves it stale (only
+  /// the global planner reads it, a few times per episode): bring it up to date with
+  /// update_field(). A const KnownMap never changes, so any number of threads may read
+  /// one at once (field() does not compute anything); field() throws std::logic_error
+  /// when the field is stale instead of returning a field of another map.
   const DistanceField& field() const;
+  /// True when field() is up to date with grid() (always with dwa_factor == 1).
+  bool field_current() const noexcept { return stale_.empty(); }
+  /// Brings the planning field up to date with the cells sense() revealed (locally, or
+  /// by a recompute when that is cheaper) and returns it. Not thread-safe (it writes).
+  const DistanceField& update_field();
   /// The finer copy for the DWA (the planning grid itself when dwa_factor == 1).
   const GridMap& dwa_grid() const noexcept { return factor_ == 1 ? grid_ : fine_; }
   /// Always current (recomputed by every sense() that reveals something).
@@ -104,12 +112,9 @@ class KnownMap {
   /// Brings `f` (the field of `g` before `cells` were blocked) up to date.
   void refresh_(DistanceField& f, const GridMap& g, std::span<const Cell> cells) const;
 
- public:
-
- private:
   GridMap grid_;
-  mutable DistanceField field_;
-  mutable std::vector<Cell> stale_;  ///< revealed cells not yet in field_ (dwa_factor > 1)
+  DistanceField field_;
+  std::vector<Cell> stale_;  ///< revealed cells not yet in field_ (dwa_factor > 1)
   double exact_below_m_ = 5.0;
   std::vector<Cell> fine_revealed_;
   int factor_ = 1;

@@ -67,6 +67,27 @@ double footprint_obstacle_distance(const PlacedFootprint& f, const MovingObstacl
 double footprint_static_distance(const ClearanceQuery& q, const GridMap& map, const PlacedFootprint& f,
                                  double cap = std::numeric_limits<double>::infinity());
 
+/// How a contact began (docs/simulation.md, "Collisions: active and passive").
+struct ContactCause {
+  /// The robot's own motion over the step brought it closer to an obstacle it touches.
+  bool active = false;
+  /// The largest approach by the robot's motion alone (m) over the touched moving obstacles.
+  double closing_m = 0.0;
+};
+
+/// Classifies the physics step in which a contact began. `before`, `after`: the
+/// footprint at the start and the end of the step; `moving_before`, `moving_after`: the
+/// moving obstacles then (same order); `static_contact`: the footprint touches a static
+/// obstacle (or the map edge) after the step. Active when static_contact (static
+/// obstacles do not move, so only the robot closed that gap), or when for some moving
+/// obstacle within `contact_tolerance_m` of `after`, the distance from `after` to where
+/// the obstacle was before the step is smaller (by more than 1e-9 m) than the distance
+/// before the step: the robot moved toward it. Otherwise passive: the robot was at rest,
+/// or moving away from or along everything it touches, and an obstacle moved into it.
+ContactCause contact_cause(const PlacedFootprint& before, const PlacedFootprint& after, bool static_contact,
+                           std::span<const MovingObstacle> moving_before, std::span<const MovingObstacle> moving_after,
+                           double contact_tolerance_m) noexcept;
+
 // ---------------------------------------------------------------------------
 // Moving obstacles
 
