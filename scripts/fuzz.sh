@@ -6,6 +6,7 @@
 #   BUILD_DIR   build folder (default build-fuzz)
 #   FUZZ_TIME   seconds per target (default 20)
 #   FUZZ_TARGETS  space-separated subset (default: all)
+#   FUZZ_JOBS   targets run at once (default: the number of cores)
 # A crashing input is left in $BUILD_DIR/fuzz-artifacts/; reproduce it with
 #   $BUILD_DIR/fuzz/<target> $BUILD_DIR/fuzz-artifacts/<target>-crash-...
 #   CHARGENAV_CMAKE_ARGS  extra configure arguments (e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -25,21 +26,38 @@ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CX
 cmake --build "$BUILD_DIR" -j "$(nproc)" --target $TARGETS
 rm -rf "$BUILD_DIR/fuzz-work" "$BUILD_DIR/fuzz-artifacts"
 mkdir -p "$BUILD_DIR/fuzz-artifacts"
-failed=()
-summary=""
-for t in $TARGETS; do
-  work="$BUILD_DIR/fuzz-work/$t"
+# One target per core at a time (each libFuzzer run is single-threaded).
+JOBS="${FUZZ_JOBS:-$(nproc)}"
+run_target() {
+  local t=$1 work="$BUILD_DIR/fuzz-work/$1" log="$BUILD_DIR/fuzz-work/$1.log"
   mkdir -p "$work"
-  log="$BUILD_DIR/fuzz-work/$t.log"
   echo "fuzz: $t for ${FUZZ_TIME} s"
   # NB: new inputs go to the work folder (the first corpus folder), never into the repo.
   if "$BUILD_DIR/fuzz/$t" -max_total_time="$FUZZ_TIME" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix="$BUILD_DIR/fuzz-artifacts/$t-" "$work" "fuzz/corpus/$t" >"$log" 2>&1; then
-    status=ok
+    echo ok >"$BUILD_DIR/fuzz-work/$t.status"
   else
-    status=FAILED
+    echo FAILED >"$BUILD_DIR/fuzz-work/$t.status"
+  fi
+}
+running=0
+for t in $TARGETS; do
+  run_target "$t" &
+  running=$((running + 1))
+  if ((running >= JOBS)); then
+    wait -n || true
+    running=$((running - 1))
+  fi
+done
+wait || true
+failed=()
+summary=""
+for t in $TARGETS; do
+  log="$BUILD_DIR/fuzz-work/$t.log"
+  status=$(cat "$BUILD_DIR/fuzz-work/$t.status" 2>/dev/null || echo FAILED)
+  if [[ $status != ok ]]; then
     failed+=("$t")
-    tail -n 60 "$log"
+    tail -n 60 "$log" || true
   fi
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   cov=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$log" | tail -n 1 | sed -E 's/.*cov: ([0-9]+).*/\1/')
