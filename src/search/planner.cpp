@@ -12,6 +12,7 @@
 #include "chargenav/core/memory.hpp"
 #include "chargenav/search/config_space.hpp"
 #include "chargenav/search/engine.hpp"
+#include "chargenav/search/jps.hpp"
 
 namespace chargenav {
 
@@ -23,6 +24,7 @@ std::string_view to_string(PlannerKind kind) {
     case PlannerKind::improved: return "improved";
     case PlannerKind::dijkstra: return "dijkstra";
     case PlannerKind::reference8: return "reference8";
+    case PlannerKind::jps: return "jps";
   }
   return "?";
 }
@@ -75,9 +77,10 @@ namespace {
 }  // namespace
 
 PlannerKind parse_planner_kind(std::string_view name) {
-  for (auto k : {PlannerKind::traditional, PlannerKind::improved, PlannerKind::dijkstra, PlannerKind::reference8})
+  for (auto k : {PlannerKind::traditional, PlannerKind::improved, PlannerKind::dijkstra, PlannerKind::reference8,
+                 PlannerKind::jps})
     if (name == to_string(k)) return k;
-  bad_name("planner", name, "traditional, improved, dijkstra, reference8");
+  bad_name("planner", name, "traditional, improved, dijkstra, reference8, jps");
 }
 Connectivity parse_connectivity(std::string_view name) {
   if (name == "4" || name == "four") return Connectivity::four;
@@ -162,6 +165,11 @@ SearchOptions paper_options(PlannerKind kind) {
       o.corner_rule = CornerRule::allow;
       o.heuristic = Heuristic::manhattan;
       break;
+    case PlannerKind::jps:
+      // Jump Point Search exists for this rule only (search/jps.hpp).
+      o.corner_rule = CornerRule::need_both;
+      o.heuristic = Heuristic::octile;
+      break;
   }
   return o;
 }
@@ -234,8 +242,18 @@ void validate(const SearchOptions& opt) {
       throw InvalidInput("search option reference8.guideline point " + std::to_string(i) + " is not finite");
   switch (opt.planner) {
     case PlannerKind::traditional: case PlannerKind::improved: case PlannerKind::dijkstra:
-    case PlannerKind::reference8: break;
+    case PlannerKind::reference8: case PlannerKind::jps: break;
     default: throw InvalidInput("search option planner has an invalid value");
+  }
+  if (opt.planner == PlannerKind::jps) {
+    if (opt.connectivity != Connectivity::eight)
+      throw InvalidInput("search option connectivity: planner jps needs 8, got 4");
+    if (effective_corner_rule(opt) != CornerRule::need_both)
+      throw InvalidInput("search option corner_rule: planner jps needs need_both (no corner cutting), got " +
+                         std::string(to_string(opt.corner_rule)));
+    if (opt.heuristic != Heuristic::octile)
+      throw InvalidInput("search option heuristic: planner jps uses octile, got " +
+                         std::string(to_string(opt.heuristic)));
   }
 }
 
@@ -470,7 +488,8 @@ void check_endpoint_clearance(const QueryContext& q, const SearchOptions& opt, C
                        ": move it, plan for a smaller robot, or let the planner drive out of it (endpoints escape)");
 }
 
-PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, Cell goal, SearchWorkspace& ws) {
+PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, Cell goal, SearchWorkspace& ws,
+                        JpsWorkspace& jws) {
   const GridMap& map = *q.map;
   const GridMap& grid = *q.search_grid;
   const MapFields* fields = q.fields;
@@ -483,7 +502,8 @@ PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell st
     check_endpoint_clearance(q, opt, goal, "goal", r.goal_clearance_m);
   }
   const double res = map.resolution();
-  ws.begin(map.padded_size());
+  const bool jps = opt.planner == PlannerKind::jps;
+  if (!jps) ws.begin(map.padded_size());
   const detail::SearchLimits limits{opt.max_expansions, opt.timeout_s};
   SearchOptions eff = opt;
   eff.corner_rule = effective_corner_rule(opt);
@@ -505,8 +525,12 @@ PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell st
     }
   }
 
-  // One dispatch per query: moves x heuristic x (cost, evaluation).
-  const detail::SearchOutcome out = with_moves(eff, [&](auto moves) {
+  // One dispatch per query: moves x heuristic x (cost, evaluation); jps: its own search.
+  const detail::SearchOutcome out = jps ? [&] {
+    const JpsOutcome j = jps_search(grid, start, goal, jws, {opt.heuristic_weight, opt.max_expansions, opt.timeout_s},
+                                    r.cells);
+    return detail::SearchOutcome{j.found, j.status, j.cost, j.stats};
+  }() : with_moves(eff, [&](auto moves) {
     using Moves = decltype(moves);
     return with_heuristic(opt, goal, res, [&](const auto& heur) -> detail::SearchOutcome {
       switch (opt.planner) {
@@ -527,6 +551,7 @@ PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell st
         }
         case PlannerKind::traditional:
         case PlannerKind::dijkstra:
+        case PlannerKind::jps:  // NB: not reached (jps_search above)
           break;
       }
       return detail::run_search<Moves>(grid, start, goal, ws, heur, detail::LengthCost{},
@@ -569,10 +594,12 @@ PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell st
   }
   r.found = true;
   r.cost = out.goal_g;
-  // Walk the parents back from the goal.
-  const detail::NodeRecord* nodes = ws.nodes();
-  for (int i = map.index(goal); i >= 0; i = nodes[i].parent) r.cells.push_back(map.cell_of(i));
-  std::reverse(r.cells.begin(), r.cells.end());
+  // Walk the parents back from the goal (jps filled r.cells itself).
+  if (!jps) {
+    const detail::NodeRecord* nodes = ws.nodes();
+    for (int i = map.index(goal); i >= 0; i = nodes[i].parent) r.cells.push_back(map.cell_of(i));
+    std::reverse(r.cells.begin(), r.cells.end());
+  }
   r.path.reserve(r.cells.size());
   for (Cell c : r.cells) r.path.push_back(map.cell_center(c));
   // NB: summed in path order with the engine's move lengths, so for length-cost
@@ -635,12 +662,14 @@ PlanResult plan_with_workspace(const GridMap& map, const MapFields* fields, cons
   QueryContext q{&map, &map, fields, nullptr};
   std::optional<DistanceField> own;
   q.clearance = clearance_for(map, fields, opt, own);
-  if (q.clearance == nullptr) return plan_checked(q, opt, start, goal, ws);
+  // NB: planner jps keeps its state in a per-thread JpsWorkspace (ws is not used).
+  thread_local JpsWorkspace jws;
+  if (q.clearance == nullptr) return plan_checked(q, opt, start, goal, ws, jws);
   ConfigurationSpace cs = ConfigurationSpace::build(map, *q.clearance, opt.robot_radius_m);
   GridMap grid = cs.grid();
   CarveGuard carve(grid, map, opt, start, goal);
   q.search_grid = &grid;
-  return plan_checked(q, opt, start, goal, ws);
+  return plan_checked(q, opt, start, goal, ws, jws);
 }
 
 // ---------------------------------------------------------------- Planner ---
@@ -654,6 +683,7 @@ struct Planner::Impl {
   const DistanceField* clearance = nullptr;
   GridMap cspace;  ///< the configuration space (R > 0), built once
   SearchWorkspace ws;
+  JpsWorkspace jps_ws;  ///< planner jps only
 };
 
 Planner::Planner(const GridMap& map, const SearchOptions& opt, const MapFields* fields)
@@ -682,10 +712,10 @@ Planner& Planner::operator=(Planner&&) noexcept = default;
 PlanResult Planner::plan(Cell start, Cell goal) {
   Impl& im = *impl_;
   QueryContext q{im.map, im.map, im.fields, im.clearance};
-  if (im.clearance == nullptr) return plan_checked(q, im.opt, start, goal, im.ws);
+  if (im.clearance == nullptr) return plan_checked(q, im.opt, start, goal, im.ws, im.jps_ws);
   CarveGuard carve(im.cspace, *im.map, im.opt, start, goal);
   q.search_grid = &im.cspace;
-  return plan_checked(q, im.opt, start, goal, im.ws);
+  return plan_checked(q, im.opt, start, goal, im.ws, im.jps_ws);
 }
 
 PlanResult Planner::plan_world(Vec2 start, Vec2 goal) {

@@ -39,7 +39,10 @@ enum class Heuristic {
   zero,       ///< 0 (Dijkstra)
 };
 
-enum class PlannerKind { traditional, improved, dijkstra, reference8 };
+/// `jps`: Jump Point Search (search/jps.hpp), the uniform-cost octile grid without
+/// corner cutting only (8-connected, need_both, octile H): the same optimal lengths as
+/// traditional A* with those options, expanding only jump points.
+enum class PlannerKind { traditional, improved, dijkstra, reference8, jps };
 
 /// Where the obstacle influence of Eq. 4 enters (SPEC Reading).
 enum class ObPlacement {
@@ -184,7 +187,7 @@ std::string_view to_string(CornerRule r);
 std::string_view to_string(Heuristic h);
 std::string_view to_string(ObPlacement p);
 std::string_view to_string(ProgressReading p);
-/// Parses "traditional", "improved", "dijkstra", "reference8"; throws InvalidInput.
+/// Parses "traditional", "improved", "dijkstra", "reference8", "jps"; throws InvalidInput.
 PlannerKind parse_planner_kind(std::string_view name);
 /// "4"/"four", "8"/"eight".
 Connectivity parse_connectivity(std::string_view name);
@@ -209,6 +212,7 @@ ProgressReading parse_progress_reading(std::string_view name);
 ///   0.03 m SLAM map as on the paper's 1 m grid. paper_options() has the literal form.
 /// - dijkstra: 8-connected, allow, zero heuristic.
 /// - reference8: 8-connected, allow, Manhattan, guideline weight 1.
+/// - jps: 8-connected, need_both, octile, w = 1 (the only move rule and H it supports).
 SearchOptions default_options(PlannerKind kind);
 /// The paper's literal configuration of each planner, as the reproduction of its
 /// Tables 1-5 uses it. Today identical to default_options() except for `improved`,
@@ -227,7 +231,8 @@ SearchOptions movingai_options();
 
 /// Checks every option and throws InvalidInput naming the field ("improved.w1_min",
 /// "heuristic_weight", ...) and the value: NaN/infinite/negative weights, min > max
-/// bounds, a non-positive density radius, a guideline with fewer than 2 points.
+/// bounds, a non-positive density radius, a guideline with fewer than 2 points;
+/// for `jps`, any connectivity but 8, corner rule but need_both (when R = 0) or H but octile.
 void validate(const SearchOptions& opt);
 
 /// True when the planner reads Ob and E (the improved planner).

@@ -1,0 +1,95 @@
+#pragma once
+/// Jump Point Search (D. Harabor and A. Grastien, "Online Graph Pruning for
+/// Pathfinding on Grid Maps", AAAI 2011) for the uniform-cost 8-connected grid
+/// without corner cutting (CornerRule::need_both: a diagonal move needs both
+/// cardinal side cells free), the MovingAI benchmark rule.
+///
+/// What it computes: the same optimal length as A* (octile H, need_both) on the
+/// same grid, expanding only jump points. The rules, for the no-corner-cutting
+/// grid (Harabor and Grastien, "Improving Jump Point Search", ICAPS 2014, Sec. 2):
+/// - a diagonal move has no forced neighbours; a diagonal jump stops at a cell
+///   from which one of its two cardinal jumps finds a jump point (or the goal);
+/// - a cardinal move east at x has a forced neighbour up when (x, y+1) is free
+///   and (x-1, y+1) is blocked (the same down, and for every direction): then
+///   (x, y+1) and (x+1, y+1) are its extra successors.
+/// Refinement: the cardinal scans along rows read 8 occupancy bytes at a time
+/// (one 64-bit word: blocked cells and forced neighbours of 8 cells at once, the
+/// block-based scanning of the ICAPS 2014 paper on the byte grid). Columns are
+/// scanned cell by cell. No per-map preprocessing: it reads GridMap::occupancy()
+/// as it is, so a map edited between queries (the configuration space's escape
+/// zones) needs nothing rebuilt.
+///
+/// The result is the full cell sequence start..goal (jump points interpolated),
+/// so every path check, metric and smoother works on it unchanged.
+/// Self-contained: its own node records and open list (not search/engine.hpp).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "chargenav/grid/grid_map.hpp"
+#include "chargenav/search/planner.hpp"
+
+namespace chargenav {
+
+/// Options of one JPS query. Defaults: optimal search without limits.
+struct JpsOptions {
+  /// w on the octile H (1: optimal; > 1 trades length for speed, like heuristic_weight).
+  double heuristic_weight = 1.0;
+  std::uint64_t max_expansions = 0;  ///< stop after this many jump points expanded (0 = unlimited)
+  double timeout_s = 0.0;            ///< stop after this much wall time (s; 0 = unlimited)
+};
+
+/// How a JPS query ended.
+struct JpsOutcome {
+  bool found = false;
+  PlanStatus status = PlanStatus::no_path;
+  double cost = 0.0;  ///< path length in metres (cells times the resolution)
+  /// expanded = jump points expanded, generated = jump points pushed;
+  /// search_time_s = the whole query (scans and path building included).
+  SearchStats stats;
+};
+
+/// Per-query state of JPS (node records per padded cell, reset by a generation
+/// counter, the open list, the jump-point chain), reused across queries and maps:
+/// after the first query on the largest map nothing is allocated.
+class JpsWorkspace {
+ public:
+  JpsWorkspace() = default;
+  /// Grows the node records to `padded_size` cells now (idempotent).
+  void reserve(std::size_t padded_size);
+  /// Queries run with this workspace.
+  std::uint64_t queries() const noexcept { return queries_; }
+
+  /// One node per padded cell: g (m), parent jump point (padded index, -1 none),
+  /// stamp (== gen: open, gen + 1: closed, else unseen).
+  struct Node {
+    double g;
+    std::int32_t parent;
+    std::uint32_t stamp;
+  };
+  /// An open-list entry (lazy deletion: stale when g differs from the node's).
+  struct Entry {
+    double f;
+    double g;
+    std::int32_t index;
+  };
+
+ private:
+  friend JpsOutcome jps_search(const GridMap&, Cell, Cell, JpsWorkspace&, const JpsOptions&, std::vector<Cell>&);
+  void begin(std::size_t padded_size);
+  std::vector<Node> nodes_;
+  std::vector<Entry> heap_;
+  std::vector<std::int32_t> chain_;  ///< jump points goal..start while building the path
+  std::uint32_t gen_ = 0;
+  std::uint64_t queries_ = 0;
+};
+
+/// Plans from start to goal on `grid` (8-connected, no corner cutting, uniform
+/// cost: a cardinal move costs res, a diagonal res * sqrt 2). `cells` receives the
+/// full path start..goal (cleared first; empty when not found). start == goal gives
+/// the one-cell path at cost 0. Throws InvalidInput when start or goal is off the
+/// map or blocked, or for a negative / non-finite heuristic_weight or timeout_s.
+JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& ws, const JpsOptions& opt,
+                      std::vector<Cell>& cells);
+
+}  // namespace chargenav

@@ -1,0 +1,308 @@
+#include "chargenav/search/jps.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "chargenav/core/error.hpp"
+#include "chargenav/core/memory.hpp"
+
+namespace chargenav {
+
+void JpsWorkspace::reserve(std::size_t padded_size) {
+  if (nodes_.size() < padded_size) {
+    detail::assign_filled(nodes_, padded_size, Node{0.0, -1, 0u});
+    gen_ = 0;
+  }
+}
+
+void JpsWorkspace::begin(std::size_t padded_size) {
+  reserve(padded_size);
+  if (gen_ >= std::numeric_limits<std::uint32_t>::max() - 4u) {
+    for (Node& n : nodes_) n.stamp = 0u;
+    gen_ = 0;
+  }
+  gen_ += 2u;  // NB: stamp == gen_ open, gen_ + 1 closed, anything else unseen
+  heap_.clear();
+  chain_.clear();
+  ++queries_;
+}
+
+namespace {
+
+/// What every scan reads: the padded occupancy (bytes 0 free / 1 blocked, the
+/// border blocked, so every scan ends inside the array) and the goal.
+struct Grid {
+  const std::uint8_t* occ;
+  int stride;
+  int goal;    ///< padded index of the goal
+  int goal_y;  ///< its padded row
+};
+
+std::uint64_t load8(const std::uint8_t* p) noexcept {
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+constexpr bool kWordScan = std::endian::native == std::endian::little;
+
+/// Cardinal jump along row y from c (free) towards +x (DX = 1) or -x (DX = -1):
+/// the first cell that is the goal or has a forced neighbour (its side cell free
+/// and the side cell behind it blocked), or -1 when an obstacle comes first.
+template <int DX>
+int jump_h(const Grid& k, int c, int y) noexcept {
+  const std::uint8_t* o = k.occ;
+  const int S = k.stride;
+  const int row_lo = y * S, row_hi = row_lo + S - 1;  // both border cells: blocked
+  int n = c + DX;
+  if constexpr (DX > 0) {
+    const int g = (k.goal_y == y && k.goal > c) ? k.goal : std::numeric_limits<int>::max();
+    if constexpr (kWordScan) {
+      // 8 cells n..n+7 at once: byte j of each word is cell n + j (little-endian).
+      // Bytes are 0 or 1, so `behind & ~side` is 1 exactly where the behind cell is
+      // blocked and the side cell free (a forced neighbour).
+      while (n + 7 <= row_hi) {
+        const std::uint8_t* p = o + n;
+        const std::uint64_t stop = load8(p) | (load8(p + S - 1) & ~load8(p + S)) | (load8(p - S - 1) & ~load8(p - S));
+        if (stop != 0) {
+          const int q = n + std::countr_zero(stop) / 8;
+          if (g <= q) return g;  // the goal comes first (it is free, so g == q is a jump point too)
+          return o[q] ? -1 : q;
+        }
+        if (g < n + 8) return g;
+        n += 8;
+      }
+    }
+    for (;; ++n) {
+      if (o[n]) return -1;
+      if (n == g) return n;
+      if ((o[n + S - 1] && !o[n + S]) || (o[n - S - 1] && !o[n - S])) return n;
+    }
+  } else {
+    const int g = (k.goal_y == y && k.goal < c) ? k.goal : std::numeric_limits<int>::min();
+    if constexpr (kWordScan) {
+      // 8 cells n-7..n at once, the scan order from the highest byte down.
+      while (n - 7 >= row_lo) {
+        const std::uint8_t* p = o + n - 7;
+        const std::uint64_t stop = load8(p) | (load8(p + S + 1) & ~load8(p + S)) | (load8(p - S + 1) & ~load8(p - S));
+        if (stop != 0) {
+          const int q = n - 7 + (63 - std::countl_zero(stop)) / 8;
+          if (g >= q) return g;
+          return o[q] ? -1 : q;
+        }
+        if (g > n - 8) return g;
+        n -= 8;
+      }
+    }
+    for (;; --n) {
+      if (o[n]) return -1;
+      if (n == g) return n;
+      if ((o[n + S + 1] && !o[n + S]) || (o[n - S + 1] && !o[n - S])) return n;
+    }
+  }
+}
+
+/// Cardinal jump along a column towards +y (DY = 1) or -y (DY = -1), cell by cell.
+template <int DY>
+int jump_v(const Grid& k, int c) noexcept {
+  const std::uint8_t* o = k.occ;
+  const int step = DY * k.stride;
+  for (int n = c + step;; n += step) {
+    if (o[n]) return -1;
+    if (n == k.goal) return n;
+    if ((o[n + 1 - step] && !o[n + 1]) || (o[n - 1 - step] && !o[n - 1])) return n;
+  }
+}
+
+/// Diagonal jump from c (row y): each step needs both cardinal side cells free
+/// (no corner cutting); stops at the goal or at a cell from which a cardinal jump
+/// along DX or DY finds a jump point. -1 when blocked first.
+template <int DX, int DY>
+int jump_d(const Grid& k, int c, int y) noexcept {
+  const std::uint8_t* o = k.occ;
+  const int step = DY * k.stride;
+  for (int n = c;;) {
+    if (o[n + DX] | o[n + step] | o[n + DX + step]) return -1;
+    n += DX + step;
+    y += DY;
+    if (n == k.goal) return n;
+    if (jump_h<DX>(k, n, y) >= 0 || jump_v<DY>(k, n) >= 0) return n;
+  }
+}
+
+int jump(const Grid& k, int c, int y, int dx, int dy) noexcept {
+  switch ((dy + 1) * 3 + (dx + 1)) {
+    case 0: return jump_d<-1, -1>(k, c, y);
+    case 1: return jump_v<-1>(k, c);
+    case 2: return jump_d<1, -1>(k, c, y);
+    case 3: return jump_h<-1>(k, c, y);
+    case 5: return jump_h<1>(k, c, y);
+    case 6: return jump_d<-1, 1>(k, c, y);
+    case 7: return jump_v<1>(k, c);
+    case 8: return jump_d<1, 1>(k, c, y);
+    default: return -1;
+  }
+}
+
+int sign(int v) noexcept { return (v > 0) - (v < 0); }
+
+std::string cell_text(Cell c) {
+  std::string s(1, '(');
+  s += std::to_string(c.x);
+  s += ',';
+  s += std::to_string(c.y);
+  s += ')';
+  return s;
+}
+
+void check_endpoint(const GridMap& grid, Cell c, const char* which) {
+  if (!grid.in_bounds(c))
+    throw InvalidInput(std::string("jps: ") + which + " cell " + cell_text(c) + " is outside the " +
+                       std::to_string(grid.width()) + "x" + std::to_string(grid.height()) + " map");
+  if (grid.blocked(c)) throw InvalidInput(std::string("jps: ") + which + " cell " + cell_text(c) + " is blocked");
+}
+
+}  // namespace
+
+JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& ws, const JpsOptions& opt,
+                      std::vector<Cell>& cells) {
+  if (!std::isfinite(opt.heuristic_weight) || opt.heuristic_weight < 0.0)
+    throw InvalidInput("jps: heuristic_weight must be a finite number >= 0, got " +
+                       std::to_string(opt.heuristic_weight));
+  if (!std::isfinite(opt.timeout_s) || opt.timeout_s < 0.0)
+    throw InvalidInput("jps: timeout_s must be a finite number >= 0, got " + std::to_string(opt.timeout_s));
+  check_endpoint(grid, start, "start");
+  check_endpoint(grid, goal, "goal");
+  const auto t0 = std::chrono::steady_clock::now();
+  cells.clear();
+  JpsOutcome out;
+  ws.begin(grid.padded_size());
+  const int S = grid.stride();
+  const double res = grid.resolution();
+  const double w_res = opt.heuristic_weight * res;
+  const int s_idx = grid.index(start), g_idx = grid.index(goal);
+  const Grid k{grid.occupancy(), S, g_idx, g_idx / S};
+  const int gx = g_idx % S, gy = g_idx / S;
+  JpsWorkspace::Node* nodes = ws.nodes_.data();
+  std::vector<JpsWorkspace::Entry>& heap = ws.heap_;
+  const std::uint32_t open_s = ws.gen_, closed_s = ws.gen_ + 1u;
+  // Octile distance in cells between two padded coordinates.
+  auto octile = [](int ax, int ay) {
+    return ax > ay ? (ax - ay) + std::numbers::sqrt2 * ay : (ay - ax) + std::numbers::sqrt2 * ax;
+  };
+  // Priority: lower F first, then higher G (deeper nodes first on an F plateau).
+  auto worse = [](const JpsWorkspace::Entry& a, const JpsWorkspace::Entry& b) {
+    return a.f > b.f || (a.f == b.f && a.g < b.g);
+  };
+  auto push = [&](double f, double g, int idx) {
+    heap.push_back({f, g, idx});
+    std::push_heap(heap.begin(), heap.end(), worse);
+  };
+
+  nodes[s_idx] = {0.0, -1, open_s};
+  push(w_res * octile(std::abs(s_idx % S - gx), std::abs(s_idx / S - gy)), 0.0, s_idx);
+  std::uint64_t expanded = 0, generated = 0;
+  const std::uint64_t max_exp = opt.max_expansions > 0 ? opt.max_expansions : std::numeric_limits<std::uint64_t>::max();
+  const bool timed = opt.timeout_s > 0.0;
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(timed ? opt.timeout_s : 0.0));
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), worse);
+    const JpsWorkspace::Entry top = heap.back();
+    heap.pop_back();
+    const int u = top.index;
+    JpsWorkspace::Node& ur = nodes[u];
+    if (ur.stamp == closed_s || top.g != ur.g) continue;  // stale
+    ur.stamp = closed_s;
+    if (u == g_idx) {
+      out.found = true;
+      out.status = PlanStatus::found;
+      out.cost = ur.g;
+      break;
+    }
+    if (expanded >= max_exp) {
+      out.status = PlanStatus::max_expansions;
+      break;
+    }
+    // NB: a jump point's scans cover many cells, so one clock read per 64 expansions.
+    if (timed && expanded % 64 == 0 && std::chrono::steady_clock::now() >= deadline) {
+      out.status = PlanStatus::timeout;
+      break;
+    }
+    ++expanded;
+    const double gu = ur.g;
+    const int ux = u % S, uy = u / S;
+    // 1. The pruned directions (Harabor & Grastien 2011, without corner cutting).
+    int dirs[8][2];
+    int nd = 0;
+    auto add = [&](int dx, int dy) {
+      dirs[nd][0] = dx;
+      dirs[nd][1] = dy;
+      ++nd;
+    };
+    const std::uint8_t* o = k.occ;
+    if (ur.parent < 0) {
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx != 0 || dy != 0) add(dx, dy);
+    } else {
+      const int dx = sign(ux - ur.parent % S), dy = sign(uy - ur.parent / S);
+      if (dx != 0 && dy != 0) {
+        add(dx, 0);
+        add(0, dy);
+        add(dx, dy);
+      } else if (dx != 0) {
+        add(dx, 0);
+        for (int s : {1, -1})
+          if (!o[u + s * S] && o[u - dx + s * S]) {  // forced: the side free, the side behind blocked
+            add(0, s);
+            add(dx, s);
+          }
+      } else {
+        add(0, dy);
+        for (int s : {1, -1})
+          if (!o[u + s] && o[u + s - dy * S]) {
+            add(s, 0);
+            add(s, dy);
+          }
+      }
+    }
+    // 2. Jump in each and relax the jump points found.
+    for (int i = 0; i < nd; ++i) {
+      const int v = jump(k, u, uy, dirs[i][0], dirs[i][1]);
+      if (v < 0) continue;
+      JpsWorkspace::Node& vr = nodes[v];
+      if (vr.stamp == closed_s) continue;
+      const int vx = v % S, vy = v / S;
+      const double gv = gu + res * octile(std::abs(vx - ux), std::abs(vy - uy));
+      if (vr.stamp == open_s && gv >= vr.g) continue;
+      vr = {gv, u, open_s};
+      push(gv + w_res * octile(std::abs(vx - gx), std::abs(vy - gy)), gv, v);
+      ++generated;
+    }
+  }
+  // 3. The full cell path: every jump is straight or diagonal, so interpolate.
+  if (out.found) {
+    std::vector<std::int32_t>& chain = ws.chain_;
+    for (int i = g_idx; i >= 0; i = nodes[i].parent) chain.push_back(i);
+    cells.push_back(grid.cell_of(chain.back()));
+    for (std::size_t j = chain.size() - 1; j > 0; --j) {
+      const Cell a = grid.cell_of(chain[j]), b = grid.cell_of(chain[j - 1]);
+      const int dx = sign(b.x - a.x), dy = sign(b.y - a.y);
+      const int n = std::max(std::abs(b.x - a.x), std::abs(b.y - a.y));
+      for (int t = 1; t <= n; ++t) cells.push_back({a.x + t * dx, a.y + t * dy});
+    }
+  }
+  out.stats.expanded = expanded;
+  out.stats.generated = generated;
+  out.stats.search_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace chargenav
