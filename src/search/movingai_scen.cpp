@@ -192,6 +192,22 @@ std::string scen_map_file_name(const ScenProblem& p) {
   return k == std::string::npos ? p.map : p.map.substr(k + 1);
 }
 
+SearchOptions scen_search_options(PlannerKind kind) {
+  switch (kind) {
+    case PlannerKind::traditional: return movingai_options();
+    case PlannerKind::dijkstra: {
+      SearchOptions o = default_options(PlannerKind::dijkstra);
+      o.corner_rule = CornerRule::need_both;
+      return o;
+    }
+    case PlannerKind::jps: return default_options(PlannerKind::jps);
+    case PlannerKind::improved: case PlannerKind::reference8: break;
+  }
+  throw InvalidInput("planner '" + std::string(to_string(kind)) +
+                     "' does not return optimal lengths, so it cannot be checked against a scenario file: expected "
+                     "traditional, dijkstra or jps");
+}
+
 ScenRunResult run_scenario(const GridMap& map, const std::vector<ScenProblem>& problems, const ScenRunOptions& opt) {
   if (opt.stride == 0) throw InvalidInput("ScenRunOptions.stride must be >= 1");
   const auto t0 = std::chrono::steady_clock::now();

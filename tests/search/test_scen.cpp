@@ -31,13 +31,15 @@ std::string parse_error(const std::string& text) {
   return "no throw";
 }
 
-void run_file(const std::string& map_file, const std::string& scen_file, std::size_t stride, std::size_t min_problems) {
+void run_file(const std::string& map_file, const std::string& scen_file, std::size_t stride, std::size_t min_problems,
+              PlannerKind planner = PlannerKind::traditional) {
   const std::string d = movingai_dir();
   const LoadedMap m = load_movingai_map(d + "/" + map_file);
   const auto problems = load_scenarios(d + "/" + scen_file);
   ASSERT_FALSE(problems.empty());
   for (const auto& p : problems) ASSERT_EQ(scen_map_file_name(p), map_file) << p.line;
   ScenRunOptions o;
+  o.search = scen_search_options(planner);
   o.stride = stride;
   const ScenRunResult r = run_scenario(m.grid, problems, o);
   EXPECT_GE(r.problems, min_problems) << scen_file;
@@ -140,3 +142,27 @@ TEST(Scen, Berlin256) { run_file("Berlin_0_256.map", "Berlin_0_256.map.scen", 1,
 TEST(Scen, Den520d) { run_file("den520d.map", "den520d.map.scen", 1, 800); }
 TEST(Scen, Random512Sample) { run_file("random512-10-0.map", "random512-10-0.map.scen", 20, 80); }
 TEST(Scen, Maze512Sample) { run_file("maze512-1-0.map", "maze512-1-0.map.scen", 20, 500); }
+
+// Jump Point Search (search/jps.hpp) on every problem of every shared file, except
+// random512 and maze512 (sampled as for A*: JPS has no advantage on their random
+// obstacles and one-cell corridors, and all their problems take ~30 s CPU).
+TEST(ScenJps, Arena) { run_file("arena.map", "arena.map.scen", 1, 100, PlannerKind::jps); }
+TEST(ScenJps, Den312d) { run_file("den312d.map", "den312d.map.scen", 1, 300, PlannerKind::jps); }
+TEST(ScenJps, Room32) { run_file("room-32-32-4.map", "room-32-32-4-random-1.scen", 1, 300, PlannerKind::jps); }
+TEST(ScenJps, Maze32) { run_file("maze-32-32-2.map", "maze-32-32-2-random-1.scen", 1, 300, PlannerKind::jps); }
+TEST(ScenJps, Random32) { run_file("random-32-32-10.map", "random-32-32-10-random-1.scen", 1, 400, PlannerKind::jps); }
+TEST(ScenJps, Berlin256) { run_file("Berlin_0_256.map", "Berlin_0_256.map.scen", 1, 900, PlannerKind::jps); }
+TEST(ScenJps, Den520d) { run_file("den520d.map", "den520d.map.scen", 1, 800, PlannerKind::jps); }
+TEST(ScenJps, Random512Sample) { run_file("random512-10-0.map", "random512-10-0.map.scen", 20, 80, PlannerKind::jps); }
+TEST(ScenJps, Maze512Sample) { run_file("maze512-1-0.map", "maze512-1-0.map.scen", 40, 290, PlannerKind::jps); }
+
+// The scenario check runs only planners whose lengths are meant to be optimal.
+TEST(ScenJps, OnlyOptimalPlannersAreAccepted) {
+  EXPECT_THROW(scen_search_options(PlannerKind::improved), InvalidInput);
+  EXPECT_THROW(scen_search_options(PlannerKind::reference8), InvalidInput);
+  EXPECT_EQ(scen_search_options(PlannerKind::dijkstra).corner_rule, CornerRule::need_both);
+  EXPECT_EQ(scen_search_options(PlannerKind::jps).planner, PlannerKind::jps);
+}
+
+// Dijkstra under the same rule agrees with the file too (a sample: it is slow).
+TEST(ScenJps, DijkstraSample) { run_file("den312d.map", "den312d.map.scen", 10, 30, PlannerKind::dijkstra); }

@@ -60,9 +60,16 @@ std::vector<ScenProblem> parse_scenarios(const std::string& text, const std::str
 /// The file-name part of a scenario's map field ("maps/dao/arena.map" -> "arena.map").
 std::string scen_map_file_name(const ScenProblem& p);
 
+/// The MovingAI rule (8-connected, no corner cutting) for a planner whose lengths
+/// are optimal: traditional (octile A*: movingai_options()), dijkstra, jps. Throws
+/// InvalidInput naming the planner for improved and reference8 (their lengths are
+/// not meant to be optimal, so a scenario check would only report mismatches).
+SearchOptions scen_search_options(PlannerKind kind);
+
 struct ScenRunOptions {
   /// The search every problem is run with; the MovingAI rule by default
-  /// (traditional A*, octile, 8-connected, need_both).
+  /// (traditional A*, octile, 8-connected, need_both; scen_search_options() for
+  /// dijkstra or jps).
   SearchOptions search = movingai_options();
   /// Run problems first, first + stride, ... (stride >= 1) and at most max_problems (0 = all).
   std::size_t first = 0;
@@ -85,7 +92,7 @@ struct ScenRunResult {
   std::vector<ScenMismatch> mismatches;
   double search_time_s = 0.0;  ///< sum of the searches' loop times (SearchStats::search_time_s)
   double total_time_s = 0.0;   ///< wall time of the whole run (path building, checks included)
-  std::uint64_t expanded = 0;  ///< total expansions
+  std::uint64_t expanded = 0;  ///< total expansions (jps: jump points expanded)
   double expansions_per_s = 0.0;  ///< expanded / search_time_s
 };
 
