@@ -28,8 +28,8 @@ LoadedMap MapArgs::load() const {
 
 void PlannerArgs::add(CLI::App& app, bool with_planner_flag) {
   if (with_planner_flag) {
-    app.add_option("--planner", planner, "traditional | improved | dijkstra | reference8")
-        ->check(CLI::IsMember({"traditional", "improved", "dijkstra", "reference8"}))
+    app.add_option("--planner", planner, "traditional | improved | dijkstra | reference8 | jps")
+        ->check(CLI::IsMember({"traditional", "improved", "dijkstra", "reference8", "jps"}))
         ->capture_default_str();
   }
   auto* g = app.add_option_group("planner options", "Override the planner's defaults (docs/search.md)");
