@@ -5,7 +5,10 @@
 //   buckets: 50, each of ~4600 cells), with the fields precomputed once
 //   (BM_Fields reports their cost separately);
 // - Boost.Graph astar_search on the same problems over an adjacency_list grid
-//   graph with the same move rule and heuristic, built once outside the loop.
+//   graph with the same move rule and heuristic, built once outside the loop;
+// - Jump Point Search (planner jps, search/jps.hpp) beside traditional A* on
+//   every problem of Berlin_0_256 (city), den520d (game) and arena (room), and on
+//   the random512 / maze512 problems above (its "expansions" are jump points).
 // One iteration = every problem once. Counters: us_per_query, expansions_per_s
 // (whole query, path building included), loop_Mexp_per_s (the search loop
 // alone, SearchStats::search_time_s), ns_per_expansion. At the end the program
@@ -19,6 +22,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <string>
@@ -38,11 +42,12 @@ struct Dataset {
   std::vector<ScenProblem> problems;
 };
 
-/// Loads a MovingAI map and the problems of its last 50 buckets (`per_bucket`
-/// problems of each, in file order).
-const Dataset& dataset(const std::string& name, int per_bucket) {
+/// Loads a MovingAI map and the problems of its last `buckets` buckets (0: every
+/// bucket; `per_bucket` problems of each, in file order).
+const Dataset& dataset(const std::string& name, int per_bucket, int buckets = 50) {
   static std::map<std::string, Dataset> cache;
-  auto it = cache.find(name);
+  const std::string key = name + "/" + std::to_string(per_bucket) + "/" + std::to_string(buckets);
+  auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   const std::string dir = std::string(CHARGENAV_SHARED_DATA) + "/movingai/";
   Dataset d;
@@ -52,12 +57,14 @@ const Dataset& dataset(const std::string& name, int per_bucket) {
   for (const auto& p : all) max_bucket = std::max(max_bucket, p.bucket);
   std::map<int, int> taken;
   for (const auto& p : all)
-    if (p.bucket > max_bucket - 50 && taken[p.bucket]++ < per_bucket) d.problems.push_back(p);
-  return cache.emplace(name, std::move(d)).first->second;
+    if ((buckets == 0 || p.bucket > max_bucket - buckets) && taken[p.bucket]++ < per_bucket) d.problems.push_back(p);
+  return cache.emplace(key, std::move(d)).first->second;
 }
 
 const Dataset& random512() { return dataset("random512-10-0", 10); }
 const Dataset& maze512() { return dataset("maze512-1-0", 1); }
+/// Every problem of the file (the JPS comparison maps).
+const Dataset& whole(const char* name) { return dataset(name, std::numeric_limits<int>::max(), 0); }
 
 void set_counters(benchmark::State& state, double queries, double expanded, double loop_s) {
   using C = benchmark::Counter;
@@ -98,6 +105,16 @@ void BM_ImprovedOctile_Random512(benchmark::State& s) {
   o.heuristic = Heuristic::octile;
   run_ours(s, random512(), o);
 }
+
+// Jump Point Search beside traditional A* (same problems, same move rule).
+void BM_Jps_Random512(benchmark::State& s) { run_ours(s, random512(), default_options(PlannerKind::jps)); }
+void BM_Jps_Maze512(benchmark::State& s) { run_ours(s, maze512(), default_options(PlannerKind::jps)); }
+void BM_Traditional_Berlin256(benchmark::State& s) { run_ours(s, whole("Berlin_0_256"), movingai_options()); }
+void BM_Jps_Berlin256(benchmark::State& s) { run_ours(s, whole("Berlin_0_256"), default_options(PlannerKind::jps)); }
+void BM_Traditional_Den520d(benchmark::State& s) { run_ours(s, whole("den520d"), movingai_options()); }
+void BM_Jps_Den520d(benchmark::State& s) { run_ours(s, whole("den520d"), default_options(PlannerKind::jps)); }
+void BM_Traditional_Arena(benchmark::State& s) { run_ours(s, whole("arena"), movingai_options()); }
+void BM_Jps_Arena(benchmark::State& s) { run_ours(s, whole("arena"), default_options(PlannerKind::jps)); }
 
 void BM_Fields_Random512(benchmark::State& state) {
   const Dataset& d = random512();
@@ -215,6 +232,14 @@ BENCHMARK(BM_Boost_Random512)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Traditional_Maze512)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Improved_Maze512)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Boost_Maze512)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Jps_Random512)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Jps_Maze512)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Traditional_Berlin256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Jps_Berlin256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Traditional_Den520d)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Jps_Den520d)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Traditional_Arena)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Jps_Arena)->Unit(benchmark::kMillisecond);
 
 /// Console output plus the per-query times, for the ratios printed at the end.
 class RatioReporter : public benchmark::ConsoleReporter {
@@ -245,6 +270,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ratio("(ns per expansion)", ns_, "BM_Improved_Random512", "BM_Traditional_Random512");
     ratio("(ns per expansion)", ns_, "BM_ImprovedOctile_Random512", "BM_Traditional_Random512");
     ratio("(ns per expansion)", ns_, "BM_Improved_Maze512", "BM_Traditional_Maze512");
+    for (const char* m : {"Berlin256", "Den520d", "Arena", "Random512", "Maze512"})
+      ratio("(time per query)", us_, std::string("BM_Traditional_") + m, std::string("BM_Jps_") + m);
   }
 
  private:
