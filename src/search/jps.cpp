@@ -21,6 +21,22 @@ void JpsWorkspace::reserve(std::size_t padded_size) {
   }
 }
 
+void JpsWorkspace::bind(const GridMap& grid) {
+  const std::size_t n = grid.padded_size();
+  const std::uint8_t* occ = grid.occupancy();
+  if (bound_width_ == grid.width() && bound_height_ == grid.height() && occ_copy_.size() == n &&
+      std::memcmp(occ_copy_.data(), occ, n) == 0)
+    return;
+  // NB: O(W*H) once per map (or per edit of it); the memcmp above is what a query pays.
+  occ_copy_.assign(occ, occ + n);
+  cols_.resize(n);
+  const int S = grid.stride(), H = grid.height() + 2;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < S; ++x) cols_[static_cast<std::size_t>(x) * H + y] = occ[static_cast<std::size_t>(y) * S + x];
+  bound_width_ = grid.width();
+  bound_height_ = grid.height();
+}
+
 void JpsWorkspace::begin(std::size_t padded_size) {
   reserve(padded_size);
   if (gen_ >= std::numeric_limits<std::uint32_t>::max() - 4u) {
@@ -35,13 +51,14 @@ void JpsWorkspace::begin(std::size_t padded_size) {
 
 namespace {
 
-/// What every scan reads: the padded occupancy (bytes 0 free / 1 blocked, the
-/// border blocked, so every scan ends inside the array) and the goal.
+/// What a row scan reads: a padded occupancy (bytes 0 free / 1 blocked, the
+/// border blocked, so every scan ends inside the array) and the goal. Column scans
+/// are row scans of the transposed occupancy (rows = columns, stride = H + 2).
 struct Grid {
   const std::uint8_t* occ;
   int stride;
-  int goal;    ///< padded index of the goal
-  int goal_y;  ///< its padded row
+  int goal;    ///< index of the goal in this array
+  int goal_y;  ///< its row in this array
 };
 
 std::uint64_t load8(const std::uint8_t* p) noexcept {
@@ -108,44 +125,53 @@ int jump_h(const Grid& k, int c, int y) noexcept {
   }
 }
 
-/// Cardinal jump along a column towards +y (DY = 1) or -y (DY = -1), cell by cell.
+/// The map's rows and its transposed copy (columns as rows).
+struct Grids {
+  Grid rows;
+  Grid cols;
+  /// Padded index of the transposed index t.
+  int from_cols(int t) const noexcept { return (t % cols.stride) * rows.stride + t / cols.stride; }
+};
+
+/// Cardinal jump along column x towards +y (DY = 1) or -y (DY = -1) from the cell
+/// whose transposed index is t: the row scan of the transposed grid. Returns a
+/// transposed index or -1.
 template <int DY>
-int jump_v(const Grid& k, int c) noexcept {
-  const std::uint8_t* o = k.occ;
-  const int step = DY * k.stride;
-  for (int n = c + step;; n += step) {
-    if (o[n]) return -1;
-    if (n == k.goal) return n;
-    if ((o[n + 1 - step] && !o[n + 1]) || (o[n - 1 - step] && !o[n - 1])) return n;
-  }
+int jump_v(const Grids& k, int t, int x) noexcept {
+  return jump_h<DY>(k.cols, t, x);
 }
 
-/// Diagonal jump from c (row y): each step needs both cardinal side cells free
-/// (no corner cutting); stops at the goal or at a cell from which a cardinal jump
-/// along DX or DY finds a jump point. -1 when blocked first.
+/// Diagonal jump from c (padded index, row y, column x): each step needs both
+/// cardinal side cells free (no corner cutting); stops at the goal or at a cell
+/// from which a cardinal jump along DX or DY finds a jump point. -1 when blocked first.
 template <int DX, int DY>
-int jump_d(const Grid& k, int c, int y) noexcept {
-  const std::uint8_t* o = k.occ;
-  const int step = DY * k.stride;
+int jump_d(const Grids& k, int c, int x, int y) noexcept {
+  const std::uint8_t* o = k.rows.occ;
+  const int step = DY * k.rows.stride, tstep = DX * k.cols.stride + DY;
+  int t = x * k.cols.stride + y;
   for (int n = c;;) {
     if (o[n + DX] | o[n + step] | o[n + DX + step]) return -1;
     n += DX + step;
+    t += tstep;
+    x += DX;
     y += DY;
-    if (n == k.goal) return n;
-    if (jump_h<DX>(k, n, y) >= 0 || jump_v<DY>(k, n) >= 0) return n;
+    if (n == k.rows.goal) return n;
+    if (jump_h<DX>(k.rows, n, y) >= 0 || jump_v<DY>(k, t, x) >= 0) return n;
   }
 }
 
-int jump(const Grid& k, int c, int y, int dx, int dy) noexcept {
+int jump(const Grids& k, int c, int x, int y, int dx, int dy) noexcept {
+  auto vertical = [&](int r) { return r < 0 ? -1 : k.from_cols(r); };
+  const int t = x * k.cols.stride + y;
   switch ((dy + 1) * 3 + (dx + 1)) {
-    case 0: return jump_d<-1, -1>(k, c, y);
-    case 1: return jump_v<-1>(k, c);
-    case 2: return jump_d<1, -1>(k, c, y);
-    case 3: return jump_h<-1>(k, c, y);
-    case 5: return jump_h<1>(k, c, y);
-    case 6: return jump_d<-1, 1>(k, c, y);
-    case 7: return jump_v<1>(k, c);
-    case 8: return jump_d<1, 1>(k, c, y);
+    case 0: return jump_d<-1, -1>(k, c, x, y);
+    case 1: return vertical(jump_v<-1>(k, t, x));
+    case 2: return jump_d<1, -1>(k, c, x, y);
+    case 3: return jump_h<-1>(k.rows, c, y);
+    case 5: return jump_h<1>(k.rows, c, y);
+    case 6: return jump_d<-1, 1>(k, c, x, y);
+    case 7: return vertical(jump_v<1>(k, t, x));
+    case 8: return jump_d<1, 1>(k, c, x, y);
     default: return -1;
   }
 }
@@ -183,12 +209,14 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
   cells.clear();
   JpsOutcome out;
   ws.begin(grid.padded_size());
+  ws.bind(grid);
   const int S = grid.stride();
   const double res = grid.resolution();
   const double w_res = opt.heuristic_weight * res;
   const int s_idx = grid.index(start), g_idx = grid.index(goal);
-  const Grid k{grid.occupancy(), S, g_idx, g_idx / S};
   const int gx = g_idx % S, gy = g_idx / S;
+  const int HS = grid.height() + 2;
+  const Grids k{{grid.occupancy(), S, g_idx, gy}, {ws.cols_.data(), HS, gx * HS + gy, gx}};
   JpsWorkspace::Node* nodes = ws.nodes_.data();
   std::vector<JpsWorkspace::Entry>& heap = ws.heap_;
   const std::uint32_t open_s = ws.gen_, closed_s = ws.gen_ + 1u;
@@ -246,7 +274,7 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
       dirs[nd][1] = dy;
       ++nd;
     };
-    const std::uint8_t* o = k.occ;
+    const std::uint8_t* o = k.rows.occ;
     if (ur.parent < 0) {
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
@@ -275,7 +303,7 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
     }
     // 2. Jump in each and relax the jump points found.
     for (int i = 0; i < nd; ++i) {
-      const int v = jump(k, u, uy, dirs[i][0], dirs[i][1]);
+      const int v = jump(k, u, ux, uy, dirs[i][0], dirs[i][1]);
       if (v < 0) continue;
       JpsWorkspace::Node& vr = nodes[v];
       if (vr.stamp == closed_s) continue;
