@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstddef>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -29,10 +30,20 @@ void JpsWorkspace::bind(const GridMap& grid) {
     return;
   // NB: O(W*H) once per map (or per edit of it); the memcmp above is what a query pays.
   occ_copy_.assign(occ, occ + n);
-  cols_.resize(n);
   const int S = grid.stride(), H = grid.height() + 2;
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < S; ++x) cols_[static_cast<std::size_t>(x) * H + y] = occ[static_cast<std::size_t>(y) * S + x];
+  // Bit rows with 64 blocked bits of padding on each side (BitRows in jps.cpp).
+  auto build = [&](std::vector<std::uint64_t>& bits, int& words, int rows, int len, auto blocked) {
+    words = (len + 63) / 64 + 2;
+    bits.assign(static_cast<std::size_t>(rows) * words, ~std::uint64_t{0});
+    for (int r = 0; r < rows; ++r) {
+      std::uint64_t* row = bits.data() + static_cast<std::size_t>(r) * words;
+      for (int p = 0; p < len; ++p)
+        if (!blocked(r, p)) row[(p + 64) >> 6] &= ~(std::uint64_t{1} << ((p + 64) & 63));
+    }
+  };
+  auto at = [&](int x, int y) { return occ[static_cast<std::size_t>(y) * S + x] != 0; };
+  build(row_bits_, row_words_, H, S, [&](int r, int p) { return at(p, r); });
+  build(col_bits_, col_words_, S, H, [&](int r, int p) { return at(r, p); });
   bound_width_ = grid.width();
   bound_height_ = grid.height();
 }
@@ -51,126 +62,98 @@ void JpsWorkspace::begin(std::size_t padded_size) {
 
 namespace {
 
-/// What a row scan reads: a padded occupancy (bytes 0 free / 1 blocked, the
-/// border blocked, so every scan ends inside the array) and the goal. Column scans
-/// are row scans of the transposed occupancy (rows = columns, stride = H + 2).
-struct Grid {
-  const std::uint8_t* occ;
-  int stride;
-  int goal;    ///< index of the goal in this array
-  int goal_y;  ///< its row in this array
+/// Bit rows of blocked cells: bit (p + 64) of row r is position p (p in [0, len));
+/// every bit outside that range is set (blocked), so a scan always stops inside
+/// the row, and a 64-bit window may start anywhere in [-64, len).
+struct BitRows {
+  const std::uint64_t* bits;
+  int words;   ///< words per row
+  int goal_r;  ///< the goal's row
+  int goal_p;  ///< the goal's position in that row
+  const std::uint64_t* row(int r) const noexcept { return bits + static_cast<std::ptrdiff_t>(r) * words; }
 };
 
-std::uint64_t load8(const std::uint8_t* p) noexcept {
-  std::uint64_t v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
+/// The 64 positions p..p+63 of a row as one word (bit j = position p + j).
+std::uint64_t window(const std::uint64_t* row, int p) noexcept {
+  const int b = p + 64, i = b >> 6, off = b & 63;
+  const std::uint64_t lo = row[i] >> off;
+  return off == 0 ? lo : lo | (row[i + 1] << (64 - off));
 }
 
-constexpr bool kWordScan = std::endian::native == std::endian::little;
-
-/// Cardinal jump along row y from c (free) towards +x (DX = 1) or -x (DX = -1):
-/// the first cell that is the goal or has a forced neighbour (its side cell free
-/// and the side cell behind it blocked), or -1 when an obstacle comes first.
-template <int DX>
-int jump_h(const Grid& k, int c, int y) noexcept {
-  const std::uint8_t* o = k.occ;
-  const int S = k.stride;
-  const int row_lo = y * S, row_hi = row_lo + S - 1;  // both border cells: blocked
-  int n = c + DX;
-  if constexpr (DX > 0) {
-    const int g = (k.goal_y == y && k.goal > c) ? k.goal : std::numeric_limits<int>::max();
-    if constexpr (kWordScan) {
-      // 8 cells n..n+7 at once: byte j of each word is cell n + j (little-endian).
-      // Bytes are 0 or 1, so `behind & ~side` is 1 exactly where the behind cell is
-      // blocked and the side cell free (a forced neighbour).
-      while (n + 7 <= row_hi) {
-        const std::uint8_t* p = o + n;
-        const std::uint64_t stop = load8(p) | (load8(p + S - 1) & ~load8(p + S)) | (load8(p - S - 1) & ~load8(p - S));
-        if (stop != 0) {
-          const int q = n + std::countr_zero(stop) / 8;
-          if (g <= q) return g;  // the goal comes first (it is free, so g == q is a jump point too)
-          return o[q] ? -1 : q;
-        }
-        if (g < n + 8) return g;
-        n += 8;
+/// Cardinal jump along row r from position p (free) towards +p (D = 1) or -p
+/// (D = -1), 64 cells per step: the first position that is the goal or has a
+/// forced neighbour (its side cell free and the side cell behind it blocked), or
+/// -1 when an obstacle comes first. The rows r - 1 and r + 1 are the sides.
+template <int D>
+int scan(const BitRows& k, int r, int p) noexcept {
+  const std::uint64_t *R = k.row(r), *U = k.row(r + 1), *L = k.row(r - 1);
+  if constexpr (D > 0) {
+    const int g = (k.goal_r == r && k.goal_p > p) ? k.goal_p : std::numeric_limits<int>::max();
+    for (int n = p + 1;; n += 64) {
+      // NB: `behind & ~side` is set where the behind cell is blocked and the side cell free.
+      const std::uint64_t b = window(R, n);
+      const std::uint64_t stop = b | (window(U, n - 1) & ~window(U, n)) | (window(L, n - 1) & ~window(L, n));
+      if (stop != 0) {
+        const int j = std::countr_zero(stop);
+        if (g <= n + j) return g;  // the goal comes first (it is free, so g == n + j is a jump point too)
+        return (b >> j) & 1u ? -1 : n + j;
       }
-    }
-    for (;; ++n) {
-      if (o[n]) return -1;
-      if (n == g) return n;
-      if ((o[n + S - 1] && !o[n + S]) || (o[n - S - 1] && !o[n - S])) return n;
+      if (g < n + 64) return g;
     }
   } else {
-    const int g = (k.goal_y == y && k.goal < c) ? k.goal : std::numeric_limits<int>::min();
-    if constexpr (kWordScan) {
-      // 8 cells n-7..n at once, the scan order from the highest byte down.
-      while (n - 7 >= row_lo) {
-        const std::uint8_t* p = o + n - 7;
-        const std::uint64_t stop = load8(p) | (load8(p + S + 1) & ~load8(p + S)) | (load8(p - S + 1) & ~load8(p - S));
-        if (stop != 0) {
-          const int q = n - 7 + (63 - std::countl_zero(stop)) / 8;
-          if (g >= q) return g;
-          return o[q] ? -1 : q;
-        }
-        if (g > n - 8) return g;
-        n -= 8;
+    const int g = (k.goal_r == r && k.goal_p < p) ? k.goal_p : std::numeric_limits<int>::min();
+    for (int n = p - 64;; n -= 64) {  // the window n..n+63, scanned from its top bit down
+      const std::uint64_t b = window(R, n);
+      const std::uint64_t stop = b | (window(U, n + 1) & ~window(U, n)) | (window(L, n + 1) & ~window(L, n));
+      if (stop != 0) {
+        const int j = 63 - std::countl_zero(stop);
+        if (g >= n + j) return g;
+        return (b >> j) & 1u ? -1 : n + j;
       }
-    }
-    for (;; --n) {
-      if (o[n]) return -1;
-      if (n == g) return n;
-      if ((o[n + S + 1] && !o[n + S]) || (o[n - S + 1] && !o[n - S])) return n;
+      if (g >= n) return g;
     }
   }
 }
 
-/// The map's rows and its transposed copy (columns as rows).
+/// The map's rows (position = padded x, row = padded y) and columns (position =
+/// padded y, row = padded x) as bit rows, and the byte occupancy for single steps.
 struct Grids {
-  Grid rows;
-  Grid cols;
-  /// Padded index of the transposed index t.
-  int from_cols(int t) const noexcept { return (t % cols.stride) * rows.stride + t / cols.stride; }
+  BitRows rows;
+  BitRows cols;
+  const std::uint8_t* occ;
+  int stride;
+  int goal;  ///< padded index
 };
 
-/// Cardinal jump along column x towards +y (DY = 1) or -y (DY = -1) from the cell
-/// whose transposed index is t: the row scan of the transposed grid. Returns a
-/// transposed index or -1.
-template <int DY>
-int jump_v(const Grids& k, int t, int x) noexcept {
-  return jump_h<DY>(k.cols, t, x);
-}
-
-/// Diagonal jump from c (padded index, row y, column x): each step needs both
+/// Diagonal jump from c (padded index, column x, row y): each step needs both
 /// cardinal side cells free (no corner cutting); stops at the goal or at a cell
 /// from which a cardinal jump along DX or DY finds a jump point. -1 when blocked first.
 template <int DX, int DY>
 int jump_d(const Grids& k, int c, int x, int y) noexcept {
-  const std::uint8_t* o = k.rows.occ;
-  const int step = DY * k.rows.stride, tstep = DX * k.cols.stride + DY;
-  int t = x * k.cols.stride + y;
+  const std::uint8_t* o = k.occ;
+  const int step = DY * k.stride;
   for (int n = c;;) {
     if (o[n + DX] | o[n + step] | o[n + DX + step]) return -1;
     n += DX + step;
-    t += tstep;
     x += DX;
     y += DY;
-    if (n == k.rows.goal) return n;
-    if (jump_h<DX>(k.rows, n, y) >= 0 || jump_v<DY>(k, t, x) >= 0) return n;
+    if (n == k.goal) return n;
+    if (scan<DX>(k.rows, y, x) >= 0 || scan<DY>(k.cols, x, y) >= 0) return n;
   }
 }
 
 int jump(const Grids& k, int c, int x, int y, int dx, int dy) noexcept {
-  auto vertical = [&](int r) { return r < 0 ? -1 : k.from_cols(r); };
-  const int t = x * k.cols.stride + y;
+  const int row0 = y * k.stride;
+  auto along_row = [&](int p) { return p < 0 ? -1 : row0 + p; };
+  auto along_col = [&](int p) { return p < 0 ? -1 : p * k.stride + x; };
   switch ((dy + 1) * 3 + (dx + 1)) {
     case 0: return jump_d<-1, -1>(k, c, x, y);
-    case 1: return vertical(jump_v<-1>(k, t, x));
+    case 1: return along_col(scan<-1>(k.cols, x, y));
     case 2: return jump_d<1, -1>(k, c, x, y);
-    case 3: return jump_h<-1>(k.rows, c, y);
-    case 5: return jump_h<1>(k.rows, c, y);
+    case 3: return along_row(scan<-1>(k.rows, y, x));
+    case 5: return along_row(scan<1>(k.rows, y, x));
     case 6: return jump_d<-1, 1>(k, c, x, y);
-    case 7: return vertical(jump_v<1>(k, t, x));
+    case 7: return along_col(scan<1>(k.cols, x, y));
     case 8: return jump_d<1, 1>(k, c, x, y);
     default: return -1;
   }
@@ -215,8 +198,8 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
   const double w_res = opt.heuristic_weight * res;
   const int s_idx = grid.index(start), g_idx = grid.index(goal);
   const int gx = g_idx % S, gy = g_idx / S;
-  const int HS = grid.height() + 2;
-  const Grids k{{grid.occupancy(), S, g_idx, gy}, {ws.cols_.data(), HS, gx * HS + gy, gx}};
+  const Grids k{{ws.row_bits_.data(), ws.row_words_, gy, gx}, {ws.col_bits_.data(), ws.col_words_, gx, gy},
+                grid.occupancy(), S, g_idx};
   JpsWorkspace::Node* nodes = ws.nodes_.data();
   std::vector<JpsWorkspace::Entry>& heap = ws.heap_;
   const std::uint32_t open_s = ws.gen_, closed_s = ws.gen_ + 1u;
@@ -274,7 +257,7 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
       dirs[nd][1] = dy;
       ++nd;
     };
-    const std::uint8_t* o = k.rows.occ;
+    const std::uint8_t* o = k.occ;
     if (ur.parent < 0) {
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)

@@ -12,12 +12,12 @@
 /// - a cardinal move east at x has a forced neighbour up when (x, y+1) is free
 ///   and (x-1, y+1) is blocked (the same down, and for every direction): then
 ///   (x, y+1) and (x+1, y+1) are its extra successors.
-/// Refinement: every cardinal scan reads 8 occupancy bytes at a time (one 64-bit
-/// word: blocked cells and forced neighbours of 8 cells at once, the block-based
-/// scanning of the ICAPS 2014 paper on the byte grid); columns are scanned as the
-/// rows of a transposed copy of the occupancy that the workspace keeps per map.
-/// That copy is checked against the map's bytes at every query (one memcmp of the
-/// padded grid) and rebuilt when they differ, so a map edited between queries (the
+/// Refinement: block-based scanning (ICAPS 2014): every cardinal scan tests 64
+/// cells per step, on bit rows of the occupancy (blocked cells and forced
+/// neighbours of 64 cells from three 64-bit words); columns are scanned as the bit
+/// rows of the transposed occupancy. The workspace keeps both per map, checks them
+/// against the map's bytes at every query (one memcmp of the padded grid) and
+/// rebuilds them when those differ, so a map edited between queries (the
 /// configuration space's escape zones) is never read stale.
 ///
 /// The result is the full cell sequence start..goal (jump points interpolated),
@@ -78,14 +78,16 @@ class JpsWorkspace {
  private:
   friend JpsOutcome jps_search(const GridMap&, Cell, Cell, JpsWorkspace&, const JpsOptions&, std::vector<Cell>&);
   void begin(std::size_t padded_size);
-  /// Makes cols_ the transposed occupancy of `grid` (rebuilt when grid's bytes differ
-  /// from occ_copy_, the bytes it was built from).
+  /// Makes the bit rows those of `grid` (rebuilt when grid's bytes differ from
+  /// occ_copy_, the bytes they were built from).
   void bind(const GridMap& grid);
   std::vector<Node> nodes_;
   std::vector<Entry> heap_;
   std::vector<std::int32_t> chain_;  ///< jump points goal..start while building the path
-  std::vector<std::uint8_t> occ_copy_;  ///< the padded occupancy cols_ was built from
-  std::vector<std::uint8_t> cols_;      ///< transposed padded occupancy: (x, y) at x * (H + 2) + y
+  std::vector<std::uint8_t> occ_copy_;  ///< the padded occupancy the bit rows were built from
+  std::vector<std::uint64_t> row_bits_;  ///< per padded row y: bit 64 + x = (x, y) blocked
+  std::vector<std::uint64_t> col_bits_;  ///< per padded column x: bit 64 + y = (x, y) blocked
+  int row_words_ = 0, col_words_ = 0;    ///< words per bit row
   int bound_width_ = -1, bound_height_ = -1;
   std::uint32_t gen_ = 0;
   std::uint64_t queries_ = 0;
