@@ -42,7 +42,8 @@ std::vector<Pair> seeded_pairs(const GridMap& m, const DistanceField& f, std::ui
   for (int y = 0; y < m.height(); ++y)
     for (int x = 0; x < m.width(); ++x)
       if (m.is_free({x, y}) && cell_clearance_with_edge(m, f, {x, y}) >= kR + 0.2) good.push_back({x, y});
-  SearchOptions o = default_options(PlannerKind::dijkstra);
+  // NB: jps (optimal, need_both, as every R > 0 search) only answers "connected?" here, fast.
+  SearchOptions o = default_options(PlannerKind::jps);
   o.robot_radius_m = kR;
   MapFields fields;
   fields.clearance = f;
