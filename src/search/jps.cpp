@@ -161,20 +161,14 @@ int jump(const Grids& k, int c, int x, int y, int dx, int dy) noexcept {
 
 int sign(int v) noexcept { return (v > 0) - (v < 0); }
 
-std::string cell_text(Cell c) {
-  std::string s(1, '(');
-  s += std::to_string(c.x);
-  s += ',';
-  s += std::to_string(c.y);
-  s += ')';
-  return s;
-}
-
 void check_endpoint(const GridMap& grid, Cell c, const char* which) {
-  if (!grid.in_bounds(c))
-    throw InvalidInput(std::string("jps: ") + which + " cell " + cell_text(c) + " is outside the " +
-                       std::to_string(grid.width()) + "x" + std::to_string(grid.height()) + " map");
-  if (grid.blocked(c)) throw InvalidInput(std::string("jps: ") + which + " cell " + cell_text(c) + " is blocked");
+  if (grid.in_bounds(c) && !grid.blocked(c)) return;
+  std::string m = "jps: ";
+  m += which;
+  m += " cell (" + std::to_string(c.x) + "," + std::to_string(c.y) + ") is ";
+  m += grid.in_bounds(c) ? "blocked"
+                         : "outside the " + std::to_string(grid.width()) + "x" + std::to_string(grid.height()) + " map";
+  throw InvalidInput(m);
 }
 
 }  // namespace
