@@ -295,7 +295,13 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
   // 3. The full cell path: every jump is straight or diagonal, so interpolate.
   if (out.found) {
     std::vector<std::int32_t>& chain = ws.chain_;
-    for (int i = g_idx; i >= 0; i = nodes[i].parent) chain.push_back(i);
+    std::size_t count = 1;
+    for (int i = g_idx; i >= 0; i = nodes[i].parent) {
+      chain.push_back(i);
+      const int p = nodes[i].parent;
+      if (p >= 0) count += static_cast<std::size_t>(std::max(std::abs(i % S - p % S), std::abs(i / S - p / S)));
+    }
+    cells.reserve(count);  // NB: one allocation for the whole path
     cells.push_back(grid.cell_of(chain.back()));
     for (std::size_t j = chain.size() - 1; j > 0; --j) {
       const Cell a = grid.cell_of(chain[j]), b = grid.cell_of(chain[j - 1]);
