@@ -597,7 +597,11 @@ PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell st
   // Walk the parents back from the goal (jps filled r.cells itself).
   if (!jps) {
     const detail::NodeRecord* nodes = ws.nodes();
-    for (int i = map.index(goal); i >= 0; i = nodes[i].parent) r.cells.push_back(map.cell_of(i));
+    const int s_idx = map.index(start);
+    for (int i = map.index(goal);; i = detail::parent_index(nodes[i], i, map.stride())) {
+      r.cells.push_back(map.cell_of(i));
+      if (i == s_idx) break;
+    }
     std::reverse(r.cells.begin(), r.cells.end());
   }
   r.path.reserve(r.cells.size());

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
+#include <vector>
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/search/engine.hpp"
@@ -180,6 +182,65 @@ TEST(Engine, HeapPopsInOrder) {
   copy.push(OpenEntry::make(1.0, 1.0f, 1));
   detail::DaryHeap<4> c2 = copy;
   EXPECT_EQ(c2.pop().idx(), 1u);
+}
+
+// Decrease-key (the engine's open list): random pushes, decreases (including
+// "decreases" that only lose the tie-break, as rounding can make them in the
+// search) and pops against a sorted reference; the positions reported to the
+// tracker are the ones the open list later hands back.
+TEST(Engine, OpenListDecreaseKeyMatchesSortedReference) {
+  using detail::OpenEntry;
+  struct Track {
+    std::vector<std::uint32_t>* pos;
+    void operator()(const OpenEntry& e, std::uint32_t p) const { (*pos)[e.idx()] = p; }
+  };
+  auto before = [](const OpenEntry& a, const OpenEntry& b) { return detail::open_before(a, b); };
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    Rng rng(seed);
+    constexpr std::uint32_t kIds = 600;
+    std::vector<std::uint32_t> pos(kIds, 0);
+    std::vector<OpenEntry> live(kIds);
+    std::vector<char> in(kIds, 0);
+    std::set<OpenEntry, decltype(before)> ref(before);
+    detail::OpenList<4> open;
+    const Track track{&pos};
+    std::size_t ops = 0;
+    for (int step = 0; step < 4000; ++step) {
+      const std::uint32_t id = static_cast<std::uint32_t>(rng.uniform_int(0, kIds - 1));
+      const double r = rng.uniform(0, 1);
+      if (r < 0.45 && !in[id]) {
+        const OpenEntry e = OpenEntry::make(std::floor(rng.uniform(10, 60)), static_cast<float>(rng.uniform_int(0, 9)), id);
+        open.push(e, track);
+        ref.insert(e);
+        live[id] = e;
+        in[id] = 1;
+      } else if (r < 0.85 && in[id]) {
+        // A smaller key, or the same key with a smaller g (later by the tie-break).
+        const OpenEntry old = live[id];
+        const bool tie_only = rng.uniform(0, 1) < 0.25;
+        const OpenEntry e = tie_only ? OpenEntry::make(old.key(), old.g() - 1.0f, id)
+                                     : OpenEntry::make(old.key() - std::floor(rng.uniform(0, 5)), old.g() + 1.0f, id);
+        open.decrease(pos[id], e, track);
+        ref.erase(old);
+        ref.insert(e);
+        live[id] = e;
+      } else if (!ref.empty()) {
+        const OpenEntry got = open.pop(track);
+        ASSERT_EQ(got.idx(), ref.begin()->idx()) << "seed " << seed << " step " << step;
+        ASSERT_EQ(got.key(), ref.begin()->key());
+        in[got.idx()] = 0;
+        ref.erase(ref.begin());
+      }
+      ASSERT_EQ(open.size(), ref.size());
+      ++ops;
+    }
+    while (!ref.empty()) {
+      ASSERT_EQ(open.pop(track).idx(), ref.begin()->idx()) << "seed " << seed;
+      ref.erase(ref.begin());
+    }
+    EXPECT_TRUE(open.empty());
+    EXPECT_EQ(ops, 4000u);
+  }
 }
 
 namespace chargenav {

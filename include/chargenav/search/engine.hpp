@@ -12,10 +12,13 @@
 /// - Eval: F from G and H (PlainEval F = G + wH, ImprovedEval Eq. 4-8, GuidelineEval).
 ///
 /// Open list: a 4-ary min-heap (docs/search.md "Performance" compares binary)
-/// plus a one-entry "next" slot, with lazy deletion: an improved G pushes a new
-/// entry; a popped entry whose node is already closed is skipped. Closed nodes are never reopened (with a consistent
-/// heuristic this keeps A* optimal; with an inconsistent one, e.g. Manhattan on an
-/// 8-connected grid or the improved F, the path is whatever that A* returns).
+/// plus a one-entry "next" slot, with decrease-key: every open node has exactly
+/// one entry, whose position the node record holds, and an improved G moves that
+/// entry up in place (no stale entries: on the 0.05 m facility lazy deletion
+/// popped 2.2 entries per expansion). Closed nodes are never reopened (with a
+/// consistent heuristic this keeps A* optimal; with an inconsistent one, e.g.
+/// Manhattan on an 8-connected grid or the improved F, the path is whatever that
+/// A* returns).
 ///
 /// Tie-breaking (NB: part of the engine's contract, see docs/search.md): the heap
 /// orders by a *quantised* F, key = round(F / q) with q = res * 2^-34, then by
@@ -93,6 +96,33 @@ inline bool open_before(const OpenEntry& a, const OpenEntry& b) noexcept {
 #endif
 }
 
+/// Per-cell search state, 16 bytes: G, the heap position while open, and a tag
+/// = (generation stamp << 3) | the move that reached the node (its parent is
+/// the cell that move came from). NB: the stamp says whether G is valid for this
+/// query: stamp == gen open, gen + 1 closed, anything smaller unseen (stamps only
+/// grow, so "closed" is one compare: tag >= (gen + 1) << 3).
+struct NodeRecord {
+  double g;
+  std::uint32_t heap_pos;  ///< position in the heap while open (kInSlot: the open list's slot)
+  std::uint32_t tag;       ///< (stamp << 3) | parent move (MoveTable order)
+};
+
+/// NodeRecord::heap_pos of the entry held in the open list's slot.
+inline constexpr std::uint32_t kInSlot = std::numeric_limits<std::uint32_t>::max();
+
+/// The heaps' position callback when nobody tracks positions (a plain priority queue).
+struct NoTrack {
+  void operator()(const OpenEntry&, std::uint32_t) const noexcept {}
+};
+
+/// Writes each entry's heap position into its node's record (decrease-key).
+struct NodeTrack {
+  NodeRecord* nodes;
+  [[gnu::always_inline]] void operator()(const OpenEntry& e, std::uint32_t pos) const noexcept {
+    nodes[e.idx()].heap_pos = pos;
+  }
+};
+
 /// A d-ary min-heap over OpenEntry (Arity 2 = binary heap). The storage is
 /// 64-byte aligned and offset so that the Arity children of a node share one
 /// cache line when Arity = 4. Pop uses Floyd's bottom-up sift (walk the hole to
@@ -138,32 +168,55 @@ class DaryHeap {
     cap_ = cap;
   }
 
-  void push(OpenEntry e) {
+  void push(OpenEntry e) { push(e, NoTrack{}); }
+  /// Inserts e; `track(entry, pos)` is told every position an entry moves to.
+  template <class Track>
+  void push(OpenEntry e, const Track& track) {
     if (n_ + kOffset >= cap_) reserve(n_ + 1);
+    sift_up(n_++, e, track);
+  }
+
+  /// Replaces the entry at position `pos` by e and returns e's new position. In
+  /// the search e comes before the old entry (decrease-key: a smaller G); when
+  /// only the tie-break made it later (an equal quantised F with a G smaller by
+  /// rounding), it moves down.
+  template <class Track>
+  std::size_t update(std::size_t pos, OpenEntry e, const Track& track) noexcept {
     OpenEntry* a = buf_.get() + kOffset;
-    std::size_t i = n_++;
-    // 1. Sift up: move parents down while the new entry comes before them.
-    while (i > 0) {
-      const std::size_t p = (i - 1) / Arity;
-      if (!open_before(e, a[p])) break;
-      a[i] = a[p];
-      i = p;
-    }
-    a[i] = e;
+    if (!open_before(a[pos], e)) return sift_up(pos, e, track);
+    sift_down(pos, e, track);
+    return pos;  // NB: only used to detect a new root, which a move down never is
   }
 
   /// The first entry. NB: the heap must not be empty.
   const OpenEntry& top() const noexcept { return buf_[kOffset]; }
+  /// Overwrites the first entry with e. NB: e must come before every other entry.
+  template <class Track>
+  void replace_top(OpenEntry e, const Track& track) noexcept {
+    buf_[kOffset] = e;
+    track(e, 0u);
+  }
 
   /// Removes and returns the first entry. NB: the heap must not be empty.
-  OpenEntry pop() noexcept {
+  OpenEntry pop() noexcept { return pop(NoTrack{}); }
+  template <class Track>
+  OpenEntry pop(const Track& track) noexcept {
     OpenEntry* a = buf_.get() + kOffset;
     const OpenEntry top = a[0];
     const std::size_t n = --n_;
-    if (n == 0) return top;
-    const OpenEntry last = a[n];
-    // 2. Walk the hole down to a leaf along the smallest child.
-    std::size_t i = 0;
+    if (n > 0) sift_down(0, a[n], track);
+    return top;
+  }
+
+ private:
+  /// Puts e at position i or below (e must not come before i's parent): walks the
+  /// hole at i down to a leaf along the smallest children, then sifts e up from
+  /// there (Floyd's bottom-up sift: one comparison per level fewer).
+  template <class Track>
+  void sift_down(std::size_t i, OpenEntry e, const Track& track) noexcept {
+    OpenEntry* a = buf_.get() + kOffset;
+    const std::size_t n = n_;
+    // 1. Walk the hole down to a leaf along the smallest child.
     for (;;) {
       const std::size_t c0 = i * Arity + 1;
       if (c0 + Arity <= n) {
@@ -178,11 +231,13 @@ class DaryHeap {
           const std::size_t best = b01 ^ ((b01 ^ b23) & take23);
           __builtin_prefetch(a + best * Arity + 1);
           a[i] = a[best];
+          track(a[i], static_cast<std::uint32_t>(i));
           i = best;
         } else {
           std::size_t best = c0;
           for (std::size_t c = c0 + 1; c < c0 + Arity; ++c) best = open_before(a[c], a[best]) ? c : best;
           a[i] = a[best];
+          track(a[i], static_cast<std::uint32_t>(i));
           i = best;
         }
       } else {
@@ -190,23 +245,32 @@ class DaryHeap {
           std::size_t best = c0;
           for (std::size_t c = c0 + 1; c < n; ++c) best = open_before(a[c], a[best]) ? c : best;
           a[i] = a[best];
+          track(a[i], static_cast<std::uint32_t>(i));
           i = best;
         }
         break;
       }
     }
-    // 3. Sift the former last entry up from the hole.
-    while (i > 0) {
-      const std::size_t p = (i - 1) / Arity;
-      if (!open_before(last, a[p])) break;
-      a[i] = a[p];
-      i = p;
-    }
-    a[i] = last;
-    return top;
+    // 2. Sift e up from the hole.
+    sift_up(i, e, track);
   }
 
- private:
+  /// Puts e at position i or above, moving parents down while e comes before them.
+  template <class Track>
+  std::size_t sift_up(std::size_t i, OpenEntry e, const Track& track) noexcept {
+    OpenEntry* a = buf_.get() + kOffset;
+    while (i > 0) {
+      const std::size_t p = (i - 1) / Arity;
+      if (!open_before(e, a[p])) break;
+      a[i] = a[p];
+      track(a[i], static_cast<std::uint32_t>(i));
+      i = p;
+    }
+    a[i] = e;
+    track(e, static_cast<std::uint32_t>(i));
+    return i;
+  }
+
   struct AlignedDelete {
     void operator()(OpenEntry* p) const noexcept { ::operator delete[](p, std::align_val_t{64}); }
   };
@@ -249,42 +313,67 @@ class OpenList {
     heap_.clear();
     has_slot_ = false;
   }
-  void push(OpenEntry e) {
+  void push(OpenEntry e) { push(e, NoTrack{}); }
+  /// Inserts e; `track(entry, pos)` is told where entries go (kInSlot for the slot).
+  template <class Track>
+  void push(OpenEntry e, const Track& track) {
     if (has_slot_) {
       // Keep the better of the two in the slot; the other goes to the heap.
-      if (open_before(e, slot_)) std::swap(e, slot_);
-      heap_.push(e);
+      if (open_before(e, slot_)) {
+        std::swap(e, slot_);
+        track(slot_, kInSlot);
+      }
+      heap_.push(e, track);
     } else if (heap_.empty() || open_before(e, heap_.top())) {
       slot_ = e;
       has_slot_ = true;
+      track(e, kInSlot);
     } else {
-      heap_.push(e);
+      heap_.push(e, track);
+    }
+  }
+  /// Decrease-key: replaces the entry at `pos` (a heap position or kInSlot, as
+  /// `track` reported it) by e, which must not come after it.
+  template <class Track>
+  void decrease(std::uint32_t pos, OpenEntry e, const Track& track) noexcept {
+    if (pos == kInSlot) {
+      if (heap_.empty() || open_before(e, heap_.top())) {
+        slot_ = e;  // NB: still before every heap entry (the usual case: it got better)
+      } else {
+        // Only a tie-break made it later than the heap's first entry: trade them.
+        heap_.push(e, track);
+        slot_ = heap_.pop(track);
+        track(slot_, kInSlot);
+      }
+      return;
+    }
+    // NB: a decreased entry that reaches the heap's root may now come before the
+    // slot; then they trade places. The old slot entry is before every other heap
+    // entry, so it is a valid root as it is.
+    if (heap_.update(pos, e, track) == 0 && has_slot_ && open_before(e, slot_)) {
+      heap_.replace_top(slot_, track);
+      slot_ = e;
+      track(e, kInSlot);
     }
   }
   /// The padded index of the heap's first entry, or -1: the node popped next unless
   /// the coming expansion fills the slot (the loop prefetches its neighbourhood).
   int heap_top_index() const noexcept { return heap_.empty() ? -1 : static_cast<int>(heap_.top().idx()); }
   /// NB: must not be empty.
-  OpenEntry pop() noexcept {
+  OpenEntry pop() noexcept { return pop(NoTrack{}); }
+  template <class Track>
+  OpenEntry pop(const Track& track) noexcept {
     if (has_slot_) {
       has_slot_ = false;
       return slot_;
     }
-    return heap_.pop();
+    return heap_.pop(track);
   }
 
  private:
   DaryHeap<Arity> heap_;
   OpenEntry slot_{};
   bool has_slot_ = false;
-};
-
-/// Per-cell search state, 16 bytes: G, parent and a generation stamp that says
-/// whether G is valid for this query (open) or the node is closed.
-struct NodeRecord {
-  double g;
-  std::int32_t parent;
-  std::uint32_t stamp;
 };
 
 /// Quantisation step of the heap key, relative to the resolution (see the file comment).
@@ -302,7 +391,7 @@ inline double quantize_key(double f, double inv_q) noexcept {
 }  // namespace detail
 
 /// Per-query scratch state, reused across queries and across maps: node records
-/// (G, parent, stamp) for every padded cell, the open list and a generation
+/// (G, heap position, stamp and parent move) for every padded cell, the open list and a generation
 /// counter. Starting a query costs O(1): it bumps the generation, so no per-query
 /// clearing (the records are rewritten only when the counter wraps or the map grows).
 class SearchWorkspace {
@@ -316,7 +405,7 @@ class SearchWorkspace {
     if (nodes_.size() < padded_size) {
       // NB: huge pages, populated at once: first-touching 16 B x 2.4 M cells page by
       // page costs ~150 ms on VMs (core/memory.hpp), more than a long query.
-      detail::assign_filled(nodes_, padded_size, detail::NodeRecord{0.0, -1, 0u});
+      detail::assign_filled(nodes_, padded_size, detail::NodeRecord{0.0, 0u, 0u});
       gen_ = 0;
     }
   }
@@ -324,16 +413,18 @@ class SearchWorkspace {
   /// Prepares a query on a map with `padded_size` cells.
   void begin(std::size_t padded_size) {
     reserve(padded_size);
-    if (gen_ >= std::numeric_limits<std::uint32_t>::max() - 4u) {
-      for (auto& n : nodes_) n.stamp = 0u;
+    if (gen_ >= kMaxGeneration) {
+      for (auto& n : nodes_) n.tag = 0u;
       gen_ = 0;
     }
-    gen_ += 2u;  // NB: stamp == gen_ means open, gen_ + 1 closed, anything else unseen
+    gen_ += 2u;  // NB: stamp == gen_ means open, gen_ + 1 closed, anything smaller unseen
     heap_.clear();
     ++queries_;
   }
-  std::uint32_t open_stamp() const noexcept { return gen_; }
-  std::uint32_t closed_stamp() const noexcept { return gen_ + 1u; }
+  /// NodeRecord::tag of a node open in this query, without its parent move.
+  std::uint32_t open_tag() const noexcept { return gen_ << 3; }
+  /// Tags at or above this: closed in this query.
+  std::uint32_t closed_tag() const noexcept { return (gen_ + 1u) << 3; }
   detail::NodeRecord* nodes() noexcept { return nodes_.data(); }
   const detail::NodeRecord* nodes() const noexcept { return nodes_.data(); }
   detail::OpenList<detail::kHeapArity>& open_list() noexcept { return heap_; }
@@ -343,6 +434,8 @@ class SearchWorkspace {
   std::size_t node_capacity() const noexcept { return nodes_.size(); }
 
  private:
+  /// The stamp lives in the tag's 29 high bits.
+  static constexpr std::uint32_t kMaxGeneration = (1u << 29) - 4u;
   std::vector<detail::NodeRecord> nodes_;
   detail::OpenList<detail::kHeapArity> heap_;
   std::uint32_t gen_ = 0;
@@ -364,10 +457,12 @@ struct Move {
 
 /// The move table of a map: cardinals E, N, W, S first, then diagonals NE, NW,
 /// SW, SE. NB: the order is part of the deterministic tie-breaking.
+inline constexpr int kMoveDir[8][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
+
 struct MoveTable {
   Move m[8];
   MoveTable(int stride, double res) {
-    const int d[8][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
+    const auto& d = kMoveDir;
     for (int k = 0; k < 8; ++k) {
       const int dx = d[k][0], dy = d[k][1];
       const bool diag = k >= 4;
@@ -376,6 +471,13 @@ struct MoveTable {
     }
   }
 };
+
+/// The padded index of the cell from which the search reached node i (the move
+/// stored in its record, undone). NB: meaningless for the start.
+inline int parent_index(const NodeRecord& r, int i, int stride) noexcept {
+  const auto& d = kMoveDir[r.tag & 7u];
+  return i - (d[1] * stride + d[0]);
+}
 
 /// Bit k of the result: move k of the table leads to a free cell. NB: the
 /// blocked border makes every neighbour of an in-map cell a valid index.
@@ -536,8 +638,8 @@ struct ObstacleCost {
 };
 
 // ----------------------------------------------------------- evaluations ---
-// F from G, H and the node; F must grow with G for a fixed node (lazy deletion
-// relies on it).
+// F from G, H and the node; F must grow with G for a fixed node (decrease-key
+// relies on it: a smaller G never moves a node's entry later, tie-breaks aside).
 
 /// F = G + w H (SPEC Eq. 1 with w = 1).
 struct PlainEval {
@@ -631,16 +733,18 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
   const double inv_q = 1.0 / (kKeyQuantum * map.resolution());
   NodeRecord* nodes = ws.nodes();
   auto& open = ws.open_list();
-  const std::uint32_t open_s = ws.open_stamp();
-  const std::uint32_t closed_s = ws.closed_stamp();
+  const NodeTrack track{nodes};
+  const std::uint32_t open_t = ws.open_tag();
+  const std::uint32_t closed_t = ws.closed_tag();
   const int s_idx = map.index(start);
   const int g_idx = map.index(goal);
 
   const auto t0 = std::chrono::steady_clock::now();
   // 1. Seed the open list with the start.
-  nodes[s_idx] = NodeRecord{0.0, -1, open_s};
+  nodes[s_idx] = NodeRecord{0.0, 0u, open_t};
   open.push(OpenEntry::make(quantize_key(eval(0.0, heur(start.x, start.y), s_idx, start.x, start.y), inv_q),
-                            0.0f, static_cast<std::uint32_t>(s_idx)));
+                            0.0f, static_cast<std::uint32_t>(s_idx)),
+            track);
   std::uint64_t expanded = 0, generated = 0;
   // NB: one unsigned compare per expansion for both cut-offs: the next expansion
   // count at which to stop or to read the clock (UINT64_MAX when neither is set).
@@ -651,12 +755,12 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
                                  std::chrono::duration<double>(timed ? limits.timeout_s : 0.0));
   std::uint64_t next_check = timed ? std::min(max_exp, kClockCheckInterval) : max_exp;
   while (!open.empty()) {
-    // 2. Pop the best entry; skip stale ones (their node was closed by a better entry).
-    const OpenEntry top = open.pop();
+    // 2. Pop the best entry and close its node. NB: decrease-key keeps one entry
+    //    per open node, so every popped entry is live.
+    const OpenEntry top = open.pop(track);
     const int u = static_cast<int>(top.idx());
     NodeRecord& ur = nodes[u];
-    if (ur.stamp == closed_s) continue;
-    ur.stamp = closed_s;
+    ur.tag = closed_t | (ur.tag & 7u);
     // 3. The goal is final once popped (not when generated): that keeps A* optimal.
     if (u == g_idx) {
       out.found = true;
@@ -681,7 +785,7 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
     const int uy = u / stride - 1;
     // 4. Relax every legal move whose target is not closed. The candidates are a
     //    bit mask built without branches (free, corner rule, not closed), so the
-    //    only data-dependent branch per successor is "G improved?".
+    //    only data-dependent branches per successor are "seen?" and "G improved?".
     //    NB: the blocked border makes every neighbour index of an in-map cell valid.
     cost.prefetch(u, stride);
     eval.prefetch(u, stride);
@@ -698,7 +802,7 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
     }
     unsigned cand = Moves::legal(occ, u, table);
     for (int k = 0; k < Moves::kCount; ++k)
-      cand &= ~(static_cast<unsigned>(nodes[u + table.m[k].offset].stamp == closed_s) << k);
+      cand &= ~(static_cast<unsigned>(nodes[u + table.m[k].offset].tag >= closed_t) << k);
     while (cand != 0) {
       const int k = std::countr_zero(cand);
       cand &= cand - 1;
@@ -707,13 +811,19 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
       NodeRecord& vr = nodes[v];
       const int vx = ux + mv.dx, vy = uy + mv.dy;
       const double gv = gu + cost(v, vx, vy, mv.length);
-      if (vr.stamp == open_s && gv >= vr.g) continue;
+      const bool seen = vr.tag >= open_t;  // NB: open (closed ones are not candidates)
+      if (seen && gv >= vr.g) continue;
       vr.g = gv;
-      vr.parent = u;
-      vr.stamp = open_s;
-      // 5. Push the node with its new F (lazy deletion: any older entry goes stale).
+      vr.tag = open_t | static_cast<std::uint32_t>(k);
+      // 5. Insert the node, or move its entry up to its new F (decrease-key).
       const double f = eval(gv, heur(vx, vy), v, vx, vy);
-      open.push(OpenEntry::make(quantize_key(f, inv_q), static_cast<float>(gv), static_cast<std::uint32_t>(v)));
+      const OpenEntry e =
+          OpenEntry::make(quantize_key(f, inv_q), static_cast<float>(gv), static_cast<std::uint32_t>(v));
+      if (seen) {
+        open.decrease(vr.heap_pos, e, track);
+      } else {
+        open.push(e, track);
+      }
       ++generated;
     }
   }
