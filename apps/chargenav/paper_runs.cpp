@@ -1,6 +1,9 @@
 #include "paper_runs.hpp"
 
+#include <chrono>
+
 #include "chargenav/core/error.hpp"
+#include "chargenav/experiments/ablation.hpp"
 
 namespace chargenav::cli {
 
@@ -11,7 +14,7 @@ const RunRow* MapRuns::find(const std::string& name) const {
 }
 
 MapRuns run_all_planners(LoadedMap map, const PlannerArgs& planner, const MetricArgs& metrics,
-                         const SmoothArgs& smooth, std::optional<Cell> start, std::optional<Cell> goal) {
+                         const SmoothArgs& smooth, std::optional<Cell> start, std::optional<Cell> goal, int reps) {
   MapRuns out;
   out.map = std::move(map);
   const GridMap& g = out.map.grid;
@@ -26,13 +29,25 @@ MapRuns run_all_planners(LoadedMap map, const PlannerArgs& planner, const Metric
   constexpr PlannerKind kOrder[] = {PlannerKind::reference8, PlannerKind::traditional, PlannerKind::improved,
                                     PlannerKind::dijkstra};
   for (PlannerKind kind : kOrder) {
-    Planner p(g, planner.options_for(kind), &out.fields);
+    const SearchOptions opt = planner.options_for(kind);
+    Planner p(g, opt, &out.fields);
     const PlanResult r = p.plan(out.start, out.goal);
     RunRow row;
     row.name = std::string(to_string(kind));
     row.found = r.found;
     row.message = r.message;
-    row.time_s = r.stats.search_time_s;
+    row.timing = time_repeated(reps, [&] { return p.plan(out.start, out.goal).stats.search_time_s; });
+    row.time_s = row.timing.median_s;
+    if (needs_obstacle_fields(opt)) {
+      // NB: the whole cost of the improved planner: its Ob and E fields, then the search.
+      row.timing_with_fields = time_repeated(reps, [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        const MapFields f = MapFields::compute_for_search(g, opt);
+        Planner q(g, opt, &f);
+        (void)q.plan(out.start, out.goal);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      });
+    }
     row.expanded = r.stats.expanded;
     if (r.found) {
       row.path = r.path;
@@ -48,7 +63,11 @@ MapRuns run_all_planners(LoadedMap map, const PlannerArgs& planner, const Metric
                                          smooth.options_for_radius(metrics.robot_radius));
     row.found = true;
     row.path = row.smooth->path;
-    row.time_s = imp->time_s + row.smooth->time_s;
+    row.timing = time_repeated(reps, [&] {
+      return smooth_segmented_bezier(g, out.fields.clearance, imp->path, smooth.options_for_radius(metrics.robot_radius))
+          .time_s;
+    });
+    row.time_s = imp->time_s + row.timing.median_s;
     row.metrics = metrics.measure(g, out.fields.clearance, row.path);
     out.rows.push_back(std::move(row));
   }

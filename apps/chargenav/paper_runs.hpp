@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "chargenav/experiments/stats.hpp"
 #include "chargenav/render/figure.hpp"
 #include "cli_common.hpp"
 
@@ -18,7 +19,11 @@ struct RunRow {
   std::string message;
   std::vector<Vec2> path;
   PathMetrics metrics;
-  double time_s = 0.0;  ///< search time (bezier: improved search + smoothing)
+  double time_s = 0.0;  ///< search time: timing.median_s (bezier: improved search + smoothing)
+  /// The search (bezier: smoothing) repeated `reps` times: median, min, max.
+  TimingSummary timing;
+  /// Improved only: MapFields (Ob, E and the terms) computed and the search run, repeated.
+  std::optional<TimingSummary> timing_with_fields;
   std::uint64_t expanded = 0;
   std::optional<SmoothResult> smooth;
 };
@@ -32,9 +37,11 @@ struct MapRuns {
 };
 
 /// Runs reference8, traditional, improved, dijkstra and the Bezier smoothing of the
-/// improved path on `map` between its S and G marks (or the given cells).
+/// improved path on `map` between its S and G marks (or the given cells). Every
+/// search (and the smoothing) runs `reps` >= 1 times; times are their medians.
 MapRuns run_all_planners(LoadedMap map, const PlannerArgs& planner, const MetricArgs& metrics,
-                         const SmoothArgs& smooth, std::optional<Cell> start = {}, std::optional<Cell> goal = {});
+                         const SmoothArgs& smooth, std::optional<Cell> start = {}, std::optional<Cell> goal = {},
+                         int reps = 1);
 
 /// A figure of the map with the given rows' paths in the paper's colours
 /// (traditional yellow, improved purple, Bezier red, ...), start triangle, goal circle.

@@ -1,11 +1,20 @@
 #pragma once
 /// The parts of `chargenav reproduce`: each runs one group of the paper's
 /// experiments and renders its section of DIR/report.md.
+///   reproduce_parts.cpp       Tables 1-4 and Figures 2, 4-7 (static planning)
+///   reproduce_sim.cpp         Table 5 and Figures 8-9 (one seed and over seeds), the DWA ablation
+///   reproduce_ablation.cpp    the improved A*'s ablation (paper maps and a sweep)
+///   reproduce_resolution.cpp  timings and the resolution study
+///   reproduce_claims.cpp      the moderate sweep and the paper's claims, judged
+/// Tables whose values depend only on the code and the data carry a drift-check
+/// marker (experiments/report_check.hpp), so a test can compare them with a fresh run.
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "chargenav/experiments/ablation.hpp"
+#include "chargenav/experiments/episode_batch.hpp"
 #include "chargenav/experiments/sweep.hpp"
 #include "chargenav/sim/episode.hpp"
 #include "cli_common.hpp"
@@ -32,17 +41,55 @@ struct ReportContext {
   PlannerArgs planner;
   MetricArgs metrics;
   SmoothArgs smooth;
+  bool quick = false;  ///< --quick: few seeds and small sweeps (the deterministic tables are the same)
+  int seeds = 50;      ///< seeds of the fused-planner batches
+  int reps = 21;       ///< repetitions of every timed search
 };
+
+/// A table with its drift-check marker (the named columns are deterministic).
+std::string checked_table(const Table& t, const std::vector<std::string>& columns);
+/// "mean ± half" (or the mean alone when n < 2), "-" for n = 0.
+std::string mean_pm(const MeanCi& m, int prec);
+/// "k/n = p % [lo, hi]" (Wilson).
+std::string rate_ci(const ProportionCi& c);
 
 /// The four paper maps, keyed "10x10", "15x15", "20x20", "45x45".
 struct StaticResults {
   std::map<std::string, MapRuns> maps;
 };
+inline constexpr const char* kPaperMaps[] = {"10x10", "15x15", "20x20", "45x45"};
 StaticResults run_static_experiments(const ReportContext& ctx, Progress& progress);
 std::string static_report(const ReportContext& ctx, const StaticResults& st);
 void draw_static_figures(const ReportContext& ctx, const StaticResults& st);
 std::string static_figures_md(const ReportContext& ctx);
+/// The row `name` of `r`, which must have found a path (InvalidInput otherwise).
+const RunRow& row_of(const MapRuns& r, const std::string& name);
 
+// --- timings and the resolution study (reproduce_resolution.cpp) ---
+std::string machine_md();
+std::string timing_report(const ReportContext& ctx, const StaticResults& st);
+struct ResolutionRow {
+  double resolution_m = 0.0;
+  int width = 0, height = 0;
+  std::string reading;  ///< "shortest", "literal", "physical"
+  bool found = false;
+  double length_m = 0.0, ratio = 0.0, min_clearance_m = 0.0;
+  std::uint64_t expanded = 0;
+  TimingSummary search, with_fields;
+};
+std::vector<ResolutionRow> run_resolution_study(const ReportContext& ctx, Progress& progress);
+std::string resolution_report(const ReportContext& ctx, const std::vector<ResolutionRow>& rows);
+
+// --- the A* ablation (reproduce_ablation.cpp) ---
+struct AblationResults {
+  std::vector<AblationVariant> variants;
+  std::map<std::string, std::vector<AblationRow>> maps;  ///< [paper map] -> rows (variants, then shortest x 3)
+  SweepResult sweep;
+};
+AblationResults run_astar_ablation(const ReportContext& ctx, const StaticResults& st, Progress& progress);
+std::string astar_ablation_report(const ReportContext& ctx, const AblationResults& ab);
+
+// --- the fused planner (reproduce_sim.cpp) ---
 struct SimRun {
   EpisodeResult result;
   nlohmann::json trace;
@@ -51,6 +98,9 @@ struct SimRun {
 struct SimResults {
   std::map<std::string, std::map<std::string, SimRun>> runs;  ///< [experiment][preset]
   std::map<std::string, std::string> scenario_files;
+  std::map<std::string, std::uint64_t> seeds;  ///< the single-seed runs' seeds
+  /// [experiment] -> every seed with each variant (moving: the DWA ablation too).
+  std::map<std::string, std::vector<BatchSummary>> batches;
 };
 SimResults run_sim_experiments(const ReportContext& ctx, Progress& progress);
 std::string sim_report(const ReportContext& ctx, const SimResults& sim);
@@ -59,13 +109,14 @@ std::string sim_report(const ReportContext& ctx, const SimResults& sim);
 Figure episode_figure(const nlohmann::json& trace, const GridMap& map, const std::string& title);
 /// Rebuilds the known map stored in a trace.
 GridMap map_from_trace(const nlohmann::json& trace);
+const BatchSummary* find_batch(const SimResults& sim, const std::string& exp, const std::string& variant);
 
+// --- the sweep and the claims (reproduce_claims.cpp) ---
 using SweepSummary = SweepResult;
 SweepSummary run_moderate_sweep(const ReportContext& ctx, Progress& progress);
 std::string sweep_report(const ReportContext& ctx, const SweepSummary& sw);
-
 std::string claims_report(const ReportContext& ctx, const StaticResults& st, const SimResults* sim,
-                          const SweepSummary* sweep);
+                          const SweepSummary* sweep, const AblationResults& ab);
 std::string settings_md(const ReportContext& ctx);
 
 }  // namespace chargenav::cli

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "chargenav/core/error.hpp"
 
@@ -304,6 +305,25 @@ ProportionCi wilson_ci(std::size_t successes, std::size_t n, double level) {
   r.lo = successes == 0 ? 0.0 : std::clamp(centre - half, 0.0, 1.0);
   r.hi = successes == n ? 1.0 : std::clamp(centre + half, 0.0, 1.0);
   return r;
+}
+
+
+TimingSummary summarize_times(std::span<const double> times) {
+  TimingSummary t;
+  t.n = times.size();
+  if (times.empty()) {
+    t.median_s = t.min_s = t.max_s = std::numeric_limits<double>::quiet_NaN();
+    return t;
+  }
+  std::vector<double> v(times.begin(), times.end());
+  for (const double x : v)
+    if (std::isnan(x)) throw InvalidInput("summarize_times: a timing is NaN");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  t.median_s = n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  t.min_s = v.front();
+  t.max_s = v.back();
+  return t;
 }
 
 }  // namespace chargenav

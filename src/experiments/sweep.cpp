@@ -48,10 +48,14 @@ struct FieldsKey {
   double density_radius_m = 0.0;
   double truncation_radius_m = 0.0;
   FieldMethod method = FieldMethod::automatic;
+  ObScaling scaling = ObScaling::per_cell;
+  bool outside_is_obstacle = false;
+  double ob_scale = 1.0;
   bool operator==(const FieldsKey&) const = default;
 };
 FieldsKey fields_key(const SearchOptions& o) {
-  return {o.improved.density_radius_m, o.improved.ob.truncation_radius_m, o.improved.ob.method};
+  return {o.improved.density_radius_m, o.improved.ob.truncation_radius_m, o.improved.ob.method,
+          o.improved.ob.scaling,       o.improved.ob.outside_is_obstacle,  o.improved.ob_scale};
 }
 
 /// Everything per map a task computes, built once per task.
@@ -150,6 +154,14 @@ std::vector<SweepMapRow> run_map(const SweepConfig& cfg, const PreparedMap& pm, 
     const PlanResult r = plan_with_workspace(pm.map, pm.fields_for(p.search), p.search, pm.start, pm.goal, ws);
     row.found = r.found;
     row.search_time_s = r.stats.search_time_s;
+    if (cfg.timing_repetitions > 1) {
+      // NB: the median of the repetitions (the first run included); results are identical.
+      std::vector<double> t{r.stats.search_time_s};
+      for (int k = 1; k < cfg.timing_repetitions; ++k)
+        t.push_back(plan_with_workspace(pm.map, pm.fields_for(p.search), p.search, pm.start, pm.goal, ws)
+                        .stats.search_time_s);
+      row.search_time_s = summarize_times(t).median_s;
+    }
     row.expanded = r.stats.expanded;
     if (!r.found) {
       row.message = r.message;
@@ -294,6 +306,7 @@ void SweepConfig::validate() const {
   if (episodes_per_scenario < 0) {
     bad("episodes_per_scenario must be >= 0, got " + std::to_string(episodes_per_scenario));
   }
+  if (timing_repetitions < 1) bad("timing_repetitions must be >= 1, got " + std::to_string(timing_repetitions));
   if (threads < 0) bad("threads must be >= 1 (or 0 = one per core), got " + std::to_string(threads));
   if (!(confidence > 0.0 && confidence < 1.0)) bad("confidence must be in (0, 1), got " + detail::num(confidence));
   const bool run_maps = maps_per_cell > 0;

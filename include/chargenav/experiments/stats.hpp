@@ -76,4 +76,16 @@ struct ProportionCi {
 /// Throws InvalidInput when successes > n or level is not in (0, 1).
 ProportionCi wilson_ci(std::size_t successes, std::size_t n, double level = 0.95);
 
+
+/// Repeated wall-clock timings of one operation: the median (the report's figure,
+/// robust to the odd preempted run) with the extremes. Times are in seconds.
+struct TimingSummary {
+  std::size_t n = 0;
+  double median_s = 0.0;  ///< the middle value (mean of the two middle ones for even n); NaN when n = 0
+  double min_s = 0.0;     ///< NaN when n = 0
+  double max_s = 0.0;     ///< NaN when n = 0
+};
+/// Summarises `times` (any order; NaN entries are an error: InvalidInput).
+TimingSummary summarize_times(std::span<const double> times);
+
 }  // namespace chargenav

@@ -93,6 +93,9 @@ struct SweepConfig {
   std::vector<std::pair<std::string, std::string>> comparisons = {{"improved", "traditional"},
                                                                    {"bezier", "traditional"}};
   double confidence = 0.95;  ///< level of every interval, in (0, 1)
+  /// Each planner's search is run this many times per map and its search_time_s is
+  /// the median (>= 1; 1 = one run). The paths and counts do not depend on it.
+  int timing_repetitions = 1;
 
   // --- fused presets in the moving-obstacle scenarios (sim/) ---
   std::vector<Scenario> scenarios;  ///< e.g. load_scenario("data/scenarios/paper_moving.yaml")
