@@ -43,6 +43,26 @@ if(TARGET test_experiments)
   # test_sweep_cli.cpp runs `chargenav sweep`.
   add_dependencies(test_experiments chargenav_cli)
 endif()
+# The report cannot drift (docs/reproduction.md): one `reproduce --quick` run into a
+# temporary folder (fixture), checked by test_reproduce_report against the committed
+# docs/results/report.md.
+if(TARGET test_experiments)
+  set(reproduce_quick_dir ${CMAKE_BINARY_DIR}/reproduce_quick_tmp)
+  add_test(NAME reproduce_quick_run
+           COMMAND $<TARGET_FILE:chargenav_cli> reproduce --quick --data data --out ${reproduce_quick_dir}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(reproduce_quick_run PROPERTIES FIXTURES_SETUP reproduce_quick LABELS experiments)
+  add_test(NAME reproduce_quick_cleanup COMMAND ${CMAKE_COMMAND} -E rm -rf ${reproduce_quick_dir})
+  set_tests_properties(reproduce_quick_cleanup PROPERTIES FIXTURES_CLEANUP reproduce_quick LABELS experiments)
+  add_executable(test_reproduce_report ${CMAKE_CURRENT_SOURCE_DIR}/experiments/reproduce/test_reproduce_report.cpp)
+  target_link_libraries(test_reproduce_report PRIVATE chargenav::experiments GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_reproduce_report PRIVATE CHARGENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             CHARGENAV_REPRODUCE_QUICK_DIR="${reproduce_quick_dir}")
+  add_dependencies(test_reproduce_report chargenav_cli)
+  gtest_discover_tests(test_reproduce_report DISCOVERY_TIMEOUT 60
+                       PROPERTIES FIXTURES_REQUIRED reproduce_quick LABELS experiments)
+endif()
+
 chargenav_module_tests(cli chargenav)
 if(TARGET test_cli)
   add_dependencies(test_cli chargenav_cli)
