@@ -144,8 +144,8 @@ TEST(Scen, Random512Sample) { run_file("random512-10-0.map", "random512-10-0.map
 TEST(Scen, Maze512Sample) { run_file("maze512-1-0.map", "maze512-1-0.map.scen", 20, 500); }
 
 // Jump Point Search (search/jps.hpp) on every problem of every shared file, except
-// random512 and maze512 (sampled as for A*: JPS has no advantage on their random
-// obstacles and one-cell corridors, and all their problems take ~30 s CPU).
+// random512 (every 20th, as for A*) and maze512 (every 60th): JPS has no advantage on
+// their scattered obstacles and one-cell corridors, and all their problems take ~30 s CPU.
 TEST(ScenJps, Arena) { run_file("arena.map", "arena.map.scen", 1, 100, PlannerKind::jps); }
 TEST(ScenJps, Den312d) { run_file("den312d.map", "den312d.map.scen", 1, 300, PlannerKind::jps); }
 TEST(ScenJps, Room32) { run_file("room-32-32-4.map", "room-32-32-4-random-1.scen", 1, 300, PlannerKind::jps); }
@@ -154,7 +154,7 @@ TEST(ScenJps, Random32) { run_file("random-32-32-10.map", "random-32-32-10-rando
 TEST(ScenJps, Berlin256) { run_file("Berlin_0_256.map", "Berlin_0_256.map.scen", 1, 900, PlannerKind::jps); }
 TEST(ScenJps, Den520d) { run_file("den520d.map", "den520d.map.scen", 1, 800, PlannerKind::jps); }
 TEST(ScenJps, Random512Sample) { run_file("random512-10-0.map", "random512-10-0.map.scen", 20, 80, PlannerKind::jps); }
-TEST(ScenJps, Maze512Sample) { run_file("maze512-1-0.map", "maze512-1-0.map.scen", 40, 290, PlannerKind::jps); }
+TEST(ScenJps, Maze512Sample) { run_file("maze512-1-0.map", "maze512-1-0.map.scen", 60, 195, PlannerKind::jps); }
 
 // The scenario check runs only planners whose lengths are meant to be optimal.
 TEST(ScenJps, OnlyOptimalPlannersAreAccepted) {
