@@ -9,8 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(CHARGENAV_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(CHARGENAV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The tests, the benchmarks and the CLI are built by default only when chargenav is
+# the top-level project (not when another project adds it with add_subdirectory or
+# FetchContent); each dependency is looked for only by what uses it (docs/embedding.md).
+option(CHARGENAV_BUILD_TESTS "Build the GoogleTest suite (needs the CLI)" ${PROJECT_IS_TOP_LEVEL})
+option(CHARGENAV_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(CHARGENAV_BUILD_CLI "Build the chargenav command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(CHARGENAV_INSTALL "Generate the install rules and the chargenav package config" ON)
 option(CHARGENAV_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; docs/reliability.md)" OFF)
 # Sanitizers for every target, e.g. -DCHARGENAV_SANITIZE=address,undefined
 # (docs/reliability.md). Any report aborts the program: a test that trips one fails.
@@ -29,13 +34,22 @@ if(CHARGENAV_SANITIZE)
   add_link_options(-fsanitize=${CHARGENAV_SANITIZE} -fno-sanitize-recover=all)
 endif()
 
+if(CHARGENAV_BUILD_TESTS AND NOT CHARGENAV_BUILD_CLI)
+  message(FATAL_ERROR "CHARGENAV_BUILD_TESTS=ON needs CHARGENAV_BUILD_CLI=ON (the CLI tests run the binary)")
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# What the libraries need (cmake/chargenavConfig.cmake.in looks for the same for an
+# installed copy). nlohmann json is only a build dependency: no public header
+# includes it (it is linked as $<BUILD_INTERFACE:...>, header-only).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
 set(CHARGENAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -44,49 +58,84 @@ set(CHARGENAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-
 # graph below is the architecture: nothing points back up.
 #   core <- grid <- search, metrics <- smooth
 #   core <- robot <- local (also grid)  <- sim (also search, smooth, metrics)
-#   render (grid, metrics, sim)
+#   render (grid) ; experiments (search, smooth, metrics, sim, render)
+# Each is installed and exported as chargenav::<module>; PRIVATE_BUILD lists
+# header-only dependencies of its sources only (not exported).
+set(CHARGENAV_MODULES "")
 function(chargenav_module name)
-  cmake_parse_arguments(M "" "" "DEPS;EXTERNAL" ${ARGN})
+  cmake_parse_arguments(M "" "" "DEPS;EXTERNAL;PRIVATE_BUILD" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
   if(srcs)
     add_library(chargenav_${name} STATIC ${srcs})
     target_include_directories(chargenav_${name} PUBLIC
-      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_compile_options(chargenav_${name} PRIVATE ${CHARGENAV_WARNINGS})
     set(vis PUBLIC)
   else()
     add_library(chargenav_${name} INTERFACE)
     target_include_directories(chargenav_${name} INTERFACE
-      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     set(vis INTERFACE)
   endif()
+  target_compile_features(chargenav_${name} ${vis} cxx_std_20)
   foreach(d IN LISTS M_DEPS)
     target_link_libraries(chargenav_${name} ${vis} chargenav_${d})
   endforeach()
   if(M_EXTERNAL)
     target_link_libraries(chargenav_${name} ${vis} ${M_EXTERNAL})
   endif()
+  foreach(d IN LISTS M_PRIVATE_BUILD)
+    target_link_libraries(chargenav_${name} PRIVATE $<BUILD_INTERFACE:${d}>)
+  endforeach()
+  set_target_properties(chargenav_${name} PROPERTIES EXPORT_NAME ${name})
   add_library(chargenav::${name} ALIAS chargenav_${name})
+  set(CHARGENAV_MODULES ${CHARGENAV_MODULES} chargenav_${name} PARENT_SCOPE)
 endfunction()
 
 chargenav_module(core)
 chargenav_module(grid    DEPS core EXTERNAL PkgConfig::FFTW3 PkgConfig::FFTW3F yaml-cpp)
-chargenav_module(search  DEPS grid)
+chargenav_module(search  DEPS grid EXTERNAL Threads::Threads)
 chargenav_module(metrics DEPS grid)
 chargenav_module(smooth  DEPS grid metrics)
 chargenav_module(robot   DEPS core)
 chargenav_module(local   DEPS robot grid)
-chargenav_module(sim     DEPS local search smooth metrics EXTERNAL yaml-cpp nlohmann_json::nlohmann_json)
-chargenav_module(render  DEPS grid metrics sim EXTERNAL PkgConfig::CAIRO nlohmann_json::nlohmann_json)
-chargenav_module(experiments DEPS search smooth metrics sim render)
+chargenav_module(sim     DEPS local search smooth metrics EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
+chargenav_module(render  DEPS grid EXTERNAL PkgConfig::CAIRO PRIVATE_BUILD nlohmann_json::nlohmann_json)
+chargenav_module(experiments DEPS search smooth metrics sim render EXTERNAL Threads::Threads)
 
 add_library(chargenav INTERFACE)
-target_link_libraries(chargenav INTERFACE
-  chargenav_core chargenav_grid chargenav_search chargenav_metrics chargenav_smooth
-  chargenav_robot chargenav_local chargenav_sim chargenav_render chargenav_experiments)
+target_link_libraries(chargenav INTERFACE ${CHARGENAV_MODULES})
 add_library(chargenav::chargenav ALIAS chargenav)
 
-add_subdirectory(apps)
+# The project's own targets (CLI, tests, benchmarks, fuzz targets) also reach the
+# private headers under src/ (e.g. "sim/sim_json.hpp": the JSON of traces and
+# scenarios) and nlohmann json. Not installed.
+add_library(chargenav_internal INTERFACE)
+target_include_directories(chargenav_internal INTERFACE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(chargenav_internal INTERFACE nlohmann_json::nlohmann_json)
+add_library(chargenav::internal ALIAS chargenav_internal)
+
+if(CHARGENAV_INSTALL)
+  install(TARGETS ${CHARGENAV_MODULES} chargenav EXPORT chargenavTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/chargenav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(CHARGENAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/chargenav)
+  install(EXPORT chargenavTargets NAMESPACE chargenav:: DESTINATION ${CHARGENAV_CMAKE_DIR})
+  configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/chargenavConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/chargenavConfig.cmake INSTALL_DESTINATION ${CHARGENAV_CMAKE_DIR})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/chargenavConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/chargenavConfig.cmake ${PROJECT_BINARY_DIR}/chargenavConfigVersion.cmake
+          DESTINATION ${CHARGENAV_CMAKE_DIR})
+endif()
+
+if(CHARGENAV_BUILD_CLI)
+  add_subdirectory(apps)
+endif()
 
 if(CHARGENAV_BUILD_TESTS)
   enable_testing()

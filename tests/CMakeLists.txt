@@ -12,7 +12,7 @@ function(chargenav_module_tests name)
     return()
   endif()
   add_executable(test_${name} ${srcs})
-  target_link_libraries(test_${name} PRIVATE chargenav::${ARGV1} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_link_libraries(test_${name} PRIVATE chargenav::${ARGV1} chargenav::internal GTest::gtest GTest::gtest_main Threads::Threads)
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${name} PRIVATE
     CHARGENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -66,4 +66,40 @@ endif()
 chargenav_module_tests(cli chargenav)
 if(TARGET test_cli)
   add_dependencies(test_cli chargenav_cli)
+endif()
+
+# The examples (examples/), built outside the source tree against a copy installed
+# into a temporary prefix, found through find_package(chargenav), and run: five
+# steps (install, configure, build, run, clean) chained by CTest fixtures
+# (docs/embedding.md). Label `examples`. Not in
+# sanitizer builds (the installed static libraries would need the sanitizer runtime
+# in the examples' link too; the code they run is covered by the suite there).
+if(CHARGENAV_INSTALL AND NOT CHARGENAV_SANITIZE)
+  find_program(CHARGENAV_CCACHE ccache)
+  set(ex_args
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DPREFIX=${PROJECT_BINARY_DIR}/examples-prefix
+    -DEXAMPLES_SRC=${PROJECT_SOURCE_DIR}/examples
+    -DEXAMPLES_BIN=${PROJECT_BINARY_DIR}/examples-build
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DSHARED_DATA=${CHARGENAV_SHARED_DATA}
+    -DPARALLEL=2)
+  if(CHARGENAV_CCACHE)
+    list(APPEND ex_args -DLAUNCHER=${CHARGENAV_CCACHE})
+  endif()
+  set(ex_script ${PROJECT_SOURCE_DIR}/cmake/examples_test.cmake)
+  foreach(step install configure build run clean)
+    add_test(NAME examples.${step} COMMAND ${CMAKE_COMMAND} -DSTEP=${step} ${ex_args} -P ${ex_script})
+    set_tests_properties(examples.${step} PROPERTIES LABELS examples RESOURCE_LOCK chargenav_examples)
+  endforeach()
+  set_tests_properties(examples.install PROPERTIES FIXTURES_SETUP chargenav_installed)
+  set_tests_properties(examples.configure PROPERTIES FIXTURES_REQUIRED chargenav_installed
+                                                     FIXTURES_SETUP chargenav_examples_configured)
+  set_tests_properties(examples.build PROPERTIES
+    FIXTURES_REQUIRED "chargenav_installed;chargenav_examples_configured" FIXTURES_SETUP chargenav_examples_built)
+  set_tests_properties(examples.run PROPERTIES
+    FIXTURES_REQUIRED "chargenav_installed;chargenav_examples_configured;chargenav_examples_built")
+  set_tests_properties(examples.clean PROPERTIES
+    FIXTURES_CLEANUP "chargenav_installed;chargenav_examples_configured;chargenav_examples_built")
 endif()

@@ -74,16 +74,44 @@ GridMap upsample_map(const GridMap& map, int k) {
   return out;
 }
 
+namespace {
+void check_same_geometry(const GridMap& known, const GridMap& truth) {
+  if (known.width() != truth.width() || known.height() != truth.height() ||
+      known.resolution() != truth.resolution() || !(known.origin() == truth.origin()))
+    throw InvalidInput("known map: size, resolution and origin must match the true map");
+}
+}  // namespace
+
+UnknownObstacleSensor::UnknownObstacleSensor(const GridMap& known, const GridMap& truth)
+    : geometry_(known.width(), known.height(), known.resolution(), known.origin()) {
+  check_same_geometry(known, truth);
+  for (int y = 0; y < known.height(); ++y)
+    for (int x = 0; x < known.width(); ++x)
+      if (truth.blocked(Cell{x, y}) && known.is_free(Cell{x, y})) pending_.push_back(Cell{x, y});
+}
+
+std::span<const Cell> UnknownObstacleSensor::sense(Vec2 from, double range) {
+  seen_.clear();
+  std::size_t keep = 0;
+  for (std::size_t i = 0; i < pending_.size(); ++i) {
+    const Cell c = pending_[i];
+    if (cell_in_range(geometry_, c, from, range)) seen_.push_back(c);
+    else pending_[keep++] = c;
+  }
+  pending_.resize(keep);
+  return seen_;
+}
+
 KnownMap::KnownMap(GridMap known, const GridMap& truth, int dwa_factor, double exact_below_m)
+    : KnownMap(std::move(known), dwa_factor, exact_below_m) {
+  check_same_geometry(grid_, truth);
+  sensor_.emplace(grid_, truth);
+}
+
+KnownMap::KnownMap(GridMap known, int dwa_factor, double exact_below_m)
     : grid_(std::move(known)), exact_below_m_(exact_below_m), factor_(dwa_factor) {
   if (factor_ < 1 || factor_ > 1000) throw InvalidInput("known map: dwa_factor must be 1..1000");
   if (!(exact_below_m_ > 0.0)) throw InvalidInput("known map: exact_below_m must be > 0");
-  if (grid_.width() != truth.width() || grid_.height() != truth.height() ||
-      grid_.resolution() != truth.resolution() || !(grid_.origin() == truth.origin()))
-    throw InvalidInput("known map: size, resolution and origin must match the true map");
-  for (int y = 0; y < grid_.height(); ++y)
-    for (int x = 0; x < grid_.width(); ++x)
-      if (truth.blocked(Cell{x, y}) && grid_.is_free(Cell{x, y})) pending_.push_back(Cell{x, y});
   field_ = DistanceField::compute(grid_);
   if (factor_ > 1) {
     fine_ = upsample_map(grid_, factor_);
@@ -116,35 +144,47 @@ const DistanceField& KnownMap::update_field() {
   return field_;
 }
 
+void KnownMap::block_(Cell c) {
+  grid_.set_blocked(c, true);
+  if (factor_ > 1)
+    for (int j = 0; j < factor_; ++j)
+      for (int k = 0; k < factor_; ++k) fine_.set_blocked(Cell{c.x * factor_ + k, c.y * factor_ + j}, true);
+  revealed_.push_back(c);
+}
+
+void KnownMap::refresh_revealed_() {
+  if (revealed_.empty()) return;
+  if (factor_ > 1) {
+    fine_revealed_.clear();
+    for (const Cell& c : revealed_)
+      for (int j = 0; j < factor_; ++j)
+        for (int k = 0; k < factor_; ++k) fine_revealed_.push_back(Cell{c.x * factor_ + k, c.y * factor_ + j});
+    refresh_(fine_field_, fine_, fine_revealed_);
+    stale_.insert(stale_.end(), revealed_.begin(), revealed_.end());  // the planning field: update_field()
+  } else {
+    refresh_(field_, grid_, revealed_);
+  }
+  ++version_;
+}
+
 std::span<const Cell> KnownMap::sense(Vec2 from, double range) {
+  if (!sensor_) {
+    revealed_.clear();
+    return revealed_;
+  }
+  return add_obstacles(sensor_->sense(from, range));
+}
+
+std::span<const Cell> KnownMap::add_obstacles(std::span<const Cell> cells) {
   revealed_.clear();
-  std::size_t keep = 0;
-  for (std::size_t i = 0; i < pending_.size(); ++i) {
-    const Cell c = pending_[i];
-    if (cell_in_range(grid_, c, from, range)) {
-      grid_.set_blocked(c, true);
-      if (factor_ > 1)
-        for (int j = 0; j < factor_; ++j)
-          for (int k = 0; k < factor_; ++k) fine_.set_blocked(Cell{c.x * factor_ + k, c.y * factor_ + j}, true);
-      revealed_.push_back(c);
-    } else {
-      pending_[keep++] = c;
-    }
+  for (const Cell& c : cells) {
+    if (!grid_.in_bounds(c))
+      throw InvalidInput("known map: obstacle cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
+                         ") is off the " + std::to_string(grid_.width()) + " x " + std::to_string(grid_.height()) +
+                         " map");
+    if (grid_.is_free(c)) block_(c);
   }
-  pending_.resize(keep);
-  if (!revealed_.empty()) {
-    if (factor_ > 1) {
-      fine_revealed_.clear();
-      for (const Cell& c : revealed_)
-        for (int j = 0; j < factor_; ++j)
-          for (int k = 0; k < factor_; ++k) fine_revealed_.push_back(Cell{c.x * factor_ + k, c.y * factor_ + j});
-      refresh_(fine_field_, fine_, fine_revealed_);
-      stale_.insert(stale_.end(), revealed_.begin(), revealed_.end());  // the planning field: update_field()
-    } else {
-      refresh_(field_, grid_, revealed_);
-    }
-    ++version_;
-  }
+  refresh_revealed_();
   return revealed_;
 }
 

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "chargenav/grid/clearance.hpp"
 #include "chargenav/sim/episode.hpp"
 #include "chargenav/sim/sensing.hpp"
+#include "sim/sim_json.hpp"
 #include "sim_test_util.hpp"
 
 namespace chargenav {
@@ -259,6 +261,38 @@ TEST(Episode, TraceHoldsEveryStepAndIsWrittenAtomically) {
   EXPECT_EQ(files, 1u);  // no temporary left behind
   EXPECT_THROW(write_json_atomic((dir / "no" / "such" / "dir.json").string(), t), ParseError);
   fs::remove_all(dir);
+}
+
+TEST(Episode, TheTypedTraceAndItsJsonAgree) {
+  // The JSON is written only at the edge (sim_json): it holds every typed step and plan,
+  // each number the typed value rounded to the trace's decimals.
+  const Scenario sc = test::load_shipped("paper_unknown.yaml");
+  EpisodeTrace tr;
+  const EpisodeResult r = run_episode(sc, sc.improved, 3, &tr);
+  const json j = json::parse(episode_trace_json(tr));
+  EXPECT_EQ(j, trace_json(tr));
+  ASSERT_EQ(j["steps"].size(), tr.steps.size());
+  ASSERT_EQ(j["global_paths"].size(), tr.plans.size());
+  EXPECT_EQ(j["result"]["cycles"], r.cycles);
+  EXPECT_EQ(json::parse(episode_result_json_text(r)), episode_result_json(r));
+  const double scale = std::pow(10.0, tr.options.decimals);
+  auto rd = [&](double v) { return std::round(v * scale) / scale; };
+  for (std::size_t i = 0; i < tr.steps.size(); ++i) {
+    const TraceStep& s = tr.steps[i];
+    const json& js = j["steps"][i];
+    EXPECT_EQ(js["command"][0].get<double>(), rd(s.command.vx));
+    EXPECT_EQ(js["pose"][2].get<double>(), rd(s.pose.theta));
+    EXPECT_EQ(js["plan_index"].get<std::size_t>(), s.plan_index);
+    EXPECT_EQ(js["mode"], std::string(to_string(s.mode)));
+    EXPECT_EQ(js["candidates"].size(), s.candidates.size());
+    EXPECT_EQ(js.contains("revealed"), !s.revealed.empty());
+  }
+  for (std::size_t i = 0; i < tr.plans.size(); ++i)
+    EXPECT_EQ(j["global_paths"][i]["path"].size(), tr.plans[i].plan.path.size());
+  // The re-plans are events too.
+  std::size_t replans = 0;
+  for (const TraceEvent& e : tr.events) replans += e.type == TraceEvent::Type::replan;
+  EXPECT_EQ(replans + 1, tr.plans.size());
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/sim/scenario.hpp"
+#include "sim/sim_json.hpp"
 #include "sim_test_util.hpp"
 
 namespace chargenav {

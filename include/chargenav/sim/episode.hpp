@@ -14,12 +14,22 @@
 ///      obstacles move, and the footprint is checked exactly against the true world.
 /// Steps 2-5 are the measured cycle time (wall clock); nothing else depends on the
 /// wall clock, so the same scenario, options and seed give the same episode.
+///
+/// Steps 3-5 are a FusedController (fused_controller.hpp); run_episode() is the World,
+/// the simulated sensor, that controller and the physics. A trace is a typed
+/// EpisodeTrace, recorded through the controller's observer and turned into JSON by
+/// episode_trace_json() (schema: docs/simulation.md, "Trace schema").
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "chargenav/local/critics.hpp"
+#include "chargenav/local/dwa.hpp"
+#include "chargenav/sim/fused_controller.hpp"
 #include "chargenav/sim/fusion.hpp"
 #include "chargenav/sim/scenario.hpp"
 
@@ -88,19 +98,99 @@ struct EpisodeResult {
   double wall_time_s = 0.0;              ///< wall time of the whole episode
 };
 
+/// One global plan of a trace (the initial one, then every re-plan, found or not).
+struct TracePlan {
+  double t = 0.0;
+  PlanReason reason = PlanReason::initial;
+  GlobalPlan plan;
+};
+
+/// Something that happened between two steps: a re-plan or the start of a contact.
+struct TraceEvent {
+  enum class Type { replan, collision };
+  Type type = Type::replan;
+  double t = 0.0;
+  // --- replan ---
+  PlanReason reason = PlanReason::initial;
+  bool found = false;
+  // --- collision ---
+  bool with_static = false;  ///< a static obstacle (or the map edge), else a moving one
+  bool active = false;       ///< ContactCause::active
+  double robot_closing_m = 0.0;
+  Twist2 twist{};
+  Pose2 pose{};
+};
+
+/// One DWA candidate kept in a trace step (TraceOptions::max_candidates).
+struct TraceCandidate {
+  Twist2 twist{};
+  double total = 0.0;
+  bool admissible = false;
+  std::array<double, kCriticCount> raw{}, normalised{};
+  double min_clearance = 0.0;
+  std::vector<Vec2> poses;  ///< every TraceOptions::pose_stride-th rollout position, and the last
+};
+
+/// One control cycle of a trace.
+struct TraceStep {
+  double t = 0.0;
+  Pose2 pose{};
+  Twist2 twist{};
+  Twist2 command{};
+  std::vector<double> wheels;  ///< the command's wheel speeds (rad/s): 4 Mecanum, 2 differential
+  Vec2 target{};
+  std::size_t key_index = 0;
+  std::size_t plan_index = 0;  ///< into EpisodeTrace::plans: the plan tracked
+  double path_s = 0.0;
+  DwaStatus dwa_status = DwaStatus::ok;
+  ControlMode mode = ControlMode::dwa;
+  double heading_error = 0.0;
+  double heading_weight = 0.0;
+  std::vector<MovingObstacle> moving;  ///< every moving obstacle, true state
+  std::vector<int> seen;               ///< indices into `moving` of those within sensor range
+  std::vector<Cell> revealed;          ///< unknown obstacle cells sensed this cycle
+  std::optional<std::vector<Vec2>> chosen;  ///< the chosen candidate's rollout positions (none: braking/escape)
+  std::vector<TraceCandidate> candidates;
+  std::size_t candidate_count = 0;  ///< candidates the DWA scored
+  double cycle_time_s = 0.0;        ///< wall time of steps 2-5
+};
+
+/// A whole episode (docs/simulation.md, "Trace schema"): run_episode() fills it, and
+/// episode_trace_json() writes it. Values are exact; the JSON rounds them to
+/// options.decimals.
+struct EpisodeTrace {
+  TraceOptions options{};
+  Scenario scenario;        ///< the scenario run (its known map is the trace's map)
+  FusionOptions fusion{};   ///< the options run (the DWA's control period is the episode's)
+  std::uint64_t seed = 0;
+  std::vector<int> moving_spec;  ///< per moving obstacle: the index of its spec in scenario.moving
+  double inflation_radius_m = 0.0;
+  double reach_radius_m = 0.0;
+  int dwa_map_factor = 1;
+  std::vector<TracePlan> plans;
+  std::vector<TraceEvent> events;
+  std::vector<TraceStep> steps;
+  double final_t = 0.0;
+  Pose2 final_pose{};
+  Twist2 final_twist{};
+  EpisodeResult result{};
+};
+
 /// Runs one episode of `sc` with the given preset options and seed (the seed draws
 /// the moving obstacles' randomised parameters). When `trace` is non-null it is filled
-/// with the whole episode (schema: docs/simulation.md). Throws InvalidInput for an
-/// invalid scenario or options.
+/// with the whole episode. Throws InvalidInput for an invalid scenario or options.
 EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt, std::uint64_t seed,
-                          nlohmann::json* trace = nullptr, const TraceOptions& trace_opt = {});
+                          EpisodeTrace* trace = nullptr, const TraceOptions& trace_opt = {});
 /// Shortcut: the scenario's options of `preset` and its own seed.
 EpisodeResult run_episode(const Scenario& sc, Preset preset);
 
-nlohmann::json episode_result_json(const EpisodeResult& r);
-
-/// Writes `j` to `path` atomically (a temporary file beside it, then rename); throws
-/// ParseError(path, 0, reason) on failure, leaving no partial file behind.
-void write_json_atomic(const std::string& path, const nlohmann::json& j);
+/// The trace as JSON text (one line; schema: docs/simulation.md, "Trace schema").
+std::string episode_trace_json(const EpisodeTrace& trace);
+/// The result as JSON text (one line; the keys of `simulate --json`).
+std::string episode_result_json_text(const EpisodeResult& result);
+/// Writes episode_trace_json(trace) and a newline to `path` atomically (a temporary file
+/// beside it, then rename); throws ParseError(path, 0, reason) on failure, leaving no
+/// partial file behind.
+void write_episode_trace(const std::string& path, const EpisodeTrace& trace);
 
 }  // namespace chargenav

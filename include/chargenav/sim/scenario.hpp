@@ -8,9 +8,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "chargenav/core/geometry.hpp"
 #include "chargenav/grid/grid_map.hpp"
@@ -138,10 +137,5 @@ Scenario load_scenario(const std::string& path, const ScenarioLoadOptions& opt =
 /// `base_dir` resolves relative paths.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& name, const std::string& base_dir,
                         const ScenarioLoadOptions& opt = {});
-
-/// The scenario as JSON (map excluded; options of both presets included), for traces.
-nlohmann::json scenario_json(const Scenario& sc);
-/// The options of a preset as JSON (for traces and --json output).
-nlohmann::json fusion_options_json(const FusionOptions& o);
 
 }  // namespace chargenav

@@ -13,6 +13,7 @@
 /// known map). A cell the known map wrongly marks blocked stays blocked.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -63,6 +64,24 @@ struct DwaMapOptions {
 /// NB: (W k + 2) (H k + 2) <= min(max_cells, 2^30) whenever k > 1.
 int dwa_map_factor(const GridMap& map, const DwaMapOptions& opt);
 
+/// The simulated sensor's static part: the unknown obstacle cells (blocked in the true
+/// map, free in the known one) the robot has not seen yet.
+class UnknownObstacleSensor {
+ public:
+  /// `known` and `truth` must have the same size, resolution and origin (InvalidInput).
+  UnknownObstacleSensor(const GridMap& known, const GridMap& truth);
+  /// Removes and returns every pending cell within range of `from` (cell_in_range), in
+  /// row-major order; valid until the next call. O(pending cells).
+  std::span<const Cell> sense(Vec2 from, double range);
+  /// Unknown obstacle cells not seen yet.
+  std::size_t pending() const noexcept { return pending_.size(); }
+
+ private:
+  GridMap geometry_;  ///< an empty grid of the map's size, resolution and origin (cell_in_range)
+  std::vector<Cell> pending_;
+  std::vector<Cell> seen_;
+};
+
 /// The robot's static map: the map it planned on plus what it has sensed since.
 ///
 /// It is kept at two resolutions: the planning grid (the map's own cells, which the
@@ -79,6 +98,9 @@ class KnownMap {
   /// exact, values at or above it may be stale but stay >= it (the DWA caps its
   /// clearance at 1.5 m, the planner reads radii below 1 m). +infinity: always exact.
   KnownMap(GridMap known, const GridMap& truth, int dwa_factor = 1, double exact_below_m = 5.0);
+  /// A map without a true world behind it (a robot's): obstacles enter it through
+  /// add_obstacles() only; sense() reveals nothing.
+  explicit KnownMap(GridMap known, int dwa_factor = 1, double exact_below_m = 5.0);
 
   const GridMap& grid() const noexcept { return grid_; }
   /// The planning grid's field. NB: with dwa_factor > 1, sense() leaves it stale (only
@@ -98,7 +120,7 @@ class KnownMap {
   const DistanceField& dwa_field() const noexcept { return factor_ == 1 ? field_ : fine_field_; }
   int dwa_factor() const noexcept { return factor_; }
   /// Unknown obstacle cells not seen yet.
-  std::size_t pending() const noexcept { return pending_.size(); }
+  std::size_t pending() const noexcept { return sensor_ ? sensor_->pending() : 0; }
   /// Incremented every time the map changes.
   std::uint64_t version() const noexcept { return version_; }
 
@@ -107,8 +129,17 @@ class KnownMap {
   /// full recompute when that is cheaper). Returns the newly revealed cells
   /// (valid until the next call). O(pending cells) when nothing is revealed.
   std::span<const Cell> sense(Vec2 from, double range);
+  /// Marks every cell of `cells` that is free blocked (cells already blocked are
+  /// skipped; a cell off the map throws InvalidInput naming it) and, when anything
+  /// changed, updates the fields as sense() does. Returns the cells that were free, in
+  /// the order given (valid until the next call; `cells` must not be such a span).
+  std::span<const Cell> add_obstacles(std::span<const Cell> cells);
 
  private:
+  /// Blocks `c` in both grids and records it in revealed_.
+  void block_(Cell c);
+  /// The fields after the cells of revealed_ were blocked; counts a version.
+  void refresh_revealed_();
   /// Brings `f` (the field of `g` before `cells` were blocked) up to date.
   void refresh_(DistanceField& f, const GridMap& g, std::span<const Cell> cells) const;
 
@@ -120,7 +151,7 @@ class KnownMap {
   int factor_ = 1;
   GridMap fine_;
   DistanceField fine_field_;
-  std::vector<Cell> pending_;
+  std::optional<UnknownObstacleSensor> sensor_;  ///< the pending unknown cells (truth constructor)
   std::vector<Cell> revealed_;
   std::uint64_t version_ = 0;
 };

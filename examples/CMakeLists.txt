@@ -1,0 +1,30 @@
+# Examples of chargenav as a library, built against an installed copy (docs/embedding.md):
+#   cmake --install build --prefix /tmp/chargenav
+#   cmake -S examples -B build-examples -DCMAKE_PREFIX_PATH=/tmp/chargenav
+#   cmake --build build-examples && ctest --test-dir build-examples
+# The project's own CTest does exactly this (tests/CMakeLists.txt, examples.*).
+cmake_minimum_required(VERSION 3.25)
+project(chargenav_examples LANGUAGES CXX)
+
+find_package(chargenav 0.1 REQUIRED)
+
+set(CHARGENAV_SHARED_DATA "" CACHE PATH "The shared benchmark data (its ros/ folder has the ROS maps)")
+
+# Plan and smooth on a ROS map (map_server YAML + PGM): search and smooth only.
+add_executable(plan_ros_map plan_ros_map.cpp)
+target_link_libraries(plan_ros_map PRIVATE chargenav::search chargenav::smooth)
+
+# One DWA cycle for a Mecanum robot next to an obstacle: local only.
+add_executable(dwa_step dwa_step.cpp)
+target_link_libraries(dwa_step PRIVATE chargenav::local)
+
+# A FusedController driven by a minimal robot loop (no simulator): sim.
+add_executable(fused_loop fused_loop.cpp)
+target_link_libraries(fused_loop PRIVATE chargenav::sim)
+
+enable_testing()
+if(CHARGENAV_SHARED_DATA)
+  add_test(NAME plan_ros_map COMMAND plan_ros_map ${CHARGENAV_SHARED_DATA}/ros/depot.yaml 2 2 28 13 0.35)
+endif()
+add_test(NAME dwa_step COMMAND dwa_step)
+add_test(NAME fused_loop COMMAND fused_loop)

@@ -1,0 +1,414 @@
+#include "sim_json.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "chargenav/core/atomic_file.hpp"
+#include "chargenav/local/critics.hpp"
+#include "chargenav/robot/kinematics.hpp"
+
+namespace chargenav {
+
+namespace {
+
+using json = nlohmann::json;
+
+const char* collinear_name(CollinearNodes c) {
+  switch (c) {
+    case CollinearNodes::keep: return "keep";
+    case CollinearNodes::merge: return "merge";
+    case CollinearNodes::simplify: return "simplify";
+    case CollinearNodes::automatic: break;
+  }
+  return "automatic";
+}
+
+/// Rounds for the trace (keeps it a few MB).
+struct Rounder {
+  double scale = 1e4;
+  double operator()(double v) const {
+    if (!std::isfinite(v)) return v;
+    return std::round(v * scale) / scale;
+  }
+};
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json xy(Vec2 p, const Rounder& r) { return json::array({r(p.x), r(p.y)}); }
+json pose_json(const Pose2& p, const Rounder& r) { return json::array({r(p.x), r(p.y), r(p.theta)}); }
+json twist_json(const Twist2& t, const Rounder& r) { return json::array({r(t.vx), r(t.vy), r(t.wz)}); }
+
+json points_json(std::span<const Vec2> pts, const Rounder& r) {
+  json a = json::array();
+  for (const Vec2& p : pts) a.push_back(xy(p, r));
+  return a;
+}
+
+json plan_json(const TracePlan& tp, const Rounder& r) {
+  const GlobalPlan& gp = tp.plan;
+  json j;
+  j["t"] = r(tp.t);
+  j["reason"] = std::string(to_string(tp.reason));
+  j["found"] = gp.found;
+  j["message"] = gp.message;
+  j["inflation_m"] = gp.inflation_m;
+  j["smoothed"] = gp.smoothed;
+  j["smooth_status"] = std::string(to_string(gp.smooth_status));
+  j["smooth_message"] = gp.smooth_message;
+  j["length_m"] = r(gp.length_m);
+  j["raw_length_m"] = r(gp.raw_length_m);
+  j["plan_time_s"] = gp.plan_time_s;
+  j["expanded"] = gp.stats.expanded;
+  j["raw"] = points_json(gp.raw, r);
+  j["path"] = points_json(gp.path, r);
+  json k = json::array();
+  for (const KeyPoint& kp : gp.key_points) k.push_back(json::array({r(kp.point.x), r(kp.point.y), r(kp.s)}));
+  j["key_points"] = k;
+  return j;
+}
+
+json map_json(const GridMap& m) {
+  json j;
+  j["width"] = m.width();
+  j["height"] = m.height();
+  j["resolution"] = m.resolution();
+  j["origin"] = json::array({m.origin().x, m.origin().y});
+  json rows = json::array();
+  for (int y = m.height() - 1; y >= 0; --y) {
+    std::string row(static_cast<std::size_t>(m.width()), '.');
+    for (int x = 0; x < m.width(); ++x)
+      if (m.blocked(Cell{x, y})) row[static_cast<std::size_t>(x)] = '#';
+    rows.push_back(row);
+  }
+  j["rows"] = rows;
+  return j;
+}
+
+json event_json(const TraceEvent& e, const Rounder& r) {
+  if (e.type == TraceEvent::Type::replan)
+    return {{"t", r(e.t)}, {"type", "replan"}, {"reason", std::string(to_string(e.reason))}, {"found", e.found}};
+  return {{"t", r(e.t)},
+          {"type", "collision"},
+          {"with", e.with_static ? "static" : "moving"},
+          {"kind", e.active ? "active" : "passive"},
+          {"robot_closing_m", r(e.robot_closing_m)},
+          {"twist", twist_json(e.twist, r)},
+          {"pose", pose_json(e.pose, r)}};
+}
+
+json step_json(const TraceStep& st, const Rounder& r) {
+  json s;
+  s["t"] = r(st.t);
+  s["pose"] = pose_json(st.pose, r);
+  s["twist"] = twist_json(st.twist, r);
+  s["command"] = twist_json(st.command, r);
+  json w = json::array();
+  for (const double v : st.wheels) w.push_back(r(v));
+  s["wheels"] = std::move(w);
+  s["target"] = xy(st.target, r);
+  s["key_index"] = st.key_index;
+  s["plan_index"] = st.plan_index;
+  s["path_s"] = r(st.path_s);
+  s["dwa_status"] = std::string(to_string(st.dwa_status));
+  s["mode"] = std::string(to_string(st.mode));
+  s["heading_error"] = r(st.heading_error);
+  s["heading_weight"] = r(st.heading_weight);
+  json mv = json::array();
+  for (const MovingObstacle& o : st.moving)
+    mv.push_back(json::array({r(o.position.x), r(o.position.y), r(o.velocity.x), r(o.velocity.y)}));
+  s["moving"] = mv;
+  s["seen"] = st.seen;
+  if (!st.revealed.empty()) {
+    json rc = json::array();
+    for (const Cell& c : st.revealed) rc.push_back(json::array({c.x, c.y}));
+    s["revealed"] = rc;
+  }
+  s["chosen"] = st.chosen ? points_json(*st.chosen, r) : json(nullptr);
+  json cands = json::array();
+  for (const TraceCandidate& c : st.candidates) {
+    json raw = json::array(), nrm = json::array();
+    for (int k = 0; k < kCriticCount; ++k) {
+      raw.push_back(r(c.raw[static_cast<std::size_t>(k)]));
+      nrm.push_back(r(c.normalised[static_cast<std::size_t>(k)]));
+    }
+    cands.push_back({{"twist", twist_json(c.twist, r)},
+                     {"total", r(c.total)},
+                     {"admissible", c.admissible},
+                     {"raw", std::move(raw)},
+                     {"normalised", std::move(nrm)},
+                     {"clearance", num(r(std::min(c.min_clearance, 1e6)))},
+                     {"poses", points_json(c.poses, r)}});
+  }
+  s["candidates"] = cands;
+  s["candidate_count"] = st.candidate_count;
+  s["cycle_time_s"] = st.cycle_time_s;
+  return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// JSON echo
+
+json fusion_options_json(const FusionOptions& o) {
+  json j;
+  j["preset"] = std::string(to_string(o.preset));
+  const SearchOptions& s = o.search;
+  j["global"] = {{"planner", std::string(to_string(s.planner))},
+                 {"connectivity", std::string(to_string(s.connectivity))},
+                 {"corner_rule", std::string(to_string(s.corner_rule))},
+                 {"heuristic", std::string(to_string(s.heuristic))},
+                 {"heuristic_weight", s.heuristic_weight},
+                 {"improved",
+                  {{"w_base1", s.improved.w_base1},
+                   {"w_base2", s.improved.w_base2},
+                   {"delta_w", s.improved.delta_w},
+                   {"w1_min", s.improved.w1_min},
+                   {"w1_max", s.improved.w1_max},
+                   {"w2_min", s.improved.w2_min},
+                   {"w2_max", s.improved.w2_max},
+                   {"density_radius_m", s.improved.density_radius_m},
+                   {"ob_radius_m", s.improved.ob.truncation_radius_m},
+                   {"ob_placement", std::string(to_string(s.improved.ob_placement))},
+                   {"progress", std::string(to_string(s.improved.progress))}}}};
+  j["smoothing"] = {{"enabled", o.smoothing},
+                    {"min_turning_radius_m", o.smooth.min_turning_radius_m},
+                    {"fillet_radius_m", o.smooth.fillet_radius_m},
+                    {"right_angle_tol_deg", o.smooth.right_angle_tol_deg},
+                    {"straight_tol_deg", o.smooth.straight_tol_deg},
+                    {"sample_step_m", o.smooth.sample_step_m},
+                    {"collinear_nodes", collinear_name(o.smooth.collinear_nodes)}};
+  const DwaOptions& d = o.dwa;
+  j["dwa"] = {
+      {"control_period_s", d.control_period_s},
+      {"weights",
+       {{"alpha", d.weights.alpha},
+        {"beta", d.weights.beta},
+        {"gamma", d.weights.gamma},
+        {"delta", d.weights.delta},
+        {"epsilon", d.weights.epsilon}}},
+      {"horizon_s", d.rollout.horizon_s},
+      {"dt_s", d.rollout.dt_s},
+      {"samples", {{"vx", d.sampling.vx_samples}, {"vy", d.sampling.vy_samples}, {"wz", d.sampling.wz_samples}}},
+      {"clearance_cap_m", d.safety.clearance_cap_m},
+      {"safety_margin_m", d.safety.safety_margin_m},
+      {"sweep_margin", d.safety.sweep_margin},
+      {"dynamic_heading",
+       {{"enabled", d.dynamic_heading.enabled},
+        {"gain", d.dynamic_heading.gain},
+        {"decay_m", d.dynamic_heading.decay_m},
+        {"distance_to", d.dynamic_heading.distance_to == HeadingDistanceTo::goal ? "goal" : "local_target"}}},
+      {"guidance",
+       {{"enabled", d.guidance.enabled},
+        {"progress_weight", d.guidance.progress_weight},
+        {"deviation_weight", d.guidance.deviation_weight},
+        {"lookback_m", d.guidance.lookback_m},
+        {"lookahead_margin_m", d.guidance.lookahead_margin_m},
+        {"hint_window_m", d.guidance.hint_window_m}}},
+      {"align",
+       {{"enabled", d.align.enabled},
+        {"lookahead_m", d.align.lookahead_m},
+        {"step_m", d.align.step_m},
+        {"cap_m", d.align.cap_m}}},
+      {"escape",
+       {{"enabled", d.escape.enabled},
+        {"steps", d.escape.steps},
+        {"targets", {{"vx", d.escape.vx_targets}, {"vy", d.escape.vy_targets}, {"wz", d.escape.wz_targets}}}}},
+      {"limits", {{"max_samples", d.limits.max_samples}, {"max_rollout_poses", d.limits.max_rollout_poses}}},
+      {"stand_still", {{"only_when_blocked", d.stand_still.only_when_blocked}, {"min_progress_m", d.stand_still.min_progress_m}}},
+      {"predict_moving", d.predict_moving_obstacles},
+      {"normalisation", d.normalisation == Normalisation::sum       ? "sum"
+                        : d.normalisation == Normalisation::min_max ? "min_max"
+                                                                    : "none"},
+      {"heading_reference", d.heading_reference == HeadingReference::velocity_direction ? "velocity_direction" : "body_heading"},
+      {"velocity_measure", d.velocity_measure == VelocityMeasure::translational_speed ? "translational_speed" : "forward_speed"},
+      {"stop_mode", d.stop_mode == StopMode::proportional ? "proportional" : "per_axis"}};
+  j["fusion"] = {{"key_turn_deg", o.key_points.turn_deg},
+                 {"key_spacing_m", o.key_points.spacing_m},
+                 {"reach_radius_m", o.reach_radius_m},
+                 {"inflation_radius_m", o.inflation.radius_m},
+                 {"inflation_margin_m", o.inflation.margin_m},
+                 {"inflation_fallback", o.inflation.fallback},
+                 {"carve_endpoints", o.inflation.carve_endpoints},
+                 {"approach",
+                  {{"enabled", o.approach.enabled},
+                   {"distance_m", o.approach.distance_m},
+                   {"settle_share", o.approach.settle_share}}},
+                 {"replan",
+                  {{"on_blocked", o.replan.on_blocked},
+                   {"no_admissible_cycles", o.replan.no_admissible_cycles},
+                   {"no_progress_s", o.replan.no_progress_s},
+                   {"progress_min_m", o.replan.progress_min_m},
+                   {"min_interval_s", o.replan.min_interval_s}}}};
+  return j;
+}
+
+json scenario_json(const Scenario& sc) {
+  json j;
+  j["name"] = sc.name;
+  j["description"] = sc.description;
+  j["source"] = sc.source;
+  j["map_source"] = sc.map_source;
+  j["start"] = {sc.start.x, sc.start.y, sc.start.theta};
+  j["goal"] = {sc.goal.x, sc.goal.y, sc.goal.theta};
+  const RobotModel& r = sc.robot;
+  json fp = {{"shape", r.footprint.shape == FootprintShape::circle ? "circle" : "rectangle"}};
+  if (r.footprint.shape == FootprintShape::circle) fp["radius_m"] = r.footprint.radius_m;
+  else fp["length_m"] = r.footprint.length_m, fp["width_m"] = r.footprint.width_m;
+  j["robot"] = {{"kind", to_string(r.kind)},
+                {"footprint", fp},
+                {"velocity", {{"vx_min", r.velocity.vx_min}, {"vx_max", r.velocity.vx_max}, {"vy_max", r.velocity.vy_max}, {"wz_max", r.velocity.wz_max}}},
+                {"accel", {{"ax", r.accel.ax}, {"ay", r.accel.ay}, {"awz", r.accel.awz}}},
+                {"wheel_speed_max", std::isfinite(r.wheel_speed_max) ? json(r.wheel_speed_max) : json("inf")}};
+  if (r.kind == DriveKind::mecanum)
+    j["robot"]["mecanum"] = {{"wheel_radius_m", r.mecanum.wheel_radius_m}, {"half_length_m", r.mecanum.half_length_m},
+                             {"half_width_m", r.mecanum.half_width_m}};
+  else
+    j["robot"]["diff"] = {{"wheel_radius_m", r.diff.wheel_radius_m}, {"half_track_m", r.diff.half_track_m}};
+  const EpisodeOptions& e = sc.episode;
+  j["episode"] = {{"control_period_s", e.control_period_s}, {"physics_substeps", e.physics_substeps},
+                  {"actuation", std::string(to_string(e.actuation))},
+                  {"time_limit_s", e.time_limit_s},         {"goal_tolerance_m", e.goal_tolerance_m},
+                  {"on_collision", std::string(to_string(e.on_collision))},
+                  {"stuck_time_s", e.stuck_time_s},         {"stuck_min_progress_m", e.stuck_min_progress_m},
+                  {"sensor_range_m", e.sensor.range_m},      {"dwa_map_resolution_m", e.dwa_map.resolution_m},
+                  {"dwa_map_native_below_m", e.dwa_map.native_below_m}, {"dwa_map_max_cells", e.dwa_map.max_cells},
+                  {"goal_heading_tolerance_rad", e.goal_heading_tolerance_rad},
+                  {"limits", {{"max_cycles", e.limits.max_cycles}, {"max_physics_steps", e.limits.max_physics_steps}}}};
+  j["goal_heading"] = sc.goal_heading;
+  j["seed"] = sc.seed;
+  j["preset"] = std::string(to_string(sc.preset));
+  json mv = json::array();
+  for (const MovingObstacleSpec& m : sc.moving) {
+    json o = {{"name", m.name},
+              {"shape", m.shape == ObstacleShape::circle ? "circle" : "square"},
+              {"size", m.size},
+              {"motion", std::string(to_string(m.motion))},
+              {"speed", {m.speed_min, m.speed_max}}};
+    if (m.motion == MotionKind::bounce) {
+      o["position"] = {m.position.x, m.position.y};
+      o["heading_rad"] = m.heading_rad ? json(*m.heading_rad) : json("random");
+    } else {
+      json w = json::array();
+      for (const Vec2& p : m.waypoints) w.push_back({p.x, p.y});
+      o["waypoints"] = w;
+      o["phase"] = m.phase ? json(*m.phase) : json("random");
+      o["train"] = {{"count", m.train_count}, {"spacing_m", m.train_spacing_m}};
+    }
+    mv.push_back(o);
+  }
+  j["moving_obstacles"] = mv;
+  j["unknown_cell_count"] = sc.unknown_cells.size();
+  j["options"] = {{"traditional", fusion_options_json(sc.traditional)}, {"improved", fusion_options_json(sc.improved)}};
+  return j;
+}
+
+json episode_result_json(const EpisodeResult& r) {
+  json j;
+  j["success"] = r.success;
+  j["outcome"] = std::string(to_string(r.outcome));
+  j["message"] = r.message;
+  j["preset"] = std::string(to_string(r.preset));
+  j["seed"] = r.seed;
+  j["collisions"] = r.collisions;
+  j["collisions_active"] = r.collisions_active;
+  j["collisions_passive"] = r.collisions_passive;
+  j["travel_length_m"] = r.travel_length_m;
+  j["travel_time_s"] = r.travel_time_s;
+  j["min_clearance_m"] = num(r.min_clearance_m);
+  j["min_static_clearance_m"] = num(r.min_static_clearance_m);
+  j["min_moving_clearance_m"] = num(r.min_moving_clearance_m);
+  j["replans"] = r.replans;
+  j["replans_blocked"] = r.replans_blocked;
+  j["replans_no_admissible"] = r.replans_no_admissible;
+  j["replans_no_progress"] = r.replans_no_progress;
+  j["replan_failures"] = r.replan_failures;
+  j["cycles"] = r.cycles;
+  j["cycle_time_mean_s"] = r.cycle_time_mean_s;
+  j["cycle_time_max_s"] = r.cycle_time_max_s;
+  j["dwa_time_mean_s"] = r.dwa_time_mean_s;
+  j["initial_plan_time_s"] = r.initial_plan_time_s;
+  j["global_path_length_m"] = r.global_path_length_m;
+  j["key_points"] = r.key_points;
+  j["no_admissible_cycles"] = r.no_admissible_cycles;
+  j["revealed_cells"] = r.revealed_cells;
+  j["final_goal_distance_m"] = r.final_goal_distance_m;
+  j["final_heading_error_rad"] = r.final_heading_error_rad;
+  j["goal_heading_checked"] = r.goal_heading_checked;
+  j["approach_cycles"] = r.approach_cycles;
+  j["rotate_cycles"] = r.rotate_cycles;
+  j["mean_speed_mps"] = r.mean_speed_mps;
+  j["wall_time_s"] = r.wall_time_s;
+  j["realtime_factor"] = r.wall_time_s > 0.0 ? json(r.travel_time_s / r.wall_time_s) : json(nullptr);
+  return j;
+}
+
+json trace_json(const EpisodeTrace& tr) {
+  const Rounder rd{std::pow(10.0, tr.options.decimals)};
+  const Scenario& sc = tr.scenario;
+  const EpisodeOptions& eo = sc.episode;
+  json j = json::object();
+  j["schema"] = "chargenav-trace/1";
+  j["scenario"] = scenario_json(sc);
+  j["preset"] = std::string(to_string(tr.fusion.preset));
+  j["seed"] = tr.seed;
+  j["options"] = fusion_options_json(tr.fusion);
+  j["trace_options"] = {{"max_candidates", tr.options.max_candidates},
+                        {"pose_stride", tr.options.pose_stride},
+                        {"decimals", tr.options.decimals}};
+  json critic_names = json::array();
+  for (int k = 0; k < kCriticCount; ++k) critic_names.push_back(std::string(critic_name(static_cast<CriticId>(k))));
+  j["critics"] = std::move(critic_names);
+  j["map"] = map_json(sc.known);
+  json uc = json::array();
+  for (const Cell& c : sc.unknown_cells) uc.push_back(json::array({c.x, c.y}));
+  j["unknown_cells"] = uc;
+  json mo = json::array();
+  for (const int spec : tr.moving_spec) {
+    const MovingObstacleSpec& sp = sc.moving[static_cast<std::size_t>(spec)];
+    mo.push_back({{"name", sp.name},
+                  {"spec", spec},
+                  {"shape", sp.shape == ObstacleShape::circle ? "circle" : "square"},
+                  {"size", sp.size},
+                  {"motion", std::string(to_string(sp.motion))}});
+  }
+  j["moving_obstacles"] = mo;
+  j["control_period_s"] = eo.control_period_s;
+  j["inflation_radius_m"] = tr.inflation_radius_m;
+  j["reach_radius_m"] = tr.reach_radius_m;
+  j["dwa_map_factor"] = tr.dwa_map_factor;
+  j["goal_tolerance_m"] = eo.goal_tolerance_m;
+  j["goal_heading"] = sc.goal_heading;
+  j["goal_heading_tolerance_rad"] = eo.goal_heading_tolerance_rad;
+  json plans = json::array(), events = json::array(), steps = json::array();
+  for (const TracePlan& p : tr.plans) plans.push_back(plan_json(p, rd));
+  for (const TraceEvent& e : tr.events) events.push_back(event_json(e, rd));
+  for (const TraceStep& s : tr.steps) steps.push_back(step_json(s, rd));
+  j["global_paths"] = std::move(plans);
+  j["events"] = std::move(events);
+  j["steps"] = std::move(steps);
+  j["final"] = {{"t", rd(tr.final_t)}, {"pose", pose_json(tr.final_pose, rd)}, {"twist", twist_json(tr.final_twist, rd)}};
+  j["result"] = episode_result_json(tr.result);
+  return j;
+}
+
+void write_json_atomic(const std::string& path, const json& j) { write_file_atomic(path, j.dump() + "\n"); }
+
+EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt, std::uint64_t seed, json* trace,
+                          const TraceOptions& trace_opt) {
+  if (trace == nullptr) return run_episode(sc, opt, seed, static_cast<EpisodeTrace*>(nullptr), trace_opt);
+  EpisodeTrace typed;
+  const EpisodeResult r = run_episode(sc, opt, seed, &typed, trace_opt);
+  *trace = trace_json(typed);
+  return r;
+}
+
+std::string episode_trace_json(const EpisodeTrace& trace) { return trace_json(trace).dump(); }
+
+std::string episode_result_json_text(const EpisodeResult& result) { return episode_result_json(result).dump(); }
+
+void write_episode_trace(const std::string& path, const EpisodeTrace& trace) {
+  write_json_atomic(path, trace_json(trace));
+}
+
+}  // namespace chargenav
