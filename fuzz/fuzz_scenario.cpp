@@ -1,6 +1,7 @@
 // libFuzzer target: scenario YAML (parse_scenario, docs/scenarios.md), with the
 // repo's data/scenarios as the folder relative map paths resolve against.
 #include "chargenav/sim/scenario.hpp"
+#include "sim/sim_json.hpp"
 #include "fuzz_util.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "chargenav/render/viewer.hpp"
+#include "render/viewer_json.hpp"
 #include "fuzz_util.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

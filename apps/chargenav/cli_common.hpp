@@ -14,6 +14,7 @@
 #include "chargenav/metrics/path_metrics.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/smooth/smoother.hpp"
+#include "sim/sim_json.hpp"  // the JSON of scenarios, results and traces (not installed)
 
 namespace chargenav::cli {
 

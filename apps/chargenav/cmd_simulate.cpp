@@ -17,6 +17,7 @@
 #include "chargenav/render/figure.hpp"
 #include "chargenav/render/viewer.hpp"
 #include "cli_common.hpp"
+#include "render/viewer_json.hpp"
 #include "reproduce_parts.hpp"
 
 namespace chargenav::cli {

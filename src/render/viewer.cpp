@@ -1,5 +1,7 @@
 #include "chargenav/render/viewer.hpp"
 
+#include "viewer_json.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -297,6 +299,24 @@ void write_viewer(const nlohmann::json& trace, const std::string& html_path, con
   const std::string html = viewer_html(trace, opt);  // validates before touching the disk
 
   write_file_atomic(html_path, html);
+}
+
+namespace {
+json parse_trace(std::string_view text) {
+  json j = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw InvalidInput("trace: not JSON: expected the JSON text of a trace (episode_trace_json)");
+  return j;
+}
+}  // namespace
+
+void validate_viewer_trace(std::string_view trace_json) { validate_viewer_trace(parse_trace(trace_json)); }
+
+std::string viewer_html(std::string_view trace_json, const ViewerOptions& opt) {
+  return viewer_html(parse_trace(trace_json), opt);
+}
+
+void write_viewer(std::string_view trace_json, const std::string& html_path, const ViewerOptions& opt) {
+  write_viewer(parse_trace(trace_json), html_path, opt);
 }
 
 }  // namespace chargenav

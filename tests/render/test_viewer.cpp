@@ -32,6 +32,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/render/viewer.hpp"
+#include "render/viewer_json.hpp"
 
 namespace chargenav {
 namespace {
@@ -204,6 +205,20 @@ TEST(Viewer, EmbeddedTraceRoundTripsAndCannotCloseItsScript) {
   const json opt = json::parse(script_text(html, "viewer-options"));
   EXPECT_EQ(opt.at("title"), "chargenav replay: synthetic corridor");
   EXPECT_NE(html.find("<title>chargenav replay: synthetic corridor</title>"), std::string::npos);
+}
+
+TEST(Viewer, TakesTheTraceAsJsonText) {
+  // The installed API takes the trace's JSON text (episode_trace_json()): the same page.
+  const json trace = synthetic_trace();
+  const std::string text = trace.dump(-1, ' ', false, json::error_handler_t::replace);
+  EXPECT_EQ(viewer_html(std::string_view(text)), viewer_html(trace));
+  try {
+    (void)viewer_html(std::string_view("{\"map\": "));
+    ADD_FAILURE() << "text that is not JSON was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("trace: not JSON"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(validate_viewer_trace(std::string_view("[]")), InvalidInput);
 }
 
 TEST(Viewer, PageHasNoExternalReferences) {

@@ -1,8 +1,9 @@
 #pragma once
 /// A self-contained HTML replay viewer of one simulated episode (docs/viewer.md).
 ///
-/// `write_viewer()` turns the JSON trace that `run_episode(..., &trace)` fills
-/// (schema: docs/simulation.md, "Trace schema") into ONE HTML file that needs no
+/// `write_viewer()` turns a JSON trace (the text episode_trace_json() writes of the
+/// EpisodeTrace that `run_episode(..., &trace)` fills; schema: docs/simulation.md,
+/// "Trace schema") into ONE HTML file that needs no
 /// network and no other file: the CSS and JavaScript are inline, the trace itself
 /// is embedded verbatim as JSON in a `<script type="application/json">` element
 /// (the known map travels inside it as `map.rows`), and the page replays the
@@ -19,8 +20,7 @@
 /// write a JSON report of probed canvas pixels into `<pre id="selftest-result">`)
 /// with `probe=x,y;x,y` (world metres). See docs/viewer.md.
 #include <string>
-
-#include <nlohmann/json.hpp>
+#include <string_view>
 
 namespace chargenav {
 
@@ -60,19 +60,23 @@ struct ViewerOptions {
 ///   `global_paths[i].path` / `raw` / `key_points`, `unknown_cells`, the per-step
 ///   `moving`, `candidates`, `chosen`, `revealed`, `target`.
 /// Everything else in the trace is shown when present and ignored when absent.
-void validate_viewer_trace(const nlohmann::json& trace);
+/// Throws InvalidInput("trace: not JSON: ...") for text that is not JSON.
+void validate_viewer_trace(std::string_view trace_json);
 
 /// The whole HTML document for `trace` (validated first). NB: the embedded JSON
 /// escapes every '<' as \u003c so no string in the trace can close the script
 /// element; `JSON.parse` and any JSON parser read back exactly `trace`.
 /// Invalid UTF-8 in a string of the trace is replaced by U+FFFD.
-std::string viewer_html(const nlohmann::json& trace, const ViewerOptions& opt = {});
+std::string viewer_html(std::string_view trace_json, const ViewerOptions& opt = {});
 
 /// Writes `viewer_html(trace, opt)` to `html_path` atomically: a temporary file
 /// beside the target, then a rename, so a failure never leaves a partial file under
 /// the target's name (nor a temporary one). Throws InvalidInput for a bad trace or
 /// options (nothing is written), ParseError(html_path, 0, why) when the file cannot
 /// be written (e.g. its directory does not exist).
-void write_viewer(const nlohmann::json& trace, const std::string& html_path, const ViewerOptions& opt = {});
+void write_viewer(std::string_view trace_json, const std::string& html_path, const ViewerOptions& opt = {});
+
+// The same for a parsed trace (nlohmann::json): render/viewer_json.hpp, inside this
+// project only (the installed headers do not depend on nlohmann json).
 
 }  // namespace chargenav
