@@ -71,7 +71,8 @@ endif()
 # The examples (examples/), built outside the source tree against a copy installed
 # into a temporary prefix, found through find_package(chargenav), and run: five
 # steps (install, configure, build, run, clean) chained by CTest fixtures
-# (docs/embedding.md). Label `examples`. Not in
+# (docs/embedding.md). Labels `examples` and `slow` (about 35 s with a warm ccache,
+# 90 s cold, on 2 busy cores: mostly the configure and the compile). Not in
 # sanitizer builds (the installed static libraries would need the sanitizer runtime
 # in the examples' link too; the code they run is covered by the suite there).
 if(CHARGENAV_INSTALL AND NOT CHARGENAV_SANITIZE)
@@ -91,7 +92,7 @@ if(CHARGENAV_INSTALL AND NOT CHARGENAV_SANITIZE)
   set(ex_script ${PROJECT_SOURCE_DIR}/cmake/examples_test.cmake)
   foreach(step install configure build run clean)
     add_test(NAME examples.${step} COMMAND ${CMAKE_COMMAND} -DSTEP=${step} ${ex_args} -P ${ex_script})
-    set_tests_properties(examples.${step} PROPERTIES LABELS examples RESOURCE_LOCK chargenav_examples)
+    set_tests_properties(examples.${step} PROPERTIES LABELS "examples;slow" RESOURCE_LOCK chargenav_examples)
   endforeach()
   set_tests_properties(examples.install PROPERTIES FIXTURES_SETUP chargenav_installed)
   set_tests_properties(examples.configure PROPERTIES FIXTURES_REQUIRED chargenav_installed
