@@ -46,8 +46,8 @@ namespace {
 
 /// The body of ClearanceCritic::evaluate, specialised on prediction and on the common
 /// single centred disc so the inner loops carry no run-time branches on either.
-template <bool kPredict, bool kSingle>
-ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c) noexcept {
+template <bool kPredict, bool kSingle, bool kSeeded>
+ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, ClearanceHint* hint) noexcept {
   ClearanceEval out;
   const int n = static_cast<int>(t.poses.size());
   out.first_unsafe = n;
@@ -144,39 +144,96 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c) noexcep
   };
   double min_cl = 1e300;
   int first_unsafe = n;
+  // Where min_cl was found (kSeeded): the seed for the next trajectory.
+  int arg_src = -2, arg_disc = 0, arg_pose = 0;
+  auto note = [&](double cl, int src, std::size_t j, int k) {
+    if constexpr (kSeeded) {
+      if (cl < min_cl) {
+        arg_src = src;
+        arg_disc = static_cast<int>(j);
+        arg_pose = k;
+      }
+    }
+    min_cl = std::min(min_cl, cl);
+  };
   // The start pose is shared by every candidate of a cycle: its clearances may come
   // from the cycle's cache (CriticContext::start_cache) when it matches this rollout.
   const StartCache& cache = c.start_cache;
   const bool use_cache = cache.valid && cache.pose.x == t.poses[0].x && cache.pose.y == t.poses[0].y &&
                          cache.pose.theta == t.poses[0].theta && cache.static_clearance.size() == n_discs &&
                          cache.moving_clearance.size() == n_discs * c.moving.size();
-  if (!c.static_clearance.empty()) {
-    // Lipschitz skipping as for moving obstacles below, with the bound's slack L:
-    // bound(q') >= bound(q) - |q - q'| - L, so after a pose whose bound exceeds lim + L
-    // by g, the next floor(g / step) poses cannot fall below lim.
-    const double slack = c.static_clearance.lipschitz_slack();
-    for (std::size_t j = 0; j < n_discs; ++j) {
-      const DiscInfo di = disc(j);
-      const double inv_step = di.step > 0.0 ? 1.0 / di.step : 0.0;
-      int k = 0;
-      while (k < n) {
-        const double cl =
-            (k == 0 && use_cache) ? c.start_cache.static_clearance[j]
-                                  : c.static_clearance.lower_bound(disc_at(t.poses[static_cast<std::size_t>(k)], di.disc)) -
-                                        di.disc.radius;
-        min_cl = std::min(min_cl, cl);
-        if (cl < di.threshold) first_unsafe = std::min(first_unsafe, k);
-        const double gap = cl - std::max(std::min(min_cl, cap), di.threshold) - slack;
-        if (gap <= 0.0) {
-          ++k;
-        } else if (di.step <= 0.0) {
-          break;  // the disc does not move
-        } else {
-          k += 1 + static_cast<int>(std::min(gap * inv_step, static_cast<double>(n)));
+  // The clearance of disc j at pose k: to the static bound, and to moving obstacle
+  // c.moving[idx] (reach: the radii subtracted from the centre-to-shape distance).
+  auto static_at = [&](std::size_t j, const Circle& d, int k) -> double {
+    if (k == 0 && use_cache) return cache.static_clearance[j];
+    return c.static_clearance.lower_bound(disc_at(t.poses[static_cast<std::size_t>(k)], d)) - d.radius;
+  };
+  auto moving_at = [&](std::size_t idx, std::size_t jd, const Circle& d, double reach, int k) -> double {
+    if (k == 0 && use_cache) return cache.moving_clearance[idx * n_discs + jd];
+    const MovingObstacle& o = c.moving[idx];
+    const Vec2 q = disc_at(t.poses[static_cast<std::size_t>(k)], d);
+    const Vec2 oc = predict ? o.position_at(dt * k) : o.position;
+    const double ax = std::abs(q.x - oc.x), ay = std::abs(q.y - oc.y);
+    if (o.shape == ObstacleShape::circle) return std::sqrt(ax * ax + ay * ay) - reach;
+    const double ex = ax - o.size, ey = ay - o.size;
+    if (ex <= 0.0 && ey <= 0.0) return std::max(ex, ey) - reach;
+    const double ux = std::max(ex, 0.0), uy = std::max(ey, 0.0);
+    return std::sqrt(ux * ux + uy * uy) - reach;
+  };
+  auto reach_of = [](const MovingObstacle& o, const Circle& d) {
+    return o.shape == ObstacleShape::circle ? o.size + d.radius : d.radius;
+  };
+  auto extra_of = [&](const MovingObstacle& o) { return (predict && c.sweep_margin) ? 0.5 * len(o.velocity) * dt : 0.0; };
+  // 2. Static obstacles, after the seed (2a below), pose by pose with skipping.
+  auto run_static = [&] {
+    if (!c.static_clearance.empty()) {
+      // Lipschitz skipping as for moving obstacles below, with the bound's slack L:
+      // bound(q') >= bound(q) - |q - q'| - L, so after a pose whose bound exceeds lim + L
+      // by g, the next floor(g / step) poses cannot fall below lim.
+      const double slack = c.static_clearance.lipschitz_slack();
+      for (std::size_t j = 0; j < n_discs; ++j) {
+        const DiscInfo di = disc(j);
+        const double inv_step = di.step > 0.0 ? 1.0 / di.step : 0.0;
+        int k = 0;
+        while (k < n) {
+          const double cl = static_at(j, di.disc, k);
+          note(cl, -1, j, k);
+          if (cl < di.threshold) first_unsafe = std::min(first_unsafe, k);
+          const double gap = cl - std::max(std::min(min_cl, cap), di.threshold) - slack;
+          if (gap <= 0.0) {
+            ++k;
+          } else if (di.step <= 0.0) {
+            break;  // the disc does not move
+          } else {
+            k += 1 + static_cast<int>(std::min(gap * inv_step, static_cast<double>(n)));
+          }
         }
       }
     }
+  };
+  // 2a. The seed (kSeeded): the previous trajectory's argmin, evaluated first so that
+  //     the skipping limit is tight from the start. It is one of this trajectory's
+  //     clearances (or, for an obstacle the broad phase dropped, one above the cap and
+  //     every threshold), so min_cl below the cap and first_unsafe stay exact.
+  if constexpr (kSeeded) {
+    const ClearanceHint& h = *hint;
+    if (h.source != -2 && h.pose >= 0 && h.pose < n && h.disc >= 0 && static_cast<std::size_t>(h.disc) < n_discs) {
+      const auto j = static_cast<std::size_t>(h.disc);
+      const DiscInfo di = disc(j);
+      if (h.source == -1 && !c.static_clearance.empty()) {
+        const double cl = static_at(j, di.disc, h.pose);
+        note(cl, -1, j, h.pose);
+        if (cl < di.threshold) first_unsafe = std::min(first_unsafe, h.pose);
+      } else if (h.source >= 0 && static_cast<std::size_t>(h.source) < c.moving.size()) {
+        const auto idx = static_cast<std::size_t>(h.source);
+        const MovingObstacle& o = c.moving[idx];
+        const double cl = moving_at(idx, j, di.disc, reach_of(o, di.disc), h.pose);
+        note(cl, h.source, j, h.pose);
+        if (cl < di.threshold + extra_of(o)) first_unsafe = std::min(first_unsafe, h.pose);
+      }
+    }
   }
+  run_static();
 
   // 3. Moving obstacles, one chain of visits per (obstacle, disc) pair, with Lipschitz
   //    skipping: the distance between a disc and an obstacle changes by at most `step`
@@ -187,12 +244,13 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c) noexcep
   //    NB: the chains are advanced round-robin, one visit each per round, so their
   //    sqrt/skip latencies overlap instead of adding up.
   struct Chain {
-    const MovingObstacle* o;
     const Circle* d;
     double threshold;
     double step;
     double inv_step;
     double reach;  ///< radii subtracted from the centre-to-shape distance
+    int idx;       ///< index into c.moving
+    int jd;        ///< footprint disc
     int k;
   };
   constexpr int kMaxChains = 64;
@@ -200,7 +258,7 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c) noexcep
   int n_chains = 0;
   // One visit of chain ch at its pose; advances ch.k.
   auto advance = [&](Chain& ch, int k, double cl) {
-    min_cl = std::min(min_cl, cl);
+    note(cl, ch.idx, static_cast<std::size_t>(ch.jd), k);
     if (cl < ch.threshold) first_unsafe = std::min(first_unsafe, k);
     const double gap = cl - std::max(std::min(min_cl, cap), ch.threshold);
     if (gap <= 0.0) {
@@ -214,23 +272,7 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c) noexcep
   };
   auto visit = [&](Chain& ch) {
     const int k = ch.k;
-    const MovingObstacle& o = *ch.o;
-    const Vec2 q = disc_at(t.poses[static_cast<std::size_t>(k)], *ch.d);
-    const Vec2 oc = predict ? o.position_at(dt * k) : o.position;
-    const double ax = std::abs(q.x - oc.x), ay = std::abs(q.y - oc.y);
-    double cl;
-    if (o.shape == ObstacleShape::circle) {
-      cl = std::sqrt(ax * ax + ay * ay) - ch.reach;
-    } else {
-      const double ex = ax - o.size, ey = ay - o.size;
-      if (ex <= 0.0 && ey <= 0.0) {
-        cl = std::max(ex, ey) - ch.reach;
-      } else {
-        const double ux = std::max(ex, 0.0), uy = std::max(ey, 0.0);
-        cl = std::sqrt(ux * ux + uy * uy) - ch.reach;
-      }
-    }
-    advance(ch, k, cl);
+    advance(ch, k, moving_at(static_cast<std::size_t>(ch.idx), static_cast<std::size_t>(ch.jd), *ch.d, ch.reach, k));
   };
   auto run_chains = [&] {
     while (n_chains > 0) {
@@ -242,31 +284,37 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c) noexcep
       }
     }
   };
-  for (int j = 0; j < n_moving; ++j) {
-    const std::size_t idx = use_list ? listed[static_cast<std::size_t>(j)].index : static_cast<std::size_t>(j);
-    const MovingObstacle& o = c.moving[idx];
-    const double o_speed = len(o.velocity);
-    const double extra = (predict && c.sweep_margin) ? 0.5 * o_speed * dt : 0.0;
-    for (std::size_t jd = 0; jd < n_discs; ++jd) {
-      const Circle& d = c.footprint[jd];
-      const DiscInfo di = disc(jd);
-      Chain ch;
-      ch.o = &o;
-      ch.d = &d;
-      ch.threshold = di.threshold + extra;
-      ch.step = di.step + (predict ? o_speed * dt : 0.0);  // disc step + obstacle step
-      ch.inv_step = ch.step > 0.0 ? 1.0 / ch.step : 0.0;
-      ch.reach = o.shape == ObstacleShape::circle ? o.size + d.radius : d.radius;
-      ch.k = 0;
-      if (use_cache) {
-        advance(ch, 0, cache.moving_clearance[idx * n_discs + jd]);
-        if (ch.k >= n) continue;
+  {
+    for (int j = 0; j < n_moving; ++j) {
+      const std::size_t idx = use_list ? listed[static_cast<std::size_t>(j)].index : static_cast<std::size_t>(j);
+      const MovingObstacle& o = c.moving[idx];
+      const double o_speed = len(o.velocity);
+      const double extra = extra_of(o);
+      for (std::size_t jd = 0; jd < n_discs; ++jd) {
+        const Circle& d = c.footprint[jd];
+        const DiscInfo di = disc(jd);
+        Chain ch;
+        ch.d = &d;
+        ch.threshold = di.threshold + extra;
+        ch.step = di.step + (predict ? o_speed * dt : 0.0);  // disc step + obstacle step
+        ch.inv_step = ch.step > 0.0 ? 1.0 / ch.step : 0.0;
+        ch.reach = reach_of(o, d);
+        ch.idx = static_cast<int>(idx);
+        ch.jd = static_cast<int>(jd);
+        ch.k = 0;
+        if (use_cache) {
+          advance(ch, 0, cache.moving_clearance[idx * n_discs + jd]);
+          if (ch.k >= n) continue;
+        }
+        if (n_chains == kMaxChains) run_chains();  // full: drain, then keep filling
+        chains[static_cast<std::size_t>(n_chains++)] = ch;
       }
-      if (n_chains == kMaxChains) run_chains();  // full: drain, then keep filling
-      chains[static_cast<std::size_t>(n_chains++)] = ch;
     }
+    run_chains();
   }
-  run_chains();
+  if constexpr (kSeeded) {
+    if (arg_src != -2) *hint = ClearanceHint{arg_src, arg_disc, arg_pose};
+  }
   out.min_clearance = min_cl;
   out.first_unsafe = first_unsafe;
   out.safe_time = first_unsafe == n ? duration : dt * (first_unsafe - 1);
@@ -277,8 +325,16 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c) noexcep
 
 ClearanceEval ClearanceCritic::evaluate(const Trajectory& t, const CriticContext& c) const noexcept {
   const bool single = c.footprint.size() == 1 && c.footprint[0].center == Vec2{};
-  if (c.predict_moving) return single ? evaluate_impl<true, true>(t, c) : evaluate_impl<true, false>(t, c);
-  return single ? evaluate_impl<false, true>(t, c) : evaluate_impl<false, false>(t, c);
+  if (c.predict_moving)
+    return single ? evaluate_impl<true, true, false>(t, c, nullptr) : evaluate_impl<true, false, false>(t, c, nullptr);
+  return single ? evaluate_impl<false, true, false>(t, c, nullptr) : evaluate_impl<false, false, false>(t, c, nullptr);
+}
+
+ClearanceEval ClearanceCritic::evaluate(const Trajectory& t, const CriticContext& c, ClearanceHint& hint) const noexcept {
+  const bool single = c.footprint.size() == 1 && c.footprint[0].center == Vec2{};
+  if (c.predict_moving)
+    return single ? evaluate_impl<true, true, true>(t, c, &hint) : evaluate_impl<true, false, true>(t, c, &hint);
+  return single ? evaluate_impl<false, true, true>(t, c, &hint) : evaluate_impl<false, false, true>(t, c, &hint);
 }
 
 void fill_start_cache(const CriticContext& c, const Pose2& start, std::vector<double>& static_storage,

@@ -259,11 +259,12 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
 
   // 3. Roll out, evaluate clearance/admissibility and the raw critic scores.
   candidates_.resize(samples_.size());
+  ClearanceHint hint;  // NB: consecutive samples are neighbours in the window
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const Twist2 tw = samples_[i];
     DwaCandidate& cand = candidates_[i];
     evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, unsafe_now, use_goal,
-             use_align);
+             use_align, &hint);
     cand.brake_sample = options_.sampling.include_brake_sample && i + 1 == samples_.size() && tw == brake;
   }
 
@@ -422,13 +423,14 @@ bool DwaPlanner::start_unsafe(const DwaContext& ctx, const CriticContext& cc) co
 }
 
 void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
-                          const CriticContext& cc, bool unsafe_now, bool use_goal, bool use_align) const {
+                          const CriticContext& cc, bool unsafe_now, bool use_goal, bool use_align,
+                          ClearanceHint* hint) const {
   const double dt = options_.rollout.dt_s;
   rollout(ctx.pose, tw, dt, buf, options_.rollout.integrator);
   const Trajectory tr{tw, dt, buf};
   cand = DwaCandidate{};
   cand.twist = tw;
-  const ClearanceEval ce = critics_.dist.evaluate(tr, cc);
+  const ClearanceEval ce = hint != nullptr ? critics_.dist.evaluate(tr, cc, *hint) : critics_.dist.evaluate(tr, cc);
   cand.min_clearance = ce.min_clearance;
   cand.safe_time = ce.safe_time;
   cand.stop_time = stopping_time_on_rollout(robot_, tw, options_.control_period_s);

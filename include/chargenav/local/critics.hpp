@@ -113,8 +113,22 @@ struct ClearanceEval {
 
 /// dist = min(cap, max(0, min_clearance)): the trajectory's clearance to obstacles as
 /// seen now (traditional) or as predicted along the horizon (predict_moving).
+/// Where a trajectory's smallest clearance was found: a seed for the next, similar
+/// trajectory (the planner's samples come in neighbouring order). Evaluated first, it
+/// gives the skipping a tight limit from the start; the result does not depend on it.
+struct ClearanceHint {
+  int source = -2;  ///< -2: none; -1: the static bound; i >= 0: CriticContext::moving[i]
+  int disc = 0;     ///< footprint disc
+  int pose = 0;     ///< pose index
+};
+
 struct ClearanceCritic {
   ClearanceEval evaluate(const Trajectory& t, const CriticContext& c) const noexcept;
+  /// The same evaluation seeded with `hint` (then overwritten with this trajectory's
+  /// argmin): first_unsafe, safe_time and a min_clearance below the cap are identical
+  /// to evaluate(t, c); a min_clearance above the cap may differ (either only
+  /// guarantees >= cap there).
+  ClearanceEval evaluate(const Trajectory& t, const CriticContext& c, ClearanceHint& hint) const noexcept;
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
 };
 

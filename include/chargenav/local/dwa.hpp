@@ -291,9 +291,11 @@ class DwaPlanner {
   bool start_unsafe(const DwaContext& ctx, const CriticContext& cc) const;
   /// Rolls `tw` out into `buf` and fills `cand`: clearance, stop time, admissibility
   /// (NB: it can stop on its own curve before the first unsafe pose) and raw scores.
-  /// The one evaluation plan() and check() share.
+  /// The one evaluation plan() and check() share. With a hint (plan(): the previous
+  /// sample's argmin) the clearance is seeded (ClearanceCritic::evaluate with a hint).
   void evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
-                const CriticContext& cc, bool start_unsafe, bool use_goal, bool use_align) const;
+                const CriticContext& cc, bool start_unsafe, bool use_goal, bool use_align,
+                ClearanceHint* hint = nullptr) const;
   /// The command when nothing is admissible: braking by stop_mode.
   Twist2 stop_command(const DwaContext& ctx) const;
   /// Drives from `v0` toward `target` at the acceleration limits into `out` (out[0] = pose).
