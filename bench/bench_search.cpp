@@ -44,15 +44,15 @@ struct Dataset {
 
 /// Loads a MovingAI map and the problems of its last `buckets` buckets (0: every
 /// bucket; `per_bucket` problems of each, in file order).
-const Dataset& dataset(const std::string& name, int per_bucket, int buckets = 50) {
+const Dataset& dataset(const std::string& name, int per_bucket, int buckets = 50, const std::string& scen = "") {
   static std::map<std::string, Dataset> cache;
-  const std::string key = name + "/" + std::to_string(per_bucket) + "/" + std::to_string(buckets);
+  const std::string key = name + "/" + std::to_string(per_bucket) + "/" + std::to_string(buckets) + "/" + scen;
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   const std::string dir = std::string(CHARGENAV_SHARED_DATA) + "/movingai/";
   Dataset d;
   d.map = load_movingai_map(dir + name + ".map").grid;
-  const auto all = load_scenarios(dir + name + ".map.scen");
+  const auto all = load_scenarios(dir + (scen.empty() ? name + ".map.scen" : scen));
   int max_bucket = 0;
   for (const auto& p : all) max_bucket = std::max(max_bucket, p.bucket);
   std::map<int, int> taken;
@@ -63,8 +63,11 @@ const Dataset& dataset(const std::string& name, int per_bucket, int buckets = 50
 
 const Dataset& random512() { return dataset("random512-10-0", 10); }
 const Dataset& maze512() { return dataset("maze512-1-0", 1); }
-/// Every problem of the file (the JPS comparison maps).
-const Dataset& whole(const char* name) { return dataset(name, std::numeric_limits<int>::max(), 0); }
+/// Every problem of the file (the JPS comparison maps); `scen` names a scenario
+/// file that is not MAP.map.scen (the 32x32 maps' "-random-1.scen").
+const Dataset& whole(const char* name, const std::string& scen = "") {
+  return dataset(name, std::numeric_limits<int>::max(), 0, scen);
+}
 
 void set_counters(benchmark::State& state, double queries, double expanded, double loop_s) {
   using C = benchmark::Counter;
@@ -115,6 +118,17 @@ void BM_Traditional_Den520d(benchmark::State& s) { run_ours(s, whole("den520d"),
 void BM_Jps_Den520d(benchmark::State& s) { run_ours(s, whole("den520d"), default_options(PlannerKind::jps)); }
 void BM_Traditional_Arena(benchmark::State& s) { run_ours(s, whole("arena"), movingai_options()); }
 void BM_Jps_Arena(benchmark::State& s) { run_ours(s, whole("arena"), default_options(PlannerKind::jps)); }
+// The other shared MovingAI maps (issue 13: >= 8 M expansions/s on every one).
+void BM_Traditional_Den312d(benchmark::State& s) { run_ours(s, whole("den312d"), movingai_options()); }
+void BM_Traditional_Random32(benchmark::State& s) {
+  run_ours(s, whole("random-32-32-10", "random-32-32-10-random-1.scen"), movingai_options());
+}
+void BM_Traditional_Maze32(benchmark::State& s) {
+  run_ours(s, whole("maze-32-32-2", "maze-32-32-2-random-1.scen"), movingai_options());
+}
+void BM_Traditional_Room32(benchmark::State& s) {
+  run_ours(s, whole("room-32-32-4", "room-32-32-4-random-1.scen"), movingai_options());
+}
 
 void BM_Fields_Random512(benchmark::State& state) {
   const Dataset& d = random512();
@@ -240,6 +254,10 @@ BENCHMARK(BM_Traditional_Den520d)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Jps_Den520d)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Traditional_Arena)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Jps_Arena)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Traditional_Den312d)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Traditional_Random32)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Traditional_Maze32)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Traditional_Room32)->Unit(benchmark::kMillisecond);
 
 /// Console output plus the per-query times, for the ratios printed at the end.
 class RatioReporter : public benchmark::ConsoleReporter {
