@@ -86,6 +86,8 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
   const double max_step = std::sqrt(max_step2);
   struct Listed {
     std::uint32_t index;
+    double lb;     ///< lower bound of every clearance of this obstacle along the trajectory
+    double speed;  ///< |velocity|
   };
   constexpr int kMaxListed = 64;
   std::array<Listed, kMaxListed> listed;
@@ -106,7 +108,7 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
       use_list = false;
       break;
     }
-    listed[static_cast<std::size_t>(n_listed++)] = Listed{static_cast<std::uint32_t>(i)};
+    listed[static_cast<std::size_t>(n_listed++)] = Listed{static_cast<std::uint32_t>(i), lb, o_speed};
   }
   const int n_moving = use_list ? n_listed : static_cast<int>(c.moving.size());
 
@@ -288,8 +290,8 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
     for (int j = 0; j < n_moving; ++j) {
       const std::size_t idx = use_list ? listed[static_cast<std::size_t>(j)].index : static_cast<std::size_t>(j);
       const MovingObstacle& o = c.moving[idx];
-      const double o_speed = len(o.velocity);
-      const double extra = extra_of(o);
+      const double o_speed = use_list ? listed[static_cast<std::size_t>(j)].speed : len(o.velocity);
+      const double extra = (predict && c.sweep_margin) ? 0.5 * o_speed * dt : 0.0;  // = extra_of(o)
       for (std::size_t jd = 0; jd < n_discs; ++jd) {
         const Circle& d = c.footprint[jd];
         const DiscInfo di = disc(jd);
@@ -302,6 +304,10 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
         ch.idx = static_cast<int>(idx);
         ch.jd = static_cast<int>(jd);
         ch.k = 0;
+        // NB: with the limit the seed and the static pass leave, an obstacle whose box
+        // bound already exceeds it needs no visit at all (1e-9: the bound's round-off).
+        if (kSeeded && use_list && listed[static_cast<std::size_t>(j)].lb - 1e-9 > std::max(std::min(min_cl, cap), ch.threshold))
+          continue;
         if (use_cache) {
           advance(ch, 0, cache.moving_clearance[idx * n_discs + jd]);
           if (ch.k >= n) continue;
