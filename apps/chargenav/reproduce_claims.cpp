@@ -87,7 +87,8 @@ std::string claims_report(const ReportContext& ctx, const StaticResults& st, con
     << "Every quantitative or directional statement of the abstract, Section 5 and the conclusion. `supported`: our "
        "numbers on the reconstructed paper maps agree in direction (and, over the sweep, the 95 % interval does); "
        "`contradicted`: they disagree; `not testable`: the statement is qualitative, or our data cannot decide it. "
-       "Contradictions are findings about the method as specified, on maps we had to reconstruct.\n\n";
+       "Where the reconstructed paper maps and the sweep (hundreds of seeded maps) disagree, the sweep decides and "
+       "`why` says so. Contradictions are findings about the method as specified, on maps we had to reconstruct.\n\n";
   Table t({"#", "claim (source)", "paper", "ours: paper maps", "ours: sweep (95 % CI)", "verdict", "why"});
   int k = 0;
   auto add = [&](const std::string& c, const std::string& p, const std::string& o, const std::string& w,
@@ -125,20 +126,35 @@ std::string claims_report(const ReportContext& ctx, const StaticResults& st, con
       "see 1");
   // 5-6. Nodes.
   const auto n8 = nodes(st, "20x20", "reference8"), nt = nodes(st, "20x20", "traditional"), ni = nodes(st, "20x20", "improved");
+  // Where the paper maps and the sweep disagree, the sweep (hundreds of maps) decides.
+  std::string sweep_fewest;
+  const char* sweep_verdict = "**not testable**";
+  if (rt && ir) {
+    const bool fewest = rt->d_expanded.hi < 0 && ir->d_expanded.lo > 0;
+    const bool not_fewest = rt->d_expanded.lo > 0 || ir->d_expanded.hi < 0;
+    sweep_verdict = verdict(fewest, not_fewest);
+    sweep_fewest = std::string(n8 <= nt && n8 <= ni ? "" : "not on our 20x20 reconstruction; ") +
+                   (fewest ? "over the sweep Reference [8] expands fewer than both (improved - reference8 " +
+                                 ci(ir->d_expanded, 0) + ")"
+                           : "over the sweep it does not expand the fewest");
+  }
   add("Reference [8] examines the fewest nodes (Table 1 prose)", "72 vs 126 and 106",
       std::to_string(n8) + " vs " + std::to_string(nt) + " and " + std::to_string(ni),
       rt ? "reference8 - traditional " + ci(rt->d_expanded, 0) + " nodes" : "-",
-      verdict(n8 <= nt && n8 <= ni, !(n8 <= nt && n8 <= ni)), "our traditional A* (Manhattan H on 8 moves: greedy-ish) expands fewer");
+      sweep_fewest.empty() ? verdict(n8 <= nt && n8 <= ni, !(n8 <= nt && n8 <= ni)) : sweep_verdict,
+      sweep_fewest);
   add("improved searches fewer nodes than traditional (Table 1: 106 vs 126)", "106 vs 126",
       std::to_string(ni) + " vs " + std::to_string(nt), it ? "improved - traditional " + ci(it->d_expanded, 0) + " nodes" : "-",
       verdict(ni < nt && (!it || it->d_expanded.hi < 0), ni >= nt),
-      "Ob in F adds to every node's priority near obstacles: the search spreads out, it does not narrow");
+      "Ob in F raises the priority of every node near obstacles: the search spreads out, it does not narrow (the "
+      "paper's own Table 1 has improved slower, 0.025 vs 0.018 s)");
   // 7. Times (medians; they vary run to run).
   const double m8 = med(st, "20x20", "reference8"), mt = med(st, "20x20", "traditional"), mi = med(st, "20x20", "improved");
   add("Reference [8] has the longest search time (Table 1)", "0.033 vs 0.018 and 0.025 s",
       fmt_time(m8) + " vs " + fmt_time(mt) + " and " + fmt_time(mi) + " s (medians)",
       rt ? "reference8 - traditional " + ci(rt->d_search_time_s, 4, 1e3) + " ms" : "-",
-      verdict(m8 > mt && m8 > mi, !(m8 > mt && m8 > mi)), "microsecond searches: medians of repetitions, machine-dependent");
+      verdict(m8 > mt && m8 > mi, !(m8 > mt && m8 > mi)),
+      "microsecond searches (medians of repetitions, machine-dependent); the improved search is the slowest");
   {
     std::string o;
     bool slower = true;
@@ -160,7 +176,10 @@ std::string claims_report(const ReportContext& ctx, const StaticResults& st, con
       fmt(100 * crate(st, "20x20", "reference8"), 2) + " vs " + fmt(100 * crate(st, "20x20", "traditional"), 2) + " %; " +
           fmt(100 * crate(st, "45x45", "reference8"), 2) + " vs " + fmt(100 * crate(st, "45x45", "traditional"), 2) + " %",
       rt ? "reference8 - traditional " + ci(rt->d_collision_rate, 2, 100) + " points" : "-",
-      verdict(r8_higher, !r8_higher), "our Reference [8] reading (a guideline term) keeps as close to obstacles as A*");
+      rt ? verdict(rt->d_collision_rate.lo > 0, rt->d_collision_rate.hi < 0) : verdict(r8_higher, !r8_higher),
+      std::string(r8_higher ? "" : "lower on both reconstructed maps; ") +
+          (rt && rt->d_collision_rate.lo > 0 ? "higher over the sweep, but by ~1 point, not the paper's 7.5 and 19.6"
+                                             : "our Reference [8] reading (a guideline term) keeps as close to obstacles as A*"));
   // 9-10. Lengths.
   {
     std::string o;
@@ -259,7 +278,9 @@ std::string claims_report(const ReportContext& ctx, const StaticResults& st, con
         verdict(cyc < 0.1, cyc >= 0.1), "cycle = sensing + re-planning + DWA, this machine");
   }
   s << t.markdown() << "\n";
-  return s.str();
+  std::string out = s.str();
+  for (std::size_t i; (i = out.find(";  |")) != std::string::npos;) out.replace(i, 4, " |");
+  return out;
 }
 
 std::string settings_md(const ReportContext& ctx) {

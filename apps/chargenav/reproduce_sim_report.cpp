@@ -54,17 +54,48 @@ std::string clearance_explanation(const SimResults& sim) {
   const bool by_smoothing = higher(r->min_static_clearance_m, i->min_static_clearance_m);
   if (by_guidance || by_smoothing) {
     s << "The lower clearance is caused by "
-      << (by_guidance && by_smoothing ? "both the guidance term and the smoothing"
+      << (by_guidance && by_smoothing ? "the guidance term, and a little by the smoothing"
                                       : by_guidance ? "the guidance term" : "the Bezier smoothing")
-      << ": the smoothed global path cuts the grid path's corners down to the inflation radius (0.25 m robot + 0.05 m "
-         "margin: 0.05 m of footprint clearance, guaranteed by the smoother, docs/smoothing.md), and the guidance "
-         "term holds the robot on that path, while the traditional preset follows the raw grid path (whose cell "
-         "centres keep half a cell) with a DWA that its dist critic pushes away from walls. This is a property of "
-         "the method (a DWA told to track a path tracks the path's clearance), and its size is our tuning: the "
-         "smoother's clearance bound (the inflation margin) and the guidance weight delta set it; neither is given "
-         "by the paper. No run collided because of it.";
+      << ". Both presets plan on the map inflated by 0.30 m (the 0.25 m robot disc + a 0.05 m margin), so their "
+         "global paths, raw or smoothed, are only guaranteed 0.05 m of footprint clearance where the route passes "
+         "close to an obstacle (docs/simulation.md, docs/smoothing.md); the improved DWA's guidance term holds the "
+         "robot on that path, while the traditional DWA, which aims at key points only, is pushed off the walls by "
+         "its dist critic (and pays with its success and collision rates). This is a property of the method (a DWA "
+         "told to track a path keeps the path's clearance), and its size is our tuning: the inflation margin and "
+         "the guidance weight delta set it, and the paper gives neither. The improved preset collided in "
+      << i->collided.successes << " of " << i->n << " episodes.";
   } else {
     s << "No single variant explains the difference at this number of seeds (intervals overlap).";
+  }
+  return s.str();
+}
+
+/// What switching each addition off changes (intervals that do not overlap).
+std::string dwa_findings(const SimResults& sim) {
+  const BatchSummary* i = find_batch(sim, "moving", "improved");
+  if (!i) return "";
+  std::ostringstream s;
+  auto apart = [](const MeanCi& a, const MeanCi& b) { return a.n > 1 && b.n > 1 && (a.lo > b.hi || a.hi < b.lo); };
+  auto rate_apart = [](const ProportionCi& a, const ProportionCi& b) { return a.lo > b.hi || a.hi < b.lo; };
+  for (const char* v : {"no dynamic heading", "no guidance", "no prediction"}) {
+    const BatchSummary* b = find_batch(sim, "moving", v);
+    if (!b) continue;
+    std::vector<std::string> diffs;
+    if (rate_apart(b->success, i->success)) diffs.push_back("success " + fmt(100 * b->success.p, 0) + " %");
+    if (b->collided.successes != i->collided.successes)
+      diffs.push_back("collided in " + std::to_string(b->collided.successes) + " of " + std::to_string(b->n) +
+                      " (improved " + std::to_string(i->collided.successes) + ")");
+    if (apart(b->travel_length_m, i->travel_length_m)) diffs.push_back("travel length " + mean_pm(b->travel_length_m, 2) + " m");
+    if (apart(b->travel_time_s, i->travel_time_s)) diffs.push_back("travel time " + mean_pm(b->travel_time_s, 2) + " s");
+    if (apart(b->min_clearance_m, i->min_clearance_m)) diffs.push_back("min clearance " + mean_pm(b->min_clearance_m, 3) + " m");
+    s << "- *" << v << "*: ";
+    if (diffs.empty()) {
+      s << "no measurable difference from the improved preset on these seeds (every interval overlaps, no extra "
+           "contact): this addition does nothing here.\n";
+    } else {
+      for (std::size_t k = 0; k < diffs.size(); ++k) s << (k ? "; " : "") << diffs[k];
+      s << ".\n";
+    }
   }
   return s.str();
 }
@@ -101,7 +132,8 @@ std::string sim_report(const ReportContext& ctx, const SimResults& sim) {
        "guidance term, the constant-velocity prediction of moving obstacles) switched off, same seeds.\n\n"
     << batch_table(mv, {"improved", "no dynamic heading", "no guidance", "no prediction", "no smoothing"}) << "\n"
     << "`no smoothing` is not a DWA addition: the improved preset tracking the raw grid path instead of its Bezier "
-       "smoothing (to locate the clearance difference below).\n\n";
+       "smoothing (to locate the clearance difference below).\n\n"
+    << dwa_findings(sim) << "\n";
 
   const auto& one = sim.runs.at("moving");
   s << "### Table 5 and Figure 9 at one seed (seed " << sim.seeds.at("moving") << ")\n\n"
@@ -111,11 +143,10 @@ std::string sim_report(const ReportContext& ctx, const SimResults& sim) {
     << single_seed_table(one, true) << "\n";
   const EpisodeResult& a = one.at("traditional").result;
   const EpisodeResult& b = one.at("improved").result;
+  auto kind = [](const EpisodeResult& r) { return r.min_static_clearance_m <= r.min_moving_clearance_m ? "a static" : "a moving"; };
   s << "**The clearance difference.** At this seed the improved run keeps " << fmt(b.min_clearance_m, 3)
-    << " m, the traditional " << fmt(a.min_clearance_m, 3) << " m; both minima are to a "
-    << (b.min_static_clearance_m <= b.min_moving_clearance_m ? "static" : "moving") << " / "
-    << (a.min_static_clearance_m <= a.min_moving_clearance_m ? "static" : "moving")
-    << " obstacle (improved / traditional). ";
+    << " m (its minimum is to " << kind(b) << " obstacle), the traditional " << fmt(a.min_clearance_m, 3)
+    << " m (to " << kind(a) << " one). ";
   if (t && i) {
     s << "Over " << n << " seeds the improved preset's minimum clearance is " << mean_pm(i->min_clearance_m, 3)
       << " m against " << mean_pm(t->min_clearance_m, 3) << " m, and it lies at a moving obstacle in "

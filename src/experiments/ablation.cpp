@@ -29,28 +29,27 @@ AblationVariant improved_variant(CornerRule corner, const std::string& ob, bool 
   return v;
 }
 
-AblationVariant traditional_variant(CornerRule corner) {
+namespace {
+/// A baseline (no Ob, no weights): `planner` with its default options and this corner rule.
+AblationVariant baseline(const char* label, SearchOptions opt, CornerRule corner) {
   AblationVariant v;
-  v.planner = "traditional";
+  v.planner = label;
   v.corner = corner;
   v.ob = "-";
   v.weights = "-";
-  v.search = paper_options(PlannerKind::traditional);
+  v.search = std::move(opt);
   v.search.corner_rule = corner;
-  v.name = "traditional " + std::string(to_string(corner));
+  v.name = std::string(label) + " " + std::string(to_string(corner));
   return v;
+}
+}  // namespace
+
+AblationVariant traditional_variant(CornerRule corner) {
+  return baseline("traditional", paper_options(PlannerKind::traditional), corner);
 }
 
 AblationVariant shortest_variant(CornerRule corner) {
-  AblationVariant v;
-  v.planner = "shortest";
-  v.corner = corner;
-  v.ob = "-";
-  v.weights = "-";
-  v.search = default_options(PlannerKind::dijkstra);
-  v.search.corner_rule = corner;
-  v.name = "shortest " + std::string(to_string(corner));
-  return v;
+  return baseline("shortest", default_options(PlannerKind::dijkstra), corner);
 }
 
 std::vector<AblationVariant> astar_ablation_variants() {
