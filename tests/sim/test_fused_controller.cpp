@@ -129,12 +129,16 @@ std::vector<EpisodeResult> episode_and_replay(const Scenario& sc, std::initializ
 }
 
 TEST(FusedController, AHandWrittenLoopGetsTheEpisodesCommandsWithUnknownObstacles) {
-  // paper_unknown: unknown cells revealed on the way force re-plans (blocked).
-  int replans = 0;
+  // paper_unknown: unknown cells revealed on the way force re-plans (blocked); the
+  // traditional preset then makes no progress and re-plans for that too, until stuck.
+  int blocked = 0, no_progress = 0;
   for (const EpisodeResult& r :
-       episode_and_replay(test::load_shipped("paper_unknown.yaml"), {Preset::traditional, Preset::improved}))
-    replans += r.replans_blocked;
-  EXPECT_GT(replans, 0);
+       episode_and_replay(test::load_shipped("paper_unknown.yaml"), {Preset::traditional, Preset::improved})) {
+    blocked += r.replans_blocked;
+    no_progress += r.replans_no_progress;
+  }
+  EXPECT_GT(blocked, 0);
+  EXPECT_GT(no_progress, 0);
 }
 
 TEST(FusedController, AHandWrittenLoopGetsTheEpisodesCommandsWithMovingObstacles) {
