@@ -53,14 +53,23 @@ void rollout(const Pose2& start, const Twist2& t, double dt, std::span<Pose2> ou
     for (std::size_t k = 1; k < n; ++k) out[k] = integrate_twist(start, t, static_cast<double>(k) * dt);
     return;
   }
+  const double dth = t.wz * dt;
+  rollout_euler(start, t, dt, std::cos(start.theta), std::sin(start.theta), std::cos(dth), std::sin(dth), out);
+}
+
+void rollout_euler(const Pose2& start, const Twist2& t, double dt, double cos_start, double sin_start,
+                   double cos_step, double sin_step, std::span<Pose2> out) noexcept {
+  if (out.empty()) return;
+  out[0] = start;
+  const std::size_t n = out.size();
   // Euler (SPEC motion model). NB: heading advances by the same angle each step, so
   // (cos th_k, sin th_k) follows a fixed rotation; th_k itself is recomputed from k
   // to avoid drift in the stored angle.
   const double dth = t.wz * dt;
-  const double cr = std::cos(dth);
-  const double sr = std::sin(dth);
-  double c = std::cos(start.theta);
-  double s = std::sin(start.theta);
+  const double cr = cos_step;
+  const double sr = sin_step;
+  double c = cos_start;
+  double s = sin_start;
   double x = start.x;
   double y = start.y;
   const double vxdt = t.vx * dt;

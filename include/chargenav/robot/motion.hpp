@@ -33,6 +33,11 @@ enum class Integrator {
 /// NB: no allocation; the caller owns the buffer.
 void rollout(const Pose2& start, const Twist2& t, double dt, std::span<Pose2> out,
              Integrator integrator = Integrator::euler) noexcept;
+/// rollout()'s Euler recurrence with its four sines and cosines given:
+/// cos/sin(start.theta) and cos/sin(t.wz * dt) (a caller rolling out many twists from
+/// one pose computes each once). The same poses, bit for bit, as rollout(..., euler).
+void rollout_euler(const Pose2& start, const Twist2& t, double dt, double cos_start, double sin_start,
+                   double cos_step, double sin_step, std::span<Pose2> out) noexcept;
 
 /// The twist one control period later when braking as hard as the per-axis
 /// accelerations allow while keeping the twist's direction (all axes scaled by the
