@@ -26,12 +26,17 @@ std::string_view critic_name(CriticId id) noexcept {
 
 double HeadingCritic::score(const Trajectory& t, const CriticContext& c) const noexcept {
   if (t.poses.empty()) return 0.0;
+  return score(t, c, std::cos(t.poses.back().theta), std::sin(t.poses.back().theta));
+}
+
+double HeadingCritic::score(const Trajectory& t, const CriticContext& c, double cos_end, double sin_end) const noexcept {
+  if (t.poses.empty()) return 0.0;
   const Pose2& end = t.poses.back();
   const Vec2 to_target = c.target - end.position();
   if (len(to_target) < 1e-9) return 1.0;
   // Reference direction u at the end: the body heading, rotated by the body-frame
   // velocity direction when there is a translation (velocity_direction).
-  Vec2 u{std::cos(end.theta), std::sin(end.theta)};
+  Vec2 u{cos_end, sin_end};
   const double speed = len(t.twist.vx, t.twist.vy);
   if (reference == HeadingReference::velocity_direction && speed > 1e-9) {
     const double cv = t.twist.vx / speed, sv = t.twist.vy / speed;

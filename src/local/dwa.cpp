@@ -144,6 +144,7 @@ DwaPlanner::DwaPlanner(RobotModel robot, DwaOptions options)
   const auto max_samples = static_cast<std::size_t>(max_sample_count(robot_, options_.sampling));
   // NB: + 1 for the escape manoeuvre, appended after the samples.
   samples_.reserve(max_samples);
+  turn_trig_.reserve(max_samples);
   candidates_.reserve(max_samples + 1);
   poses_.resize((max_samples + 1) * static_cast<std::size_t>(steps_ + 1));
   if (options_.escape.enabled) {
@@ -260,11 +261,18 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   // 3. Roll out, evaluate clearance/admissibility and the raw critic scores.
   candidates_.resize(samples_.size());
   ClearanceHint hint;  // NB: consecutive samples are neighbours in the window
+  // NB: Euler rollouts from one pose share cos/sin of the start heading, and samples of
+  // one turn rate those of its step and end heading (bit for bit the same values).
+  const bool euler = options_.rollout.integrator == Integrator::euler;
+  turn_trig_.clear();
+  turn_last_ = 0;
+  cos_start_ = std::cos(ctx.pose.theta);
+  sin_start_ = std::sin(ctx.pose.theta);
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const Twist2 tw = samples_[i];
     DwaCandidate& cand = candidates_[i];
     evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, unsafe_now, use_goal,
-             use_align, &hint);
+             use_align, &hint, euler ? &turn_trig(tw.wz) : nullptr);
     cand.brake_sample = options_.sampling.include_brake_sample && i + 1 == samples_.size() && tw == brake;
   }
 
@@ -424,9 +432,18 @@ bool DwaPlanner::start_unsafe(const DwaContext& ctx, const CriticContext& cc) co
 
 void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
                           const CriticContext& cc, bool unsafe_now, bool use_goal, bool use_align,
-                          ClearanceHint* hint) const {
+                          ClearanceHint* hint, TurnTrig* trig) const {
   const double dt = options_.rollout.dt_s;
-  rollout(ctx.pose, tw, dt, buf, options_.rollout.integrator);
+  if (trig != nullptr) {
+    rollout_euler(ctx.pose, tw, dt, cos_start_, sin_start_, trig->cos_step, trig->sin_step, buf);
+    if (!trig->end_known) {
+      trig->cos_end = std::cos(buf.back().theta);
+      trig->sin_end = std::sin(buf.back().theta);
+      trig->end_known = true;
+    }
+  } else {
+    rollout(ctx.pose, tw, dt, buf, options_.rollout.integrator);
+  }
   const Trajectory tr{tw, dt, buf};
   cand = DwaCandidate{};
   cand.twist = tw;
@@ -436,11 +453,33 @@ void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2>
   cand.stop_time = stopping_time_on_rollout(robot_, tw, options_.control_period_s);
   // NB: admissible = it can stop (on its own curve) before the first unsafe pose.
   cand.admissible = !unsafe_now && ce.safe_time >= 0.0 && cand.stop_time <= ce.safe_time + 1e-12;
-  cand.raw[static_cast<int>(CriticId::head)] = critics_.head.score(tr, cc);
+  cand.raw[static_cast<int>(CriticId::head)] =
+      trig != nullptr ? critics_.head.score(tr, cc, trig->cos_end, trig->sin_end) : critics_.head.score(tr, cc);
   cand.raw[static_cast<int>(CriticId::dist)] = std::clamp(ce.min_clearance, 0.0, cc.clearance_cap_m);
   cand.raw[static_cast<int>(CriticId::vel)] = critics_.vel.score(tr, cc);
   cand.raw[static_cast<int>(CriticId::goal)] = use_goal ? critics_.goal.score(tr, cc) : 0.0;
   cand.raw[static_cast<int>(CriticId::align)] = use_align ? critics_.align.score(tr, cc) : 0.0;
+}
+
+DwaPlanner::TurnTrig& DwaPlanner::turn_trig(double wz) {
+  // NB: the samples cycle through the window's turn rates, so the entry after the last
+  // hit is nearly always the one. Keyed on the exact value (sin(-0) is -0).
+  const std::size_t n = turn_trig_.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t i = (turn_last_ + 1 + j) % n;
+    if (turn_trig_[i].wz == wz && std::signbit(turn_trig_[i].wz) == std::signbit(wz)) {  // -0 is another rate
+      turn_last_ = i;
+      return turn_trig_[i];
+    }
+  }
+  const double dth = wz * options_.rollout.dt_s;
+  TurnTrig t;
+  t.wz = wz;
+  t.cos_step = std::cos(dth);
+  t.sin_step = std::sin(dth);
+  turn_trig_.push_back(t);
+  turn_last_ = n;
+  return turn_trig_.back();
 }
 
 void DwaPlanner::manoeuvre(const Pose2& pose, const Twist2& v0, const Twist2& target, std::span<Pose2> out) const {

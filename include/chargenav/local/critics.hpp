@@ -93,6 +93,9 @@ enum class HeadingReference {
 struct HeadingCritic {
   HeadingReference reference = HeadingReference::velocity_direction;
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
+  /// The same with cos/sin of the end heading given (the planner's samples share a
+  /// few end headings: one per turn rate).
+  double score(const Trajectory& t, const CriticContext& c, double cos_end, double sin_end) const noexcept;
 };
 
 // ---------------------------------------------------------------------------

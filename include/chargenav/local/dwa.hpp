@@ -293,9 +293,19 @@ class DwaPlanner {
   /// (NB: it can stop on its own curve before the first unsafe pose) and raw scores.
   /// The one evaluation plan() and check() share. With a hint (plan(): the previous
   /// sample's argmin) the clearance is seeded (ClearanceCritic::evaluate with a hint).
+  /// plan()'s sines and cosines of one turn rate (Euler rollouts from one pose):
+  /// of wz dt for the rollout and of the end heading for the heading critic.
+  struct TurnTrig {
+    double wz = 0.0;
+    double cos_step = 1.0, sin_step = 0.0;
+    bool end_known = false;  ///< cos_end/sin_end filled (after the first rollout)
+    double cos_end = 1.0, sin_end = 0.0;
+  };
   void evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
                 const CriticContext& cc, bool start_unsafe, bool use_goal, bool use_align,
-                ClearanceHint* hint = nullptr) const;
+                ClearanceHint* hint = nullptr, TurnTrig* trig = nullptr) const;
+  /// The TurnTrig of `wz` in turn_trig_ (added when new).
+  TurnTrig& turn_trig(double wz);
   /// The command when nothing is admissible: braking by stop_mode.
   Twist2 stop_command(const DwaContext& ctx) const;
   /// Drives from `v0` toward `target` at the acceleration limits into `out` (out[0] = pose).
@@ -316,6 +326,9 @@ class DwaPlanner {
   std::vector<Pose2> escape_poses_;     ///< scratch: one manoeuvre's poses
   std::vector<PathSegment> path_window_;  ///< the cycle's guidance window
   std::vector<double> start_static_, start_moving_;  ///< the cycle's StartCache storage
+  std::vector<TurnTrig> turn_trig_;  ///< the cycle's turn rates (reserved: one per sample)
+  std::size_t turn_last_ = 0;        ///< the last turn_trig() hit
+  double cos_start_ = 1.0, sin_start_ = 0.0;  ///< of the cycle's start heading
 };
 
 }  // namespace chargenav
