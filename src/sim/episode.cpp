@@ -36,6 +36,97 @@ void count_step(EpisodeResult& res, const ControlStep& s) {
   if (s.dwa_status != DwaStatus::ok) ++res.no_admissible_cycles;
 }
 
+/// What the episode keeps between control cycles (the controller keeps the rest).
+struct EpisodeState {
+  Pose2 pose{};
+  Twist2 twist{};
+  double t = 0.0;
+  bool in_contact = false;
+  double best_goal = 0.0, t_best_goal = 0.0;  ///< the stuck check's best distance to the goal, and when
+  std::vector<MovingObstacle> prev_moving;    ///< the moving obstacles before a physics step
+};
+
+void end_with(EpisodeResult& res, Outcome o, std::string msg) {
+  res.outcome = o;
+  res.message = std::move(msg);
+}
+
+/// Step 1, the end checks: goal reached, time limit, stuck. True when the episode ends.
+bool end_checks(const Scenario& sc, const FusedController& ctl, EpisodeState& st, EpisodeResult& res) {
+  const EpisodeOptions& eo = sc.episode;
+  const double dgoal = distance(st.pose.position(), sc.goal.position());
+  if (ctl.goal_reached(st.pose)) {
+    end_with(res, Outcome::goal, "reached the goal");
+    return true;
+  }
+  if (st.t >= eo.time_limit_s - 1e-9) {
+    end_with(res, Outcome::timeout, "time limit reached");
+    return true;
+  }
+  if (dgoal < st.best_goal - eo.stuck_min_progress_m) {
+    st.best_goal = dgoal;
+    st.t_best_goal = st.t;
+  } else if (st.t - st.t_best_goal >= eo.stuck_time_s) {
+    end_with(res, Outcome::stuck, "no progress toward the goal for " + std::to_string(eo.stuck_time_s) + " s");
+    return true;
+  }
+  return false;
+}
+
+/// Step 6, the physics of one control period under `cmd`: physics_substeps steps of
+/// T / substeps (the twist toward the command under the acceleration limits, the exact
+/// arc, the moving obstacles, the exact contact test). True when the episode ends (a
+/// collision under CollisionPolicy::stop, or the goal reached).
+bool physics_period(const Scenario& sc, World& world, const FusedController& ctl, const Twist2& cmd,
+                    EpisodeState& st, EpisodeResult& res, detail::TraceRecorder* rec) {
+  const EpisodeOptions& eo = sc.episode;
+  const RobotModel& robot = sc.robot;
+  const double T = eo.control_period_s, h = T / eo.physics_substeps, tol = eo.contact_tolerance_m;
+  bool done = false;
+  for (int k = 0; k < eo.physics_substeps && !done; ++k) {
+    const Pose2 prev_pose = st.pose;
+    st.prev_moving.assign(world.moving().begin(), world.moving().end());
+    if (eo.actuation == Actuation::ramp) st.twist = accelerate_toward(robot, st.twist, cmd, h);
+    else if (k == 0) st.twist = accelerate_toward(robot, st.twist, cmd, T);
+    if (!robot.holonomic()) st.twist.vy = 0.0;
+    const Pose2 next = integrate_twist(st.pose, st.twist, h);
+    res.travel_length_m += distance(st.pose.position(), next.position());
+    st.pose = next;
+    world.step(h);
+    st.t += h;
+    const PlacedFootprint fp = place_footprint(robot.footprint, st.pose);
+    // NB: the exact test only runs when the cheap lower bound could lower the
+    // minimum or mean a contact; otherwise the bound stands in (it is > both).
+    const double lb = world.static_lower_bound(fp);
+    const double ds = lb > res.min_static_clearance_m && lb > tol ? lb : world.static_distance(fp);
+    const double dm = world.moving_distance(fp);
+    res.min_static_clearance_m = std::min(res.min_static_clearance_m, ds);
+    res.min_moving_clearance_m = std::min(res.min_moving_clearance_m, dm);
+    const bool contact = std::min(ds, dm) <= tol;
+    if (contact && !st.in_contact) {
+      ++res.collisions;
+      // Active or passive (docs/simulation.md): did the robot's own motion over this
+      // step bring it closer to an obstacle it now touches?
+      const ContactCause why = contact_cause(place_footprint(robot.footprint, prev_pose), fp, ds <= tol,
+                                             st.prev_moving, world.moving(), tol);
+      if (why.active) ++res.collisions_active;
+      else ++res.collisions_passive;
+      if (rec) rec->on_collision(st.t, ds <= tol, why, st.twist, st.pose);
+      if (eo.on_collision == CollisionPolicy::stop) {
+        end_with(res, Outcome::collision,
+                 std::string("collision with a ") + (ds <= tol ? "static" : "moving") + " obstacle");
+        done = true;
+      }
+    }
+    st.in_contact = contact;
+    if (!done && ctl.goal_reached(st.pose)) {
+      end_with(res, Outcome::goal, "reached the goal");
+      done = true;
+    }
+  }
+  return done;
+}
+
 }  // namespace
 
 std::string_view to_string(Outcome o) noexcept {
@@ -96,8 +187,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     rec.emplace(*trace);
     ctl.set_observer(&*rec);
   }
-  const double range = eo.sensor.range_m, T = eo.control_period_s, h = T / eo.physics_substeps;
-  const double tol = eo.contact_tolerance_m;
+  const double range = eo.sensor.range_m;
   const Vec2 goal = sc.goal.position();
 
   EpisodeResult res;
@@ -105,63 +195,41 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   res.seed = seed;
   res.goal_heading_checked = sc.goal_heading;
   res.min_static_clearance_m = res.min_moving_clearance_m = eo.world.clearance_cap_m;
-  Pose2 pose = sc.start;
-  Twist2 twist{};
-  double t = 0.0, cycle_sum = 0.0, dwa_sum = 0.0;
-  std::vector<MovingObstacle> seen, prev_moving;  // prev_moving: before a physics step
+  EpisodeState st;
+  st.pose = sc.start;
+  double cycle_sum = 0.0, dwa_sum = 0.0;
+  std::vector<MovingObstacle> seen;
   std::vector<int> seen_idx;
-  bool done = false, in_contact = false;
-  auto end_with = [&](Outcome o, std::string msg) {
-    res.outcome = o;
-    res.message = std::move(msg);
-    done = true;
-  };
+  bool done = false;
 
   // 0. Look around, then plan.
-  std::span<const Cell> revealed = sensor.sense(pose.position(), range);
+  std::span<const Cell> revealed = sensor.sense(st.pose.position(), range);
   res.revealed_cells += static_cast<int>(revealed.size());
-  if (ctl.start(0.0, pose, Perception{revealed, {}})) {
+  if (ctl.start(0.0, st.pose, Perception{revealed, {}})) {
     res.global_path_length_m = ctl.plan().length_m;
     res.key_points = static_cast<int>(ctl.plan().key_points.size());
   } else {
-    end_with(Outcome::no_path, "no initial global path: " + ctl.plan().message);
+    end_with(res, Outcome::no_path, "no initial global path: " + ctl.plan().message);
+    done = true;
   }
   res.initial_plan_time_s = ctl.plan().plan_time_s;
-  double best_goal = distance(pose.position(), goal), t_best_goal = 0.0;
+  st.best_goal = distance(st.pose.position(), goal);
 
-  while (!done) {
-    // 1. End checks.
-    const double dgoal = distance(pose.position(), goal);
-    if (ctl.goal_reached(pose)) {
-      end_with(Outcome::goal, "reached the goal");
-      break;
-    }
-    if (t >= eo.time_limit_s - 1e-9) {
-      end_with(Outcome::timeout, "time limit reached");
-      break;
-    }
-    if (dgoal < best_goal - eo.stuck_min_progress_m) {
-      best_goal = dgoal;
-      t_best_goal = t;
-    } else if (t - t_best_goal >= eo.stuck_time_s) {
-      end_with(Outcome::stuck, "no progress toward the goal for " + std::to_string(eo.stuck_time_s) + " s");
-      break;
-    }
-
+  while (!done && !end_checks(sc, ctl, st, res)) {  // 1. End checks.
     // 2. Sense; 3-5. the controller: re-plan, key point, final approach or DWA.
     const auto c0 = Clock::now();
-    revealed = sensor.sense(pose.position(), range);
+    revealed = sensor.sense(st.pose.position(), range);
     res.revealed_cells += static_cast<int>(revealed.size());
     seen.clear();
     seen_idx.clear();
     const auto truth_moving = world.moving();
     for (std::size_t i = 0; i < truth_moving.size(); ++i)
-      if (moving_in_range(truth_moving[i], pose.position(), range)) {
+      if (moving_in_range(truth_moving[i], st.pose.position(), range)) {
         seen.push_back(truth_moving[i]);
         seen_idx.push_back(static_cast<int>(i));
       }
     if (rec) rec->set_world(truth_moving, seen_idx, revealed);
-    const ControlStep step = ctl.step(t, pose, twist, Perception{revealed, seen});
+    const ControlStep step = ctl.step(st.t, st.pose, st.twist, Perception{revealed, seen});
     const double ct = seconds(c0, Clock::now());
     count_step(res, step);
     cycle_sum += ct;
@@ -169,60 +237,23 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     res.cycle_time_max_s = std::max(res.cycle_time_max_s, ct);
     ++res.cycles;
     if (rec) rec->set_cycle_time(ct);
-
     // 6. Physics.
-    const Twist2 cmd = step.command;
-    for (int k = 0; k < eo.physics_substeps && !done; ++k) {
-      const Pose2 prev_pose = pose;
-      prev_moving.assign(world.moving().begin(), world.moving().end());
-      if (eo.actuation == Actuation::ramp) twist = accelerate_toward(robot, twist, cmd, h);
-      else if (k == 0) twist = accelerate_toward(robot, twist, cmd, T);
-      if (!robot.holonomic()) twist.vy = 0.0;
-      const Pose2 next = integrate_twist(pose, twist, h);
-      res.travel_length_m += distance(pose.position(), next.position());
-      pose = next;
-      world.step(h);
-      t += h;
-      const PlacedFootprint fp = place_footprint(robot.footprint, pose);
-      // NB: the exact test only runs when the cheap lower bound could lower the
-      // minimum or mean a contact; otherwise the bound stands in (it is > both).
-      const double lb = world.static_lower_bound(fp);
-      const double ds = lb > res.min_static_clearance_m && lb > tol ? lb : world.static_distance(fp);
-      const double dm = world.moving_distance(fp);
-      res.min_static_clearance_m = std::min(res.min_static_clearance_m, ds);
-      res.min_moving_clearance_m = std::min(res.min_moving_clearance_m, dm);
-      const bool contact = std::min(ds, dm) <= tol;
-      if (contact && !in_contact) {
-        ++res.collisions;
-        // Active or passive (docs/simulation.md): did the robot's own motion over this
-        // step bring it closer to an obstacle it now touches?
-        const ContactCause why = contact_cause(place_footprint(robot.footprint, prev_pose), fp, ds <= tol,
-                                               prev_moving, world.moving(), tol);
-        if (why.active) ++res.collisions_active;
-        else ++res.collisions_passive;
-        if (rec) rec->on_collision(t, ds <= tol, why, twist, pose);
-        if (eo.on_collision == CollisionPolicy::stop)
-          end_with(Outcome::collision,
-                   std::string("collision with a ") + (ds <= tol ? "static" : "moving") + " obstacle");
-      }
-      in_contact = contact;
-      if (!done && ctl.goal_reached(pose)) end_with(Outcome::goal, "reached the goal");
-    }
+    done = physics_period(sc, world, ctl, step.command, st, res, rec ? &*rec : nullptr);
   }
 
   res.success = res.outcome == Outcome::goal && res.collisions == 0;
-  res.travel_time_s = t;
+  res.travel_time_s = st.t;
   res.min_clearance_m = std::min(res.min_static_clearance_m, res.min_moving_clearance_m);
   res.cycle_time_mean_s = res.cycles > 0 ? cycle_sum / res.cycles : 0.0;
   res.dwa_time_mean_s = res.cycles > 0 ? dwa_sum / res.cycles : 0.0;
-  res.final_goal_distance_m = distance(pose.position(), goal);
-  res.final_heading_error_rad = ctl.heading_error(pose);
-  res.mean_speed_mps = t > 0.0 ? res.travel_length_m / t : 0.0;
+  res.final_goal_distance_m = distance(st.pose.position(), goal);
+  res.final_heading_error_rad = ctl.heading_error(st.pose);
+  res.mean_speed_mps = st.t > 0.0 ? res.travel_length_m / st.t : 0.0;
   res.wall_time_s = seconds(wall0, Clock::now());
   if (trace != nullptr) {
-    trace->final_t = t;
-    trace->final_pose = pose;
-    trace->final_twist = twist;
+    trace->final_t = st.t;
+    trace->final_pose = st.pose;
+    trace->final_twist = st.twist;
     trace->result = res;
   }
   return res;
