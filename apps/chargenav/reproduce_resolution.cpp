@@ -150,6 +150,26 @@ std::string resolution_report(const ReportContext& ctx, const std::vector<Resolu
   }
   // NB: one table, rows keyed by resolution (first cell) repeat; the checker numbers repeats.
   s << checked_table(t, {"cells", "reading", "length m", "length / shortest", "min safe dist m", "expanded"}) << "\n";
+  // The finding, from the rows: the worst ratio of each reading, and where.
+  double worst_ratio[2] = {0.0, 0.0};
+  int ri = 0;
+  for (const char* reading : {"literal", "physical"}) {
+    const ResolutionRow* worst = nullptr;
+    for (const ResolutionRow& r : rows)
+      if (r.reading == reading && r.found && (!worst || r.ratio > worst->ratio)) worst = &r;
+    if (worst)
+      s << "- `" << reading << "`: longest relative to the shortest path at " << fmt(worst->resolution_m, 2)
+        << " m per cell, " << fmt(worst->ratio, 2) << "x, keeping " << fmt(worst->min_clearance_m, 3) << " m.\n";
+    worst_ratio[ri++] = worst ? worst->ratio : 0.0;
+  }
+  if (worst_ratio[0] < worst_ratio[1] + 0.1)
+    s << "\nAt these resolutions the two readings stay close to each other.\n\n";
+  else
+    s << "\nWhat a user of the paper's method needs to know: the literal Eq. 3 sums 1/(1 + d) over every obstacle "
+       "*cell*, so on a finer grid of the same facility Ob grows with the cell count while G and H stay in metres; "
+       "the balance Eq. 4 was tuned for on 1 m cells is lost, and the planner's behaviour depends on the map's "
+       "resolution rather than on the facility. The physical-units reading (area fraction within a fixed radius, "
+       "in the cost) behaves the same at every resolution.\n\n";
   Chart c;
   c.title = "Resolution study: length / shortest and expanded nodes";
   c.opt.columns = 2;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "chargenav/experiments/report_check.hpp"
@@ -35,10 +36,10 @@ const MarkdownTable* table_under(const std::vector<MarkdownTable>& t, const std:
   return nullptr;
 }
 
-}  // namespace
-
-TEST(ReproduceReport, QuickRunHasEverySectionAndTable) {
-  const std::string md = read(kFresh);
+/// Every section with its table, the claims with verdicts, the figures: of `path`.
+void check_sections(const std::string& path) {
+  SCOPED_TRACE(path);
+  const std::string md = read(path);
   const std::vector<MarkdownTable> t = parse_markdown_tables(md);
   // Each section, the table under it and the rows it must have at least.
   const std::pair<const char*, std::size_t> sections[] = {
@@ -85,6 +86,14 @@ TEST(ReproduceReport, QuickRunHasEverySectionAndTable) {
     EXPECT_NE(md.find(f), std::string::npos) << f;
 }
 
+}  // namespace
+
+// The fresh quick run and the committed report both have every section.
+TEST(ReproduceReport, QuickRunHasEverySectionAndTable) {
+  check_sections(kFresh);
+  check_sections(kCommitted);
+}
+
 TEST(ReproduceReport, CommittedReportMatchesAFreshRun) {
   const std::string committed = read(kCommitted);
   const ReportDrift d = compare_reports(committed, read(kFresh));
@@ -95,4 +104,5 @@ TEST(ReproduceReport, CommittedReportMatchesAFreshRun) {
   // maps, the single-seed fused runs and the resolution study.
   EXPECT_GE(d.tables, 11u) << "the committed report has too few drift-checked tables; " << kRegenerate;
   EXPECT_GE(d.values, 500u) << kRegenerate;
+  std::cout << "compared " << d.values << " values in " << d.tables << " tables\n";
 }
