@@ -18,4 +18,11 @@ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DCHARGENAV_SANITIZE="$SANITIZE" -DCHARGENAV_BUILD_BENCH=OFF ${CHARGENAV_CMAKE_ARGS:-}
 cmake --build "$BUILD_DIR" -j "$(nproc)"
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900
+# NB: the seed batches (the same episode code over 20-100 seeds: Soak, the 50-seed
+# moving-obstacle episode, the four ROS scenarios x 20 seeds) and the viewer's headless
+# Chromium runs (JavaScript, not our C++) are left to the Release suite of
+# scripts/test.sh: under the sanitizers they took about a third of this run, and every
+# code path they exercise also runs here, on fewer seeds, in the other tests
+# (docs/reliability.md). SANITIZE_EXCLUDE='' runs everything.
+SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-^(Soak\.|Episode\.MovingObstaclesImprovedHasNoCollisionOver50Seeds|Maps/RosScenario\.|ViewerChromium\.)}"
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900 ${SANITIZE_EXCLUDE:+-E "$SANITIZE_EXCLUDE"}
