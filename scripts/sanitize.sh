@@ -24,5 +24,5 @@ cmake --build "$BUILD_DIR" -j "$(nproc)"
 # scripts/test.sh: under the sanitizers they took about a third of this run, and every
 # code path they exercise also runs here, on fewer seeds, in the other tests
 # (docs/reliability.md). SANITIZE_EXCLUDE='' runs everything.
-SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-^(Soak\.|Episode\.MovingObstaclesImprovedHasNoCollisionOver50Seeds|Maps/RosScenario\.|ViewerChromium\.)}"
+SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-^(Soak\.|Episode\.MovingObstaclesImprovedHasNoCollisionOver50Seeds|Maps/RosScenario\.ImprovedReaches|ViewerChromium\.)}"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900 ${SANITIZE_EXCLUDE:+-E "$SANITIZE_EXCLUDE"}

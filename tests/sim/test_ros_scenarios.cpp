@@ -93,6 +93,20 @@ TEST_P(RosScenario, ImprovedReachesTheGoalPoseWithoutContactOn20Seeds) {
   RecordProperty("traditional_goal", tt.goal);
 }
 
+// One seed of each preset: the episode path on a 0.05 m ROS map, cheap enough for the
+// sanitizer run (scripts/sanitize.sh leaves the 20-seed batch above to the Release suite).
+TEST_P(RosScenario, OneSeedOfEachPreset) {
+  ASSERT_FALSE(test::shared_data_or_fail().empty());
+  const Scenario sc = test::load_shipped(std::string("ros/") + GetParam() + ".yaml");
+  const EpisodeResult imp = run_episode(sc, sc.options(Preset::improved), 1);
+  EXPECT_TRUE(imp.success) << imp.message;
+  EXPECT_EQ(imp.collisions, 0);
+  EXPECT_GT(imp.travel_time_s, 0.0);
+  const EpisodeResult trad = run_episode(sc, sc.options(Preset::traditional), 1);
+  EXPECT_TRUE(std::isfinite(trad.travel_time_s));
+  EXPECT_GE(trad.collisions, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Maps, RosScenario, ::testing::Values("depot", "smoothers_world", "map_circular", "tb3_sandbox"));
 
 }  // namespace
