@@ -215,6 +215,60 @@ TEST(ClearanceCritic, StaticObstacleBoundAndSweepMargin) {
   EXPECT_EQ(dist.evaluate(still, c).first_unsafe, 21);
 }
 
+/// The seeded evaluation (ClearanceHint) against the plain one on seeded random
+/// trajectories, with hints from the previous trajectory (as plan() passes them), from
+/// an unrelated one, and out of range: the same first_unsafe and safe_time, the same
+/// min_clearance below the cap, >= cap in both otherwise.
+TEST(ClearanceCritic, SeededEvaluationMatchesThePlainOne) {
+  Rng rng(77);
+  int below = 0, unsafe = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    GridMap m = random_map(rng, 40, 40, 0.1, 0.03);
+    const DistanceField f = DistanceField::compute(m);
+    Footprint fp;
+    if (trial % 2 == 1) {
+      fp.shape = FootprintShape::rectangle;
+      fp.length_m = 0.7;
+      fp.width_m = 0.4;
+    } else {
+      fp.radius_m = 0.3;
+    }
+    const std::vector<Circle> discs = covering_circles(fp);
+    std::vector<MovingObstacle> moving;
+    const Vec2 o = m.origin();
+    for (int i = 0; i < static_cast<int>(rng.uniform_int(0, 8)); ++i)
+      moving.push_back({{o.x + rng.uniform(0, 4), o.y + rng.uniform(0, 4)}, {rng.uniform(-1, 1), rng.uniform(-1, 1)},
+                        rng.bernoulli(0.5) ? ObstacleShape::circle : ObstacleShape::square, rng.uniform(0.1, 0.3)});
+    CriticContext c;
+    c.footprint = discs;
+    c.moving = moving;
+    c.static_clearance = StaticClearance(&m, &f, true, StaticBound::half_diagonal);
+    c.predict_moving = trial % 3 != 0;
+    c.safety_margin_m = trial % 4 == 0 ? 0.05 : 0.0;
+    const Pose2 start{o.x + rng.uniform(1, 3), o.y + rng.uniform(1, 3), rng.uniform(-3, 3)};
+    ClearanceHint chained, fixed{static_cast<int>(rng.uniform_int(-2, 9)), static_cast<int>(rng.uniform_int(0, 3)),
+                                 static_cast<int>(rng.uniform_int(0, 30))};
+    std::vector<Pose2> buf;
+    for (int s = 0; s < 12; ++s) {
+      const Twist2 tw{rng.uniform(-0.5, 1.0), rng.uniform(-0.5, 0.5), rng.uniform(-1.5, 1.5)};
+      const Trajectory t = make_trajectory(start, tw, 0.1, 20, buf);
+      const ClearanceEval plain = ClearanceCritic{}.evaluate(t, c);
+      ClearanceHint bogus = fixed;
+      for (ClearanceHint* h : {&chained, &bogus}) {
+        const ClearanceEval seeded = ClearanceCritic{}.evaluate(t, c, *h);
+        EXPECT_EQ(seeded.first_unsafe, plain.first_unsafe) << "trial " << trial;
+        EXPECT_EQ(seeded.safe_time, plain.safe_time) << "trial " << trial;
+        EXPECT_EQ(std::min(seeded.min_clearance, c.clearance_cap_m), std::min(plain.min_clearance, c.clearance_cap_m))
+            << "trial " << trial;
+      }
+      below += plain.min_clearance < c.clearance_cap_m ? 1 : 0;
+      unsafe += plain.first_unsafe < 21 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(below, 1000);
+  EXPECT_GT(unsafe, 300);
+}
+
 TEST(ClearanceCritic, RectangleFootprintUsesEveryCoveringDisc) {
   Footprint fp;
   fp.shape = FootprintShape::rectangle;

@@ -114,8 +114,6 @@ struct ClearanceEval {
   double safe_time = 0.0;
 };
 
-/// dist = min(cap, max(0, min_clearance)): the trajectory's clearance to obstacles as
-/// seen now (traditional) or as predicted along the horizon (predict_moving).
 /// Where a trajectory's smallest clearance was found: a seed for the next, similar
 /// trajectory (the planner's samples come in neighbouring order). Evaluated first, it
 /// gives the skipping a tight limit from the start; the result does not depend on it.
@@ -125,6 +123,8 @@ struct ClearanceHint {
   int pose = 0;     ///< pose index
 };
 
+/// dist = min(cap, max(0, min_clearance)): the trajectory's clearance to obstacles as
+/// seen now (traditional) or as predicted along the horizon (predict_moving).
 struct ClearanceCritic {
   ClearanceEval evaluate(const Trajectory& t, const CriticContext& c) const noexcept;
   /// The same evaluation seeded with `hint` (then overwritten with this trajectory's

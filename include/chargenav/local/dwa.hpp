@@ -289,10 +289,6 @@ class DwaPlanner {
  private:
   /// True when the current pose is already unsafe (then every sample is inadmissible).
   bool start_unsafe(const DwaContext& ctx, const CriticContext& cc) const;
-  /// Rolls `tw` out into `buf` and fills `cand`: clearance, stop time, admissibility
-  /// (NB: it can stop on its own curve before the first unsafe pose) and raw scores.
-  /// The one evaluation plan() and check() share. With a hint (plan(): the previous
-  /// sample's argmin) the clearance is seeded (ClearanceCritic::evaluate with a hint).
   /// plan()'s sines and cosines of one turn rate (Euler rollouts from one pose):
   /// of wz dt for the rollout and of the end heading for the heading critic.
   struct TurnTrig {
@@ -301,6 +297,11 @@ class DwaPlanner {
     bool end_known = false;  ///< cos_end/sin_end filled (after the first rollout)
     double cos_end = 1.0, sin_end = 0.0;
   };
+  /// Rolls `tw` out into `buf` and fills `cand`: clearance, stop time, admissibility
+  /// (NB: it can stop on its own curve before the first unsafe pose) and raw scores.
+  /// The one evaluation plan() and check() share. With a hint (plan(): the previous
+  /// sample's argmin) the clearance is seeded (ClearanceCritic::evaluate with a hint);
+  /// with a TurnTrig the Euler rollout and the heading critic take its sines and cosines.
   void evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
                 const CriticContext& cc, bool start_unsafe, bool use_goal, bool use_align,
                 ClearanceHint* hint = nullptr, TurnTrig* trig = nullptr) const;
