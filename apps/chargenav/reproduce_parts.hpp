@@ -5,9 +5,12 @@
 ///   reproduce_sim.cpp         Table 5 and Figures 8-9 (one seed and over seeds), the DWA ablation
 ///   reproduce_ablation.cpp    the improved A*'s ablation (paper maps and a sweep)
 ///   reproduce_resolution.cpp  timings and the resolution study
-///   reproduce_claims.cpp      the moderate sweep and the paper's claims, judged
+///   reproduce_ablation_findings.cpp  what the ablation shows, in words
+///   reproduce_sweep.cpp       the moderate sweep
+///   reproduce_claims.cpp      the paper's claims, judged
 /// Tables whose values depend only on the code and the data carry a drift-check
 /// marker (experiments/report_check.hpp), so a test can compare them with a fresh run.
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -88,6 +91,12 @@ struct AblationResults {
 };
 AblationResults run_astar_ablation(const ReportContext& ctx, const StaticResults& st, Progress& progress);
 std::string astar_ablation_report(const ReportContext& ctx, const AblationResults& ab);
+/// The computed findings of the ablation, in words (reproduce_ablation_findings.cpp).
+std::string ablation_findings(const AblationResults& ab);
+const AblationRow* find_row(const std::vector<AblationRow>& rows, const std::string& name);
+/// Mean with interval of `get` over the sweep's found rows of `planner`.
+MeanCi sweep_mean(const SweepResult& sw, const std::string& planner,
+                  const std::function<double(const SweepMapRow&)>& get);
 
 // --- the fused planner (reproduce_sim.cpp) ---
 struct SimRun {
