@@ -266,7 +266,7 @@ TEST(Engine, MovedFromHeapsAndWorkspacesAreEmptyAndUsable) {
   EXPECT_EQ(c.pop().idx(), 99u);
 
   detail::OpenList<4> l;
-  l.push(OpenEntry::make(1.0, 0.0f, 1));  // goes to the slot
+  l.push(OpenEntry::make(1.0, 0.0f, 1));
   l.push(OpenEntry::make(2.0, 0.0f, 2));
   detail::OpenList<4> m(std::move(l));
   EXPECT_TRUE(l.empty());  // NOLINT(bugprone-use-after-move)

@@ -12,7 +12,7 @@
 /// - Eval: F from G and H (PlainEval F = G + wH, ImprovedEval Eq. 4-8, GuidelineEval).
 ///
 /// Open list: a 4-ary min-heap (docs/search.md "Performance" compares binary)
-/// plus a one-entry "next" slot, with decrease-key: every open node has exactly
+/// with decrease-key: every open node has exactly
 /// one entry, whose position the node record holds, and an improved G moves that
 /// entry up in place (no stale entries: on the 0.05 m facility lazy deletion
 /// popped 2.2 entries per expansion). Closed nodes are never reopened (with a
@@ -103,12 +103,9 @@ inline bool open_before(const OpenEntry& a, const OpenEntry& b) noexcept {
 /// grow, so "closed" is one compare: tag >= (gen + 1) << 3).
 struct NodeRecord {
   double g;
-  std::uint32_t heap_pos;  ///< position in the heap while open (kInSlot: the open list's slot)
+  std::uint32_t heap_pos;  ///< position of its entry in the heap while open
   std::uint32_t tag;       ///< (stamp << 3) | parent move (MoveTable order)
 };
-
-/// NodeRecord::heap_pos of the entry held in the open list's slot.
-inline constexpr std::uint32_t kInSlot = std::numeric_limits<std::uint32_t>::max();
 
 /// The heaps' position callback when nobody tracks positions (a plain priority queue).
 struct NoTrack {
@@ -176,27 +173,21 @@ class DaryHeap {
     sift_up(n_++, e, track);
   }
 
-  /// Replaces the entry at position `pos` by e and returns e's new position. In
-  /// the search e comes before the old entry (decrease-key: a smaller G); when
-  /// only the tie-break made it later (an equal quantised F with a G smaller by
-  /// rounding), it moves down.
+  /// Replaces the entry at position `pos` by e. In the search e comes before the
+  /// old entry (decrease-key: a smaller G); when only the tie-break made it later
+  /// (an equal quantised F with a G smaller by rounding), it moves down.
   template <class Track>
-  std::size_t update(std::size_t pos, OpenEntry e, const Track& track) noexcept {
+  void update(std::size_t pos, OpenEntry e, const Track& track) noexcept {
     OpenEntry* a = buf_.get() + kOffset;
-    if (!open_before(a[pos], e)) return sift_up(pos, e, track);
-    sift_down(pos, e, track);
-    return pos;  // NB: only used to detect a new root, which a move down never is
+    if (open_before(a[pos], e)) {
+      sift_down(pos, e, track);
+    } else {
+      sift_up(pos, e, track);
+    }
   }
 
   /// The first entry. NB: the heap must not be empty.
   const OpenEntry& top() const noexcept { return buf_[kOffset]; }
-  /// Overwrites the first entry with e. NB: e must come before every other entry.
-  template <class Track>
-  void replace_top(OpenEntry e, const Track& track) noexcept {
-    buf_[kOffset] = e;
-    track(e, 0u);
-  }
-
   /// Removes and returns the first entry. NB: the heap must not be empty.
   OpenEntry pop() noexcept { return pop(NoTrack{}); }
   template <class Track>
@@ -257,7 +248,7 @@ class DaryHeap {
 
   /// Puts e at position i or above, moving parents down while e comes before them.
   template <class Track>
-  std::size_t sift_up(std::size_t i, OpenEntry e, const Track& track) noexcept {
+  void sift_up(std::size_t i, OpenEntry e, const Track& track) noexcept {
     OpenEntry* a = buf_.get() + kOffset;
     while (i > 0) {
       const std::size_t p = (i - 1) / Arity;
@@ -268,7 +259,6 @@ class DaryHeap {
     }
     a[i] = e;
     track(e, static_cast<std::uint32_t>(i));
-    return i;
   }
 
   struct AlignedDelete {
@@ -285,95 +275,39 @@ class DaryHeap {
 /// branch mispredicts and L1 misses: docs/search.md "Performance").
 inline constexpr int kHeapArity = 4;
 
-/// The open list: a d-ary heap plus one "next" slot that holds an entry known
-/// to come before everything in the heap. NB: invariant: when the slot is full,
-/// open_before(slot, e) for every e in the heap. On grids most expansions push
-/// one successor that is the new best (same F, larger G: the next step along the
-/// path); it goes to the slot and is popped without touching the heap.
+/// The open list: the d-ary heap with decrease-key. NB: it had a one-entry "next"
+/// slot in front of the heap for the successor that ties the best F; with
+/// decrease-key it served 0.5-3 % of the pops and was removed (docs/search.md).
 template <int Arity>
 class OpenList {
  public:
-  OpenList() = default;
-  OpenList(const OpenList&) = default;
-  OpenList& operator=(const OpenList&) = default;
-  /// NB: the moved-from list is empty (its slot too).
-  OpenList(OpenList&& o) noexcept
-      : heap_(std::move(o.heap_)), slot_(o.slot_), has_slot_(std::exchange(o.has_slot_, false)) {}
-  OpenList& operator=(OpenList&& o) noexcept {
-    if (this != &o) {
-      heap_ = std::move(o.heap_);
-      slot_ = o.slot_;
-      has_slot_ = std::exchange(o.has_slot_, false);
-    }
-    return *this;
-  }
-  bool empty() const noexcept { return !has_slot_ && heap_.empty(); }
-  std::size_t size() const noexcept { return heap_.size() + (has_slot_ ? 1 : 0); }
-  void clear() noexcept {
-    heap_.clear();
-    has_slot_ = false;
-  }
-  void push(OpenEntry e) { push(e, NoTrack{}); }
-  /// Inserts e; `track(entry, pos)` is told where entries go (kInSlot for the slot).
+  bool empty() const noexcept { return heap_.empty(); }
+  std::size_t size() const noexcept { return heap_.size(); }
+  void clear() noexcept { heap_.clear(); }
+  void push(OpenEntry e) { heap_.push(e); }
+  /// Inserts e; `track(entry, pos)` is told every heap position an entry moves to.
   template <class Track>
   void push(OpenEntry e, const Track& track) {
-    if (has_slot_) {
-      // Keep the better of the two in the slot; the other goes to the heap.
-      if (open_before(e, slot_)) {
-        std::swap(e, slot_);
-        track(slot_, kInSlot);
-      }
-      heap_.push(e, track);
-    } else if (heap_.empty() || open_before(e, heap_.top())) {
-      slot_ = e;
-      has_slot_ = true;
-      track(e, kInSlot);
-    } else {
-      heap_.push(e, track);
-    }
+    heap_.push(e, track);
   }
-  /// Decrease-key: replaces the entry at `pos` (a heap position or kInSlot, as
-  /// `track` reported it) by e, which must not come after it.
+  /// Decrease-key: replaces the entry at `pos` (as `track` reported it) by e, a
+  /// better entry for the same node (or one that only a tie-break made later).
   template <class Track>
   void decrease(std::uint32_t pos, OpenEntry e, const Track& track) noexcept {
-    if (pos == kInSlot) {
-      if (heap_.empty() || open_before(e, heap_.top())) {
-        slot_ = e;  // NB: still before every heap entry (the usual case: it got better)
-      } else {
-        // Only a tie-break made it later than the heap's first entry: trade them.
-        heap_.push(e, track);
-        slot_ = heap_.pop(track);
-        track(slot_, kInSlot);
-      }
-      return;
-    }
-    // NB: a decreased entry that reaches the heap's root may now come before the
-    // slot; then they trade places. The old slot entry is before every other heap
-    // entry, so it is a valid root as it is.
-    if (heap_.update(pos, e, track) == 0 && has_slot_ && open_before(e, slot_)) {
-      heap_.replace_top(slot_, track);
-      slot_ = e;
-      track(e, kInSlot);
-    }
+    heap_.update(pos, e, track);
   }
-  /// The padded index of the heap's first entry, or -1: the node popped next unless
-  /// the coming expansion fills the slot (the loop prefetches its neighbourhood).
+  /// The padded index of the first entry, or -1: the node popped next (the loop
+  /// prefetches its neighbourhood).
   int heap_top_index() const noexcept { return heap_.empty() ? -1 : static_cast<int>(heap_.top().idx()); }
   /// NB: must not be empty.
-  OpenEntry pop() noexcept { return pop(NoTrack{}); }
+  OpenEntry pop() noexcept { return heap_.pop(); }
   template <class Track>
   OpenEntry pop(const Track& track) noexcept {
-    if (has_slot_) {
-      has_slot_ = false;
-      return slot_;
-    }
     return heap_.pop(track);
   }
 
  private:
   DaryHeap<Arity> heap_;
-  OpenEntry slot_{};
-  bool has_slot_ = false;
 };
 
 /// Quantisation step of the heap key, relative to the resolution (see the file comment).
