@@ -147,3 +147,11 @@ endif()
 if(CHARGENAV_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The Python package `chargenav` (python/, docs/python.md): on when pybind11 and
+# Python 3's headers are found, never under the sanitizers (python/find_python.cmake).
+include(python/find_python.cmake)
+option(CHARGENAV_PYTHON "Build the Python package (pybind11-dev, python3-dev)" ${CHARGENAV_PYTHON_FOUND})
+if(CHARGENAV_PYTHON)
+  add_subdirectory(python)
+endif()

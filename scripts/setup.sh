@@ -9,6 +9,7 @@ PKGS=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev llvm   # fuzz targets (libFuzzer, ASan/UBSan runtimes, llvm-symbolizer)
   python3
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib   # the Python package (docs/python.md)
   chromium
 )
 missing=()

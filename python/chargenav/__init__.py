@@ -1,0 +1,162 @@
+"""chargenav: path planning and driving for a Mecanum charging robot (Zhu & Chen 2025).
+
+The improved A* (SPEC Eq. 3-8), segmented Bezier smoothing, the improved DWA and their
+fusion, from the C++ library, with numpy arrays in and out (docs/python.md):
+
+    import chargenav as cn
+    m = cn.load_map("../shared/data/ros/depot.yaml")
+    r = cn.plan(m, (2, 2), (28, 13), robot_radius=0.35, smooth="bezier")
+    r.path            # (N, 2) float64, world metres
+    r.metrics         # the keys `chargenav plan --json` prints
+
+Errors: ValueError for bad input (the library's message naming the field),
+FileNotFoundError for a missing file, chargenav.ParseError (a ValueError) for a file that
+cannot be parsed, chargenav.NoPathError when the goal cannot be reached. Long calls
+(plan, fields, smoothing, run_episode, sweep) release the GIL, so threads run in parallel.
+"""
+from __future__ import annotations
+
+from typing import Any, Dict, Iterable, List, Optional, Sequence
+
+from . import _chargenav
+from ._chargenav import (  # noqa: F401  (re-exported API)
+    DistanceField,
+    DwaPlanner,
+    FusedController,
+    GridMap,
+    MovingObstacle,
+    NoPathError,
+    ObstacleDensity,
+    ObstacleInfluence,
+    ParseError,
+    Planner,
+    PlanResult,
+    RobotModel,
+    Scenario,
+    accelerate_toward,
+    distance_field,
+    integrate_twist,
+    load_map,
+    obstacle_density,
+    obstacle_influence,
+    plan,
+    run_episode,
+    smooth,
+    sweep,
+)
+
+__version__ = _chargenav.__version__
+
+__all__ = [
+    "DistanceField", "DiffDrive", "DwaPlanner", "FusedController", "GridMap", "Mecanum", "MovingObstacle",
+    "NoPathError", "ObstacleDensity", "ObstacleInfluence", "ParseError", "Planner", "PlanResult", "Record",
+    "RobotModel", "Scenario", "accelerate_toward", "compare", "distance_field", "dwa_step", "integrate_twist",
+    "load_map", "obstacle_density", "obstacle_influence", "plan", "run_episode", "smooth", "sweep",
+]
+
+
+class Record(dict):
+    """A result: a dict whose keys are also attributes (``r.command`` is ``r["command"]``).
+
+    Arrays are numpy arrays; ``repr`` shows scalars and the arrays' shapes.
+    """
+
+    __slots__ = ()
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __dir__(self) -> List[str]:
+        return sorted(set(super().__dir__()) | set(self.keys()))
+
+    def __repr__(self) -> str:
+        parts = []
+        for k, v in self.items():
+            shape = getattr(v, "shape", None)
+            if shape is not None:
+                parts.append(f"{k}=<{getattr(v, 'dtype', '')} {tuple(shape)}>")
+            elif isinstance(v, (list, tuple)) and len(v) > 4:
+                parts.append(f"{k}=<{type(v).__name__} of {len(v)}>")
+            elif isinstance(v, dict) and len(v) > 4:
+                parts.append(f"{k}=<dict of {len(v)}>")
+            else:
+                parts.append(f"{k}={v!r}")
+        return "Record(" + ", ".join(parts) + ")"
+
+
+_chargenav._set_record_type(Record)
+
+
+class Mecanum(RobotModel):
+    """The project's reference four-wheel Mecanum base (docs/robot.md) with the given
+    fields changed: r = 0.076 m, lx = 0.30 m, ly = 0.25 m, w_max = 15 rad/s,
+    vx in [-0.5, 1.0] m/s, |vy| <= 0.6 m/s, |wz| <= 1.5 rad/s, a = (1, 1, 2), a 0.45 m disc.
+
+    Keywords: wheel_radius_m, half_length_m, half_width_m, vx_min, vx_max, vy_max, wz_max,
+    ax, ay, awz, wheel_speed_max, footprint_radius_m or footprint=(length, width),
+    covering_circles. ValueError for an invalid robot (the library's message).
+    """
+
+    def __init__(self, **fields: Any) -> None:
+        super().__init__("mecanum", **fields)
+
+
+class DiffDrive(RobotModel):
+    """The differential-drive counterpart (docs/robot.md): r = 0.10 m, b = 0.25 m,
+    w_max = 12 rad/s, vx in [0, 1.0] m/s, vy = 0, |wz| <= 1.5 rad/s, same accelerations and
+    footprint. Keywords as Mecanum, with half_track_m instead of half_length_m/half_width_m.
+    """
+
+    def __init__(self, **fields: Any) -> None:
+        super().__init__("differential", **fields)
+
+
+_COMPARE_ORDER = ("reference8", "traditional", "improved", "dijkstra")
+
+
+def compare(map: GridMap, start: Optional[Sequence[float]] = None, goal: Optional[Sequence[float]] = None,
+            robot_radius: float = 0.0, *, cells: bool = False, smooth_options: Optional[Dict[str, Any]] = None,
+            **options: Any) -> List[Record]:
+    """What `chargenav compare` does: every planner (reference8, traditional, improved,
+    dijkstra) and the Bezier smoothing of the improved path on one map, between start and
+    goal (None: the map's S and G marks), each row with the keys of `compare --json`:
+    planner, found, message or the metrics, path ((N, 2) array), search_time_s (bezier: the
+    improved search plus the smoothing), expanded (bezier: 0), smoothing. Planner options as plan().
+    """
+    rows: List[Record] = []
+    improved = None
+    for name in _COMPARE_ORDER:
+        p = Planner(map, name, robot_radius, **options)
+        r = p.plan(start, goal, cells=cells, check=False)
+        row = Record(planner=name, found=r.found)
+        if r.found:
+            row.update(r.metrics)
+            row.update(path=r.path, search_time_s=r.search_time_s, expanded=r.expanded)
+        else:
+            row.update(message=r.message)
+        rows.append(row)
+        if name == "improved":
+            improved = (p, r)
+    if improved is not None and improved[1].found:
+        p, r = improved
+        s = p.plan(start, goal, cells=cells, smooth="bezier", smooth_options=smooth_options)
+        row = Record(planner="bezier", found=True)
+        row.update(s.metrics)
+        # NB: as the CLI's row, the smoothing has no search of its own (expanded 0); its time is
+        # the improved search's plus the smoothing's.
+        row.update(path=s.path, search_time_s=r.search_time_s + s.smoothing["time_s"], expanded=0,
+                   smoothing=s.smoothing)
+        rows.append(row)
+    return rows
+
+
+def dwa_step(robot: RobotModel, map: GridMap, pose: Sequence[float], velocity: Sequence[float],
+             target: Sequence[float], preset: str = "improved", *, goal: Optional[Sequence[float]] = None,
+             path: Any = None, moving: Optional[Iterable[MovingObstacle]] = None,
+             field: Optional[DistanceField] = None, **options: Any) -> Record:
+    """One DWA cycle with a hand-made context: DwaPlanner(robot, preset, **options).step(...)."""
+    return DwaPlanner(robot, preset, **options).step(map, pose, velocity, target, goal=goal, path=path,
+                                                     moving=moving, field=field)

@@ -1,0 +1,384 @@
+/// Global planning (docs/python.md, "Planning"): Planner (one map, repeated queries),
+/// plan() (what `chargenav plan` does: fields, search, optional Bezier smoothing,
+/// metrics), compare() (what `chargenav compare` does) and smooth() on any polyline.
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "chargenav/core/error.hpp"
+#include "chargenav/grid/map_io.hpp"
+#include "chargenav/search/planner.hpp"
+#include "options.hpp"
+
+namespace chargenav::python {
+
+namespace {
+
+/// chargenav.NoPathError, set up by bind_plan.
+PyObject* g_no_path_error = nullptr;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// What a plan query returns (PlanResult, its metrics and smoothing), owned by the
+/// Python object so that `path` and `grid_path` are views of these vectors.
+struct PyPlanResult {
+  PlanResult r;
+  std::vector<Vec2> path;  ///< the smoothed path when smoothing ran, else r.path
+  Cell start{}, goal{};
+  SearchOptions options;
+  std::optional<PathMetrics> metrics;
+  std::optional<SmoothResult> smoothing;
+  std::optional<double> footprint_clearance;
+  double fields_time_s = 0.0;
+  double clearance_radius = 0.0, collision_radius = 0.0;
+};
+
+/// The start or goal cell: the map's mark when None, world metres, or with `cells` column,row.
+Cell resolve(const LoadedMap& lm, py::handle p, bool cells, const std::optional<Cell>& mark, const char* what) {
+  if (p.is_none()) {
+    if (mark) return *mark;
+    throw InvalidInput(std::string("no ") + what + " given: pass " + what + "=(x, y) (the map '" + lm.source +
+                       "' marks none)");
+  }
+  const Vec2 v = to_vec2(p, what);
+  Cell c;
+  if (cells) {
+    if (v.x != std::floor(v.x) || v.y != std::floor(v.y) || std::abs(v.x) > 1e9 || std::abs(v.y) > 1e9)
+      throw InvalidInput(std::string(what) + " with cells=True takes whole column,row indices, got (" + fmt(v.x) +
+                         ", " + fmt(v.y) + ")");
+    c = {static_cast<int>(v.x), static_cast<int>(v.y)};
+  } else {
+    c = lm.grid.world_to_cell(v);
+  }
+  if (!lm.grid.in_bounds(c)) {
+    const GridMap& g = lm.grid;
+    throw InvalidInput(std::string(what) + " (" + fmt(v.x) + ", " + fmt(v.y) + ")" + (cells ? " (cell)" : " (m)") +
+                       " is off the map (" + std::to_string(g.width()) + "x" + std::to_string(g.height()) +
+                       " cells, x in [" + fmt(g.origin().x) + ", " + fmt(g.origin().x + g.width() * g.resolution()) +
+                       "), y in [" + fmt(g.origin().y) + ", " + fmt(g.origin().y + g.height() * g.resolution()) +
+                       ") m)");
+  }
+  return c;
+}
+
+/// Raises NoPathError carrying the result (status, message, bottleneck).
+[[noreturn]] void raise_no_path(PyPlanResult&& res) {
+  const std::string msg = "no path (" + std::string(to_string(res.r.status)) + "): " + res.r.message;
+  py::object err = py::reinterpret_borrow<py::object>(g_no_path_error)(msg);
+  err.attr("status") = std::string(to_string(res.r.status));
+  err.attr("result") = py::cast(std::move(res));
+  PyErr_SetObject(g_no_path_error, err.ptr());
+  throw py::error_already_set();
+}
+
+/// A planner over one map with its fields, for repeated queries (Planner of the library).
+struct PyPlanner {
+  py::object map_owner;  ///< keeps the GridMap alive (the library's Planner references it)
+  const LoadedMap* map = nullptr;
+  SearchOptions opt;
+  RobotSize size;
+  MetricSettings metrics;
+  MapFields fields;
+  std::unique_ptr<Planner> planner;
+  double fields_time_s = 0.0;
+  std::mutex busy;
+};
+
+std::unique_ptr<PyPlanner> make_planner(py::object map_obj, const std::string& planner, double robot_radius,
+                                        py::handle footprint, const std::string& reading,
+                                        std::optional<double> cr_radius, double sample_step, Kwargs& kw) {
+  auto p = std::make_unique<PyPlanner>();
+  p->map_owner = map_obj;
+  p->map = &map_obj.cast<const LoadedMap&>();
+  p->size = robot_size(robot_radius, footprint);
+  p->opt = search_options(parse_planner_kind(planner), reading, p->size.radius, kw);
+  p->metrics = metric_settings(p->map->grid, p->size.radius, cr_radius, sample_step);
+  {
+    py::gil_scoped_release nogil;
+    const auto t0 = std::chrono::steady_clock::now();
+    p->fields = MapFields::compute(p->map->grid, p->opt);
+    p->planner = std::make_unique<Planner>(p->map->grid, p->opt, &p->fields);
+    p->fields_time_s = seconds_since(t0);
+  }
+  return p;
+}
+
+/// One query of `p` (the GIL released for the search, the smoothing and the metrics).
+PyPlanResult run_query(PyPlanner& p, Cell start, Cell goal, const std::optional<SmoothOptions>& smooth,
+                       bool with_metrics) {
+  PyPlanResult res;
+  res.start = start;
+  res.goal = goal;
+  res.options = p.opt;
+  res.fields_time_s = p.fields_time_s;
+  res.clearance_radius = p.metrics.clearance.robot_radius_m;
+  res.collision_radius = p.metrics.collision.robot_radius_m;
+  BusyGuard guard(p.busy, "this Planner");
+  py::gil_scoped_release nogil;
+  res.r = p.planner->plan(start, goal);
+  if (!res.r.found) return res;
+  const GridMap& g = p.map->grid;
+  if (smooth) res.smoothing = smooth_segmented_bezier(g, p.fields.clearance, res.r.path, *smooth);
+  res.path = res.smoothing ? res.smoothing->path : res.r.path;
+  if (with_metrics) {
+    res.metrics = measure(g, p.fields.clearance, res.path, p.metrics);
+    res.metrics->search_time_s = res.r.stats.search_time_s;
+    res.metrics->expanded = res.r.stats.expanded;
+    if (p.size.rect)
+      res.footprint_clearance = min_footprint_clearance(g, p.fields.clearance, res.path, *p.size.rect, p.metrics.clearance);
+  }
+  return res;
+}
+
+std::optional<SmoothOptions> smoothing_for(const std::string& smooth, py::handle smooth_opts, double radius) {
+  if (smooth == "none") return std::nullopt;
+  if (smooth != "bezier") throw InvalidInput("smooth: expected 'none' or 'bezier', got '" + smooth + "'");
+  return smooth_for_radius(smooth_options(smooth_opts), radius);
+}
+
+py::dict result_dict(const PyPlanResult& res, py::handle self) {
+  py::dict d;
+  d["found"] = res.r.found;
+  d["status"] = std::string(to_string(res.r.status));
+  d["message"] = res.r.message;
+  d["options"] = options_dict(res.options);
+  d["start_cell"] = py::make_tuple(res.start.x, res.start.y);
+  d["goal_cell"] = py::make_tuple(res.goal.x, res.goal.y);
+  d["expanded"] = res.r.stats.expanded;
+  d["generated"] = res.r.stats.generated;
+  d["search_time_s"] = res.r.stats.search_time_s;
+  d["fields_time_s"] = res.fields_time_s;
+  if (res.r.found) {
+    if (res.metrics) d.attr("update")(metrics_dict(*res.metrics));
+    d["path"] = points_view(res.path, self);
+    d["grid_path"] = points_view(res.r.path, self);
+    d["cells"] = cells_array(res.r.cells);
+    d["cost"] = res.r.cost;
+    d["robot_radius_m"] = res.options.robot_radius_m;
+    d["grid_min_cell_clearance_m"] = num(res.r.path_min_cell_clearance_m);
+    if (res.smoothing) d["smoothing"] = smooth_dict(*res.smoothing);
+    if (res.footprint_clearance) d["footprint_min_clearance_m"] = num(*res.footprint_clearance);
+  } else if (res.r.bottleneck.reachable) {
+    const Bottleneck& b = res.r.bottleneck;
+    d["bottleneck"] = py::dict(py::arg("clearance_m") = b.clearance_m, py::arg("width_m") = b.width_m,
+                               py::arg("point") = py::make_tuple(b.point.x, b.point.y));
+  }
+  return d;
+}
+
+constexpr const char* kOptionsDoc = R"doc(
+Planner options (keywords, the library's defaults when omitted; docs/search.md):
+  reading='physical' (default_options) or 'paper' (the literal Eq. 3-8, paper_options);
+  heuristic ('manhattan', 'octile', 'euclidean', 'chebyshev', 'zero'), connectivity (4, 8),
+  corner_rule ('allow', 'need_both', 'need_one'), heuristic_weight, endpoints ('reject',
+  'escape'), max_expansions, timeout_s; improved: w_base1, w_base2, delta_w, w1_min,
+  w1_max, w2_min, w2_max, density_radius_m, ob_truncation_radius_m, ob_scaling,
+  ob_outside_is_obstacle, ob_scale, ob_placement ('heuristic', 'cost'), progress
+  ('remaining_ratio', 'one_minus_remaining'); reference8: guideline_weight, guideline.
+Robot: robot_radius (m) or footprint=(length, width) (planned for its circumscribed disc).
+Metrics (as `chargenav plan`): clearance for the planning disc, collisions for cr_radius
+(default: the planning disc, else a quarter cell); sample_step (0: resolution / 10).
+)doc";
+
+}  // namespace
+
+void bind_plan(py::module_& m) {
+  g_no_path_error = PyErr_NewExceptionWithDoc(
+      "chargenav.NoPathError",
+      "The goal cannot be reached (or the search stopped at max_expansions / timeout_s). `status` is "
+      "'no_path', 'max_expansions' or 'timeout'; `result` is the PlanResult (message, bottleneck, expanded).",
+      PyExc_RuntimeError, nullptr);
+  m.attr("NoPathError") = py::reinterpret_borrow<py::object>(g_no_path_error);
+
+  py::class_<PyPlanResult> pr(m, "PlanResult", R"doc(
+One planned path. `path` (the smoothed path when smoothing ran, else the grid path) and
+`grid_path` (cell centres) are read-only (N, 2) float64 arrays of world metres, views of
+the result's own buffers; `cells` is (N, 2) int32. `metrics` has the keys `chargenav plan
+--json` prints; to_dict() gives that whole object.
+)doc");
+  pr.def_property_readonly("found", [](const PyPlanResult& r) { return r.r.found; });
+  pr.def_property_readonly("status", [](const PyPlanResult& r) { return std::string(to_string(r.r.status)); });
+  pr.def_property_readonly("message", [](const PyPlanResult& r) { return r.r.message; });
+  pr.def_property_readonly("path", [](py::object self) { return points_view(self.cast<const PyPlanResult&>().path, self); });
+  pr.def_property_readonly("grid_path",
+                           [](py::object self) { return points_view(self.cast<const PyPlanResult&>().r.path, self); });
+  pr.def_property_readonly("cells", [](const PyPlanResult& r) { return cells_array(r.r.cells); });
+  pr.def_property_readonly("start_cell", [](const PyPlanResult& r) { return py::make_tuple(r.start.x, r.start.y); });
+  pr.def_property_readonly("goal_cell", [](const PyPlanResult& r) { return py::make_tuple(r.goal.x, r.goal.y); });
+  pr.def_property_readonly("cost", [](const PyPlanResult& r) { return r.r.cost; });
+  pr.def_property_readonly("length_m", [](const PyPlanResult& r) { return r.metrics ? r.metrics->length_m : r.r.length_m; },
+                           "Length of `path` (m).");
+  pr.def_property_readonly("grid_length_m", [](const PyPlanResult& r) { return r.r.length_m; });
+  pr.def_property_readonly("expanded", [](const PyPlanResult& r) { return r.r.stats.expanded; });
+  pr.def_property_readonly("generated", [](const PyPlanResult& r) { return r.r.stats.generated; });
+  pr.def_property_readonly("search_time_s", [](const PyPlanResult& r) { return r.r.stats.search_time_s; });
+  pr.def_property_readonly("fields_time_s", [](const PyPlanResult& r) { return r.fields_time_s; });
+  pr.def_property_readonly("metrics", [](const PyPlanResult& r) -> py::object {
+    if (!r.metrics) return py::none();
+    return metrics_dict(*r.metrics);
+  });
+  pr.def_property_readonly("smoothing", [](const PyPlanResult& r) -> py::object {
+    if (!r.smoothing) return py::none();
+    return smooth_dict(*r.smoothing);
+  });
+  pr.def_property_readonly("min_clearance_m", [](const PyPlanResult& r) -> py::object {
+    return r.metrics ? num(r.metrics->min_clearance_m) : py::none();
+  });
+  pr.def_property_readonly("collision_rate", [](const PyPlanResult& r) -> py::object {
+    return r.metrics ? py::object(py::float_(r.metrics->collision_rate)) : py::none();
+  });
+  pr.def_property_readonly("bottleneck", [](const PyPlanResult& r) -> py::object {
+    if (!r.r.bottleneck.reachable) return py::none();
+    const Bottleneck& b = r.r.bottleneck;
+    return py::dict(py::arg("clearance_m") = b.clearance_m, py::arg("width_m") = b.width_m,
+                    py::arg("point") = py::make_tuple(b.point.x, b.point.y));
+  });
+  pr.def_property_readonly("options", [](const PyPlanResult& r) { return options_dict(r.options); });
+  pr.def("to_dict", [](py::object self) { return result_dict(self.cast<const PyPlanResult&>(), self); },
+         "The keys of `chargenav plan --json` (without the map and metric settings).");
+  pr.def("__repr__", [](const PyPlanResult& r) {
+    if (!r.r.found) return "PlanResult(found=False, status='" + std::string(to_string(r.r.status)) + "')";
+    return "PlanResult(" + std::string(to_string(r.options.planner)) + ", " + std::to_string(r.path.size()) +
+           " points, length " + fmt(r.metrics ? r.metrics->length_m : r.r.length_m) + " m, " +
+           std::to_string(r.r.stats.expanded) + " expanded" + (r.smoothing ? ", smoothed" : "") + ")";
+  });
+
+  py::class_<PyPlanner> pl(m, "Planner", (std::string(R"doc(
+A planner bound to one map: computes the fields once (the clearance, and Ob and E for the
+improved planner), then answers queries without reallocating (the library's Planner).
+Not thread-safe: use one Planner per thread over a shared GridMap (a second thread calling
+the same Planner while it runs gets RuntimeError).
+
+Planner(map, planner='improved', robot_radius=0.0, *, footprint=None, reading='physical',
+        cr_radius=None, sample_step=0.0, **options)
+)doc") + kOptionsDoc).c_str());
+  pl.def(py::init([](py::object map, const std::string& planner, double robot_radius, py::object footprint,
+                     const std::string& reading, std::optional<double> cr_radius, double sample_step,
+                     py::kwargs kwargs) {
+           Kwargs kw(kwargs, "Planner");
+           auto p = make_planner(map, planner, robot_radius, footprint, reading, cr_radius, sample_step, kw);
+           kw.finish();
+           return p;
+         }),
+         py::arg("map"), py::arg("planner") = "improved", py::arg("robot_radius") = 0.0, py::kw_only(),
+         py::arg("footprint") = py::none(), py::arg("reading") = "physical", py::arg("cr_radius") = py::none(),
+         py::arg("sample_step") = 0.0);
+  pl.def(
+      "plan",
+      [](PyPlanner& p, py::object start, py::object goal, bool cells, const std::string& smooth,
+         py::object smooth_opts, bool metrics, bool check) {
+        const Cell s = resolve(*p.map, start, cells, p.map->start, "start");
+        const Cell g = resolve(*p.map, goal, cells, p.map->goal, "goal");
+        const auto sm = smoothing_for(smooth, smooth_opts, p.size.radius);
+        PyPlanResult res = run_query(p, s, g, sm, metrics);
+        if (check && !res.r.found) raise_no_path(std::move(res));
+        return res;
+      },
+      py::arg("start") = py::none(), py::arg("goal") = py::none(), py::kw_only(), py::arg("cells") = false,
+      py::arg("smooth") = "none", py::arg("smooth_options") = py::none(), py::arg("metrics") = true,
+      py::arg("check") = true,
+      R"doc(
+Plans from start to goal: world (x, y) metres, or with cells=True (column, row); None: the
+map's S / G marks. smooth='bezier' smooths the grid path (smooth_options: a dict of
+SmoothOptions fields). metrics=False skips measuring the path. Raises NoPathError when
+nothing is found (check=False returns the PlanResult with found=False instead), ValueError
+for a start or goal off the map or blocked. The GIL is released while it runs.
+)doc");
+  pl.def_property_readonly("options", [](const PyPlanner& p) { return options_dict(p.opt); });
+  pl.def_property_readonly("map", [](const PyPlanner& p) { return p.map_owner; });
+  pl.def_property_readonly("fields_time_s", [](const PyPlanner& p) { return p.fields_time_s; });
+  pl.def("__repr__", [](const PyPlanner& p) {
+    return "Planner(" + std::string(to_string(p.opt.planner)) + ", robot_radius=" + fmt(p.opt.robot_radius_m) +
+           ", map " + std::to_string(p.map->grid.width()) + "x" + std::to_string(p.map->grid.height()) + ")";
+  });
+  // For bench/python_plan.py: `reps` calls of the library's Planner::plan timed in C++
+  // (steady_clock around each call), the reference a Python call is compared with.
+  pl.def(
+      "_time_cpp_plan",
+      [](PyPlanner& p, std::pair<int, int> start, std::pair<int, int> goal, int reps) {
+        std::vector<double> times;
+        BusyGuard guard(p.busy, "this Planner");
+        py::gil_scoped_release nogil;
+        for (int i = 0; i < reps; ++i) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const PlanResult r = p.planner->plan(Cell{start.first, start.second}, Cell{goal.first, goal.second});
+          times.push_back(seconds_since(t0));
+          if (!r.found) throw InvalidInput("_time_cpp_plan: no path");
+        }
+        return times;
+      },
+      py::arg("start"), py::arg("goal"), py::arg("reps") = 1);
+
+  m.def(
+      "plan",
+      [](py::object map, py::object start, py::object goal, const std::string& planner, double robot_radius,
+         const std::string& smooth, bool cells, py::object footprint, const std::string& reading,
+         std::optional<double> cr_radius, double sample_step, py::object smooth_opts, bool check, py::kwargs kwargs) {
+        Kwargs kw(kwargs, "plan");
+        const auto& lm = map.cast<const LoadedMap&>();
+        // NB: the endpoints are checked before the fields are computed (the CLI's order).
+        const Cell s = resolve(lm, start, cells, lm.start, "start");
+        const Cell g = resolve(lm, goal, cells, lm.goal, "goal");
+        auto p = make_planner(map, planner, robot_radius, footprint, reading, cr_radius, sample_step, kw);
+        kw.finish();
+        const auto sm = smoothing_for(smooth, smooth_opts, p->size.radius);
+        PyPlanResult res = run_query(*p, s, g, sm, true);
+        if (check && !res.r.found) raise_no_path(std::move(res));
+        return res;
+      },
+      py::arg("map"), py::arg("start") = py::none(), py::arg("goal") = py::none(), py::arg("planner") = "improved",
+      py::arg("robot_radius") = 0.0, py::arg("smooth") = "none", py::kw_only(), py::arg("cells") = false,
+      py::arg("footprint") = py::none(), py::arg("reading") = "physical", py::arg("cr_radius") = py::none(),
+      py::arg("sample_step") = 0.0, py::arg("smooth_options") = py::none(), py::arg("check") = true,
+      (std::string(R"doc(
+plan(map, start=None, goal=None, planner='improved', robot_radius=0.0, smooth='none', **options)
+
+What `chargenav plan` does: the fields, the search, the Bezier smoothing when
+smooth='bezier', and the path's metrics, in one call (the GIL released throughout).
+start, goal: world (x, y) metres (cells=True: column, row), None: the map's marks.
+planner: 'traditional', 'improved', 'dijkstra', 'reference8', 'jps'.
+Returns a PlanResult; raises NoPathError (check=False: returns found=False), ValueError
+for bad options or endpoints (the library's message, naming the field).
+)doc") + kOptionsDoc).c_str());
+
+  m.def(
+      "smooth",
+      [](const LoadedMap& lm, py::object path, py::object field, py::kwargs kwargs) {
+        const std::vector<Vec2> pts = to_points(path, "path");
+        const SmoothOptions o = smooth_options(kwargs);
+        std::optional<DistanceField> own;
+        const DistanceField* f = nullptr;
+        if (field.is_none()) {
+          py::gil_scoped_release nogil;
+          own = DistanceField::compute(lm.grid);
+          f = &*own;
+        } else {
+          f = &field.cast<const DistanceField&>();
+        }
+        SmoothResult r;
+        {
+          py::gil_scoped_release nogil;
+          r = smooth_segmented_bezier(lm.grid, *f, pts, o);
+        }
+        py::dict d = smooth_dict(r);
+        d["path"] = points_array(std::move(r.path));
+        d["polygon"] = points_array(std::move(r.polygon));
+        d["pieces"] = r.pieces.size();
+        return make_record(d);
+      },
+      py::arg("map"), py::arg("path"), py::arg("field") = py::none(),
+      R"doc(
+smooth(map, path, field=None, **options) -> dict
+
+The segmented dynamic-order Bezier smoother (docs/smoothing.md) on any polyline `path`
+((N, 2) world metres, e.g. a PlanResult's grid_path). field: the map's DistanceField
+(computed when None). Keyword options: the SmoothOptions fields (min_turning_radius_m,
+robot_radius_m, sample_step_m, max_order, right_angle_tol_deg, ...), the library's
+defaults when omitted. Returns the status, message, the smoothed `path` ((M, 2) float64),
+the `polygon` worked on, lengths, max_curvature, min_clearance_m, curves and max_order (a Record).
+)doc");
+}
+
+}  // namespace chargenav::python

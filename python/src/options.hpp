@@ -1,0 +1,54 @@
+#pragma once
+/// Keyword options of the planner, the metrics and the smoother, with the library's
+/// defaults (docs/python.md, "Options"): every key is the name of the C++ field
+/// (SearchOptions, ImprovedOptions, Reference8Options, SmoothOptions), so docs/search.md
+/// and docs/smoothing.md document them.
+#include <optional>
+#include <string>
+
+#include "chargenav/metrics/path_metrics.hpp"
+#include "chargenav/search/planner.hpp"
+#include "chargenav/smooth/smoother.hpp"
+#include "common.hpp"
+
+namespace chargenav::python {
+
+/// The robot a path is planned for: a disc of `radius` m, or a rectangle planned for
+/// by its circumscribed disc.
+struct RobotSize {
+  double radius = 0.0;
+  std::optional<RectFootprint> rect;
+};
+/// robot_radius (m) or footprint (length, width); ValueError when both or invalid.
+RobotSize robot_size(double robot_radius, py::handle footprint);
+
+/// default_options(kind) (reading 'physical') or paper_options(kind) ('paper') with the
+/// keyword options on top; validated (ValueError naming the field).
+SearchOptions search_options(PlannerKind kind, const std::string& reading, double robot_radius, Kwargs& kw);
+/// SmoothOptions{} with the keys of `dict` on top (None: the defaults); validated.
+SmoothOptions smooth_options(py::handle dict);
+/// The smoother's options for a path planned for a disc of radius R: with R > 0 it keeps
+/// R and the map edge counts as an obstacle (as `chargenav plan --smooth bezier`).
+SmoothOptions smooth_for_radius(SmoothOptions o, double robot_radius);
+
+/// The two metric discs of `chargenav plan`: clearance for the planning disc (edge
+/// blocked when it is > 0), collisions for cr_radius, else the planning disc, else a
+/// quarter cell (docs/metrics.md).
+struct MetricSettings {
+  MetricOptions clearance;
+  MetricOptions collision;
+};
+MetricSettings metric_settings(const GridMap& map, double robot_radius, std::optional<double> cr_radius,
+                               double sample_step);
+/// measure_path with the clearance disc, its collision figures from the collision disc.
+PathMetrics measure(const GridMap& map, const DistanceField& field, const std::vector<Vec2>& path,
+                    const MetricSettings& s);
+
+/// The keys of `chargenav plan --json` for a PathMetrics (None for infinities).
+py::dict metrics_dict(const PathMetrics& m);
+py::dict smooth_dict(const SmoothResult& r);
+py::dict options_dict(const SearchOptions& o);
+/// A finite double, or None.
+py::object num(double v);
+
+}  // namespace chargenav::python
