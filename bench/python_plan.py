@@ -5,12 +5,13 @@
     PYTHONPATH=build/python /usr/bin/python3 bench/python_plan.py [--rounds 15] [--problems 10]
 
 On MovingAI random512-10-0 (../shared/data/movingai), the longest `--problems` problems of
-its .scen file, for the traditional and the improved planner (fields computed once per
-Planner): each round times, per problem, one Python call (time.perf_counter around
+its .scen file, for the traditional planner (its defaults, SPEC Eq. 1-2, and the MovingAI
+rule) and the improved planner (fields computed once per Planner): each round times, per problem, one Python call (time.perf_counter around
 `Planner.plan(start, goal, cells=True, metrics=False)`: argument conversion, the GIL
 released, the search, the (N, 2) path arrays) and one C++ call (steady_clock around
 Planner::plan inside the extension, `Planner._time_cpp_plan`), in alternating order, so
-both see the same machine load. Reports the medians over rounds of the summed times and
+both see the same machine load; --clock cpu (default) measures the thread's CPU time on both
+sides (time.thread_time, CLOCK_THREAD_CPUTIME_ID), --clock wall the wall clock. Reports the medians over rounds of the summed times and
 their ratio, and the fixed per-call overhead on a 10x10 map where the search is ~1 us.
 """
 import argparse
@@ -33,18 +34,19 @@ def scen_problems(path, height, count):
     return [((int(r[4]), height - 1 - int(r[5])), (int(r[6]), height - 1 - int(r[7]))) for r in rows[-count:]]
 
 
-def bench(planner, problems, rounds):
+def bench(planner, problems, rounds, cpu):
+    clock = time.thread_time if cpu else time.perf_counter
     py_tot, cpp_tot = [], []
     for k in range(rounds):
         py_sum = cpp_sum = 0.0
         for s, g in problems:
             def py_call():
-                t0 = time.perf_counter()
+                t0 = clock()
                 planner.plan(s, g, cells=True, metrics=False)
-                return time.perf_counter() - t0
+                return clock() - t0
 
             def cpp_call():
-                return planner._time_cpp_plan(s, g, 1)[0]
+                return planner._time_cpp_plan(s, g, 1, cpu)[0]
 
             if k % 2 == 0:
                 py_sum += py_call()
@@ -62,17 +64,23 @@ def main():
     ap.add_argument("--data", default=str(ROOT.parent / "shared" / "data" / "movingai"))
     ap.add_argument("--rounds", type=int, default=15)
     ap.add_argument("--problems", type=int, default=10)
+    ap.add_argument("--clock", choices=["wall", "cpu"], default="cpu",
+                    help="cpu (default): the thread's CPU time on both sides, which preemption on a loaded "
+                         "machine does not inflate; wall: perf_counter / steady_clock")
     a = ap.parse_args()
     m = cn.load_map(f"{a.data}/random512-10-0.map")
     problems = scen_problems(f"{a.data}/random512-10-0.map.scen", m.height, a.problems)
-    print(f"{m}; {len(problems)} longest .scen problems, {a.rounds} rounds (alternating order)")
-    for name in ("traditional", "improved"):
-        p = cn.Planner(m, name)
+    print(f"{m}; {len(problems)} longest .scen problems, {a.rounds} rounds (alternating order), {a.clock} clock")
+    configs = [("traditional", {}), ("traditional", dict(heuristic="octile", corner_rule="need_both")),
+               ("improved", {})]
+    for name, opts in configs:
+        p = cn.Planner(m, name, **opts)
+        label = name + (" (MovingAI rule: octile, need_both)" if opts else "")
         r = p.plan(*problems[-1], cells=True)
         for s, g in problems:  # warm-up: the workspace grows to the map once
             p.plan(s, g, cells=True, metrics=False)
-        py, cpp, pys, cpps = bench(p, problems, a.rounds)
-        print(f"{name:12s} python {py * 1e3:8.2f} ms  C++ {cpp * 1e3:8.2f} ms  ratio {py / cpp:.4f}  "
+        py, cpp, pys, cpps = bench(p, problems, a.rounds, a.clock == "cpu")
+        print(f"{label}:\n  python {py * 1e3:8.2f} ms  C++ {cpp * 1e3:8.2f} ms  ratio {py / cpp:.4f}  "
               f"(per round ratio min {min(x / y for x, y in zip(pys, cpps)):.4f} max "
               f"{max(x / y for x, y in zip(pys, cpps)):.4f}; longest problem {r.expanded} expanded, "
               f"{len(r.path)} points)")

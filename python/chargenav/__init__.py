@@ -77,11 +77,11 @@ class Record(dict):
         for k, v in self.items():
             shape = getattr(v, "shape", None)
             if shape is not None:
-                parts.append(f"{k}=<{getattr(v, 'dtype', '')} {tuple(shape)}>")
+                parts.append(f"{k}=array({getattr(v, 'dtype', '')}, {tuple(shape)})")
             elif isinstance(v, (list, tuple)) and len(v) > 4:
-                parts.append(f"{k}=<{type(v).__name__} of {len(v)}>")
+                parts.append(f"{k}={type(v).__name__}({len(v)} items)")
             elif isinstance(v, dict) and len(v) > 4:
-                parts.append(f"{k}=<dict of {len(v)}>")
+                parts.append(f"{k}=dict({len(v)} keys)")
             else:
                 parts.append(f"{k}={v!r}")
         return "Record(" + ", ".join(parts) + ")"

@@ -2,6 +2,7 @@
 /// plan() (what `chargenav plan` does: fields, search, optional Bezier smoothing,
 /// metrics), compare() (what `chargenav compare` does) and smooth() on any polyline.
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <memory>
 
@@ -297,19 +298,26 @@ for a start or goal off the map or blocked. The GIL is released while it runs.
   // (steady_clock around each call), the reference a Python call is compared with.
   pl.def(
       "_time_cpp_plan",
-      [](PyPlanner& p, std::pair<int, int> start, std::pair<int, int> goal, int reps) {
+      [](PyPlanner& p, std::pair<int, int> start, std::pair<int, int> goal, int reps, bool cpu) {
+        // NB: cpu: this thread's CPU time (CLOCK_THREAD_CPUTIME_ID; Python's time.thread_time),
+        // which a loaded machine's preemptions do not inflate; else the steady clock.
+        const auto now = [cpu] {
+          timespec ts{};
+          clock_gettime(cpu ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC, &ts);
+          return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+        };
         std::vector<double> times;
         BusyGuard guard(p.busy, "this Planner");
         py::gil_scoped_release nogil;
         for (int i = 0; i < reps; ++i) {
-          const auto t0 = std::chrono::steady_clock::now();
+          const double t0 = now();
           const PlanResult r = p.planner->plan(Cell{start.first, start.second}, Cell{goal.first, goal.second});
-          times.push_back(seconds_since(t0));
+          times.push_back(now() - t0);
           if (!r.found) throw InvalidInput("_time_cpp_plan: no path");
         }
         return times;
       },
-      py::arg("start"), py::arg("goal"), py::arg("reps") = 1);
+      py::arg("start"), py::arg("goal"), py::arg("reps") = 1, py::arg("cpu") = false);
 
   m.def(
       "plan",
