@@ -38,18 +38,18 @@ def main():
     print(f"{len(r.maps)} planner runs on {len({(m['size'], m['density'], m['map_index']) for m in r.maps})} maps, "
           f"{r.threads_used} threads, {r.wall_time_s:.2f} s")
     print(f"{'planner':12s} {'density':>7s} {'found':>6s} {'length ratio':>18s} {'expanded':>16s}")
-    for s in rows:
-        lr, ex = s["length_ratio"], s["expanded"]
-        print(f"{s['planner']:12s} {s['density']:7.2f} {s['found']['p']:6.2f} "
-              f"{lr['mean']:8.3f} +- {lr['mean'] - lr['lo']:6.3f} {ex['mean']:8.1f} +- {ex['mean'] - ex['lo']:5.1f}")
+    for s in rows:  # the columns of the CLI's sweep_summary.csv (docs/sweep.md)
+        print(f"{s['planner']:12s} {s['density']:7.2f} {s['found_rate']:6.2f} "
+              f"{s['length_ratio_mean']:8.3f} +- {s['length_ratio_mean'] - s['length_ratio_lo']:6.3f} "
+              f"{s['expanded_mean']:8.1f} +- {s['expanded_mean'] - s['expanded_lo']:5.1f}")
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), dpi=110)
     for planner in dict.fromkeys(s["planner"] for s in rows):
         pr = [s for s in rows if s["planner"] == planner]
         d = [s["density"] for s in pr]
         for ax, key in zip(axes, ("length_ratio", "expanded")):
-            mean = [s[key]["mean"] for s in pr]
-            err = [s[key]["mean"] - s[key]["lo"] if s[key]["n"] > 1 else 0.0 for s in pr]
+            mean = [s[key + "_mean"] for s in pr]
+            err = [s[key + "_mean"] - s[key + "_lo"] if s[key + "_n"] > 1 else 0.0 for s in pr]
             # NB: bezier is the improved search plus smoothing: the same expansions (dashed on top).
             ax.errorbar(d, mean, yerr=err, marker="o", capsize=3, color=COLORS.get(planner), label=planner,
                         ls="--" if planner == "bezier" else "-")
@@ -62,10 +62,9 @@ def main():
     axes[0].legend(fontsize=8)
     fig.suptitle(f"chargenav sweep: {size}x{size} random maps, seed {a.seed}, means with 95 % CI")
     fig.tight_layout()
-    out = pathlib.Path(a.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
-    print(f"wrote {out}")
+    pathlib.Path(a.out).resolve().parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(a.out)
+    print(f"wrote {a.out}")
     return 0
 
 

@@ -16,6 +16,8 @@ cannot be parsed, chargenav.NoPathError when the goal cannot be reached. Long ca
 """
 from __future__ import annotations
 
+import csv
+import io
 from typing import Any, Dict, Iterable, List, Optional, Sequence
 
 from . import _chargenav
@@ -42,7 +44,6 @@ from ._chargenav import (  # noqa: F401  (re-exported API)
     plan,
     run_episode,
     smooth,
-    sweep,
 )
 
 __version__ = _chargenav.__version__
@@ -160,3 +161,31 @@ def dwa_step(robot: RobotModel, map: GridMap, pose: Sequence[float], velocity: S
     """One DWA cycle with a hand-made context: DwaPlanner(robot, preset, **options).step(...)."""
     return DwaPlanner(robot, preset, **options).step(map, pose, velocity, target, goal=goal, path=path,
                                                      moving=moving, field=field)
+
+
+def _value(text: str) -> Any:
+    """A CSV cell as the number it writes (integers exactly), else the text."""
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def _rows(text: str) -> List[Dict[str, Any]]:
+    return [{k: _value(v) for k, v in row.items()} for row in csv.DictReader(io.StringIO(text))]
+
+
+def sweep(*args: Any, **kwargs: Any) -> Record:
+    r = _chargenav._sweep(*args, **kwargs)
+    out = Record()
+    for table in ("maps", "summary", "paired", "episodes", "episode_summary"):
+        out[table] = _rows(r[table + "_csv"])
+    out.update(r)
+    return out
+
+
+sweep.__doc__ = _chargenav._sweep.__doc__

@@ -21,13 +21,18 @@ def test_sweep_equals_cli(tmp_path):
                  planners=["traditional", "improved", "bezier"])
     assert rows_without_timings(r.maps_csv) == rows_without_timings((tmp_path / "sweep_maps.csv").read_text())
     assert len(r.maps) == 2 * 2 * 2 * 3 and len(r.summary) == 2 * 2 * 3
-    # The dict rows are the CSV's rows.
+    # The dict rows are the CSV's rows, typed.
     for row, c in zip(r.maps, csv.DictReader(io.StringIO(r.maps_csv))):
         assert row["planner"] == c["planner"] and row["expanded"] == int(c["expanded"])
-        assert row["length_m"] == pytest.approx(float(c["length_m"]), rel=1e-9)
+        assert row["length_m"] == float(c["length_m"]) and isinstance(row["map_seed"], int)
     s = r.summary[0]
-    assert s["found"]["n"] == s["maps"] and set(s["length_m"]) >= {"mean", "lo", "hi", "n"}
+    assert s["found"] <= s["maps"] and s["length_m_lo"] <= s["length_m_mean"] <= s["length_m_hi"]
     assert {p["a"] for p in r.paired} <= {"improved", "bezier"}
+    # The summary too, but for the timing columns (search_time_s_mean, ...).
+    no_time = lambda text: [{k: v for k, v in row.items() if not k.startswith(("search_time_s", "d_search_time_s"))}
+                            for row in csv.DictReader(io.StringIO(text))]
+    assert no_time(r.summary_csv) == no_time((tmp_path / "sweep_summary.csv").read_text())
+    assert no_time(r.paired_csv) == no_time((tmp_path / "sweep_paired.csv").read_text())
 
 
 def test_sweep_with_episodes_is_thread_independent():
