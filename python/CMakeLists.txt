@@ -37,7 +37,8 @@ target_compile_options(chargenav_python PRIVATE ${CHARGENAV_WARNINGS})
 target_compile_definitions(chargenav_python PRIVATE CHARGENAV_VERSION="${PROJECT_VERSION}")
 
 # The pure-Python files, copied beside the extension at build time.
-file(GLOB py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/chargenav/*.py ${CMAKE_CURRENT_SOURCE_DIR}/chargenav/py.typed)
+file(GLOB py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/chargenav/*.py ${CMAKE_CURRENT_SOURCE_DIR}/chargenav/*.pyi
+     ${CMAKE_CURRENT_SOURCE_DIR}/chargenav/py.typed)
 set(py_copies "")
 foreach(f IN LISTS py_files)
   get_filename_component(n ${f} NAME)
