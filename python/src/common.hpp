@@ -85,18 +85,22 @@ class Kwargs {
   /// Sets `out` from the keyword `name` when given (and not None).
   template <class T>
   void get(const char* name, T& out) {
-    if (!kw_.contains(name)) return;
-    used_.push_back(name);
-    py::object v = kw_[name];
-    if (!v.is_none()) out = v.cast<T>();
+    if (auto v = opt<T>(name)) out = std::move(*v);
   }
+  /// The keyword's value (unset or None: nullopt); TypeError naming it when it does not
+  /// convert to T (e.g. a negative number for an unsigned count, a string for a number).
   template <class T>
   std::optional<T> opt(const char* name) {
     std::optional<T> r;
     if (!kw_.contains(name)) return r;
     used_.push_back(name);
     py::object v = kw_[name];
-    if (!v.is_none()) r = v.cast<T>();
+    if (v.is_none()) return r;
+    try {
+      r = v.cast<T>();
+    } catch (const py::cast_error&) {
+      throw py::type_error(fn_ + "(): keyword '" + name + "' cannot be " + std::string(py::repr(v)));
+    }
     return r;
   }
   bool has(const char* name) const { return kw_.contains(name) && !kw_[name].is_none(); }

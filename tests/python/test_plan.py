@@ -148,6 +148,10 @@ def test_plan_errors(paper20):
         cn.plan(paper20, robot_radius=0.3, footprint=(0.6, 0.5))
     with pytest.raises(ValueError, match="smooth"):
         cn.plan(paper20, smooth="spline")
+    with pytest.raises(TypeError, match="max_expansions"):
+        cn.plan(paper20, max_expansions=-1)
+    with pytest.raises(TypeError, match="heuristic_weight"):
+        cn.plan(paper20, heuristic_weight="heavy")
     with pytest.raises(TypeError, match="w3_min"):
         cn.plan(paper20, w3_min=1.0)
     with pytest.raises(ValueError, match="pair"):
