@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "chargenav/grid/map_io.hpp"
-#include "chargenav/grid/movingai_scen.hpp"
+#include "chargenav/search/movingai_scen.hpp"
 #include "chargenav/search/engine.hpp"
 #include "chargenav/search/planner.hpp"
 

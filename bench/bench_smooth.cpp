@@ -30,7 +30,7 @@
 
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/map_io.hpp"
-#include "chargenav/grid/movingai_scen.hpp"
+#include "chargenav/search/movingai_scen.hpp"
 #include "chargenav/grid/random_map.hpp"
 #include "chargenav/search/config_space.hpp"
 #include "chargenav/search/planner.hpp"

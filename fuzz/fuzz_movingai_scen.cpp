@@ -1,5 +1,5 @@
 // libFuzzer target: MovingAI .scen files (parse_scenarios).
-#include "chargenav/grid/movingai_scen.hpp"
+#include "chargenav/search/movingai_scen.hpp"
 #include "fuzz_util.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "chargenav/core/error.hpp"
-#include "chargenav/grid/movingai_scen.hpp"
+#include "chargenav/search/movingai_scen.hpp"
 #include "cli_common.hpp"
 
 namespace chargenav::cli {

@@ -1,4 +1,4 @@
-#include "chargenav/grid/movingai_scen.hpp"
+#include "chargenav/search/movingai_scen.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -8,7 +8,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/grid/map_io.hpp"
-#include "chargenav/grid/movingai_scen.hpp"
+#include "chargenav/search/movingai_scen.hpp"
 
 using namespace chargenav;
 

@@ -2,8 +2,7 @@
 /// MovingAI scenario files (`.scen`, N. Sturtevant, "Benchmarks for Grid-Based
 /// Pathfinding", IEEE TCIAIG 2012) and a runner that checks our A* against them.
 ///
-/// NB: declared under grid/ (it is a map-side format) but built into the search
-/// library, because the runner plans (link chargenav::search).
+/// Part of the search library (link chargenav::search): the runner plans.
 ///
 /// Format: a `version 1` line, then one tab-separated line per problem:
 /// bucket, map, map width, map height, start x, start y, goal x, goal y, optimal
