@@ -70,6 +70,9 @@ function(chargenav_module name)
     target_include_directories(chargenav_${name} PUBLIC
       $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    # NB: the modules' private headers under src/ (e.g. "core/segment_clip.hpp") are
+    # reachable from every module's sources; they are not installed.
+    target_include_directories(chargenav_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_compile_options(chargenav_${name} PRIVATE ${CHARGENAV_WARNINGS})
     set(vis PUBLIC)
   else()

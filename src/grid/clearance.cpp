@@ -7,6 +7,7 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "core/segment_clip.hpp"
 
 namespace chargenav {
 namespace {
@@ -118,25 +119,9 @@ double point_box_distance(Vec2 p, Vec2 lo, Vec2 hi) noexcept {
 
 double segment_box_distance(Vec2 a, Vec2 b, Vec2 lo, Vec2 hi) noexcept {
   // 1. Liang-Barsky: does the segment meet the closed box?
-  const Vec2 d = b - a;
   double t0 = 0.0;
   double t1 = 1.0;
-  auto clip = [&](double p, double q) {  // keeps the t with p * t <= q
-    if (p == 0.0) return q >= 0.0;
-    const double r = q / p;
-    if (p < 0.0) {
-      if (r > t1) return false;
-      t0 = std::max(t0, r);
-    } else {
-      if (r < t0) return false;
-      t1 = std::min(t1, r);
-    }
-    return true;
-  };
-  if (clip(-d.x, a.x - lo.x) && clip(d.x, hi.x - a.x) && clip(-d.y, a.y - lo.y) && clip(d.y, hi.y - a.y) &&
-      t0 <= t1) {
-    return 0.0;
-  }
+  if (detail::clip_segment_to_box(a, b - a, lo, hi, t0, t1)) return 0.0;
   // 2. Disjoint convex sets: the distance is attained at a vertex of one of them,
   //    i.e. an endpoint to the box or a box corner to the segment.
   double best = std::min(point_box_distance(a, lo, hi), point_box_distance(b, lo, hi));

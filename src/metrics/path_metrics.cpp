@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "chargenav/core/error.hpp"
+#include "core/segment_clip.hpp"
 #include "sampling.hpp"
 
 namespace chargenav {
@@ -26,25 +27,10 @@ struct Box {
   double x0, y0, x1, y1;
 };
 
-/// Liang-Barsky: the t-interval [t0, t1] of [0, 1] where a + t d lies in the closed box.
+/// Liang-Barsky (core/segment_clip.hpp): the t-interval [t0, t1] of [0, 1] where a + t d
+/// lies in the closed box.
 bool clip_to_box(Vec2 a, Vec2 d, const Box& b, double& t0, double& t1) noexcept {
-  t0 = 0.0;
-  t1 = 1.0;
-  // Keeps the t with p * t <= q.
-  const auto clip = [&](double p, double q) {
-    if (p == 0.0) return q >= 0.0;
-    const double r = q / p;
-    if (p < 0.0) {
-      if (r > t1) return false;
-      t0 = std::max(t0, r);
-    } else {
-      if (r < t0) return false;
-      t1 = std::min(t1, r);
-    }
-    return true;
-  };
-  return clip(-d.x, a.x - b.x0) && clip(d.x, b.x1 - a.x) && clip(-d.y, a.y - b.y0) &&
-         clip(d.y, b.y1 - a.y) && t0 <= t1;
+  return detail::clip_segment_to_box(a, d, {b.x0, b.y0}, {b.x1, b.y1}, t0, t1);
 }
 
 /// Exact segment-to-box distance (grid/clearance.hpp's primitive, on a Box).
