@@ -5,74 +5,21 @@
 /// layout is computed once from text extents measured with the same font.
 #include "chargenav/render/chart.hpp"
 
-#include <cairo-svg.h>
-#include <cairo.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <limits>
-#include <memory>
-#include <numbers>
 #include <string>
-#include <system_error>
 
+#include "cairo_kit.hpp"
 #include "chargenav/core/error.hpp"
 
 namespace chargenav {
 
 namespace detail {
 namespace {
-
-constexpr const char* kFont = "sans";
-constexpr double kPad = 8.0;       // generic spacing (px)
-constexpr double kTickLen = 5.0;   // tick mark length (px)
-constexpr double kSampleW = 34.0;  // legend sample width (px)
-constexpr int kMinPx = 32;
-constexpr int kMaxPx = 16384;
-
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const noexcept { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const noexcept { cairo_destroy(c); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-void set_rgb(cairo_t* cr, Rgb c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
-
-void select_font(cairo_t* cr, double px, bool bold) {
-  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, px);
-}
-
-double text_width(cairo_t* cr, const std::string& s) {
-  if (s.empty()) return 0.0;
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  return e.x_advance;
-}
-
-/// Draws `s` with its baseline at y, anchored at x by `ax` (0 left, 0.5 centre, 1 right).
-void draw_text(cairo_t* cr, const std::string& s, double x, double y, double ax) {
-  if (s.empty()) return;
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - ax * e.x_advance, y);
-  cairo_show_text(cr, s.c_str());
-}
 
 /// True when `f` is a printf format with exactly one floating conversion
 /// (%[flags][width][.precision](f|e|g|F|E|G)) and otherwise only literal text and %%.
@@ -105,19 +52,8 @@ std::string tick_label(double v, double step, const std::string& format) {
     std::snprintf(buf, sizeof buf, "%.3g", v);
     return buf;
   }
-  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-  std::snprintf(buf, sizeof buf, "%.*f", std::min(decimals, 12), v);
+  std::snprintf(buf, sizeof buf, "%.*f", std::min(step_decimals(step), 12), v);
   return buf;
-}
-
-/// A 1-2-5 step giving about `target` intervals over `span`.
-double nice_step(double span, double target) {
-  const double raw = span / std::max(target, 1.0);
-  const double base = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (base * m >= raw * (1.0 - 1e-12)) return base * m;
-  }
-  return base * 10.0;
 }
 
 struct Range {
@@ -173,13 +109,10 @@ void axis_ticks(const ChartAxis& ax, double lo, double hi, double target, std::v
     }
     return;
   }
-  const double step = nice_step(hi - lo, target);
-  const double k0 = std::ceil(lo / step - 1e-9);
-  const double k1 = std::floor(hi / step + 1e-9);
-  for (double k = k0; k <= k1 && pos.size() < 200; k += 1.0) {
-    pos.push_back(k * step);
-    labels.push_back(tick_label(k * step, step, ax.tick_format));
-  }
+  // A 1-2-5 step giving about `target` intervals.
+  const double step = nice_step((hi - lo) / std::max(target, 1.0));
+  pos = step_multiples(lo, hi, step, 200);
+  for (double v : pos) labels.push_back(tick_label(v, step, ax.tick_format));
 }
 
 struct LegendEntry {
@@ -200,13 +133,7 @@ std::vector<LegendEntry> legend_entries(const Chart& c) {
 
 void validate(const Chart& c) {
   const auto& o = c.opt;
-  if (o.width_px < kMinPx || o.width_px > kMaxPx || o.height_px < kMinPx || o.height_px > kMaxPx) {
-    throw InvalidInput("chart: image size " + std::to_string(o.width_px) + "x" + std::to_string(o.height_px) +
-                       " px is outside [" + std::to_string(kMinPx) + ", " + std::to_string(kMaxPx) + "]");
-  }
-  if (!(std::isfinite(o.font_px) && o.font_px >= 4.0 && o.font_px <= 200.0)) {
-    throw InvalidInput("chart: font_px must be in [4, 200], got " + num(o.font_px));
-  }
+  check_canvas("chart", o.width_px, o.height_px, o.font_px);
   if (o.columns < 0) throw InvalidInput("chart: columns must be >= 0, got " + std::to_string(o.columns));
   if (!(std::isfinite(o.error_cap_px) && o.error_cap_px >= 0.0)) {
     throw InvalidInput("chart: error_cap_px must be a non-negative number, got " + num(o.error_cap_px));
@@ -259,35 +186,23 @@ double dodge(double dodge_px, std::size_t s, std::size_t n) {
   return dodge_px * (static_cast<double>(s) - 0.5 * static_cast<double>(n - 1));
 }
 
-void marker_path(cairo_t* cr, MarkerShape shape, double x, double y, double size) {
-  const double r = 0.5 * size;
+/// The kit's marker size (cairo_kit.hpp: marker_path) that draws a chart marker of
+/// `marker_px`: every shape inside the circle of diameter marker_px (a triangle
+/// inscribed in it, a dot of 0.6 and a cross of 0.7 times its diameter).
+double kit_marker_size(MarkerShape shape, double marker_px) {
   switch (shape) {
+    case MarkerShape::triangle: return 0.75 * marker_px;  // height 3/4 d: circumradius d/2
+    case MarkerShape::dot: return 0.6 * marker_px;
+    case MarkerShape::cross: return 0.7 * marker_px;
     case MarkerShape::circle:
-    case MarkerShape::dot:
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, x, y, shape == MarkerShape::dot ? 0.6 * r : r, 0.0, 2.0 * std::numbers::pi);
-      break;
-    case MarkerShape::square:
-      cairo_rectangle(cr, x - 0.85 * r, y - 0.85 * r, 1.7 * r, 1.7 * r);
-      break;
-    case MarkerShape::triangle:
-      cairo_move_to(cr, x, y - r);
-      cairo_line_to(cr, x + 0.866 * r, y + 0.5 * r);
-      cairo_line_to(cr, x - 0.866 * r, y + 0.5 * r);
-      cairo_close_path(cr);
-      break;
-    case MarkerShape::cross:
-      cairo_move_to(cr, x - 0.7 * r, y - 0.7 * r);
-      cairo_line_to(cr, x + 0.7 * r, y + 0.7 * r);
-      cairo_move_to(cr, x + 0.7 * r, y - 0.7 * r);
-      cairo_line_to(cr, x - 0.7 * r, y + 0.7 * r);
-      break;
+    case MarkerShape::square: break;
   }
+  return marker_px;
 }
 
 void draw_marker(cairo_t* cr, const ChartSeries& s, double x, double y) {
   if (s.marker_px <= 0.0) return;
-  marker_path(cr, s.marker, x, y, s.marker_px);
+  marker_path(cr, s.marker, {x, y}, kit_marker_size(s.marker, s.marker_px));
   set_rgb(cr, s.color);
   if (s.marker == MarkerShape::cross) {
     cairo_set_line_width(cr, std::max(1.5, 0.2 * s.marker_px));
@@ -317,9 +232,6 @@ void set_line(cairo_t* cr, const ChartSeries& s) {
   }
 }
 
-SurfacePtr render_image(const Chart& c, const ChartLayout& L);
-
-
 }  // namespace
 }  // namespace detail
 
@@ -340,8 +252,8 @@ ChartLayout chart_layout(const Chart& c) {
   L.height_px = o.height_px;
   L.dodge_px = o.dodge_px;
   // Text is measured on a scratch surface with the font used for drawing.
-  SurfacePtr scratch(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1));
-  ContextPtr cr(cairo_create(scratch.get()));
+  SurfacePtr scratch;
+  ContextPtr cr = scratch_context(scratch);
   const double f = o.font_px;
   const double tf = 1.2 * f;
 
@@ -358,7 +270,7 @@ ChartLayout chart_layout(const Chart& c) {
     select_font(cr.get(), f, false);
     double tw = 0.0;
     for (const auto& e : entries) tw = std::max(tw, text_width(cr.get(), e.series->label));
-    L.legend_w = kPad + kSampleW + kPad + tw + kPad;
+    L.legend_w = legend_box_width(tw);
     L.legend_h = kPad + static_cast<double>(entries.size()) * 1.5 * f + kPad * 0.5;
     if (o.legend == LegendPlacement::outside_right) {
       L.legend_x = o.width_px - kPad - L.legend_w;
@@ -539,11 +451,7 @@ void draw_chart(cairo_t* cr, const Chart& c, const ChartLayout& L) {
     if (!panel.y.label.empty()) {
       double yw = 0.0;
       for (const auto& s : P.y_tick_labels) yw = std::max(yw, text_width(cr, s));
-      cairo_save(cr);
-      cairo_translate(cr, P.plot_x - kTickLen - 3.0 - yw - 0.6 * f, P.plot_y + 0.5 * P.plot_h);
-      cairo_rotate(cr, -0.5 * std::numbers::pi);
-      draw_text(cr, panel.y.label, 0.0, 0.0, 0.5);
-      cairo_restore(cr);
+      draw_vertical_text(cr, panel.y.label, P.plot_x - kTickLen - 3.0 - yw - 0.6 * f, P.plot_y + 0.5 * P.plot_h);
     }
     if (!panel.title.empty()) {
       select_font(cr, 1.2 * f, true);
@@ -582,35 +490,12 @@ void draw_chart(cairo_t* cr, const Chart& c, const ChartLayout& L) {
   }
 }
 
-namespace detail {
-namespace {
-SurfacePtr render_image(const Chart& c, const ChartLayout& L) {
-  SurfacePtr surf(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, L.width_px, L.height_px));
-  if (cairo_surface_status(surf.get()) != CAIRO_STATUS_SUCCESS) {
-    throw InvalidInput(std::string("chart: cannot create the image surface: ") +
-                       cairo_status_to_string(cairo_surface_status(surf.get())));
-  }
-  ContextPtr cr(cairo_create(surf.get()));
-  draw_chart(cr.get(), c, L);
-  cairo_surface_flush(surf.get());
-  return surf;
-}
-}  // namespace
-}  // namespace detail
-
 std::vector<std::uint32_t> render_chart_to_pixels(const Chart& chart, int& width, int& height) {
   const ChartLayout L = chart_layout(chart);
-  auto surf = detail::render_image(chart, L);
+  const auto surf = detail::render_raster("chart", L.width_px, L.height_px, [&](cairo_t* cr) { draw_chart(cr, chart, L); });
   width = L.width_px;
   height = L.height_px;
-  const unsigned char* data = cairo_image_surface_get_data(surf.get());
-  const int stride = cairo_image_surface_get_stride(surf.get());
-  std::vector<std::uint32_t> out(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-  for (int y = 0; y < height; ++y) {
-    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    std::copy(row, row + width, out.begin() + static_cast<std::ptrdiff_t>(y) * width);
-  }
-  return out;
+  return detail::surface_pixels(surf.get(), width, height);
 }
 
 void render_chart(const Chart& chart, const std::string& path) {

@@ -24,7 +24,6 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -266,15 +265,6 @@ enum class FigureFormat { png, svg };
 /// The format named by a path's extension (.png / .svg, any case); throws
 /// InvalidInput naming the path otherwise.
 FigureFormat figure_format_for(const std::string& path);
-
-namespace detail {
-/// Writes a drawing of width x height pixels to `path` as PNG or SVG (by extension),
-/// atomically: a temporary file beside the target, renamed over it; on failure the
-/// temporary is removed and ParseError(path, 0, "cannot write <what>: ...") thrown.
-/// Shared by render_figure() and render_chart().
-void write_drawing(const std::string& path, const char* what, int width_px, int height_px,
-                   const std::function<void(cairo_t*)>& draw);
-}  // namespace detail
 
 /// Writes the figure as PNG or SVG, chosen by the extension. Writes a temporary
 /// file beside the target and renames it, so a failure never leaves a partial
