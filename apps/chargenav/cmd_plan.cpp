@@ -10,7 +10,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/render/figure.hpp"
 #include "chargenav/search/config_space.hpp"
-#include "chargenav/search/engine.hpp"
+#include "chargenav/search/workspace.hpp"
 #include "cli_common.hpp"
 
 namespace chargenav::cli {

@@ -21,7 +21,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/random_map.hpp"
-#include "chargenav/search/engine.hpp"
+#include "chargenav/search/workspace.hpp"
 
 namespace chargenav {
 

@@ -488,8 +488,7 @@ void check_endpoint_clearance(const QueryContext& q, const SearchOptions& opt, C
                        ": move it, plan for a smaller robot, or let the planner drive out of it (endpoints escape)");
 }
 
-PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, Cell goal, SearchWorkspace& ws,
-                        JpsWorkspace& jws) {
+PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, Cell goal, SearchWorkspace& ws) {
   const GridMap& map = *q.map;
   const GridMap& grid = *q.search_grid;
   const MapFields* fields = q.fields;
@@ -527,7 +526,7 @@ PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell st
 
   // One dispatch per query: moves x heuristic x (cost, evaluation); jps: its own search.
   const detail::SearchOutcome out = jps ? [&] {
-    const JpsOutcome j = jps_search(grid, start, goal, jws, {opt.heuristic_weight, opt.max_expansions, opt.timeout_s},
+    const JpsOutcome j = jps_search(grid, start, goal, ws.jps(), {opt.heuristic_weight, opt.max_expansions, opt.timeout_s},
                                     r.cells);
     return detail::SearchOutcome{j.found, j.status, j.cost, j.stats};
   }() : with_moves(eff, [&](auto moves) {
@@ -666,14 +665,12 @@ PlanResult plan_with_workspace(const GridMap& map, const MapFields* fields, cons
   QueryContext q{&map, &map, fields, nullptr};
   std::optional<DistanceField> own;
   q.clearance = clearance_for(map, fields, opt, own);
-  // NB: planner jps keeps its state in a per-thread JpsWorkspace (ws is not used).
-  thread_local JpsWorkspace jws;
-  if (q.clearance == nullptr) return plan_checked(q, opt, start, goal, ws, jws);
+  if (q.clearance == nullptr) return plan_checked(q, opt, start, goal, ws);
   ConfigurationSpace cs = ConfigurationSpace::build(map, *q.clearance, opt.robot_radius_m);
   GridMap grid = cs.grid();
   CarveGuard carve(grid, map, opt, start, goal);
   q.search_grid = &grid;
-  return plan_checked(q, opt, start, goal, ws, jws);
+  return plan_checked(q, opt, start, goal, ws);
 }
 
 // ---------------------------------------------------------------- Planner ---
@@ -686,8 +683,7 @@ struct Planner::Impl {
   std::optional<DistanceField> own_clearance;
   const DistanceField* clearance = nullptr;
   GridMap cspace;  ///< the configuration space (R > 0), built once
-  SearchWorkspace ws;
-  JpsWorkspace jps_ws;  ///< planner jps only
+  SearchWorkspace ws;  ///< A* state, and JPS's (SearchWorkspace::jps())
 };
 
 Planner::Planner(const GridMap& map, const SearchOptions& opt, const MapFields* fields)
@@ -716,10 +712,10 @@ Planner& Planner::operator=(Planner&&) noexcept = default;
 PlanResult Planner::plan(Cell start, Cell goal) {
   Impl& im = *impl_;
   QueryContext q{im.map, im.map, im.fields, im.clearance};
-  if (im.clearance == nullptr) return plan_checked(q, im.opt, start, goal, im.ws, im.jps_ws);
+  if (im.clearance == nullptr) return plan_checked(q, im.opt, start, goal, im.ws);
   CarveGuard carve(im.cspace, *im.map, im.opt, start, goal);
   q.search_grid = &im.cspace;
-  return plan_checked(q, im.opt, start, goal, im.ws, im.jps_ws);
+  return plan_checked(q, im.opt, start, goal, im.ws);
 }
 
 PlanResult Planner::plan_world(Vec2 start, Vec2 goal) {

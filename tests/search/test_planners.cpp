@@ -9,8 +9,8 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/grid/clearance.hpp"
-#include "chargenav/search/engine.hpp"
 #include "chargenav/search/planner.hpp"
+#include "chargenav/search/workspace.hpp"
 #include "search_test_util.hpp"
 
 using namespace chargenav;
@@ -321,6 +321,41 @@ TEST(Planners, WorkspaceReuseMatchesFreshPlanners) {
     }
   }
   EXPECT_GE(ws.queries(), 100u);
+}
+
+// JPS keeps its state in the SearchWorkspace it is given (SearchWorkspace::jps()),
+// not in a per-thread one: every plan_with_workspace query of planner jps runs on
+// that workspace's JpsWorkspace, leaves the A* state alone, and gives what fresh
+// planners give, also with a radius (the configuration space) and across maps.
+TEST(Planners, JpsStateLivesInTheSearchWorkspace) {
+  Rng rng(2718);
+  SearchWorkspace ws;
+  std::uint64_t jps_queries = 0;
+  for (int i = 0; i < 30; ++i) {
+    const int w = static_cast<int>(rng.uniform_int(5, 50)), h = static_cast<int>(rng.uniform_int(5, 50));
+    const GridMap m = test::random_map(rng, w, h, rng.uniform(0.0, 0.35), 0.1);
+    SearchOptions o = default_options(PlannerKind::jps);
+    o.robot_radius_m = i % 3 == 0 ? 0.05 : 0.0;
+    for (int q = 0; q < 3; ++q) {
+      const Cell s = test::random_free_cell(rng, m), g = test::random_free_cell(rng, m);
+      if (s.x < 0 || g.x < 0) continue;
+      PlanResult a;
+      try {
+        a = plan_with_workspace(m, nullptr, o, s, g, ws);
+      } catch (const InvalidInput&) {
+        continue;  // an endpoint closer to an obstacle than the radius
+      }
+      ++jps_queries;
+      const PlanResult b = Planner(m, o).plan(s, g);
+      EXPECT_EQ(a.found, b.found);
+      EXPECT_EQ(a.cells, b.cells);
+      EXPECT_EQ(a.cost, b.cost);
+      EXPECT_EQ(a.stats.expanded, b.stats.expanded);
+    }
+  }
+  EXPECT_GT(jps_queries, 40u);
+  EXPECT_EQ(ws.jps().queries(), jps_queries);
+  EXPECT_EQ(ws.queries(), 0u);  // the A* state was not touched
 }
 
 // The default improved planner (need_both) keeps half a cell from every obstacle

@@ -273,7 +273,7 @@ struct MapFields {
   bool has_obstacle_fields() const noexcept { return !improved_terms.empty(); }
 };
 
-class SearchWorkspace;  // search/engine.hpp
+class SearchWorkspace;  // search/workspace.hpp
 
 /// Plans one query with a caller-owned workspace (reused across queries and maps,
 /// so nothing is reallocated once it has grown). `fields` must be non-null and
