@@ -146,6 +146,18 @@ std::vector<std::uint32_t> surface_pixels(cairo_surface_t* surface, int width_px
   return out;
 }
 
+std::vector<std::uint32_t> raster_pixels(const char* what, int width_px, int height_px,
+                                         const std::function<void(cairo_t*)>& draw) {
+  const SurfacePtr surf = render_raster(what, width_px, height_px, draw);
+  return surface_pixels(surf.get(), width_px, height_px);
+}
+
+void check_drawing(cairo_t* cr, const char* what) {
+  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
+    throw InvalidInput(std::string(what) + ": drawing failed: " + cairo_status_to_string(cairo_status(cr)));
+  }
+}
+
 void write_drawing(const std::string& path, const char* what, int width_px, int height_px,
                    const std::function<void(cairo_t*)>& draw) {
   const FigureFormat format = figure_format_for(path);

@@ -94,6 +94,11 @@ std::vector<double> step_multiples(double lo, double hi, double step, std::size_
 SurfacePtr render_raster(const char* what, int width_px, int height_px, const std::function<void(cairo_t*)>& draw);
 /// width * height pixels of an ARGB32 surface, row-major from the top row.
 std::vector<std::uint32_t> surface_pixels(cairo_surface_t* surface, int width_px, int height_px);
+/// The pixels of a drawing: render_raster() then surface_pixels().
+std::vector<std::uint32_t> raster_pixels(const char* what, int width_px, int height_px,
+                                         const std::function<void(cairo_t*)>& draw);
+/// Throws InvalidInput("<what>: drawing failed: <Cairo's reason>") when `cr` is in an error state.
+void check_drawing(cairo_t* cr, const char* what);
 /// Writes a drawing of width x height pixels to `path` as PNG or SVG (by extension,
 /// figure_format_for). Drawn in memory first, then written atomically (a temporary
 /// file beside the target, renamed over it), so a failure leaves neither a partial

@@ -485,17 +485,14 @@ void draw_chart(cairo_t* cr, const Chart& c, const ChartLayout& L) {
     }
   }
   cairo_restore(cr);
-  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
-    throw InvalidInput(std::string("chart: cairo error: ") + cairo_status_to_string(cairo_status(cr)));
-  }
+  check_drawing(cr, "chart");
 }
 
 std::vector<std::uint32_t> render_chart_to_pixels(const Chart& chart, int& width, int& height) {
   const ChartLayout L = chart_layout(chart);
-  const auto surf = detail::render_raster("chart", L.width_px, L.height_px, [&](cairo_t* cr) { draw_chart(cr, chart, L); });
   width = L.width_px;
   height = L.height_px;
-  return detail::surface_pixels(surf.get(), width, height);
+  return detail::raster_pixels("chart", width, height, [&](cairo_t* cr) { draw_chart(cr, chart, L); });
 }
 
 void render_chart(const Chart& chart, const std::string& path) {

@@ -329,17 +329,14 @@ void draw_figure(cairo_t* cr, const Figure& fig, const FigureLayout& L) {
   draw_legend(cr, fig, L);
   draw_scale(cr, fig, L);
   cairo_restore(cr);
-  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
-    throw InvalidInput(std::string("figure: drawing failed: ") + cairo_status_to_string(cairo_status(cr)));
-  }
+  check_drawing(cr, "figure");
 }
 
 std::vector<std::uint32_t> render_to_pixels(const Figure& fig, int& width, int& height) {
   const FigureLayout L = figure_layout(fig);
-  const auto surf = detail::render_raster("figure", L.width_px, L.height_px, [&](cairo_t* cr) { draw_figure(cr, fig, L); });
   width = L.width_px;
   height = L.height_px;
-  return detail::surface_pixels(surf.get(), width, height);
+  return detail::raster_pixels("figure", width, height, [&](cairo_t* cr) { draw_figure(cr, fig, L); });
 }
 
 void render_figure(const Figure& fig, const std::string& path) {
