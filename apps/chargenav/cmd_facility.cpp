@@ -19,9 +19,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/random.hpp"
-#include "chargenav/experiments/sweep_report.hpp"
 #include "chargenav/grid/facility.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/sim/fusion.hpp"
@@ -325,7 +325,7 @@ int run_facility(FacilityArgs& a) {
   // options the simulation will use; the trolley goes on the route they plan.
   const Scenario bare = parse_scenario(scenario_yaml(fac, Traffic{}), scen, dir.string());
   const Traffic tr = make_traffic(a, fac, bare.robot, bare.options(bare.preset));
-  write_text_atomic(scen, scenario_yaml(fac, tr));  // a temporary file beside it, then rename
+  write_file_atomic(scen, scenario_yaml(fac, tr));  // a temporary file beside it, then rename
   const FacilityBay& gb = fac.bays[static_cast<std::size_t>(fac.goal_bay)];
   if (a.json) {
     nlohmann::json j{{"map", (dir / "facility.yaml").string()},

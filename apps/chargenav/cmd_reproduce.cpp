@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 
+#include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/experiments/sweep_report.hpp"
 #include "cli_common.hpp"
@@ -115,7 +116,7 @@ int run_reproduce(const ReproduceArgs& a) {
   report << "\n---\nSettings: " << settings_md(ctx) << "\nWall time of this reproduction: " << fmt(secs, 1)
          << " s.\n";
   const std::string report_path = (fs::path(a.out) / "report.md").string();
-  write_text_atomic(report_path, report.str());
+  write_file_atomic(report_path, report.str());
   std::cout << "wrote " << report_path << " (" << fmt(secs, 1) << " s)\n";
   return kExitOk;
 }

@@ -470,8 +470,6 @@ Chart sweep_metric_chart(const SweepResult& r, SweepMetric metric, int size) {
   return chart;
 }
 
-void write_text_atomic(const std::string& path, const std::string& text) { write_file_atomic(path, text); }
-
 std::vector<std::string> write_sweep_outputs(const SweepResult& r, const std::string& dir,
                                              const SweepOutputOptions& opt) {
   namespace fs = std::filesystem;
@@ -499,7 +497,7 @@ std::vector<std::string> write_sweep_outputs(const SweepResult& r, const std::st
   std::vector<std::string> written;
   for (const auto& [name, text] : texts) {
     const std::string path = (fs::path(dir) / name).string();
-    write_text_atomic(path, text);
+    write_file_atomic(path, text);
     written.push_back(path);
   }
   for (const auto& [name, chart] : charts) {

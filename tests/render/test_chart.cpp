@@ -179,7 +179,7 @@ TEST(Chart, WritesPngAndSvgAtomically) {
   std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("<svg"), std::string::npos);
   for (const auto& e : fs::directory_iterator(dir)) {
-    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();  // no temporary left
   }
   EXPECT_THROW(render_chart(c, (dir / "c.jpg").string()), InvalidInput);
   EXPECT_THROW(render_chart(c, (dir / "missing" / "c.png").string()), ParseError);

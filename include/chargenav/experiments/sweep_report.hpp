@@ -1,7 +1,7 @@
 #pragma once
 /// The sweep's outputs (docs/sweep.md, "Outputs"): CSV tables, a Markdown
 /// summary, and metric-vs-density charts (render/chart.hpp), each written
-/// atomically (a temporary file beside the target, then rename).
+/// atomically (core/atomic_file.hpp: a temporary file beside the target, then rename).
 ///
 /// CSV conventions (RFC 4180): comma separated, one header row, a field is quoted
 /// when it holds a comma, quote or line break; numbers in the shortest form that
@@ -77,9 +77,5 @@ struct SweepOutputOptions {
 /// file cannot be written.
 std::vector<std::string> write_sweep_outputs(const SweepResult& r, const std::string& dir,
                                              const SweepOutputOptions& opt = {});
-
-/// Writes `text` to `path` through a temporary file beside it and a rename; throws
-/// ParseError(path, 0, why) and leaves neither a partial file nor the temporary.
-void write_text_atomic(const std::string& path, const std::string& text);
 
 }  // namespace chargenav
