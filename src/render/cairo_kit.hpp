@@ -106,4 +106,24 @@ void check_drawing(cairo_t* cr, const char* what);
 void write_drawing(const std::string& path, const char* what, int width_px, int height_px,
                    const std::function<void(cairo_t*)>& draw);
 
+/// The front doors of a drawable (Figure, Chart) with a layout function
+/// (`make_layout`, which validates) and a drawing function draw(cr, item, layout).
+/// Its pixels (setting width and height):
+template <class Item, class Layout, class Draw>
+std::vector<std::uint32_t> drawing_pixels(const char* what, const Item& item, Layout (*make_layout)(const Item&),
+                                          Draw draw, int& width, int& height) {
+  const Layout L = make_layout(item);
+  width = L.width_px;
+  height = L.height_px;
+  return raster_pixels(what, width, height, [&](cairo_t* cr) { draw(cr, item, L); });
+}
+/// Its file: the extension is checked first, then the item (by its layout), then it is written.
+template <class Item, class Layout, class Draw>
+void drawing_file(const std::string& path, const char* what, const Item& item, Layout (*make_layout)(const Item&),
+                  Draw draw) {
+  (void)figure_format_for(path);
+  const Layout L = make_layout(item);
+  write_drawing(path, what, L.width_px, L.height_px, [&](cairo_t* cr) { draw(cr, item, L); });
+}
+
 }  // namespace chargenav::detail

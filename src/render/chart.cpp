@@ -489,16 +489,11 @@ void draw_chart(cairo_t* cr, const Chart& c, const ChartLayout& L) {
 }
 
 std::vector<std::uint32_t> render_chart_to_pixels(const Chart& chart, int& width, int& height) {
-  const ChartLayout L = chart_layout(chart);
-  width = L.width_px;
-  height = L.height_px;
-  return detail::raster_pixels("chart", width, height, [&](cairo_t* cr) { draw_chart(cr, chart, L); });
+  return detail::drawing_pixels("chart", chart, &chart_layout, &draw_chart, width, height);
 }
 
 void render_chart(const Chart& chart, const std::string& path) {
-  (void)figure_format_for(path);               // an unsupported extension fails first
-  const ChartLayout L = chart_layout(chart);  // validates before touching the disk
-  detail::write_drawing(path, "chart", L.width_px, L.height_px, [&](cairo_t* cr) { draw_chart(cr, chart, L); });
+  detail::drawing_file(path, "chart", chart, &chart_layout, &draw_chart);
 }
 
 }  // namespace chargenav

@@ -333,17 +333,11 @@ void draw_figure(cairo_t* cr, const Figure& fig, const FigureLayout& L) {
 }
 
 std::vector<std::uint32_t> render_to_pixels(const Figure& fig, int& width, int& height) {
-  const FigureLayout L = figure_layout(fig);
-  width = L.width_px;
-  height = L.height_px;
-  return detail::raster_pixels("figure", width, height, [&](cairo_t* cr) { draw_figure(cr, fig, L); });
+  return detail::drawing_pixels("figure", fig, &figure_layout, &draw_figure, width, height);
 }
 
 void render_figure(const Figure& fig, const std::string& path) {
-  (void)figure_format_for(path);              // an unsupported extension fails first
-  const FigureLayout L = figure_layout(fig);  // validates before touching the disk
-  detail::write_drawing(path, "figure", L.width_px, L.height_px,
-                        [&](cairo_t* cr) { draw_figure(cr, fig, L); });
+  detail::drawing_file(path, "figure", fig, &figure_layout, &draw_figure);
 }
 
 }  // namespace chargenav
