@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/random_map.hpp"
 #include "chargenav/search/engine.hpp"
@@ -30,17 +31,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+std::string num(double v) { return fmt_g(v); }  // the one number formatter: core/format.hpp
 
-std::string density_text(double d) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", d);
-  return buf;
-}
+std::string density_text(double d) { return fmt(d, 2); }
 
 /// The key that decides whether two planners can share one MapFields: what
 /// MapFields::compute_for_search() derives from the options (planner.cpp's check_fields).

@@ -18,6 +18,8 @@
 
 #include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
+#include "chargenav/core/table.hpp"
 
 namespace chargenav {
 
@@ -30,14 +32,7 @@ namespace {
 /// `digits` significant digits for wall-clock figures (whose noise needs no more).
 std::string csv_num(double v, int digits = 0) {
   if (std::isnan(v)) return "";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  if (digits > 0) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    return buf;
-  }
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  return digits > 0 ? fmt_g(v, digits) : fmt_shortest(v);
 }
 
 std::string csv_field(const std::string& s) {
@@ -90,13 +85,7 @@ void add_prop(std::vector<std::string>& row, const ProportionCi& p) {
 
 // --- Markdown ---
 
-std::string md_num(double v, int prec) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
-  return buf;
-}
+std::string md_num(double v, int prec) { return std::isnan(v) ? "-" : fmt(v, prec); }
 
 /// "mean ± half-width" (scaled), or just the mean when there is no interval.
 std::string md_ci(const MeanCi& c, int prec, double scale = 1.0) {
@@ -112,29 +101,6 @@ std::string md_prop(const ProportionCi& p) {
   return md_num(100.0 * p.p, 1) + " % [" + md_num(100.0 * p.lo, 1) + ", " + md_num(100.0 * p.hi, 1) + "]";
 }
 
-class MdTable {
- public:
-  explicit MdTable(std::vector<std::string> header) : header_(std::move(header)) {}
-  void row(std::vector<std::string> r) { rows_.push_back(std::move(r)); }
-  std::string str() const {
-    std::ostringstream s;
-    s << "|";
-    for (const auto& h : header_) s << " " << h << " |";
-    s << "\n|";
-    for (std::size_t i = 0; i < header_.size(); ++i) s << (i == 0 ? "---|" : "---:|");
-    s << "\n";
-    for (const auto& r : rows_) {
-      s << "|";
-      for (const auto& c : r) s << " " << c << " |";
-      s << "\n";
-    }
-    return s.str();
-  }
-
- private:
-  std::vector<std::string> header_;
-  std::vector<std::vector<std::string>> rows_;
-};
 
 
 // --- charts ---
@@ -318,7 +284,7 @@ std::string sweep_summary_markdown(const SweepResult& r) {
 
   // 2. Paired comparisons, pooled.
   auto paired_table = [&](bool pooled) {
-    detail::MdTable t({pooled ? "a vs b" : "size, density, a vs b", "maps", "a clearance >= b", "a CR <= b",
+    Table t({pooled ? "a vs b" : "size, density, a vs b", "maps", "a clearance >= b", "a CR <= b",
                        "a length <= b", "mean d clearance (m)", "mean d CR (%)", "mean d length ratio",
                        "mean d expanded"});
     for (const auto& p : r.paired) {
@@ -329,7 +295,7 @@ std::string sweep_summary_markdown(const SweepResult& r) {
              md_ci(p.d_min_clearance_m, 3), md_ci(p.d_collision_rate, 2, 100.0), md_ci(p.d_length_ratio, 3),
              md_ci(p.d_expanded, 0)});
     }
-    return t.str();
+    return t.markdown();
   };
   if (!r.paired.empty()) {
     s << "## Paired comparisons over every map\n\n"
@@ -341,7 +307,7 @@ std::string sweep_summary_markdown(const SweepResult& r) {
   // 3. Per size: every planner's means.
   for (int size : c.maps_per_cell > 0 ? c.sizes : std::vector<int>{}) {
     s << "## " << size << " x " << size << " maps\n\n";
-    detail::MdTable t({"density", "planner", "maps", "found", "length ratio", "min clearance (m)", "CR (%)",
+    Table t({"density", "planner", "maps", "found", "length ratio", "min clearance (m)", "CR (%)",
                        "collision-free", "search time (ms)", "expanded", "turning points", "max curvature (1/m)"});
     for (const auto& row : r.summary) {
       if (row.size != size) continue;
@@ -350,20 +316,20 @@ std::string sweep_summary_markdown(const SweepResult& r) {
              md_prop(row.collision_free), md_ci(row.search_time_s, 3, 1000.0), md_ci(row.expanded, 0),
              md_ci(row.turning_points, 1), md_ci(row.max_curvature, 3)});
     }
-    s << t.str() << "\n";
+    s << t.markdown() << "\n";
   }
   if (!r.paired.empty()) s << "## Paired comparisons per cell\n\n" << paired_table(false) << "\n";
   // 4. Episodes.
   if (!r.episode_summary.empty()) {
     s << "## Fused presets in the moving-obstacle scenarios\n\n";
-    detail::MdTable t({"scenario", "preset", "episodes", "success", "collided", "collisions / episode",
+    Table t({"scenario", "preset", "episodes", "success", "collided", "collisions / episode",
                        "travel length (m)", "travel time (s)", "min clearance (m)"});
     for (const auto& e : r.episode_summary) {
       t.row({e.scenario, std::string(to_string(e.preset)), std::to_string(e.n), md_prop(e.success),
              md_prop(e.collided), md_ci(e.collisions, 2), md_ci(e.travel_length_m, 2), md_ci(e.travel_time_s, 2),
              md_ci(e.min_clearance_m, 3)});
     }
-    s << t.str() << "\nTravel length and time: successful episodes only.\n\n";
+    s << t.markdown() << "\nTravel length and time: successful episodes only.\n\n";
   }
   if (!r.warnings.empty()) {
     s << "## Warnings\n\n";

@@ -20,6 +20,7 @@
 
 #include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 #include "io_detail.hpp"
 
 namespace chargenav {
@@ -135,11 +136,7 @@ std::optional<long long> parse_int(std::string_view s) {
   return v;
 }
 
-std::string format_double(double v) {
-  char buf[64];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, ptr) : std::to_string(v);
-}
+std::string format_double(double v) { return fmt_shortest(v); }  // the one number formatter: core/format.hpp
 
 std::string lower_extension(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');

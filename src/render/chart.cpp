@@ -23,6 +23,7 @@
 #include <system_error>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 
 namespace chargenav {
 
@@ -45,11 +46,7 @@ struct ContextDeleter {
 using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
 using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+std::string num(double v) { return fmt_g(v); }  // the one number formatter: core/format.hpp
 
 void set_rgb(cairo_t* cr, Rgb c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
 

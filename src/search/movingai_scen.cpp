@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 
 namespace chargenav {
 
@@ -235,14 +236,13 @@ ScenRunResult run_scenario(const GridMap& map, const std::vector<ScenProblem>& p
       m.got = got;
       m.tolerance = p.tolerance;
       std::ostringstream d;
-      d.precision(10);
       d << p.source << ":" << p.line << ": start (" << p.start_file.x << "," << p.start_file.y << ") goal ("
         << p.goal_file.x << "," << p.goal_file.y << ") [file coordinates]: ";
       if (pr.found)
-        d << "length " << got << " differs from the optimal " << p.optimal << " by " << std::abs(got - p.optimal)
-          << " > tolerance " << p.tolerance;
+        d << "length " << fmt_g(got, 10) << " differs from the optimal " << fmt_g(p.optimal, 10) << " by "
+          << fmt_g(std::abs(got - p.optimal), 10) << " > tolerance " << fmt_g(p.tolerance, 10);
       else
-        d << "no path found (" << pr.message << "), optimal " << p.optimal;
+        d << "no path found (" << pr.message << "), optimal " << fmt_g(p.optimal, 10);
       m.detail = d.str();
       r.mismatches.push_back(std::move(m));
     }

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 #include "chargenav/core/memory.hpp"
 #include "chargenav/search/config_space.hpp"
 #include "chargenav/search/engine.hpp"
@@ -187,12 +188,7 @@ bool needs_obstacle_fields(const SearchOptions& opt) { return opt.planner == Pla
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return fmt_g(v, 17); }  // the one number formatter: core/format.hpp
 
 void need_finite_nonneg(double v, const char* field) {
   if (!std::isfinite(v) || v < 0.0)
@@ -461,20 +457,8 @@ struct QueryContext {
   const DistanceField* clearance = nullptr;  ///< R > 0 only
 };
 
-std::string xy_str(Vec2 p) {
-  std::ostringstream o;
-  o.setf(std::ios::fixed);
-  o.precision(3);
-  o << "(" << p.x << ", " << p.y << ") m";
-  return o.str();
-}
-std::string m_str(double v) {
-  std::ostringstream o;
-  o.setf(std::ios::fixed);
-  o.precision(3);
-  o << v << " m";
-  return o.str();
-}
+std::string xy_str(Vec2 p) { return "(" + fmt(p.x) + ", " + fmt(p.y) + ") m"; }
+std::string m_str(double v) { return fmt(v) + " m"; }
 
 /// The clearance rule for a robot of radius R at one endpoint (R > 0).
 void check_endpoint_clearance(const QueryContext& q, const SearchOptions& opt, Cell c, const char* which,

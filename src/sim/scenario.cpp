@@ -15,6 +15,7 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 #include "chargenav/grid/clearance.hpp"
 #include "chargenav/grid/map_io.hpp"
 
@@ -24,15 +25,6 @@ namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------------------
 // Scenario basics
-
-namespace {
-/// A number as %g would print it (1e-09, 3e+11, 0.1).
-std::string fmt_g(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-}  // namespace
 
 std::string_view to_string(CollisionPolicy p) noexcept { return p == CollisionPolicy::stop ? "stop" : "count"; }
 std::string_view to_string(Actuation a) noexcept { return a == Actuation::ramp ? "ramp" : "immediate"; }
