@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 
 namespace chargenav {
 
@@ -324,6 +325,12 @@ TimingSummary summarize_times(std::span<const double> times) {
   t.min_s = v.front();
   t.max_s = v.back();
   return t;
+}
+
+std::string rate_ci_text(const ProportionCi& c) {
+  if (c.n == 0) return "-";
+  return std::to_string(c.successes) + "/" + std::to_string(c.n) + " = " + fmt(100 * c.p, 0) + " % [" +
+         fmt(100 * c.lo, 0) + ", " + fmt(100 * c.hi, 0) + "]";
 }
 
 }  // namespace chargenav

@@ -7,6 +7,7 @@
 /// std::lgamma, whose `signgam` is shared), so it is safe to call from any thread.
 #include <cstddef>
 #include <span>
+#include <string>
 
 namespace chargenav {
 
@@ -87,5 +88,9 @@ struct TimingSummary {
 };
 /// Summarises `times` (any order; NaN entries are an error: InvalidInput).
 TimingSummary summarize_times(std::span<const double> times);
+
+/// A proportion as the reports print it: "k/n = p % [lo, hi]" (percent, no
+/// decimals; the Wilson interval), "-" for n = 0.
+std::string rate_ci_text(const ProportionCi& c);
 
 }  // namespace chargenav

@@ -1,0 +1,124 @@
+#include "chargenav/experiments/planner_comparison.hpp"
+
+#include <chrono>
+
+#include "chargenav/core/error.hpp"
+#include "chargenav/experiments/ablation.hpp"
+
+namespace chargenav {
+
+const PlannerRun* PlannerComparison::find(const std::string& name) const {
+  for (const PlannerRun& r : rows)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+const PlannerRun& PlannerComparison::found_row(const std::string& name) const {
+  const PlannerRun* x = find(name);
+  if (!x || !x->found) throw InvalidInput(map.source + ": planner " + name + " found no path");
+  return *x;
+}
+
+PlannerComparison run_planner_comparison(LoadedMap map, const ComparisonOptions& opt, std::optional<Cell> start,
+                                         std::optional<Cell> goal) {
+  if (opt.planners.empty()) throw InvalidInput("planner comparison: no planner to run");
+  if (opt.reps < 1) throw InvalidInput("planner comparison: reps must be >= 1, got " + std::to_string(opt.reps));
+  PlannerComparison out;
+  out.map = std::move(map);
+  const GridMap& g = out.map.grid;
+  if (!start) start = out.map.start;
+  if (!goal) goal = out.map.goal;
+  if (!start || !goal) throw InvalidInput(out.map.source + ": the map marks no start (S) or goal (G)");
+  out.start = *start;
+  out.goal = *goal;
+  // 1. The fields, once, with the improved planner's options (a superset of what the
+  //    others need), shared by every planner.
+  const SearchOptions* fields_opt = &opt.planners.front();
+  for (const SearchOptions& o : opt.planners)
+    if (o.planner == PlannerKind::improved) fields_opt = &o;
+  out.fields = MapFields::compute(g, *fields_opt);
+  // 2. Every search, timed over the repetitions.
+  for (const SearchOptions& so : opt.planners) {
+    Planner p(g, so, &out.fields);
+    const PlanResult r = p.plan(out.start, out.goal);
+    PlannerRun row;
+    row.name = std::string(to_string(so.planner));
+    if (out.find(row.name)) throw InvalidInput("planner comparison: planner " + row.name + " listed twice");
+    row.found = r.found;
+    row.message = r.message;
+    row.timing = time_repeated(opt.reps, [&] { return p.plan(out.start, out.goal).stats.search_time_s; });
+    row.time_s = row.timing.median_s;
+    if (needs_obstacle_fields(so)) {
+      // NB: the whole cost of the improved planner: its Ob and E fields, then the search.
+      row.timing_with_fields = time_repeated(opt.reps, [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        const MapFields f = MapFields::compute_for_search(g, so);
+        Planner q(g, so, &f);
+        (void)q.plan(out.start, out.goal);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      });
+    }
+    row.expanded = r.stats.expanded;
+    if (r.found) {
+      row.path = r.path;
+      row.metrics = opt.metrics.measure(g, out.fields.clearance, r.path);
+    }
+    out.rows.push_back(std::move(row));
+  }
+  // 3. The Bezier smoothing of the improved path.
+  const PlannerRun* imp = out.find(std::string(to_string(PlannerKind::improved)));
+  if (imp && imp->found) {
+    PlannerRun row;
+    row.name = "bezier";
+    row.smooth = smooth_segmented_bezier(g, out.fields.clearance, imp->path, opt.smooth);
+    row.found = true;
+    row.path = row.smooth->path;
+    row.timing = time_repeated(
+        opt.reps, [&] { return smooth_segmented_bezier(g, out.fields.clearance, imp->path, opt.smooth).time_s; });
+    row.time_s = imp->time_s + row.timing.median_s;
+    row.metrics = opt.metrics.measure(g, out.fields.clearance, row.path);
+    out.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
+namespace {
+Rgb color_of(const std::string& name) {
+  if (name == "traditional") return colors::yellow;
+  if (name == "improved") return colors::purple;
+  if (name == "bezier") return colors::red;
+  if (name == "reference8") return colors::blue;
+  return colors::green;
+}
+std::string label_of(const std::string& name) {
+  if (name == "traditional") return "traditional A*";
+  if (name == "improved") return "improved A*";
+  if (name == "bezier") return "Bezier smoothing";
+  if (name == "reference8") return "Reference [8]";
+  return name;
+}
+}  // namespace
+
+Figure comparison_figure(const PlannerComparison& runs, const std::vector<std::string>& names,
+                         const std::string& title) {
+  Figure f;
+  f.map = &runs.map.grid;
+  f.title = title;
+  for (const std::string& n : names) {
+    const PlannerRun* r = runs.find(n);
+    if (!r || !r->found) continue;
+    PathLayer l;
+    l.points = r->path;
+    l.color = color_of(n);
+    l.width_px = 2.5;
+    l.label = label_of(n);
+    f.paths.push_back(std::move(l));
+  }
+  f.markers.push_back(start_marker(runs.map.grid.cell_center(runs.start)));
+  f.markers.push_back(goal_marker(runs.map.grid.cell_center(runs.goal)));
+  // NB: the paper's 1-based cell axes for its small grids, metres for real maps.
+  if (runs.map.grid.width() > 64 || runs.map.grid.height() > 64) f.opt.axis_units = AxisUnits::metres;
+  return f;
+}
+
+}  // namespace chargenav

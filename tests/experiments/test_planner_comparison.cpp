@@ -1,0 +1,124 @@
+// The planner comparison (include/chargenav/experiments/planner_comparison.hpp):
+// every row cross-checked against the planner, the smoother and the metric policy
+// called directly.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "chargenav/core/error.hpp"
+#include "chargenav/experiments/planner_comparison.hpp"
+#include "chargenav/grid/map_io.hpp"
+
+using namespace chargenav;
+
+namespace {
+
+LoadedMap paper_map(const std::string& name) {
+  return load_map(std::string(CHARGENAV_SOURCE_DIR) + "/data/maps/paper_" + name + ".txt");
+}
+
+ComparisonOptions paper_options(int reps = 1) {
+  ComparisonOptions o;
+  for (const PlannerKind k : kComparedPlanners) o.planners.push_back(default_options(k));
+  o.reps = reps;
+  return o;
+}
+
+}  // namespace
+
+TEST(PlannerComparison, RowsAreThePlannersThenBezierEachAsIfRunAlone) {
+  const ComparisonOptions opt = paper_options(3);
+  const PlannerComparison c = run_planner_comparison(paper_map("20x20"), opt);
+  ASSERT_EQ(c.rows.size(), 5u);
+  const char* names[] = {"reference8", "traditional", "improved", "dijkstra", "bezier"};
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(c.rows[i].name, names[i]);
+  ASSERT_TRUE(c.map.start && c.map.goal);
+  EXPECT_EQ(c.start, *c.map.start);
+  EXPECT_EQ(c.goal, *c.map.goal);
+  const DistanceField field = DistanceField::compute(c.map.grid);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const PlannerRun& r = c.rows[i];
+    // The same search without the shared fields gives the same path and count.
+    Planner p(c.map.grid, opt.planners[i]);
+    const PlanResult direct = p.plan(c.start, c.goal);
+    ASSERT_EQ(r.found, direct.found) << r.name;
+    EXPECT_EQ(r.path, direct.path) << r.name;
+    EXPECT_EQ(r.expanded, direct.stats.expanded) << r.name;
+    const PathMetrics m = opt.metrics.measure(c.map.grid, field, direct.path);
+    EXPECT_DOUBLE_EQ(r.metrics.length_m, m.length_m) << r.name;
+    EXPECT_DOUBLE_EQ(r.metrics.collision_rate, m.collision_rate) << r.name;
+    EXPECT_DOUBLE_EQ(r.metrics.min_clearance_m, m.min_clearance_m) << r.name;
+    EXPECT_EQ(r.timing.n, 3u);
+    EXPECT_DOUBLE_EQ(r.time_s, r.timing.median_s);
+    EXPECT_EQ(r.timing_with_fields.has_value(), needs_obstacle_fields(opt.planners[i])) << r.name;
+  }
+  // Dijkstra is the optimum of its own move set: no planner on the same moves is shorter.
+  const PlannerRun& dij = c.found_row("dijkstra");
+  EXPECT_LE(dij.metrics.length_m, c.found_row("traditional").metrics.length_m + 1e-9);
+  // Bezier: the smoothing of the improved path, timed on top of its search.
+  const PlannerRun& bez = c.found_row("bezier");
+  ASSERT_TRUE(bez.smooth);
+  const SmoothResult s = smooth_segmented_bezier(c.map.grid, field, c.found_row("improved").path, opt.smooth);
+  EXPECT_EQ(bez.path, s.path);
+  EXPECT_DOUBLE_EQ(bez.time_s, c.found_row("improved").time_s + bez.timing.median_s);
+  EXPECT_LT(bez.metrics.length_m, c.found_row("improved").metrics.length_m);
+}
+
+TEST(PlannerComparison, TheMetricPolicyDecidesTheCollisionDisc) {
+  ComparisonOptions point = paper_options(), wide = paper_options();
+  wide.metrics.collision_radius_m = 0.45;
+  const PlannerComparison a = run_planner_comparison(paper_map("10x10"), point);
+  const PlannerComparison b = run_planner_comparison(paper_map("10x10"), wide);
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    EXPECT_EQ(a.rows[i].path, b.rows[i].path);
+    EXPECT_DOUBLE_EQ(a.rows[i].metrics.min_clearance_m, b.rows[i].metrics.min_clearance_m);
+    EXPECT_GE(b.rows[i].metrics.collision_rate, a.rows[i].metrics.collision_rate);
+  }
+}
+
+TEST(PlannerComparison, StartAndGoalCanBeGivenAndAreRequired) {
+  LoadedMap m = paper_map("10x10");
+  const Cell s{0, 0}, g{9, 9};
+  ASSERT_FALSE(m.grid.blocked(s));
+  ASSERT_FALSE(m.grid.blocked(g));
+  const PlannerComparison c = run_planner_comparison(m, paper_options(), s, g);
+  EXPECT_EQ(c.start, s);
+  EXPECT_EQ(c.found_row("traditional").path.front(), m.grid.cell_center(s));
+  m.start.reset();
+  EXPECT_THROW(run_planner_comparison(m, paper_options()), InvalidInput);
+  EXPECT_THROW(run_planner_comparison(paper_map("10x10"), ComparisonOptions{}), InvalidInput);
+  ComparisonOptions twice = paper_options();
+  twice.planners.push_back(twice.planners.front());
+  EXPECT_THROW(run_planner_comparison(paper_map("10x10"), twice), InvalidInput);
+}
+
+TEST(PlannerComparison, FoundRowNamesTheMapAndTheMissingRow) {
+  ComparisonOptions o;
+  o.planners = {default_options(PlannerKind::traditional)};  // no improved: no bezier row
+  const PlannerComparison c = run_planner_comparison(paper_map("15x15"), o);
+  ASSERT_EQ(c.rows.size(), 1u);
+  EXPECT_EQ(c.find("bezier"), nullptr);
+  try {
+    (void)c.found_row("bezier");
+    FAIL() << "no bezier row";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("paper_15x15"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bezier"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlannerComparison, FigureDrawsTheFoundRowsInThePaperColours) {
+  const PlannerComparison c = run_planner_comparison(paper_map("20x20"), paper_options());
+  const Figure f = comparison_figure(c, {"traditional", "improved", "bezier", "nonexistent"}, "t");
+  EXPECT_EQ(f.map, &c.map.grid);
+  ASSERT_EQ(f.paths.size(), 3u);
+  EXPECT_EQ(f.paths[0].color, colors::yellow);
+  EXPECT_EQ(f.paths[1].color, colors::purple);
+  EXPECT_EQ(f.paths[2].color, colors::red);
+  EXPECT_EQ(f.paths[1].points, c.found_row("improved").path);
+  ASSERT_EQ(f.markers.size(), 2u);
+  EXPECT_EQ(f.markers[0].at, c.map.grid.cell_center(c.start));
+  EXPECT_EQ(f.markers[1].at, c.map.grid.cell_center(c.goal));
+  EXPECT_EQ(f.opt.axis_units, AxisUnits::cells);  // a paper grid: its 1-based cells
+  EXPECT_NO_THROW(figure_layout(f));
+}
