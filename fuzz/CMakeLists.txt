@@ -31,4 +31,5 @@ chargenav_fuzz_target(fuzz_scenario LIBS chargenav::sim)
 chargenav_fuzz_target(fuzz_trace LIBS chargenav::render)
 find_package(CLI11 CONFIG REQUIRED)
 chargenav_fuzz_target(fuzz_cli_parse LIBS chargenav::chargenav CLI11::CLI11)
-target_sources(fuzz_cli_parse PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_common.cpp)
+target_sources(fuzz_cli_parse PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_common.cpp
+                                      ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_map.cpp)

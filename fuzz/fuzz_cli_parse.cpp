@@ -1,6 +1,6 @@
 // libFuzzer target: the CLI's coordinate and list parsing: parse_xy and
-// resolve_cell (world metres and --cells) and the robot's --footprint / radius
-// (apps/chargenav/cli_common.cpp), and the sweep's comma lists (split_list,
+// resolve_cell (world metres and --cells, apps/chargenav/cli_map.cpp) and the robot's
+// --footprint / radius (apps/chargenav/cli_common.cpp), and the sweep's comma lists (split_list,
 // parse_ints, parse_doubles in apps/chargenav/cmd_sweep.cpp, included here because
 // they are internal to that file). The first input byte chooses the parser.
 #include "../apps/chargenav/cmd_sweep.cpp"  // NB: the list parsers are file-local

@@ -1,30 +1,11 @@
 #include "cli_common.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <iostream>
 #include <sstream>
 
 #include "chargenav/core/error.hpp"
 
 namespace chargenav::cli {
-
-void MapArgs::add(CLI::App& app) {
-  app.add_option("map", path, "Map file: MovingAI .map, ROS .yaml (+ .pgm), BARN .npy, or text grid .txt")
-      ->required();
-  app.add_option("--unknown", unknown, "ROS maps: unknown cells are 'blocked' or 'free'")
-      ->check(CLI::IsMember({"blocked", "free"}))
-      ->capture_default_str();
-  app.add_option("--npy-resolution", npy_resolution, "Resolution (m/cell) of .npy grids")
-      ->capture_default_str();
-}
-
-LoadedMap MapArgs::load() const {
-  MapLoadOptions opt;
-  opt.unknown = unknown == "free" ? UnknownCells::free : UnknownCells::blocked;
-  opt.npy_resolution_m = npy_resolution;
-  return load_map(path, opt);
-}
 
 void PlannerArgs::add(CLI::App& app, bool with_planner_flag) {
   if (with_planner_flag) {
@@ -142,41 +123,10 @@ void MetricArgs::add(CLI::App& app) {
       ->capture_default_str();
 }
 
-MetricOptions MetricArgs::options() const {
-  MetricOptions o;
-  o.robot_radius_m = robot_radius;
-  // NB: a path planned for a disc keeps it from the map edge too (SearchOptions::robot_radius_m).
-  if (robot_radius > 0.0) o.outside = OutsideMap::blocked;
-  o.sample_step_m = sample_step;
-  validate_metric_options(o);
-  return o;
-}
-
-MetricOptions MetricArgs::collision_options(const GridMap& map) const {
-  MetricOptions o = options();
-  // NB: the planning disc when there is one (the path is judged for the robot it
-  // was planned for), else the quarter-cell disc of the paper-map tables.
-  o.robot_radius_m = cr_radius ? *cr_radius : robot_radius > 0.0 ? robot_radius : 0.25 * map.resolution();
-  validate_metric_options(o);
-  return o;
-}
-
-PathMetrics MetricArgs::measure(const GridMap& map, const DistanceField& field,
-                                const std::vector<Vec2>& path) const {
-  PathMetrics m = measure_path(map, field, path, options());
-  const CollisionStats c = collision_stats(map, field, path, collision_options(map));
-  m.collisions = c;
-  m.collision_rate = c.collision_rate;
-  m.segment_collision_rate = c.segment_collision_rate;
-  m.collision_free = c.colliding_samples == 0 && c.colliding_segments == 0;
-  // NB: corner touches are a property of the path line (radius 0); keep them from measure_path.
-  return m;
-}
-
-nlohmann::json metric_settings_json(const MetricArgs& a, const GridMap& map) {
-  return {{"clearance_radius_m", a.robot_radius},
-          {"collision_radius_m", a.collision_options(map).robot_radius_m},
-          {"sample_step_m", effective_sample_step(map, a.options())}};
+nlohmann::json metric_settings_json(const MetricPolicy& p, const GridMap& map) {
+  return {{"clearance_radius_m", p.clearance_radius_m},
+          {"collision_radius_m", p.collision_radius(map)},
+          {"sample_step_m", effective_sample_step(map, p.clearance_options())}};
 }
 
 void SmoothArgs::add(CLI::App& app, bool with_mode_flag) {
@@ -220,73 +170,6 @@ nlohmann::json smooth_json(const SmoothResult& r) {
           {"curves", r.curve_count},
           {"max_order", r.max_order},
           {"time_s", r.time_s}};
-}
-
-void note_point_robot(const GridMap& map, double robot_radius_m) {
-  if (robot_radius_m > 0.0 || map.resolution() >= 0.5) return;
-  std::cerr << "chargenav: note: planning for a point robot on a " << fmt(map.resolution(), 3)
-            << " m map: the path may pass " << fmt(0.5 * map.resolution(), 3)
-            << " m from walls; pass --robot-radius R or --footprint L,W (docs/real_maps.md)\n";
-}
-
-Vec2 parse_xy(const std::string& text, const std::string& what) {
-  const auto comma = text.find(',');
-  if (comma == std::string::npos) {
-    throw InvalidInput(what + ": expected X,Y (two numbers separated by a comma), got '" + text + "'");
-  }
-  auto parse = [&](const std::string& s) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size() || !std::isfinite(v)) {
-      throw InvalidInput(what + ": '" + s + "' is not a finite number (expected X,Y)");
-    }
-    return v;
-  };
-  return {parse(text.substr(0, comma)), parse(text.substr(comma + 1))};
-}
-
-Cell resolve_cell(const LoadedMap& map, const std::optional<std::string>& flag, bool cells,
-                  const std::optional<Cell>& from_file, const std::string& what) {
-  if (!flag) {
-    if (from_file) return *from_file;
-    throw InvalidInput("no " + what + " given: pass --" + what + " X,Y (the map file '" + map.source +
-                       "' marks none)");
-  }
-  const Vec2 v = parse_xy(*flag, "--" + what);
-  Cell c;
-  if (cells) {
-    if (v.x != std::floor(v.x) || v.y != std::floor(v.y)) {
-      throw InvalidInput("--" + what + " with --cells takes whole column,row indices, got '" + *flag + "'");
-    }
-    c = {static_cast<int>(std::clamp(v.x, -1e9, 1e9)), static_cast<int>(std::clamp(v.y, -1e9, 1e9))};
-  } else {
-    c = map.grid.world_to_cell(v);
-  }
-  if (!map.grid.in_bounds(c)) {
-    std::ostringstream s;
-    s << "--" << what << " " << *flag << (cells ? " (cell)" : " (m)") << " is off the map ("
-      << map.grid.width() << "x" << map.grid.height() << " cells";
-    if (!cells) {
-      s << ", x in [" << map.grid.origin().x << ", " << map.grid.origin().x + map.grid.width() * map.grid.resolution()
-        << "), y in [" << map.grid.origin().y << ", "
-        << map.grid.origin().y + map.grid.height() * map.grid.resolution() << ") m";
-    }
-    s << ")";
-    throw InvalidInput(s.str());
-  }
-  return c;
-}
-
-std::string describe_map(const LoadedMap& m) {
-  std::ostringstream s;
-  s << m.source << " (" << m.grid.width() << "x" << m.grid.height() << " cells, " << m.grid.resolution()
-    << " m/cell, " << fmt(100.0 * m.grid.obstacle_ratio(), 1) << " % obstacles)";
-  return s.str();
 }
 
 namespace {
@@ -360,61 +243,6 @@ nlohmann::json metrics_json(const PathMetrics& m) {
           {"obstacle_cells_touched", m.obstacle_cells_touched},
           {"collision_free", m.collision_free},
           {"robot_radius_m", m.robot_radius_m}};
-}
-
-std::string fmt(double v, int prec) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (std::isnan(v)) return "nan";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
-  return buf;
-}
-
-std::string fmt_time(double seconds) {
-  if (!std::isfinite(seconds)) return fmt(seconds);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3g", seconds);
-  return buf;
-}
-
-std::string Table::str() const {
-  std::vector<std::size_t> w(header_.size(), 0);
-  for (std::size_t i = 0; i < header_.size(); ++i) w[i] = header_[i].size();
-  for (const auto& r : rows_)
-    for (std::size_t i = 0; i < r.size() && i < w.size(); ++i) w[i] = std::max(w[i], r[i].size());
-  std::ostringstream s;
-  auto line = [&](const std::vector<std::string>& r) {
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      const std::string c = i < r.size() ? r[i] : "";
-      if (i == 0) {
-        s << c << std::string(w[i] - c.size(), ' ');
-      } else {
-        s << "  " << std::string(w[i] - c.size(), ' ') << c;
-      }
-    }
-    s << "\n";
-  };
-  line(header_);
-  std::size_t total = 0;
-  for (auto x : w) total += x + 2;
-  s << std::string(total - 2, '-') << "\n";
-  for (const auto& r : rows_) line(r);
-  return s.str();
-}
-
-std::string Table::markdown() const {
-  std::ostringstream s;
-  s << "|";
-  for (const auto& h : header_) s << " " << h << " |";
-  s << "\n|";
-  for (std::size_t i = 0; i < header_.size(); ++i) s << (i == 0 ? "---|" : "---:|");
-  s << "\n";
-  for (const auto& r : rows_) {
-    s << "|";
-    for (const auto& c : r) s << " " << c << " |";
-    s << "\n";
-  }
-  return s.str();
 }
 
 }  // namespace chargenav::cli

@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "chargenav/core/format.hpp"  // fmt, fmt_g: the one number formatter
+#include "chargenav/core/table.hpp"   // Table: plain text and Markdown
 #include "chargenav/grid/map_io.hpp"
-#include "chargenav/metrics/path_metrics.hpp"
+#include "chargenav/metrics/metric_policy.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/smooth/smoother.hpp"
 #include "sim/sim_json.hpp"  // the JSON of scenarios, results and traces (not installed)
@@ -61,26 +63,19 @@ struct PlannerArgs {
   std::optional<RectFootprint> rect_footprint() const;
 };
 
-/// Metric flags. Two radii, because the paper reports both a minimum safety
-/// distance of the path line (0.5 m on 1 m cells for its improved A*) and a
-/// non-zero collision rate, which a point robot cannot have (docs/metrics.md):
-/// clearance is measured for the planning disc (--robot-radius / --footprint, default 0: the path line),
-/// collisions for a disc of --cr-radius (default a quarter cell).
+/// Metric flags (--cr-radius, --sample-step) of the library's MetricPolicy
+/// (metrics/metric_policy.hpp: the clearance for the planning disc, the collisions
+/// for the collision disc).
 struct MetricArgs {
-  /// The disc the clearance is measured for: set by the command to the planning
-  /// radius (PlannerArgs::planning_radius), so a path is judged for the robot it
-  /// was planned for. With a radius > 0 the map edge counts as an obstacle.
+  /// The clearance disc: set by the command to the planning radius
+  /// (PlannerArgs::planning_radius), so a path is judged for the robot it was planned for.
   double robot_radius = 0.0;
   std::optional<double> cr_radius;
   double sample_step = 0.0;
   void add(CLI::App& app);
-  /// Options for the clearance metrics.
-  MetricOptions options() const;
-  /// Options for the collision metrics on `map` (radius: --cr-radius or res / 4).
-  MetricOptions collision_options(const GridMap& map) const;
-  /// measure_path() with the clearance radius, its collision figures replaced by
-  /// those measured with the collision radius.
-  PathMetrics measure(const GridMap& map, const DistanceField& field, const std::vector<Vec2>& path) const;
+  MetricPolicy policy() const { return {robot_radius, cr_radius, sample_step}; }
+  /// Options for the clearance metrics (validated).
+  MetricOptions options() const { return policy().clearance_options(); }
 };
 
 /// Smoothing flags (docs/smoothing.md).
@@ -99,6 +94,15 @@ nlohmann::json smooth_json(const SmoothResult& r);
 /// the path is planned for a point (it may pass half a cell from walls).
 void note_point_robot(const GridMap& map, double robot_radius_m);
 
+/// --start, --goal and --cells of the commands that plan between two cells.
+struct EndpointArgs {
+  std::optional<std::string> start, goal;
+  bool cells = false;
+  void add(CLI::App& app);
+  /// The start and goal cells on `map` (resolve_cell; the map's S and G marks by default).
+  std::pair<Cell, Cell> resolve(const LoadedMap& map) const;
+};
+
 /// Parses "X,Y" into two doubles; throws InvalidInput naming `what`.
 Vec2 parse_xy(const std::string& text, const std::string& what);
 /// Start/goal from flags: world metres, or with `cells` 0-based column,row;
@@ -112,29 +116,9 @@ nlohmann::json options_json(const SearchOptions& opt);
 nlohmann::json path_json(const std::vector<Vec2>& path);
 nlohmann::json metrics_json(const PathMetrics& m);
 /// The metric settings echoed into JSON output.
-nlohmann::json metric_settings_json(const MetricArgs& a, const GridMap& map);
+nlohmann::json metric_settings_json(const MetricPolicy& p, const GridMap& map);
 /// A finite double, or null for +-inf/NaN (JSON has no infinity).
 nlohmann::json num(double v);
-
-/// Formats a double with `prec` decimals ("inf" for infinity).
-std::string fmt(double v, int prec = 3);
-
-/// A duration in seconds with 3 significant digits (search times span 1e-6..1 s).
-std::string fmt_time(double seconds);
-
-/// A plain aligned text table.
-class Table {
- public:
-  explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
-  void row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
-  std::string str() const;
-  /// GitHub-flavoured Markdown.
-  std::string markdown() const;
-
- private:
-  std::vector<std::string> header_;
-  std::vector<std::vector<std::string>> rows_;
-};
 
 // Subcommand registration: each returns the action to run when chosen.
 Action add_plan_command(CLI::App& app);

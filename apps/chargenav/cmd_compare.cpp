@@ -17,8 +17,7 @@ struct CompareArgs {
   PlannerArgs planner;
   MetricArgs metrics;
   SmoothArgs smooth;
-  std::optional<std::string> start, goal;
-  bool cells = false;
+  EndpointArgs ends;
   bool json = false;
   bool markdown = false;
   std::optional<std::string> figure;
@@ -30,16 +29,16 @@ int run_compare(const CompareArgs& a) {
   metrics.robot_radius = a.planner.planning_radius();
   (void)metrics.options();  // validate before planning
   note_point_robot(loaded.grid, metrics.robot_radius);
-  const Cell start = resolve_cell(loaded, a.start, a.cells, loaded.start, "start");
-  const Cell goal = resolve_cell(loaded, a.goal, a.cells, loaded.goal, "goal");
-  const MapRuns runs = run_all_planners(std::move(loaded), a.planner, metrics, a.smooth, start, goal);
+  const auto [start, goal] = a.ends.resolve(loaded);
+  const PlannerComparison runs =
+      run_planner_comparison(std::move(loaded), comparison_options(a.planner, metrics.policy(), a.smooth), start, goal);
   const LoadedMap& map = runs.map;
 
   Table t({"planner", "search time s", "length m", "searched nodes", "min safe dist m", "collision rate %",
            "segment CR %", "turning points", "corner touches"});
   nlohmann::json rows = nlohmann::json::array();
   bool any_missing = false;
-  for (const RunRow& r : runs.rows) {
+  for (const PlannerRun& r : runs.rows) {
     nlohmann::json row = {{"planner", r.name}, {"found", r.found}};
     if (r.name != "bezier") row["options"] = options_json(a.planner.options_for(parse_planner_kind(r.name)));
     if (!r.found) {
@@ -50,7 +49,7 @@ int run_compare(const CompareArgs& a) {
       continue;
     }
     const PathMetrics& m = r.metrics;
-    t.row({r.name, fmt_time(r.time_s), fmt(m.length_m, 2), r.name == "bezier" ? "-" : std::to_string(r.expanded),
+    t.row({r.name, fmt_g(r.time_s, 3), fmt(m.length_m, 2), r.name == "bezier" ? "-" : std::to_string(r.expanded),
            fmt(m.min_clearance_m, 3), fmt(100.0 * m.collision_rate, 2), fmt(100.0 * m.segment_collision_rate, 2),
            std::to_string(m.turning_points), std::to_string(m.corner_touches)});
     row.update(metrics_json(m));
@@ -61,7 +60,7 @@ int run_compare(const CompareArgs& a) {
     rows.push_back(row);
   }
   if (a.figure) {
-    render_figure(paths_figure(runs, {"reference8", "traditional", "improved", "bezier"},
+    render_figure(comparison_figure(runs, {"reference8", "traditional", "improved", "bezier"},
                                map.source + ": every planner"),
                   *a.figure);
   }
@@ -69,7 +68,7 @@ int run_compare(const CompareArgs& a) {
     std::cout << nlohmann::json{{"map", map.source},
                                 {"start_cell", {start.x, start.y}},
                                 {"goal_cell", {goal.x, goal.y}},
-                                {"metrics", metric_settings_json(a.metrics, map.grid)},
+                                {"metrics", metric_settings_json(a.metrics.policy(), map.grid)},
                                 {"rows", rows}}
                      .dump()
               << "\n";
@@ -77,7 +76,7 @@ int run_compare(const CompareArgs& a) {
     std::cout << "map: " << describe_map(map) << "\n"
               << "start cell (" << start.x << "," << start.y << "), goal cell (" << goal.x << "," << goal.y
               << "); min safe dist for a disc of " << metrics.robot_radius
-              << " m, collision rate for a disc of " << metrics.collision_options(map.grid).robot_radius_m
+              << " m, collision rate for a disc of " << metrics.policy().collision_radius(map.grid)
               << " m\n"
               << (a.markdown ? t.markdown() : t.str());
   }
@@ -89,9 +88,7 @@ Action add_compare_command(CLI::App& app) {
   auto a = std::make_shared<CompareArgs>();
   CLI::App* sub = app.add_subcommand("compare", "Run every planner on one map and print a Table-1-style comparison");
   a->map.add(*sub);
-  sub->add_option("--start", a->start, "Start X,Y in world metres (with --cells: column,row); default: the map's S mark");
-  sub->add_option("--goal", a->goal, "Goal X,Y in world metres (with --cells: column,row); default: the map's G mark");
-  sub->add_flag("--cells", a->cells, "--start/--goal are 0-based column,row cell indices (row 0 = bottom)");
+  a->ends.add(*sub);
   a->planner.add(*sub, /*with_planner_flag=*/false);
   a->metrics.add(*sub);
   a->smooth.add(*sub, /*with_mode_flag=*/false);

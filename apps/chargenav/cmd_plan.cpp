@@ -21,8 +21,7 @@ struct PlanArgs {
   PlannerArgs planner;
   MetricArgs metrics;
   SmoothArgs smooth;
-  std::optional<std::string> start, goal;
-  bool cells = false;
+  EndpointArgs ends;
   bool json = false;
   std::optional<std::string> figure;
 };
@@ -43,8 +42,7 @@ int run_plan(const PlanArgs& a) {
   (void)metric_args.options();  // validate before planning
   const std::optional<RectFootprint> rect = a.planner.rect_footprint();
   note_point_robot(map.grid, opt.robot_radius_m);
-  const Cell start = resolve_cell(map, a.start, a.cells, map.start, "start");
-  const Cell goal = resolve_cell(map, a.goal, a.cells, map.goal, "goal");
+  const auto [start, goal] = a.ends.resolve(map);
 
   // 1. Fields, once per map (the clearance every query and metric reads; Ob and E for improved).
   //    NB: meanwhile another thread populates the search's node records (16 B per
@@ -100,7 +98,7 @@ int run_plan(const PlanArgs& a) {
   if (a.smooth.enabled())
     sm = smooth_segmented_bezier(map.grid, fields.clearance, r.path, a.smooth.options_for_radius(opt.robot_radius_m));
   const std::vector<Vec2>& path = sm ? sm->path : r.path;
-  PathMetrics m = metric_args.measure(map.grid, fields.clearance, path);
+  PathMetrics m = metric_args.policy().measure(map.grid, fields.clearance, path);
   m.search_time_s = r.stats.search_time_s;
   m.expanded = r.stats.expanded;
   std::optional<double> rect_clearance;
@@ -149,7 +147,7 @@ int run_plan(const PlanArgs& a) {
     j["found"] = true;
     j["status"] = std::string(to_string(r.status));
     j["options"] = options_json(opt);
-    j["metrics"] = metric_settings_json(metric_args, map.grid);
+    j["metrics"] = metric_settings_json(metric_args.policy(), map.grid);
     j["start_cell"] = {start.x, start.y};
     j["goal_cell"] = {goal.x, goal.y};
     j["path"] = path_json(path);
@@ -207,9 +205,7 @@ Action add_plan_command(CLI::App& app) {
   auto a = std::make_shared<PlanArgs>();
   CLI::App* sub = app.add_subcommand("plan", "Plan one global path and print its metrics");
   a->map.add(*sub);
-  sub->add_option("--start", a->start, "Start X,Y in world metres (with --cells: column,row); default: the map's S mark");
-  sub->add_option("--goal", a->goal, "Goal X,Y in world metres (with --cells: column,row); default: the map's G mark");
-  sub->add_flag("--cells", a->cells, "--start/--goal are 0-based column,row cell indices (row 0 = bottom)");
+  a->ends.add(*sub);
   a->planner.add(*sub);
   a->metrics.add(*sub);
   a->smooth.add(*sub);

@@ -60,7 +60,7 @@ int run_reproduce(const ReproduceArgs& a) {
   fs::create_directories(figdir);
   MetricArgs metrics = a.metrics;
   metrics.robot_radius = a.planner.planning_radius();
-  ReportContext ctx{a.out, figdir.string(), a.data_dir, a.planner, metrics, a.smooth};
+  ReportContext ctx{a.out, figdir.string(), a.data_dir, a.planner, metrics.policy(), a.smooth};
   ctx.quick = a.quick;
   ctx.seeds = a.seeds > 0 ? a.seeds : (a.quick ? 1 : 50);
   ctx.reps = a.reps;
@@ -110,7 +110,7 @@ int run_reproduce(const ReproduceArgs& a) {
   }
 
   // 6. The paper's claims, one by one.
-  report << claims_report(ctx, st, sim ? &*sim : nullptr, sweep ? &*sweep : nullptr, ab);
+  report << claims_report(st, sim ? &*sim : nullptr, sweep ? &*sweep : nullptr);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report << "\n---\nSettings: " << settings_md(ctx) << "\nWall time of this reproduction: " << fmt(secs, 1)
          << " s.\n";

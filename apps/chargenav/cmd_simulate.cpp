@@ -12,13 +12,14 @@
 #include <optional>
 
 #include "chargenav/core/error.hpp"
-#include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/scenario.hpp"
+#include "chargenav/experiments/episode_figure.hpp"
+#include "chargenav/experiments/run_summary.hpp"
 #include "chargenav/render/figure.hpp"
 #include "chargenav/render/viewer.hpp"
+#include "chargenav/sim/episode.hpp"
+#include "chargenav/sim/scenario.hpp"
 #include "cli_common.hpp"
 #include "render/viewer_json.hpp"
-#include "reproduce_parts.hpp"
 
 namespace chargenav::cli {
 
@@ -47,28 +48,6 @@ std::string trace_path_for(const std::string& path, Preset p) {
   return f.string() + "." + std::string(to_string(p)) + ext;
 }
 
-/// Means over the runs (NB: length and time over the successful runs only, so that a
-/// run cut short by a collision does not look "shorter").
-struct Summary {
-  int runs = 0, successes = 0, collisions = 0, replans = 0;
-  double length = 0.0, time = 0.0, min_clearance = 1e300, cycle_mean = 0.0, cycle_max = 0.0;
-  void add(const EpisodeResult& r) {
-    ++runs;
-    collisions += r.collisions;
-    replans += r.replans;
-    if (r.success) {
-      ++successes;
-      length += r.travel_length_m;
-      time += r.travel_time_s;
-    }
-    min_clearance = std::min(min_clearance, r.min_clearance_m);
-    cycle_mean += r.cycle_time_mean_s;
-    cycle_max = std::max(cycle_max, r.cycle_time_max_s);
-  }
-  double mean_length() const { return successes > 0 ? length / successes : std::nan(""); }
-  double mean_time() const { return successes > 0 ? time / successes : std::nan(""); }
-};
-
 nlohmann::json result_json(const Scenario& sc, const EpisodeResult& r) {
   nlohmann::json j = episode_result_json(r);
   j["scenario"] = sc.name;
@@ -80,11 +59,14 @@ std::vector<EpisodeResult> run_preset(const SimulateArgs& a, const Scenario& sc,
   std::vector<EpisodeResult> out;
   const TraceOptions topt{a.trace_candidates, TraceOptions{}.pose_stride, TraceOptions{}.decimals};
   for (int k = 0; k < a.runs; ++k) {
-    nlohmann::json trace;
+    EpisodeTrace trace;
     const bool want = a.trace || a.viewer || a.figure;
     out.push_back(run_episode(sc, sc.options(p), seed0 + static_cast<std::uint64_t>(k), want ? &trace : nullptr, topt));
-    if (a.trace) write_json_atomic(a.compare ? trace_path_for(*a.trace, p) : *a.trace, trace);
-    if (a.viewer) write_viewer(trace, a.compare ? trace_path_for(*a.viewer, p) : *a.viewer);
+    if (a.trace || a.viewer) {
+      const nlohmann::json j = trace_json(trace);  // the JSON only at the edge
+      if (a.trace) write_json_atomic(a.compare ? trace_path_for(*a.trace, p) : *a.trace, j);
+      if (a.viewer) write_viewer(j, a.compare ? trace_path_for(*a.viewer, p) : *a.viewer);
+    }
     if (a.figure) {
       const GridMap truth = sc.truth();
       render_figure(episode_figure(trace, truth, sc.name + ": " + std::string(to_string(p)) + " A* & DWA"),
@@ -151,14 +133,13 @@ int run_simulate(const SimulateArgs& a) {
       std::cout << t.str();
     } else {
       Table t({"seed", "outcome", "collisions", "length_m", "time_s", "min_clearance_m", "replans"});
-      Summary s;
+      const EpisodeRunsSummary s = summarize_runs(rs);
       for (const EpisodeResult& r : rs) {
-        s.add(r);
         t.row({std::to_string(r.seed), std::string(to_string(r.outcome)), std::to_string(r.collisions),
                fmt(r.travel_length_m), fmt(r.travel_time_s, 2), fmt(r.min_clearance_m), std::to_string(r.replans)});
       }
       std::cout << t.str() << "success " << s.successes << "/" << s.runs << ", collisions " << s.collisions
-                << ", mean length " << fmt(s.mean_length()) << " m and time " << fmt(s.mean_time(), 2)
+                << ", mean length " << fmt(s.mean_length_m()) << " m and time " << fmt(s.mean_time_s(), 2)
                 << " s over the successful runs\n";
     }
     return all_ok ? kExitOk : kExitNoPath;
@@ -168,9 +149,7 @@ int run_simulate(const SimulateArgs& a) {
   if (a.preset) throw InvalidInput("--compare runs both presets: drop --preset");
   const std::vector<EpisodeResult> tr = run_preset(a, sc, Preset::traditional, seed0);
   const std::vector<EpisodeResult> im = run_preset(a, sc, Preset::improved, seed0);
-  Summary st, si;
-  for (const EpisodeResult& r : tr) st.add(r);
-  for (const EpisodeResult& r : im) si.add(r);
+  const EpisodeRunsSummary st = summarize_runs(tr), si = summarize_runs(im);
   if (a.json) {
     auto arr = [&](const std::vector<EpisodeResult>& v) {
       nlohmann::json x = nlohmann::json::array();
@@ -190,17 +169,17 @@ int run_simulate(const SimulateArgs& a) {
   }
   Table t({"Algorithm", "Path length (m)", "Time (s)", "outcome", "collisions", "min clearance (m)", "replans",
            "cycle mean (ms)", "cycle max (ms)"});
-  auto row = [&](const char* name, const std::vector<EpisodeResult>& v, const Summary& s) {
+  auto row = [&](const char* name, const std::vector<EpisodeResult>& v, const EpisodeRunsSummary& s) {
     if (a.runs == 1) {
       const EpisodeResult& r = v.front();
       t.row({name, fmt(r.travel_length_m, 2), fmt(r.travel_time_s, 2), std::string(to_string(r.outcome)),
              std::to_string(r.collisions), fmt(r.min_clearance_m), std::to_string(r.replans),
              fmt(1e3 * r.cycle_time_mean_s, 3), fmt(1e3 * r.cycle_time_max_s, 3)});
     } else {
-      t.row({name, fmt(s.mean_length(), 2), fmt(s.mean_time(), 2),
+      t.row({name, fmt(s.mean_length_m(), 2), fmt(s.mean_time_s(), 2),
              std::to_string(s.successes) + "/" + std::to_string(s.runs) + " goal", std::to_string(s.collisions),
-             fmt(s.min_clearance), std::to_string(s.replans), fmt(1e3 * s.cycle_mean / s.runs, 3),
-             fmt(1e3 * s.cycle_max, 3)});
+             fmt(s.min_clearance_m), std::to_string(s.replans), fmt(1e3 * s.mean_cycle_time_s(), 3),
+             fmt(1e3 * s.cycle_time_max_s, 3)});
     }
   };
   row("Traditional A*&DWA", tr, st);

@@ -31,9 +31,9 @@ AblationResults run_astar_ablation(const ReportContext& ctx, const StaticResults
   ab.variants = astar_ablation_variants();
   const std::vector<AblationVariant> all = with_shortest(ab.variants);
   for (const char* m : kPaperMaps) {
-    const MapRuns& r = st.maps.at(m);
+    const PlannerComparison& r = st.maps.at(m);
     const GridMap& g = r.map.grid;
-    ab.maps[m] = run_ablation(g, r.start, r.goal, all, ctx.metrics.options(), ctx.metrics.collision_options(g));
+    ab.maps[m] = run_ablation(g, r.start, r.goal, all, ctx.metrics.clearance_options(), ctx.metrics.collision_options(g));
   }
   SweepConfig cfg;
   cfg.sizes = ctx.quick ? std::vector<int>{20} : std::vector<int>{20, 50, 100};
@@ -144,11 +144,11 @@ std::string astar_ablation_report(const ReportContext& ctx, const AblationResult
       found += r.found ? 1 : 0;
       free += r.found && r.collision_free ? 1 : 0;
     }
-    t.row({p.name, std::to_string(n), rate_ci(wilson_ci(found, n)),
+    t.row({p.name, std::to_string(n), rate_ci_text(wilson_ci(found, n)),
            mean_pm(sweep_mean(ab.sweep, p.name, [](const SweepMapRow& r) { return r.length_ratio; }), 3),
            mean_pm(sweep_mean(ab.sweep, p.name, [](const SweepMapRow& r) { return r.min_clearance_m; }), 3),
            mean_pm(sweep_mean(ab.sweep, p.name, [](const SweepMapRow& r) { return 100 * r.collision_rate; }), 2),
-           rate_ci(wilson_ci(free, found)),
+           rate_ci_text(wilson_ci(free, found)),
            mean_pm(sweep_mean(ab.sweep, p.name, [](const SweepMapRow& r) { return double(r.expanded); }), 0)});
   }
   s << t.markdown() << "\n";

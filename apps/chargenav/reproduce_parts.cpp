@@ -20,12 +20,6 @@ std::string p(double v, int prec) { return std::isnan(v) ? "-" : fmt(v, prec); }
 
 }  // namespace
 
-const RunRow& row_of(const MapRuns& r, const std::string& name) {
-  const RunRow* x = r.find(name);
-  if (!x || !x->found) throw InvalidInput(r.map.source + ": planner " + name + " found no path");
-  return *x;
-}
-
 std::string checked_table(const Table& t, const std::vector<std::string>& columns) {
   return drift_marker(columns) + "\n" + t.markdown();
 }
@@ -36,17 +30,12 @@ std::string mean_pm(const MeanCi& m, int prec) {
   return fmt(m.mean, prec) + " ± " + fmt(m.half_width, prec);
 }
 
-std::string rate_ci(const ProportionCi& c) {
-  if (c.n == 0) return "-";
-  return std::to_string(c.successes) + "/" + std::to_string(c.n) + " = " + fmt(100 * c.p, 0) + " % [" +
-         fmt(100 * c.lo, 0) + ", " + fmt(100 * c.hi, 0) + "]";
-}
-
 StaticResults run_static_experiments(const ReportContext& ctx, Progress& progress) {
   StaticResults st;
   for (const char* m : kPaperMaps) {
     const std::string path = (fs::path(ctx.data_dir) / "maps" / ("paper_" + std::string(m) + ".txt")).string();
-    st.maps.emplace(m, run_all_planners(load_map(path), ctx.planner, ctx.metrics, ctx.smooth, {}, {}, ctx.reps));
+    st.maps.emplace(m, run_planner_comparison(load_map(path),
+                                              comparison_options(ctx.planner, ctx.metrics, ctx.smooth, ctx.reps)));
     progress.step(std::string("planners on the ") + m + " paper map");
   }
   return st;
@@ -54,12 +43,12 @@ StaticResults run_static_experiments(const ReportContext& ctx, Progress& progres
 
 std::string static_report(const ReportContext& ctx, const StaticResults& st) {
   std::ostringstream s;
-  const MapRuns& m20 = st.maps.at("20x20");
+  const PlannerComparison& m20 = st.maps.at("20x20");
   s << "## Global planning on the paper maps (Tables 1-4)\n\n"
     << "Minimum safe distance: exact distance from the continuous path to the nearest obstacle square, for a disc of "
-    << ctx.metrics.robot_radius << " m (0 = the path line). Collision rate (CR): share of path samples every "
-    << fmt(effective_sample_step(m20.map.grid, ctx.metrics.options()), 2) << " m whose disc of "
-    << fmt(ctx.metrics.collision_options(m20.map.grid).robot_radius_m, 2)
+    << ctx.metrics.clearance_radius_m << " m (0 = the path line). Collision rate (CR): share of path samples every "
+    << fmt(effective_sample_step(m20.map.grid, ctx.metrics.clearance_options()), 2) << " m whose disc of "
+    << fmt(ctx.metrics.collision_radius(m20.map.grid), 2)
     << " m (a quarter cell) touches an obstacle; `segment CR %` is the paper-like k/N over grid segments "
        "(docs/metrics.md). Search times are the median of " << ctx.reps
     << " runs of chargenav's C++ on this machine (min and max: section \"Timings\"); the paper's are MATLAB on an "
@@ -71,9 +60,9 @@ std::string static_report(const ReportContext& ctx, const StaticResults& st) {
     Table t({"function", "search time s", "(paper)", "length m", "(paper)", "searched nodes", "(paper)",
              "min safe dist m", "(paper)", "CR %", "(paper)", "segment CR %"});
     for (const char* n : {"reference8", "traditional", "improved"}) {
-      const RunRow& r = row_of(m20, n);
+      const PlannerRun& r = m20.found_row(n);
       const Row& pr = kTable1.at(n);
-      t.row({n, fmt_time(r.time_s), p(pr.time_s, 3), fmt(r.metrics.length_m, 2), p(pr.length_m, 2),
+      t.row({n, fmt_g(r.time_s, 3), p(pr.time_s, 3), fmt(r.metrics.length_m, 2), p(pr.length_m, 2),
              std::to_string(r.expanded), p(pr.nodes, 0), fmt(r.metrics.min_clearance_m, 3), p(pr.msd_m, 1),
              fmt(100 * r.metrics.collision_rate, 2), p(pr.cr_pct, 2), fmt(100 * r.metrics.segment_collision_rate, 2)});
     }
@@ -92,9 +81,9 @@ std::string static_report(const ReportContext& ctx, const StaticResults& st) {
     for (const char* n : {"traditional", "improved", "bezier"}) {
       std::vector<std::string> cells{n};
       for (const char* m : {"10x10", "15x15", "20x20"})
-        cells.insert(cells.end(), {fmt(row_of(st.maps.at(m), n).metrics.length_m, 2), p(kTable2.at(n).at(m).first, 2)});
+        cells.insert(cells.end(), {fmt(st.maps.at(m).found_row(n).metrics.length_m, 2), p(kTable2.at(n).at(m).first, 2)});
       for (const char* m : {"10x10", "15x15", "20x20"})
-        cells.insert(cells.end(), {fmt_time(row_of(st.maps.at(m), n).time_s), p(kTable2.at(n).at(m).second, 2)});
+        cells.insert(cells.end(), {fmt_g(st.maps.at(m).found_row(n).time_s, 3), p(kTable2.at(n).at(m).second, 2)});
       t.row(cells);
     }
     s << checked_table(t, checked) << "\n";
@@ -106,13 +95,13 @@ std::string static_report(const ReportContext& ctx, const StaticResults& st) {
     for (const char* n : {"traditional", "improved", "bezier"}) {
       std::vector<std::string> cells{n};
       for (const char* m : {"10x10", "15x15", "20x20"}) {
-        const RunRow& r = row_of(st.maps.at(m), n);
+        const PlannerRun& r = st.maps.at(m).found_row(n);
         cells.push_back(fmt(100 * r.metrics.collision_rate, 2));
         const auto it = kTable3.find(n);
         cells.push_back(it == kTable3.end() ? "-" : p(it->second.at(m), 2));
       }
       for (const char* m : {"10x10", "15x15", "20x20"})
-        cells.push_back(fmt(100 * row_of(st.maps.at(m), n).metrics.segment_collision_rate, 2));
+        cells.push_back(fmt(100 * st.maps.at(m).found_row(n).metrics.segment_collision_rate, 2));
       t.row(cells);
     }
     s << checked_table(t, {"10x10", "15x15", "20x20", "10x10 segment CR", "15x15 segment CR", "20x20 segment CR"})
@@ -120,13 +109,13 @@ std::string static_report(const ReportContext& ctx, const StaticResults& st) {
   }
   s << "### Table 4: the 45x45 map\n\n";
   {
-    const MapRuns& m45 = st.maps.at("45x45");
+    const PlannerComparison& m45 = st.maps.at("45x45");
     Table t({"algorithm", "search time s", "(paper)", "length m", "(paper)", "CR %", "(paper)", "segment CR %",
              "min safe dist m", "searched nodes"});
     for (const char* n : {"traditional", "reference8", "improved", "bezier"}) {
-      const RunRow& r = row_of(m45, n);
+      const PlannerRun& r = m45.found_row(n);
       const Row& pr = kTable4.at(n);
-      t.row({n, fmt_time(r.time_s), p(pr.time_s, 3), fmt(r.metrics.length_m, 2), p(pr.length_m, 2),
+      t.row({n, fmt_g(r.time_s, 3), p(pr.time_s, 3), fmt(r.metrics.length_m, 2), p(pr.length_m, 2),
              fmt(100 * r.metrics.collision_rate, 2), p(pr.cr_pct, 2), fmt(100 * r.metrics.segment_collision_rate, 2),
              fmt(r.metrics.min_clearance_m, 3), std::string(n) == "bezier" ? "-" : std::to_string(r.expanded)});
     }
@@ -137,26 +126,26 @@ std::string static_report(const ReportContext& ctx, const StaticResults& st) {
 
 void draw_static_figures(const ReportContext& ctx, const StaticResults& st) {
   const fs::path d = ctx.fig_dir;
-  const MapRuns& m20 = st.maps.at("20x20");
-  render_png_svg(paths_figure(m20, {"reference8"}, "Fig. 2a: Reference [8] (20x20)"), (d / "fig2a").string());
-  render_png_svg(paths_figure(m20, {"traditional"}, "Fig. 2b: traditional A* (20x20)"), (d / "fig2b").string());
-  render_png_svg(paths_figure(m20, {"improved"}, "Fig. 2c: improved A* (20x20)"), (d / "fig2c").string());
+  const PlannerComparison& m20 = st.maps.at("20x20");
+  render_png_svg(comparison_figure(m20, {"reference8"}, "Fig. 2a: Reference [8] (20x20)"), (d / "fig2a").string());
+  render_png_svg(comparison_figure(m20, {"traditional"}, "Fig. 2b: traditional A* (20x20)"), (d / "fig2b").string());
+  render_png_svg(comparison_figure(m20, {"improved"}, "Fig. 2c: improved A* (20x20)"), (d / "fig2c").string());
   const std::pair<const char*, const char*> figs[] = {{"10x10", "4"}, {"15x15", "5"}, {"20x20", "6"}};
   for (const auto& [m, n] : figs) {
-    const MapRuns& r = st.maps.at(m);
+    const PlannerComparison& r = st.maps.at(m);
     const std::string cov = fmt(100 * r.map.grid.obstacle_ratio(), 0);
-    render_png_svg(paths_figure(r, {"traditional", "improved"},
+    render_png_svg(comparison_figure(r, {"traditional", "improved"},
                                 std::string("Fig. ") + n + "a: " + m + " (" + cov + " %): traditional vs improved A*"),
                    (d / (std::string("fig") + n + "a")).string());
-    render_png_svg(paths_figure(r, {"improved", "bezier"},
+    render_png_svg(comparison_figure(r, {"improved", "bezier"},
                                 std::string("Fig. ") + n + "b: " + m + ": improved A* and its Bezier smoothing"),
                    (d / (std::string("fig") + n + "b")).string());
   }
-  const MapRuns& m45 = st.maps.at("45x45");
-  render_png_svg(paths_figure(m45, {"traditional"}, "Fig. 7a: traditional A* (45x45)"), (d / "fig7a").string());
-  render_png_svg(paths_figure(m45, {"improved"}, "Fig. 7b: improved A* (45x45)"), (d / "fig7b").string());
-  render_png_svg(paths_figure(m45, {"reference8"}, "Fig. 7c: Reference [8] (45x45)"), (d / "fig7c").string());
-  render_png_svg(paths_figure(m45, {"improved", "bezier"}, "Fig. 7d: Bezier smoothing (45x45)"),
+  const PlannerComparison& m45 = st.maps.at("45x45");
+  render_png_svg(comparison_figure(m45, {"traditional"}, "Fig. 7a: traditional A* (45x45)"), (d / "fig7a").string());
+  render_png_svg(comparison_figure(m45, {"improved"}, "Fig. 7b: improved A* (45x45)"), (d / "fig7b").string());
+  render_png_svg(comparison_figure(m45, {"reference8"}, "Fig. 7c: Reference [8] (45x45)"), (d / "fig7c").string());
+  render_png_svg(comparison_figure(m45, {"improved", "bezier"}, "Fig. 7d: Bezier smoothing (45x45)"),
                  (d / "fig7d").string());
 }
 

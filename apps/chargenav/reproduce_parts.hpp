@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "chargenav/experiments/ablation.hpp"
+#include "chargenav/experiments/claims.hpp"  // kPaperMaps
 #include "chargenav/experiments/episode_batch.hpp"
 #include "chargenav/experiments/sweep.hpp"
 #include "chargenav/sim/episode.hpp"
@@ -42,7 +43,7 @@ struct ReportContext {
   std::string fig_dir;
   std::string data_dir;
   PlannerArgs planner;
-  MetricArgs metrics;
+  MetricPolicy metrics;
   SmoothArgs smooth;
   bool quick = false;  ///< --quick: few seeds and small sweeps (the deterministic tables are the same)
   int seeds = 50;      ///< seeds of the fused-planner batches
@@ -53,20 +54,15 @@ struct ReportContext {
 std::string checked_table(const Table& t, const std::vector<std::string>& columns);
 /// "mean ± half" (or the mean alone when n < 2), "-" for n = 0.
 std::string mean_pm(const MeanCi& m, int prec);
-/// "k/n = p % [lo, hi]" (Wilson).
-std::string rate_ci(const ProportionCi& c);
 
 /// The four paper maps, keyed "10x10", "15x15", "20x20", "45x45".
 struct StaticResults {
-  std::map<std::string, MapRuns> maps;
+  std::map<std::string, PlannerComparison> maps;
 };
-inline constexpr const char* kPaperMaps[] = {"10x10", "15x15", "20x20", "45x45"};
 StaticResults run_static_experiments(const ReportContext& ctx, Progress& progress);
 std::string static_report(const ReportContext& ctx, const StaticResults& st);
 void draw_static_figures(const ReportContext& ctx, const StaticResults& st);
 std::string static_figures_md(const ReportContext& ctx);
-/// The row `name` of `r`, which must have found a path (InvalidInput otherwise).
-const RunRow& row_of(const MapRuns& r, const std::string& name);
 
 // --- timings and the resolution study (reproduce_resolution.cpp) ---
 std::string machine_md();
@@ -101,7 +97,7 @@ MeanCi sweep_mean(const SweepResult& sw, const std::string& planner,
 // --- the fused planner (reproduce_sim.cpp) ---
 struct SimRun {
   EpisodeResult result;
-  nlohmann::json trace;
+  EpisodeTrace trace;
 };
 /// "unknown" (Fig. 8) and "moving" (Fig. 9, Table 5), each with both presets.
 struct SimResults {
@@ -113,19 +109,14 @@ struct SimResults {
 };
 SimResults run_sim_experiments(const ReportContext& ctx, Progress& progress);
 std::string sim_report(const ReportContext& ctx, const SimResults& sim);
-/// Draws one episode from its trace: global path dashed, driven path solid, moving
-/// obstacles as yellow squares with their tracks, revealed unknown obstacles.
-Figure episode_figure(const nlohmann::json& trace, const GridMap& map, const std::string& title);
-/// Rebuilds the known map stored in a trace.
-GridMap map_from_trace(const nlohmann::json& trace);
 const BatchSummary* find_batch(const SimResults& sim, const std::string& exp, const std::string& variant);
 
 // --- the sweep and the claims (reproduce_claims.cpp) ---
 using SweepSummary = SweepResult;
 SweepSummary run_moderate_sweep(const ReportContext& ctx, Progress& progress);
 std::string sweep_report(const ReportContext& ctx, const SweepSummary& sw);
-std::string claims_report(const ReportContext& ctx, const StaticResults& st, const SimResults* sim,
-                          const SweepSummary* sweep, const AblationResults& ab);
+/// The paper's claims, judged (experiments/claims.hpp), as a report section.
+std::string claims_report(const StaticResults& st, const SimResults* sim, const SweepSummary* sweep);
 std::string settings_md(const ReportContext& ctx);
 
 }  // namespace chargenav::cli

@@ -27,7 +27,7 @@ std::string cpu_model() {
 }
 
 std::string timing_cell(const TimingSummary& t) {
-  return fmt_time(t.median_s) + " [" + fmt_time(t.min_s) + ", " + fmt_time(t.max_s) + "]";
+  return fmt_g(t.median_s, 3) + " [" + fmt_g(t.min_s, 3) + ", " + fmt_g(t.max_s, 3) + "]";
 }
 
 /// The facility of the study: 50 x 36 m, four bay rows, the default seed.
@@ -68,11 +68,11 @@ std::string timing_report(const ReportContext& ctx, const StaticResults& st) {
   Table t({"map", "reference8", "traditional", "dijkstra", "improved (search only)", "improved + fields",
            "bezier (smoothing only)"});
   for (const char* m : kPaperMaps) {
-    const MapRuns& r = st.maps.at(m);
-    const RunRow& imp = row_of(r, "improved");
-    t.row({m, timing_cell(row_of(r, "reference8").timing), timing_cell(row_of(r, "traditional").timing),
-           timing_cell(row_of(r, "dijkstra").timing), timing_cell(imp.timing),
-           imp.timing_with_fields ? timing_cell(*imp.timing_with_fields) : "-", timing_cell(row_of(r, "bezier").timing)});
+    const PlannerComparison& r = st.maps.at(m);
+    const PlannerRun& imp = r.found_row("improved");
+    t.row({m, timing_cell(r.found_row("reference8").timing), timing_cell(r.found_row("traditional").timing),
+           timing_cell(r.found_row("dijkstra").timing), timing_cell(imp.timing),
+           imp.timing_with_fields ? timing_cell(*imp.timing_with_fields) : "-", timing_cell(r.found_row("bezier").timing)});
   }
   s << t.markdown() << "\n";
   return s.str();
@@ -119,7 +119,7 @@ std::vector<ResolutionRow> run_resolution_study(const ReportContext& ctx, Progre
         row.length_m = r.length_m;
         if (std::string(name) == "shortest") optimum = r.length_m;
         row.ratio = optimum > 0 ? r.length_m / optimum : 0.0;
-        row.min_clearance_m = measure_path(g, base.clearance, r.path, ctx.metrics.options()).min_clearance_m;
+        row.min_clearance_m = measure_path(g, base.clearance, r.path, ctx.metrics.clearance_options()).min_clearance_m;
       }
       out.push_back(std::move(row));
     }

@@ -30,9 +30,9 @@ std::string batch_table(const std::vector<BatchSummary>& rows, const std::vector
            "min clearance m", "min static m", "min moving m", "minimum at a moving obstacle"});
   for (const BatchSummary& b : rows) {
     if (std::find(names.begin(), names.end(), b.variant) == names.end()) continue;
-    t.row({b.variant, std::to_string(b.n), rate_ci(b.success), rate_ci(b.collided), rate_ci(b.collided_active),
+    t.row({b.variant, std::to_string(b.n), rate_ci_text(b.success), rate_ci_text(b.collided), rate_ci_text(b.collided_active),
            mean_pm(b.travel_length_m, 2), mean_pm(b.travel_time_s, 2), mean_pm(b.min_clearance_m, 3),
-           mean_pm(b.min_static_clearance_m, 3), mean_pm(b.min_moving_clearance_m, 3), rate_ci(b.min_at_moving)});
+           mean_pm(b.min_static_clearance_m, 3), mean_pm(b.min_moving_clearance_m, 3), rate_ci_text(b.min_at_moving)});
   }
   return t.markdown();
 }
