@@ -3,7 +3,6 @@
 /// cell, the literal Eq. 3 against the physical-units reading).
 #include <sys/utsname.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -106,15 +105,7 @@ std::vector<ResolutionRow> run_resolution_study(const ReportContext& ctx, Progre
       const int reps = ctx.quick ? 3 : ctx.reps;
       row.search = time_repeated(reps, [&] { return p.plan(start, goal).stats.search_time_s; });
       row.with_fields = row.search;
-      if (needs_obstacle_fields(opt)) {
-        row.with_fields = time_repeated(reps, [&] {
-          const auto t0 = std::chrono::steady_clock::now();
-          const MapFields ff = MapFields::compute_for_search(g, opt);
-          Planner q(g, opt, &ff);
-          (void)q.plan(start, goal);
-          return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        });
-      }
+      if (needs_obstacle_fields(opt)) row.with_fields = time_fields_and_search(g, opt, start, goal, reps);
       if (r.found) {
         row.length_m = r.length_m;
         if (std::string(name) == "shortest") optimum = r.length_m;

@@ -48,16 +48,8 @@ PlannerComparison run_planner_comparison(LoadedMap map, const ComparisonOptions&
     row.message = r.message;
     row.timing = time_repeated(opt.reps, [&] { return p.plan(out.start, out.goal).stats.search_time_s; });
     row.time_s = row.timing.median_s;
-    if (needs_obstacle_fields(so)) {
-      // NB: the whole cost of the improved planner: its Ob and E fields, then the search.
-      row.timing_with_fields = time_repeated(opt.reps, [&] {
-        const auto t0 = std::chrono::steady_clock::now();
-        const MapFields f = MapFields::compute_for_search(g, so);
-        Planner q(g, so, &f);
-        (void)q.plan(out.start, out.goal);
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      });
-    }
+    if (needs_obstacle_fields(so))
+      row.timing_with_fields = time_fields_and_search(g, so, out.start, out.goal, opt.reps);
     row.expanded = r.stats.expanded;
     if (r.found) {
       row.path = r.path;
@@ -80,6 +72,16 @@ PlannerComparison run_planner_comparison(LoadedMap map, const ComparisonOptions&
     out.rows.push_back(std::move(row));
   }
   return out;
+}
+
+TimingSummary time_fields_and_search(const GridMap& map, const SearchOptions& opt, Cell start, Cell goal, int reps) {
+  return time_repeated(reps, [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    const MapFields f = MapFields::compute_for_search(map, opt);
+    Planner q(map, opt, &f);
+    (void)q.plan(start, goal);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
 }
 
 namespace {

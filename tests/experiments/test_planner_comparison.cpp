@@ -122,3 +122,12 @@ TEST(PlannerComparison, FigureDrawsTheFoundRowsInThePaperColours) {
   EXPECT_EQ(f.opt.axis_units, AxisUnits::cells);  // a paper grid: its 1-based cells
   EXPECT_NO_THROW(figure_layout(f));
 }
+
+TEST(PlannerComparison, FieldsAndSearchAreTimedTogetherReps) {
+  const LoadedMap m = paper_map("20x20");
+  const TimingSummary t = time_fields_and_search(m.grid, default_options(PlannerKind::improved), *m.start, *m.goal, 4);
+  EXPECT_EQ(t.n, 4u);
+  EXPECT_GT(t.min_s, 0.0);
+  EXPECT_LE(t.min_s, t.median_s);
+  EXPECT_LE(t.median_s, t.max_s);
+}

@@ -69,6 +69,10 @@ struct ComparisonOptions {
 PlannerComparison run_planner_comparison(LoadedMap map, const ComparisonOptions& opt,
                                          std::optional<Cell> start = {}, std::optional<Cell> goal = {});
 
+/// The whole cost of a planner that needs Ob and E (needs_obstacle_fields): its
+/// MapFields::compute_for_search() and then the search, timed `reps` >= 1 times.
+TimingSummary time_fields_and_search(const GridMap& map, const SearchOptions& opt, Cell start, Cell goal, int reps);
+
 /// A figure of the map with the named rows' paths in the paper's colours
 /// (traditional yellow, improved purple, Bezier red, Reference [8] blue, others
 /// green), a start triangle and a goal circle; rows without a path are left out.
