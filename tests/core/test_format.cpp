@@ -39,6 +39,17 @@ std::size_t significant_digits(const std::string& s) {
   return n;
 }
 
+/// Calls f(v, digits) for 2000 seeded values v = span * U(-1, 1) * 10^k, k in
+/// [lo, hi], with digits in [dlo, dhi].
+template <class F>
+void for_random_values(std::uint64_t seed, double span, int lo, int hi, int dlo, int dhi, F f) {
+  Rng rng(seed);
+  for (int i = 0; i < 2000; ++i) {
+    const double v = rng.uniform(-span, span) * std::pow(10.0, static_cast<double>(rng.uniform_int(lo, hi)));
+    f(v, static_cast<int>(rng.uniform_int(dlo, dhi)));
+  }
+}
+
 }  // namespace
 
 TEST(Format, NonFiniteHaveOneSpellingInEveryNotation) {
@@ -53,14 +64,11 @@ TEST(Format, NonFiniteHaveOneSpellingInEveryNotation) {
 }
 
 TEST(Format, FixedReadsBackWithinHalfAUnitOfTheLastDecimal) {
-  Rng rng(11);
-  for (int i = 0; i < 2000; ++i) {
-    const double v = rng.uniform(-1e4, 1e4) * std::pow(10.0, rng.uniform_int(-6, 3));
-    const int d = static_cast<int>(rng.uniform_int(0, 8));
+  for_random_values(11, 1e4, -6, 3, 0, 8, [](double v, int d) {
     const std::string s = fmt(v, d);
     EXPECT_EQ(decimals_of(s), static_cast<std::size_t>(d)) << s;
     EXPECT_LE(std::abs(parse(s) - v), 0.5 * std::pow(10.0, -d) * (1 + 1e-9) + 1e-9 * std::abs(v)) << s;
-  }
+  });
   EXPECT_EQ(fmt(2.5), "2.500");  // the default: 3 decimals
 }
 
@@ -71,28 +79,23 @@ TEST(Format, FixedIsNotTruncatedForHugeValues) {
 }
 
 TEST(Format, GeneralKeepsAtMostItsSignificantDigits) {
-  Rng rng(12);
-  for (int i = 0; i < 2000; ++i) {
-    const double v = rng.uniform(-10.0, 10.0) * std::pow(10.0, rng.uniform_int(-12, 12));
-    const int d = static_cast<int>(rng.uniform_int(1, 17));
+  for_random_values(12, 10.0, -12, 12, 1, 17, [](double v, int d) {
     const std::string s = fmt_g(v, d);
     EXPECT_LE(significant_digits(s), static_cast<std::size_t>(d)) << s;
     EXPECT_LE(std::abs(parse(s) - v), 0.5 * std::pow(10.0, 1 - d) * std::abs(v) * (1 + 1e-9)) << s << " " << d;
-  }
+  });
   EXPECT_EQ(fmt_g(1e-9), "1e-09");  // an exponent where %g uses one
   EXPECT_EQ(fmt_g(0.1), "0.1");
   EXPECT_EQ(fmt_g(1.0 / 3.0, 40), fmt_g(1.0 / 3.0, 30));  // digits clamped to 30
 }
 
 TEST(Format, ShortestReadsBackExactly) {
-  Rng rng(13);
-  for (int i = 0; i < 2000; ++i) {
-    const double v = rng.uniform(-1.0, 1.0) * std::pow(10.0, rng.uniform_int(-300, 300));
+  for_random_values(13, 1.0, -300, 300, 0, 0, [](double v, int) {
     const std::string s = fmt_shortest(v);
     EXPECT_EQ(parse(s), v) << s;
     // Never longer than %.17g, which always reads back.
     EXPECT_LE(s.size(), fmt_g(v, 17).size()) << s;
-  }
+  });
 }
 
 TEST(Format, TrimmedIsFixedWithoutTrailingZeros) {
