@@ -12,16 +12,13 @@
 
 #include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 
 namespace chargenav {
 
 namespace detail {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+std::string num(double v) { return fmt_g(v); }  // the one number formatter: core/format.hpp
 
 void check_canvas(const char* what, int width_px, int height_px, double font_px) {
   if (width_px < kMinImagePx || width_px > kMaxImagePx || height_px < kMinImagePx || height_px > kMaxImagePx) {
