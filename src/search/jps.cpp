@@ -22,14 +22,86 @@ void JpsWorkspace::reserve(std::size_t padded_size) {
   }
 }
 
-void JpsWorkspace::bind(const GridMap& grid) {
+namespace {
+
+/// Direction index 0..7 of (dx, dy) != (0, 0): the row-major 3x3 position without the centre.
+constexpr int dir_index(int dx, int dy) noexcept {
+  const int i = (dy + 1) * 3 + (dx + 1);
+  return i > 4 ? i - 1 : i;
+}
+
+/// The jump table of JpsWorkspace::jump_: per padded cell c and direction d, walking
+/// from c in d (a diagonal step needs both cardinal side cells free), the number of
+/// steps to the first jump point (> 0) or minus the number of free steps before the
+/// walk is blocked (<= 0). A cardinal jump point has a forced neighbour (the side
+/// cell free, the side cell behind it blocked); a diagonal one is a cell from which
+/// either cardinal walk of the diagonal's components finds a cardinal jump point.
+/// NB: the goal is not in the table (jps_search tests it per query). O(8 W H).
+void build_jump_table(const std::uint8_t* occ, int S, int H, std::vector<std::int16_t>& jump) {
+  jump.assign(static_cast<std::size_t>(S) * H * 8, 0);
+  std::int16_t* J = jump.data();
+  auto next = [](int dn) { return static_cast<std::int16_t>(dn > 0 ? dn + 1 : dn - 1); };
+  // 1. Cardinal directions, each swept against its direction so the next cell is known.
+  for (int y = 1; y < H - 1; ++y) {
+    for (int x = S - 2; x >= 1; --x) {  // east
+      const int c = y * S + x, n = c + 1;
+      const bool forced = (!occ[n + S] && occ[n - 1 + S]) || (!occ[n - S] && occ[n - 1 - S]);
+      J[c * 8 + dir_index(1, 0)] = occ[n] ? 0 : forced ? 1 : next(J[n * 8 + dir_index(1, 0)]);
+    }
+    for (int x = 1; x < S - 1; ++x) {  // west
+      const int c = y * S + x, n = c - 1;
+      const bool forced = (!occ[n + S] && occ[n + 1 + S]) || (!occ[n - S] && occ[n + 1 - S]);
+      J[c * 8 + dir_index(-1, 0)] = occ[n] ? 0 : forced ? 1 : next(J[n * 8 + dir_index(-1, 0)]);
+    }
+  }
+  for (int y = H - 2; y >= 1; --y)  // +y
+    for (int x = 1; x < S - 1; ++x) {
+      const int c = y * S + x, n = c + S;
+      const bool forced = (!occ[n + 1] && occ[n + 1 - S]) || (!occ[n - 1] && occ[n - 1 - S]);
+      J[c * 8 + dir_index(0, 1)] = occ[n] ? 0 : forced ? 1 : next(J[n * 8 + dir_index(0, 1)]);
+    }
+  for (int y = 1; y < H - 1; ++y)  // -y
+    for (int x = 1; x < S - 1; ++x) {
+      const int c = y * S + x, n = c - S;
+      const bool forced = (!occ[n + 1] && occ[n + 1 + S]) || (!occ[n - 1] && occ[n - 1 + S]);
+      J[c * 8 + dir_index(0, -1)] = occ[n] ? 0 : forced ? 1 : next(J[n * 8 + dir_index(0, -1)]);
+    }
+  // 2. Diagonals, after the cardinals they stop on.
+  for (int dy : {-1, 1})
+    for (int dx : {-1, 1}) {
+      const int d = dir_index(dx, dy), cx = dir_index(dx, 0), cy = dir_index(0, dy);
+      for (int yi = 1; yi < H - 1; ++yi) {
+        const int y = dy > 0 ? H - 1 - yi : yi;
+        for (int xi = 1; xi < S - 1; ++xi) {
+          const int x = dx > 0 ? S - 1 - xi : xi;
+          const int c = y * S + x, n = c + dx + dy * S;
+          std::int16_t v = 0;
+          if (!(occ[c + dx] | occ[c + dy * S] | occ[n]))
+            v = (J[n * 8 + cx] > 0 || J[n * 8 + cy] > 0) ? std::int16_t{1} : next(J[n * 8 + d]);
+          J[c * 8 + d] = v;
+        }
+      }
+    }
+}
+
+}  // namespace
+
+bool JpsWorkspace::bind(const GridMap& grid) {
   const std::size_t n = grid.padded_size();
   const std::uint8_t* occ = grid.occupancy();
   if (bound_width_ == grid.width() && bound_height_ == grid.height() && occ_copy_.size() == n &&
-      std::memcmp(occ_copy_.data(), occ, n) == 0)
-    return;
+      std::memcmp(occ_copy_.data(), occ, n) == 0) {
+    // NB: the second query on unchanged bytes builds the jump table (a one-shot query
+    // on a map never pays for it); maps too large for it keep the bit-row scans.
+    if (!table_ready_ && n <= kMaxTableCells && grid.stride() < 32767 && grid.height() + 2 < 32767) {
+      build_jump_table(occ, grid.stride(), grid.height() + 2, jump_);
+      table_ready_ = true;
+    }
+    return table_ready_;
+  }
   // NB: O(W*H) once per map (or per edit of it); the memcmp above is what a query pays.
   occ_copy_.assign(occ, occ + n);
+  table_ready_ = false;
   const int S = grid.stride(), H = grid.height() + 2;
   // Bit rows with 64 blocked bits of padding on each side (BitRows in jps.cpp).
   auto build = [&](std::vector<std::uint64_t>& bits, int& words, int rows, int len, auto blocked) {
@@ -46,6 +118,7 @@ void JpsWorkspace::bind(const GridMap& grid) {
   build(col_bits_, col_words_, S, H, [&](int r, int p) { return at(r, p); });
   bound_width_ = grid.width();
   bound_height_ = grid.height();
+  return false;
 }
 
 void JpsWorkspace::begin(std::size_t padded_size) {
@@ -126,8 +199,11 @@ struct Grids {
 };
 
 /// Diagonal jump from c (padded index, column x, row y): each step needs both
-/// cardinal side cells free (no corner cutting); stops at the goal or at a cell
-/// from which a cardinal jump along DX or DY finds a jump point. -1 when blocked first.
+/// cardinal side cells free (no corner cutting); stops at a cell from which a
+/// cardinal jump along DX or DY finds a jump point, or at the first cell on the
+/// goal's column or row with the goal ahead (a target jump point, the goal itself
+/// included: the jump table's rule, so both give the same jump points). -1 when
+/// blocked first.
 template <int DX, int DY>
 int jump_d(const Grids& k, int c, int x, int y) noexcept {
   const std::uint8_t* o = k.occ;
@@ -137,7 +213,9 @@ int jump_d(const Grids& k, int c, int x, int y) noexcept {
     n += DX + step;
     x += DX;
     y += DY;
-    if (n == k.goal) return n;
+    // NB: rows.goal_p / rows.goal_r are the goal's padded x / y.
+    if ((x == k.rows.goal_p && (k.rows.goal_r - y) * DY >= 0) || (y == k.rows.goal_r && (k.rows.goal_p - x) * DX >= 0))
+      return n;
     if (scan<DX>(k.rows, y, x) >= 0 || scan<DY>(k.cols, x, y) >= 0) return n;
   }
 }
@@ -186,7 +264,8 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
   cells.clear();
   JpsOutcome out;
   ws.begin(grid.padded_size());
-  ws.bind(grid);
+  const bool table = ws.bind(grid);
+  const std::int16_t* J = ws.jump_.data();
   const int S = grid.stride();
   const double res = grid.resolution();
   const double w_res = opt.heuristic_weight * res;
@@ -278,9 +357,27 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
           }
       }
     }
-    // 2. Jump in each and relax the jump points found.
+    // 2. Jump in each and relax the jump points found. With the table: one read, and
+    //    the goal where the jump passes it (cardinal) or first meets its row or column
+    //    (diagonal: a "target jump point"; its own jumps reach the goal).
+    const int ddx = gx - ux, ddy = gy - uy;
+    const int adx = std::abs(ddx), ady = std::abs(ddy), sdx = sign(ddx), sdy = sign(ddy);
+    auto jump_table = [&](int dx, int dy) {
+      const int D = J[static_cast<std::size_t>(u) * 8 + static_cast<std::size_t>(dir_index(dx, dy))];
+      const int reach = D > 0 ? D : -D;
+      const int step = dx + dy * S;
+      if (dy == 0) {
+        if (ddy == 0 && sdx == dx && adx <= reach) return g_idx;
+      } else if (dx == 0) {
+        if (ddx == 0 && sdy == dy && ady <= reach) return g_idx;
+      } else if (sdx == dx && sdy == dy) {
+        const int m = std::min(adx, ady);
+        if (m <= reach) return u + m * step;
+      }
+      return D > 0 ? u + D * step : -1;
+    };
     for (int i = 0; i < nd; ++i) {
-      const int v = jump(k, u, ux, uy, dirs[i][0], dirs[i][1]);
+      const int v = table ? jump_table(dirs[i][0], dirs[i][1]) : jump(k, u, ux, uy, dirs[i][0], dirs[i][1]);
       if (v < 0) continue;
       JpsWorkspace::Node& vr = nodes[v];
       if (vr.stamp == closed_s) continue;
@@ -301,13 +398,16 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
       const int p = nodes[i].parent;
       if (p >= 0) count += static_cast<std::size_t>(std::max(std::abs(i % S - p % S), std::abs(i / S - p / S)));
     }
-    cells.reserve(count);  // NB: one allocation for the whole path
-    cells.push_back(grid.cell_of(chain.back()));
+    cells.resize(count);  // NB: one allocation for the whole path, written in place
+    Cell* out_cell = cells.data();
+    Cell a = grid.cell_of(chain.back());
+    *out_cell++ = a;
     for (std::size_t j = chain.size() - 1; j > 0; --j) {
-      const Cell a = grid.cell_of(chain[j]), b = grid.cell_of(chain[j - 1]);
+      const Cell b = grid.cell_of(chain[j - 1]);
       const int dx = sign(b.x - a.x), dy = sign(b.y - a.y);
       const int n = std::max(std::abs(b.x - a.x), std::abs(b.y - a.y));
-      for (int t = 1; t <= n; ++t) cells.push_back({a.x + t * dx, a.y + t * dy});
+      for (int t = 1; t <= n; ++t) *out_cell++ = Cell{a.x + t * dx, a.y + t * dy};
+      a = b;
     }
   }
   out.stats.expanded = expanded;

@@ -114,6 +114,51 @@ TEST(Jps, EqualsDijkstraOn500RandomMaps) {
   EXPECT_GT(same, 20);
 }
 
+// The two ways of jumping give the same search: a fresh workspace's first query on a
+// map scans bit rows, the next ones read the jump table (JPS+). On 200 seeded maps
+// both must expand and generate the same jump points and return the same cells; after
+// an edit of the map (a path cell blocked) the workspace drops the table, and both
+// ways again agree with each other and with Dijkstra.
+TEST(Jps, JumpTableEqualsBitRowScans) {
+  Rng rng(2014);
+  JpsWorkspace warm;
+  std::vector<Cell> a, b;
+  int compared = 0, edited = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int w = static_cast<int>(rng.uniform_int(2, 70)), h = static_cast<int>(rng.uniform_int(2, 70));
+    GridMap m = structured_map(rng, w, h, rng.uniform(0.0, 0.4), trial % 3);
+    const Cell s0 = test::random_free_cell(rng, m);
+    if (s0.x < 0) continue;
+    jps_search(m, s0, s0, warm, {}, b);  // binds the map: the next query builds the table
+    for (int q = 0; q < 6; ++q) {
+      const bool edit = q == 5 && b.size() > 2;
+      const Cell s = test::random_free_cell(rng, m), g = test::random_free_cell(rng, m);
+      if (edit) {
+        m.set_blocked(b[b.size() / 2]);  // a cell of the previous path
+        ++edited;
+      }
+      if (s.x < 0 || g.x < 0 || m.blocked(s) || m.blocked(g)) continue;
+      JpsWorkspace fresh;  // first query: scans
+      const JpsOutcome rs = jps_search(m, s, g, fresh, {}, a);
+      ASSERT_FALSE(fresh.has_jump_table());
+      const JpsOutcome rt = jps_search(m, s, g, warm, {}, b);
+      const std::string what = "trial " + std::to_string(trial) + " query " + std::to_string(q);
+      ASSERT_EQ(warm.has_jump_table(), !edit) << what;
+      ASSERT_EQ(rs.found, rt.found) << what;
+      EXPECT_EQ(rs.stats.expanded, rt.stats.expanded) << what;
+      EXPECT_EQ(rs.stats.generated, rt.stats.generated) << what;
+      EXPECT_EQ(rs.cost, rt.cost) << what;
+      EXPECT_EQ(a, b) << what;
+      const double ref = test::reference_dijkstra(m, s, g, Connectivity::eight, CornerRule::need_both);
+      EXPECT_EQ(rt.found, std::isfinite(ref)) << what;
+      if (rt.found) EXPECT_NEAR(rt.cost, ref, 1e-9 * std::max(1.0, ref)) << what;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 800);
+  EXPECT_GT(edited, 100);
+}
+
 // Through the Planner: `jps` gives traditional A*'s (octile, need_both) length on
 // the same queries, with fewer expansions on open maps.
 TEST(Jps, PlannerMatchesTraditionalAStar) {

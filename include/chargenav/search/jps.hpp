@@ -20,6 +20,16 @@
 /// rebuilds them when those differ, so a map edited between queries (the
 /// configuration space's escape zones) is never read stale.
 ///
+/// Refinement 2: precomputed jump distances (JPS+, S. Rabin, "JPS+: Over 100x
+/// Faster than A*", GDC 2015, with the goal handled as in Harabor & Grastien's
+/// "target jump points"): per cell and direction the number of steps to the next
+/// jump point (> 0) or minus the free steps before an obstacle (<= 0), so that one
+/// jump is one table read plus the goal test. The table (16 bytes a cell) is built
+/// on the second query that finds the map's bytes unchanged, so a one-shot query
+/// pays only the bit rows, and a map edited between queries falls back to the
+/// scans until it is queried twice again. Maps over 4 Mi padded cells or 32 766
+/// cells a side keep the scans.
+///
 /// The result is the full cell sequence start..goal (jump points interpolated),
 /// so every path check, metric and smoother works on it unchanged.
 /// Self-contained: its own node records and open list (not search/engine.hpp).
@@ -60,6 +70,8 @@ class JpsWorkspace {
   void reserve(std::size_t padded_size);
   /// Queries run with this workspace.
   std::uint64_t queries() const noexcept { return queries_; }
+  /// The jump table is built for the map last queried (else its queries scan bit rows).
+  bool has_jump_table() const noexcept { return table_ready_; }
 
   /// One node per padded cell: g (m), parent jump point (padded index, -1 none),
   /// stamp (== gen: open, gen + 1: closed, else unseen).
@@ -79,16 +91,21 @@ class JpsWorkspace {
   friend JpsOutcome jps_search(const GridMap&, Cell, Cell, JpsWorkspace&, const JpsOptions&, std::vector<Cell>&);
   void begin(std::size_t padded_size);
   /// Makes the bit rows those of `grid` (rebuilt when grid's bytes differ from
-  /// occ_copy_, the bytes they were built from).
-  void bind(const GridMap& grid);
+  /// occ_copy_, the bytes they were built from); true when the jump table is valid
+  /// for them (built here on the second query with the same bytes).
+  bool bind(const GridMap& grid);
+  static constexpr std::size_t kMaxTableCells = std::size_t{1} << 22;  ///< 64 MiB of table
   std::vector<Node> nodes_;
   std::vector<Entry> heap_;
   std::vector<std::int32_t> chain_;  ///< jump points goal..start while building the path
   std::vector<std::uint8_t> occ_copy_;  ///< the padded occupancy the bit rows were built from
   std::vector<std::uint64_t> row_bits_;  ///< per padded row y: bit 64 + x = (x, y) blocked
   std::vector<std::uint64_t> col_bits_;  ///< per padded column x: bit 64 + y = (x, y) blocked
+  /// Jump distances [padded cell * 8 + direction] (jps.cpp, build_jump_table); valid when table_ready_.
+  std::vector<std::int16_t> jump_;
   int row_words_ = 0, col_words_ = 0;    ///< words per bit row
   int bound_width_ = -1, bound_height_ = -1;
+  bool table_ready_ = false;
   std::uint32_t gen_ = 0;
   std::uint64_t queries_ = 0;
 };
