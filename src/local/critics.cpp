@@ -51,8 +51,11 @@ namespace {
 
 /// The body of ClearanceCritic::evaluate, specialised on prediction and on the common
 /// single centred disc so the inner loops carry no run-time branches on either.
-template <bool kPredict, bool kSingle, bool kSeeded>
-ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, ClearanceHint* hint) noexcept {
+/// kGiven: the moving obstacles' part is `given` (moving_clearance_batch's), so only
+/// the static pass runs, with the given pose steps.
+template <bool kPredict, bool kSingle, bool kSeeded, bool kGiven = false>
+ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, ClearanceHint* hint,
+                            const MovingClearance* given = nullptr) noexcept {
   ClearanceEval out;
   const int n = static_cast<int>(t.poses.size());
   out.first_unsafe = n;
@@ -77,7 +80,11 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
   // skipping below relies on it, so it is measured, not assumed from the twist.
   Vec2 lo = t.poses.front().position(), hi = lo;
   double max_step2 = 0.0, max_turn = 0.0;
-  for (std::size_t k = 1; k < t.poses.size(); ++k) {
+  if constexpr (kGiven) {
+    max_step2 = given->max_step2;
+    max_turn = given->max_turn;
+  }
+  for (std::size_t k = 1; !kGiven && k < t.poses.size(); ++k) {
     const Pose2& p = t.poses[k];
     const Pose2& q = t.poses[k - 1];
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
@@ -98,7 +105,7 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
   std::array<Listed, kMaxListed> listed;
   int n_listed = 0;
   bool use_list = true;
-  for (std::size_t i = 0; i < c.moving.size(); ++i) {
+  for (std::size_t i = 0; !kGiven && i < c.moving.size(); ++i) {
     const MovingObstacle& o = c.moving[i];
     const double o_speed = len(o.velocity);
     const double extra = (predict && c.sweep_margin) ? 0.5 * o_speed * dt : 0.0;
@@ -149,8 +156,8 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
       return {p.x + cs * d.center.x - sn * d.center.y, p.y + sn * d.center.x + cs * d.center.y};
     }
   };
-  double min_cl = 1e300;
-  int first_unsafe = n;
+  double min_cl = kGiven ? given->min_clearance : 1e300;
+  int first_unsafe = kGiven ? given->first_unsafe : n;
   // Where min_cl was found (kSeeded): the seed for the next trajectory.
   int arg_src = -2, arg_disc = 0, arg_pose = 0;
   auto note = [&](double cl, int src, std::size_t j, int k) {
@@ -291,7 +298,7 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
       }
     }
   };
-  {
+  if constexpr (!kGiven) {
     for (int j = 0; j < n_moving; ++j) {
       const std::size_t idx = use_list ? listed[static_cast<std::size_t>(j)].index : static_cast<std::size_t>(j);
       const MovingObstacle& o = c.moving[idx];
@@ -348,6 +355,16 @@ ClearanceEval ClearanceCritic::evaluate(const Trajectory& t, const CriticContext
   return single ? evaluate_impl<false, true, true>(t, c, &hint) : evaluate_impl<false, false, true>(t, c, &hint);
 }
 
+ClearanceEval ClearanceCritic::evaluate_given(const Trajectory& t, const CriticContext& c,
+                                              const MovingClearance& moving) const noexcept {
+  const bool single = c.footprint.size() == 1 && c.footprint[0].center == Vec2{};
+  if (c.predict_moving)
+    return single ? evaluate_impl<true, true, false, true>(t, c, nullptr, &moving)
+                  : evaluate_impl<true, false, false, true>(t, c, nullptr, &moving);
+  return single ? evaluate_impl<false, true, false, true>(t, c, nullptr, &moving)
+                : evaluate_impl<false, false, false, true>(t, c, nullptr, &moving);
+}
+
 void fill_start_cache(const CriticContext& c, const Pose2& start, std::vector<double>& static_storage,
                       std::vector<double>& moving_storage, StartCache& cache) {
   const double cs = std::cos(start.theta), sn = std::sin(start.theta);
@@ -382,6 +399,13 @@ double GuidanceCritic::score(const Trajectory& t, const CriticContext& c) const 
   const Vec2 end = t.poses.back().position();
   const PathProjection pr = c.path_window.empty() ? c.path->project(end, c.path_s_lo, c.path_s_hi)
                                                   : GlobalPath::project_onto(c.path_window, end);
+  return progress_weight * (pr.s - c.path_s0) - deviation_weight * pr.distance;
+}
+
+double GuidanceCritic::score(const Trajectory& t, const CriticContext& c, int& hint) const noexcept {
+  if (c.path_blocks.empty() || c.path_window.empty()) return score(t, c);
+  if (c.path == nullptr || c.path->empty() || t.poses.empty()) return 0.0;
+  const PathProjection pr = GlobalPath::project_onto(c.path_window, c.path_blocks, t.poses.back().position(), hint);
   return progress_weight * (pr.s - c.path_s0) - deviation_weight * pr.distance;
 }
 

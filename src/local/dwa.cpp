@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "chargenav/core/error.hpp"
@@ -211,6 +212,8 @@ CriticContext DwaPlanner::critic_context(const DwaContext& ctx, double& path_s0)
     c.path_s_hi = pr.s + vmax * horizon + g.lookahead_margin_m;
     ctx.path->window_segments(c.path_s_lo, c.path_s_hi, path_window_);
     c.path_window = path_window_;
+    GlobalPath::block_segments(path_window_, 4, path_blocks_);
+    c.path_blocks = path_blocks_;
   }
   return c;
 }
@@ -268,11 +271,16 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   turn_last_ = 0;
   cos_start_ = std::cos(ctx.pose.theta);
   sin_start_ = std::sin(ctx.pose.theta);
+  // NB: the batch needs the shared headings (Euler) and pose 0 from the start cache.
+  const bool batch = euler && !cc.moving.empty() && cc.start_cache.valid &&
+                     cc.start_cache.moving_clearance.size() == cc.moving.size() * cc.footprint.size();
+  if (batch) evaluate_batch(ctx, cc, unsafe_now, use_goal, use_align);
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const Twist2 tw = samples_[i];
     DwaCandidate& cand = candidates_[i];
-    evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, unsafe_now, use_goal,
-             use_align, &hint, euler ? &turn_trig(tw.wz) : nullptr);
+    if (!batch)
+      evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, unsafe_now, use_goal,
+               use_align, &hint, euler ? &turn_trig(tw.wz) : nullptr);
     cand.brake_sample = options_.sampling.include_brake_sample && i + 1 == samples_.size() && tw == brake;
   }
 
@@ -432,9 +440,11 @@ bool DwaPlanner::start_unsafe(const DwaContext& ctx, const CriticContext& cc) co
 
 void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
                           const CriticContext& cc, bool unsafe_now, bool use_goal, bool use_align,
-                          ClearanceHint* hint, TurnTrig* trig) const {
+                          ClearanceHint* hint, TurnTrig* trig, const MovingClearance* given, int* path_hint) const {
   const double dt = options_.rollout.dt_s;
-  if (trig != nullptr) {
+  if (given != nullptr) {
+    // NB: rolled out by evaluate_batch (trig->cos_end / sin_end filled there).
+  } else if (trig != nullptr) {
     rollout_euler(ctx.pose, tw, dt, cos_start_, sin_start_, trig->cos_step, trig->sin_step, buf);
     if (!trig->end_known) {
       trig->cos_end = std::cos(buf.back().theta);
@@ -447,7 +457,9 @@ void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2>
   const Trajectory tr{tw, dt, buf};
   cand = DwaCandidate{};
   cand.twist = tw;
-  const ClearanceEval ce = hint != nullptr ? critics_.dist.evaluate(tr, cc, *hint) : critics_.dist.evaluate(tr, cc);
+  const ClearanceEval ce = given != nullptr  ? critics_.dist.evaluate_given(tr, cc, *given)
+                           : hint != nullptr ? critics_.dist.evaluate(tr, cc, *hint)
+                                             : critics_.dist.evaluate(tr, cc);
   cand.min_clearance = ce.min_clearance;
   cand.safe_time = ce.safe_time;
   cand.stop_time = stopping_time_on_rollout(robot_, tw, options_.control_period_s);
@@ -457,8 +469,118 @@ void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2>
       trig != nullptr ? critics_.head.score(tr, cc, trig->cos_end, trig->sin_end) : critics_.head.score(tr, cc);
   cand.raw[static_cast<int>(CriticId::dist)] = std::clamp(ce.min_clearance, 0.0, cc.clearance_cap_m);
   cand.raw[static_cast<int>(CriticId::vel)] = critics_.vel.score(tr, cc);
-  cand.raw[static_cast<int>(CriticId::goal)] = use_goal ? critics_.goal.score(tr, cc) : 0.0;
+  cand.raw[static_cast<int>(CriticId::goal)] =
+      !use_goal ? 0.0 : path_hint != nullptr ? critics_.goal.score(tr, cc, *path_hint) : critics_.goal.score(tr, cc);
   cand.raw[static_cast<int>(CriticId::align)] = use_align ? critics_.align.score(tr, cc) : 0.0;
+}
+
+void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, bool unsafe_now, bool use_goal,
+                                bool use_align) {
+  const double dt = options_.rollout.dt_s;
+  const auto n_pose = static_cast<std::size_t>(steps_ + 1);
+  const std::size_t n_samples = samples_.size();
+  detail::BatchBuffers& b = batch_;
+  // 1. Each sample's turn rate, and the members of each (a counting sort keeps the
+  //    sample order within a group).
+  b.turn_of.resize(n_samples);
+  for (std::size_t i = 0; i < n_samples; ++i) {
+    turn_trig(samples_[i].wz);
+    b.turn_of[i] = static_cast<int>(turn_last_);
+  }
+  const std::size_t n_turns = turn_trig_.size();
+  b.group_start.assign(n_turns + 1, 0);
+  for (int t : b.turn_of) ++b.group_start[static_cast<std::size_t>(t) + 1];
+  for (std::size_t t = 0; t < n_turns; ++t) b.group_start[t + 1] += b.group_start[t];
+  b.members.resize(n_samples);
+  {
+    std::vector<int>& fill = b.group_first;  // NB: scratch cursor per turn
+    fill.assign(b.group_start.begin(), b.group_start.end() - 1);
+    for (std::size_t i = 0; i < n_samples; ++i)
+      b.members[static_cast<std::size_t>(fill[static_cast<std::size_t>(b.turn_of[i])]++)] = static_cast<int>(i);
+  }
+  const bool single = cc.footprint.size() == 1 && cc.footprint[0].center == Vec2{};
+  int path_hint = -1;  // NB: the group's members come in neighbouring order (vx, then vy)
+  for (std::size_t t = 0; t < n_turns; ++t) {
+    const int first = b.group_start[t], count = b.group_start[t + 1] - first;
+    if (count == 0) continue;
+    const auto cnt = static_cast<std::size_t>(count);
+    const int* mem = b.members.data() + first;
+    TurnTrig& trig = turn_trig_[t];
+    // 2. The group's Euler rollouts as structure-of-arrays rows. NB: rollout_euler's
+    //    recurrence, operation for operation: the heading's cos/sin (and theta_k, taken
+    //    from the first member's rollout) depend on the turn rate only, and x/y of
+    //    every member then advance by vxdt c - vydt s, vxdt s + vydt c.
+    const std::span<Pose2> buf0(poses_.data() + static_cast<std::size_t>(mem[0]) * n_pose, n_pose);
+    rollout_euler(ctx.pose, samples_[static_cast<std::size_t>(mem[0])], dt, cos_start_, sin_start_, trig.cos_step,
+                  trig.sin_step, buf0);
+    if (!trig.end_known) {
+      trig.cos_end = std::cos(buf0.back().theta);
+      trig.sin_end = std::sin(buf0.back().theta);
+      trig.end_known = true;
+    }
+    b.x.resize(n_pose * cnt);
+    b.y.resize(n_pose * cnt);
+    b.speed.resize(cnt);
+    b.cos_k.resize(n_pose);
+    b.sin_k.resize(n_pose);
+    b.vxdt.resize(cnt);
+    b.vydt.resize(cnt);
+    b.step2.resize(cnt);
+    for (std::size_t m = 0; m < cnt; ++m) {
+      const Twist2& tw = samples_[static_cast<std::size_t>(mem[m])];
+      b.vxdt[m] = tw.vx * dt;
+      b.vydt[m] = tw.vy * dt;
+      b.speed[m] = std::sqrt(tw.vx * tw.vx + tw.vy * tw.vy);
+      b.x[m] = ctx.pose.x;
+      b.y[m] = ctx.pose.y;
+      b.step2[m] = 0.0;
+    }
+    double cr = cos_start_, sr = sin_start_;
+    for (std::size_t k = 1; k < n_pose; ++k) {
+      const double* px = b.x.data() + (k - 1) * cnt;
+      const double* py = b.y.data() + (k - 1) * cnt;
+      double* qx = b.x.data() + k * cnt;
+      double* qy = b.y.data() + k * cnt;
+      for (std::size_t m = 0; m < cnt; ++m) {
+        qx[m] = px[m] + (b.vxdt[m] * cr - b.vydt[m] * sr);
+        qy[m] = py[m] + (b.vxdt[m] * sr + b.vydt[m] * cr);
+        // NB: ClearanceCritic::evaluate's measured step, to the last rounding.
+        const double dx = qx[m] - px[m], dy = qy[m] - py[m];
+        b.step2[m] = std::max(b.step2[m], dx * dx + dy * dy);
+      }
+      const double c2 = cr * trig.cos_step - sr * trig.sin_step;
+      sr = sr * trig.cos_step + cr * trig.sin_step;
+      cr = c2;
+    }
+    // The AoS poses every later step (and DwaResult) reads; the group's headings.
+    double max_turn = 0.0;
+    for (std::size_t k = 0; k < n_pose; ++k) {
+      const double th = buf0[k].theta;
+      for (std::size_t m = 0; m < cnt; ++m)
+        poses_[static_cast<std::size_t>(mem[m]) * n_pose + k] = Pose2{b.x[k * cnt + m], b.y[k * cnt + m], th};
+      if (!single) {
+        b.cos_k[k] = std::cos(th);
+        b.sin_k[k] = std::sin(th);
+      }
+      if (k == 0) continue;
+      double dth = std::abs(th - buf0[k - 1].theta);
+      if (dth > std::numbers::pi) dth = std::abs(dth - 2.0 * std::numbers::pi);
+      max_turn = std::max(max_turn, dth);
+    }
+    // 3. The moving obstacles' clearance of the whole group.
+    const detail::HeadingGroup g{count, static_cast<int>(n_pose), b.x.data(), b.y.data(), b.cos_k.data(),
+                                 b.sin_k.data(), b.speed.data(), std::abs(trig.wz), dt};
+    b.group_min.resize(cnt);
+    b.group_first.resize(cnt);
+    detail::moving_clearance_batch(cc, g, b.scratch, b.group_min, b.group_first);
+    // 4. The rest of each member's evaluation (static clearance, critics).
+    for (std::size_t m = 0; m < cnt; ++m) {
+      const auto i = static_cast<std::size_t>(mem[m]);
+      const MovingClearance given{b.group_min[m], b.group_first[m], b.step2[m], max_turn};
+      evaluate(candidates_[i], samples_[i], std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc,
+               unsafe_now, use_goal, use_align, nullptr, &trig, &given, &path_hint);
+    }
+  }
 }
 
 DwaPlanner::TurnTrig& DwaPlanner::turn_trig(double wz) {

@@ -122,22 +122,78 @@ void GlobalPath::window_segments(double s_lo, double s_hi, std::vector<PathSegme
   }
 }
 
+namespace {
+/// Squared distance from p to seg and the projection parameter (project_onto's step).
+inline double segment_d2(const PathSegment& seg, Vec2 p, double& u) noexcept {
+  const Vec2 ap = p - seg.a;
+  u = std::clamp(dot(ap, seg.ab) * seg.inv_len2, 0.0, 1.0);
+  const double dx = ap.x - seg.ab.x * u, dy = ap.y - seg.ab.y * u;
+  return dx * dx + dy * dy;
+}
+/// One step of the nearest-segment loop: seg (index i) replaces the best when strictly nearer.
+inline void consider(const PathSegment& seg, int i, Vec2 p, double& best_d2, int& best_i, PathProjection& best) noexcept {
+  double u;
+  const double d2 = segment_d2(seg, p, u);
+  if (d2 < best_d2) {
+    best_d2 = d2;
+    best.s = seg.s_a + u * seg.len;
+    best.point = seg.a + seg.ab * u;
+    best.segment = seg.segment;
+    best_i = i;
+  }
+}
+}  // namespace
+
 PathProjection GlobalPath::project_onto(std::span<const PathSegment> segments, Vec2 p) noexcept {
   if (segments.empty()) return empty_projection();
   PathProjection best;
   double best_d2 = 1e300;
-  for (const PathSegment& seg : segments) {
-    const Vec2 ap = p - seg.a;
-    const double u = std::clamp(dot(ap, seg.ab) * seg.inv_len2, 0.0, 1.0);
-    const double dx = ap.x - seg.ab.x * u, dy = ap.y - seg.ab.y * u;
-    const double d2 = dx * dx + dy * dy;
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best.s = seg.s_a + u * seg.len;
-      best.point = seg.a + seg.ab * u;
-      best.segment = seg.segment;
+  int best_i = 0;
+  for (std::size_t i = 0; i < segments.size(); ++i) consider(segments[i], static_cast<int>(i), p, best_d2, best_i, best);
+  best.distance = std::sqrt(best_d2);
+  return best;
+}
+
+void GlobalPath::block_segments(std::span<const PathSegment> segments, int per_block, std::vector<PathBlock>& out) {
+  out.clear();
+  const int n = static_cast<int>(segments.size());
+  for (int b = 0; b < n; b += per_block) {
+    PathBlock blk;
+    blk.begin = b;
+    blk.end = std::min(n, b + per_block);
+    blk.lo = blk.hi = segments[static_cast<std::size_t>(b)].a;
+    for (int i = blk.begin; i < blk.end; ++i) {
+      const PathSegment& seg = segments[static_cast<std::size_t>(i)];
+      for (const Vec2 q : {seg.a, seg.a + seg.ab}) {
+        blk.lo = {std::min(blk.lo.x, q.x), std::min(blk.lo.y, q.y)};
+        blk.hi = {std::max(blk.hi.x, q.x), std::max(blk.hi.y, q.y)};
+      }
     }
+    out.push_back(blk);
   }
+}
+
+PathProjection GlobalPath::project_onto(std::span<const PathSegment> segments, std::span<const PathBlock> blocks,
+                                        Vec2 p, int& hint) noexcept {
+  if (segments.empty()) return empty_projection();
+  // The hint's distance bounds the nearest; a block whose box is farther (with a margin
+  // far above the round-off of the computed distances) holds no nearest segment.
+  double bound = 1e300;
+  if (hint >= 0 && static_cast<std::size_t>(hint) < segments.size()) {
+    double u;
+    bound = segment_d2(segments[static_cast<std::size_t>(hint)], p, u);
+    bound += 1e-9 * (1.0 + bound + p.x * p.x + p.y * p.y);
+  }
+  PathProjection best;
+  double best_d2 = 1e300;
+  int best_i = 0;
+  for (const PathBlock& blk : blocks) {
+    const double gx = std::max({0.0, blk.lo.x - p.x, p.x - blk.hi.x});
+    const double gy = std::max({0.0, blk.lo.y - p.y, p.y - blk.hi.y});
+    if (gx * gx + gy * gy > bound) continue;
+    for (int i = blk.begin; i < blk.end; ++i) consider(segments[static_cast<std::size_t>(i)], i, p, best_d2, best_i, best);
+  }
+  hint = best_i;
   best.distance = std::sqrt(best_d2);
   return best;
 }

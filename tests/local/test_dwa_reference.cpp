@@ -177,6 +177,111 @@ void fill_rect(GridMap& m, double x0, double x1, double y0, double y1) {
     }
 }
 
+/// Counts over the compared contexts.
+struct Tally {
+  int chosen_ok = 0, compared = 0, inadmissible = 0, below_cap = 0, near_threshold = 0;
+};
+
+/// One seeded context, plan() against reference_plan(). `stress` (the batch's edge
+/// cases, issue 13): up to 20 obstacles, faster ones (up to 2 m/s), some placed on the
+/// robot (squares around a disc centre: the inside branch), safety margins up to
+/// 0.15 m, the sweep margin and the prediction switched at random, coarser windows.
+void compare_trial(Rng& rng, int trial, bool stress, Tally& tally) {
+  const bool improved = trial % 2 == 0;
+  RobotModel robot = (trial / 2) % 3 == 2 ? default_diff_drive_robot() : default_mecanum_robot();
+  if ((trial / 2) % 3 == 1) {
+    robot.footprint.shape = FootprintShape::rectangle;
+    robot.footprint.length_m = 0.7;
+    robot.footprint.width_m = 0.45;
+  }
+  DwaOptions opt = improved ? improved_dwa() : traditional_dwa();
+  if (trial % 3 == 0) opt.safety.safety_margin_m = 0.05;
+  if (stress) {
+    opt.safety.safety_margin_m = rng.uniform(0.0, 0.15);
+    opt.safety.sweep_margin = rng.bernoulli(0.7);
+    opt.predict_moving_obstacles = rng.bernoulli(0.5);
+    if (rng.bernoulli(0.5)) {
+      opt.sampling.vx_samples = static_cast<int>(rng.uniform_int(1, 12));
+      opt.sampling.vy_samples = static_cast<int>(rng.uniform_int(1, 6));
+      opt.sampling.wz_samples = static_cast<int>(rng.uniform_int(1, 12));
+    }
+  }
+  DwaPlanner dwa(robot, opt);
+
+  GridMap m(100, 100, 0.1);
+  const int n_rect = trial % 4 == 1 ? 0 : 12;  // none: clearances above the cap too
+  for (int r = 0; r < n_rect; ++r) {
+    const double x0 = rng.uniform(0, 9.5), y0 = rng.uniform(0, 9.5);
+    fill_rect(m, x0, x0 + rng.uniform(0.1, 1.2), y0, y0 + rng.uniform(0.1, 1.2));
+  }
+  const DistanceField f = DistanceField::compute(m);
+  Pose2 pose;
+  for (int attempt = 0;; ++attempt) {
+    pose = {rng.uniform(3, 7), rng.uniform(3, 7), rng.uniform(-3, 3)};
+    if (f.clearance(m.world_to_cell(pose.position())) > 0.6) break;
+    ASSERT_LT(attempt, 10000);
+  }
+  std::vector<MovingObstacle> moving;
+  const int n_moving = static_cast<int>(rng.uniform_int(0, stress ? 20 : 12));
+  const double v_max = stress ? 2.0 : 1.2;
+  for (int i = 0; i < n_moving; ++i) {
+    const double a = rng.uniform(0, 2 * std::numbers::pi), d = rng.uniform(stress ? 0.25 : 0.6, 4.0);
+    const Vec2 at = rng.bernoulli(0.85) ? Vec2{pose.x + d * std::cos(a), pose.y + d * std::sin(a)}
+                                        : Vec2{rng.uniform(0, 10), rng.uniform(0, 10)};
+    moving.push_back({at, {rng.uniform(-v_max, v_max), rng.uniform(-v_max, v_max)},
+                      rng.bernoulli(0.5) ? ObstacleShape::circle : ObstacleShape::square, rng.uniform(0.1, 0.4)});
+  }
+  Twist2 v;
+  do {
+    v = {rng.uniform(robot.velocity.vx_min, robot.velocity.vx_max), robot.holonomic() ? rng.uniform(-0.6, 0.6) : 0.0,
+         rng.uniform(-1.5, 1.5)};
+  } while (!robot.feasible(v));
+  const Vec2 goal{rng.uniform(0, 10), rng.uniform(0, 10)};
+  std::vector<Vec2> pts;
+  for (int k = 0; k <= 60; ++k) pts.push_back(pose.position() + (goal - pose.position()) * (k / 60.0));
+  const GlobalPath path(pts);
+
+  DwaContext ctx;
+  ctx.pose = pose;
+  ctx.velocity = v;
+  ctx.local_target = goal;
+  ctx.goal = goal;
+  ctx.path = &path;
+  ctx.obstacles = ObstacleView{&m, &f, moving};
+  const DwaResult r = dwa.plan(ctx);
+  const RefResult ref = reference_plan(dwa, ctx);
+
+  const std::size_t n = ref.candidates.size();
+  ASSERT_GE(r.candidates.size(), n) << "trial " << trial;
+  for (std::size_t i = 0; i < n; ++i) {
+    const DwaCandidate& c = r.candidates[i];
+    const RefCandidate& e = ref.candidates[i];
+    ASSERT_EQ(c.twist, e.twist) << "trial " << trial << " sample " << i;
+    EXPECT_EQ(c.admissible, e.admissible) << "trial " << trial << " sample " << i;
+    EXPECT_EQ(c.safe_time, e.safe_time) << "trial " << trial << " sample " << i;
+    EXPECT_EQ(std::min(c.min_clearance, opt.safety.clearance_cap_m), e.capped_min) << "trial " << trial << " sample " << i;
+    for (int k = 0; k < kCriticCount; ++k) {
+      EXPECT_EQ(c.raw[k], e.raw[k]) << "trial " << trial << " sample " << i << " critic " << k;
+      EXPECT_EQ(c.normalised[k], e.normalised[k]) << "trial " << trial << " sample " << i << " critic " << k;
+    }
+    EXPECT_EQ(c.total, e.total) << "trial " << trial << " sample " << i;
+    ++tally.compared;
+    tally.inadmissible += e.admissible ? 0 : 1;
+    tally.below_cap += e.capped_min < opt.safety.clearance_cap_m ? 1 : 0;
+    tally.near_threshold += (e.safe_time >= 0.0 && e.safe_time < opt.rollout.horizon_s) ? 1 : 0;
+  }
+  // Beyond the samples only the escape manoeuvre may follow.
+  for (std::size_t i = n; i < r.candidates.size(); ++i) EXPECT_TRUE(r.candidates[i].escape_manoeuvre);
+  EXPECT_EQ(r.chosen, ref.chosen) << "trial " << trial;
+  if (ref.chosen >= 0) {
+    ++tally.chosen_ok;
+    EXPECT_EQ(r.status, DwaStatus::ok);
+    EXPECT_EQ(r.command, ref.candidates[static_cast<std::size_t>(ref.chosen)].twist) << "trial " << trial;
+  } else {
+    EXPECT_NE(r.status, DwaStatus::ok);
+  }
+}
+
 }  // namespace
 
 /// 160 seeded contexts: both presets; the default Mecanum disc, a 0.7 x 0.45 m
@@ -185,95 +290,30 @@ void fill_rect(GridMap& m, double x0, double x1, double y0, double y1) {
 /// margin in a third of them; the full 2001-sample window.
 TEST(DwaReference, PlanMatchesAnEveryPoseReferenceOnRandomContexts) {
   Rng rng(1313);
-  int chosen_ok = 0, compared = 0, inadmissible = 0, below_cap = 0;
-  for (int trial = 0; trial < 160; ++trial) {
-    const bool improved = trial % 2 == 0;
-    RobotModel robot = (trial / 2) % 3 == 2 ? default_diff_drive_robot() : default_mecanum_robot();
-    if ((trial / 2) % 3 == 1) {
-      robot.footprint.shape = FootprintShape::rectangle;
-      robot.footprint.length_m = 0.7;
-      robot.footprint.width_m = 0.45;
-    }
-    DwaOptions opt = improved ? improved_dwa() : traditional_dwa();
-    if (trial % 3 == 0) opt.safety.safety_margin_m = 0.05;
-    DwaPlanner dwa(robot, opt);
-
-    GridMap m(100, 100, 0.1);
-    const int n_rect = trial % 4 == 1 ? 0 : 12;  // none: clearances above the cap too
-    for (int r = 0; r < n_rect; ++r) {
-      const double x0 = rng.uniform(0, 9.5), y0 = rng.uniform(0, 9.5);
-      fill_rect(m, x0, x0 + rng.uniform(0.1, 1.2), y0, y0 + rng.uniform(0.1, 1.2));
-    }
-    const DistanceField f = DistanceField::compute(m);
-    Pose2 pose;
-    for (int attempt = 0;; ++attempt) {
-      pose = {rng.uniform(3, 7), rng.uniform(3, 7), rng.uniform(-3, 3)};
-      if (f.clearance(m.world_to_cell(pose.position())) > 0.6) break;
-      ASSERT_LT(attempt, 10000);
-    }
-    std::vector<MovingObstacle> moving;
-    const int n_moving = static_cast<int>(rng.uniform_int(0, 12));
-    for (int i = 0; i < n_moving; ++i) {
-      const double a = rng.uniform(0, 2 * std::numbers::pi), d = rng.uniform(0.6, 4.0);
-      const Vec2 at = rng.bernoulli(0.85) ? Vec2{pose.x + d * std::cos(a), pose.y + d * std::sin(a)}
-                                          : Vec2{rng.uniform(0, 10), rng.uniform(0, 10)};
-      moving.push_back({at, {rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2)},
-                        rng.bernoulli(0.5) ? ObstacleShape::circle : ObstacleShape::square, rng.uniform(0.1, 0.4)});
-    }
-    Twist2 v;
-    do {
-      v = {rng.uniform(robot.velocity.vx_min, robot.velocity.vx_max),
-           robot.holonomic() ? rng.uniform(-0.6, 0.6) : 0.0, rng.uniform(-1.5, 1.5)};
-    } while (!robot.feasible(v));
-    const Vec2 goal{rng.uniform(0, 10), rng.uniform(0, 10)};
-    std::vector<Vec2> pts;
-    for (int k = 0; k <= 60; ++k) pts.push_back(pose.position() + (goal - pose.position()) * (k / 60.0));
-    const GlobalPath path(pts);
-
-    DwaContext ctx;
-    ctx.pose = pose;
-    ctx.velocity = v;
-    ctx.local_target = goal;
-    ctx.goal = goal;
-    ctx.path = &path;
-    ctx.obstacles = ObstacleView{&m, &f, moving};
-    const DwaResult r = dwa.plan(ctx);
-    const RefResult ref = reference_plan(dwa, ctx);
-
-    const std::size_t n = ref.candidates.size();
-    ASSERT_GE(r.candidates.size(), n) << "trial " << trial;
-    for (std::size_t i = 0; i < n; ++i) {
-      const DwaCandidate& c = r.candidates[i];
-      const RefCandidate& e = ref.candidates[i];
-      ASSERT_EQ(c.twist, e.twist) << "trial " << trial << " sample " << i;
-      EXPECT_EQ(c.admissible, e.admissible) << "trial " << trial << " sample " << i;
-      EXPECT_EQ(c.safe_time, e.safe_time) << "trial " << trial << " sample " << i;
-      EXPECT_EQ(std::min(c.min_clearance, opt.safety.clearance_cap_m), e.capped_min) << "trial " << trial << " sample " << i;
-      for (int k = 0; k < kCriticCount; ++k) {
-        EXPECT_EQ(c.raw[k], e.raw[k]) << "trial " << trial << " sample " << i << " critic " << k;
-        EXPECT_EQ(c.normalised[k], e.normalised[k]) << "trial " << trial << " sample " << i << " critic " << k;
-      }
-      EXPECT_EQ(c.total, e.total) << "trial " << trial << " sample " << i;
-      ++compared;
-      inadmissible += e.admissible ? 0 : 1;
-      below_cap += e.capped_min < opt.safety.clearance_cap_m ? 1 : 0;
-    }
-    // Beyond the samples only the escape manoeuvre may follow.
-    for (std::size_t i = n; i < r.candidates.size(); ++i) EXPECT_TRUE(r.candidates[i].escape_manoeuvre);
-    EXPECT_EQ(r.chosen, ref.chosen) << "trial " << trial;
-    if (ref.chosen >= 0) {
-      ++chosen_ok;
-      EXPECT_EQ(r.status, DwaStatus::ok);
-      EXPECT_EQ(r.command, ref.candidates[static_cast<std::size_t>(ref.chosen)].twist) << "trial " << trial;
-    } else {
-      EXPECT_NE(r.status, DwaStatus::ok);
-    }
-  }
-  std::cout << "[ info ] " << chosen_ok << " of 160 contexts chose a sample; " << compared << " samples compared, "
-            << inadmissible << " inadmissible, " << below_cap << " below the cap\n";
+  Tally t;
+  for (int trial = 0; trial < 160; ++trial) compare_trial(rng, trial, false, t);
+  std::cout << "[ info ] " << t.chosen_ok << " of 160 contexts chose a sample; " << t.compared << " samples compared, "
+            << t.inadmissible << " inadmissible, " << t.below_cap << " below the cap\n";
   // The contexts must exercise both outcomes and clearances below the cap.
-  EXPECT_GT(chosen_ok, 100);
-  EXPECT_GT(inadmissible, 1000);
-  EXPECT_GT(below_cap, compared / 4);
-  EXPECT_LT(below_cap, compared);
+  EXPECT_GT(t.chosen_ok, 100);
+  EXPECT_GT(t.inadmissible, 1000);
+  EXPECT_GT(t.below_cap, t.compared / 4);
+  EXPECT_LT(t.below_cap, t.compared);
+}
+
+/// The batch evaluation of plan() (local/clearance_batch.hpp: structure-of-arrays
+/// rollouts per turn rate, squared-distance prefilters, rows skipped by their box
+/// bound; the guidance projection pruned by blocks) against the every-pose reference
+/// on 240 more seeded contexts chosen for its edge cases (compare_trial's `stress`).
+TEST(DwaReference, BatchMatchesTheReferenceOnStressContexts) {
+  Rng rng(2027);
+  Tally t;
+  for (int trial = 0; trial < 240; ++trial) compare_trial(rng, trial, true, t);
+  std::cout << "[ info ] " << t.chosen_ok << " of 240 contexts chose a sample; " << t.compared << " samples compared, "
+            << t.inadmissible << " inadmissible, " << t.near_threshold << " unsafe within the horizon\n";
+  // Both outcomes, and many samples unsafe within the horizon (the prefilters fire).
+  EXPECT_GT(t.chosen_ok, 40);
+  EXPECT_GT(t.inadmissible, 1000);
+  EXPECT_GT(t.near_threshold, t.compared / 10);
+  EXPECT_GT(t.below_cap, t.compared / 4);
 }

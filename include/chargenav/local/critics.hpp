@@ -64,6 +64,9 @@ struct CriticContext {
   /// Optional: path->window_segments(path_s_lo, path_s_hi) precomputed once per cycle
   /// (the planner fills it); empty = the critic projects with path->project().
   std::span<const PathSegment> path_window{};
+  /// Optional: GlobalPath::block_segments(path_window) (the planner fills it), for the
+  /// pruned projection of GuidanceCritic::score with a hint.
+  std::span<const PathBlock> path_blocks{};
 
   // --- per-cycle cache ---
   StartCache start_cache{};  ///< optional; see StartCache
@@ -123,6 +126,15 @@ struct ClearanceHint {
   int pose = 0;     ///< pose index
 };
 
+/// A trajectory's clearance to the moving obstacles alone, computed elsewhere
+/// (local/clearance_batch.hpp, for many trajectories at once), and its pose steps.
+struct MovingClearance {
+  double min_clearance = 1e300;  ///< as ClearanceEval::min_clearance, moving obstacles only
+  int first_unsafe = 0;          ///< as ClearanceEval::first_unsafe, moving obstacles only
+  double max_step2 = 0.0;        ///< max_k |p_k+1 - p_k|^2 of the body origin
+  double max_turn = 0.0;         ///< max_k |wrap(theta_k+1 - theta_k)|
+};
+
 /// dist = min(cap, max(0, min_clearance)): the trajectory's clearance to obstacles as
 /// seen now (traditional) or as predicted along the horizon (predict_moving).
 struct ClearanceCritic {
@@ -132,6 +144,10 @@ struct ClearanceCritic {
   /// to evaluate(t, c); a min_clearance above the cap may differ (either only
   /// guarantees >= cap there).
   ClearanceEval evaluate(const Trajectory& t, const CriticContext& c, ClearanceHint& hint) const noexcept;
+  /// The same evaluation with the moving obstacles' part given: adds the static
+  /// obstacles (same first_unsafe, safe_time and capped min_clearance as evaluate(t, c)
+  /// when `moving` is exact below the cap).
+  ClearanceEval evaluate_given(const Trajectory& t, const CriticContext& c, const MovingClearance& moving) const noexcept;
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
 };
 
@@ -160,6 +176,9 @@ struct GuidanceCritic {
   double progress_weight = 1.0;
   double deviation_weight = 1.0;
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
+  /// The same score, projecting with c.path_blocks (when filled) from the segment
+  /// `hint` (then set to this end point's nearest: the next, neighbouring trajectory's seed).
+  double score(const Trajectory& t, const CriticContext& c, int& hint) const noexcept;
 };
 
 // ---------------------------------------------------------------------------

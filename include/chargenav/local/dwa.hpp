@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "chargenav/core/geometry.hpp"
+#include "chargenav/local/clearance_batch.hpp"
 #include "chargenav/local/critics.hpp"
 #include "chargenav/local/global_path.hpp"
 #include "chargenav/local/obstacles.hpp"
@@ -302,9 +303,17 @@ class DwaPlanner {
   /// The one evaluation plan() and check() share. With a hint (plan(): the previous
   /// sample's argmin) the clearance is seeded (ClearanceCritic::evaluate with a hint);
   /// with a TurnTrig the Euler rollout and the heading critic take its sines and cosines.
+  /// With `given` (plan()'s batch: the moving obstacles' clearance of every sample at
+  /// once) the rollout is already in `buf` and only the static clearance is added.
   void evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
                 const CriticContext& cc, bool start_unsafe, bool use_goal, bool use_align,
-                ClearanceHint* hint = nullptr, TurnTrig* trig = nullptr) const;
+                ClearanceHint* hint = nullptr, TurnTrig* trig = nullptr,
+                const MovingClearance* given = nullptr, int* path_hint = nullptr) const;
+  /// plan()'s step 3 with the batch: every Euler rollout first, then the moving
+  /// obstacles' clearance per turn-rate group (local/clearance_batch.hpp), then the
+  /// rest of each sample's evaluation.
+  void evaluate_batch(const DwaContext& ctx, const CriticContext& cc, bool start_unsafe, bool use_goal,
+                      bool use_align);
   /// The TurnTrig of `wz` in turn_trig_ (added when new).
   TurnTrig& turn_trig(double wz);
   /// The command when nothing is admissible: braking by stop_mode.
@@ -326,8 +335,10 @@ class DwaPlanner {
   std::vector<Twist2> escape_targets_;  ///< the escape's target grid (fixed per planner)
   std::vector<Pose2> escape_poses_;     ///< scratch: one manoeuvre's poses
   std::vector<PathSegment> path_window_;  ///< the cycle's guidance window
+  std::vector<PathBlock> path_blocks_;    ///< its blocks (GlobalPath::block_segments)
   std::vector<double> start_static_, start_moving_;  ///< the cycle's StartCache storage
   std::vector<TurnTrig> turn_trig_;  ///< the cycle's turn rates (reserved: one per sample)
+  detail::BatchBuffers batch_;       ///< evaluate_batch's buffers
   std::size_t turn_last_ = 0;        ///< the last turn_trig() hit
   double cos_start_ = 1.0, sin_start_ = 0.0;  ///< of the cycle's start heading
 };

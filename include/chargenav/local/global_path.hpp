@@ -26,6 +26,13 @@ struct PathSegment {
   int segment = 0;         ///< index of the path segment it is (part of)
 };
 
+/// A run of consecutive PathSegments with the bounding box of their points: lets a
+/// projection skip segments that cannot be nearest (GlobalPath::project_onto with blocks).
+struct PathBlock {
+  Vec2 lo{}, hi{};
+  int begin = 0, end = 0;  ///< segments [begin, end)
+};
+
 class GlobalPath {
  public:
   GlobalPath() = default;  ///< empty: length 0, nothing to project onto
@@ -55,6 +62,15 @@ class GlobalPath {
   void window_segments(double s_lo, double s_hi, std::vector<PathSegment>& out) const;
   /// Nearest point among the segments; no segments: empty_projection().
   static PathProjection project_onto(std::span<const PathSegment> segments, Vec2 p) noexcept;
+  /// Clears `out` and fills it with blocks of `per_block` consecutive segments.
+  static void block_segments(std::span<const PathSegment> segments, int per_block, std::vector<PathBlock>& out);
+  /// The same result as project_onto(segments, p), bit for bit, visiting only the
+  /// blocks whose box can hold a point as near as segment `hint` (a previous query's
+  /// nearest, e.g. a neighbouring trajectory's end; any value is valid): every skipped
+  /// segment is farther than that one, so it is not the first nearest. `hint` is set to
+  /// the result's index into `segments`.
+  static PathProjection project_onto(std::span<const PathSegment> segments, std::span<const PathBlock> blocks,
+                                     Vec2 p, int& hint) noexcept;
   /// "Nothing to project onto": s = 0, distance = +infinity, point = {0, 0}, segment = -1.
   static PathProjection empty_projection() noexcept;
 

@@ -1,0 +1,66 @@
+#pragma once
+/// The DWA's clearance to moving obstacles for many rollouts at once (internal to
+/// local/; DwaPlanner::plan() uses it, issue 13). Rollouts of one turn rate from one
+/// pose share their headings pose by pose, so their footprint discs sit at the same
+/// offsets from their body origins: a group of them is stored as structure-of-arrays
+/// rows (the origins' x and y at pose k, one entry per rollout) and every moving
+/// obstacle is tested against a whole row in one vectorisable loop, on squared
+/// distances (one sqrt per rollout, obstacle and disc at the end).
+///
+/// Pruning, exact: a row whose bounding box (over the group) is farther from the
+/// obstacle than max(min(C0, cap), the largest pose threshold) is skipped, where C0
+/// is the smallest clearance of the shared start pose (an upper bound of every
+/// rollout's minimum): such a row can neither lower a rollout's capped clearance nor
+/// make a pose unsafe.
+///
+/// What it gives, per rollout: the smallest moving-obstacle clearance over its poses
+/// (exact below the cap; values above the cap are only guaranteed >= cap) and its
+/// first unsafe pose for the moving obstacles, both by the formulas of
+/// ClearanceCritic::evaluate (pose 0 from CriticContext::start_cache); the static
+/// part follows per rollout (ClearanceCritic::evaluate_given).
+#include <span>
+#include <vector>
+
+#include "chargenav/local/critics.hpp"
+
+namespace chargenav::detail {
+
+/// One group of rollouts sharing their headings (theta_k for k = 0..poses-1).
+struct HeadingGroup {
+  int count = 0;             ///< rollouts in the group
+  int poses = 0;             ///< poses per rollout (n)
+  const double* x = nullptr;  ///< [k * count + m]: body origin x of rollout m at pose k
+  const double* y = nullptr;
+  const double* cos_k = nullptr;  ///< cos/sin of theta_k (the footprint's rotation)
+  const double* sin_k = nullptr;
+  const double* speed = nullptr;  ///< [m]: |(vx, vy)| of rollout m's twist
+  double abs_wz = 0.0;            ///< |wz| shared by the group
+  double dt = 0.1;
+};
+
+/// Scratch of moving_clearance_batch (reused; no allocation once grown).
+struct BatchScratch {
+  std::vector<double> qx, qy, lo_a, lo_b, limit2, flag_k, thr, best;
+  std::vector<int> first;
+};
+
+/// DwaPlanner::plan()'s buffers for the batch: sample -> turn group, the groups'
+/// members and structure-of-arrays rows, the per-sample results.
+struct BatchBuffers {
+  std::vector<int> turn_of;       ///< [sample]: index of its turn rate
+  std::vector<int> group_start;   ///< [turn]: first entry of its members (size turns + 1)
+  std::vector<int> members;       ///< sample indices, grouped by turn rate, in sample order
+  std::vector<double> x, y;       ///< one group's rows [k * count + m]
+  std::vector<double> cos_k, sin_k, speed;
+  std::vector<double> vxdt, vydt, step2;  ///< one group's per-member rollout terms
+  std::vector<double> group_min;                 ///< one group's results
+  std::vector<int> group_first;
+  BatchScratch scratch;
+};
+
+/// Fills min_out[m] and first_out[m] (poses when none is unsafe) for every rollout of
+/// `g` from the moving obstacles of `c` (needs c.start_cache valid for pose 0).
+void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, BatchScratch& scratch,
+                            std::span<double> min_out, std::span<int> first_out);
+
+}  // namespace chargenav::detail
