@@ -536,17 +536,23 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
       b.step2[m] = 0.0;
     }
     double cr = cos_start_, sr = sin_start_;
+    const double* vxdt = b.vxdt.data();
+    const double* vydt = b.vydt.data();
+    double* step2 = b.step2.data();
     for (std::size_t k = 1; k < n_pose; ++k) {
       const double* px = b.x.data() + (k - 1) * cnt;
       const double* py = b.y.data() + (k - 1) * cnt;
       double* qx = b.x.data() + k * cnt;
       double* qy = b.y.data() + k * cnt;
+      // NB: plain pointers and two loops, so that GCC vectorises both.
       for (std::size_t m = 0; m < cnt; ++m) {
-        qx[m] = px[m] + (b.vxdt[m] * cr - b.vydt[m] * sr);
-        qy[m] = py[m] + (b.vxdt[m] * sr + b.vydt[m] * cr);
+        qx[m] = px[m] + (vxdt[m] * cr - vydt[m] * sr);
+        qy[m] = py[m] + (vxdt[m] * sr + vydt[m] * cr);
+      }
+      for (std::size_t m = 0; m < cnt; ++m) {
         // NB: ClearanceCritic::evaluate's measured step, to the last rounding.
-        const double dx = qx[m] - px[m], dy = qy[m] - py[m];
-        b.step2[m] = std::max(b.step2[m], dx * dx + dy * dy);
+        const double dx = qx[m] - px[m], dy = qy[m] - py[m], d2 = dx * dx + dy * dy, st = step2[m];
+        step2[m] = st < d2 ? d2 : st;  // std::max(st, d2)
       }
       const double c2 = cr * trig.cos_step - sr * trig.sin_step;
       sr = sr * trig.cos_step + cr * trig.sin_step;

@@ -161,12 +161,21 @@ void GlobalPath::block_segments(std::span<const PathSegment> segments, int per_b
     PathBlock blk;
     blk.begin = b;
     blk.end = std::min(n, b + per_block);
-    blk.lo = blk.hi = segments[static_cast<std::size_t>(b)].a;
+    const PathSegment& last = segments[static_cast<std::size_t>(blk.end - 1)];
+    blk.origin = segments[static_cast<std::size_t>(b)].a;
+    const Vec2 chord = last.a + last.ab - blk.origin;
+    const double l = std::sqrt(dot(chord, chord));
+    if (l > 0.0) blk.u = chord * (1.0 / l);
+    blk.t0 = blk.w0 = 1e300;
+    blk.t1 = blk.w1 = -1e300;
     for (int i = blk.begin; i < blk.end; ++i) {
       const PathSegment& seg = segments[static_cast<std::size_t>(i)];
-      for (const Vec2 q : {seg.a, seg.a + seg.ab}) {
-        blk.lo = {std::min(blk.lo.x, q.x), std::min(blk.lo.y, q.y)};
-        blk.hi = {std::max(blk.hi.x, q.x), std::max(blk.hi.y, q.y)};
+      for (const Vec2 q : {seg.a - blk.origin, seg.a + seg.ab - blk.origin}) {
+        const double t = dot(q, blk.u), w = cross(blk.u, q);
+        blk.t0 = std::min(blk.t0, t);
+        blk.t1 = std::max(blk.t1, t);
+        blk.w0 = std::min(blk.w0, w);
+        blk.w1 = std::max(blk.w1, w);
       }
     }
     out.push_back(blk);
@@ -176,7 +185,7 @@ void GlobalPath::block_segments(std::span<const PathSegment> segments, int per_b
 PathProjection GlobalPath::project_onto(std::span<const PathSegment> segments, std::span<const PathBlock> blocks,
                                         Vec2 p, int& hint) noexcept {
   if (segments.empty()) return empty_projection();
-  // The hint's distance bounds the nearest; a block whose box is farther (with a margin
+  // The hint's distance bounds the nearest; a block whose rectangle is farther (with a margin
   // far above the round-off of the computed distances) holds no nearest segment.
   double bound = 1e300;
   if (hint >= 0 && static_cast<std::size_t>(hint) < segments.size()) {
@@ -188,9 +197,12 @@ PathProjection GlobalPath::project_onto(std::span<const PathSegment> segments, s
   double best_d2 = 1e300;
   int best_i = 0;
   for (const PathBlock& blk : blocks) {
-    const double gx = std::max({0.0, blk.lo.x - p.x, p.x - blk.hi.x});
-    const double gy = std::max({0.0, blk.lo.y - p.y, p.y - blk.hi.y});
-    if (gx * gx + gy * gy > bound) continue;
+    // NB: the rectangle holds the run's points, so its distance bounds theirs (u is
+    // unit up to round-off, which the margin in `bound` covers).
+    const Vec2 q = p - blk.origin;
+    const double t = dot(q, blk.u), w = cross(blk.u, q);
+    const double gt = std::max({0.0, blk.t0 - t, t - blk.t1}), gw = std::max({0.0, blk.w0 - w, w - blk.w1});
+    if (gt * gt + gw * gw > bound) continue;
     for (int i = blk.begin; i < blk.end; ++i) consider(segments[static_cast<std::size_t>(i)], i, p, best_d2, best_i, best);
   }
   hint = best_i;

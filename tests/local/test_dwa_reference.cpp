@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <vector>
 
@@ -282,6 +283,17 @@ void compare_trial(Rng& rng, int trial, bool stress, Tally& tally) {
   }
 }
 
+/// `contexts` seeded trials of compare_trial, with their counts printed.
+Tally run_trials(std::uint64_t seed, int contexts, bool stress) {
+  Rng rng(seed);
+  Tally t;
+  for (int trial = 0; trial < contexts; ++trial) compare_trial(rng, trial, stress, t);
+  std::cout << "[ info ] " << t.chosen_ok << " of " << contexts << " contexts chose a sample; " << t.compared
+            << " samples compared, " << t.inadmissible << " inadmissible, " << t.below_cap << " below the cap, "
+            << t.near_threshold << " unsafe within the horizon\n";
+  return t;
+}
+
 }  // namespace
 
 /// 160 seeded contexts: both presets; the default Mecanum disc, a 0.7 x 0.45 m
@@ -289,11 +301,7 @@ void compare_trial(Rng& rng, int trial, bool stress, Tally& tally) {
 /// squares) mostly within 4 m of the robot; a static map of random rectangles; a safety
 /// margin in a third of them; the full 2001-sample window.
 TEST(DwaReference, PlanMatchesAnEveryPoseReferenceOnRandomContexts) {
-  Rng rng(1313);
-  Tally t;
-  for (int trial = 0; trial < 160; ++trial) compare_trial(rng, trial, false, t);
-  std::cout << "[ info ] " << t.chosen_ok << " of 160 contexts chose a sample; " << t.compared << " samples compared, "
-            << t.inadmissible << " inadmissible, " << t.below_cap << " below the cap\n";
+  const Tally t = run_trials(1313, 160, false);
   // The contexts must exercise both outcomes and clearances below the cap.
   EXPECT_GT(t.chosen_ok, 100);
   EXPECT_GT(t.inadmissible, 1000);
@@ -306,11 +314,7 @@ TEST(DwaReference, PlanMatchesAnEveryPoseReferenceOnRandomContexts) {
 /// bound; the guidance projection pruned by blocks) against the every-pose reference
 /// on 240 more seeded contexts chosen for its edge cases (compare_trial's `stress`).
 TEST(DwaReference, BatchMatchesTheReferenceOnStressContexts) {
-  Rng rng(2027);
-  Tally t;
-  for (int trial = 0; trial < 240; ++trial) compare_trial(rng, trial, true, t);
-  std::cout << "[ info ] " << t.chosen_ok << " of 240 contexts chose a sample; " << t.compared << " samples compared, "
-            << t.inadmissible << " inadmissible, " << t.near_threshold << " unsafe within the horizon\n";
+  const Tally t = run_trials(2027, 240, true);
   // Both outcomes, and many samples unsafe within the horizon (the prefilters fire).
   EXPECT_GT(t.chosen_ok, 40);
   EXPECT_GT(t.inadmissible, 1000);

@@ -26,11 +26,15 @@ struct PathSegment {
   int segment = 0;         ///< index of the path segment it is (part of)
 };
 
-/// A run of consecutive PathSegments with the bounding box of their points: lets a
+/// A run of consecutive PathSegments with a rectangle holding their points, oriented
+/// along the run's chord (so a straight run's rectangle is the run itself): lets a
 /// projection skip segments that cannot be nearest (GlobalPath::project_onto with blocks).
 struct PathBlock {
-  Vec2 lo{}, hi{};
-  int begin = 0, end = 0;  ///< segments [begin, end)
+  Vec2 origin{};            ///< the run's first point
+  Vec2 u{1.0, 0.0};         ///< unit direction of the chord (x axis for a degenerate run)
+  double t0 = 0.0, t1 = 0.0;  ///< extent along u of the points, relative to origin
+  double w0 = 0.0, w1 = 0.0;  ///< extent across u (cross(u, q))
+  int begin = 0, end = 0;   ///< segments [begin, end)
 };
 
 class GlobalPath {
@@ -65,7 +69,7 @@ class GlobalPath {
   /// Clears `out` and fills it with blocks of `per_block` consecutive segments.
   static void block_segments(std::span<const PathSegment> segments, int per_block, std::vector<PathBlock>& out);
   /// The same result as project_onto(segments, p), bit for bit, visiting only the
-  /// blocks whose box can hold a point as near as segment `hint` (a previous query's
+  /// blocks whose rectangle can hold a point as near as segment `hint` (a previous query's
   /// nearest, e.g. a neighbouring trajectory's end; any value is valid): every skipped
   /// segment is farther than that one, so it is not the first nearest. `hint` is set to
   /// the result's index into `segments`.
