@@ -272,15 +272,16 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   cos_start_ = std::cos(ctx.pose.theta);
   sin_start_ = std::sin(ctx.pose.theta);
   // NB: the batch needs the shared headings (Euler) and pose 0 from the start cache.
-  const bool batch = euler && !cc.moving.empty() && cc.start_cache.valid &&
+  const bool batch = euler && cc.start_cache.valid &&
                      cc.start_cache.moving_clearance.size() == cc.moving.size() * cc.footprint.size();
+  int path_hint = -1;
   if (batch) evaluate_batch(ctx, cc, unsafe_now, use_goal, use_align);
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const Twist2 tw = samples_[i];
     DwaCandidate& cand = candidates_[i];
     if (!batch)
       evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, unsafe_now, use_goal,
-               use_align, &hint, euler ? &turn_trig(tw.wz) : nullptr);
+               use_align, &hint, euler ? &turn_trig(tw.wz) : nullptr, nullptr, &path_hint);
     cand.brake_sample = options_.sampling.include_brake_sample && i + 1 == samples_.size() && tw == brake;
   }
 
