@@ -106,7 +106,8 @@ chargenav_module(robot   DEPS core)
 chargenav_module(local   DEPS robot grid)
 chargenav_module(sim     DEPS local search smooth metrics EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(render  DEPS grid EXTERNAL PkgConfig::CAIRO PRIVATE_BUILD nlohmann_json::nlohmann_json)
-chargenav_module(experiments DEPS search smooth metrics sim render EXTERNAL Threads::Threads)
+chargenav_module(experiments DEPS search smooth metrics sim render EXTERNAL Threads::Threads
+                 PRIVATE_BUILD nlohmann_json::nlohmann_json)
 
 add_library(chargenav INTERFACE)
 target_link_libraries(chargenav INTERFACE ${CHARGENAV_MODULES})

@@ -4,18 +4,21 @@
 /// and metric-vs-density charts (docs/sweep.md). The statistics live in the
 /// library (experiments/sweep.hpp); this file parses, runs and reports.
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/experiments/sweep.hpp"
 #include "chargenav/experiments/sweep_report.hpp"
 #include "chargenav/sim/scenario.hpp"
 #include "cli_common.hpp"
+#include "cmd_merge.hpp"
 
 namespace chargenav::cli {
 
@@ -34,6 +37,7 @@ struct SweepArgs {
   double min_pair_share = 0.5;
   PlannerArgs planner;
   MetricArgs metrics;
+  SweepClusterArgs cluster;  ///< --shard, --slurm (cmd_merge.cpp)
 };
 
 std::vector<std::string> split_list(const std::string& text, const std::string& flag) {
@@ -50,38 +54,23 @@ std::vector<std::string> split_list(const std::string& text, const std::string& 
   return out;
 }
 
-std::vector<int> parse_ints(const std::string& text, const std::string& flag) {
-  std::vector<int> out;
-  for (const std::string& s : split_list(text, flag)) {
-    std::size_t used = 0;
-    long v = 0;
-    try {
-      v = std::stol(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size() || v < INT32_MIN || v > INT32_MAX) {
-      throw InvalidInput(flag + ": '" + s + "' is not a whole number");
-    }
-    out.push_back(static_cast<int>(v));
-  }
-  return out;
-}
-
-std::vector<double> parse_doubles(const std::string& text, const std::string& flag) {
-  std::vector<double> out;
+/// The comma-separated list of `flag` as T (int: whole numbers; double: finite numbers).
+template <class T>
+std::vector<T> parse_list(const std::string& text, const std::string& flag) {
+  std::vector<T> out;
   for (const std::string& s : split_list(text, flag)) {
     std::size_t used = 0;
     double v = 0.0;
     try {
-      v = std::stod(s, &used);
+      v = std::is_integral_v<T> ? static_cast<double>(std::stol(s, &used)) : std::stod(s, &used);
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != s.size() || !std::isfinite(v)) {
-      throw InvalidInput(flag + ": '" + s + "' is not a finite number");
+    const bool ok = std::is_integral_v<T> ? v >= INT32_MIN && v <= INT32_MAX : std::isfinite(v);
+    if (used == 0 || used != s.size() || !ok) {
+      throw InvalidInput(flag + ": '" + s + "' is not a " + (std::is_integral_v<T> ? "whole" : "finite") + " number");
     }
-    out.push_back(v);
+    out.push_back(static_cast<T>(v));
   }
   return out;
 }
@@ -89,8 +78,8 @@ std::vector<double> parse_doubles(const std::string& text, const std::string& fl
 int run_sweep_command(const SweepArgs& a) {
   // 1. The configuration: --quick or the moderate default, then the flags.
   SweepConfig cfg = a.quick ? quick_sweep_config() : moderate_sweep_config();
-  if (a.sizes) cfg.sizes = parse_ints(*a.sizes, "--sizes");
-  if (a.densities) cfg.densities = parse_doubles(*a.densities, "--densities");
+  if (a.sizes) cfg.sizes = parse_list<int>(*a.sizes, "--sizes");
+  if (a.densities) cfg.densities = parse_list<double>(*a.densities, "--densities");
   if (a.maps) {
     if (*a.maps < 1) throw InvalidInput("--maps must be >= 1, got " + std::to_string(*a.maps));
     cfg.maps_per_cell = *a.maps;
@@ -164,6 +153,7 @@ int run_sweep_command(const SweepArgs& a) {
     }
     std::cerr << " on " << cfg.threads << " threads\n";
   }
+  if (a.cluster.given()) return run_sweep_cluster(cfg, out, a.out, a.threads, a.scenarios, a.cluster);
 
   // 3. Run, then write (nothing is written unless the whole sweep succeeded).
   const SweepResult r = run_sweep(cfg);
@@ -229,6 +219,7 @@ Action add_sweep_command(CLI::App& app) {
   a->planner.reading = "paper";  // NB: the sweep tests the paper's claims on its kind of grid
   a->planner.add(*sub, /*with_planner_flag=*/false);
   a->metrics.add(*sub);
+  add_sweep_cluster_options(*sub, a->cluster);
   return [a] { return run_sweep_command(*a); };
 }
 

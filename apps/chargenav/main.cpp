@@ -11,6 +11,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "cli_common.hpp"
+#include "cmd_merge.hpp"
 
 int main(int argc, char** argv) {
   using namespace chargenav;
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   reg(&cli::add_reproduce_command);
   reg(&cli::add_simulate_command);
   reg(&cli::add_sweep_command);
+  reg(&cli::add_merge_command);
   reg(&cli::add_facility_command);
   try {
     app.parse(argc, argv);

@@ -2,19 +2,13 @@
 #include "chargenav/experiments/sweep.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <exception>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <numbers>
 #include <optional>
 #include <set>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -23,17 +17,27 @@
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/random_map.hpp"
 #include "chargenav/search/workspace.hpp"
+#include "sweep_internal.hpp"
 
 namespace chargenav {
 
 namespace detail {
+
+std::string sweep_num(double v) { return fmt_g(v); }  // the one number formatter: core/format.hpp
+
+std::string sweep_density_text(double d) { return fmt(d, 2); }
+
+std::uint64_t fnv1a(std::string_view s, std::uint64_t h) noexcept {
+  for (unsigned char ch : s) {
+    h ^= ch;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string num(double v) { return fmt_g(v); }  // the one number formatter: core/format.hpp
-
-std::string density_text(double d) { return fmt(d, 2); }
 
 /// The key that decides whether two planners can share one MapFields: what
 /// MapFields::compute_for_search() derives from the options (planner.cpp's check_fields).
@@ -187,7 +191,28 @@ std::vector<SweepMapRow> run_map(const SweepConfig& cfg, const PreparedMap& pm, 
   return rows;
 }
 
-SweepEpisodeRow run_one_episode(const Scenario& sc, Preset preset, int index, std::uint64_t seed) {
+/// Finite values of `get(row)` over the rows `use` selects.
+template <class Rows, class Use, class Get>
+std::vector<double> collect(const Rows& rows, Use use, Get get) {
+  std::vector<double> v;
+  for (const auto* r : rows) {
+    if (!use(*r)) continue;
+    const double x = get(*r);
+    if (std::isfinite(x)) v.push_back(x);
+  }
+  return v;
+}
+
+}  // namespace
+
+std::optional<std::vector<SweepMapRow>> run_sweep_map(const SweepConfig& cfg, int size, double density, int index,
+                                                      SearchWorkspace& ws) {
+  const auto pm = prepare_map(cfg, size, density, index);
+  if (!pm) return std::nullopt;
+  return run_map(cfg, *pm, size, density, index, ws);
+}
+
+SweepEpisodeRow run_sweep_episode(const Scenario& sc, Preset preset, int index, std::uint64_t seed) {
   const EpisodeResult e = run_episode(sc, sc.options(preset), seed);
   SweepEpisodeRow row;
   row.scenario = sc.name;
@@ -205,28 +230,6 @@ SweepEpisodeRow run_one_episode(const Scenario& sc, Preset preset, int index, st
   return row;
 }
 
-std::uint64_t fnv1a(std::string_view s) noexcept {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char ch : s) {
-    h ^= ch;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
-/// Finite values of `get(row)` over the rows `use` selects.
-template <class Rows, class Use, class Get>
-std::vector<double> collect(const Rows& rows, Use use, Get get) {
-  std::vector<double> v;
-  for (const auto* r : rows) {
-    if (!use(*r)) continue;
-    const double x = get(*r);
-    if (std::isfinite(x)) v.push_back(x);
-  }
-  return v;
-}
-
-}  // namespace
 }  // namespace detail
 
 std::uint64_t splitmix64(std::uint64_t x) noexcept {
@@ -301,7 +304,9 @@ void SweepConfig::validate() const {
   }
   if (timing_repetitions < 1) bad("timing_repetitions must be >= 1, got " + std::to_string(timing_repetitions));
   if (threads < 0) bad("threads must be >= 1 (or 0 = one per core), got " + std::to_string(threads));
-  if (!(confidence > 0.0 && confidence < 1.0)) bad("confidence must be in (0, 1), got " + detail::num(confidence));
+  if (!(confidence > 0.0 && confidence < 1.0)) {
+    bad("confidence must be in (0, 1), got " + detail::sweep_num(confidence));
+  }
   const bool run_maps = maps_per_cell > 0;
   const bool run_episodes = episodes_per_scenario > 0 && !scenarios.empty();
   if (!run_maps && !run_episodes) {
@@ -317,14 +322,16 @@ void SweepConfig::validate() const {
     }
     std::set<long long> seen_d;
     for (double d : densities) {
-      if (!(d >= 0.0 && d < 0.9)) bad("obstacle density " + detail::num(d) + " is outside [0, 0.9)");
-      if (!seen_d.insert(std::llround(d * 1e6)).second) bad("obstacle density " + detail::num(d) + " is listed twice");
+      if (!(d >= 0.0 && d < 0.9)) bad("obstacle density " + detail::sweep_num(d) + " is outside [0, 0.9)");
+      if (!seen_d.insert(std::llround(d * 1e6)).second) {
+        bad("obstacle density " + detail::sweep_num(d) + " is listed twice");
+      }
     }
     if (!(std::isfinite(resolution_m) && resolution_m > 0.0)) {
-      bad("resolution_m must be a positive number, got " + detail::num(resolution_m));
+      bad("resolution_m must be a positive number, got " + detail::sweep_num(resolution_m));
     }
     if (!(min_pair_share >= 0.0 && min_pair_share <= 1.0)) {
-      bad("min_pair_share must be in [0, 1], got " + detail::num(min_pair_share));
+      bad("min_pair_share must be in [0, 1], got " + detail::sweep_num(min_pair_share));
     }
     if (max_map_attempts < 1) bad("max_map_attempts must be >= 1, got " + std::to_string(max_map_attempts));
     if (planners.empty()) bad("planners is empty");
@@ -348,7 +355,7 @@ void SweepConfig::validate() const {
     validate_metric_options(metrics);
     if (!std::isfinite(collision_radius_m)) bad("collision_radius_m must be finite (< 0 = a quarter cell)");
     if (!(smoothed_turn_threshold_rad >= 0.0 && smoothed_turn_threshold_rad <= std::numbers::pi)) {
-      bad("smoothed_turn_threshold_rad must be in [0, pi], got " + detail::num(smoothed_turn_threshold_rad));
+      bad("smoothed_turn_threshold_rad must be in [0, pi], got " + detail::sweep_num(smoothed_turn_threshold_rad));
     }
     if (any_smooth) validate_smooth_options(smooth);
   }
@@ -369,164 +376,6 @@ void SweepConfig::validate() const {
       }
     }
   }
-}
-
-SweepResult run_sweep(const SweepConfig& cfg) {
-  cfg.validate();
-  const auto t0 = std::chrono::steady_clock::now();
-  SweepResult res;
-  res.config = cfg;
-  res.config.progress = nullptr;  // NB: the callback may capture the caller's locals; not kept
-
-  // 1. The task list. Slots are fixed up front; a task writes only its own slot.
-  struct MapTask {
-    int size;
-    double density;
-    int index;
-    std::size_t cell;
-  };
-  struct EpisodeTask {
-    std::size_t scenario;
-    Preset preset;
-    int index;
-  };
-  std::vector<MapTask> map_tasks;
-  const std::size_t cells = cfg.maps_per_cell > 0 ? cfg.sizes.size() * cfg.densities.size() : 0;
-  if (cfg.maps_per_cell > 0) {
-    for (std::size_t si = 0; si < cfg.sizes.size(); ++si) {
-      for (std::size_t di = 0; di < cfg.densities.size(); ++di) {
-        for (int i = 0; i < cfg.maps_per_cell; ++i) {
-          map_tasks.push_back({cfg.sizes[si], cfg.densities[di], i, si * cfg.densities.size() + di});
-        }
-      }
-    }
-  }
-  std::vector<EpisodeTask> episode_tasks;
-  if (cfg.episodes_per_scenario > 0) {
-    for (std::size_t s = 0; s < cfg.scenarios.size(); ++s) {
-      for (int j = 0; j < cfg.episodes_per_scenario; ++j) {
-        for (Preset p : cfg.presets) episode_tasks.push_back({s, p, j});
-      }
-    }
-  }
-  std::vector<std::vector<SweepMapRow>> map_slots(map_tasks.size());
-  std::vector<char> skipped_slots(map_tasks.size(), 0);
-  std::vector<SweepEpisodeRow> episode_slots(episode_tasks.size());
-
-  // NB: the execution order (episodes first, then maps from the largest) only
-  // balances the load; results land in their slots whatever the order.
-  std::vector<std::size_t> order;  // < episodes: episode task; else map task (k - episodes)
-  const std::size_t ne = episode_tasks.size();
-  for (std::size_t k = 0; k < ne; ++k) order.push_back(k);
-  std::vector<std::size_t> by_size(map_tasks.size());
-  for (std::size_t k = 0; k < by_size.size(); ++k) by_size[k] = k;
-  std::stable_sort(by_size.begin(), by_size.end(),
-                   [&](std::size_t a, std::size_t b) { return map_tasks[a].size > map_tasks[b].size; });
-  for (std::size_t k : by_size) order.push_back(ne + k);
-
-  const std::size_t total = order.size();
-  int threads = cfg.threads > 0 ? cfg.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(total, 1)));
-  res.threads_used = threads;
-
-  // 2. Workers pull the next task index until the list is done or a task failed.
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex mu;  // guards first_error, done and the progress callback
-  std::exception_ptr first_error;
-  std::size_t done = 0;
-  auto worker = [&] {
-    SearchWorkspace ws;
-    while (!stop.load(std::memory_order_relaxed)) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= total) break;
-      const std::size_t task = order[k];
-      std::string item;
-      try {
-        if (task < ne) {
-          const EpisodeTask& t = episode_tasks[task];
-          const Scenario& sc = cfg.scenarios[t.scenario];
-          episode_slots[task] =
-              detail::run_one_episode(sc, t.preset, t.index, sweep_episode_seed(cfg.seed, sc.name, t.index));
-          if (cfg.progress) item = sc.name + " " + std::string(to_string(t.preset)) + " #" + std::to_string(t.index);
-        } else {
-          const std::size_t m = task - ne;
-          const MapTask& t = map_tasks[m];
-          const auto pm = detail::prepare_map(cfg, t.size, t.density, t.index);
-          if (pm) {
-            map_slots[m] = detail::run_map(cfg, *pm, t.size, t.density, t.index, ws);
-          } else {
-            skipped_slots[m] = 1;
-          }
-          if (cfg.progress) {
-            item = "map " + std::to_string(t.size) + "x" + std::to_string(t.size) + " d=" +
-                   detail::density_text(t.density) + " #" + std::to_string(t.index) + (pm ? "" : " (skipped)");
-          }
-        }
-        std::lock_guard<std::mutex> lock(mu);
-        ++done;
-        if (cfg.progress && !stop.load()) {
-          SweepProgress pr;
-          pr.done = done;
-          pr.total = total;
-          pr.item = std::move(item);
-          pr.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          cfg.progress(pr);
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!first_error) first_error = std::current_exception();
-        stop = true;
-      }
-    }
-  };
-  if (threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(threads));
-    for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-    for (auto& th : pool) th.join();
-  }
-  if (first_error) std::rethrow_exception(first_error);
-
-  // 3. Gather in slot order and aggregate.
-  std::vector<std::size_t> skipped(cells, 0);
-  for (std::size_t m = 0; m < map_tasks.size(); ++m) {
-    if (skipped_slots[m]) ++skipped[map_tasks[m].cell];
-    for (auto& r : map_slots[m]) res.maps.push_back(std::move(r));
-  }
-  for (std::size_t c = 0; c < cells; ++c) {
-    if (skipped[c] == 0) continue;
-    const int size = cfg.sizes[c / cfg.densities.size()];
-    const double d = cfg.densities[c % cfg.densities.size()];
-    res.warnings.push_back(std::to_string(skipped[c]) + " of " + std::to_string(cfg.maps_per_cell) + " maps of " +
-                           std::to_string(size) + "x" + std::to_string(size) + " at density " +
-                           detail::density_text(d) + " were skipped: no connected start/goal pair at least " +
-                           detail::num(cfg.min_pair_share) + " of the map apart in " +
-                           std::to_string(cfg.max_map_attempts) + " draws");
-  }
-  res.episodes = std::move(episode_slots);
-  std::vector<std::string> names;
-  for (const auto& p : cfg.planners) names.push_back(p.name);
-  if (cfg.maps_per_cell > 0) {
-    res.summary = summarize_sweep_maps(res.maps, cfg.sizes, cfg.densities, names, skipped, cfg.confidence);
-    std::vector<std::pair<std::string, std::string>> comps;
-    for (const auto& c : cfg.comparisons) {
-      const bool known = std::find(names.begin(), names.end(), c.first) != names.end() &&
-                         std::find(names.begin(), names.end(), c.second) != names.end();
-      if (known) {
-        comps.push_back(c);
-      } else {
-        res.warnings.push_back("comparison " + c.first + " vs " + c.second +
-                               " skipped: not every planner of it is in the sweep");
-      }
-    }
-    res.paired = pair_sweep_maps(res.maps, cfg.sizes, cfg.densities, comps, cfg.confidence);
-  }
-  res.episode_summary = summarize_sweep_episodes(res.episodes, cfg.confidence);
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return res;
 }
 
 std::vector<SweepSummaryRow> summarize_sweep_maps(const std::vector<SweepMapRow>& rows,
