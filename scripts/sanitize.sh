@@ -23,6 +23,8 @@ cmake --build "$BUILD_DIR" -j "$(nproc)"
 # Chromium runs (JavaScript, not our C++) are left to the Release suite of
 # scripts/test.sh: under the sanitizers they took about a third of this run, and every
 # code path they exercise also runs here, on fewer seeds, in the other tests
-# (docs/reliability.md). SANITIZE_EXCLUDE='' runs everything.
-SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-^(Soak\.|Episode\.MovingObstaclesImprovedHasNoCollisionOver50Seeds|Maps/RosScenario\.ImprovedReaches|ViewerChromium\.)}"
+# (docs/reliability.md). The single-node Slurm cluster test (slurm.single_node) tests
+# Slurm's handling of the job array, not our code, which its unit tests cover here.
+# SANITIZE_EXCLUDE='' runs everything.
+SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-^(Soak\.|Episode\.MovingObstaclesImprovedHasNoCollisionOver50Seeds|Maps/RosScenario\.ImprovedReaches|ViewerChromium\.|slurm\.)}"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900 ${SANITIZE_EXCLUDE:+-E "$SANITIZE_EXCLUDE"}

@@ -10,6 +10,7 @@ PKGS=(
   clang libclang-rt-14-dev llvm   # fuzz targets (libFuzzer, ASan/UBSan runtimes, llvm-symbolizer)
   python3
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib   # the Python package (docs/python.md)
+  slurm-wlm munge   # the single-node Slurm cluster of tests/slurm/slurm_test.sh (docs/cluster.md)
   chromium
 )
 missing=()

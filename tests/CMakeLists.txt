@@ -63,6 +63,15 @@ if(TARGET test_experiments)
                        PROPERTIES FIXTURES_REQUIRED reproduce_quick LABELS experiments)
 endif()
 
+# `chargenav sweep --slurm` against a real single-node Slurm cluster that the script
+# starts and stops itself (munged, slurmctld, slurmd in a temporary folder, free
+# localhost ports; docs/cluster.md). It fails, not skips, without Slurm (scripts/setup.sh
+# installs slurm-wlm and munge). About 40 s, mostly Slurm's scheduling and sbatch
+# --wait's polling; not in the sanitizer run (scripts/sanitize.sh).
+add_test(NAME slurm.single_node
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:chargenav_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm.single_node PROPERTIES LABELS slurm TIMEOUT 240 RESOURCE_LOCK chargenav_slurm_cluster)
+
 chargenav_module_tests(cli chargenav)
 if(TARGET test_cli)
   add_dependencies(test_cli chargenav_cli)

@@ -113,9 +113,15 @@ int run_slurm(const SweepConfig& cfg, const std::string& out_dir, std::optional<
     return kExitOk;
   }
   const SlurmSweepPlan after = plan_slurm_sweep(o);
-  std::cerr << "chargenav: error: merge job " << sub.merge_job << " did not merge (exit status " << sub.merge_status
-            << "; its log: " << o.out_dir << "/slurm/merge-" << sub.merge_job << ".log); unfinished shards: "
-            << slurm_array_list(after.pending) << "\n";
+  const std::string log = o.out_dir + "/slurm/merge-" + sub.merge_job + ".log";
+  if (fs::exists(log)) {
+    std::cerr << "chargenav: error: merge job " << sub.merge_job << " failed (exit status " << sub.merge_status
+              << "; its log: " << log << ")";
+  } else {
+    std::cerr << "chargenav: error: merge job " << sub.merge_job << " was cancelled: a shard failed (report job "
+              << sub.report_job << " names it in " << o.out_dir << "/slurm/report-" << sub.report_job << ".log)";
+  }
+  std::cerr << "; unfinished shards: " << (after.pending.empty() ? "none" : slurm_array_list(after.pending)) << "\n";
   for (const std::string& note : after.notes) std::cerr << "chargenav: " << note << "\n";
   std::cerr << "chargenav: re-run the same command to resubmit only the unfinished shards\n";
   return kExitNoPath;
