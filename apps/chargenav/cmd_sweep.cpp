@@ -14,6 +14,7 @@
 #include <type_traits>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/experiments/ablation.hpp"
 #include "chargenav/experiments/sweep.hpp"
 #include "chargenav/experiments/sweep_report.hpp"
 #include "chargenav/sim/scenario.hpp"
@@ -97,6 +98,10 @@ int run_sweep_command(const SweepArgs& a) {
   if (a.planners) names = split_list(*a.planners, "--planners");
   cfg.planners.clear();
   for (const std::string& n : names) {
+    if (n == "ablation") {  // NB: the 21 A* ablation variants keep their own options (ablation.hpp)
+      for (const AblationVariant& v : astar_ablation_variants()) cfg.planners.push_back({v.name, v.search, false});
+      continue;
+    }
     SweepPlanner p = sweep_planner(n);
     p.search = a.planner.options_for(n == "bezier" ? PlannerKind::improved : p.search.planner);
     cfg.planners.push_back(std::move(p));
@@ -200,7 +205,7 @@ Action add_sweep_command(CLI::App& app) {
   sub->add_option("--threads", a->threads, "Worker threads, >= 1 (default: one per core)");
   sub->add_option("--planners", a->planners,
                   "Comma-separated rows: traditional, improved, bezier (improved + smoothing), dijkstra, reference8 "
-                  "(default all)");
+                  "(default all), ablation (the 21 A* ablation variants)");
   sub->add_option("--scenario", a->scenarios, "Moving-obstacle scenario YAML for the fused presets (repeatable)");
   sub->add_option("--episodes", a->episodes, "Seeds per scenario, each run with both presets (default 10; --quick 2)");
   sub->add_flag("--quick", a->quick, "A seconds-long sweep (sizes 10,20, densities 0.1,0.3, 3 maps)");

@@ -79,16 +79,12 @@ std::vector<SweepTask> sweep_tasks(const SweepConfig& cfg) {
 }
 
 double sweep_task_cost(const SweepConfig& cfg, const SweepTask& t) {
-  if (t.kind == SweepTaskKind::map) {
-    double rows = 1.0;  // the reference search
-    for (const auto& p : cfg.planners) rows += p.smooth ? 3.0 : 1.0;
-    return 0.25e-6 * static_cast<double>(t.size) * static_cast<double>(t.size) * rows;
-  }
-  const Scenario& sc = cfg.scenarios[t.scenario];
-  const double cells = static_cast<double>(sc.known.width()) * static_cast<double>(sc.known.height());
-  const double dist = std::hypot(sc.goal.x - sc.start.x, sc.goal.y - sc.start.y);
-  const double drive_s = dist / std::max(sc.robot.velocity.vx_max, 1e-3);
-  return 0.5 * std::sqrt(cells / 1e4) * std::max(drive_s, 1.0) / 20.0;
+  if (t.kind == SweepTaskKind::episode) return 0.3;
+  // NB: per-task CPU times of the moderate sweep grow about as size^1.3 (the search
+  // explores a band between start and goal, not the whole map).
+  double per = 1.5e-5;  // the map, its fields and the reference search
+  for (const auto& p : cfg.planners) per += p.smooth ? 3.0e-5 : 2.0e-6;
+  return per * std::pow(static_cast<double>(t.size), 1.3);
 }
 
 SweepTaskRun run_sweep_tasks(const SweepConfig& cfg, const std::vector<std::size_t>& ids) {

@@ -62,6 +62,23 @@ TEST(SweepCli, QuickSweepWritesEveryFile) {
   fs::remove_all(dir);
 }
 
+TEST(SweepCli, AblationAddsThe21AStarVariantsAsPlannerRows) {
+  const fs::path dir = fresh_dir();
+  const fs::path out = dir / "out";
+  const CliRun r = run_cli("sweep --sizes 8 --densities 0.2 --maps 2 --planners improved,ablation --threads 1 --no-png "
+                           "--no-svg --quiet --out " + out.string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream maps(out / "sweep_maps.csv");
+  std::size_t lines = 0, variants = 0;
+  for (std::string l; std::getline(maps, l);) {
+    ++lines;
+    variants += l.find(",improved need_both Ob=literal w=adaptive,") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(lines, 1u + 2u * (1u + 21u));  // 2 maps x (improved + the 21 variants)
+  EXPECT_EQ(variants, 2u);
+  fs::remove_all(dir);
+}
+
 TEST(SweepCli, BadInputIsAClearErrorWithExitCode2) {
   ASSERT_TRUE(fs::exists(CHARGENAV_CLI)) << "the chargenav CLI was not built: " << CHARGENAV_CLI;
   const fs::path dir = fresh_dir();

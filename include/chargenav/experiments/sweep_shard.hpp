@@ -46,11 +46,11 @@ struct SweepTask {
 /// Empty parts are left out (maps_per_cell 0, no scenarios or episodes).
 std::vector<SweepTask> sweep_tasks(const SweepConfig& cfg);
 
-/// The cost model of sweep_tasks(): a map task costs about
-/// size^2 x (1 + planners + 2 x smoothed planners) x 0.25 us (the reference search,
-/// each planner, the smoother); an episode costs about 0.5 s x (map cells / 10^4)^0.5
-/// x the seconds a straight drive at the robot's top speed takes / 20 s. The constants
-/// were fitted to per-task CPU times of the moderate sweep (docs/cluster.md).
+/// The cost model of sweep_tasks(), in CPU seconds of the development machine: a
+/// map task costs size^1.3 x (1.5e-5 + 2e-6 per grid planner row + 3e-5 per smoothed
+/// row); an episode 0.3 s. Fitted to per-task CPU times (docs/cluster.md): within a
+/// factor of about 2 for maps of 20 to 200 cells, while episodes vary from 0.07 s
+/// (parking_garage) to 0.7 s (paper_unknown, traditional).
 double sweep_task_cost(const SweepConfig& cfg, const SweepTask& task);
 
 /// The ids of the tasks of shard `shard` (0-based) of `shards`, ascending. The tasks
