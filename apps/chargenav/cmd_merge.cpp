@@ -135,6 +135,12 @@ struct MergeArgs {
 
 int run_merge_command(const MergeArgs& a) {
   if (!a.check && a.out.empty()) throw InvalidInput("merge: --out DIR is required (or --check)");
+  for (const std::string& d : a.dirs) {
+    std::error_code ec;
+    if (!a.check && fs::exists(a.out, ec) && fs::equivalent(a.out, d, ec)) {
+      throw InvalidInput("merge: --out " + a.out + " is the shard folder " + d + " (its rows would be overwritten)");
+    }
+  }
   const SweepMerge m = merge_sweep_shards(a.dirs);
   const std::size_t tasks = sweep_tasks(m.result.config).size();
   if (a.check) {

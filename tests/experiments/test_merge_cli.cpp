@@ -86,6 +86,9 @@ TEST(MergeCli, MergesShardsAndRefusesWhatIsNotOneWholeSweepWithExitCode2) {
     EXPECT_FALSE(fs::exists(d / "refused")) << "nothing is written";
   }
   EXPECT_EQ(run_cli("merge " + s0, d).code, 2);  // neither --out nor --check
+  const CliRun into_shard = run_cli("merge " + s0 + " " + s1 + " " + s2 + " --out " + s1, d);
+  EXPECT_EQ(into_shard.code, 2);
+  EXPECT_NE(into_shard.err.find("is the shard folder"), std::string::npos) << into_shard.err;
   EXPECT_EQ(run_cli(kSweep + " --shard 3/3 --out " + (d / "x").string(), d).code, 2);
   EXPECT_EQ(run_cli(kSweep + " --shard 0/2 --slurm 2 --out " + (d / "x").string(), d).code, 2);
   EXPECT_EQ(run_cli(kSweep + " --dry-run --out " + (d / "x").string(), d).code, 2);

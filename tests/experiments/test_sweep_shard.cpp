@@ -60,6 +60,18 @@ SweepConfig shard_config() {
   return c;
 }
 
+/// One cell of small maps, grid planner rows only: a sweep of milliseconds.
+SweepConfig small_config(int maps, std::vector<std::string> planners) {
+  SweepConfig c;
+  c.sizes = {8};
+  c.densities = {0.2};
+  c.maps_per_cell = maps;
+  c.planners.clear();
+  for (const auto& p : planners) c.planners.push_back(sweep_planner(p));
+  c.threads = 1;
+  return c;
+}
+
 SweepIdentity test_identity() {
   SweepIdentity id;
   id.version = "test";
@@ -237,12 +249,7 @@ TEST(SweepShard, OneThreeAndSevenShardsMergeToTheUnshardedResult) {
 }
 
 TEST(SweepShard, MergeRefusesOtherSweepsMissingDuplicatedAndUnfinishedShards) {
-  SweepConfig c;
-  c.sizes = {8};
-  c.densities = {0.2};
-  c.maps_per_cell = 3;
-  c.planners = {sweep_planner("traditional"), sweep_planner("improved")};
-  c.threads = 1;
+  const SweepConfig c = small_config(3, {"traditional", "improved"});
   const fs::path root = fresh_dir("refuse");
   auto shard = [&](const SweepConfig& cfg, int k, int n, const std::string& name) {
     const std::string d = (root / name).string();
@@ -284,12 +291,7 @@ TEST(SweepShard, MergeRefusesOtherSweepsMissingDuplicatedAndUnfinishedShards) {
 }
 
 TEST(SweepShard, MergeNamesTheLineOfABadRow) {
-  SweepConfig c;
-  c.sizes = {8};
-  c.densities = {0.2};
-  c.maps_per_cell = 2;
-  c.planners = {sweep_planner("traditional")};
-  c.threads = 1;
+  const SweepConfig c = small_config(2, {"traditional"});
   const fs::path d = fresh_dir("badrow");
   run_sweep_shard(c, 0, 1, d.string(), test_identity());
   std::string csv = read(d / "sweep_maps.csv");
@@ -320,12 +322,7 @@ TEST(SweepSlurm, ArrayListsAndJobArguments) {
 }
 
 TEST(SweepSlurm, PlanSkipsFinishedShardsAndRefusesAnotherSweepsFolder) {
-  SweepConfig c;
-  c.sizes = {8};
-  c.densities = {0.2};
-  c.maps_per_cell = 4;
-  c.planners = {sweep_planner("traditional")};
-  c.threads = 1;
+  const SweepConfig c = small_config(4, {"traditional"});
   const fs::path out = fresh_dir("plan");
   SlurmSweepOptions o;
   o.shards = 4;
