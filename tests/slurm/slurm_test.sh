@@ -62,6 +62,7 @@ stop_all() {
 trap stop_all EXIT
 trap 'exit 130' INT TERM
 
+(($(id -u) == 0)) || fail "needs root (SlurmUser=root: slurmd runs the jobs and switches to their user)"
 for tool in munged munge slurmctld slurmd sbatch squeue scontrol sinfo python3; do
   command -v "$tool" >/dev/null || fail "$tool is not installed (scripts/setup.sh installs slurm-wlm and munge)"
 done
