@@ -19,6 +19,7 @@
 
 #include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 #include "sweep_internal.hpp"
 
 namespace chargenav {
@@ -32,13 +33,6 @@ namespace fs = std::filesystem;
 constexpr const char* kManifest = "manifest.json";
 constexpr const char* kFormat = "chargenav-sweep-shard";
 constexpr int kFormatVersion = 1;
-
-/// The shortest text that reads back as exactly `v`.
-std::string exact(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 json config_json(const SweepConfig& c) {
   json planners = json::array();
@@ -232,12 +226,12 @@ std::string sweep_digest(const SweepConfig& cfg, const SweepOutputOptions& outpu
   const MetricOptions& m = cfg.metrics;
   for (double v : {m.sample_step_m, m.turn_threshold_rad, m.touch_tol_m, m.duplicate_tol_m, m.corner_margin_m,
                    cfg.smoothed_turn_threshold_rad}) {
-    s << detail::exact(v) << ' ';
+    s << fmt_shortest(v) << ' ';
   }
   s << '\n';
   for (const auto& p : cfg.planners) {
     s << "planner " << p.name << ' ' << to_string(p.search.planner) << ' ' << to_string(p.search.heuristic) << ' '
-      << to_string(p.search.corner_rule) << ' ' << detail::exact(p.search.heuristic_weight) << '\n';
+      << to_string(p.search.corner_rule) << ' ' << fmt_shortest(p.search.heuristic_weight) << '\n';
   }
   for (const auto& [name, content] : id.inputs) s << "input " << name << ' ' << content.size() << '\n' << content << '\n';
   char hex[17];
