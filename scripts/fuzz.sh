@@ -20,8 +20,12 @@ TARGETS="${FUZZ_TARGETS:-$ALL}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}"
+# NB: a folder scripts/sanitize.sh configured with the fuzz targets (CHARGENAV_FUZZ=ON,
+# as .ci/run does with BUILD_DIR=build-asan) is reused as it is: same flags, no rebuild.
+if ! grep -qs '^CHARGENAV_FUZZ:BOOL=ON' "$BUILD_DIR/CMakeCache.txt"; then
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX_CLANG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DCHARGENAV_FUZZ=ON -DCHARGENAV_BUILD_TESTS=OFF -DCHARGENAV_BUILD_BENCH=OFF ${CHARGENAV_CMAKE_ARGS:-}
+fi
 # shellcheck disable=SC2086
 cmake --build "$BUILD_DIR" -j "$(nproc)" --target $TARGETS
 rm -rf "$BUILD_DIR/fuzz-work" "$BUILD_DIR/fuzz-artifacts"

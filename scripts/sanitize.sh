@@ -4,19 +4,26 @@
 # fails (docs/reliability.md). Run after scripts/setup.sh (scripts/test.sh runs it).
 #   BUILD_DIR  build folder (default build-asan)
 #   SANITIZE   the -fsanitize= list (default address,undefined)
+#   CXX_CLANG  the compiler (default clang++: it builds the instrumented suite about
+#              twice as fast as g++, and the same build then holds the fuzz targets)
+#   SANITIZE_FUZZ  ON (default) also builds fuzz/ into this folder (-fsanitize=fuzzer-no-link
+#              on every target), so `BUILD_DIR=build-asan scripts/fuzz.sh` reuses it
 #   CHARGENAV_CMAKE_ARGS  extra configure arguments (e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR="${BUILD_DIR:-build-asan}"
 SANITIZE="${SANITIZE:-address,undefined}"
+CXX_CLANG="${CXX_CLANG:-clang++}"
+SANITIZE_FUZZ="${SANITIZE_FUZZ:-ON}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}"
 # NB: -O1 keeps the instrumented suite fast to build and run; the benchmarks are
-# not built (they are not tests).
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# not built (they are not tests). One clang build serves the tests and the fuzz
+# targets: CI builds the instrumented library once, not twice.
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX_CLANG" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DCHARGENAV_SANITIZE="$SANITIZE" -DCHARGENAV_BUILD_BENCH=OFF ${CHARGENAV_CMAKE_ARGS:-}
+  -DCHARGENAV_SANITIZE="$SANITIZE" -DCHARGENAV_FUZZ="$SANITIZE_FUZZ" -DCHARGENAV_BUILD_BENCH=OFF ${CHARGENAV_CMAKE_ARGS:-}
 cmake --build "$BUILD_DIR" -j "$(nproc)"
 # NB: the seed batches (the same episode code over 20-100 seeds: Soak, the 50-seed
 # moving-obstacle episode, the four ROS scenarios x 20 seeds) and the viewer's headless

@@ -193,7 +193,7 @@ FacilityTraffic make_facility_traffic(const Facility& fac, const RobotModel& rob
   }
   for (int p = 0; p < a.pedestrians && !crossings.empty(); ++p) {
     const std::size_t k = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(crossings.size()) - 1));
-    const auto [i, j] = crossings[k];
+    const int i = crossings[k].first, j = crossings[k].second;
     const FacilityBay& lo = bays[static_cast<std::size_t>(i)];
     const FacilityBay& hi = bays[static_cast<std::size_t>(j)];
     const Vec2 a0 = lo.area.center(), a3 = hi.area.center();
