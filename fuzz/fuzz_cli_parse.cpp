@@ -1,7 +1,7 @@
 // libFuzzer target: the CLI's coordinate and list parsing: parse_xy and
 // resolve_cell (world metres and --cells, apps/chargenav/cli_map.cpp) and the robot's
 // --footprint / radius (apps/chargenav/cli_common.cpp), and the sweep's comma lists (split_list,
-// parse_ints, parse_doubles in apps/chargenav/cmd_sweep.cpp, included here because
+// parse_list<int>, parse_list<double> in apps/chargenav/cmd_sweep.cpp, included here because
 // they are internal to that file). The first input byte chooses the parser.
 #include "../apps/chargenav/cmd_sweep.cpp"  // NB: the list parsers are file-local
 
@@ -35,9 +35,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
       }
       case 4: (void)split_list(text, "--planners"); break;
-      case 5: (void)parse_ints(text, "--sizes"); break;
+      case 5: (void)parse_list<int>(text, "--sizes"); break;
       default: {
-        for (double v : parse_doubles(text, "--densities"))
+        for (double v : parse_list<double>(text, "--densities"))
           if (!std::isfinite(v)) __builtin_trap();
         break;
       }
