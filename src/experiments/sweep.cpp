@@ -14,6 +14,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/format.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/random_map.hpp"
 #include "chargenav/search/workspace.hpp"
@@ -298,15 +299,12 @@ SweepConfig quick_sweep_config() {
 
 void SweepConfig::validate() const {
   auto bad = [](const std::string& what) { throw InvalidInput("sweep: " + what); };
-  if (maps_per_cell < 0) bad("maps_per_cell must be >= 0, got " + std::to_string(maps_per_cell));
-  if (episodes_per_scenario < 0) {
-    bad("episodes_per_scenario must be >= 0, got " + std::to_string(episodes_per_scenario));
-  }
-  if (timing_repetitions < 1) bad("timing_repetitions must be >= 1, got " + std::to_string(timing_repetitions));
-  if (threads < 0) bad("threads must be >= 1 (or 0 = one per core), got " + std::to_string(threads));
-  if (!(confidence > 0.0 && confidence < 1.0)) {
-    bad("confidence must be in (0, 1), got " + detail::sweep_num(confidence));
-  }
+  constexpr long long kMaxInt = std::numeric_limits<int>::max();
+  require_count(maps_per_cell, 0, kMaxInt, "sweep.maps_per_cell");
+  require_count(episodes_per_scenario, 0, kMaxInt, "sweep.episodes_per_scenario");
+  require_count(timing_repetitions, 1, kMaxInt, "sweep.timing_repetitions");
+  if (threads < 0) option_error("sweep.threads", "an integer >= 0 (0 = one per core)", std::to_string(threads));
+  require_bounds(confidence, OptionBounds{0.0, 1.0, true, true}, "sweep.confidence");
   const bool run_maps = maps_per_cell > 0;
   const bool run_episodes = episodes_per_scenario > 0 && !scenarios.empty();
   if (!run_maps && !run_episodes) {
@@ -317,23 +315,17 @@ void SweepConfig::validate() const {
     if (densities.empty()) bad("densities is empty (expected at least one obstacle share, e.g. 0.2)");
     std::set<int> seen_sizes;
     for (int s : sizes) {
-      if (s < 4 || s > 4096) bad("map size " + std::to_string(s) + " is outside [4, 4096] cells");
+      require_count(s, 4, 4096, "sweep.sizes");
       if (!seen_sizes.insert(s).second) bad("map size " + std::to_string(s) + " is listed twice");
     }
     std::set<long long> seen_d;
     for (double d : densities) {
-      if (!(d >= 0.0 && d < 0.9)) bad("obstacle density " + detail::sweep_num(d) + " is outside [0, 0.9)");
-      if (!seen_d.insert(std::llround(d * 1e6)).second) {
-        bad("obstacle density " + detail::sweep_num(d) + " is listed twice");
-      }
+      require_bounds(d, OptionBounds::closed_open(0.0, 0.9), "sweep.densities", "obstacle shares in [0, 0.9)");
+      if (!seen_d.insert(std::llround(d * 1e6)).second) bad("obstacle density " + detail::sweep_num(d) + " is listed twice");
     }
-    if (!(std::isfinite(resolution_m) && resolution_m > 0.0)) {
-      bad("resolution_m must be a positive number, got " + detail::sweep_num(resolution_m));
-    }
-    if (!(min_pair_share >= 0.0 && min_pair_share <= 1.0)) {
-      bad("min_pair_share must be in [0, 1], got " + detail::sweep_num(min_pair_share));
-    }
-    if (max_map_attempts < 1) bad("max_map_attempts must be >= 1, got " + std::to_string(max_map_attempts));
+    require_positive(resolution_m, "sweep.resolution_m");
+    require_bounds(min_pair_share, OptionBounds::closed(0.0, 1.0), "sweep.min_pair_share");
+    require_count(max_map_attempts, 1, kMaxInt, "sweep.max_map_attempts");
     if (planners.empty()) bad("planners is empty");
     std::set<std::string> names;
     bool any_smooth = false;
@@ -353,10 +345,10 @@ void SweepConfig::validate() const {
       bad(std::string("reference planner: ") + e.what());
     }
     validate_metric_options(metrics);
-    if (!std::isfinite(collision_radius_m)) bad("collision_radius_m must be finite (< 0 = a quarter cell)");
-    if (!(smoothed_turn_threshold_rad >= 0.0 && smoothed_turn_threshold_rad <= std::numbers::pi)) {
-      bad("smoothed_turn_threshold_rad must be in [0, pi], got " + detail::sweep_num(smoothed_turn_threshold_rad));
-    }
+    require_bounds(collision_radius_m, OptionBounds::any(), "sweep.collision_radius_m",
+                   "a finite number (< 0 = a quarter cell)");
+    require_bounds(smoothed_turn_threshold_rad, OptionBounds::closed(0.0, std::numbers::pi),
+                   "sweep.smoothed_turn_threshold_rad", "an angle in [0, pi] rad");
     if (any_smooth) validate_smooth_options(smooth);
   }
   if (run_episodes) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/core/random.hpp"
 
 namespace chargenav {
@@ -23,12 +24,10 @@ std::string num(double v) {
 }
 
 [[noreturn]] void bad(const std::string& field, const std::string& expected, const std::string& got) {
-  throw InvalidInput("FacilityOptions::" + field + " must be " + expected + ", got " + got);
+  option_error("facility." + field, expected, got);
 }
 
-void check_positive(const std::string& field, double v) {
-  if (!(std::isfinite(v) && v > 0.0)) bad(field, "a positive finite number (m)", num(v));
-}
+void check_positive(const std::string& field, double v) { require_positive(v, "facility." + field); }
 
 double snap(double v, double lattice) {
   return lattice > 0.0 ? std::round(v / lattice) * lattice : v;

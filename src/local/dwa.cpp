@@ -11,15 +11,6 @@ namespace chargenav {
 
 namespace {
 
-void require(bool ok, const std::string& field, const std::string& expected, double got) {
-  if (!ok) throw InvalidInput("dwa." + field + ": expected " + expected + ", got " + std::to_string(got));
-}
-void positive(double v, const std::string& field) {
-  require(std::isfinite(v) && v > 0.0, field, "a positive finite number", v);
-}
-void non_negative(double v, const std::string& field) {
-  require(std::isfinite(v) && v >= 0.0, field, "a non-negative finite number", v);
-}
 void finite(double v, const std::string& what) {
   if (!std::isfinite(v)) throw InvalidInput("dwa context: " + what + " is not finite");
 }
@@ -28,7 +19,7 @@ int rollout_steps(const RolloutOptions& r) {
   const double q = r.horizon_s / r.dt_s;
   const double steps = std::round(q);
   if (std::abs(q - steps) > 1e-9 * std::max(1.0, q))
-    throw InvalidInput("dwa.rollout.horizon_s: expected a multiple of dt_s (" + std::to_string(r.dt_s) +
+    throw InvalidInput("dwa.horizon_s: expected a multiple of dt_s (" + std::to_string(r.dt_s) +
                        "), got " + std::to_string(r.horizon_s));
   return static_cast<int>(steps);
 }
@@ -41,57 +32,6 @@ double max_window_speed(const DynamicWindow& w) noexcept {
 }
 
 }  // namespace
-
-void DwaOptions::validate() const {
-  positive(control_period_s, "control_period_s");
-  sampling.validate();
-  positive(rollout.horizon_s, "rollout.horizon_s");
-  positive(rollout.dt_s, "rollout.dt_s");
-  const int steps = rollout_steps(rollout);
-  require(steps >= 1 && steps <= 10000, "rollout.horizon_s", "1..10000 rollout steps", steps);
-  // NB: sizes before any allocation (DwaPlanner sizes its buffers from these).
-  require(limits.max_samples >= 1, "limits.max_samples", ">= 1", static_cast<double>(limits.max_samples));
-  require(limits.max_rollout_poses >= 1, "limits.max_rollout_poses", ">= 1",
-          static_cast<double>(limits.max_rollout_poses));
-  const long long samples = static_cast<long long>(sampling.vx_samples) * sampling.vy_samples *
-                                sampling.wz_samples + (sampling.include_brake_sample ? 1 : 0);
-  if (samples > limits.max_samples)
-    throw InvalidInput("dwa.sampling: " + std::to_string(sampling.vx_samples) + " x " +
-                       std::to_string(sampling.vy_samples) + " x " + std::to_string(sampling.wz_samples) +
-                       " samples (vx_samples x vy_samples x wz_samples) is more than the limit of " +
-                       std::to_string(limits.max_samples) + " samples (dwa.limits.max_samples)");
-  const long long poses = samples * (static_cast<long long>(steps) + 1);
-  if (poses > limits.max_rollout_poses)
-    throw InvalidInput("dwa.rollout: " + std::to_string(samples) + " samples x " + std::to_string(steps + 1) +
-                       " poses (horizon_s / dt_s + 1) = " + std::to_string(poses) + " rollout poses (" +
-                       std::to_string(poses * static_cast<long long>(sizeof(Pose2)) >> 20) +
-                       " MiB) is more than the limit of " + std::to_string(limits.max_rollout_poses) +
-                       " poses (dwa.limits.max_rollout_poses)");
-  positive(safety.clearance_cap_m, "safety.clearance_cap_m");
-  non_negative(safety.safety_margin_m, "safety.safety_margin_m");
-  non_negative(weights.alpha, "weights.alpha");
-  non_negative(weights.beta, "weights.beta");
-  non_negative(weights.gamma, "weights.gamma");
-  non_negative(weights.delta, "weights.delta");
-  non_negative(weights.epsilon, "weights.epsilon");
-  non_negative(dynamic_heading.gain, "dynamic_heading.gain");
-  positive(dynamic_heading.decay_m, "dynamic_heading.decay_m");
-  non_negative(guidance.progress_weight, "guidance.progress_weight");
-  non_negative(guidance.deviation_weight, "guidance.deviation_weight");
-  non_negative(guidance.lookback_m, "guidance.lookback_m");
-  non_negative(guidance.lookahead_margin_m, "guidance.lookahead_margin_m");
-  positive(guidance.hint_window_m, "guidance.hint_window_m");
-  non_negative(align.lookahead_m, "align.lookahead_m");
-  positive(align.step_m, "align.step_m");
-  positive(align.cap_m, "align.cap_m");
-  non_negative(stand_still.min_progress_m, "stand_still.min_progress_m");
-  require(escape.steps >= 1 && escape.steps <= 10000, "escape.steps", "1..10000", escape.steps);
-  require(escape.vx_targets >= 1 && escape.vx_targets <= 100, "escape.vx_targets", "1..100", escape.vx_targets);
-  require(escape.vy_targets >= 1 && escape.vy_targets <= 100, "escape.vy_targets", "1..100", escape.vy_targets);
-  require(escape.wz_targets >= 1 && escape.wz_targets <= 100, "escape.wz_targets", "1..100", escape.wz_targets);
-  require(align.lookahead_m / align.step_m <= 1000.0, "align.lookahead_m", "at most 1000 steps of align.step_m",
-          align.lookahead_m);
-}
 
 DwaOptions traditional_dwa() {
   DwaOptions o;

@@ -33,14 +33,6 @@ Twist2 scale_to_feasible(const RobotModel& robot, const Twist2& t) noexcept {
 
 }  // namespace
 
-void GoalApproachOptions::validate() const {
-  if (!(std::isfinite(distance_m) && distance_m >= 0.0))
-    throw InvalidInput("fusion.approach.distance_m: expected a non-negative distance (m; 0 = off), got " +
-                       std::to_string(distance_m));
-  if (!(std::isfinite(settle_share) && settle_share > 0.0 && settle_share <= 1.0))
-    throw InvalidInput("fusion.approach.settle_share: expected a share in (0, 1], got " + std::to_string(settle_share));
-}
-
 Twist2 straight_line_twist(const RobotModel& robot, const Pose2& pose, const Twist2& current, Vec2 goal,
                            double T) noexcept {
   const Vec2 dw = goal - pose.position();

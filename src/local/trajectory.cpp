@@ -5,6 +5,7 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/robot/motion.hpp"
 
 namespace chargenav {
@@ -38,18 +39,14 @@ int zero_index(const AxisRange& r, int n, bool snap) noexcept {
   return std::clamp(static_cast<int>(std::lround(f)), 0, n - 1);
 }
 
-void check_count(int n, const char* field) {
-  if (n < 1 || n > 1000)
-    throw InvalidInput(std::string("dwa.sampling.") + field + ": expected 1..1000 samples, got " +
-                       std::to_string(n));
-}
+void check_count(int n, const char* field) { require_count(n, 1, 1000, std::string("dwa.samples.") + field); }
 
 }  // namespace
 
 void SamplingOptions::validate() const {
-  check_count(vx_samples, "vx_samples");
-  check_count(vy_samples, "vy_samples");
-  check_count(wz_samples, "wz_samples");
+  check_count(vx_samples, "vx");
+  check_count(vy_samples, "vy");
+  check_count(wz_samples, "wz");
 }
 
 DynamicWindow dynamic_window(const RobotModel& robot, const Twist2& current, double control_period_s) noexcept {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 #include "core/segment_clip.hpp"
 #include "sampling.hpp"
 
@@ -87,12 +88,7 @@ bool clip_to_rounded_box(Vec2 a, Vec2 d, const Box& b, double rho, double& t0, d
 // Checks
 // ---------------------------------------------------------------------------
 
-void check_nonneg(double v, const char* name) {
-  if (!(std::isfinite(v) && v >= 0.0)) {
-    throw InvalidInput(std::string("MetricOptions::") + name + " must be a finite number >= 0, got " +
-                       std::to_string(v));
-  }
-}
+void check_nonneg(double v, const char* name) { require_non_negative(v, std::string("metrics.") + name); }
 
 void check_map_field(const GridMap& map, const DistanceField& field, const char* what) {
   if (map.empty()) throw InvalidInput(std::string(what) + ": the map is empty (0x0)");
@@ -292,16 +288,15 @@ void validate_metric_options(const MetricOptions& opt) {
   check_nonneg(opt.robot_radius_m, "robot_radius_m");
   check_nonneg(opt.sample_step_m, "sample_step_m");
   check_nonneg(opt.turn_threshold_rad, "turn_threshold_rad");
-  if (opt.turn_threshold_rad > std::numbers::pi)
-    throw InvalidInput("MetricOptions::turn_threshold_rad must be <= pi, got " +
-                       std::to_string(opt.turn_threshold_rad));
+  require_bounds(opt.turn_threshold_rad, OptionBounds::closed(0.0, std::numbers::pi), "metrics.turn_threshold_rad",
+                 "an angle in [0, pi] rad");
   check_nonneg(opt.touch_tol_m, "touch_tol_m");
   check_nonneg(opt.duplicate_tol_m, "duplicate_tol_m");
   check_nonneg(opt.corner_margin_m, "corner_margin_m");
   if (opt.curvature != CurvatureFormula::menger && opt.curvature != CurvatureFormula::bench_mr_equal_arms)
-    throw InvalidInput("MetricOptions::curvature is not a CurvatureFormula value");
+    option_error("metrics.curvature", "menger or bench_mr_equal_arms", "an invalid value");
   if (opt.outside != OutsideMap::ignored && opt.outside != OutsideMap::blocked)
-    throw InvalidInput("MetricOptions::outside is not an OutsideMap value");
+    option_error("metrics.outside", "ignored or blocked", "an invalid value");
 }
 
 double effective_sample_step(const GridMap& map, const MetricOptions& opt) {

@@ -5,26 +5,17 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 
 namespace chargenav {
 
-namespace {
-void require_positive(double v, const char* field) {
-  if (!(std::isfinite(v) && v > 0.0))
-    throw InvalidInput(std::string("footprint.") + field + ": expected a positive finite length (m), got " +
-                       std::to_string(v));
-}
-}  // namespace
-
 void Footprint::validate() const {
   if (shape == FootprintShape::circle) {
-    require_positive(radius_m, "radius_m");
+    require_positive(radius_m, "footprint.radius_m");
   } else {
-    require_positive(length_m, "length_m");
-    require_positive(width_m, "width_m");
-    if (covering_circles < 0)
-      throw InvalidInput("footprint.covering_circles: expected >= 0 (0 = automatic), got " +
-                         std::to_string(covering_circles));
+    require_positive(length_m, "footprint.length_m");
+    require_positive(width_m, "footprint.width_m");
+    require_count(covering_circles, 0, 64, "footprint.covering_circles");
   }
 }
 

@@ -11,47 +11,16 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/format.hpp"
 #include "chargenav/core/memory.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/search/config_space.hpp"
 #include "chargenav/search/engine.hpp"
 #include "chargenav/search/jps.hpp"
 
 namespace chargenav {
 
-// ------------------------------------------------------------------ names ---
-
-std::string_view to_string(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::traditional: return "traditional";
-    case PlannerKind::improved: return "improved";
-    case PlannerKind::dijkstra: return "dijkstra";
-    case PlannerKind::reference8: return "reference8";
-    case PlannerKind::jps: return "jps";
-  }
-  return "?";
-}
-std::string_view to_string(Connectivity c) { return c == Connectivity::four ? "4" : "8"; }
-std::string_view to_string(CornerRule r) {
-  switch (r) {
-    case CornerRule::allow: return "allow";
-    case CornerRule::need_both: return "need_both";
-    case CornerRule::need_one: return "need_one";
-  }
-  return "?";
-}
-std::string_view to_string(Heuristic h) {
-  switch (h) {
-    case Heuristic::manhattan: return "manhattan";
-    case Heuristic::octile: return "octile";
-    case Heuristic::euclidean: return "euclidean";
-    case Heuristic::chebyshev: return "chebyshev";
-    case Heuristic::zero: return "zero";
-  }
-  return "?";
-}
-std::string_view to_string(ObPlacement p) { return p == ObPlacement::heuristic ? "heuristic" : "cost"; }
-std::string_view to_string(ProgressReading p) {
-  return p == ProgressReading::remaining_ratio ? "remaining_ratio" : "one_minus_remaining";
-}
+namespace {
+std::string num(double v) { return fmt_g(v, 17); }  // the one number formatter: core/format.hpp
+}  // namespace
 
 std::string_view to_string(PlanStatus s) {
   switch (s) {
@@ -62,196 +31,8 @@ std::string_view to_string(PlanStatus s) {
   }
   return "?";
 }
-std::string_view to_string(EndpointPolicy p) { return p == EndpointPolicy::reject ? "reject" : "escape"; }
-
-CornerRule effective_corner_rule(const SearchOptions& opt) noexcept {
-  return opt.robot_radius_m > 0.0 ? CornerRule::need_both : opt.corner_rule;
-}
-
-namespace {
-
-[[noreturn]] void bad_name(std::string_view what, std::string_view name, std::string_view expected) {
-  throw InvalidInput("unknown " + std::string(what) + " '" + std::string(name) + "': expected one of " +
-                     std::string(expected));
-}
-
-}  // namespace
-
-PlannerKind parse_planner_kind(std::string_view name) {
-  for (auto k : {PlannerKind::traditional, PlannerKind::improved, PlannerKind::dijkstra, PlannerKind::reference8,
-                 PlannerKind::jps})
-    if (name == to_string(k)) return k;
-  bad_name("planner", name, "traditional, improved, dijkstra, reference8, jps");
-}
-Connectivity parse_connectivity(std::string_view name) {
-  if (name == "4" || name == "four") return Connectivity::four;
-  if (name == "8" || name == "eight") return Connectivity::eight;
-  bad_name("connectivity", name, "4, 8");
-}
-CornerRule parse_corner_rule(std::string_view name) {
-  for (auto r : {CornerRule::allow, CornerRule::need_both, CornerRule::need_one})
-    if (name == to_string(r)) return r;
-  bad_name("corner rule", name, "allow, need_both, need_one");
-}
-Heuristic parse_heuristic(std::string_view name) {
-  for (auto h : {Heuristic::manhattan, Heuristic::octile, Heuristic::euclidean, Heuristic::chebyshev, Heuristic::zero})
-    if (name == to_string(h)) return h;
-  bad_name("heuristic", name, "manhattan, octile, euclidean, chebyshev, zero");
-}
-ObPlacement parse_ob_placement(std::string_view name) {
-  if (name == "heuristic") return ObPlacement::heuristic;
-  if (name == "cost") return ObPlacement::cost;
-  bad_name("Ob placement", name, "heuristic, cost");
-}
-EndpointPolicy parse_endpoint_policy(std::string_view name) {
-  if (name == "reject") return EndpointPolicy::reject;
-  if (name == "escape") return EndpointPolicy::escape;
-  bad_name("endpoint policy", name, "reject, escape");
-}
-ProgressReading parse_progress_reading(std::string_view name) {
-  if (name == "remaining_ratio") return ProgressReading::remaining_ratio;
-  if (name == "one_minus_remaining") return ProgressReading::one_minus_remaining;
-  bad_name("progress reading", name, "remaining_ratio, one_minus_remaining");
-}
-
-// --------------------------------------------------------------- defaults ---
-
-SearchOptions default_options(PlannerKind kind) {
-  SearchOptions o = paper_options(kind);
-  if (kind != PlannerKind::improved) return o;
-  // The physical-units reading of Eq. 3-8 (docs/search.md): every quantity in
-  // metres or as a share of area, so the planner behaves the same at any cell size.
-  // 1. Octile H: admissible for the length, so only w1 in [1, 1.2] (Eq. 5) inflates it.
-  o.heuristic = Heuristic::octile;
-  ImprovedOptions& im = o.improved;
-  // 2. Ob: the 1/(1+d)-weighted obstacle share of the 1.5 m disc, the edge (and the
-  //    unknown cells, blocked by default) counted, in [0, 1].
-  im.ob.scaling = ObScaling::area_fraction;
-  im.ob.truncation_radius_m = kPhysicalRadiusM;
-  im.ob.outside_is_obstacle = true;
-  // 3. Ob along G: it shapes the path (a cost per metre), not only the expansion order.
-  im.ob_placement = ObPlacement::cost;
-  im.ob_scale = kPhysicalObScale;
-  // 4. E over the same disc (one FFT pass computes both).
-  im.density_radius_m = kPhysicalRadiusM;
-  return o;
-}
-
-SearchOptions paper_options(PlannerKind kind) {
-  SearchOptions o;
-  o.planner = kind;
-  o.connectivity = Connectivity::eight;
-  switch (kind) {
-    case PlannerKind::traditional:
-      // SPEC Eq. 1-2; corner rule allow: the paper's traditional paths graze
-      // obstacle corners (SPEC "Reading on corners", Fig. 4a).
-      o.corner_rule = CornerRule::allow;
-      o.heuristic = Heuristic::manhattan;
-      break;
-    case PlannerKind::improved:
-      // SPEC Eq. 3-8 as printed. need_both: the paper's improved paths never graze a
-      // corner and keep >= 0.5 m (half a cell) from every obstacle (Table 1, Fig. 5a);
-      // a path of cell centres under need_both keeps exactly that (docs/search.md).
-      // Manhattan: Eq. 4's H is Eq. 2's. ImprovedOptions{}: Ob over all cells, in F.
-      o.corner_rule = CornerRule::need_both;
-      o.heuristic = Heuristic::manhattan;
-      break;
-    case PlannerKind::dijkstra:
-      o.corner_rule = CornerRule::allow;
-      o.heuristic = Heuristic::zero;
-      break;
-    case PlannerKind::reference8:
-      // Same base as traditional (Manhattan, allow), so that the guideline term
-      // is the only difference; the paper's reference [8] paths also collide.
-      o.corner_rule = CornerRule::allow;
-      o.heuristic = Heuristic::manhattan;
-      break;
-    case PlannerKind::jps:
-      // Jump Point Search exists for this rule only (search/jps.hpp).
-      o.corner_rule = CornerRule::need_both;
-      o.heuristic = Heuristic::octile;
-      break;
-  }
-  return o;
-}
-
-SearchOptions movingai_options() {
-  SearchOptions o = default_options(PlannerKind::traditional);
-  o.heuristic = Heuristic::octile;
-  o.corner_rule = CornerRule::need_both;
-  return o;
-}
 
 bool needs_obstacle_fields(const SearchOptions& opt) { return opt.planner == PlannerKind::improved; }
-
-// ------------------------------------------------------------- validation ---
-
-namespace {
-
-std::string num(double v) { return fmt_g(v, 17); }  // the one number formatter: core/format.hpp
-
-void need_finite_nonneg(double v, const char* field) {
-  if (!std::isfinite(v) || v < 0.0)
-    throw InvalidInput(std::string("search option ") + field + " must be a finite number >= 0, got " + num(v));
-}
-void need_range(double lo, double hi, const char* lo_name, const char* hi_name) {
-  if (lo > hi)
-    throw InvalidInput(std::string("search option ") + lo_name + " (" + num(lo) + ") must not exceed " + hi_name +
-                       " (" + num(hi) + ")");
-}
-
-}  // namespace
-
-void validate(const SearchOptions& opt) {
-  need_finite_nonneg(opt.heuristic_weight, "heuristic_weight");
-  const ImprovedOptions& im = opt.improved;
-  need_finite_nonneg(im.w_base1, "improved.w_base1");
-  need_finite_nonneg(im.w_base2, "improved.w_base2");
-  need_finite_nonneg(im.delta_w, "improved.delta_w");
-  need_finite_nonneg(im.ob_scale, "improved.ob_scale");
-  need_finite_nonneg(im.w1_min, "improved.w1_min");
-  need_finite_nonneg(im.w1_max, "improved.w1_max");
-  // NB: w2 >= 0 keeps every move cost positive under ObPlacement::cost.
-  need_finite_nonneg(im.w2_min, "improved.w2_min");
-  need_finite_nonneg(im.w2_max, "improved.w2_max");
-  need_range(im.w1_min, im.w1_max, "improved.w1_min", "improved.w1_max");
-  need_range(im.w2_min, im.w2_max, "improved.w2_min", "improved.w2_max");
-  if (!std::isfinite(im.density_radius_m) || im.density_radius_m <= 0.0)
-    throw InvalidInput("search option improved.density_radius_m must be a positive finite radius in metres, got " +
-                       num(im.density_radius_m));
-  // NB: +infinity is allowed and means the literal all-cells sum (fields.hpp).
-  if (std::isnan(im.ob.truncation_radius_m) || im.ob.truncation_radius_m < 0.0)
-    throw InvalidInput("search option improved.ob.truncation_radius_m must be >= 0 (0 or +inf: every cell), got " +
-                       num(im.ob.truncation_radius_m));
-  need_finite_nonneg(opt.robot_radius_m, "robot_radius_m");
-  need_finite_nonneg(opt.timeout_s, "timeout_s");
-  switch (opt.endpoints) {
-    case EndpointPolicy::reject: case EndpointPolicy::escape: break;
-    default: throw InvalidInput("search option endpoints has an invalid value");
-  }
-  need_finite_nonneg(opt.reference8.guideline_weight, "reference8.guideline_weight");
-  const auto& gl = opt.reference8.guideline;
-  if (gl.size() == 1)
-    throw InvalidInput("search option reference8.guideline needs at least 2 points (or none), got 1");
-  for (std::size_t i = 0; i < gl.size(); ++i)
-    if (!std::isfinite(gl[i].x) || !std::isfinite(gl[i].y))
-      throw InvalidInput("search option reference8.guideline point " + std::to_string(i) + " is not finite");
-  switch (opt.planner) {
-    case PlannerKind::traditional: case PlannerKind::improved: case PlannerKind::dijkstra:
-    case PlannerKind::reference8: case PlannerKind::jps: break;
-    default: throw InvalidInput("search option planner has an invalid value");
-  }
-  if (opt.planner == PlannerKind::jps) {
-    if (opt.connectivity != Connectivity::eight)
-      throw InvalidInput("search option connectivity: planner jps needs 8, got 4");
-    if (effective_corner_rule(opt) != CornerRule::need_both)
-      throw InvalidInput("search option corner_rule: planner jps needs need_both (no corner cutting), got " +
-                         std::string(to_string(opt.corner_rule)));
-    if (opt.heuristic != Heuristic::octile)
-      throw InvalidInput("search option heuristic: planner jps uses octile, got " +
-                         std::string(to_string(opt.heuristic)));
-  }
-}
 
 // ----------------------------------------------------------------- fields ---
 

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/sim/sensing.hpp"
 #include "chargenav/sim/world.hpp"
@@ -141,10 +143,10 @@ std::string_view to_string(Outcome o) noexcept {
 }
 
 void TraceOptions::validate() const {
-  if (max_candidates < 0 || max_candidates > 100000) throw InvalidInput("trace.max_candidates: expected 0..100000");
-  if (pose_stride < 1) throw InvalidInput("trace.pose_stride: expected >= 1");
-  if (decimals < 0 || decimals > 12) throw InvalidInput("trace.decimals: expected 0..12");
-  if (max_steps < 1) throw InvalidInput("trace.max_steps: expected >= 1");
+  require_count(max_candidates, 0, 100000, "trace.max_candidates");
+  require_count(pose_stride, 1, std::numeric_limits<int>::max(), "trace.pose_stride");
+  require_count(decimals, 0, 12, "trace.decimals");
+  require_count(static_cast<long long>(max_steps), 1, std::numeric_limits<long long>::max(), "trace.max_steps");
 }
 
 EpisodeResult run_episode(const Scenario& sc, Preset preset) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/local/goal_approach.hpp"
 #include "chargenav/robot/footprint.hpp"
 
@@ -67,13 +68,11 @@ std::string_view to_string(ControlMode m) noexcept {
 }
 
 void ControllerGoal::validate() const {
-  if (!(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta)))
-    throw InvalidInput("goal: expected a finite pose");
-  if (!(std::isfinite(tolerance_m) && tolerance_m > 0.0))
-    throw InvalidInput("goal.tolerance_m: expected a positive distance (m), got " + std::to_string(tolerance_m));
-  if (!(std::isfinite(heading_tolerance_rad) && heading_tolerance_rad > 0.0))
-    throw InvalidInput("goal.heading_tolerance_rad: expected a positive angle (rad), got " +
-                       std::to_string(heading_tolerance_rad));
+  require_finite(pose.x, "goal.pose.x");
+  require_finite(pose.y, "goal.pose.y");
+  require_finite(pose.theta, "goal.pose.theta");
+  require_positive(tolerance_m, "goal.tolerance_m");
+  require_positive(heading_tolerance_rad, "goal.heading_tolerance_rad");
 }
 
 FusedController::FusedController(const RobotModel& robot, const FusionOptions& options, GridMap known,

@@ -13,10 +13,6 @@ namespace chargenav {
 
 namespace {
 
-void require(bool ok, const std::string& field, const std::string& expected, double got) {
-  if (!ok) throw InvalidInput(field + ": expected " + expected + ", got " + std::to_string(got));
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -31,41 +27,6 @@ Preset parse_preset(std::string_view s) {
   if (s == "traditional") return Preset::traditional;
   if (s == "improved") return Preset::improved;
   throw InvalidInput("preset: expected traditional or improved, got '" + std::string(s) + "'");
-}
-
-void KeyPointOptions::validate() const {
-  require(std::isfinite(turn_deg) && turn_deg > 0.0 && turn_deg <= 180.0, "fusion.key_points.turn_deg",
-          "an angle in (0, 180] deg", turn_deg);
-  require(std::isfinite(spacing_m) && spacing_m >= 0.0, "fusion.key_points.spacing_m",
-          "a non-negative distance (m; 0 = off)", spacing_m);
-}
-
-void InflationOptions::validate() const {
-  require(std::isfinite(radius_m), "fusion.inflation.radius_m", "a finite number (m; < 0 = automatic)", radius_m);
-  require(std::isfinite(margin_m) && margin_m >= 0.0, "fusion.inflation.margin_m", "a non-negative distance (m)",
-          margin_m);
-}
-
-void ReplanOptions::validate() const {
-  require(no_admissible_cycles >= 0, "fusion.replan.no_admissible_cycles", ">= 0 (0 = off)", no_admissible_cycles);
-  require(std::isfinite(no_progress_s) && no_progress_s >= 0.0, "fusion.replan.no_progress_s", ">= 0 s (0 = off)",
-          no_progress_s);
-  require(std::isfinite(progress_min_m) && progress_min_m >= 0.0, "fusion.replan.progress_min_m", ">= 0 m",
-          progress_min_m);
-  require(std::isfinite(min_interval_s) && min_interval_s >= 0.0, "fusion.replan.min_interval_s", ">= 0 s",
-          min_interval_s);
-}
-
-void FusionOptions::validate() const {
-  chargenav::validate(search);
-  if (smoothing) validate_smooth_options(smooth);
-  dwa.validate();
-  key_points.validate();
-  require(std::isfinite(reach_radius_m) && reach_radius_m >= 0.0, "fusion.reach_radius_m",
-          "a non-negative distance (m; 0 = automatic)", reach_radius_m);
-  inflation.validate();
-  replan.validate();
-  approach.validate();
 }
 
 FusionOptions fusion_preset(Preset p, double control_period_s) {

@@ -7,13 +7,13 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/grid/clearance.hpp"
 
 namespace chargenav {
 
 void SensorOptions::validate() const {
-  if (!(std::isfinite(range_m) && range_m > 0.0))
-    throw InvalidInput("sensor.range_m: expected a positive finite distance (m), got " + std::to_string(range_m));
+  require_positive(range_m, "sensor.range_m");
 }
 
 bool cell_in_range(const GridMap& map, Cell c, Vec2 from, double range) noexcept {
@@ -33,13 +33,9 @@ void sense_moving(std::span<const MovingObstacle> truth, Vec2 from, double range
 }
 
 void DwaMapOptions::validate() const {
-  if (!(std::isfinite(resolution_m) && resolution_m >= 0.0))
-    throw InvalidInput("dwa_map_resolution_m: expected a non-negative resolution (m; 0 = the map's own), got " +
-                       std::to_string(resolution_m));
-  if (!(std::isfinite(native_below_m) && native_below_m >= 0.0))
-    throw InvalidInput("dwa_map_native_below_m: expected a non-negative resolution (m), got " +
-                       std::to_string(native_below_m));
-  if (max_cells < 1) throw InvalidInput("dwa_map_max_cells: expected >= 1");
+  require_non_negative(resolution_m, "dwa_map_resolution_m");
+  require_non_negative(native_below_m, "dwa_map_native_below_m");
+  if (max_cells < 1) option_error("dwa_map_max_cells", "an integer >= 1", "0");
 }
 
 int dwa_map_factor(const GridMap& map, const DwaMapOptions& opt) {

@@ -6,22 +6,13 @@
 #include "chargenav/core/atomic_file.hpp"
 #include "chargenav/local/critics.hpp"
 #include "chargenav/robot/kinematics.hpp"
+#include "option_json.hpp"
 
 namespace chargenav {
 
 namespace {
 
 using json = nlohmann::json;
-
-const char* collinear_name(CollinearNodes c) {
-  switch (c) {
-    case CollinearNodes::keep: return "keep";
-    case CollinearNodes::merge: return "merge";
-    case CollinearNodes::simplify: return "simplify";
-    case CollinearNodes::automatic: break;
-  }
-  return "automatic";
-}
 
 /// Rounds for the trace (keeps it a few MB).
 struct Rounder {
@@ -150,98 +141,7 @@ json step_json(const TraceStep& st, const Rounder& r) {
 // ---------------------------------------------------------------------------
 // JSON echo
 
-json fusion_options_json(const FusionOptions& o) {
-  json j;
-  j["preset"] = std::string(to_string(o.preset));
-  const SearchOptions& s = o.search;
-  j["global"] = {{"planner", std::string(to_string(s.planner))},
-                 {"connectivity", std::string(to_string(s.connectivity))},
-                 {"corner_rule", std::string(to_string(s.corner_rule))},
-                 {"heuristic", std::string(to_string(s.heuristic))},
-                 {"heuristic_weight", s.heuristic_weight},
-                 {"improved",
-                  {{"w_base1", s.improved.w_base1},
-                   {"w_base2", s.improved.w_base2},
-                   {"delta_w", s.improved.delta_w},
-                   {"w1_min", s.improved.w1_min},
-                   {"w1_max", s.improved.w1_max},
-                   {"w2_min", s.improved.w2_min},
-                   {"w2_max", s.improved.w2_max},
-                   {"density_radius_m", s.improved.density_radius_m},
-                   {"ob_radius_m", s.improved.ob.truncation_radius_m},
-                   {"ob_placement", std::string(to_string(s.improved.ob_placement))},
-                   {"progress", std::string(to_string(s.improved.progress))}}}};
-  j["smoothing"] = {{"enabled", o.smoothing},
-                    {"min_turning_radius_m", o.smooth.min_turning_radius_m},
-                    {"fillet_radius_m", o.smooth.fillet_radius_m},
-                    {"right_angle_tol_deg", o.smooth.right_angle_tol_deg},
-                    {"straight_tol_deg", o.smooth.straight_tol_deg},
-                    {"sample_step_m", o.smooth.sample_step_m},
-                    {"collinear_nodes", collinear_name(o.smooth.collinear_nodes)}};
-  const DwaOptions& d = o.dwa;
-  j["dwa"] = {
-      {"control_period_s", d.control_period_s},
-      {"weights",
-       {{"alpha", d.weights.alpha},
-        {"beta", d.weights.beta},
-        {"gamma", d.weights.gamma},
-        {"delta", d.weights.delta},
-        {"epsilon", d.weights.epsilon}}},
-      {"horizon_s", d.rollout.horizon_s},
-      {"dt_s", d.rollout.dt_s},
-      {"samples", {{"vx", d.sampling.vx_samples}, {"vy", d.sampling.vy_samples}, {"wz", d.sampling.wz_samples}}},
-      {"clearance_cap_m", d.safety.clearance_cap_m},
-      {"safety_margin_m", d.safety.safety_margin_m},
-      {"sweep_margin", d.safety.sweep_margin},
-      {"dynamic_heading",
-       {{"enabled", d.dynamic_heading.enabled},
-        {"gain", d.dynamic_heading.gain},
-        {"decay_m", d.dynamic_heading.decay_m},
-        {"distance_to", d.dynamic_heading.distance_to == HeadingDistanceTo::goal ? "goal" : "local_target"}}},
-      {"guidance",
-       {{"enabled", d.guidance.enabled},
-        {"progress_weight", d.guidance.progress_weight},
-        {"deviation_weight", d.guidance.deviation_weight},
-        {"lookback_m", d.guidance.lookback_m},
-        {"lookahead_margin_m", d.guidance.lookahead_margin_m},
-        {"hint_window_m", d.guidance.hint_window_m}}},
-      {"align",
-       {{"enabled", d.align.enabled},
-        {"lookahead_m", d.align.lookahead_m},
-        {"step_m", d.align.step_m},
-        {"cap_m", d.align.cap_m}}},
-      {"escape",
-       {{"enabled", d.escape.enabled},
-        {"steps", d.escape.steps},
-        {"targets", {{"vx", d.escape.vx_targets}, {"vy", d.escape.vy_targets}, {"wz", d.escape.wz_targets}}}}},
-      {"limits", {{"max_samples", d.limits.max_samples}, {"max_rollout_poses", d.limits.max_rollout_poses}}},
-      {"stand_still", {{"only_when_blocked", d.stand_still.only_when_blocked}, {"min_progress_m", d.stand_still.min_progress_m}}},
-      {"predict_moving", d.predict_moving_obstacles},
-      {"normalisation", d.normalisation == Normalisation::sum       ? "sum"
-                        : d.normalisation == Normalisation::min_max ? "min_max"
-                                                                    : "none"},
-      {"heading_reference", d.heading_reference == HeadingReference::velocity_direction ? "velocity_direction" : "body_heading"},
-      {"velocity_measure", d.velocity_measure == VelocityMeasure::translational_speed ? "translational_speed" : "forward_speed"},
-      {"stop_mode", d.stop_mode == StopMode::proportional ? "proportional" : "per_axis"}};
-  j["fusion"] = {{"key_turn_deg", o.key_points.turn_deg},
-                 {"key_spacing_m", o.key_points.spacing_m},
-                 {"reach_radius_m", o.reach_radius_m},
-                 {"inflation_radius_m", o.inflation.radius_m},
-                 {"inflation_margin_m", o.inflation.margin_m},
-                 {"inflation_fallback", o.inflation.fallback},
-                 {"carve_endpoints", o.inflation.carve_endpoints},
-                 {"approach",
-                  {{"enabled", o.approach.enabled},
-                   {"distance_m", o.approach.distance_m},
-                   {"settle_share", o.approach.settle_share}}},
-                 {"replan",
-                  {{"on_blocked", o.replan.on_blocked},
-                   {"no_admissible_cycles", o.replan.no_admissible_cycles},
-                   {"no_progress_s", o.replan.no_progress_s},
-                   {"progress_min_m", o.replan.progress_min_m},
-                   {"min_interval_s", o.replan.min_interval_s}}}};
-  return j;
-}
+json fusion_options_json(const FusionOptions& o) { return options_to_json(fusion_option_set(), o); }
 
 json scenario_json(const Scenario& sc) {
   json j;
@@ -251,30 +151,8 @@ json scenario_json(const Scenario& sc) {
   j["map_source"] = sc.map_source;
   j["start"] = {sc.start.x, sc.start.y, sc.start.theta};
   j["goal"] = {sc.goal.x, sc.goal.y, sc.goal.theta};
-  const RobotModel& r = sc.robot;
-  json fp = {{"shape", r.footprint.shape == FootprintShape::circle ? "circle" : "rectangle"}};
-  if (r.footprint.shape == FootprintShape::circle) fp["radius_m"] = r.footprint.radius_m;
-  else fp["length_m"] = r.footprint.length_m, fp["width_m"] = r.footprint.width_m;
-  j["robot"] = {{"kind", to_string(r.kind)},
-                {"footprint", fp},
-                {"velocity", {{"vx_min", r.velocity.vx_min}, {"vx_max", r.velocity.vx_max}, {"vy_max", r.velocity.vy_max}, {"wz_max", r.velocity.wz_max}}},
-                {"accel", {{"ax", r.accel.ax}, {"ay", r.accel.ay}, {"awz", r.accel.awz}}},
-                {"wheel_speed_max", std::isfinite(r.wheel_speed_max) ? json(r.wheel_speed_max) : json("inf")}};
-  if (r.kind == DriveKind::mecanum)
-    j["robot"]["mecanum"] = {{"wheel_radius_m", r.mecanum.wheel_radius_m}, {"half_length_m", r.mecanum.half_length_m},
-                             {"half_width_m", r.mecanum.half_width_m}};
-  else
-    j["robot"]["diff"] = {{"wheel_radius_m", r.diff.wheel_radius_m}, {"half_track_m", r.diff.half_track_m}};
-  const EpisodeOptions& e = sc.episode;
-  j["episode"] = {{"control_period_s", e.control_period_s}, {"physics_substeps", e.physics_substeps},
-                  {"actuation", std::string(to_string(e.actuation))},
-                  {"time_limit_s", e.time_limit_s},         {"goal_tolerance_m", e.goal_tolerance_m},
-                  {"on_collision", std::string(to_string(e.on_collision))},
-                  {"stuck_time_s", e.stuck_time_s},         {"stuck_min_progress_m", e.stuck_min_progress_m},
-                  {"sensor_range_m", e.sensor.range_m},      {"dwa_map_resolution_m", e.dwa_map.resolution_m},
-                  {"dwa_map_native_below_m", e.dwa_map.native_below_m}, {"dwa_map_max_cells", e.dwa_map.max_cells},
-                  {"goal_heading_tolerance_rad", e.goal_heading_tolerance_rad},
-                  {"limits", {{"max_cycles", e.limits.max_cycles}, {"max_physics_steps", e.limits.max_physics_steps}}}};
+  j["robot"] = options_to_json(robot_option_set(), sc.robot);
+  j["episode"] = options_to_json(episode_option_set(), sc.episode);
   j["goal_heading"] = sc.goal_heading;
   j["seed"] = sc.seed;
   j["preset"] = std::string(to_string(sc.preset));

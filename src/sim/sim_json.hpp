@@ -14,7 +14,8 @@ namespace chargenav {
 
 /// The scenario as JSON (map excluded; options of both presets included), for traces.
 nlohmann::json scenario_json(const Scenario& sc);
-/// The options of a preset as JSON (for traces and --json output).
+/// The options of a preset as JSON (for traces and --json output): the declared names
+/// of fusion_option_set() (option_json.hpp), the scenario files' spelling.
 nlohmann::json fusion_options_json(const FusionOptions& o);
 /// The keys of `simulate --json`.
 nlohmann::json episode_result_json(const EpisodeResult& r);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/core/random.hpp"
 
 namespace chargenav {
@@ -143,13 +144,12 @@ MotionKind parse_motion_kind(std::string_view s) {
 }
 
 void MovingObstacleSpec::validate() const {
-  const std::string who = "moving obstacle" + (name.empty() ? std::string() : " '" + name + "'") + ": ";
-  if (!(std::isfinite(size) && size > 0.0)) throw InvalidInput(who + "size: expected a positive number (m)");
+  const std::string who = "moving obstacle" + (name.empty() ? std::string() : " '" + name + "'") + ".";
+  require_positive(size, who + "size");
   if (!(std::isfinite(speed_min) && std::isfinite(speed_max) && speed_min >= 0.0 && speed_max >= speed_min))
     throw InvalidInput(who + "speed: expected 0 <= min <= max, finite (m/s)");
-  if (train_count < 1 || train_count > 100) throw InvalidInput(who + "train.count: expected 1..100");
-  if (!(std::isfinite(train_spacing_m) && train_spacing_m >= 0.0))
-    throw InvalidInput(who + "train.spacing_m: expected a non-negative number (m)");
+  require_count(train_count, 1, 100, who + "train.count");
+  require_non_negative(train_spacing_m, who + "train.spacing_m");
   if (motion == MotionKind::bounce) {
     if (!finite(position)) throw InvalidInput(who + "position: expected finite coordinates");
     if (heading_rad && !std::isfinite(*heading_rad)) throw InvalidInput(who + "heading: expected a finite angle");
@@ -164,7 +164,7 @@ void MovingObstacleSpec::validate() const {
   }
   if (!(len > 0.0)) throw InvalidInput(who + "waypoints: the polyline has zero length");
   if (phase && !(std::isfinite(*phase) && *phase >= 0.0 && *phase < 1.0))
-    throw InvalidInput(who + "phase: expected a number in [0, 1)");
+    option_error(who + "phase", "a share in [0, 1)", format_option_number(*phase));
 }
 
 World::World(GridMap truth, std::vector<MovingObstacleSpec> specs, std::uint64_t seed, WorldOptions opt)

@@ -100,10 +100,10 @@ TEST(Sweep, ValidationRejectsBadInput) {
   SweepConfig c = tiny_config();
   c.validate();
   { auto d = c; d.sizes.clear(); expect_bad(d, "sizes is empty"); }
-  { auto d = c; d.densities = {0.95}; expect_bad(d, "outside [0, 0.9)"); }
-  { auto d = c; d.densities = {-0.1}; expect_bad(d, "outside [0, 0.9)"); }
+  { auto d = c; d.densities = {0.95}; expect_bad(d, "sweep.densities: expected obstacle shares in [0, 0.9)"); }
+  { auto d = c; d.densities = {-0.1}; expect_bad(d, "sweep.densities: expected obstacle shares in [0, 0.9)"); }
   { auto d = c; d.densities = {0.2, 0.2}; expect_bad(d, "listed twice"); }
-  { auto d = c; d.sizes = {3}; expect_bad(d, "outside [4, 4096]"); }
+  { auto d = c; d.sizes = {3}; expect_bad(d, "sweep.sizes: expected an integer in 4..4096, got 3"); }
   { auto d = c; d.maps_per_cell = -1; expect_bad(d, "maps_per_cell"); }
   { auto d = c; d.maps_per_cell = 0; expect_bad(d, "nothing to run"); }
   { auto d = c; d.threads = -2; expect_bad(d, "threads"); }

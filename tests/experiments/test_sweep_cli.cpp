@@ -87,7 +87,7 @@ TEST(SweepCli, BadInputIsAClearErrorWithExitCode2) {
     const char* args;
     const char* needle;
   };
-  const Case cases[] = {{"sweep --quick --densities 0.95", "outside [0, 0.9)"},
+  const Case cases[] = {{"sweep --quick --densities 0.95", "sweep.densities: expected obstacle shares in [0, 0.9), got 0.95"},
                         {"sweep --quick --densities 0.1,x", "not a finite number"},
                         {"sweep --quick --sizes ,", "empty item"},
                         {"sweep --quick --maps 0", "--maps must be >= 1"},

@@ -243,10 +243,11 @@ TEST(Planners, BadOptionsThrowNamingTheField) {
   EXPECT_NE(msg(o).find("improved.density_radius_m"), std::string::npos);
   o = default_options(PlannerKind::improved);
   o.improved.ob.truncation_radius_m = -1.0;
-  EXPECT_NE(msg(o).find("improved.ob.truncation_radius_m"), std::string::npos);
+  EXPECT_NE(msg(o).find("search.improved.ob_radius_m: expected a non-negative number or inf, got -1"), std::string::npos)
+      << msg(o);  // the declared name (the scenario key), not the member path
   o = default_options(PlannerKind::reference8);
   o.reference8.guideline_weight = nan;
-  EXPECT_NE(msg(o).find("reference8.guideline_weight"), std::string::npos);
+  EXPECT_NE(msg(o).find("search.guideline_weight: expected a non-negative number, got nan"), std::string::npos) << msg(o);
   o = default_options(PlannerKind::reference8);
   o.reference8.guideline = {{1.0, 1.0}};
   EXPECT_NE(msg(o).find("reference8.guideline"), std::string::npos);
@@ -273,7 +274,8 @@ TEST(Planners, NamesRoundTrip) {
   for (CornerRule r : {CornerRule::allow, CornerRule::need_both, CornerRule::need_one})
     EXPECT_EQ(parse_corner_rule(to_string(r)), r);
   EXPECT_EQ(parse_connectivity("4"), Connectivity::four);
-  EXPECT_EQ(parse_connectivity("eight"), Connectivity::eight);
+  EXPECT_EQ(parse_connectivity("8"), Connectivity::eight);
+  EXPECT_THROW(parse_connectivity("eight"), InvalidInput);  // one spelling (issue 11): "4" or "8"
   EXPECT_EQ(parse_ob_placement("cost"), ObPlacement::cost);
   EXPECT_EQ(parse_progress_reading("one_minus_remaining"), ProgressReading::one_minus_remaining);
   EXPECT_THROW(parse_planner_kind("astar"), InvalidInput);

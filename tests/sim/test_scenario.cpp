@@ -157,7 +157,7 @@ TEST_F(BadScenario, SizeLimitsAreRefusedBeforeAllocation) {
   expect_error(base() + "physics_substeps: 1000\ntime_limit_s: 3000\n", 7,
                "field 'physics_substeps': 30000 cycles x 1000 physics_substeps = 3e+07 physics steps is more than the "
                "limit of 20000000 steps (limits.max_physics_steps)");
-  expect_error(base() + "limits: {max_cycles: 0}\n", 7, "field 'limits.max_cycles': expected an integer in 1..");
+  expect_error(base() + "limits: {max_cycles: 0}\n", 7, "field 'limits.max_cycles': expected an integer >= 1, got 0");
   // Raised where more is really needed.
   std::ofstream(dir_ / "long.yaml") << base() + "time_limit_s: 1e6\nlimits: {max_cycles: 20000000, max_physics_steps: 100000000}\n"
                                               "overrides:\n  common:\n    dwa: {samples: {vx: 200, vy: 5, wz: 200}, "

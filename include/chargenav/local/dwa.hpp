@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "chargenav/core/geometry.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/local/clearance_batch.hpp"
 #include "chargenav/local/critics.hpp"
 #include "chargenav/local/global_path.hpp"
@@ -190,6 +191,11 @@ struct DwaOptions {
   /// Throws InvalidInput naming the first bad field (and, for sizes, the limit).
   void validate() const;
 };
+
+/// The declared options of DwaOptions (core/options.hpp): the scenario files' `dwa:`
+/// keys and the JSON key `dwa` (`weights.alpha`, `samples.vx`, `horizon_s`, ...);
+/// defaults from improved_dwa(). DwaOptions::validate() checks each against it.
+const OptionSet<DwaOptions>& dwa_option_set();
 
 /// Traditional DWA: G = sigma(alpha head + beta dist + gamma vel) with
 /// alpha = 0.05, beta = 0.2, gamma = 0.1, no improvement (docs/dwa.md, "Presets").

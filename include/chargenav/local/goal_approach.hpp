@@ -11,6 +11,7 @@
 /// (DwaPlanner::check) before it is used; the caller falls back to the DWA's choice
 /// when it is not admissible.
 #include "chargenav/core/geometry.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/robot/robot_model.hpp"
 
 namespace chargenav {
@@ -28,6 +29,9 @@ struct GoalApproachOptions {
   /// Throws InvalidInput naming the field.
   void validate() const;
 };
+
+/// The declared options of GoalApproachOptions (the scenario files' `fusion.approach`).
+const OptionSet<GoalApproachOptions>& goal_approach_option_set();
 
 /// A body twist that moves the robot along the straight line from `pose` toward
 /// `goal` (world point), wz = 0: speed s = min(the largest speed along the line

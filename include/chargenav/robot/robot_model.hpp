@@ -4,6 +4,8 @@
 #include <limits>
 #include <string>
 
+#include "chargenav/core/options.hpp"
+
 #include "chargenav/robot/footprint.hpp"
 #include "chargenav/robot/kinematics.hpp"
 
@@ -71,5 +73,10 @@ RobotModel default_mecanum_robot();
 RobotModel default_diff_drive_robot();
 
 std::string to_string(DriveKind k);
+
+/// The declared options of RobotModel (core/options.hpp): the scenario files' `robot:`
+/// keys and the JSON key `robot` of traces; `kind` selects the default robot first.
+/// RobotModel::validate() checks every field against it (and vx_min <= 0 <= vx_max).
+const OptionSet<RobotModel>& robot_option_set();
 
 }  // namespace chargenav

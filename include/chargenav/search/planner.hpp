@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "chargenav/core/geometry.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/grid_map.hpp"
 
@@ -229,11 +230,19 @@ inline constexpr double kPhysicalRadiusM = 1.5;
 /// The MovingAI benchmark rule: traditional A*, octile, 8-connected, need_both.
 SearchOptions movingai_options();
 
-/// Checks every option and throws InvalidInput naming the field ("improved.w1_min",
-/// "heuristic_weight", ...) and the value: NaN/infinite/negative weights, min > max
+/// Checks every option and throws InvalidInput naming the field
+/// ("search.improved.w1_min: expected a non-negative number, got -1") and the value: NaN/infinite/negative weights, min > max
 /// bounds, a non-positive density radius, a guideline with fewer than 2 points;
 /// for `jps`, any connectivity but 8, corner rule but need_both (when R = 0) or H but octile.
 void validate(const SearchOptions& opt);
+
+/// The declared options of SearchOptions (core/options.hpp): one spelling for the
+/// scenario files' `global:` keys, the CLI flags (`--w1-min`, `--density-radius-m`, ...)
+/// and the JSON of `plan --json` and traces; defaults read from
+/// default_options(improved). `planner` and `reading` are selectors: they reset the
+/// other options to that planner's defaults first (keeping robot_radius_m, endpoints
+/// and the cut-offs).
+const OptionSet<SearchOptions>& search_option_set();
 
 /// True when the planner reads Ob and E (the improved planner).
 bool needs_obstacle_fields(const SearchOptions& opt);

@@ -122,6 +122,13 @@ struct FusionOptions {
   void validate() const;
 };
 
+/// The declared options of a scenario's override block (core/options.hpp, docs/scenarios.md):
+/// `preset` (JSON only), `global.*` (search_option_set()), `smoothing.enabled` and
+/// `smoothing.*` (smooth_option_set()), `dwa.*` (dwa_option_set()) and `fusion.*`
+/// (key points, reach radius, inflation, `replan.*`, `approach.*`). The same names are the
+/// JSON keys of traces (fusion_options_json) and the `--set` names of `simulate`.
+const OptionSet<FusionOptions>& fusion_option_set();
+
 /// The options of a preset (see the file comment). `control_period_s` is copied
 /// into the DWA's options.
 FusionOptions fusion_preset(Preset p, double control_period_s = 0.1);

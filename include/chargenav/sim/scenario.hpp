@@ -89,6 +89,11 @@ struct EpisodeOptions {
   void validate() const;
 };
 
+/// The declared options of EpisodeOptions (core/options.hpp): the scenario files'
+/// top-level keys (control_period_s, stuck.time_s, sensor.range_m, limits.max_cycles, ...;
+/// goal_heading_tolerance_deg is the rad member in degrees) and the JSON key `episode`.
+const OptionSet<EpisodeOptions>& episode_option_set();
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -128,6 +133,10 @@ struct ScenarioLoadOptions {
   /// variable CHARGENAV_SHARED_DATA, else the first ancestor folder A of the scenario
   /// file with A/shared/data present (the project's layout: ../shared/data).
   std::string shared_data_dir;
+  /// `NAME=VALUE` settings applied on top of the file, as if the file held them (the
+  /// same key paths: `time_limit_s=60`, `overrides.common.dwa.weights.alpha=0.1`;
+  /// CLI: `simulate --set NAME=VALUE`). Checked and reported like the file's own keys.
+  std::vector<std::string> settings;
 };
 
 /// Reads a scenario file (docs/scenarios.md). Relative paths inside it are relative to

@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "chargenav/core/geometry.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/grid/clearance.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/grid_map.hpp"
@@ -176,7 +177,13 @@ struct SmoothOptions {
   OutsideMap outside = OutsideMap::ignored;
 };
 
-/// Throws InvalidInput naming the first invalid field.
+/// The declared options of SmoothOptions (core/options.hpp): the scenario files'
+/// `smoothing:` keys, the CLI's `--smooth-*` flags (`--smooth-sample-step-m`) and the
+/// JSON key `smoothing`; defaults from SmoothOptions{}.
+const OptionSet<SmoothOptions>& smooth_option_set();
+
+/// Throws InvalidInput naming the first invalid field
+/// ("smoothing.sample_step_m: expected a positive number, got 0").
 void validate_smooth_options(const SmoothOptions& opt);
 
 enum class SmoothStatus {

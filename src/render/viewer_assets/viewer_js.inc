@@ -66,7 +66,8 @@ function main() {
   var SC = (T.scenario && typeof T.scenario === 'object') ? T.scenario : {};
   var EP = (SC.episode && typeof SC.episode === 'object') ? SC.episode : {};
   var ROBOT = (SC.robot && typeof SC.robot === 'object') ? SC.robot : {};
-  var SENSOR = isNum(EP.sensor_range_m) ? EP.sensor_range_m : null;
+  // episode.sensor.range_m (the declared name); episode.sensor_range_m in traces written before issue 11.
+  var SENSOR = (EP.sensor && isNum(EP.sensor.range_m)) ? EP.sensor.range_m : (isNum(EP.sensor_range_m) ? EP.sensor_range_m : null);
   var GOALTOL = isNum(EP.goal_tolerance_m) ? EP.goal_tolerance_m : null;
   var PLANS = Array.isArray(T.global_paths) ? T.global_paths : [];
   var EVENTS = Array.isArray(T.events) ? T.events : [];

@@ -1,0 +1,271 @@
+/// SearchOptions: names, the planners' defaults, the declared options and validate().
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
+#include "chargenav/search/planner.hpp"
+
+namespace chargenav {
+
+// ------------------------------------------------------------------ names ---
+
+std::string_view to_string(PlannerKind kind) {
+  switch (kind) {
+    case PlannerKind::traditional: return "traditional";
+    case PlannerKind::improved: return "improved";
+    case PlannerKind::dijkstra: return "dijkstra";
+    case PlannerKind::reference8: return "reference8";
+    case PlannerKind::jps: return "jps";
+  }
+  return "?";
+}
+std::string_view to_string(Connectivity c) { return c == Connectivity::four ? "4" : "8"; }
+std::string_view to_string(CornerRule r) {
+  switch (r) {
+    case CornerRule::allow: return "allow";
+    case CornerRule::need_both: return "need_both";
+    case CornerRule::need_one: return "need_one";
+  }
+  return "?";
+}
+std::string_view to_string(Heuristic h) {
+  switch (h) {
+    case Heuristic::manhattan: return "manhattan";
+    case Heuristic::octile: return "octile";
+    case Heuristic::euclidean: return "euclidean";
+    case Heuristic::chebyshev: return "chebyshev";
+    case Heuristic::zero: return "zero";
+  }
+  return "?";
+}
+std::string_view to_string(ObPlacement p) { return p == ObPlacement::heuristic ? "heuristic" : "cost"; }
+std::string_view to_string(ProgressReading p) {
+  return p == ProgressReading::remaining_ratio ? "remaining_ratio" : "one_minus_remaining";
+}
+std::string_view to_string(EndpointPolicy p) { return p == EndpointPolicy::reject ? "reject" : "escape"; }
+
+CornerRule effective_corner_rule(const SearchOptions& opt) noexcept {
+  return opt.robot_radius_m > 0.0 ? CornerRule::need_both : opt.corner_rule;
+}
+
+namespace {
+
+/// The enum value named `name` among `values` (spelled by to_string), else InvalidInput.
+template <class E>
+E parse_named(std::string_view what, std::string_view name, std::initializer_list<E> values) {
+  std::string list;
+  for (const E e : values) {
+    if (name == to_string(e)) return e;
+    list += (list.empty() ? "" : ", ") + std::string(to_string(e));
+  }
+  option_error(what, "one of " + list, "'" + std::string(name) + "'");
+}
+
+}  // namespace
+
+PlannerKind parse_planner_kind(std::string_view name) {
+  return parse_named("planner", name, {PlannerKind::traditional, PlannerKind::improved, PlannerKind::dijkstra,
+                                       PlannerKind::reference8, PlannerKind::jps});
+}
+Connectivity parse_connectivity(std::string_view name) {
+  return parse_named("connectivity", name, {Connectivity::four, Connectivity::eight});
+}
+CornerRule parse_corner_rule(std::string_view name) {
+  return parse_named("corner_rule", name, {CornerRule::allow, CornerRule::need_both, CornerRule::need_one});
+}
+Heuristic parse_heuristic(std::string_view name) {
+  return parse_named("heuristic", name,
+                     {Heuristic::manhattan, Heuristic::octile, Heuristic::euclidean, Heuristic::chebyshev, Heuristic::zero});
+}
+ObPlacement parse_ob_placement(std::string_view name) {
+  return parse_named("ob_placement", name, {ObPlacement::heuristic, ObPlacement::cost});
+}
+EndpointPolicy parse_endpoint_policy(std::string_view name) {
+  return parse_named("endpoints", name, {EndpointPolicy::reject, EndpointPolicy::escape});
+}
+ProgressReading parse_progress_reading(std::string_view name) {
+  return parse_named("progress", name, {ProgressReading::remaining_ratio, ProgressReading::one_minus_remaining});
+}
+
+// --------------------------------------------------------------- defaults ---
+
+SearchOptions default_options(PlannerKind kind) {
+  SearchOptions o = paper_options(kind);
+  if (kind != PlannerKind::improved) return o;
+  // The physical-units reading of Eq. 3-8 (docs/search.md): every quantity in
+  // metres or as a share of area, so the planner behaves the same at any cell size.
+  // 1. Octile H: admissible for the length, so only w1 in [1, 1.2] (Eq. 5) inflates it.
+  o.heuristic = Heuristic::octile;
+  ImprovedOptions& im = o.improved;
+  // 2. Ob: the 1/(1+d)-weighted obstacle share of the 1.5 m disc, the edge (and the
+  //    unknown cells, blocked by default) counted, in [0, 1].
+  im.ob.scaling = ObScaling::area_fraction;
+  im.ob.truncation_radius_m = kPhysicalRadiusM;
+  im.ob.outside_is_obstacle = true;
+  // 3. Ob along G: it shapes the path (a cost per metre), not only the expansion order.
+  im.ob_placement = ObPlacement::cost;
+  im.ob_scale = kPhysicalObScale;
+  // 4. E over the same disc (one FFT pass computes both).
+  im.density_radius_m = kPhysicalRadiusM;
+  return o;
+}
+
+SearchOptions paper_options(PlannerKind kind) {
+  SearchOptions o;
+  o.planner = kind;
+  o.connectivity = Connectivity::eight;
+  switch (kind) {
+    case PlannerKind::traditional:
+      // SPEC Eq. 1-2; corner rule allow: the paper's traditional paths graze
+      // obstacle corners (SPEC "Reading on corners", Fig. 4a).
+      o.corner_rule = CornerRule::allow;
+      o.heuristic = Heuristic::manhattan;
+      break;
+    case PlannerKind::improved:
+      // SPEC Eq. 3-8 as printed. need_both: the paper's improved paths never graze a
+      // corner and keep >= 0.5 m (half a cell) from every obstacle (Table 1, Fig. 5a);
+      // a path of cell centres under need_both keeps exactly that (docs/search.md).
+      // Manhattan: Eq. 4's H is Eq. 2's. ImprovedOptions{}: Ob over all cells, in F.
+      o.corner_rule = CornerRule::need_both;
+      o.heuristic = Heuristic::manhattan;
+      break;
+    case PlannerKind::dijkstra:
+      o.corner_rule = CornerRule::allow;
+      o.heuristic = Heuristic::zero;
+      break;
+    case PlannerKind::reference8:
+      // Same base as traditional (Manhattan, allow), so that the guideline term
+      // is the only difference; the paper's reference [8] paths also collide.
+      o.corner_rule = CornerRule::allow;
+      o.heuristic = Heuristic::manhattan;
+      break;
+    case PlannerKind::jps:
+      // Jump Point Search exists for this rule only (search/jps.hpp).
+      o.corner_rule = CornerRule::need_both;
+      o.heuristic = Heuristic::octile;
+      break;
+  }
+  return o;
+}
+
+SearchOptions movingai_options() {
+  SearchOptions o = default_options(PlannerKind::traditional);
+  o.heuristic = Heuristic::octile;
+  o.corner_rule = CornerRule::need_both;
+  return o;
+}
+
+// ------------------------------------------------------- declared options ---
+
+const OptionSet<SearchOptions>& search_option_set() {
+  static const OptionSet<SearchOptions> set = [] {
+    constexpr long long kMax = std::numeric_limits<long long>::max();
+    const OptionBounds nonneg = OptionBounds::non_negative();
+    OptionSet<SearchOptions> d(default_options(PlannerKind::improved));
+    d.choice("planner", [](auto& o) -> auto& { return o.planner; },
+             choice_names({PlannerKind::traditional, PlannerKind::improved, PlannerKind::dijkstra,
+                           PlannerKind::reference8, PlannerKind::jps}),
+             "the grid planner; every option below starts from its defaults (docs/search.md)")
+        .selects();
+    d.selector("reading", {"physical", "paper"},
+               "improved: the physical-units reading of Eq. 3-8 (default) or the paper's literal one; "
+               "chooses the defaults like planner")
+        .only(kOptionYaml | kOptionCli);
+    d.choice("heuristic", [](auto& o) -> auto& { return o.heuristic; },
+             choice_names({Heuristic::manhattan, Heuristic::octile, Heuristic::euclidean, Heuristic::chebyshev,
+                           Heuristic::zero}),
+             "H(n) to the goal");
+    d.choice("connectivity", [](auto& o) -> auto& { return o.connectivity; },
+             choice_names({Connectivity::four, Connectivity::eight}), "4 or 8 neighbours");
+    d.choice("corner_rule", [](auto& o) -> auto& { return o.corner_rule; },
+             choice_names({CornerRule::allow, CornerRule::need_both, CornerRule::need_one}),
+             "when a diagonal move may pass next to obstacles");
+    d.real("heuristic_weight", [](auto& o) -> auto& { return o.heuristic_weight; }, nonneg,
+           "multiplier w on H (traditional, dijkstra, reference8)");
+    d.real("guideline_weight", [](auto& o) -> auto& { return o.reference8.guideline_weight; }, nonneg,
+           "reference8: weight k of the distance to the guideline");
+    d.real("improved.w_base1", [](auto& o) -> auto& { return o.improved.w_base1; }, nonneg, "w_base1 (Eq. 5)");
+    d.real("improved.w_base2", [](auto& o) -> auto& { return o.improved.w_base2; }, nonneg, "w_base2 (Eq. 5)");
+    d.real("improved.delta_w", [](auto& o) -> auto& { return o.improved.delta_w; }, nonneg, "delta w (Eq. 5)");
+    d.real("improved.w1_min", [](auto& o) -> auto& { return o.improved.w1_min; }, nonneg, "lower bound of w1");
+    d.real("improved.w1_max", [](auto& o) -> auto& { return o.improved.w1_max; }, nonneg, "upper bound of w1");
+    d.real("improved.w2_min", [](auto& o) -> auto& { return o.improved.w2_min; }, nonneg, "lower bound of w2");
+    d.real("improved.w2_max", [](auto& o) -> auto& { return o.improved.w2_max; }, nonneg, "upper bound of w2");
+    d.real("improved.density_radius_m", [](auto& o) -> auto& { return o.improved.density_radius_m; },
+           OptionBounds::positive(), "radius r (m) of the obstacle density E (Eq. 7)");
+    d.real("improved.ob_radius_m", [](auto& o) -> auto& { return o.improved.ob.truncation_radius_m; },
+           nonneg.or_infinity(), "Ob (Eq. 3) counts the obstacle cells within this radius (m); 0 or inf: all");
+    d.choice("improved.ob_scaling", [](auto& o) -> auto& { return o.improved.ob.scaling; },
+             std::vector<std::pair<std::string, ObScaling>>{{"per_cell", ObScaling::per_cell},
+                                                            {"area_fraction", ObScaling::area_fraction}},
+             "Ob per obstacle cell (literal Eq. 3) or as the weighted share of the disc's area");
+    d.flag("improved.ob_outside_is_obstacle", [](auto& o) -> auto& { return o.improved.ob.outside_is_obstacle; },
+           "the cells beyond the map edge count as obstacles in Ob and E");
+    d.choice("improved.ob_placement", [](auto& o) -> auto& { return o.improved.ob_placement; },
+             choice_names({ObPlacement::heuristic, ObPlacement::cost}),
+             "Ob in the heuristic (literal Eq. 4) or accumulated as a cost along G");
+    d.real("improved.ob_scale", [](auto& o) -> auto& { return o.improved.ob_scale; }, nonneg,
+           "lambda: Ob enters as lambda Ob");
+    d.choice("improved.progress", [](auto& o) -> auto& { return o.improved.progress; },
+             choice_names({ProgressReading::remaining_ratio, ProgressReading::one_minus_remaining}),
+             "the progress P of Eq. 8: d(n,goal)/d(start,goal) or 1 minus it");
+    d.real("robot_radius_m", [](auto& o) -> auto& { return o.robot_radius_m; }, nonneg,
+           "plan for a disc of this radius (m): the path keeps it from obstacles, unknown cells and the map edge")
+        .only(kOptionCli | kOptionJson);
+    d.choice("endpoints", [](auto& o) -> auto& { return o.endpoints; },
+             choice_names({EndpointPolicy::reject, EndpointPolicy::escape}),
+             "a start or goal closer than the radius: reject (error) or escape (plan out of it)")
+        .only(kOptionCli | kOptionJson);
+    d.integer("max_expansions", [](auto& o) -> auto& { return o.max_expansions; }, 0, kMax,
+              "stop the search after this many expansions (0 = no limit)");
+    d.real("timeout_s", [](auto& o) -> auto& { return o.timeout_s; }, nonneg,
+           "stop the search after this many seconds (0 = no limit)");
+    // NB: a planner or a reading starts from that planner's defaults (default_options:
+    // physical units; paper_options: the literal Eq. 3-8); the other options apply on
+    // top. The robot's radius, the endpoint policy and the cut-offs are kept.
+    d.on_select([](SearchOptions& o, const std::vector<OptionAssignment>& sel) {
+      PlannerKind kind = o.planner;
+      bool paper = false;
+      for (const auto& [name, v] : sel) {
+        if (name == "planner") kind = parse_planner_kind(std::get<std::string>(v));
+        if (name == "reading") paper = std::get<std::string>(v) == "paper";
+      }
+      const SearchOptions keep = o;
+      o = paper ? paper_options(kind) : default_options(kind);
+      o.robot_radius_m = keep.robot_radius_m;
+      o.endpoints = keep.endpoints;
+      o.max_expansions = keep.max_expansions;
+      o.timeout_s = keep.timeout_s;
+    });
+    return d;
+  }();
+  return set;
+}
+
+// ------------------------------------------------------------- validation ---
+
+void validate(const SearchOptions& opt) {
+  // 1. Every declared field within its constraint.
+  search_option_set().validate(opt, "search");
+  // 2. What one field cannot say alone.
+  const ImprovedOptions& im = opt.improved;
+  require_ordered(im.w1_min, im.w1_max, "search.improved.w1_min", "improved.w1_max");
+  require_ordered(im.w2_min, im.w2_max, "search.improved.w2_min", "improved.w2_max");
+  const auto& gl = opt.reference8.guideline;
+  if (gl.size() == 1) option_error("search.reference8.guideline", "at least 2 points (or none)", "1");
+  for (std::size_t i = 0; i < gl.size(); ++i)
+    if (!std::isfinite(gl[i].x) || !std::isfinite(gl[i].y))
+      option_error("search.reference8.guideline[" + std::to_string(i) + "]", "a finite point", "a non-finite one");
+  if (opt.planner == PlannerKind::jps) {
+    if (opt.connectivity != Connectivity::eight) option_error("search.connectivity", "8 for planner jps", "4");
+    if (effective_corner_rule(opt) != CornerRule::need_both)
+      option_error("search.corner_rule", "need_both for planner jps (no corner cutting)",
+                   std::string(to_string(opt.corner_rule)));
+    if (opt.heuristic != Heuristic::octile)
+      option_error("search.heuristic", "octile for planner jps", std::string(to_string(opt.heuristic)));
+  }
+}
+
+}  // namespace chargenav
