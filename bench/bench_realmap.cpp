@@ -56,7 +56,7 @@ void BM_PlanProcess(benchmark::State& state) {
   const std::string cmd = std::string("'") + CHARGENAV_BINARY_DIR + "/chargenav' plan '" + kDir +
                           "facility.yaml' --start " + std::to_string(sc.start.x) + "," + std::to_string(sc.start.y) +
                           " --goal " + std::to_string(sc.goal.x) + "," + std::to_string(sc.goal.y) +
-                          " --robot-radius " + std::to_string(kRadius) + " --smooth bezier --json > /dev/null";
+                          " --robot-radius-m " + std::to_string(kRadius) + " --smooth bezier --json > /dev/null";
   for (auto _ : state) {
     if (std::system(cmd.c_str()) != 0) {
       state.SkipWithError(("failed: " + cmd).c_str());

@@ -33,6 +33,7 @@ find_package(CLI11 CONFIG REQUIRED)
 chargenav_fuzz_target(fuzz_cli_parse LIBS chargenav::chargenav CLI11::CLI11)
 target_sources(fuzz_cli_parse PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_common.cpp
                                       ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_map.cpp
+                                      ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_options.cpp
                                       ${PROJECT_SOURCE_DIR}/apps/chargenav/cmd_merge.cpp)
 # NB: cmd_sweep.cpp (included by the target) calls the cluster options of cmd_merge.cpp,
 # which stamps the version into a shard's identity.

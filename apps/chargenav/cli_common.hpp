@@ -16,6 +16,7 @@
 #include "chargenav/metrics/metric_policy.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/smooth/smoother.hpp"
+#include "cli_options.hpp"
 #include "sim/sim_json.hpp"  // the JSON of scenarios, results and traces (not installed)
 
 namespace chargenav::cli {
@@ -37,25 +38,21 @@ struct MapArgs {
   LoadedMap load() const;
 };
 
-/// Planner flags: --planner plus every option of SearchOptions/ImprovedOptions.
-/// Unset flags keep default_options(planner).
+/// Planner flags: --planner, --reading and every SearchOptions option declared for the
+/// CLI (search_option_set(): `--heuristic`, `--w1-min`, `--density-radius-m`,
+/// `--robot-radius-m`, `--timeout-s`, ...), plus --footprint. Unset flags keep
+/// default_options(planner) (paper_options with --reading paper).
 struct PlannerArgs {
   std::string planner = "improved";
   /// Which defaults: "physical" (default_options: what a real map needs) or
   /// "paper" (paper_options: the literal Eq. 3-8 of the paper's tables).
   std::string reading = "physical";
-  std::optional<double> robot_radius;     ///< --robot-radius R: plan for a disc of radius R
   std::optional<std::string> footprint;   ///< --footprint L,W: plan for its circumscribed disc
-  std::string endpoints = "reject";
-  std::uint64_t max_expansions = 0;
-  double timeout_s = 0.0;
-  std::optional<std::string> heuristic, connectivity, corners, ob_placement, progress;
-  std::optional<double> heuristic_weight, density_radius, ob_radius, w1_min, w1_max, w2_min, w2_max,
-      w_base1, w_base2, delta_w, guideline_weight;
+  DeclaredFlags flags;                    ///< the declared options given
   void add(CLI::App& app, bool with_planner_flag = true);
   /// default_options(kind) (or paper_options) with the flags given on top (throws InvalidInput).
   SearchOptions options_for(PlannerKind kind) const;
-  /// The disc radius planned for: --robot-radius, else the circumscribed radius of
+  /// The disc radius planned for: --robot-radius-m, else the circumscribed radius of
   /// --footprint (half its diagonal: the disc that holds the rectangle at every
   /// heading, so a Mecanum base may turn anywhere on the path), else 0.
   double planning_radius() const;
@@ -78,14 +75,17 @@ struct MetricArgs {
   MetricOptions options() const { return policy().clearance_options(); }
 };
 
-/// Smoothing flags (docs/smoothing.md).
+/// Smoothing flags (docs/smoothing.md): --smooth none|bezier and every SmoothOptions
+/// option declared for the CLI, as `--smooth-` + its name (smooth_option_set():
+/// `--smooth-min-turning-radius-m`, `--smooth-sample-step-m`, ...).
 struct SmoothArgs {
   std::string mode = "none";  ///< "none" or "bezier"
-  SmoothOptions opt{};
+  SmoothOptions opt{};        ///< SmoothOptions{} with the flags given
+  DeclaredFlags flags;
   void add(CLI::App& app, bool with_mode_flag = true);
   bool enabled() const { return mode == "bezier"; }
   /// The smoother's options for a path planned for a disc of radius R: with R > 0
-  /// it keeps R (not --smooth-clearance) and the map edge counts as an obstacle.
+  /// it keeps R (not --smooth-robot-radius-m) and the map edge counts as an obstacle.
   SmoothOptions options_for_radius(double robot_radius_m) const;
 };
 nlohmann::json smooth_json(const SmoothResult& r);
@@ -111,7 +111,10 @@ Cell resolve_cell(const LoadedMap& map, const std::optional<std::string>& flag, 
                   const std::optional<Cell>& from_file, const std::string& what);
 
 std::string describe_map(const LoadedMap& map);
+/// One line: the planner and its main options, by their declared names.
 std::string describe_options(const SearchOptions& opt);
+/// Every declared SearchOptions option (search_option_set(), the scenario files' spelling)
+/// and effective_corner_rule.
 nlohmann::json options_json(const SearchOptions& opt);
 nlohmann::json path_json(const std::vector<Vec2>& path);
 nlohmann::json metrics_json(const PathMetrics& m);

@@ -30,7 +30,7 @@ void note_point_robot(const GridMap& map, double robot_radius_m) {
   if (robot_radius_m > 0.0 || map.resolution() >= 0.5) return;
   std::cerr << "chargenav: note: planning for a point robot on a " << fmt(map.resolution(), 3)
             << " m map: the path may pass " << fmt(0.5 * map.resolution(), 3)
-            << " m from walls; pass --robot-radius R or --footprint L,W (docs/real_maps.md)\n";
+            << " m from walls; pass --robot-radius-m R or --footprint L,W (docs/real_maps.md)\n";
 }
 
 Vec2 parse_xy(const std::string& text, const std::string& what) {

@@ -35,6 +35,7 @@ struct SimulateArgs {
   int runs = 1;
   int trace_candidates = TraceOptions{}.max_candidates;
   std::string shared_data;
+  std::vector<std::string> settings;  ///< --set NAME=VALUE (ScenarioLoadOptions::settings)
   bool compare = false;
   bool json = false;
   bool markdown = false;
@@ -82,6 +83,7 @@ int run_simulate(const SimulateArgs& a) {
     throw InvalidInput("--trace, --viewer and --figure record one episode: use them with --runs 1");
   ScenarioLoadOptions lo;
   lo.shared_data_dir = a.shared_data;
+  lo.settings = a.settings;
   const Scenario sc = load_scenario(a.scenario, lo);
   const std::uint64_t seed0 = a.seed.value_or(sc.seed);
 
@@ -210,6 +212,9 @@ Action add_simulate_command(CLI::App& app) {
   sub->add_option("--figure", a->figure, "Draw the episode (global path dashed, driven path solid; PNG or SVG)");
   sub->add_option("--trace-candidates", a->trace_candidates, "DWA candidates kept per trace step")
       ->capture_default_str();
+  sub->add_option("--set", a->settings,
+                  "NAME=VALUE: a scenario key set on top of the file, as the file spells it (docs/scenarios.md), "
+                  "e.g. --set overrides.common.dwa.weights.alpha=0.1; repeatable");
   sub->add_option("--shared-data", a->shared_data,
                   "Folder replacing ${CHARGENAV_SHARED_DATA} in scenario paths (default: the environment "
                   "variable, else ../shared/data above the scenario)");

@@ -14,7 +14,7 @@ namespace {
 const std::string kDepot = std::string("'") + CHARGENAV_SHARED_DATA + "/ros/depot.yaml'";
 
 TEST(CliRobot, PlansForTheRobotOnARealMapAndReportsFieldsTime) {
-  const CliRun r = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius 0.3 --smooth bezier --json");
+  const CliRun r = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius-m 0.3 --smooth bezier --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* k : {"length_m", "path", "grid_path", "cells", "cost", "expanded", "generated", "search_time_s",
@@ -42,7 +42,7 @@ TEST(CliRobot, FootprintIsPlannedForItsCircumscribedDiscAndCheckedAsARectangle) 
 
 TEST(CliRobot, TooBigARobotExits3NamingTheNarrowestPassage) {
   // The depot's side rooms open through ~1 m doors: a 1.2 m robot cannot pass.
-  const CliRun r = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius 1.5");
+  const CliRun r = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius-m 1.5");
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("narrowest passage"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("the robot needs 3.000 m"), std::string::npos) << r.err;
@@ -50,15 +50,15 @@ TEST(CliRobot, TooBigARobotExits3NamingTheNarrowestPassage) {
 
 TEST(CliRobot, StartTooCloseIsExit2UnlessEscaping) {
   // (5, 0.4) m is 0.175 m from the depot's outer wall.
-  const CliRun bad = run_cli("plan " + kDepot + " --start 5,0.4 --goal 28,13 --robot-radius 0.3");
+  const CliRun bad = run_cli("plan " + kDepot + " --start 5,0.4 --goal 28,13 --robot-radius-m 0.3");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("closer than the robot radius 0.300 m"), std::string::npos) << bad.err;
-  const CliRun ok = run_cli("plan " + kDepot + " --start 5,0.4 --goal 28,13 --robot-radius 0.3 --endpoints escape");
+  const CliRun ok = run_cli("plan " + kDepot + " --start 5,0.4 --goal 28,13 --robot-radius-m 0.3 --endpoints escape");
   EXPECT_EQ(ok.code, 0) << ok.err;
-  const CliRun neg = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius -1");
+  const CliRun neg = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius-m -1");
   EXPECT_EQ(neg.code, 2);
-  EXPECT_NE(neg.err.find("--robot-radius"), std::string::npos) << neg.err;
-  const CliRun both = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius 0.3 --footprint 1,1");
+  EXPECT_NE(neg.err.find("--robot-radius-m"), std::string::npos) << neg.err;
+  const CliRun both = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius-m 0.3 --footprint 1,1");
   EXPECT_EQ(both.code, 2);
   EXPECT_NE(both.err.find("pass one"), std::string::npos) << both.err;
   const CliRun fp = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --footprint 0.6,-1");
@@ -78,10 +78,10 @@ TEST(CliRobot, CutoffsGiveAClearResult) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "max_expansions");
   EXPECT_EQ(j["expanded"], 100);
-  const CliRun t = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --planner dijkstra --timeout 1e-12");
+  const CliRun t = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --planner dijkstra --timeout-s 1e-12");
   EXPECT_EQ(t.code, 3);
   EXPECT_NE(t.err.find("timeout"), std::string::npos) << t.err;
-  const CliRun bad = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --timeout -3");
+  const CliRun bad = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --timeout-s -3");
   EXPECT_EQ(bad.code, 2);
 }
 
