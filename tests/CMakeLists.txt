@@ -75,6 +75,12 @@ set_tests_properties(slurm.single_node PROPERTIES LABELS slurm TIMEOUT 240 RESOU
 chargenav_module_tests(cli chargenav)
 if(TARGET test_cli)
   add_dependencies(test_cli chargenav_cli)
+  # test_option_agreement.cpp parses the declared flags in-process (apps/chargenav/cli_options.cpp).
+  find_package(CLI11 CONFIG REQUIRED)
+  target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_options.cpp
+                                  ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_common.cpp)
+  target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav)
+  target_link_libraries(test_cli PRIVATE CLI11::CLI11)
 endif()
 
 # The examples (examples/), built outside the source tree against a copy installed
