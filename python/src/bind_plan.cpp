@@ -170,12 +170,13 @@ py::dict result_dict(const PyPlanResult& res, py::handle self) {
 }
 
 constexpr const char* kOptionsDoc = R"doc(
-Planner options (keywords, the library's defaults when omitted; docs/search.md):
+Planner options (keywords, the library's defaults when omitted; the declared options of
+docs/cli.md, named as the CLI flags with underscores):
   reading='physical' (default_options) or 'paper' (the literal Eq. 3-8, paper_options);
   heuristic ('manhattan', 'octile', 'euclidean', 'chebyshev', 'zero'), connectivity (4, 8),
   corner_rule ('allow', 'need_both', 'need_one'), heuristic_weight, endpoints ('reject',
   'escape'), max_expansions, timeout_s; improved: w_base1, w_base2, delta_w, w1_min,
-  w1_max, w2_min, w2_max, density_radius_m, ob_truncation_radius_m, ob_scaling,
+  w1_max, w2_min, w2_max, density_radius_m, ob_radius_m, ob_scaling,
   ob_outside_is_obstacle, ob_scale, ob_placement ('heuristic', 'cost'), progress
   ('remaining_ratio', 'one_minus_remaining'); reference8: guideline_weight, guideline.
 Robot: robot_radius (m) or footprint=(length, width) (planned for its circumscribed disc).

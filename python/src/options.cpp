@@ -1,9 +1,12 @@
 /// Keyword options (options.hpp).
 #include "options.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 
 namespace chargenav::python {
 
@@ -28,38 +31,56 @@ RobotSize robot_size(double robot_radius, py::handle footprint) {
   return s;
 }
 
-SearchOptions search_options(PlannerKind kind, const std::string& reading, double robot_radius, Kwargs& kw) {
-  if (reading != "physical" && reading != "paper")
-    throw InvalidInput("reading: expected 'physical' or 'paper', got '" + reading + "'");
-  SearchOptions o = reading == "paper" ? paper_options(kind) : default_options(kind);
-  o.robot_radius_m = robot_radius;
-  if (auto s = kw.opt<std::string>("heuristic")) o.heuristic = parse_heuristic(*s);
-  if (kw.has("connectivity")) o.connectivity = parse_connectivity(std::string(py::str(kw.raw("connectivity"))));
-  if (auto s = kw.opt<std::string>("corner_rule")) o.corner_rule = parse_corner_rule(*s);
-  if (auto s = kw.opt<std::string>("endpoints")) o.endpoints = parse_endpoint_policy(*s);
-  kw.get("heuristic_weight", o.heuristic_weight);
-  kw.get("max_expansions", o.max_expansions);
-  kw.get("timeout_s", o.timeout_s);
-  ImprovedOptions& i = o.improved;
-  kw.get("w_base1", i.w_base1);
-  kw.get("w_base2", i.w_base2);
-  kw.get("delta_w", i.delta_w);
-  kw.get("w1_min", i.w1_min);
-  kw.get("w1_max", i.w1_max);
-  kw.get("w2_min", i.w2_min);
-  kw.get("w2_max", i.w2_max);
-  kw.get("density_radius_m", i.density_radius_m);
-  kw.get("ob_truncation_radius_m", i.ob.truncation_radius_m);
-  kw.get("ob_outside_is_obstacle", i.ob.outside_is_obstacle);
-  kw.get("ob_scale", i.ob_scale);
-  if (auto s = kw.opt<std::string>("ob_scaling")) {
-    if (*s != "per_cell" && *s != "area_fraction")
-      throw InvalidInput("ob_scaling: expected 'per_cell' or 'area_fraction', got '" + *s + "'");
-    i.ob.scaling = *s == "per_cell" ? ObScaling::per_cell : ObScaling::area_fraction;
+namespace {
+
+/// The keyword `name` as the declared field `f` takes it; choices accept any object
+/// whose str() is a choice name (connectivity=8 is "8").
+std::optional<OptionValue> keyword_value(const OptionSpec& f, Kwargs& kw, const std::string& name) {
+  switch (f.kind) {
+    case OptionKind::real: if (auto v = kw.opt<double>(name.c_str())) return OptionValue(*v); break;
+    case OptionKind::integer:
+      // NB: a count that cannot be negative converts as unsigned: -1 is a TypeError naming it.
+      if (f.bounds.lo >= 0.0) {
+        if (auto v = kw.opt<unsigned long long>(name.c_str())) return OptionValue(static_cast<long long>(*v));
+      } else if (auto v = kw.opt<long long>(name.c_str())) {
+        return OptionValue(*v);
+      }
+      break;
+    case OptionKind::boolean: if (auto v = kw.opt<bool>(name.c_str())) return OptionValue(*v); break;
+    case OptionKind::choice:
+      if (kw.has(name.c_str())) return OptionValue(std::string(py::str(kw.raw(name.c_str()))));
+      break;
   }
-  if (auto s = kw.opt<std::string>("ob_placement")) i.ob_placement = parse_ob_placement(*s);
-  if (auto s = kw.opt<std::string>("progress")) i.progress = parse_progress_reading(*s);
-  kw.get("guideline_weight", o.reference8.guideline_weight);
+  return std::nullopt;
+}
+
+/// The keywords named as the declared fields' last components (the CLI flags' names with
+/// underscores: w1_min, density_radius_m, ob_radius_m, ...), except `skip`.
+template <class T>
+void declared_keywords(const OptionSet<T>& set, unsigned surface, Kwargs& kw, const std::vector<std::string>& skip,
+                       std::vector<OptionAssignment>& out) {
+  for (const OptionField<T>& f : set.fields()) {
+    if (!f.on(surface) || std::find(skip.begin(), skip.end(), f.name) != skip.end()) continue;
+    if (auto v = keyword_value(f, kw, f.leaf())) out.emplace_back(f.name, std::move(*v));
+  }
+}
+
+py::object option_py(const OptionValue& v) {
+  if (const double* d = std::get_if<double>(&v)) return std::isfinite(*d) ? py::object(py::float_(*d)) : py::object(py::str(format_option_number(*d)));
+  if (const long long* i = std::get_if<long long>(&v)) return py::int_(*i);
+  if (const bool* b = std::get_if<bool>(&v)) return py::bool_(*b);
+  return py::str(std::get<std::string>(v));
+}
+
+}  // namespace
+
+SearchOptions search_options(PlannerKind kind, const std::string& reading, double robot_radius, Kwargs& kw) {
+  // NB: the declared options (search_option_set): the planner's defaults first, then the keywords.
+  std::vector<OptionAssignment> given = {{"planner", std::string(to_string(kind))}, {"reading", reading}};
+  declared_keywords(search_option_set(), kOptionCli, kw, {"planner", "reading", "robot_radius_m"}, given);
+  SearchOptions o;
+  search_option_set().apply(o, given);
+  o.robot_radius_m = robot_radius;
   if (kw.has("guideline")) o.reference8.guideline = to_points(kw.raw("guideline"), "guideline");
   validate(o);
   return o;
@@ -71,39 +92,10 @@ SmoothOptions smooth_options(py::handle dict) {
   if (!py::isinstance<py::dict>(dict)) throw py::type_error("smooth_options: expected a dict of SmoothOptions fields");
   const py::kwargs kwd = py::reinterpret_borrow<py::kwargs>(dict);
   Kwargs kw(kwd, "smooth_options");
-  kw.get("right_angle_tol_deg", o.right_angle_tol_deg);
-  kw.get("straight_tol_deg", o.straight_tol_deg);
-  kw.get("fine_grid_resolution_m", o.fine_grid_resolution_m);
-  kw.get("simplify_tolerance_cells", o.simplify_tolerance_cells);
-  kw.get("simplify_max_span", o.simplify_max_span);
-  kw.get("simplify_max_leg_m", o.simplify_max_leg_m);
-  kw.get("max_order", o.max_order);
-  kw.get("cap_order_on_coarse_grids", o.cap_order_on_coarse_grids);
-  kw.get("clearance_push", o.clearance_push);
-  kw.get("min_turning_radius_m", o.min_turning_radius_m);
-  kw.get("fine_grid_min_turning_radius_m", o.fine_grid_min_turning_radius_m);
-  kw.get("fillet_radius_m", o.fillet_radius_m);
-  kw.get("robot_radius_m", o.robot_radius_m);
-  kw.get("max_curvature_iterations", o.max_curvature_iterations);
-  kw.get("max_repair_iterations", o.max_repair_iterations);
-  kw.get("split_on_curvature_failure", o.split_on_curvature_failure);
-  kw.get("sample_step_m", o.sample_step_m);
-  kw.get("clearance_tol_m", o.clearance_tol_m);
-  if (auto s = kw.opt<std::string>("collinear_nodes")) {
-    const std::string& v = *s;
-    o.collinear_nodes = v == "keep"       ? CollinearNodes::keep
-                        : v == "merge"    ? CollinearNodes::merge
-                        : v == "simplify" ? CollinearNodes::simplify
-                        : v == "automatic"
-                            ? CollinearNodes::automatic
-                            : throw InvalidInput("collinear_nodes: expected keep, merge, simplify or automatic, got '" +
-                                                 v + "'");
-  }
-  if (auto s = kw.opt<std::string>("outside")) {
-    if (*s != "ignored" && *s != "blocked") throw InvalidInput("outside: expected 'ignored' or 'blocked', got '" + *s + "'");
-    o.outside = *s == "blocked" ? OutsideMap::blocked : OutsideMap::ignored;
-  }
+  std::vector<OptionAssignment> given;
+  declared_keywords(smooth_option_set(), kOptionJson, kw, {}, given);
   kw.finish();
+  smooth_option_set().apply(o, given, "smooth_options");
   validate_smooth_options(o);
   return o;
 }
@@ -179,36 +171,22 @@ py::dict smooth_dict(const SmoothResult& r) {
 }
 
 py::dict options_dict(const SearchOptions& o) {
+  // NB: the keys of `chargenav plan --json`'s options (the declared names, nested at the dots).
   py::dict d;
-  d["planner"] = std::string(to_string(o.planner));
-  d["connectivity"] = o.connectivity == Connectivity::eight ? 8 : 4;
-  d["corner_rule"] = std::string(to_string(o.corner_rule));
-  d["heuristic"] = std::string(to_string(o.heuristic));
-  d["heuristic_weight"] = o.heuristic_weight;
-  d["robot_radius_m"] = o.robot_radius_m;
-  d["effective_corner_rule"] = std::string(to_string(effective_corner_rule(o)));
-  d["endpoints"] = std::string(to_string(o.endpoints));
-  d["max_expansions"] = o.max_expansions;
-  d["timeout_s"] = o.timeout_s;
-  if (o.planner == PlannerKind::improved) {
-    const ImprovedOptions& i = o.improved;
-    py::dict im;
-    im["w_base1"] = i.w_base1;
-    im["w_base2"] = i.w_base2;
-    im["delta_w"] = i.delta_w;
-    im["w1_bounds"] = py::make_tuple(i.w1_min, i.w1_max);
-    im["w2_bounds"] = py::make_tuple(i.w2_min, i.w2_max);
-    im["density_radius_m"] = i.density_radius_m;
-    im["ob_truncation_radius_m"] = i.ob.truncation_radius_m;
-    im["ob_scaling"] = i.ob.scaling == ObScaling::per_cell ? "per_cell" : "area_fraction";
-    im["ob_outside_is_obstacle"] = i.ob.outside_is_obstacle;
-    im["ob_scale"] = i.ob_scale;
-    im["ob_placement"] = std::string(to_string(i.ob_placement));
-    im["progress"] = std::string(to_string(i.progress));
-    d["improved"] = im;
+  for (const OptionField<SearchOptions>& f : search_option_set().fields()) {
+    if (!f.on(kOptionJson) || !f.get) continue;
+    const std::string& n = f.name;
+    const std::size_t dot = n.find('.');
+    if (dot == std::string::npos) {
+      d[py::str(n)] = option_py(f.get(o));
+      continue;
+    }
+    const py::str head(n.substr(0, dot));
+    if (!d.contains(head)) d[head] = py::dict();
+    py::dict sub = d[head].cast<py::dict>();
+    sub[py::str(n.substr(dot + 1))] = option_py(f.get(o));
   }
-  if (o.planner == PlannerKind::reference8)
-    d["reference8"] = py::dict(py::arg("guideline_weight") = o.reference8.guideline_weight);
+  d["effective_corner_rule"] = std::string(to_string(effective_corner_rule(o)));
   return d;
 }
 

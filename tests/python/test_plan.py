@@ -44,7 +44,7 @@ def test_plan_equals_cli_on_paper_map(paper20, planner):
 
 
 def test_plan_equals_cli_on_ros_map_with_robot_and_smoothing(depot):
-    j = run_cli("plan", shared("ros", "depot.yaml"), "--start", "2,2", "--goal", "28,13", "--robot-radius", "0.35",
+    j = run_cli("plan", shared("ros", "depot.yaml"), "--start", "2,2", "--goal", "28,13", "--robot-radius-m", "0.35",
                 "--smooth", "bezier", "--json")
     r = cn.plan(depot, (2, 2), (28, 13), robot_radius=0.35, smooth="bezier")
     assert_same_as_cli(r, j)
@@ -53,12 +53,12 @@ def test_plan_equals_cli_on_ros_map_with_robot_and_smoothing(depot):
 
 def test_plan_options_and_footprint_equal_cli(depot, paper20):
     j = run_cli("plan", shared("ros", "depot.yaml"), "--start", "2,2", "--goal", "28,13", "--footprint", "0.6,0.5",
-                "--planner", "traditional", "--heuristic", "octile", "--corners", "need_both", "--json")
+                "--planner", "traditional", "--heuristic", "octile", "--corner-rule", "need_both", "--json")
     r = cn.plan(depot, (2, 2), (28, 13), planner="traditional", footprint=(0.6, 0.5), heuristic="octile",
                 corner_rule="need_both")
     assert_same_as_cli(r, j)
     j = run_cli("plan", DATA / "maps" / "paper_20x20.txt", "--reading", "paper", "--w1-max", "1.5",
-                "--density-radius", "3", "--cells", "--start", "0,0", "--goal", "19,19", "--json")
+                "--density-radius-m", "3", "--cells", "--start", "0,0", "--goal", "19,19", "--json")
     r = cn.plan(paper20, (0, 0), (19, 19), cells=True, reading="paper", w1_max=1.5, density_radius_m=3.0)
     assert_same_as_cli(r, j)
 
