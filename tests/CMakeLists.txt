@@ -78,7 +78,8 @@ if(TARGET test_cli)
   # test_option_agreement.cpp parses the declared flags in-process (apps/chargenav/cli_options.cpp).
   find_package(CLI11 CONFIG REQUIRED)
   target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_options.cpp
-                                  ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_common.cpp)
+                                  ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_common.cpp
+                                  ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_map.cpp)
   target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav)
   target_link_libraries(test_cli PRIVATE CLI11::CLI11)
 endif()

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 
 namespace chargenav {
 
@@ -69,18 +70,15 @@ bool OptionBounds::contains(double v) const noexcept {
 std::string format_option_number(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  // NB: the one number formatter (core/format.hpp): 6 significant digits when they
+  // read back exactly, else the shortest exact text.
+  const std::string g = fmt_g(v, 6);
+  return std::strtod(g.c_str(), nullptr) == v ? g : fmt_shortest(v);
 }
 
 std::string format_option_value(const OptionValue& v, bool for_docs) {
   if (const double* d = std::get_if<double>(&v)) {
-    if (!for_docs || !std::isfinite(*d)) return format_option_number(*d);
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.6g", *d);
-    return buf;
+    return for_docs && std::isfinite(*d) ? fmt_g(*d, 6) : format_option_number(*d);
   }
   if (const long long* i = std::get_if<long long>(&v)) return std::to_string(*i);
   if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 
 namespace chargenav {
 
@@ -22,7 +23,7 @@ AblationVariant improved_variant(CornerRule corner, const std::string& ob, bool 
   } else if (ob == "off") {
     v.search.improved.ob_scale = 0.0;
   } else if (ob != "literal") {
-    throw InvalidInput("ablation: Ob reading must be off, literal or physical, got '" + ob + "'");
+    option_error("ablation.ob", "one of off, literal, physical", "'" + ob + "'");
   }
   if (!adaptive_weights) v.search.improved.delta_w = 0.0;  // Eq. 5: w1 = w_base1 = 1, w2 = w_base2 = 1
   v.name = "improved " + std::string(to_string(corner)) + " Ob=" + ob + " w=" + v.weights;

@@ -7,7 +7,10 @@
 #include <mutex>
 #include <thread>
 
+#include <limits>
+
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 
 namespace chargenav {
 
@@ -30,8 +33,8 @@ std::vector<EpisodeVariant> dwa_ablation_variants(const Scenario& sc) {
 
 std::vector<BatchEpisode> run_episode_batch(const Scenario& sc, const std::vector<EpisodeVariant>& variants,
                                             std::uint64_t first_seed, int seeds, int threads) {
-  if (seeds < 1) throw InvalidInput("episode batch: seeds must be >= 1, got " + std::to_string(seeds));
-  if (threads < 0) throw InvalidInput("episode batch: threads must be >= 0, got " + std::to_string(threads));
+  require_count(seeds, 1, std::numeric_limits<int>::max(), "episode_batch.seeds");
+  if (threads < 0) option_error("episode_batch.threads", "an integer >= 0 (0 = one per core)", std::to_string(threads));
   for (const EpisodeVariant& v : variants) v.options.validate();
   const std::size_t total = variants.size() * static_cast<std::size_t>(seeds);
   std::vector<BatchEpisode> rows(total);

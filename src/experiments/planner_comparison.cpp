@@ -2,7 +2,10 @@
 
 #include <chrono>
 
+#include <limits>
+
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/experiments/ablation.hpp"
 
 namespace chargenav {
@@ -22,7 +25,7 @@ const PlannerRun& PlannerComparison::found_row(const std::string& name) const {
 PlannerComparison run_planner_comparison(LoadedMap map, const ComparisonOptions& opt, std::optional<Cell> start,
                                          std::optional<Cell> goal) {
   if (opt.planners.empty()) throw InvalidInput("planner comparison: no planner to run");
-  if (opt.reps < 1) throw InvalidInput("planner comparison: reps must be >= 1, got " + std::to_string(opt.reps));
+  require_count(opt.reps, 1, std::numeric_limits<int>::max(), "planner_comparison.reps");
   PlannerComparison out;
   out.map = std::move(map);
   const GridMap& g = out.map.grid;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/core/format.hpp"
 
 namespace chargenav {
@@ -244,9 +245,7 @@ double student_t_quantile(double p, double dof) noexcept {
 }
 
 MeanCi mean_ci(std::span<const double> values, double level) {
-  if (!(level > 0.0 && level < 1.0)) {
-    throw InvalidInput("mean_ci: confidence level must be in (0, 1), got " + std::to_string(level));
-  }
+  require_bounds(level, OptionBounds{0.0, 1.0, true, true}, "mean_ci.level", "a confidence level in (0, 1)");
   MeanCi r;
   r.level = level;
   r.n = values.size();
@@ -277,9 +276,7 @@ MeanCi mean_ci(std::span<const double> values, double level) {
 }
 
 ProportionCi wilson_ci(std::size_t successes, std::size_t n, double level) {
-  if (!(level > 0.0 && level < 1.0)) {
-    throw InvalidInput("wilson_ci: confidence level must be in (0, 1), got " + std::to_string(level));
-  }
+  require_bounds(level, OptionBounds{0.0, 1.0, true, true}, "wilson_ci.level", "a confidence level in (0, 1)");
   if (successes > n) {
     throw InvalidInput("wilson_ci: " + std::to_string(successes) + " successes out of " + std::to_string(n) +
                        " trials");

@@ -7,8 +7,11 @@
 #include <sstream>
 
 #include "chargenav/core/atomic_file.hpp"
+#include <limits>
+
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/format.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/map_io.hpp"
@@ -60,11 +63,9 @@ std::vector<double> route_resolutions(const FacilityOptions& o) {
 }  // namespace
 
 void FacilityTrafficOptions::validate() const {
-  if (cars < 0) throw InvalidInput("facility traffic: cars must be >= 0, got " + std::to_string(cars));
-  if (pedestrians < 0)
-    throw InvalidInput("facility traffic: pedestrians must be >= 0, got " + std::to_string(pedestrians));
-  if (!(trolley_at >= 0.0 && trolley_at <= 1.0))
-    throw InvalidInput("facility traffic: trolley_at must be in [0, 1], got " + fmt_trim(trolley_at));
+  require_count(cars, 0, std::numeric_limits<int>::max(), "facility_traffic.cars");
+  require_count(pedestrians, 0, std::numeric_limits<int>::max(), "facility_traffic.pedestrians");
+  require_bounds(trolley_at, OptionBounds::closed(0.0, 1.0), "facility_traffic.trolley_at", "a share in [0, 1]");
 }
 
 FacilityTraffic make_facility_traffic(const Facility& fac, const RobotModel& robot, const FusionOptions& fopt,
