@@ -68,7 +68,7 @@ int run_compare(const CompareArgs& a) {
     std::cout << nlohmann::json{{"map", map.source},
                                 {"start_cell", {start.x, start.y}},
                                 {"goal_cell", {goal.x, goal.y}},
-                                {"metrics", metric_settings_json(a.metrics.policy(), map.grid)},
+                                {"metrics", metric_settings_json(metrics.policy(), map.grid)},
                                 {"rows", rows}}
                      .dump()
               << "\n";

@@ -36,6 +36,7 @@ from ._chargenav import (  # noqa: F401  (re-exported API)
     RobotModel,
     Scenario,
     accelerate_toward,
+    compare,
     distance_field,
     integrate_twist,
     load_map,
@@ -113,45 +114,6 @@ class DiffDrive(RobotModel):
 
     def __init__(self, **fields: Any) -> None:
         super().__init__("differential", **fields)
-
-
-_COMPARE_ORDER = ("reference8", "traditional", "improved", "dijkstra")
-
-
-def compare(map: GridMap, start: Optional[Sequence[float]] = None, goal: Optional[Sequence[float]] = None,
-            robot_radius: float = 0.0, *, cells: bool = False, smooth_options: Optional[Dict[str, Any]] = None,
-            **options: Any) -> List[Record]:
-    """What `chargenav compare` does: every planner (reference8, traditional, improved,
-    dijkstra) and the Bezier smoothing of the improved path on one map, between start and
-    goal (None: the map's S and G marks), each row with the keys of `compare --json`:
-    planner, found, message or the metrics, path ((N, 2) array), search_time_s (bezier: the
-    improved search plus the smoothing), expanded (bezier: 0), smoothing. Planner options as plan().
-    """
-    rows: List[Record] = []
-    improved = None
-    for name in _COMPARE_ORDER:
-        p = Planner(map, name, robot_radius, **options)
-        r = p.plan(start, goal, cells=cells, check=False)
-        row = Record(planner=name, found=r.found)
-        if r.found:
-            row.update(r.metrics)
-            row.update(path=r.path, search_time_s=r.search_time_s, expanded=r.expanded)
-        else:
-            row.update(message=r.message)
-        rows.append(row)
-        if name == "improved":
-            improved = (p, r)
-    if improved is not None and improved[1].found:
-        p, r = improved
-        s = p.plan(start, goal, cells=cells, smooth="bezier", smooth_options=smooth_options)
-        row = Record(planner="bezier", found=True)
-        row.update(s.metrics)
-        # NB: as the CLI's row, the smoothing has no search of its own (expanded 0); its time is
-        # the improved search's plus the smoothing's.
-        row.update(path=s.path, search_time_s=r.search_time_s + s.smoothing["time_s"], expanded=0,
-                   smoothing=s.smoothing)
-        rows.append(row)
-    return rows
 
 
 def dwa_step(robot: RobotModel, map: GridMap, pose: Sequence[float], velocity: Sequence[float],

@@ -108,6 +108,9 @@ def plan(map: GridMap, start: Optional[Point] = None, goal: Optional[Point] = No
          robot_radius: float = 0.0, smooth: str = "none", *, cells: bool = False, footprint: Optional[Point] = None,
          reading: str = "physical", cr_radius: Optional[float] = None, sample_step: float = 0.0,
          smooth_options: Optional[Dict[str, Any]] = None, check: bool = True, **options: Any) -> PlanResult: ...
+def compare(map: GridMap, start: Optional[Point] = None, goal: Optional[Point] = None, robot_radius: float = 0.0, *,
+            cells: bool = False, smooth_options: Optional[Dict[str, Any]] = None, reading: str = "physical",
+            cr_radius: Optional[float] = None, sample_step: float = 0.0, **options: Any) -> List[Record]: ...
 def smooth(map: GridMap, path: Points, field: Optional[DistanceField] = None, **options: Any) -> Record: ...
 
 class RobotModel:

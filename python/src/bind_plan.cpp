@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/experiments/planner_comparison.hpp"
 #include "chargenav/grid/map_io.hpp"
 #include "chargenav/search/planner.hpp"
 #include "options.hpp"
@@ -80,7 +81,7 @@ struct PyPlanner {
   const LoadedMap* map = nullptr;
   SearchOptions opt;
   RobotSize size;
-  MetricSettings metrics;
+  MetricPolicy metrics;
   MapFields fields;
   std::unique_ptr<Planner> planner;
   double fields_time_s = 0.0;
@@ -95,7 +96,7 @@ std::unique_ptr<PyPlanner> make_planner(py::object map_obj, const std::string& p
   p->map = &map_obj.cast<const LoadedMap&>();
   p->size = robot_size(robot_radius, footprint);
   p->opt = search_options(parse_planner_kind(planner), reading, p->size.radius, kw);
-  p->metrics = metric_settings(p->map->grid, p->size.radius, cr_radius, sample_step);
+  p->metrics = metric_policy(p->map->grid, p->size.radius, cr_radius, sample_step);
   {
     py::gil_scoped_release nogil;
     const auto t0 = std::chrono::steady_clock::now();
@@ -114,8 +115,8 @@ PyPlanResult run_query(PyPlanner& p, Cell start, Cell goal, const std::optional<
   res.goal = goal;
   res.options = p.opt;
   res.fields_time_s = p.fields_time_s;
-  res.clearance_radius = p.metrics.clearance.robot_radius_m;
-  res.collision_radius = p.metrics.collision.robot_radius_m;
+  res.clearance_radius = p.metrics.clearance_radius_m;
+  res.collision_radius = p.metrics.collision_radius(p.map->grid);
   BusyGuard guard(p.busy, "this Planner");
   py::gil_scoped_release nogil;
   res.r = p.planner->plan(start, goal);
@@ -124,11 +125,11 @@ PyPlanResult run_query(PyPlanner& p, Cell start, Cell goal, const std::optional<
   if (smooth) res.smoothing = smooth_segmented_bezier(g, p.fields.clearance, res.r.path, *smooth);
   res.path = res.smoothing ? res.smoothing->path : res.r.path;
   if (with_metrics) {
-    res.metrics = measure(g, p.fields.clearance, res.path, p.metrics);
+    res.metrics = p.metrics.measure(g, p.fields.clearance, res.path);
     res.metrics->search_time_s = res.r.stats.search_time_s;
     res.metrics->expanded = res.r.stats.expanded;
     if (p.size.rect)
-      res.footprint_clearance = min_footprint_clearance(g, p.fields.clearance, res.path, *p.size.rect, p.metrics.clearance);
+      res.footprint_clearance = min_footprint_clearance(g, p.fields.clearance, res.path, *p.size.rect, p.metrics.clearance_options());
   }
   return res;
 }
@@ -350,6 +351,58 @@ start, goal: world (x, y) metres (cells=True: column, row), None: the map's mark
 planner: 'traditional', 'improved', 'dijkstra', 'reference8', 'jps'.
 Returns a PlanResult; raises NoPathError (check=False: returns found=False), ValueError
 for bad options or endpoints (the library's message, naming the field).
+)doc") + kOptionsDoc).c_str());
+
+  m.def(
+      "compare",
+      [](py::object map, py::object start, py::object goal, double robot_radius, bool cells, py::object smooth_opts,
+         const std::string& reading, std::optional<double> cr_radius, double sample_step, py::kwargs kwargs) {
+        Kwargs kw(kwargs, "compare");
+        const auto& lm = map.cast<const LoadedMap&>();
+        const Cell s = resolve(lm, start, cells, lm.start, "start");
+        const Cell g = resolve(lm, goal, cells, lm.goal, "goal");
+        // NB: the library's comparison (`chargenav compare`): the same planners, shared
+        // fields, one metric policy and the Bezier row of the improved path.
+        ComparisonOptions o;
+        for (const PlannerKind kind : kComparedPlanners) o.planners.push_back(search_options(kind, reading, robot_radius, kw));
+        kw.finish();
+        o.metrics = metric_policy(lm.grid, robot_radius, cr_radius, sample_step);
+        o.smooth = smooth_for_radius(smooth_options(smooth_opts), robot_radius);
+        PlannerComparison runs;
+        {
+          py::gil_scoped_release nogil;
+          runs = run_planner_comparison(lm, o, s, g);
+        }
+        py::list rows;
+        for (PlannerRun& r : runs.rows) {
+          py::dict d;
+          d["planner"] = r.name;
+          d["found"] = r.found;
+          if (r.found) {
+            d.attr("update")(metrics_dict(r.metrics));
+            d["path"] = points_array(std::move(r.path));
+            d["search_time_s"] = r.time_s;
+            d["expanded"] = r.expanded;
+            if (r.smooth) d["smoothing"] = smooth_dict(*r.smooth);
+          } else {
+            d["message"] = r.message;
+          }
+          rows.append(make_record(d));
+        }
+        return rows;
+      },
+      py::arg("map"), py::arg("start") = py::none(), py::arg("goal") = py::none(), py::arg("robot_radius") = 0.0,
+      py::kw_only(), py::arg("cells") = false, py::arg("smooth_options") = py::none(), py::arg("reading") = "physical",
+      py::arg("cr_radius") = py::none(), py::arg("sample_step") = 0.0,
+      (std::string(R"doc(
+compare(map, start=None, goal=None, robot_radius=0.0, *, cells=False, smooth_options=None, **options)
+
+What `chargenav compare` does (the library's run_planner_comparison): every planner
+(reference8, traditional, improved, dijkstra) on one map with shared fields, and the Bezier
+smoothing of the improved path, between start and goal (None: the map's S and G marks).
+Returns a list of Records with the keys of `compare --json`'s rows: planner, found,
+message or the metrics, path ((N, 2) array), search_time_s (bezier: the improved search
+plus the smoothing), expanded (bezier: 0), smoothing. The GIL is released while it runs.
 )doc") + kOptionsDoc).c_str());
 
   m.def(

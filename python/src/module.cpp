@@ -7,15 +7,14 @@
 #include <filesystem>
 #include <memory>
 
+#include "chargenav/core/format.hpp"
 #include "chargenav/core/error.hpp"
 #include "common.hpp"
 
 namespace chargenav::python {
 
 std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+  return fmt_g(v, 6);  // the one number formatter (core/format.hpp)
 }
 
 py::array points_view(const std::vector<Vec2>& pts, py::handle owner) {

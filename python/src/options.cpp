@@ -108,30 +108,14 @@ SmoothOptions smooth_for_radius(SmoothOptions o, double robot_radius) {
   return o;
 }
 
-MetricSettings metric_settings(const GridMap& map, double robot_radius, std::optional<double> cr_radius,
-                               double sample_step) {
-  MetricSettings s;
-  s.clearance.robot_radius_m = robot_radius;
-  // NB: a path planned for a disc keeps it from the map edge too (SearchOptions::robot_radius_m).
-  if (robot_radius > 0.0) s.clearance.outside = OutsideMap::blocked;
-  s.clearance.sample_step_m = sample_step;
-  validate_metric_options(s.clearance);
-  s.collision = s.clearance;
-  s.collision.robot_radius_m = cr_radius ? *cr_radius : robot_radius > 0.0 ? robot_radius : 0.25 * map.resolution();
-  validate_metric_options(s.collision);
-  return s;
-}
-
-PathMetrics measure(const GridMap& map, const DistanceField& field, const std::vector<Vec2>& path,
-                    const MetricSettings& s) {
-  PathMetrics m = measure_path(map, field, path, s.clearance);
-  const CollisionStats c = collision_stats(map, field, path, s.collision);
-  m.collisions = c;
-  m.collision_rate = c.collision_rate;
-  m.segment_collision_rate = c.segment_collision_rate;
-  m.collision_free = c.colliding_samples == 0 && c.colliding_segments == 0;
-  // NB: corner touches stay those of the path line (radius 0), from measure_path.
-  return m;
+MetricPolicy metric_policy(const GridMap& map, double robot_radius, std::optional<double> cr_radius,
+                           double sample_step) {
+  MetricPolicy p;
+  p.clearance_radius_m = robot_radius;
+  p.collision_radius_m = cr_radius;
+  p.sample_step_m = sample_step;
+  (void)p.collision_options(map);  // validates both discs
+  return p;
 }
 
 py::dict metrics_dict(const PathMetrics& m) {

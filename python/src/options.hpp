@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "chargenav/metrics/metric_policy.hpp"
 #include "chargenav/metrics/path_metrics.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/smooth/smoother.hpp"
@@ -31,18 +32,11 @@ SmoothOptions smooth_options(py::handle dict);
 /// R and the map edge counts as an obstacle (as `chargenav plan --smooth bezier`).
 SmoothOptions smooth_for_radius(SmoothOptions o, double robot_radius);
 
-/// The two metric discs of `chargenav plan`: clearance for the planning disc (edge
-/// blocked when it is > 0), collisions for cr_radius, else the planning disc, else a
-/// quarter cell (docs/metrics.md).
-struct MetricSettings {
-  MetricOptions clearance;
-  MetricOptions collision;
-};
-MetricSettings metric_settings(const GridMap& map, double robot_radius, std::optional<double> cr_radius,
-                               double sample_step);
-/// measure_path with the clearance disc, its collision figures from the collision disc.
-PathMetrics measure(const GridMap& map, const DistanceField& field, const std::vector<Vec2>& path,
-                    const MetricSettings& s);
+/// The two metric discs of `chargenav plan` (the library's MetricPolicy, docs/metrics.md):
+/// clearance for the planning disc, collisions for cr_radius, else the planning disc,
+/// else a quarter cell. Validated on `map` (InvalidInput naming the field).
+MetricPolicy metric_policy(const GridMap& map, double robot_radius, std::optional<double> cr_radius,
+                           double sample_step);
 
 /// The keys of `chargenav plan --json` for a PathMetrics (None for infinities).
 py::dict metrics_dict(const PathMetrics& m);

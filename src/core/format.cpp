@@ -20,6 +20,9 @@ std::string format_number(double v, Notation n, int digits) {
     case Notation::general:
       std::snprintf(buf, sizeof buf, "%.*g", std::clamp(digits, 1, 30), v);
       return buf;
+    case Notation::scientific:
+      std::snprintf(buf, sizeof buf, "%.*e", std::clamp(digits, 0, 30), v);
+      return buf;
     case Notation::fixed:
       std::snprintf(buf, sizeof buf, "%.*f", std::clamp(digits, 0, 30), v);
       return buf;

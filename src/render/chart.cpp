@@ -14,6 +14,7 @@
 #include <string>
 
 #include "cairo_kit.hpp"
+#include "chargenav/core/format.hpp"
 #include "chargenav/core/error.hpp"
 
 namespace chargenav {
@@ -48,12 +49,8 @@ std::string tick_label(double v, double step, const std::string& format) {
     std::snprintf(buf, sizeof buf, format.c_str(), v);  // NB: validated by valid_tick_format
     return buf;
   }
-  if (std::fabs(v) >= 1e6 || (step < 1e-4 && v != 0.0)) {
-    std::snprintf(buf, sizeof buf, "%.3g", v);
-    return buf;
-  }
-  std::snprintf(buf, sizeof buf, "%.*f", std::min(step_decimals(step), 12), v);
-  return buf;
+  if (std::fabs(v) >= 1e6 || (step < 1e-4 && v != 0.0)) return fmt_g(v, 3);
+  return fmt(v, std::min(step_decimals(step), 12));
 }
 
 struct Range {

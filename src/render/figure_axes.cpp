@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "chargenav/core/format.hpp"
 #include "cairo_kit.hpp"
 #include "figure_parts.hpp"
 
@@ -41,9 +42,7 @@ std::vector<Tick> axis_ticks(bool cell_units, int cells, double origin, double r
   const double step = nice_step(need_px / px_per_m);
   const int decimals = step_decimals(step);
   for (const double w : step_multiples(v0, v1, step, 1001)) {  // NB: at most ~ plot / need_px of them
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, std::fabs(w) < step * 1e-6 ? 0.0 : w);
-    out.push_back({w, buf});
+    out.push_back({w, fmt(std::fabs(w) < step * 1e-6 ? 0.0 : w, decimals)});
   }
   return out;
 }
@@ -65,9 +64,8 @@ std::string widest_tick_label(const Figure& fig, bool y_axis, const WorldRect& v
   const int decimals = span >= 10.0 ? 0 : span >= 1.0 ? 1 : static_cast<int>(std::ceil(-std::log10(span))) + 1;
   std::string best;
   for (double w : {a, b}) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, w);
-    if (std::string(buf).size() > best.size()) best = buf;
+    std::string label = fmt(w, decimals);
+    if (label.size() > best.size()) best = std::move(label);
   }
   return best;
 }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "chargenav/core/format.hpp"
 #include "cairo_kit.hpp"
 #include "chargenav/core/error.hpp"
 #include "figure_parts.hpp"
@@ -114,13 +115,8 @@ HeatRange heat_range(const HeatLayer& h, const GridMap& m) {
 }
 
 std::string scale_label(double v) {
-  char buf[64];
-  if (std::fabs(v) >= 1e5 || (std::fabs(v) < 1e-3 && v != 0.0)) {
-    std::snprintf(buf, sizeof buf, "%.2e", v);
-  } else {
-    std::snprintf(buf, sizeof buf, "%.3g", v);
-  }
-  return buf;
+  if (std::fabs(v) >= 1e5 || (std::fabs(v) < 1e-3 && v != 0.0)) return format_number(v, Notation::scientific, 2);
+  return fmt_g(v, 3);
 }
 
 void draw_heat(cairo_t* cr, const Figure& fig, const FigureLayout& L) {

@@ -30,6 +30,18 @@ TEST(CliRobot, PlansForTheRobotOnARealMapAndReportsFieldsTime) {
   EXPECT_EQ(j["metrics"]["clearance_radius_m"], 0.3);
 }
 
+TEST(CliRobot, CompareJsonEchoesTheClearanceRadiusItMeasuredFor) {
+  // NB: compare measures the minimum clearance for the planning disc; its JSON's
+  // metrics block must say so (it once echoed the flag's default 0 instead).
+  const CliRun r = run_cli("compare " + kDepot + " --start 2,2 --goal 28,13 --robot-radius-m 0.3 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["metrics"]["clearance_radius_m"], 0.3);
+  for (const auto& row : j["rows"]) {
+    if (row["found"] && row["planner"] != "bezier") EXPECT_GE(row["min_clearance_m"].get<double>(), -1e-9) << row.dump();
+  }
+}
+
 TEST(CliRobot, FootprintIsPlannedForItsCircumscribedDiscAndCheckedAsARectangle) {
   const CliRun r = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --footprint 0.6,0.5 --json");
   ASSERT_EQ(r.code, 0) << r.err;

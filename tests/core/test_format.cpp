@@ -55,7 +55,7 @@ void for_random_values(std::uint64_t seed, double span, int lo, int hi, int dlo,
 TEST(Format, NonFiniteHaveOneSpellingInEveryNotation) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (Notation n : {Notation::fixed, Notation::general, Notation::shortest, Notation::trimmed}) {
+  for (Notation n : {Notation::fixed, Notation::general, Notation::shortest, Notation::trimmed, Notation::scientific}) {
     EXPECT_EQ(format_number(inf, n, 3), "inf");
     EXPECT_EQ(format_number(-inf, n, 3), "-inf");
     EXPECT_EQ(format_number(nan, n, 3), "nan");
@@ -111,4 +111,16 @@ TEST(Format, TrimmedIsFixedWithoutTrailingZeros) {
   EXPECT_EQ(fmt_trim(-0.0001), "0");  // no "-0"
   EXPECT_EQ(fmt_trim(12.0), "12");
   EXPECT_EQ(fmt_trim(120.0, 0), "120");  // whole numbers keep their zeros
+}
+
+TEST(Format, ScientificHasItsMantissaDecimalsAndReadsBack) {
+  for_random_values(15, 10.0, -200, 200, 0, 12, [](double v, int d) {
+    const std::string s = format_number(v, Notation::scientific, d);
+    const std::size_t e = s.find('e');
+    ASSERT_NE(e, std::string::npos) << s;
+    EXPECT_EQ(decimals_of(s.substr(0, e)), static_cast<std::size_t>(d)) << s;
+    EXPECT_LE(std::abs(parse(s) - v), 0.5 * std::pow(10.0, -d) * std::abs(v) * (1 + 1e-9)) << s;  // |v| >= 10^exponent
+  });
+  EXPECT_EQ(format_number(125000.0, Notation::scientific, 2), "1.25e+05");
+  EXPECT_EQ(format_number(std::numeric_limits<double>::infinity(), Notation::scientific, 2), "inf");
 }

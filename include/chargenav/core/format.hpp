@@ -16,9 +16,10 @@ enum class Notation {
   general,      ///< printf %.Ng: N significant digits, an exponent where needed ("1e-09", "0.0125")
   shortest,     ///< the shortest text that reads back as exactly the value (std::to_chars); N unused
   trimmed,      ///< %.Nf without trailing zeros and point, "-0" as "0" ("12.5", "3"): YAML and prose
+  scientific,   ///< printf %.Ne: N decimals of the mantissa ("1.25e+05"): colour-scale labels
 };
 
-/// `v` in notation `n` with `digits` decimals (fixed, trimmed; clamped to [0, 30]) or
+/// `v` in notation `n` with `digits` decimals (fixed, trimmed, scientific; clamped to [0, 30]) or
 /// significant digits (general; clamped to [1, 30]).
 std::string format_number(double v, Notation n, int digits);
 
