@@ -84,6 +84,21 @@ def test_compare_equals_cli(paper20):
             assert mine[k] == ref[k], (mine.planner, k)
 
 
+def test_compare_for_a_robot_equals_cli(depot):
+    # The metric policy with a planning disc: clearance for 0.3 m, collisions for it too.
+    j = run_cli("compare", shared("ros", "depot.yaml"), "--start", "2,2", "--goal", "28,13",
+                "--robot-radius-m", "0.3", "--json")
+    rows = cn.compare(depot, (2, 2), (28, 13), robot_radius=0.3)
+    assert [r.planner for r in rows] == [r["planner"] for r in j["rows"]]
+    for mine, ref in zip(rows, j["rows"]):
+        assert mine.found == ref["found"], mine.planner
+        if not ref["found"]:
+            continue
+        assert np.array_equal(mine.path, np.array(ref["path"])), mine.planner
+        for k in METRIC_KEYS + ["expanded"]:
+            assert mine[k] == ref[k], (mine.planner, k)
+
+
 def test_smooth_any_polyline(depot):
     r = cn.plan(depot, (2, 2), (28, 13), robot_radius=0.35)
     field = cn.distance_field(depot)
