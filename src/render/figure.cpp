@@ -285,6 +285,32 @@ FigureLayout figure_layout(const Figure& fig) {
     L.scale_h = std::max(0.0, std::min(0.6 * L.plot_h, L.plot_y + L.plot_h - col_y));
     if (L.scale_h < 2.0 * o.font_px) L.scale_w = L.scale_h = 0.0;  // no room: no bar
   }
+
+  // 4. Crop the canvas to the drawn group (FigureOptions::fit_canvas): the plot with
+  // its margins, the title, the legend and the colour bar keep their places
+  // relative to each other, and the blank bands of the centring go.
+  if (o.fit_canvas) {
+    double x0 = L.plot_x - left, y0 = L.plot_y - top;
+    double x1 = L.plot_x + L.plot_w + right, y1 = L.plot_y + L.plot_h + bottom;
+    if (!fig.title.empty()) {
+      select_font(cr.get(), 1.25 * o.font_px, true);
+      const double half = 0.5 * text_width(cr.get(), fig.title) + kPad;
+      x0 = std::min(x0, L.plot_x + 0.5 * L.plot_w - half);
+      x1 = std::max(x1, L.plot_x + 0.5 * L.plot_w + half);
+    }
+    if (L.legend_w > 0.0) y1 = std::max(y1, L.legend_y + L.legend_h + kPad);
+    if (L.scale_h > 0.0) y1 = std::max(y1, L.scale_y + L.scale_h + o.font_px + kPad);
+    const double dx = std::max(0.0, std::floor(x0)), dy = std::max(0.0, std::floor(y0));
+    L.width_px = std::clamp(static_cast<int>(std::ceil(x1 - dx)), kMinImagePx, o.width_px);
+    L.height_px = std::clamp(static_cast<int>(std::ceil(y1 - dy)), kMinImagePx, o.height_px);
+    L.plot_x -= dx;
+    L.plot_y -= dy;
+    L.legend_x -= dx;
+    L.legend_y -= dy;
+    L.scale_x -= dx;
+    L.scale_y -= dy;
+    if (!fig.title.empty()) L.title_baseline -= dy;
+  }
   return L;
 }
 

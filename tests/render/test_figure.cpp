@@ -112,8 +112,11 @@ TEST(Figure, ObstacleCellsBlackFreeCellsWhiteAtTheirCentres) {
     fig.opt.axis_units = trial % 2 == 0 ? AxisUnits::cells : AxisUnits::metres;
     const FigureLayout L = figure_layout(fig);
     const Image img = render(fig);
-    ASSERT_EQ(img.w, fig.opt.width_px);
-    ASSERT_EQ(img.h, fig.opt.height_px);
+    // NB: fit_canvas (the default) crops the box to what is drawn: the layout says how.
+    ASSERT_EQ(img.w, L.width_px);
+    ASSERT_EQ(img.h, L.height_px);
+    ASSERT_LE(img.w, fig.opt.width_px);
+    ASSERT_LE(img.h, fig.opt.height_px);
     // The plot fits inside the image and the scale is isotropic with the map.
     EXPECT_GE(L.plot_x, 0.0);
     EXPECT_LE(L.plot_x + L.plot_w, img.w);
@@ -571,7 +574,55 @@ Figure sample_figure(const GridMap& m) {
   fig.markers.push_back(goal_marker({4.5, 4.5}));
   fig.opt.width_px = 300;
   fig.opt.height_px = 240;
+  fig.opt.fit_canvas = false;  // NB: the file tests check the exact box
   return fig;
+}
+
+TEST(Figure, FitCanvasCropsTheBlankBandsOfAWideMapAndKeepsThePicture) {
+  // A 60 x 15 m hall in an 800 x 800 box: centred, it leaves bands above and below.
+  GridMap m = free_map(60, 15);
+  for (int x = 10; x < 50; ++x) m.set_blocked({x, 7});
+  Figure fig;
+  fig.map = &m;
+  fig.title = "hall";
+  fig.paths.push_back(PathLayer{{{0.5, 0.5}, {59.5, 14.5}}, colors::purple, 2.0, false, "path"});
+  fig.markers.push_back(start_marker({0.5, 0.5}));
+  fig.opt.width_px = 800;
+  fig.opt.height_px = 800;
+  fig.opt.fit_canvas = false;
+  const FigureLayout box = figure_layout(fig);
+  const Image full = render(fig);
+  fig.opt.fit_canvas = true;
+  const FigureLayout fit = figure_layout(fig);
+  const Image crop = render(fig);
+  EXPECT_EQ(full.w, 800);
+  EXPECT_EQ(full.h, 800);
+  EXPECT_EQ(crop.w, fit.width_px);
+  EXPECT_EQ(crop.h, fit.height_px);
+  EXPECT_LT(crop.h, 400);  // the plot is about 190 px high
+  EXPECT_LE(crop.w, 800);
+  // The same scale and plot size; only the offset changes.
+  EXPECT_EQ(fit.px_per_m, box.px_per_m);
+  EXPECT_EQ(fit.plot_w, box.plot_w);
+  EXPECT_EQ(fit.plot_h, box.plot_h);
+  const double dx = box.plot_x - fit.plot_x, dy = box.plot_y - fit.plot_y;
+  EXPECT_GT(dy, 200.0);
+  EXPECT_EQ(box.legend_x - fit.legend_x, dx);
+  EXPECT_EQ(box.title_baseline - fit.title_baseline, dy);
+  // Every pixel of the cropped image is the full image's pixel at the shifted place.
+  std::size_t differ = 0;
+  for (int y = 0; y < crop.h; ++y)
+    for (int x = 0; x < crop.w; ++x)
+      if (crop.at(x, y) != full.at(x + static_cast<int>(dx), y + static_cast<int>(dy))) ++differ;
+  EXPECT_EQ(differ, 0u);
+  // Nothing drawn was cut: the full image is blank outside the cropped window.
+  std::size_t outside = 0;
+  for (int y = 0; y < full.h; ++y)
+    for (int x = 0; x < full.w; ++x) {
+      const bool in = x >= dx && x < dx + crop.w && y >= dy && y < dy + crop.h;
+      if (!in && diff(full.at(x, y), colors::white) > 0) ++outside;
+    }
+  EXPECT_EQ(outside, 0u);
 }
 
 TEST(FigureFiles, PngAndSvgHaveTheirMagicBytes) {

@@ -203,6 +203,11 @@ struct FigureOptions {
   /// (crisp grid lines); 0 = never snap.
   double snap_cells_from_px = 4.0;
   LegendPlacement legend = LegendPlacement::outside_right;
+  /// Crop the image to what is drawn: width_px x height_px is then the largest the
+  /// image may be, and a map whose aspect differs from the box's (a 30 x 15 m hall in
+  /// an 800 x 800 box) gets no blank bands above and below. false: exactly
+  /// width_px x height_px with the plot centred (a viewer's fixed window surface).
+  bool fit_canvas = true;
   double font_px = 14.0;  ///< tick and legend font size; the title is 1.25x, bold
 };
 
