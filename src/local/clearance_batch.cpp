@@ -10,21 +10,51 @@ inline double len(double x, double y) noexcept { return std::sqrt(x * x + y * y)
 /// Relative slack of the squared-distance prefilters and of the row bound: far above
 /// the round-off of metre-sized values, far below any clearance that matters.
 constexpr double kSlack = 1e-9;
+constexpr int kTile = kBatchTile;
+
+// The tile kernels: the smallest key per member. NB: a fixed trip count, restrict
+// pointers and ternaries (no branch, no floating-point reduction) so that GCC
+// vectorises them (SSE2 minpd).
+
+/// A disc obstacle at (ox, oy): la = the smallest squared centre distance.
+inline void circle_tile(const double* __restrict qx, const double* __restrict qy, double ox, double oy,
+                        double* __restrict la) noexcept {
+  for (int m = 0; m < kTile; ++m) {
+    const double dx = qx[m] - ox, dy = qy[m] - oy;
+    const double d2 = dx * dx + dy * dy, a = la[m];
+    la[m] = d2 < a ? d2 : a;
+  }
+}
+
+/// A square obstacle of half side `size` at (ox, oy): la = the smallest key, where the
+/// key of a pose is max(ex, ey) inside the square (<= 0) and |max(e, 0)|^2 outside;
+/// the clearance is a non-decreasing function of the key (step 4).
+inline void square_tile(const double* __restrict qx, const double* __restrict qy, double ox, double oy,
+                        double size, double* __restrict la) noexcept {
+  for (int m = 0; m < kTile; ++m) {
+    const double ex = std::abs(qx[m] - ox) - size, ey = std::abs(qy[m] - oy) - size;
+    const double mx = ex < ey ? ey : ex;  // std::max(ex, ey)
+    // NB: max(e, 0) exactly (doubling and halving are exact), without a branch.
+    const double ux = 0.5 * (ex + std::abs(ex)), uy = 0.5 * (ey + std::abs(ey));
+    // NB: inside, u2 = 0 and min(mx, 0) = mx; outside, min(mx, 0) = 0: the key, exactly.
+    const double key = 0.5 * (mx - std::abs(mx)) + (ux * ux + uy * uy);
+    const double a = la[m];
+    la[m] = key < a ? key : a;
+  }
+}
+
 }  // namespace
+
 
 void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, BatchScratch& s,
                             std::span<double> min_out, std::span<int> first_out) {
-  const int count = g.count, n = g.poses;
+  const int count = g.count, n = g.poses, n_tiles = g.stride / kTile;
   const auto cnt = static_cast<std::size_t>(count);
+  const auto str = static_cast<std::size_t>(g.stride);
+  const auto tiles = static_cast<std::size_t>(n_tiles);
   const std::size_t n_discs = c.footprint.size(), n_moving = c.moving.size();
   const bool single = n_discs == 1 && c.footprint[0].center == Vec2{};
   const StartCache& cache = c.start_cache;
-  s.qx.resize(cnt);
-  s.qy.resize(cnt);
-  s.lo_a.resize(cnt * n_moving);
-  s.lo_b.resize(cnt * n_moving);
-  s.limit2.resize(cnt * n_moving);
-  s.flag_k.resize(cnt * n_moving);
   s.best.assign(cnt, 1e300);
   s.first.assign(cnt, n);
   if (n_moving == 0 || count == 0 || n == 0) {
@@ -32,15 +62,37 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
     std::copy(s.first.begin(), s.first.end(), first_out.begin());
     return;
   }
+  s.qx.resize(str);
+  s.qy.resize(str);
+  s.thr.resize(str);
+  s.lo_a.resize(str * n_moving);
+  s.limit2.resize(str * n_moving);
+  s.tile_thr.resize(tiles);
+  s.tile_v.resize(4 * tiles);
+  s.box.resize(4 * tiles);
+  s.ob.resize(n_moving);
   // C0: the smallest clearance of the shared start pose bounds every rollout's minimum.
   double c0 = 1e300;
   for (double v : cache.moving_clearance) c0 = std::min(c0, v);
   for (double v : cache.static_clearance) c0 = std::min(c0, v);
   const double cap_c0 = std::min(c0, c.clearance_cap_m);
-  double max_speed = 0.0;
-  for (int m = 0; m < count; ++m) max_speed = std::max(max_speed, g.speed[m]);
   const double dt = g.dt;
   const bool predict = c.predict_moving;
+  // Each tile's twists (vx dt and vy dt ranges): its rows' boxes follow from them.
+  double ab_max = 0.0;
+  for (std::size_t t = 0; t < tiles; ++t) {
+    double* v = s.tile_v.data() + 4 * t;
+    v[0] = v[1] = g.vxdt[t * kTile];
+    v[2] = v[3] = g.vydt[t * kTile];
+    for (std::size_t m = t * kTile; m < (t + 1) * kTile; ++m) {
+      v[0] = std::min(v[0], g.vxdt[m]);
+      v[1] = std::max(v[1], g.vxdt[m]);
+      v[2] = std::min(v[2], g.vydt[m]);
+      v[3] = std::max(v[3], g.vydt[m]);
+    }
+    ab_max = std::max(ab_max, std::max(std::abs(v[0]), std::abs(v[1])) + std::max(std::abs(v[2]), std::abs(v[3])));
+  }
+  const double x0 = g.x[0], y0 = g.y[0];  // NB: every rollout starts there
 
   for (std::size_t j = 0; j < n_discs; ++j) {
     const Circle& d = c.footprint[j];
@@ -50,142 +102,133 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
       const double move = (speed + g.abs_wz * lever) * dt;
       return c.safety_margin_m + (c.sweep_margin ? 0.5 * move : 0.0);
     };
-    // 1. Per obstacle: accumulators, the prefilter limits, pose 0 from the start cache.
-    s.thr.resize(cnt);
-    for (int m = 0; m < count; ++m) s.thr[static_cast<std::size_t>(m)] = disc_threshold(g.speed[m]);
+    // 1. Per member its threshold, per tile the largest; per obstacle its constants,
+    //    the accumulators, the prefilter limits and pose 0 from the start cache.
+    for (std::size_t m = 0; m < str; ++m) s.thr[m] = disc_threshold(g.speed[m]);
+    double group_thr = 0.0;
+    for (std::size_t t = 0; t < tiles; ++t) {
+      double v = 0.0;
+      for (std::size_t m = t * kTile; m < (t + 1) * kTile; ++m) v = std::max(v, g.speed[m]);
+      s.tile_thr[t] = disc_threshold(v);
+      group_thr = t == 0 ? s.tile_thr[t] : std::max(group_thr, s.tile_thr[t]);
+    }
     for (std::size_t o = 0; o < n_moving; ++o) {
-      const MovingObstacle& ob = c.moving[o];
-      const double extra = (predict && c.sweep_margin) ? 0.5 * len(ob.velocity.x, ob.velocity.y) * dt : 0.0;
-      const double reach = ob.shape == ObstacleShape::circle ? ob.size + d.radius : d.radius;
+      const MovingObstacle& mo = c.moving[o];
+      BatchObstacle& ob = s.ob[o];
+      ob.circle = mo.shape == ObstacleShape::circle;
+      ob.half = ob.circle ? 0.0 : mo.size;
+      ob.reach = ob.circle ? mo.size + d.radius : d.radius;
+      ob.extra = (predict && c.sweep_margin) ? 0.5 * len(mo.velocity.x, mo.velocity.y) * dt : 0.0;
       const double v0 = cache.moving_clearance[o * n_discs + j];
-      double* la = s.lo_a.data() + o * cnt;
-      double* lb = s.lo_b.data() + o * cnt;
-      double* l2 = s.limit2.data() + o * cnt;
-      double* fk = s.flag_k.data() + o * cnt;
-      for (int m = 0; m < count; ++m) {
-        const double thr = s.thr[static_cast<std::size_t>(m)] + extra;
+      double* la = s.lo_a.data() + o * str;
+      double* l2 = s.limit2.data() + o * str;
+      for (std::size_t m = 0; m < str; ++m) {
+        const double thr = s.thr[m] + ob.extra;
         la[m] = 1e300;
-        lb[m] = 1e300;
-        fk[m] = static_cast<double>(n);
-        const double lim = thr + reach + kSlack * (1.0 + thr + reach);
-        l2[m] = ob.shape == ObstacleShape::circle ? lim * lim : lim;
-        s.best[static_cast<std::size_t>(m)] = std::min(s.best[static_cast<std::size_t>(m)], v0);
-        if (v0 < thr) s.first[static_cast<std::size_t>(m)] = 0;
+        // NB: a pose can be unsafe only when its key is below l2 (the key's units).
+        const double lim = thr + ob.reach + kSlack * (1.0 + thr + ob.reach);
+        l2[m] = ob.circle || lim > 0.0 ? lim * lim : lim;
+      }
+      for (std::size_t m = 0; m < cnt; ++m) {
+        s.best[m] = std::min(s.best[m], v0);
+        if (v0 < s.thr[m] + ob.extra) s.first[m] = 0;
       }
     }
-    const double thr_max_disc = disc_threshold(max_speed);
-    // 2. Pose rows 1..n-1: the discs' centres, the row's box, then every obstacle.
+    // 2. Pose rows 1..n-1: the discs' centres; each tile's box from its twists' ranges
+    //    (x_k = x_0 + vxdt C_k - vydt S_k, y_k = y_0 + vxdt S_k + vydt C_k with C_k, S_k
+    //    the sums of the rotations: linear in the twist, so extreme at the range's
+    //    corners; widened far beyond the recurrence's round-off); then each obstacle
+    //    against the group's box, and, when it can reach that, against each tile's.
+    double ck = 0.0, sk = 0.0;
     for (int k = 1; k < n; ++k) {
-      const double* X = g.x + static_cast<std::size_t>(k) * cnt;
-      const double* Y = g.y + static_cast<std::size_t>(k) * cnt;
-      const double* qx = X;
-      const double* qy = Y;
+      const auto ku = static_cast<std::size_t>(k);
+      ck += g.rot_c[ku];
+      sk += g.rot_s[ku];
+      const double* qx = g.x + ku * str;
+      const double* qy = g.y + ku * str;
+      double off_x = 0.0, off_y = 0.0;
       if (!single) {
-        const double cs = g.cos_k[k], sn = g.sin_k[k];
+        const double cs = g.cos_k[ku], sn = g.sin_k[ku];
         const double ax = cs * d.center.x, bx = sn * d.center.y, ay = sn * d.center.x, by = cs * d.center.y;
-        for (int m = 0; m < count; ++m) {
-          s.qx[static_cast<std::size_t>(m)] = X[m] + ax - bx;  // NB: disc_at's order of operations
-          s.qy[static_cast<std::size_t>(m)] = Y[m] + ay + by;
+        for (std::size_t m = 0; m < str; ++m) {
+          s.qx[m] = qx[m] + ax - bx;  // NB: disc_at's order of operations
+          s.qy[m] = qy[m] + ay + by;
         }
         qx = s.qx.data();
         qy = s.qy.data();
+        off_x = ax - bx;
+        off_y = ay + by;
       }
-      // NB: two lanes of accumulators (GCC vectorises no floating-point min reduction).
-      double lo2[2] = {qx[0], qx[0]}, hi2[2] = {qx[0], qx[0]}, lo2y[2] = {qy[0], qy[0]}, hi2y[2] = {qy[0], qy[0]};
-      int m2 = 0;
-      for (; m2 + 1 < count; m2 += 2)
-        for (int l = 0; l < 2; ++l) {
-          const double vx = qx[m2 + l], vy = qy[m2 + l];
-          lo2[l] = vx < lo2[l] ? vx : lo2[l];
-          hi2[l] = hi2[l] < vx ? vx : hi2[l];
-          lo2y[l] = vy < lo2y[l] ? vy : lo2y[l];
-          hi2y[l] = hi2y[l] < vy ? vy : hi2y[l];
-        }
-      double bx_lo = std::min(lo2[0], lo2[1]), bx_hi = std::max(hi2[0], hi2[1]);
-      double by_lo = std::min(lo2y[0], lo2y[1]), by_hi = std::max(hi2y[0], hi2y[1]);
-      if (m2 < count) {
-        bx_lo = std::min(bx_lo, qx[m2]);
-        bx_hi = std::max(bx_hi, qx[m2]);
-        by_lo = std::min(by_lo, qy[m2]);
-        by_hi = std::max(by_hi, qy[m2]);
+      const double widen = kSlack * (1.0 + std::abs(x0) + std::abs(y0) + std::abs(off_x) + std::abs(off_y) + k * ab_max);
+      double gb[4] = {1e300, -1e300, 1e300, -1e300};
+      for (std::size_t t = 0; t < tiles; ++t) {
+        const double* v = s.tile_v.data() + 4 * t;
+        double* bx = s.box.data() + 4 * t;
+        const double xa0 = v[0] * ck, xa1 = v[1] * ck, xb0 = -(v[2] * sk), xb1 = -(v[3] * sk);
+        const double ya0 = v[0] * sk, ya1 = v[1] * sk, yb0 = v[2] * ck, yb1 = v[3] * ck;
+        bx[0] = x0 + off_x + std::min(xa0, xa1) + std::min(xb0, xb1) - widen;
+        bx[1] = x0 + off_x + std::max(xa0, xa1) + std::max(xb0, xb1) + widen;
+        bx[2] = y0 + off_y + std::min(ya0, ya1) + std::min(yb0, yb1) - widen;
+        bx[3] = y0 + off_y + std::max(ya0, ya1) + std::max(yb0, yb1) + widen;
+        gb[0] = std::min(gb[0], bx[0]);
+        gb[1] = std::max(gb[1], bx[1]);
+        gb[2] = std::min(gb[2], bx[2]);
+        gb[3] = std::max(gb[3], bx[3]);
       }
-      const double t = dt * k;
+      const double t_k = dt * k;
       for (std::size_t o = 0; o < n_moving; ++o) {
-        const MovingObstacle& ob = c.moving[o];
-        const Vec2 oc = predict ? ob.position_at(t) : ob.position;
-        const bool circle = ob.shape == ObstacleShape::circle;
-        const double half = circle ? 0.0 : ob.size;
-        const double extra = (predict && c.sweep_margin) ? 0.5 * len(ob.velocity.x, ob.velocity.y) * dt : 0.0;
-        const double reach = circle ? ob.size + d.radius : d.radius;
-        // NB: the row's box vs the obstacle (a point or a square): below every clearance of the row.
-        const double gx = std::max({0.0, bx_lo - (oc.x + half), (oc.x - half) - bx_hi});
-        const double gy = std::max({0.0, by_lo - (oc.y + half), (oc.y - half) - by_hi});
-        const double row_lb = len(gx, gy) - reach;
-        if (row_lb - kSlack * (1.0 + std::abs(row_lb)) > std::max(cap_c0, thr_max_disc + extra)) continue;
-        double* la = s.lo_a.data() + o * cnt;
-        double* lb = s.lo_b.data() + o * cnt;
-        double* fk = s.flag_k.data() + o * cnt;
-        const double* l2 = s.limit2.data() + o * cnt;
-        const double kd = static_cast<double>(k);
-        // NB: branch-free (ternaries, no reduction) so that GCC vectorises them; fk[m]
-        // is the first pose whose prefilter fired (rows come in increasing k).
-        if (circle) {
-          const double ox = oc.x, oy = oc.y;
-          for (int m = 0; m < count; ++m) {
-            const double dx = qx[m] - ox, dy = qy[m] - oy;
-            const double d2 = dx * dx + dy * dy;
-            const double a = la[m], f = fk[m];
-            la[m] = d2 < a ? d2 : a;
-            fk[m] = ((d2 < l2[m]) & (kd < f)) ? kd : f;
-          }
-        } else {
-          const double size = ob.size, ox = oc.x, oy = oc.y;
-          for (int m = 0; m < count; ++m) {  // NB: two loops: GCC 12 vectorises each, not both in one
-            const double ex = std::abs(qx[m] - ox) - size, ey = std::abs(qy[m] - oy) - size;
-            const double mx = ex < ey ? ey : ex;  // std::max(ex, ey)
-            const double a = la[m], f = fk[m];
-            la[m] = mx < a ? mx : a;
-            fk[m] = ((mx < l2[m]) & (kd < f)) ? kd : f;
-          }
-          for (int m = 0; m < count; ++m) {
-            const double ex = std::abs(qx[m] - ox) - size, ey = std::abs(qy[m] - oy) - size;
-            // NB: max(e, 0) exactly (doubling and halving are exact), without a branch.
-            const double ux = 0.5 * (ex + std::abs(ex)), uy = 0.5 * (ey + std::abs(ey));
-            const double u2 = ux * ux + uy * uy, b = lb[m];
-            lb[m] = u2 < b ? u2 : b;
-          }
+        BatchObstacle& ob = s.ob[o];
+        const MovingObstacle& mo = c.moving[o];
+        const Vec2 oc = predict ? mo.position_at(t_k) : mo.position;
+        ob.x = oc.x;
+        ob.y = oc.y;
+        // NB: a box vs the obstacle (a point or a square): below every clearance in the box.
+        auto box_lb = [&](const double* bx) {
+          const double gx = std::max({0.0, bx[0] - (oc.x + ob.half), (oc.x - ob.half) - bx[1]});
+          const double gy = std::max({0.0, bx[2] - (oc.y + ob.half), (oc.y - ob.half) - bx[3]});
+          const double lb = len(gx, gy) - ob.reach;
+          return lb - kSlack * (1.0 + std::abs(lb));
+        };
+        if (box_lb(gb) > std::max(cap_c0, group_thr + ob.extra)) continue;
+        for (std::size_t t = 0; t < tiles; ++t) {
+          if (box_lb(s.box.data() + 4 * t) > std::max(cap_c0, s.tile_thr[t] + ob.extra)) continue;
+          const std::size_t m0 = t * kTile;
+          double* la = s.lo_a.data() + o * str + m0;
+          if (ob.circle)
+            circle_tile(qx + m0, qy + m0, oc.x, oc.y, la);
+          else
+            square_tile(qx + m0, qy + m0, oc.x, oc.y, ob.half, la);
         }
       }
     }
-    // 3. Rare: a pose whose prefilter fired; the exact clearance (ClearanceCritic's
-    //    formula) decides, from that pose on, until one is unsafe.
+    // 3. Rare: a member whose key fell below its limit at some pose; the exact
+    //    clearance (ClearanceCritic's formula) finds its first unsafe pose.
     for (std::size_t o = 0; o < n_moving; ++o) {
-      const MovingObstacle& ob = c.moving[o];
-      const bool circle = ob.shape == ObstacleShape::circle;
-      const double extra = (predict && c.sweep_margin) ? 0.5 * len(ob.velocity.x, ob.velocity.y) * dt : 0.0;
-      const double reach = circle ? ob.size + d.radius : d.radius;
-      const double* fk = s.flag_k.data() + o * cnt;
-      for (int m = 0; m < count; ++m) {
-        int& f = s.first[static_cast<std::size_t>(m)];
-        if (!(fk[m] < static_cast<double>(f))) continue;  // nothing fired before the known first unsafe pose
-        const double thr = s.thr[static_cast<std::size_t>(m)] + extra;
-        for (int k = static_cast<int>(fk[m]); k < f; ++k) {
-          const std::size_t at = static_cast<std::size_t>(k) * cnt + static_cast<std::size_t>(m);
+      const BatchObstacle& ob = s.ob[o];
+      const MovingObstacle& mo = c.moving[o];
+      const double* la = s.lo_a.data() + o * str;
+      const double* l2 = s.limit2.data() + o * str;
+      for (std::size_t m = 0; m < cnt; ++m) {
+        if (!(la[m] < l2[m])) continue;
+        int& f = s.first[m];
+        const double thr = s.thr[m] + ob.extra;
+        for (int k = 1; k < f; ++k) {
+          const std::size_t at = static_cast<std::size_t>(k) * str + m;
           Vec2 q{g.x[at], g.y[at]};
           if (!single)
             q = {q.x + g.cos_k[k] * d.center.x - g.sin_k[k] * d.center.y, q.y + g.sin_k[k] * d.center.x + g.cos_k[k] * d.center.y};
-          const Vec2 oc = predict ? ob.position_at(dt * k) : ob.position;
+          const Vec2 oc = predict ? mo.position_at(dt * k) : mo.position;
           const double ax = std::abs(q.x - oc.x), ay = std::abs(q.y - oc.y);
           double cl;
-          if (circle) {
-            cl = std::sqrt(ax * ax + ay * ay) - reach;
+          if (ob.circle) {
+            cl = std::sqrt(ax * ax + ay * ay) - ob.reach;
           } else {
-            const double ex = ax - ob.size, ey = ay - ob.size;
+            const double ex = ax - mo.size, ey = ay - mo.size;
             if (ex <= 0.0 && ey <= 0.0) {
-              cl = std::max(ex, ey) - reach;
+              cl = std::max(ex, ey) - ob.reach;
             } else {
               const double ux = std::max(ex, 0.0), uy = std::max(ey, 0.0);
-              cl = std::sqrt(ux * ux + uy * uy) - reach;
+              cl = std::sqrt(ux * ux + uy * uy) - ob.reach;
             }
           }
           if (cl < thr) {
@@ -196,18 +239,15 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
       }
     }
     // 4. Each obstacle's smallest clearance per rollout: sqrt and reach are monotone, so
-    //    the smallest squared distance gives it exactly (squares: inside first).
+    //    the smallest key gives it exactly (squares: inside first).
     for (std::size_t o = 0; o < n_moving; ++o) {
-      const MovingObstacle& ob = c.moving[o];
-      const double* la = s.lo_a.data() + o * cnt;
-      const double* lb = s.lo_b.data() + o * cnt;
-      const bool circle = ob.shape == ObstacleShape::circle;
-      const double reach = circle ? ob.size + d.radius : d.radius;
-      for (int m = 0; m < count; ++m) {
-        if (la[m] >= 1e300) continue;  // every row skipped
-        const double v = circle ? std::sqrt(la[m]) - reach : la[m] <= 0.0 ? la[m] - reach : std::sqrt(lb[m]) - reach;
-        double& b = s.best[static_cast<std::size_t>(m)];
-        b = std::min(b, v);
+      const BatchObstacle& ob = s.ob[o];
+      const double* la = s.lo_a.data() + o * str;
+      for (std::size_t m = 0; m < cnt; ++m) {
+        const double a = la[m];
+        if (a >= 1e300) continue;  // every row skipped
+        const double v = !ob.circle && a <= 0.0 ? a - ob.reach : std::sqrt(a) - ob.reach;
+        s.best[m] = std::min(s.best[m], v);
       }
     }
   }

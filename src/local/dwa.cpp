@@ -459,16 +459,20 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
       trig.sin_end = std::sin(buf0.back().theta);
       trig.end_known = true;
     }
-    b.x.resize(n_pose * cnt);
-    b.y.resize(n_pose * cnt);
-    b.speed.resize(cnt);
+    // NB: rows padded to whole tiles with copies of the last member (clearance_batch.hpp).
+    const auto str = static_cast<std::size_t>(detail::batch_stride(count));
+    b.x.resize(n_pose * str);
+    b.y.resize(n_pose * str);
+    b.speed.resize(str);
     b.cos_k.resize(n_pose);
     b.sin_k.resize(n_pose);
-    b.vxdt.resize(cnt);
-    b.vydt.resize(cnt);
-    b.step2.resize(cnt);
-    for (std::size_t m = 0; m < cnt; ++m) {
-      const Twist2& tw = samples_[static_cast<std::size_t>(mem[m])];
+    b.rot_c.resize(n_pose);
+    b.rot_s.resize(n_pose);
+    b.vxdt.resize(str);
+    b.vydt.resize(str);
+    b.step2.resize(str);
+    for (std::size_t m = 0; m < str; ++m) {
+      const Twist2& tw = samples_[static_cast<std::size_t>(mem[std::min(m, cnt - 1)])];
       b.vxdt[m] = tw.vx * dt;
       b.vydt[m] = tw.vy * dt;
       b.speed[m] = std::sqrt(tw.vx * tw.vx + tw.vy * tw.vy);
@@ -481,20 +485,22 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
     const double* vydt = b.vydt.data();
     double* step2 = b.step2.data();
     for (std::size_t k = 1; k < n_pose; ++k) {
-      const double* px = b.x.data() + (k - 1) * cnt;
-      const double* py = b.y.data() + (k - 1) * cnt;
-      double* qx = b.x.data() + k * cnt;
-      double* qy = b.y.data() + k * cnt;
+      const double* px = b.x.data() + (k - 1) * str;
+      const double* py = b.y.data() + (k - 1) * str;
+      double* qx = b.x.data() + k * str;
+      double* qy = b.y.data() + k * str;
       // NB: plain pointers and two loops, so that GCC vectorises both.
-      for (std::size_t m = 0; m < cnt; ++m) {
+      for (std::size_t m = 0; m < str; ++m) {
         qx[m] = px[m] + (vxdt[m] * cr - vydt[m] * sr);
         qy[m] = py[m] + (vxdt[m] * sr + vydt[m] * cr);
       }
-      for (std::size_t m = 0; m < cnt; ++m) {
+      for (std::size_t m = 0; m < str; ++m) {
         // NB: ClearanceCritic::evaluate's measured step, to the last rounding.
         const double dx = qx[m] - px[m], dy = qy[m] - py[m], d2 = dx * dx + dy * dy, st = step2[m];
         step2[m] = st < d2 ? d2 : st;  // std::max(st, d2)
       }
+      b.rot_c[k] = cr;
+      b.rot_s[k] = sr;
       const double c2 = cr * trig.cos_step - sr * trig.sin_step;
       sr = sr * trig.cos_step + cr * trig.sin_step;
       cr = c2;
@@ -504,7 +510,7 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
     for (std::size_t k = 0; k < n_pose; ++k) {
       const double th = buf0[k].theta;
       for (std::size_t m = 0; m < cnt; ++m)
-        poses_[static_cast<std::size_t>(mem[m]) * n_pose + k] = Pose2{b.x[k * cnt + m], b.y[k * cnt + m], th};
+        poses_[static_cast<std::size_t>(mem[m]) * n_pose + k] = Pose2{b.x[k * str + m], b.y[k * str + m], th};
       if (!single) {
         b.cos_k[k] = std::cos(th);
         b.sin_k[k] = std::sin(th);
@@ -515,8 +521,9 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
       max_turn = std::max(max_turn, dth);
     }
     // 3. The moving obstacles' clearance of the whole group.
-    const detail::HeadingGroup g{count, static_cast<int>(n_pose), b.x.data(), b.y.data(), b.cos_k.data(),
-                                 b.sin_k.data(), b.speed.data(), std::abs(trig.wz), dt};
+    const detail::HeadingGroup g{count, static_cast<int>(str), static_cast<int>(n_pose), b.x.data(), b.y.data(), b.cos_k.data(),
+                                 b.sin_k.data(), b.speed.data(), b.vxdt.data(), b.vydt.data(), b.rot_c.data(),
+                                 b.rot_s.data(), std::abs(trig.wz), dt};
     b.group_min.resize(cnt);
     b.group_first.resize(cnt);
     detail::moving_clearance_batch(cc, g, b.scratch, b.group_min, b.group_first);
