@@ -112,6 +112,7 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
       s.tile_thr[t] = disc_threshold(v);
       group_thr = t == 0 ? s.tile_thr[t] : std::max(group_thr, s.tile_thr[t]);
     }
+    s.fire.assign(n_moving * tiles, n);
     for (std::size_t o = 0; o < n_moving; ++o) {
       const MovingObstacle& mo = c.moving[o];
       BatchObstacle& ob = s.ob[o];
@@ -191,7 +192,10 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
         };
         if (box_lb(gb) > std::max(cap_c0, group_thr + ob.extra)) continue;
         for (std::size_t t = 0; t < tiles; ++t) {
-          if (box_lb(s.box.data() + 4 * t) > std::max(cap_c0, s.tile_thr[t] + ob.extra)) continue;
+          const double lb = box_lb(s.box.data() + 4 * t), thr = s.tile_thr[t] + ob.extra;
+          if (lb > std::max(cap_c0, thr)) continue;
+          int& fire = s.fire[o * tiles + t];
+          if (lb <= thr && fire == n) fire = k;  // NB: no pose of the tile is unsafe before
           const std::size_t m0 = t * kTile;
           double* la = s.lo_a.data() + o * str + m0;
           if (ob.circle)
@@ -202,7 +206,9 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
       }
     }
     // 3. Rare: a member whose key fell below its limit at some pose; the exact
-    //    clearance (ClearanceCritic's formula) finds its first unsafe pose.
+    //    clearance (ClearanceCritic's formula) finds its first unsafe pose, from the
+    //    first row where its tile's box came within the tile's threshold (none is
+    //    unsafe before).
     for (std::size_t o = 0; o < n_moving; ++o) {
       const BatchObstacle& ob = s.ob[o];
       const MovingObstacle& mo = c.moving[o];
@@ -212,7 +218,7 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
         if (!(la[m] < l2[m])) continue;
         int& f = s.first[m];
         const double thr = s.thr[m] + ob.extra;
-        for (int k = 1; k < f; ++k) {
+        for (int k = s.fire[o * tiles + m / kTile]; k < f; ++k) {
           const std::size_t at = static_cast<std::size_t>(k) * str + m;
           Vec2 q{g.x[at], g.y[at]};
           if (!single)

@@ -68,6 +68,7 @@ struct BatchScratch {
   std::vector<BatchObstacle> ob;
   std::vector<double> qx, qy, lo_a, limit2, thr, best, tile_thr, tile_v, box;
   std::vector<int> first;
+  std::vector<int> fire;  ///< [obstacle * tiles + tile]: the first row its box came within its threshold
 };
 
 /// DwaPlanner::plan()'s buffers for the batch: sample -> turn group, the groups'
