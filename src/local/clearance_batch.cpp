@@ -7,8 +7,8 @@ namespace chargenav::detail {
 
 namespace {
 inline double len(double x, double y) noexcept { return std::sqrt(x * x + y * y); }
-/// Relative slack of the squared-distance prefilters and of the row bound: far above
-/// the round-off of metre-sized values, far below any clearance that matters.
+/// Relative slack of the box bounds: far above the round-off of metre-sized values,
+/// far below any clearance that matters.
 constexpr double kSlack = 1e-9;
 constexpr int kTile = kBatchTile;
 
@@ -55,9 +55,9 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
   const std::size_t n_discs = c.footprint.size(), n_moving = c.moving.size();
   const bool single = n_discs == 1 && c.footprint[0].center == Vec2{};
   const StartCache& cache = c.start_cache;
-  s.best.assign(cnt, 1e300);
   s.first.assign(cnt, n);
   if (n_moving == 0 || count == 0 || n == 0) {
+    s.best.assign(cnt, 1e300);
     std::copy(s.best.begin(), s.best.end(), min_out.begin());
     std::copy(s.first.begin(), s.first.end(), first_out.begin());
     return;
@@ -66,7 +66,6 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
   s.qy.resize(str);
   s.thr.resize(str);
   s.lo_a.resize(str * n_moving);
-  s.limit2.resize(str * n_moving);
   s.tile_thr.resize(tiles);
   s.tile_v.resize(4 * tiles);
   s.box.resize(4 * tiles);
@@ -74,6 +73,7 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
   // C0: the smallest clearance of the shared start pose bounds every rollout's minimum.
   double c0 = 1e300;
   for (double v : cache.moving_clearance) c0 = std::min(c0, v);
+  s.best.assign(cnt, c0);  // NB: pose 0's moving-obstacle clearances, every rollout's
   for (double v : cache.static_clearance) c0 = std::min(c0, v);
   const double cap_c0 = std::min(c0, c.clearance_cap_m);
   const double dt = g.dt;
@@ -103,7 +103,7 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
       return c.safety_margin_m + (c.sweep_margin ? 0.5 * move : 0.0);
     };
     // 1. Per member its threshold, per tile the largest; per obstacle its constants,
-    //    the accumulators, the prefilter limits and pose 0 from the start cache.
+    //    the accumulators and pose 0 from the start cache.
     for (std::size_t m = 0; m < str; ++m) s.thr[m] = disc_threshold(g.speed[m]);
     double group_thr = 0.0;
     for (std::size_t t = 0; t < tiles; ++t) {
@@ -113,6 +113,7 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
       group_thr = t == 0 ? s.tile_thr[t] : std::max(group_thr, s.tile_thr[t]);
     }
     s.fire.assign(n_moving * tiles, n);
+    std::fill(s.lo_a.begin(), s.lo_a.end(), 1e300);
     for (std::size_t o = 0; o < n_moving; ++o) {
       const MovingObstacle& mo = c.moving[o];
       BatchObstacle& ob = s.ob[o];
@@ -120,20 +121,12 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
       ob.half = ob.circle ? 0.0 : mo.size;
       ob.reach = ob.circle ? mo.size + d.radius : d.radius;
       ob.extra = (predict && c.sweep_margin) ? 0.5 * len(mo.velocity.x, mo.velocity.y) * dt : 0.0;
+      // NB: s.best starts at the smallest pose-0 clearance; the thresholds are monotone
+      // in the speed (to the last rounding), so group_thr bounds each member's.
       const double v0 = cache.moving_clearance[o * n_discs + j];
-      double* la = s.lo_a.data() + o * str;
-      double* l2 = s.limit2.data() + o * str;
-      for (std::size_t m = 0; m < str; ++m) {
-        const double thr = s.thr[m] + ob.extra;
-        la[m] = 1e300;
-        // NB: a pose can be unsafe only when its key is below l2 (the key's units).
-        const double lim = thr + ob.reach + kSlack * (1.0 + thr + ob.reach);
-        l2[m] = ob.circle || lim > 0.0 ? lim * lim : lim;
-      }
-      for (std::size_t m = 0; m < cnt; ++m) {
-        s.best[m] = std::min(s.best[m], v0);
-        if (v0 < s.thr[m] + ob.extra) s.first[m] = 0;
-      }
+      if (v0 < group_thr + ob.extra)
+        for (std::size_t m = 0; m < cnt; ++m)
+          if (v0 < s.thr[m] + ob.extra) s.first[m] = 0;
     }
     // 2. Pose rows 1..n-1: the discs' centres; each tile's box from its twists' ranges
     //    (x_k = x_0 + vxdt C_k - vydt S_k, y_k = y_0 + vxdt S_k + vydt C_k with C_k, S_k
@@ -205,19 +198,24 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
         }
       }
     }
-    // 3. Rare: a member whose key fell below its limit at some pose; the exact
-    //    clearance (ClearanceCritic's formula) finds its first unsafe pose, from the
-    //    first row where its tile's box came within the tile's threshold (none is
-    //    unsafe before).
+    // 3. Each obstacle's smallest clearance per rollout: sqrt and reach are monotone, so
+    //    the smallest key gives it exactly (squares: inside first), the same value as
+    //    ClearanceCritic's formula at that pose. Below the threshold (rare), a pose is
+    //    unsafe: the exact clearance finds the first, from the first row where the
+    //    tile's box came within the tile's threshold (none is unsafe before; skipped
+    //    rows hold no unsafe pose).
     for (std::size_t o = 0; o < n_moving; ++o) {
       const BatchObstacle& ob = s.ob[o];
       const MovingObstacle& mo = c.moving[o];
       const double* la = s.lo_a.data() + o * str;
-      const double* l2 = s.limit2.data() + o * str;
       for (std::size_t m = 0; m < cnt; ++m) {
-        if (!(la[m] < l2[m])) continue;
-        int& f = s.first[m];
+        const double a = la[m];
+        if (a >= 1e300) continue;  // every row skipped
+        const double v = !ob.circle && a <= 0.0 ? a - ob.reach : std::sqrt(a) - ob.reach;
+        s.best[m] = std::min(s.best[m], v);
         const double thr = s.thr[m] + ob.extra;
+        if (!(v < thr)) continue;
+        int& f = s.first[m];
         for (int k = s.fire[o * tiles + m / kTile]; k < f; ++k) {
           const std::size_t at = static_cast<std::size_t>(k) * str + m;
           Vec2 q{g.x[at], g.y[at]};
@@ -242,18 +240,6 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
             break;
           }
         }
-      }
-    }
-    // 4. Each obstacle's smallest clearance per rollout: sqrt and reach are monotone, so
-    //    the smallest key gives it exactly (squares: inside first).
-    for (std::size_t o = 0; o < n_moving; ++o) {
-      const BatchObstacle& ob = s.ob[o];
-      const double* la = s.lo_a.data() + o * str;
-      for (std::size_t m = 0; m < cnt; ++m) {
-        const double a = la[m];
-        if (a >= 1e300) continue;  // every row skipped
-        const double v = !ob.circle && a <= 0.0 ? a - ob.reach : std::sqrt(a) - ob.reach;
-        s.best[m] = std::min(s.best[m], v);
       }
     }
   }

@@ -66,7 +66,7 @@ struct BatchObstacle {
 /// Scratch of moving_clearance_batch (reused; no allocation once grown).
 struct BatchScratch {
   std::vector<BatchObstacle> ob;
-  std::vector<double> qx, qy, lo_a, limit2, thr, best, tile_thr, tile_v, box;
+  std::vector<double> qx, qy, lo_a, thr, best, tile_thr, tile_v, box;
   std::vector<int> first;
   std::vector<int> fire;  ///< [obstacle * tiles + tile]: the first row its box came within its threshold
 };
