@@ -478,12 +478,16 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
       b.speed[m] = std::sqrt(tw.vx * tw.vx + tw.vy * tw.vy);
       b.x[m] = ctx.pose.x;
       b.y[m] = ctx.pose.y;
-      b.step2[m] = 0.0;
+      // NB: a bound of every step |p_k - p_k-1| of the computed rollout: |v| dt times
+      // the rotations' norm (1 up to ~1e-14) plus the additions' round-off (relative
+      // to the coordinates), both covered many times over by the 1e-9 terms.
+      const double step = b.speed[m] * dt;
+      const double bound = step * (1.0 + 1e-9) + 1e-9 * (1.0 + std::abs(ctx.pose.x) + std::abs(ctx.pose.y) + steps_ * step);
+      b.step2[m] = bound * bound;
     }
     double cr = cos_start_, sr = sin_start_;
     const double* vxdt = b.vxdt.data();
     const double* vydt = b.vydt.data();
-    double* step2 = b.step2.data();
     for (std::size_t k = 1; k < n_pose; ++k) {
       const double* px = b.x.data() + (k - 1) * str;
       const double* py = b.y.data() + (k - 1) * str;
@@ -493,11 +497,6 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
       for (std::size_t m = 0; m < str; ++m) {
         qx[m] = px[m] + (vxdt[m] * cr - vydt[m] * sr);
         qy[m] = py[m] + (vxdt[m] * sr + vydt[m] * cr);
-      }
-      for (std::size_t m = 0; m < str; ++m) {
-        // NB: ClearanceCritic::evaluate's measured step, to the last rounding.
-        const double dx = qx[m] - px[m], dy = qy[m] - py[m], d2 = dx * dx + dy * dy, st = step2[m];
-        step2[m] = st < d2 ? d2 : st;  // std::max(st, d2)
       }
       b.rot_c[k] = cr;
       b.rot_s[k] = sr;

@@ -131,7 +131,7 @@ struct ClearanceHint {
 struct MovingClearance {
   double min_clearance = 1e300;  ///< as ClearanceEval::min_clearance, moving obstacles only
   int first_unsafe = 0;          ///< as ClearanceEval::first_unsafe, moving obstacles only
-  double max_step2 = 0.0;        ///< max_k |p_k+1 - p_k|^2 of the body origin
+  double max_step2 = 0.0;        ///< >= max_k |p_k+1 - p_k|^2 of the body origin (skipping bound)
   double max_turn = 0.0;         ///< max_k |wrap(theta_k+1 - theta_k)|
 };
 
