@@ -43,8 +43,61 @@ inline void square_tile(const double* __restrict qx, const double* __restrict qy
   }
 }
 
-}  // namespace
+/// Each tile's twist ranges (vx dt, vy dt) and from them its box at every pose row
+/// k = 1..n-1 for every footprint disc, into s.box [((j * n + k) * tiles + t) * 4]:
+/// x_k = x_0 + vxdt C_k - vydt S_k, y_k = y_0 + vxdt S_k + vydt C_k with C_k, S_k the
+/// sums of the rotations, linear in the twist, so extreme at the range's corners; the
+/// box is widened far beyond the recurrence's round-off.
+void fill_tile_boxes(const CriticContext& c, const HeadingGroup& g, BatchScratch& s) {
+  const int n = g.poses;
+  const auto tiles = static_cast<std::size_t>(g.stride / kTile);
+  const std::size_t n_discs = c.footprint.size();
+  s.tile_v.resize(4 * tiles);
+  s.box.resize(n_discs * static_cast<std::size_t>(n) * tiles * 4);
+  double ab_max = 0.0;
+  for (std::size_t t = 0; t < tiles; ++t) {
+    double* v = s.tile_v.data() + 4 * t;
+    v[0] = v[1] = g.vxdt[t * kTile];
+    v[2] = v[3] = g.vydt[t * kTile];
+    for (std::size_t m = t * kTile; m < (t + 1) * kTile; ++m) {
+      v[0] = std::min(v[0], g.vxdt[m]);
+      v[1] = std::max(v[1], g.vxdt[m]);
+      v[2] = std::min(v[2], g.vydt[m]);
+      v[3] = std::max(v[3], g.vydt[m]);
+    }
+    ab_max = std::max(ab_max, std::max(std::abs(v[0]), std::abs(v[1])) + std::max(std::abs(v[2]), std::abs(v[3])));
+  }
+  const double x0 = g.x[0], y0 = g.y[0];  // NB: every rollout starts there
+  const bool single = n_discs == 1 && c.footprint[0].center == Vec2{};
+  for (std::size_t j = 0; j < n_discs; ++j) {
+    const Circle& d = c.footprint[j];
+    double ck = 0.0, sk = 0.0;
+    for (int k = 1; k < n; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      ck += g.rot_c[ku];
+      sk += g.rot_s[ku];
+      double off_x = 0.0, off_y = 0.0;
+      if (!single) {
+        const double cs = g.cos_k[ku], sn = g.sin_k[ku];
+        off_x = cs * d.center.x - sn * d.center.y;
+        off_y = sn * d.center.x + cs * d.center.y;
+      }
+      const double widen = kSlack * (1.0 + std::abs(x0) + std::abs(y0) + std::abs(off_x) + std::abs(off_y) + k * ab_max);
+      for (std::size_t t = 0; t < tiles; ++t) {
+        const double* v = s.tile_v.data() + 4 * t;
+        double* bx = s.box.data() + ((j * static_cast<std::size_t>(n) + ku) * tiles + t) * 4;
+        const double xa0 = v[0] * ck, xa1 = v[1] * ck, xb0 = -(v[2] * sk), xb1 = -(v[3] * sk);
+        const double ya0 = v[0] * sk, ya1 = v[1] * sk, yb0 = v[2] * ck, yb1 = v[3] * ck;
+        bx[0] = x0 + off_x + std::min(xa0, xa1) + std::min(xb0, xb1) - widen;
+        bx[1] = x0 + off_x + std::max(xa0, xa1) + std::max(xb0, xb1) + widen;
+        bx[2] = y0 + off_y + std::min(ya0, ya1) + std::min(yb0, yb1) - widen;
+        bx[3] = y0 + off_y + std::max(ya0, ya1) + std::max(yb0, yb1) + widen;
+      }
+    }
+  }
+}
 
+}  // namespace
 
 void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, BatchScratch& s,
                             std::span<double> min_out, std::span<int> first_out) {
@@ -67,9 +120,8 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
   s.thr.resize(str);
   s.lo_a.resize(str * n_moving);
   s.tile_thr.resize(tiles);
-  s.tile_v.resize(4 * tiles);
-  s.box.resize(4 * tiles);
   s.ob.resize(n_moving);
+  fill_tile_boxes(c, g, s);
   // C0: the smallest clearance of the shared start pose bounds every rollout's minimum.
   double c0 = 1e300;
   for (double v : cache.moving_clearance) c0 = std::min(c0, v);
@@ -78,22 +130,6 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
   const double cap_c0 = std::min(c0, c.clearance_cap_m);
   const double dt = g.dt;
   const bool predict = c.predict_moving;
-  // Each tile's twists (vx dt and vy dt ranges): its rows' boxes follow from them.
-  double ab_max = 0.0;
-  for (std::size_t t = 0; t < tiles; ++t) {
-    double* v = s.tile_v.data() + 4 * t;
-    v[0] = v[1] = g.vxdt[t * kTile];
-    v[2] = v[3] = g.vydt[t * kTile];
-    for (std::size_t m = t * kTile; m < (t + 1) * kTile; ++m) {
-      v[0] = std::min(v[0], g.vxdt[m]);
-      v[1] = std::max(v[1], g.vxdt[m]);
-      v[2] = std::min(v[2], g.vydt[m]);
-      v[3] = std::max(v[3], g.vydt[m]);
-    }
-    ab_max = std::max(ab_max, std::max(std::abs(v[0]), std::abs(v[1])) + std::max(std::abs(v[2]), std::abs(v[3])));
-  }
-  const double x0 = g.x[0], y0 = g.y[0];  // NB: every rollout starts there
-
   for (std::size_t j = 0; j < n_discs; ++j) {
     const Circle& d = c.footprint[j];
     const double lever = len(d.center.x, d.center.y);
@@ -128,19 +164,12 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
         for (std::size_t m = 0; m < cnt; ++m)
           if (v0 < s.thr[m] + ob.extra) s.first[m] = 0;
     }
-    // 2. Pose rows 1..n-1: the discs' centres; each tile's box from its twists' ranges
-    //    (x_k = x_0 + vxdt C_k - vydt S_k, y_k = y_0 + vxdt S_k + vydt C_k with C_k, S_k
-    //    the sums of the rotations: linear in the twist, so extreme at the range's
-    //    corners; widened far beyond the recurrence's round-off); then each obstacle
-    //    against the group's box, and, when it can reach that, against each tile's.
-    double ck = 0.0, sk = 0.0;
+    // 2. Pose rows 1..n-1: the discs' centres; each obstacle against the group's box,
+    //    and, when it can reach that, against each tile's (fill_tile_boxes).
     for (int k = 1; k < n; ++k) {
       const auto ku = static_cast<std::size_t>(k);
-      ck += g.rot_c[ku];
-      sk += g.rot_s[ku];
       const double* qx = g.x + ku * str;
       const double* qy = g.y + ku * str;
-      double off_x = 0.0, off_y = 0.0;
       if (!single) {
         const double cs = g.cos_k[ku], sn = g.sin_k[ku];
         const double ax = cs * d.center.x, bx = sn * d.center.y, ay = sn * d.center.x, by = cs * d.center.y;
@@ -150,20 +179,11 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
         }
         qx = s.qx.data();
         qy = s.qy.data();
-        off_x = ax - bx;
-        off_y = ay + by;
       }
-      const double widen = kSlack * (1.0 + std::abs(x0) + std::abs(y0) + std::abs(off_x) + std::abs(off_y) + k * ab_max);
+      const double* boxes = s.box.data() + ((j * static_cast<std::size_t>(n) + ku) * tiles) * 4;
       double gb[4] = {1e300, -1e300, 1e300, -1e300};
       for (std::size_t t = 0; t < tiles; ++t) {
-        const double* v = s.tile_v.data() + 4 * t;
-        double* bx = s.box.data() + 4 * t;
-        const double xa0 = v[0] * ck, xa1 = v[1] * ck, xb0 = -(v[2] * sk), xb1 = -(v[3] * sk);
-        const double ya0 = v[0] * sk, ya1 = v[1] * sk, yb0 = v[2] * ck, yb1 = v[3] * ck;
-        bx[0] = x0 + off_x + std::min(xa0, xa1) + std::min(xb0, xb1) - widen;
-        bx[1] = x0 + off_x + std::max(xa0, xa1) + std::max(xb0, xb1) + widen;
-        bx[2] = y0 + off_y + std::min(ya0, ya1) + std::min(yb0, yb1) - widen;
-        bx[3] = y0 + off_y + std::max(ya0, ya1) + std::max(yb0, yb1) + widen;
+        const double* bx = boxes + 4 * t;
         gb[0] = std::min(gb[0], bx[0]);
         gb[1] = std::max(gb[1], bx[1]);
         gb[2] = std::min(gb[2], bx[2]);
@@ -185,7 +205,7 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
         };
         if (box_lb(gb) > std::max(cap_c0, group_thr + ob.extra)) continue;
         for (std::size_t t = 0; t < tiles; ++t) {
-          const double lb = box_lb(s.box.data() + 4 * t), thr = s.tile_thr[t] + ob.extra;
+          const double lb = box_lb(boxes + 4 * t), thr = s.tile_thr[t] + ob.extra;
           if (lb > std::max(cap_c0, thr)) continue;
           int& fire = s.fire[o * tiles + t];
           if (lb <= thr && fire == n) fire = k;  // NB: no pose of the tile is unsafe before
@@ -245,6 +265,56 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
   }
   std::copy(s.best.begin(), s.best.end(), min_out.begin());
   std::copy(s.first.begin(), s.first.end(), first_out.begin());
+}
+
+void static_clearance_batch(const CriticContext& c, const HeadingGroup& g, std::span<const double> max_step2,
+                            double max_turn, std::span<double> min_io, std::span<int> first_io) {
+  if (c.static_clearance.empty() || g.count == 0 || g.poses == 0) return;
+  const int n = g.poses;
+  const auto str = static_cast<std::size_t>(g.stride);
+  const std::size_t n_discs = c.footprint.size();
+  const bool single = n_discs == 1 && c.footprint[0].center == Vec2{};
+  const double cap = c.clearance_cap_m, slack = c.static_clearance.lipschitz_slack();
+  for (std::size_t j = 0; j < n_discs; ++j) {
+    const Circle& d = c.footprint[j];
+    const double lever = len(d.center.x, d.center.y);
+    const double at0 = c.start_cache.static_clearance[j];
+    for (std::size_t m = 0; m < static_cast<std::size_t>(g.count); ++m) {
+      // NB: ClearanceCritic::evaluate's threshold and step, to the last rounding.
+      const double move = (g.speed[m] + g.abs_wz * lever) * g.dt;
+      const double thr = c.safety_margin_m + (c.sweep_margin ? 0.5 * move : 0.0);
+      const double step = std::sqrt(max_step2[m]) + max_turn * lever;
+      const double inv_step = step > 0.0 ? 1.0 / step : 0.0;
+      double min_cl = min_io[m];
+      int first = first_io[m];
+      // Lipschitz skipping: bound(q') >= bound(q) - |q - q'| - slack, so after a pose
+      // whose clearance exceeds the limit + slack by `gap`, the next floor(gap / step)
+      // poses cannot fall below the limit (which only decreases).
+      int k = 0;
+      while (k < n) {
+        double cl = at0;
+        if (k > 0) {
+          const std::size_t at = static_cast<std::size_t>(k) * str + m;
+          Vec2 q{g.x[at], g.y[at]};
+          if (!single)
+            q = {q.x + g.cos_k[k] * d.center.x - g.sin_k[k] * d.center.y, q.y + g.sin_k[k] * d.center.x + g.cos_k[k] * d.center.y};
+          cl = c.static_clearance.lower_bound(q) - d.radius;
+        }
+        min_cl = std::min(min_cl, cl);
+        if (cl < thr) first = std::min(first, k);
+        const double gap = cl - std::max(std::min(min_cl, cap), thr) - slack;
+        if (gap <= 0.0) {
+          ++k;
+        } else if (step <= 0.0) {
+          break;  // the disc does not move
+        } else {
+          k += 1 + static_cast<int>(std::min(gap * inv_step, static_cast<double>(n)));
+        }
+      }
+      min_io[m] = min_cl;
+      first_io[m] = first;
+    }
+  }
 }
 
 }  // namespace chargenav::detail

@@ -51,11 +51,8 @@ namespace {
 
 /// The body of ClearanceCritic::evaluate, specialised on prediction and on the common
 /// single centred disc so the inner loops carry no run-time branches on either.
-/// kGiven: the moving obstacles' part is `given` (moving_clearance_batch's), so only
-/// the static pass runs, with the given pose steps.
-template <bool kPredict, bool kSingle, bool kSeeded, bool kGiven = false>
-ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, ClearanceHint* hint,
-                            const MovingClearance* given = nullptr) noexcept {
+template <bool kPredict, bool kSingle, bool kSeeded>
+ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, ClearanceHint* hint) noexcept {
   ClearanceEval out;
   const int n = static_cast<int>(t.poses.size());
   out.first_unsafe = n;
@@ -80,11 +77,7 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
   // skipping below relies on it, so it is measured, not assumed from the twist.
   Vec2 lo = t.poses.front().position(), hi = lo;
   double max_step2 = 0.0, max_turn = 0.0;
-  if constexpr (kGiven) {
-    max_step2 = given->max_step2;
-    max_turn = given->max_turn;
-  }
-  for (std::size_t k = 1; !kGiven && k < t.poses.size(); ++k) {
+  for (std::size_t k = 1; k < t.poses.size(); ++k) {
     const Pose2& p = t.poses[k];
     const Pose2& q = t.poses[k - 1];
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
@@ -105,7 +98,7 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
   std::array<Listed, kMaxListed> listed;
   int n_listed = 0;
   bool use_list = true;
-  for (std::size_t i = 0; !kGiven && i < c.moving.size(); ++i) {
+  for (std::size_t i = 0; i < c.moving.size(); ++i) {
     const MovingObstacle& o = c.moving[i];
     const double o_speed = len(o.velocity);
     const double extra = (predict && c.sweep_margin) ? 0.5 * o_speed * dt : 0.0;
@@ -156,8 +149,8 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
       return {p.x + cs * d.center.x - sn * d.center.y, p.y + sn * d.center.x + cs * d.center.y};
     }
   };
-  double min_cl = kGiven ? given->min_clearance : 1e300;
-  int first_unsafe = kGiven ? given->first_unsafe : n;
+  double min_cl = 1e300;
+  int first_unsafe = n;
   // Where min_cl was found (kSeeded): the seed for the next trajectory.
   int arg_src = -2, arg_disc = 0, arg_pose = 0;
   auto note = [&](double cl, int src, std::size_t j, int k) {
@@ -298,38 +291,36 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
       }
     }
   };
-  if constexpr (!kGiven) {
-    for (int j = 0; j < n_moving; ++j) {
-      const std::size_t idx = use_list ? listed[static_cast<std::size_t>(j)].index : static_cast<std::size_t>(j);
-      const MovingObstacle& o = c.moving[idx];
-      const double o_speed = use_list ? listed[static_cast<std::size_t>(j)].speed : len(o.velocity);
-      const double extra = (predict && c.sweep_margin) ? 0.5 * o_speed * dt : 0.0;  // = extra_of(o)
-      for (std::size_t jd = 0; jd < n_discs; ++jd) {
-        const Circle& d = c.footprint[jd];
-        const DiscInfo di = disc(jd);
-        Chain ch;
-        ch.d = &d;
-        ch.threshold = di.threshold + extra;
-        ch.step = di.step + (predict ? o_speed * dt : 0.0);  // disc step + obstacle step
-        ch.inv_step = ch.step > 0.0 ? 1.0 / ch.step : 0.0;
-        ch.reach = reach_of(o, d);
-        ch.idx = static_cast<int>(idx);
-        ch.jd = static_cast<int>(jd);
-        ch.k = 0;
-        // NB: with the limit the seed and the static pass leave, an obstacle whose box
-        // bound already exceeds it needs no visit at all (1e-9: the bound's round-off).
-        if (kSeeded && use_list && listed[static_cast<std::size_t>(j)].lb - 1e-9 > std::max(std::min(min_cl, cap), ch.threshold))
-          continue;
-        if (use_cache) {
-          advance(ch, 0, cache.moving_clearance[idx * n_discs + jd]);
-          if (ch.k >= n) continue;
-        }
-        if (n_chains == kMaxChains) run_chains();  // full: drain, then keep filling
-        chains[static_cast<std::size_t>(n_chains++)] = ch;
+  for (int j = 0; j < n_moving; ++j) {
+    const std::size_t idx = use_list ? listed[static_cast<std::size_t>(j)].index : static_cast<std::size_t>(j);
+    const MovingObstacle& o = c.moving[idx];
+    const double o_speed = use_list ? listed[static_cast<std::size_t>(j)].speed : len(o.velocity);
+    const double extra = (predict && c.sweep_margin) ? 0.5 * o_speed * dt : 0.0;  // = extra_of(o)
+    for (std::size_t jd = 0; jd < n_discs; ++jd) {
+      const Circle& d = c.footprint[jd];
+      const DiscInfo di = disc(jd);
+      Chain ch;
+      ch.d = &d;
+      ch.threshold = di.threshold + extra;
+      ch.step = di.step + (predict ? o_speed * dt : 0.0);  // disc step + obstacle step
+      ch.inv_step = ch.step > 0.0 ? 1.0 / ch.step : 0.0;
+      ch.reach = reach_of(o, d);
+      ch.idx = static_cast<int>(idx);
+      ch.jd = static_cast<int>(jd);
+      ch.k = 0;
+      // NB: with the limit the seed and the static pass leave, an obstacle whose box
+      // bound already exceeds it needs no visit at all (1e-9: the bound's round-off).
+      if (kSeeded && use_list && listed[static_cast<std::size_t>(j)].lb - 1e-9 > std::max(std::min(min_cl, cap), ch.threshold))
+        continue;
+      if (use_cache) {
+        advance(ch, 0, cache.moving_clearance[idx * n_discs + jd]);
+        if (ch.k >= n) continue;
       }
+      if (n_chains == kMaxChains) run_chains();  // full: drain, then keep filling
+      chains[static_cast<std::size_t>(n_chains++)] = ch;
     }
-    run_chains();
   }
+  run_chains();
   if constexpr (kSeeded) {
     if (arg_src != -2) *hint = ClearanceHint{arg_src, arg_disc, arg_pose};
   }
@@ -353,16 +344,6 @@ ClearanceEval ClearanceCritic::evaluate(const Trajectory& t, const CriticContext
   if (c.predict_moving)
     return single ? evaluate_impl<true, true, true>(t, c, &hint) : evaluate_impl<true, false, true>(t, c, &hint);
   return single ? evaluate_impl<false, true, true>(t, c, &hint) : evaluate_impl<false, false, true>(t, c, &hint);
-}
-
-ClearanceEval ClearanceCritic::evaluate_given(const Trajectory& t, const CriticContext& c,
-                                              const MovingClearance& moving) const noexcept {
-  const bool single = c.footprint.size() == 1 && c.footprint[0].center == Vec2{};
-  if (c.predict_moving)
-    return single ? evaluate_impl<true, true, false, true>(t, c, nullptr, &moving)
-                  : evaluate_impl<true, false, false, true>(t, c, nullptr, &moving);
-  return single ? evaluate_impl<false, true, false, true>(t, c, nullptr, &moving)
-                : evaluate_impl<false, false, false, true>(t, c, nullptr, &moving);
 }
 
 void fill_start_cache(const CriticContext& c, const Pose2& start, std::vector<double>& static_storage,

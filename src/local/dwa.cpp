@@ -221,7 +221,7 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
     DwaCandidate& cand = candidates_[i];
     if (!batch)
       evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, unsafe_now, use_goal,
-               use_align, &hint, euler ? &turn_trig(tw.wz) : nullptr, nullptr, &path_hint);
+               use_align, &hint, euler ? &turn_trig(tw.wz) : nullptr, &path_hint);
     cand.brake_sample = options_.sampling.include_brake_sample && i + 1 == samples_.size() && tw == brake;
   }
 
@@ -381,11 +381,9 @@ bool DwaPlanner::start_unsafe(const DwaContext& ctx, const CriticContext& cc) co
 
 void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
                           const CriticContext& cc, bool unsafe_now, bool use_goal, bool use_align,
-                          ClearanceHint* hint, TurnTrig* trig, const MovingClearance* given, int* path_hint) const {
+                          ClearanceHint* hint, TurnTrig* trig, int* path_hint) const {
   const double dt = options_.rollout.dt_s;
-  if (given != nullptr) {
-    // NB: rolled out by evaluate_batch (trig->cos_end / sin_end filled there).
-  } else if (trig != nullptr) {
+  if (trig != nullptr) {
     rollout_euler(ctx.pose, tw, dt, cos_start_, sin_start_, trig->cos_step, trig->sin_step, buf);
     if (!trig->end_known) {
       trig->cos_end = std::cos(buf.back().theta);
@@ -396,14 +394,17 @@ void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2>
     rollout(ctx.pose, tw, dt, buf, options_.rollout.integrator);
   }
   const Trajectory tr{tw, dt, buf};
+  const ClearanceEval ce = hint != nullptr ? critics_.dist.evaluate(tr, cc, *hint) : critics_.dist.evaluate(tr, cc);
+  score(cand, tr, ce, cc, unsafe_now, use_goal, use_align, trig, path_hint);
+}
+
+void DwaPlanner::score(DwaCandidate& cand, const Trajectory& tr, const ClearanceEval& ce, const CriticContext& cc,
+                       bool unsafe_now, bool use_goal, bool use_align, const TurnTrig* trig, int* path_hint) const {
   cand = DwaCandidate{};
-  cand.twist = tw;
-  const ClearanceEval ce = given != nullptr  ? critics_.dist.evaluate_given(tr, cc, *given)
-                           : hint != nullptr ? critics_.dist.evaluate(tr, cc, *hint)
-                                             : critics_.dist.evaluate(tr, cc);
+  cand.twist = tr.twist;
   cand.min_clearance = ce.min_clearance;
   cand.safe_time = ce.safe_time;
-  cand.stop_time = stopping_time_on_rollout(robot_, tw, options_.control_period_s);
+  cand.stop_time = stopping_time_on_rollout(robot_, tr.twist, options_.control_period_s);
   // NB: admissible = it can stop (on its own curve) before the first unsafe pose.
   cand.admissible = !unsafe_now && ce.safe_time >= 0.0 && cand.stop_time <= ce.safe_time + 1e-12;
   cand.raw[static_cast<int>(CriticId::head)] =
@@ -519,19 +520,25 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
       if (dth > std::numbers::pi) dth = std::abs(dth - 2.0 * std::numbers::pi);
       max_turn = std::max(max_turn, dth);
     }
-    // 3. The moving obstacles' clearance of the whole group.
+    // 3. The clearance of the whole group: the moving obstacles', then the static ones'.
     const detail::HeadingGroup g{count, static_cast<int>(str), static_cast<int>(n_pose), b.x.data(), b.y.data(), b.cos_k.data(),
                                  b.sin_k.data(), b.speed.data(), b.vxdt.data(), b.vydt.data(), b.rot_c.data(),
                                  b.rot_s.data(), std::abs(trig.wz), dt};
     b.group_min.resize(cnt);
     b.group_first.resize(cnt);
     detail::moving_clearance_batch(cc, g, b.scratch, b.group_min, b.group_first);
-    // 4. The rest of each member's evaluation (static clearance, critics).
+    detail::static_clearance_batch(cc, g, b.step2, max_turn, b.group_min, b.group_first);
+    // 4. The rest of each member's evaluation (the critics). NB: safe_time as
+    //    ClearanceCritic::evaluate's.
+    const int n = static_cast<int>(n_pose);
     for (std::size_t m = 0; m < cnt; ++m) {
       const auto i = static_cast<std::size_t>(mem[m]);
-      const MovingClearance given{b.group_min[m], b.group_first[m], b.step2[m], max_turn};
-      evaluate(candidates_[i], samples_[i], std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc,
-               unsafe_now, use_goal, use_align, nullptr, &trig, &given, &path_hint);
+      ClearanceEval ce;
+      ce.min_clearance = b.group_min[m];
+      ce.first_unsafe = b.group_first[m];
+      ce.safe_time = ce.first_unsafe == n ? dt * (n - 1) : dt * (ce.first_unsafe - 1);
+      const Trajectory tr{samples_[i], dt, std::span<const Pose2>(poses_.data() + i * n_pose, n_pose)};
+      score(candidates_[i], tr, ce, cc, unsafe_now, use_goal, use_align, &trig, &path_hint);
     }
   }
 }

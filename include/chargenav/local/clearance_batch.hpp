@@ -17,8 +17,9 @@
 /// What it gives, per rollout: the smallest moving-obstacle clearance over its poses
 /// (exact below the cap; values above the cap are only guaranteed >= cap) and its
 /// first unsafe pose for the moving obstacles, both by the formulas of
-/// ClearanceCritic::evaluate (pose 0 from CriticContext::start_cache); the static
-/// part follows per rollout (ClearanceCritic::evaluate_given).
+/// ClearanceCritic::evaluate (pose 0 from CriticContext::start_cache). Then the static
+/// obstacles' part (static_clearance_batch): ClearanceCritic::evaluate's static pass
+/// per rollout, reading the rows, seeded with the moving obstacles' minimum.
 #include <span>
 #include <vector>
 
@@ -89,5 +90,13 @@ struct BatchBuffers {
 /// `g` from the moving obstacles of `c` (needs c.start_cache valid for pose 0).
 void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, BatchScratch& scratch,
                             std::span<double> min_out, std::span<int> first_out);
+
+/// Adds the static obstacles to min_io[m] / first_io[m] (moving_clearance_batch's
+/// results) for every rollout of `g`: ClearanceCritic::evaluate's static pass (the
+/// Lipschitz skipping limited by the smallest clearance so far), the same values below
+/// the cap. max_step2[m] bounds rollout m's squared pose step, max_turn its heading
+/// step (the skipping's step); pose 0 from c.start_cache.
+void static_clearance_batch(const CriticContext& c, const HeadingGroup& g, std::span<const double> max_step2,
+                            double max_turn, std::span<double> min_io, std::span<int> first_io);
 
 }  // namespace chargenav::detail

@@ -126,15 +126,6 @@ struct ClearanceHint {
   int pose = 0;     ///< pose index
 };
 
-/// A trajectory's clearance to the moving obstacles alone, computed elsewhere
-/// (local/clearance_batch.hpp, for many trajectories at once), and its pose steps.
-struct MovingClearance {
-  double min_clearance = 1e300;  ///< as ClearanceEval::min_clearance, moving obstacles only
-  int first_unsafe = 0;          ///< as ClearanceEval::first_unsafe, moving obstacles only
-  double max_step2 = 0.0;        ///< >= max_k |p_k+1 - p_k|^2 of the body origin (skipping bound)
-  double max_turn = 0.0;         ///< max_k |wrap(theta_k+1 - theta_k)|
-};
-
 /// dist = min(cap, max(0, min_clearance)): the trajectory's clearance to obstacles as
 /// seen now (traditional) or as predicted along the horizon (predict_moving).
 struct ClearanceCritic {
@@ -144,10 +135,6 @@ struct ClearanceCritic {
   /// to evaluate(t, c); a min_clearance above the cap may differ (either only
   /// guarantees >= cap there).
   ClearanceEval evaluate(const Trajectory& t, const CriticContext& c, ClearanceHint& hint) const noexcept;
-  /// The same evaluation with the moving obstacles' part given: adds the static
-  /// obstacles (same first_unsafe, safe_time and capped min_clearance as evaluate(t, c)
-  /// when `moving` is exact below the cap).
-  ClearanceEval evaluate_given(const Trajectory& t, const CriticContext& c, const MovingClearance& moving) const noexcept;
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
 };
 

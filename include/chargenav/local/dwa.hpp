@@ -304,20 +304,21 @@ class DwaPlanner {
     bool end_known = false;  ///< cos_end/sin_end filled (after the first rollout)
     double cos_end = 1.0, sin_end = 0.0;
   };
-  /// Rolls `tw` out into `buf` and fills `cand`: clearance, stop time, admissibility
-  /// (NB: it can stop on its own curve before the first unsafe pose) and raw scores.
-  /// The one evaluation plan() and check() share. With a hint (plan(): the previous
-  /// sample's argmin) the clearance is seeded (ClearanceCritic::evaluate with a hint);
-  /// with a TurnTrig the Euler rollout and the heading critic take its sines and cosines.
-  /// With `given` (plan()'s batch: the moving obstacles' clearance of every sample at
-  /// once) the rollout is already in `buf` and only the static clearance is added.
+  /// Rolls `tw` out into `buf` and fills `cand` (score()). The one evaluation plan()
+  /// (without the batch) and check() share. With a hint (plan(): the previous sample's
+  /// argmin) the clearance is seeded (ClearanceCritic::evaluate with a hint); with a
+  /// TurnTrig the Euler rollout and the heading critic take its sines and cosines.
   void evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
                 const CriticContext& cc, bool start_unsafe, bool use_goal, bool use_align,
-                ClearanceHint* hint = nullptr, TurnTrig* trig = nullptr,
-                const MovingClearance* given = nullptr, int* path_hint = nullptr) const;
-  /// plan()'s step 3 with the batch: every Euler rollout first, then the moving
-  /// obstacles' clearance per turn-rate group (local/clearance_batch.hpp), then the
-  /// rest of each sample's evaluation.
+                ClearanceHint* hint = nullptr, TurnTrig* trig = nullptr, int* path_hint = nullptr) const;
+  /// Fills `cand` from a rolled-out trajectory and its clearance: stop time,
+  /// admissibility (NB: it can stop on its own curve before the first unsafe pose) and
+  /// raw scores. evaluate() and the batch share it.
+  void score(DwaCandidate& cand, const Trajectory& tr, const ClearanceEval& ce, const CriticContext& cc,
+             bool start_unsafe, bool use_goal, bool use_align, const TurnTrig* trig, int* path_hint) const;
+  /// plan()'s step 3 with the batch: per turn-rate group, the Euler rollouts, then
+  /// the moving and the static obstacles' clearance of the group
+  /// (local/clearance_batch.hpp), then each sample's scores.
   void evaluate_batch(const DwaContext& ctx, const CriticContext& cc, bool start_unsafe, bool use_goal,
                       bool use_align);
   /// The TurnTrig of `wz` in turn_trig_ (added when new).
