@@ -225,30 +225,36 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
     cand.brake_sample = options_.sampling.include_brake_sample && i + 1 == samples_.size() && tw == brake;
   }
 
-  // 4. Normalise (sigma) over the admissible samples and weight.
-  for (int k = 0; k < kCriticCount; ++k) {
-    double lo = 1e300, hi = -1e300, sum = 0.0;
-    int count = 0;
-    for (const DwaCandidate& cand : candidates_) {
-      if (!cand.admissible) continue;
-      lo = std::min(lo, cand.raw[k]);
-      hi = std::max(hi, cand.raw[k]);
-      sum += cand.raw[k];
-      ++count;
+  // 4. Normalise (sigma) over the admissible samples and weight. NB: every critic's
+  //    range and sum in one pass (each sum in sample order), the normalised scores
+  //    with the totals below.
+  std::array<double, kCriticCount> lo, hi, sum;
+  lo.fill(1e300);
+  hi.fill(-1e300);
+  sum.fill(0.0);
+  int count = 0;
+  for (const DwaCandidate& cand : candidates_) {
+    if (!cand.admissible) continue;
+    for (int k = 0; k < kCriticCount; ++k) {
+      lo[k] = std::min(lo[k], cand.raw[k]);
+      hi[k] = std::max(hi[k], cand.raw[k]);
+      sum[k] += cand.raw[k];
     }
-    const bool shift = options_.normalisation == Normalisation::sum && critic_is_signed(static_cast<CriticId>(k));
-    if (shift && count > 0) sum -= lo * count;
-    for (DwaCandidate& cand : candidates_) {
-      const double x = cand.raw[k];
-      double y = x;
-      switch (options_.normalisation) {
-        case Normalisation::sum: y = sum > 0.0 ? (shift ? x - lo : x) / sum : 0.0; break;
-        case Normalisation::min_max: y = hi > lo ? (x - lo) / (hi - lo) : 0.0; break;
-        case Normalisation::none: break;
-      }
-      cand.normalised[k] = y;
-    }
+    ++count;
   }
+  std::array<bool, kCriticCount> shift{};
+  for (int k = 0; k < kCriticCount; ++k) {
+    shift[k] = options_.normalisation == Normalisation::sum && critic_is_signed(static_cast<CriticId>(k));
+    if (shift[k] && count > 0) sum[k] -= lo[k] * count;
+  }
+  auto normalise = [&](int k, double x) {
+    switch (options_.normalisation) {
+      case Normalisation::sum: return sum[k] > 0.0 ? (shift[k] ? x - lo[k] : x) / sum[k] : 0.0;
+      case Normalisation::min_max: return hi[k] > lo[k] ? (x - lo[k]) / (hi[k] - lo[k]) : 0.0;
+      case Normalisation::none: break;
+    }
+    return x;
+  };
   // NB: a sample "progresses" when it translates and its goal critic (progress along
   // the path minus deviation) exceeds min_progress_m; the way is free when an admissible
   // one does, and then only those are selected (standing, turning on the spot or
@@ -269,6 +275,7 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   double best_total = -1e300;
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
     DwaCandidate& cand = candidates_[i];
+    for (int k = 0; k < kCriticCount; ++k) cand.normalised[k] = normalise(k, cand.raw[k]);
     double g = 0.0;
     for (int k = 0; k < kCriticCount; ++k) g += weight[k] * cand.normalised[k];
     cand.total = g;
@@ -507,16 +514,20 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
     }
     // The AoS poses every later step (and DwaResult) reads; the group's headings.
     double max_turn = 0.0;
+    b.theta.resize(n_pose);
+    for (std::size_t k = 0; k < n_pose; ++k) b.theta[k] = buf0[k].theta;
+    for (std::size_t m = 0; m < cnt; ++m) {
+      Pose2* out = poses_.data() + static_cast<std::size_t>(mem[m]) * n_pose;
+      for (std::size_t k = 0; k < n_pose; ++k) out[k] = Pose2{b.x[k * str + m], b.y[k * str + m], b.theta[k]};
+    }
     for (std::size_t k = 0; k < n_pose; ++k) {
-      const double th = buf0[k].theta;
-      for (std::size_t m = 0; m < cnt; ++m)
-        poses_[static_cast<std::size_t>(mem[m]) * n_pose + k] = Pose2{b.x[k * str + m], b.y[k * str + m], th};
+      const double th = b.theta[k];
       if (!single) {
         b.cos_k[k] = std::cos(th);
         b.sin_k[k] = std::sin(th);
       }
       if (k == 0) continue;
-      double dth = std::abs(th - buf0[k - 1].theta);
+      double dth = std::abs(th - b.theta[k - 1]);
       if (dth > std::numbers::pi) dth = std::abs(dth - 2.0 * std::numbers::pi);
       max_turn = std::max(max_turn, dth);
     }

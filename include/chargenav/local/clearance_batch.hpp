@@ -79,7 +79,7 @@ struct BatchBuffers {
   std::vector<int> group_start;   ///< [turn]: first entry of its members (size turns + 1)
   std::vector<int> members;       ///< sample indices, grouped by turn rate, in sample order
   std::vector<double> x, y;       ///< one group's rows [k * stride + m]
-  std::vector<double> cos_k, sin_k, speed, rot_c, rot_s;
+  std::vector<double> cos_k, sin_k, theta, speed, rot_c, rot_s;
   std::vector<double> vxdt, vydt, step2;  ///< one group's per-member rollout terms
   std::vector<double> group_min;                 ///< one group's results
   std::vector<int> group_first;
