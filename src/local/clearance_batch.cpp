@@ -149,7 +149,7 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
       group_thr = t == 0 ? s.tile_thr[t] : std::max(group_thr, s.tile_thr[t]);
     }
     s.fire.assign(n_moving * tiles, n);
-    std::fill(s.lo_a.begin(), s.lo_a.end(), 1e300);
+    s.touched.assign(n_moving * tiles, 0);  // NB: a tile's accumulators are set on its first row
     for (std::size_t o = 0; o < n_moving; ++o) {
       const MovingObstacle& mo = c.moving[o];
       BatchObstacle& ob = s.ob[o];
@@ -211,6 +211,10 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
           if (lb <= thr && fire == n) fire = k;  // NB: no pose of the tile is unsafe before
           const std::size_t m0 = t * kTile;
           double* la = s.lo_a.data() + o * str + m0;
+          if (!s.touched[o * tiles + t]) {
+            std::fill(la, la + kTile, 1e300);
+            s.touched[o * tiles + t] = 1;
+          }
           if (ob.circle)
             circle_tile(qx + m0, qy + m0, oc.x, oc.y, la);
           else
@@ -229,6 +233,10 @@ void moving_clearance_batch(const CriticContext& c, const HeadingGroup& g, Batch
       const MovingObstacle& mo = c.moving[o];
       const double* la = s.lo_a.data() + o * str;
       for (std::size_t m = 0; m < cnt; ++m) {
+        if (!s.touched[o * tiles + m / kTile]) {
+          m += kTile - 1;  // NB: every row of the tile skipped (m is its first member)
+          continue;
+        }
         const double a = la[m];
         if (a >= 1e300) continue;  // every row skipped
         const double v = !ob.circle && a <= 0.0 ? a - ob.reach : std::sqrt(a) - ob.reach;

@@ -69,6 +69,7 @@ struct BatchScratch {
   std::vector<BatchObstacle> ob;
   std::vector<double> qx, qy, lo_a, thr, best, tile_thr, tile_v, box;
   std::vector<int> first;
+  std::vector<char> touched;  ///< [obstacle * tiles + tile]: some row of it was evaluated
   std::vector<int> fire;  ///< [obstacle * tiles + tile]: the first row its box came within its threshold
 };
 
