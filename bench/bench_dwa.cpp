@@ -10,6 +10,7 @@
 ///   bench_dwa --benchmark_repetitions=15 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -81,16 +82,26 @@ void run(benchmark::State& state, const DwaOptions& opt) {
   ctx.path = &s.path;
   ctx.obstacles = ObstacleView{&s.map, &s.field, s.moving};
   std::size_t samples = 0;
-  int admissible = 0;
+  int admissible = 0, chosen = -1;
+  double checksum = 0.0;
   for (auto _ : state) {
     const DwaResult r = dwa.plan(ctx);
     benchmark::DoNotOptimize(r.command);
     samples = r.candidates.size();
+    chosen = r.chosen;
     admissible = 0;
-    for (const DwaCandidate& c : r.candidates) admissible += c.admissible ? 1 : 0;
+    checksum = 0.0;
+    // NB: the totals, safe times and capped clearances of every sample: a change that
+    // keeps the behaviour keeps the checksum (to the last digit printed).
+    for (const DwaCandidate& c : r.candidates) {
+      admissible += c.admissible ? 1 : 0;
+      checksum += c.total + c.safe_time + std::min(c.min_clearance, opt.safety.clearance_cap_m);
+    }
   }
   state.counters["samples"] = static_cast<double>(samples);
   state.counters["admissible"] = admissible;
+  state.counters["chosen"] = chosen;
+  state.counters["checksum"] = checksum;
   state.counters["cell_m"] = res;
 }
 
