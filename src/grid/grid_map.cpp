@@ -3,6 +3,7 @@
 #include "chargenav/core/memory.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -42,6 +43,52 @@ GridMap::GridMap(int width, int height, double resolution, Vec2 origin)
   }
 }
 
+std::uint64_t GridMap::next_id() noexcept {
+  static std::atomic<std::uint64_t> counter{0};
+  return counter.fetch_add(1, std::memory_order_relaxed) + 1;
+}
+
+GridMap::GridMap(const GridMap& o)
+    : width_(o.width_), height_(o.height_), resolution_(o.resolution_), origin_(o.origin_), occ_(o.occ_) {}
+
+GridMap& GridMap::operator=(const GridMap& o) {
+  if (this == &o) return *this;
+  width_ = o.width_;
+  height_ = o.height_;
+  resolution_ = o.resolution_;
+  origin_ = o.origin_;
+  occ_ = o.occ_;
+  id_ = next_id();
+  edits_ = 0;
+  return *this;
+}
+
+GridMap::GridMap(GridMap&& o) noexcept
+    : width_(o.width_), height_(o.height_), resolution_(o.resolution_), origin_(o.origin_),
+      occ_(std::move(o.occ_)), id_(o.id_), edits_(o.edits_) {
+  o.id_ = next_id();
+  o.edits_ = 0;
+}
+
+GridMap& GridMap::operator=(GridMap&& o) noexcept {
+  if (this == &o) return *this;
+  width_ = o.width_;
+  height_ = o.height_;
+  resolution_ = o.resolution_;
+  origin_ = o.origin_;
+  occ_ = std::move(o.occ_);
+  id_ = o.id_;
+  edits_ = o.edits_;
+  o.id_ = next_id();
+  o.edits_ = 0;
+  return *this;
+}
+
+bool GridMap::operator==(const GridMap& o) const noexcept {
+  return width_ == o.width_ && height_ == o.height_ && resolution_ == o.resolution_ && origin_ == o.origin_ &&
+         occ_ == o.occ_;
+}
+
 void GridMap::set_blocked(Cell c, bool blocked) {
   if (!in_bounds(c)) {
     throw InvalidInput("cell (" + std::to_string(c.x) + "," + std::to_string(c.y) +
@@ -49,6 +96,7 @@ void GridMap::set_blocked(Cell c, bool blocked) {
                        std::to_string(height_) + " map");
   }
   occ_[static_cast<std::size_t>(index(c))] = blocked ? 1 : 0;
+  ++edits_;
 }
 
 Cell GridMap::world_to_cell(Vec2 p) const noexcept {

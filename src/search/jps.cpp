@@ -89,12 +89,23 @@ void build_jump_table(const std::uint8_t* occ, int S, int H, std::vector<std::in
 bool JpsWorkspace::bind(const GridMap& grid) {
   const std::size_t n = grid.padded_size();
   const std::uint8_t* occ = grid.occupancy();
-  if (bound_width_ == grid.width() && bound_height_ == grid.height() && occ_copy_.size() == n &&
-      std::memcmp(occ_copy_.data(), occ, n) == 0) {
+  // NB: the map's revision (O(1)) says "the same bytes" when it equals the one last
+  // bound; another revision may still hold the same bytes (a copy, or cells blocked
+  // and freed again: the configuration space's escape zones), hence the memcmp then.
+  const GridMap::Revision rev = grid.revision();
+  const bool same_shape = bound_width_ == grid.width() && bound_height_ == grid.height() && occ_copy_.size() == n;
+  if (same_shape && (rev == bound_revision_ || std::memcmp(occ_copy_.data(), occ, n) == 0)) {
+    bound_revision_ = rev;
     // NB: the second query on unchanged bytes builds the jump table (a one-shot query
     // on a map never pays for it); maps too large for it keep the bit-row scans.
     if (!table_ready_ && n <= kMaxTableCells && grid.stride() < 32767 && grid.height() + 2 < 32767) {
       build_jump_table(occ, grid.stride(), grid.height() + 2, jump_);
+      jump_mask_.resize(n);
+      for (std::size_t c = 0; c < n; ++c) {
+        unsigned m = 0;
+        for (unsigned d = 0; d < 8; ++d) m |= static_cast<unsigned>(jump_[c * 8 + d] > 0) << d;
+        jump_mask_[c] = static_cast<std::uint8_t>(m);
+      }
       table_ready_ = true;
     }
     return table_ready_;
@@ -118,6 +129,7 @@ bool JpsWorkspace::bind(const GridMap& grid) {
   build(col_bits_, col_words_, S, H, [&](int r, int p) { return at(r, p); });
   bound_width_ = grid.width();
   bound_height_ = grid.height();
+  bound_revision_ = rev;
   return false;
 }
 
@@ -128,7 +140,7 @@ void JpsWorkspace::begin(std::size_t padded_size) {
     gen_ = 0;
   }
   gen_ += 2u;  // NB: stamp == gen_ open, gen_ + 1 closed, anything else unseen
-  heap_.clear();
+  // NB: heap_ is not cleared: jps_search uses its size as the capacity (hn entries live).
   chain_.clear();
   ++queries_;
 }
@@ -239,6 +251,23 @@ int jump(const Grids& k, int c, int x, int y, int dx, int dy) noexcept {
 
 int sign(int v) noexcept { return (v > 0) - (v < 0); }
 
+/// (dx, dy) of direction index d (dir_index's inverse); kNoDir: the start's entry (no direction).
+constexpr int kDirDx[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
+constexpr int kDirDy[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
+constexpr int kNoDir = 8;
+constexpr unsigned kDiagonals = 1u << 0 | 1u << 2 | 1u << 5 | 1u << 7;  ///< bit set of the diagonal directions
+/// The natural successors of a move in direction d (bit set of direction indices):
+/// the move itself, and for a diagonal its two cardinal components.
+constexpr unsigned natural_dirs(int d) {
+  const int dx = kDirDx[d], dy = kDirDy[d];
+  unsigned m = 1u << d;
+  if (dx != 0 && dy != 0) m |= 1u << dir_index(dx, 0) | 1u << dir_index(0, dy);
+  return m;
+}
+constexpr unsigned kNatural[8] = {natural_dirs(0), natural_dirs(1), natural_dirs(2), natural_dirs(3),
+                                  natural_dirs(4), natural_dirs(5), natural_dirs(6), natural_dirs(7)};
+static_assert(dir_index(kDirDx[2], kDirDy[2]) == 2 && dir_index(kDirDx[5], kDirDy[5]) == 5);
+
 void check_endpoint(const GridMap& grid, Cell c, const char* which) {
   if (grid.in_bounds(c) && !grid.blocked(c)) return;
   std::string m = "jps: ";
@@ -258,48 +287,121 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
                        std::to_string(opt.heuristic_weight));
   if (!std::isfinite(opt.timeout_s) || opt.timeout_s < 0.0)
     throw InvalidInput("jps: timeout_s must be a finite number >= 0, got " + std::to_string(opt.timeout_s));
+  detail::jps_check_endpoints(grid, start, goal);
+  return detail::jps_search_unchecked(grid, start, goal, ws, opt, cells);
+}
+
+void detail::jps_check_endpoints(const GridMap& grid, Cell start, Cell goal) {
   check_endpoint(grid, start, "start");
   check_endpoint(grid, goal, "goal");
+}
+
+JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& ws,
+                                        const JpsOptions& opt, std::vector<Cell>& cells) {
   const auto t0 = std::chrono::steady_clock::now();
-  cells.clear();
   JpsOutcome out;
   ws.begin(grid.padded_size());
   const bool table = ws.bind(grid);
   const std::int16_t* J = ws.jump_.data();
+  const std::uint8_t* jmask = ws.jump_mask_.data();
   const int S = grid.stride();
   const double res = grid.resolution();
   const double w_res = opt.heuristic_weight * res;
   const int s_idx = grid.index(start), g_idx = grid.index(goal);
-  const int gx = g_idx % S, gy = g_idx / S;
+  const int gx = goal.x + 1, gy = goal.y + 1;  // padded coordinates
   const Grids k{{ws.row_bits_.data(), ws.row_words_, gy, gx}, {ws.col_bits_.data(), ws.col_words_, gx, gy},
                 grid.occupancy(), S, g_idx};
   JpsWorkspace::Node* nodes = ws.nodes_.data();
-  std::vector<JpsWorkspace::Entry>& heap = ws.heap_;
   const std::uint32_t open_s = ws.gen_, closed_s = ws.gen_ + 1u;
   // Octile distance in cells between two padded coordinates.
   auto octile = [](int ax, int ay) {
     return ax > ay ? (ax - ay) + std::numbers::sqrt2 * ay : (ay - ax) + std::numbers::sqrt2 * ax;
   };
-  // Priority: lower F first, then higher G (deeper nodes first on an F plateau).
-  auto worse = [](const JpsWorkspace::Entry& a, const JpsWorkspace::Entry& b) {
-    return a.f > b.f || (a.f == b.f && a.g < b.g);
+  // The open list: a binary max-heap under `worse` (lower F first, then higher G:
+  // deeper nodes first on an F plateau), on the workspace's storage (heap_'s size
+  // is its capacity; hn entries live). NB: push and pop are libstdc++'s push_heap /
+  // pop_heap steps written out, so entries leave in the same order as with those.
+  using Entry = JpsWorkspace::Entry;
+  auto worse = [](const Entry& x, const Entry& y) { return x.f > y.f || (x.f == y.f && x.g < y.g); };
+  std::vector<Entry>& heap_store = ws.heap_;
+  Entry* heap = heap_store.data();
+  std::size_t hn = 0, hcap = heap_store.size();
+  auto sift_up = [&](std::size_t hole, Entry e) {
+    std::size_t parent = (hole - 1) / 2;
+    while (hole > 0 && worse(heap[parent], e)) {
+      heap[hole] = heap[parent];
+      hole = parent;
+      parent = (hole - 1) / 2;
+    }
+    heap[hole] = e;
   };
-  auto push = [&](double f, double g, int idx) {
-    heap.push_back({f, g, idx});
-    std::push_heap(heap.begin(), heap.end(), worse);
+  auto heap_push = [&](const Entry& e) {
+    if (hn == hcap) {
+      heap_store.resize(hn * 2 + 16);
+      heap = heap_store.data();
+      hcap = heap_store.size();
+    }
+    sift_up(hn++, e);
+  };
+  auto heap_pop = [&]() {
+    const Entry top = heap[0];
+    const Entry last = heap[--hn];
+    if (hn > 0) {  // move the hole at 0 down to a leaf along the better children, then place `last`
+      std::size_t hole = 0, child = 0;
+      while (child < (hn - 1) / 2) {
+        child = 2 * (child + 1);
+        if (worse(heap[child], heap[child - 1])) --child;
+        heap[hole] = heap[child];
+        hole = child;
+      }
+      if ((hn & 1) == 0 && child == (hn - 2) / 2) {
+        child = 2 * (child + 1);
+        heap[hole] = heap[child - 1];
+        hole = child - 1;
+      }
+      sift_up(hole, last);
+    }
+    return top;
+  };
+  // NB: one entry held in front of the heap: the best pushed since the last pop
+  // unless the heap holds a better one. A pop takes the better of it and the heap's
+  // top, so the open list still yields a best entry; it saves the heap operations
+  // of the common case where a successor is expanded next (in an open room, every
+  // jump point on the way to the goal keeps F).
+  Entry slot{};
+  bool has_slot = false;
+  auto push = [&](double f, double g, int idx, int dir) {
+    const Entry e{f, g, idx, dir};
+    if (!has_slot) {
+      slot = e;
+      has_slot = true;
+    } else if (worse(slot, e)) {
+      heap_push(slot);
+      slot = e;
+    } else {
+      heap_push(e);
+    }
+  };
+  auto pop = [&]() {
+    if (has_slot && (hn == 0 || !worse(slot, heap[0]))) {
+      has_slot = false;
+      return slot;
+    }
+    return heap_pop();
   };
 
   nodes[s_idx] = {0.0, -1, open_s};
-  push(w_res * octile(std::abs(s_idx % S - gx), std::abs(s_idx / S - gy)), 0.0, s_idx);
+  push(w_res * octile(std::abs(start.x - goal.x), std::abs(start.y - goal.y)), 0.0, s_idx, kNoDir);
   std::uint64_t expanded = 0, generated = 0;
   const std::uint64_t max_exp = opt.max_expansions > 0 ? opt.max_expansions : std::numeric_limits<std::uint64_t>::max();
   const bool timed = opt.timeout_s > 0.0;
   const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(timed ? opt.timeout_s : 0.0));
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), worse);
-    const JpsWorkspace::Entry top = heap.back();
-    heap.pop_back();
+  const std::uint8_t* o = k.occ;
+  int step[8];  // padded index offset of one move in each direction
+  for (int d = 0; d < 8; ++d) step[d] = kDirDx[d] + kDirDy[d] * S;
+  while (has_slot || hn > 0) {
+    const Entry top = pop();
     const int u = top.index;
     JpsWorkspace::Node& ur = nodes[u];
     if (ur.stamp == closed_s || top.g != ur.g) continue;  // stale
@@ -321,94 +423,108 @@ JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& 
     }
     ++expanded;
     const double gu = ur.g;
-    const int ux = u % S, uy = u / S;
-    // 1. The pruned directions (Harabor & Grastien 2011, without corner cutting).
-    int dirs[8][2];
-    int nd = 0;
-    auto add = [&](int dx, int dy) {
-      dirs[nd][0] = dx;
-      dirs[nd][1] = dy;
-      ++nd;
-    };
-    const std::uint8_t* o = k.occ;
-    if (ur.parent < 0) {
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          if (dx != 0 || dy != 0) add(dx, dy);
-    } else {
-      const int dx = sign(ux - ur.parent % S), dy = sign(uy - ur.parent / S);
-      if (dx != 0 && dy != 0) {
-        add(dx, 0);
-        add(0, dy);
-        add(dx, dy);
-      } else if (dx != 0) {
-        add(dx, 0);
+    const int uy = u / S, ux = u - uy * S;
+    // 1. The pruned directions (Harabor & Grastien 2011, without corner cutting), as
+    //    a bit set of direction indices; NB: a live entry's direction is the one its
+    //    node was reached by (a node is re-pushed only with a smaller G, which makes
+    //    older entries stale), so the parent need not be read.
+    unsigned dirs = 0xffu;
+    if (top.dir != kNoDir) {
+      const int dx = kDirDx[top.dir], dy = kDirDy[top.dir];
+      dirs = kNatural[top.dir];
+      if (dx == 0) {
         for (int s : {1, -1})
-          if (!o[u + s * S] && o[u - dx + s * S]) {  // forced: the side free, the side behind blocked
-            add(0, s);
-            add(dx, s);
-          }
-      } else {
-        add(0, dy);
-        for (int s : {1, -1})
-          if (!o[u + s] && o[u + s - dy * S]) {
-            add(s, 0);
-            add(s, dy);
-          }
+          if (!o[u + s] && o[u + s - dy * S]) dirs |= 1u << dir_index(s, 0) | 1u << dir_index(s, dy);
+      } else if (dy == 0) {
+        for (int s : {1, -1})  // forced: the side free, the side behind blocked
+          if (!o[u + s * S] && o[u - dx + s * S]) dirs |= 1u << dir_index(0, s) | 1u << dir_index(dx, s);
       }
     }
-    // 2. Jump in each and relax the jump points found. With the table: one read, and
-    //    the goal where the jump passes it (cardinal) or first meets its row or column
-    //    (diagonal: a "target jump point"; its own jumps reach the goal).
+    // 2. Jump in each and relax the jump points found: n steps (0: none). With the
+    //    table: one read, and the goal where the jump passes it (cardinal: the
+    //    direction goal_card, n = goal_card_n) or first meets its row or column
+    //    (diagonal: the direction goal_diag, n = goal_diag_n, a "target jump point";
+    //    its own jumps reach the goal).
     const int ddx = gx - ux, ddy = gy - uy;
     const int adx = std::abs(ddx), ady = std::abs(ddy), sdx = sign(ddx), sdy = sign(ddy);
-    auto jump_table = [&](int dx, int dy) {
-      const int D = J[static_cast<std::size_t>(u) * 8 + static_cast<std::size_t>(dir_index(dx, dy))];
-      const int reach = D > 0 ? D : -D;
-      const int step = dx + dy * S;
-      if (dy == 0) {
-        if (ddy == 0 && sdx == dx && adx <= reach) return g_idx;
-      } else if (dx == 0) {
-        if (ddx == 0 && sdy == dy && ady <= reach) return g_idx;
-      } else if (sdx == dx && sdy == dy) {
-        const int m = std::min(adx, ady);
-        if (m <= reach) return u + m * step;
+    const int goal_card = ddy == 0 ? dir_index(sdx, 0) : ddx == 0 ? dir_index(0, sdy) : -1;
+    const int goal_card_n = adx + ady;  // NB: one of them is 0 when goal_card >= 0
+    const int goal_diag = ddx != 0 && ddy != 0 ? dir_index(sdx, sdy) : -1;
+    const int goal_diag_n = std::min(adx, ady);
+    const std::int16_t* Ju = J + static_cast<std::size_t>(u) * 8;
+    // NB: with the table, only the directions with a jump point ahead or the goal's.
+    if (table)
+      dirs &= jmask[u] | (goal_card >= 0 ? 1u << goal_card : 0u) | (goal_diag >= 0 ? 1u << goal_diag : 0u);
+    for (; dirs != 0; dirs &= dirs - 1) {
+      const int d = std::countr_zero(dirs);
+      int n = 0;
+      if (table) {
+        const int D = Ju[d];
+        const int reach = D > 0 ? D : -D;
+        n = D > 0 ? D : 0;
+        if (d == goal_card) {
+          if (goal_card_n <= reach) n = goal_card_n;
+        } else if (d == goal_diag) {
+          if (goal_diag_n <= reach) n = goal_diag_n;
+        }
+      } else {
+        const int v = jump(k, u, ux, uy, kDirDx[d], kDirDy[d]);
+        if (v >= 0) n = kDirDx[d] != 0 ? (v % S - ux) * kDirDx[d] : (v / S - uy) * kDirDy[d];
       }
-      return D > 0 ? u + D * step : -1;
-    };
-    for (int i = 0; i < nd; ++i) {
-      const int v = table ? jump_table(dirs[i][0], dirs[i][1]) : jump(k, u, ux, uy, dirs[i][0], dirs[i][1]);
-      if (v < 0) continue;
+      if (n <= 0) continue;
+      const int v = u + n * step[d];
       JpsWorkspace::Node& vr = nodes[v];
       if (vr.stamp == closed_s) continue;
-      const int vx = v % S, vy = v / S;
-      const double gv = gu + res * octile(std::abs(vx - ux), std::abs(vy - uy));
+      // NB: res * octile(n |dx|, n |dy|) bit for bit: octile(n, n) = 0 + sqrt2 n, octile(n, 0) = n + 0.
+      const double gv = gu + res * ((kDiagonals >> d) & 1u ? std::numbers::sqrt2 * n : static_cast<double>(n));
       if (vr.stamp == open_s && gv >= vr.g) continue;
       vr = {gv, u, open_s};
-      push(gv + w_res * octile(std::abs(vx - gx), std::abs(vy - gy)), gv, v);
+      push(gv + w_res * octile(std::abs(ddx - n * kDirDx[d]), std::abs(ddy - n * kDirDy[d])), gv, v, d);
       ++generated;
     }
   }
-  // 3. The full cell path: every jump is straight or diagonal, so interpolate.
+  // 3. The full cell path: every jump is straight or diagonal, so interpolate; the
+  //    length is summed per move in path order (as the Planner sums it for A*).
   if (out.found) {
-    std::vector<std::int32_t>& chain = ws.chain_;
+    std::vector<Cell>& chain = ws.chain_;  // padded coordinates, goal first
     std::size_t count = 1;
-    for (int i = g_idx; i >= 0; i = nodes[i].parent) {
-      chain.push_back(i);
-      const int p = nodes[i].parent;
-      if (p >= 0) count += static_cast<std::size_t>(std::max(std::abs(i % S - p % S), std::abs(i / S - p / S)));
+    for (int i = g_idx;;) {
+      const int y = i / S;
+      const Cell c{i - y * S, y};
+      if (!chain.empty())
+        count += static_cast<std::size_t>(std::max(std::abs(c.x - chain.back().x), std::abs(c.y - chain.back().y)));
+      chain.push_back(c);
+      i = nodes[i].parent;
+      if (i < 0) break;
     }
-    cells.resize(count);  // NB: one allocation for the whole path, written in place
+    cells.resize(count);  // NB: one sizing for the whole path, written in place
+    // NB: a cell is written as one 64-bit word y * 2^32 + x (Cell's layout: x, then
+    // y, 32 bits each, little-endian), so a move is one add of dy * 2^32 + dx (exact
+    // in 64 bits, x stays >= 0); a static_assert below pins the layout.
+    static_assert(sizeof(Cell) == 8 && offsetof(Cell, y) == 4 && std::endian::native == std::endian::little);
+    auto packed = [](int x, int y) { return static_cast<std::int64_t>(y) * (std::int64_t{1} << 32) + x; };
     Cell* out_cell = cells.data();
-    Cell a = grid.cell_of(chain.back());
-    *out_cell++ = a;
+    Cell a{chain.back().x - 1, chain.back().y - 1};
+    std::int64_t w = packed(a.x, a.y);
+    std::memcpy(static_cast<void*>(out_cell++), &w, sizeof w);
+    const double diag_len = res * std::numbers::sqrt2;
+    double length = 0.0;
     for (std::size_t j = chain.size() - 1; j > 0; --j) {
-      const Cell b = grid.cell_of(chain[j - 1]);
+      const Cell b{chain[j - 1].x - 1, chain[j - 1].y - 1};
       const int dx = sign(b.x - a.x), dy = sign(b.y - a.y);
       const int n = std::max(std::abs(b.x - a.x), std::abs(b.y - a.y));
-      for (int t = 1; t <= n; ++t) *out_cell++ = Cell{a.x + t * dx, a.y + t * dy};
+      const double len = dx != 0 && dy != 0 ? diag_len : res;
+      const std::int64_t delta = packed(dx, dy);
+      for (Cell* const end = out_cell + n; out_cell != end; ++out_cell) {
+        w += delta;
+        std::memcpy(static_cast<void*>(out_cell), &w, sizeof w);
+        length += len;
+      }
       a = b;
     }
+    out.length_m = length;
+  } else {
+    cells.clear();
   }
   out.stats.expanded = expanded;
   out.stats.generated = generated;

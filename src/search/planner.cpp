@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
+#include <numbers>
 #include <thread>
 #include <sstream>
 #include <string>
@@ -143,11 +145,16 @@ std::string cell_str(Cell c) {
   return s;
 }
 
-void check_endpoint(const GridMap& map, Cell c, const char* which) {
+[[noreturn]] void throw_bad_endpoint(const GridMap& map, Cell c, const char* which) {
   if (!map.in_bounds(c))
     throw InvalidInput(std::string(which) + " cell " + cell_str(c) + " is outside the " +
                        std::to_string(map.width()) + "x" + std::to_string(map.height()) + " map");
-  if (map.blocked(c)) throw InvalidInput(std::string(which) + " cell " + cell_str(c) + " is blocked");
+  throw InvalidInput(std::string(which) + " cell " + cell_str(c) + " is blocked");
+}
+
+/// Throws InvalidInput naming the endpoint when it is off the map or blocked.
+inline void check_endpoint(const GridMap& map, Cell c, const char* which) {
+  if (map.blocked(c)) throw_bad_endpoint(map, c, which);  // NB: blocked() is true off the map too
 }
 
 void check_fields(const GridMap& map, const MapFields* fields, const SearchOptions& opt) {
@@ -184,11 +191,11 @@ void check_fields_belong(const GridMap& map, const MapFields* fields) {
                        "compute them for this map (MapFields::compute)");
 }
 
-/// Calls f with the move policy of the options (4 variants).
+/// Calls f with the move policy (4 variants).
 template <class F>
-detail::SearchOutcome with_moves(const SearchOptions& o, F&& f) {
-  if (o.connectivity == Connectivity::four) return f(detail::FourMoves{});
-  switch (o.corner_rule) {
+detail::SearchOutcome with_moves(Connectivity connectivity, CornerRule corner, F&& f) {
+  if (connectivity == Connectivity::four) return f(detail::FourMoves{});
+  switch (corner) {
     case CornerRule::need_both: return f(detail::EightMoves<CornerRule::need_both>{});
     case CornerRule::need_one: return f(detail::EightMoves<CornerRule::need_one>{});
     case CornerRule::allow: break;
@@ -253,24 +260,132 @@ void check_endpoint_clearance(const QueryContext& q, const SearchOptions& opt, C
                        ": move it, plan for a smaller robot, or let the planner drive out of it (endpoints escape)");
 }
 
-PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, Cell goal, SearchWorkspace& ws) {
+/// Resets `r` for a new query, keeping the capacity of its vectors and message.
+void reset_result(PlanResult& r, double start_clearance, double goal_clearance) {
+  r.found = false;
+  r.status = PlanStatus::no_path;
+  r.message.clear();
+  r.bottleneck = Bottleneck{};
+  r.path_min_cell_clearance_m = std::numeric_limits<double>::infinity();
+  r.start_clearance_m = start_clearance;
+  r.goal_clearance_m = goal_clearance;
+  // NB: cells and path keep their size here: the query sizes them (a resize that
+  // does not shrink value-initialises only the new elements) or clears them.
+  r.cost = 0.0;
+  r.length_m = 0.0;
+  r.stats = SearchStats{};
+}
+
+/// r.cells from the A* parent moves: one walk to count, one to write back to front,
+/// so the vector is sized once (no push_back growth, no reverse).
+void write_parent_cells(const GridMap& map, const detail::NodeRecord* nodes, Cell start, Cell goal,
+                        std::vector<Cell>& cells) {
+  const int s_idx = map.index(start), g_idx = map.index(goal), stride = map.stride();
+  std::size_t n = 1;
+  for (int i = g_idx; i != s_idx; i = detail::parent_index(nodes[i], i, stride)) ++n;
+  cells.resize(n);
+  Cell* out = cells.data() + n;
+  for (int i = g_idx;; i = detail::parent_index(nodes[i], i, stride)) {
+    *--out = map.cell_of(i);
+    if (i == s_idx) break;
+  }
+}
+
+/// Fills r from the outcome: the failure message, or the path's world points and length.
+/// `length`: the path's length when the search summed it (JPS), else null.
+void finish_result(const QueryContext& q, const SearchOptions& opt, CornerRule corner, Cell start, Cell goal,
+                   const detail::SearchOutcome& out, const double* length, PlanResult& r) {
+  const GridMap& map = *q.map;
+  r.stats = out.stats;
+  r.status = out.status;
+  if (!out.found) {
+    r.cells.clear();
+    r.path.clear();
+    const std::string where = "from start " + cell_str(start) + " to goal " + cell_str(goal) + " (" +
+                              std::to_string(out.stats.expanded) + " cells expanded)";
+    if (out.status == PlanStatus::max_expansions) {
+      r.message = "stopped at max_expansions = " + std::to_string(opt.max_expansions) + " before reaching the goal " +
+                  where;
+      return;
+    }
+    if (out.status == PlanStatus::timeout) {
+      r.message = "stopped at timeout_s = " + num(opt.timeout_s) + " s before reaching the goal " + where;
+      return;
+    }
+    if (opt.robot_radius_m > 0.0) {
+      r.bottleneck = find_bottleneck(map, *q.clearance, start, goal);
+      if (!r.bottleneck.reachable) {
+        r.message = "goal " + cell_str(goal) + " is unreachable from start " + cell_str(start) +
+                    " even for a point robot (no free 8-connected route without corner cutting)";
+      } else {
+        r.message = "no path keeps the robot radius " + m_str(opt.robot_radius_m) + " " + where +
+                    ": the widest route's narrowest passage is about " + m_str(r.bottleneck.width_m) +
+                    " wide (cell-centre clearance " + m_str(r.bottleneck.clearance_m) + " at " +
+                    xy_str(r.bottleneck.point) + "); the robot needs " + m_str(2.0 * opt.robot_radius_m);
+      }
+      return;
+    }
+    r.message = "goal " + cell_str(goal) + " is unreachable from start " + cell_str(start) + " (" +
+                std::to_string(out.stats.expanded) + " cells expanded, connectivity " +
+                std::string(to_string(opt.connectivity)) + ", corner rule " + std::string(to_string(corner)) + ")";
+    return;
+  }
+  r.found = true;
+  r.cost = out.goal_g;
+  const std::size_t n = r.cells.size();
+  r.path.resize(n);
+  const Cell* c = r.cells.data();
+  Vec2* p = r.path.data();
+  // NB: GridMap::cell_center's formula, spelled out on locals so the loop vectorises.
+  const double ox = map.origin().x, oy = map.origin().y, cres = map.resolution();
+  for (std::size_t i = 0; i < n; ++i) {
+    p[i].x = ox + (c[i].x + 0.5) * cres;
+    p[i].y = oy + (c[i].y + 0.5) * cres;
+  }
+  // NB: summed in path order with the engine's move lengths, so for length-cost
+  // planners length_m == cost exactly (JPS sums the same moves in the same order).
+  if (length != nullptr) {
+    r.length_m = *length;
+  } else {
+    const double res = map.resolution(), diag_len = res * std::numbers::sqrt2;
+    double sum = 0.0;
+    for (std::size_t i = 1; i < n; ++i) sum += (c[i].x != c[i - 1].x && c[i].y != c[i - 1].y) ? diag_len : res;
+    r.length_m = sum;
+  }
+  if (q.clearance != nullptr)
+    for (Cell cc : r.cells)
+      r.path_min_cell_clearance_m = std::min(r.path_min_cell_clearance_m, cell_clearance_with_edge(map, *q.clearance, cc));
+}
+
+/// One query into `r` (reset here, after every check that can throw: a throw leaves r as it was).
+void plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, Cell goal, SearchWorkspace& ws,
+                  PlanResult& r) {
   const GridMap& map = *q.map;
   const GridMap& grid = *q.search_grid;
   const MapFields* fields = q.fields;
   check_endpoint(map, start, "start");
   check_endpoint(map, goal, "goal");
   check_fields(map, fields, opt);
-  PlanResult r;
+  double start_clearance = std::numeric_limits<double>::infinity(), goal_clearance = start_clearance;
   if (opt.robot_radius_m > 0.0) {
-    check_endpoint_clearance(q, opt, start, "start", r.start_clearance_m);
-    check_endpoint_clearance(q, opt, goal, "goal", r.goal_clearance_m);
+    check_endpoint_clearance(q, opt, start, "start", start_clearance);
+    check_endpoint_clearance(q, opt, goal, "goal", goal_clearance);
   }
-  const double res = map.resolution();
   const bool jps = opt.planner == PlannerKind::jps;
-  if (!jps) ws.begin(map.padded_size());
+  if (jps) {
+    // NB: the configuration space may block an endpoint the map leaves free (JPS's own message).
+    if (&grid != &map) detail::jps_check_endpoints(grid, start, goal);
+    reset_result(r, start_clearance, goal_clearance);
+    const JpsOutcome j = detail::jps_search_unchecked(grid, start, goal, ws.jps(),
+                                                      {opt.heuristic_weight, opt.max_expansions, opt.timeout_s}, r.cells);
+    finish_result(q, opt, CornerRule::need_both, start, goal, {j.found, j.status, j.cost, j.stats}, &j.length_m, r);
+    return;
+  }
+  reset_result(r, start_clearance, goal_clearance);
+  const double res = map.resolution();
+  ws.begin(map.padded_size());
   const detail::SearchLimits limits{opt.max_expansions, opt.timeout_s};
-  SearchOptions eff = opt;
-  eff.corner_rule = effective_corner_rule(opt);
+  const CornerRule corner = effective_corner_rule(opt);
 
   // Guideline of reference8 in cell coordinates (cell centres at integers).
   std::vector<detail::GuideSegment> guide;
@@ -289,12 +404,8 @@ PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell st
     }
   }
 
-  // One dispatch per query: moves x heuristic x (cost, evaluation); jps: its own search.
-  const detail::SearchOutcome out = jps ? [&] {
-    const JpsOutcome j = jps_search(grid, start, goal, ws.jps(), {opt.heuristic_weight, opt.max_expansions, opt.timeout_s},
-                                    r.cells);
-    return detail::SearchOutcome{j.found, j.status, j.cost, j.stats};
-  }() : with_moves(eff, [&](auto moves) {
+  // One dispatch per query: moves x heuristic x (cost, evaluation).
+  const detail::SearchOutcome out = with_moves(opt.connectivity, corner, [&](auto moves) {
     using Moves = decltype(moves);
     return with_heuristic(opt, goal, res, [&](const auto& heur) -> detail::SearchOutcome {
       switch (opt.planner) {
@@ -315,71 +426,15 @@ PlanResult plan_checked(const QueryContext& q, const SearchOptions& opt, Cell st
         }
         case PlannerKind::traditional:
         case PlannerKind::dijkstra:
-        case PlannerKind::jps:  // NB: not reached (jps_search above)
+        case PlannerKind::jps:  // NB: not reached (jps above)
           break;
       }
       return detail::run_search<Moves>(grid, start, goal, ws, heur, detail::LengthCost{},
                                        detail::PlainEval{opt.heuristic_weight}, limits);
     });
   });
-
-  r.stats = out.stats;
-  r.status = out.status;
-  if (!out.found) {
-    const std::string where = "from start " + cell_str(start) + " to goal " + cell_str(goal) + " (" +
-                              std::to_string(out.stats.expanded) + " cells expanded)";
-    if (out.status == PlanStatus::max_expansions) {
-      r.message = "stopped at max_expansions = " + std::to_string(opt.max_expansions) + " before reaching the goal " +
-                  where;
-      return r;
-    }
-    if (out.status == PlanStatus::timeout) {
-      r.message = "stopped at timeout_s = " + num(opt.timeout_s) + " s before reaching the goal " + where;
-      return r;
-    }
-    if (opt.robot_radius_m > 0.0) {
-      r.bottleneck = find_bottleneck(map, *q.clearance, start, goal);
-      if (!r.bottleneck.reachable) {
-        r.message = "goal " + cell_str(goal) + " is unreachable from start " + cell_str(start) +
-                    " even for a point robot (no free 8-connected route without corner cutting)";
-      } else {
-        r.message = "no path keeps the robot radius " + m_str(opt.robot_radius_m) + " " + where +
-                    ": the widest route's narrowest passage is about " + m_str(r.bottleneck.width_m) +
-                    " wide (cell-centre clearance " + m_str(r.bottleneck.clearance_m) + " at " +
-                    xy_str(r.bottleneck.point) + "); the robot needs " + m_str(2.0 * opt.robot_radius_m);
-      }
-      return r;
-    }
-    r.message = "goal " + cell_str(goal) + " is unreachable from start " + cell_str(start) + " (" +
-                std::to_string(out.stats.expanded) + " cells expanded, connectivity " +
-                std::string(to_string(opt.connectivity)) + ", corner rule " + std::string(to_string(eff.corner_rule)) +
-                ")";
-    return r;
-  }
-  r.found = true;
-  r.cost = out.goal_g;
-  // Walk the parents back from the goal (jps filled r.cells itself).
-  if (!jps) {
-    const detail::NodeRecord* nodes = ws.nodes();
-    const int s_idx = map.index(start);
-    for (int i = map.index(goal);; i = detail::parent_index(nodes[i], i, map.stride())) {
-      r.cells.push_back(map.cell_of(i));
-      if (i == s_idx) break;
-    }
-    std::reverse(r.cells.begin(), r.cells.end());
-  }
-  r.path.reserve(r.cells.size());
-  for (Cell c : r.cells) r.path.push_back(map.cell_center(c));
-  // NB: summed in path order with the engine's move lengths, so for length-cost
-  // planners length_m == cost exactly.
-  for (std::size_t i = 1; i < r.cells.size(); ++i) {
-    const bool diag = r.cells[i].x != r.cells[i - 1].x && r.cells[i].y != r.cells[i - 1].y;
-    r.length_m += diag ? res * std::numbers::sqrt2 : res;
-  }
-  if (q.clearance != nullptr)
-    for (Cell c : r.cells)
-      r.path_min_cell_clearance_m = std::min(r.path_min_cell_clearance_m, cell_clearance_with_edge(map, *q.clearance, c));
-  return r;
+  if (out.found) write_parent_cells(map, ws.nodes(), start, goal, r.cells);
+  finish_result(q, opt, corner, start, goal, out, nullptr, r);
 }
 
 /// Lets the escape zones of start and goal into a configuration space for one
@@ -430,12 +485,17 @@ PlanResult plan_with_workspace(const GridMap& map, const MapFields* fields, cons
   QueryContext q{&map, &map, fields, nullptr};
   std::optional<DistanceField> own;
   q.clearance = clearance_for(map, fields, opt, own);
-  if (q.clearance == nullptr) return plan_checked(q, opt, start, goal, ws);
+  PlanResult r;
+  if (q.clearance == nullptr) {
+    plan_checked(q, opt, start, goal, ws, r);
+    return r;
+  }
   ConfigurationSpace cs = ConfigurationSpace::build(map, *q.clearance, opt.robot_radius_m);
   GridMap grid = cs.grid();
   CarveGuard carve(grid, map, opt, start, goal);
   q.search_grid = &grid;
-  return plan_checked(q, opt, start, goal, ws);
+  plan_checked(q, opt, start, goal, ws, r);
+  return r;
 }
 
 // ---------------------------------------------------------------- Planner ---
@@ -475,22 +535,41 @@ Planner::Planner(Planner&&) noexcept = default;
 Planner& Planner::operator=(Planner&&) noexcept = default;
 
 PlanResult Planner::plan(Cell start, Cell goal) {
-  Impl& im = *impl_;
-  QueryContext q{im.map, im.map, im.fields, im.clearance};
-  if (im.clearance == nullptr) return plan_checked(q, im.opt, start, goal, im.ws);
-  CarveGuard carve(im.cspace, *im.map, im.opt, start, goal);
-  q.search_grid = &im.cspace;
-  return plan_checked(q, im.opt, start, goal, im.ws);
+  PlanResult r;
+  plan(start, goal, r);
+  return r;
 }
 
+void Planner::plan(Cell start, Cell goal, PlanResult& out) {
+  Impl& im = *impl_;
+  QueryContext q{im.map, im.map, im.fields, im.clearance};
+  if (im.clearance == nullptr) {
+    plan_checked(q, im.opt, start, goal, im.ws, out);
+    return;
+  }
+  CarveGuard carve(im.cspace, *im.map, im.opt, start, goal);
+  q.search_grid = &im.cspace;
+  plan_checked(q, im.opt, start, goal, im.ws, out);
+}
+
+namespace {
+Cell world_endpoint(const GridMap& m, Vec2 p, const char* which) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !m.contains(p))
+    throw InvalidInput(std::string(which) + " point (" + num(p.x) + ", " + num(p.y) + ") m is outside the map");
+  return m.world_to_cell(p);
+}
+}  // namespace
+
 PlanResult Planner::plan_world(Vec2 start, Vec2 goal) {
+  PlanResult r;
+  plan_world(start, goal, r);
+  return r;
+}
+
+void Planner::plan_world(Vec2 start, Vec2 goal, PlanResult& out) {
   const GridMap& m = *impl_->map;
-  auto cell = [&](Vec2 p, const char* which) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !m.contains(p))
-      throw InvalidInput(std::string(which) + " point (" + num(p.x) + ", " + num(p.y) + ") m is outside the map");
-    return m.world_to_cell(p);
-  };
-  return plan(cell(start, "start"), cell(goal, "goal"));
+  const Cell s = world_endpoint(m, start, "start");
+  plan(s, world_endpoint(m, goal, "goal"), out);
 }
 
 const SearchOptions& Planner::options() const noexcept { return impl_->opt; }

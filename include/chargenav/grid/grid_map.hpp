@@ -35,6 +35,13 @@ class GridMap {
   /// that is not a positive finite number, or a non-finite origin.
   GridMap(int width, int height, double resolution = 1.0, Vec2 origin = {0.0, 0.0});
   GridMap() = default;  ///< An empty 0x0 map; only useful as a placeholder.
+  /// A copy has the same contents under a new revision (see revision()).
+  GridMap(const GridMap& o);
+  GridMap& operator=(const GridMap& o);
+  /// A move hands the revision over; the moved-from map gets a new one.
+  GridMap(GridMap&& o) noexcept;
+  GridMap& operator=(GridMap&& o) noexcept;
+  ~GridMap() = default;
 
   int width() const noexcept { return width_; }
   int height() const noexcept { return height_; }
@@ -46,6 +53,18 @@ class GridMap {
   /// record it so a planner can refuse fields computed for another map of the same
   /// size. O(W*H), about 1 ms for 2.4 M cells; not cached (the map is mutable).
   std::uint64_t fingerprint() const noexcept;
+  /// An O(1) identity of the map's contents, for caches of data derived from them
+  /// (the jump tables of search/jps.hpp): two equal revisions, of this map at two
+  /// times or of two maps, mean the same cells. NB: `id` is drawn from a process-wide
+  /// counter at construction, copy and for a moved-from map; `edits` counts
+  /// set_blocked() calls since; so a revision is never reused for other contents.
+  /// Different revisions do not imply different contents (compare for that).
+  struct Revision {
+    std::uint64_t id = 0;
+    std::uint64_t edits = 0;
+    constexpr bool operator==(const Revision&) const noexcept = default;
+  };
+  Revision revision() const noexcept { return {id_, edits_}; }
   std::size_t cell_count() const noexcept {
     return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   }
@@ -86,7 +105,8 @@ class GridMap {
   /// Share of in-map cells that are obstacles, in [0, 1].
   double obstacle_ratio() const noexcept;
 
-  bool operator==(const GridMap& o) const noexcept = default;
+  /// Same size, resolution, origin and cells (the revision is not compared).
+  bool operator==(const GridMap& o) const noexcept;
 
  private:
   int width_ = 0;
@@ -94,6 +114,9 @@ class GridMap {
   double resolution_ = 1.0;
   Vec2 origin_{};
   std::vector<std::uint8_t> occ_;
+  std::uint64_t id_ = next_id();
+  std::uint64_t edits_ = 0;  ///< set_blocked() calls since id_ was drawn
+  static std::uint64_t next_id() noexcept;
 };
 
 /// A map as read from a file, with the start and goal the file marks (text

@@ -16,9 +16,10 @@
 /// cells per step, on bit rows of the occupancy (blocked cells and forced
 /// neighbours of 64 cells from three 64-bit words); columns are scanned as the bit
 /// rows of the transposed occupancy. The workspace keeps both per map, checks them
-/// against the map's bytes at every query (one memcmp of the padded grid) and
-/// rebuilds them when those differ, so a map edited between queries (the
-/// configuration space's escape zones) is never read stale.
+/// against the map at every query (its GridMap::revision() in O(1), and when that
+/// differs one memcmp of the padded grid) and rebuilds them when the bytes differ,
+/// so a map edited between queries (the configuration space's escape zones) is
+/// never read stale.
 ///
 /// Refinement 2: precomputed jump distances (JPS+, S. Rabin, "JPS+: Over 100x
 /// Faster than A*", GDC 2015, with the goal handled as in Harabor & Grastien's
@@ -55,6 +56,9 @@ struct JpsOutcome {
   bool found = false;
   PlanStatus status = PlanStatus::no_path;
   double cost = 0.0;  ///< path length in metres (cells times the resolution)
+  /// The same length summed per move in path order (res or res * sqrt 2 each), as
+  /// the Planner sums A*'s paths (PlanResult::length_m); 0 when not found.
+  double length_m = 0.0;
   /// expanded = jump points expanded, generated = jump points pushed;
   /// search_time_s = the whole query (scans and path building included).
   SearchStats stats;
@@ -63,6 +67,15 @@ struct JpsOutcome {
 /// Per-query state of JPS (node records per padded cell, reset by a generation
 /// counter, the open list, the jump-point chain), reused across queries and maps:
 /// after the first query on the largest map nothing is allocated.
+class JpsWorkspace;
+namespace detail {
+/// jps_search without its checks, for a caller that made them (the Planner: its
+/// options validated once, the endpoints per query): `opt` valid, start and goal
+/// free cells of `grid`.
+JpsOutcome jps_search_unchecked(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& ws, const JpsOptions& opt,
+                                std::vector<Cell>& cells);
+}  // namespace detail
+
 class JpsWorkspace {
  public:
   JpsWorkspace() = default;
@@ -85,10 +98,12 @@ class JpsWorkspace {
     double f;
     double g;
     std::int32_t index;
+    std::int32_t dir;  ///< direction index (jps.cpp) the node was reached by; 8 for the start
   };
 
  private:
-  friend JpsOutcome jps_search(const GridMap&, Cell, Cell, JpsWorkspace&, const JpsOptions&, std::vector<Cell>&);
+  friend JpsOutcome detail::jps_search_unchecked(const GridMap&, Cell, Cell, JpsWorkspace&, const JpsOptions&,
+                                                 std::vector<Cell>&);
   void begin(std::size_t padded_size);
   /// Makes the bit rows those of `grid` (rebuilt when grid's bytes differ from
   /// occ_copy_, the bytes they were built from); true when the jump table is valid
@@ -97,14 +112,17 @@ class JpsWorkspace {
   static constexpr std::size_t kMaxTableCells = std::size_t{1} << 22;  ///< 64 MiB of table
   std::vector<Node> nodes_;
   std::vector<Entry> heap_;
-  std::vector<std::int32_t> chain_;  ///< jump points goal..start while building the path
+  std::vector<Cell> chain_;  ///< jump points goal..start (padded coordinates) while building the path
   std::vector<std::uint8_t> occ_copy_;  ///< the padded occupancy the bit rows were built from
   std::vector<std::uint64_t> row_bits_;  ///< per padded row y: bit 64 + x = (x, y) blocked
   std::vector<std::uint64_t> col_bits_;  ///< per padded column x: bit 64 + y = (x, y) blocked
   /// Jump distances [padded cell * 8 + direction] (jps.cpp, build_jump_table); valid when table_ready_.
   std::vector<std::int16_t> jump_;
+  /// Per padded cell, bit d set when jump_[cell * 8 + d] > 0 (a jump point ahead in d).
+  std::vector<std::uint8_t> jump_mask_;
   int row_words_ = 0, col_words_ = 0;    ///< words per bit row
   int bound_width_ = -1, bound_height_ = -1;
+  GridMap::Revision bound_revision_{};   ///< grid.revision() when occ_copy_ was last found equal to its bytes
   bool table_ready_ = false;
   std::uint32_t gen_ = 0;
   std::uint64_t queries_ = 0;
@@ -112,10 +130,15 @@ class JpsWorkspace {
 
 /// Plans from start to goal on `grid` (8-connected, no corner cutting, uniform
 /// cost: a cardinal move costs res, a diagonal res * sqrt 2). `cells` receives the
-/// full path start..goal (cleared first; empty when not found). start == goal gives
+/// full path start..goal (empty when not found). start == goal gives
 /// the one-cell path at cost 0. Throws InvalidInput when start or goal is off the
 /// map or blocked, or for a negative / non-finite heuristic_weight or timeout_s.
 JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& ws, const JpsOptions& opt,
                       std::vector<Cell>& cells);
+
+namespace detail {
+/// Throws jps_search's InvalidInput when start or goal is off `grid` or blocked.
+void jps_check_endpoints(const GridMap& grid, Cell start, Cell goal);
+}  // namespace detail
 
 }  // namespace chargenav

@@ -308,8 +308,18 @@ class Planner {
   /// off the map or blocked; returns found = false (with a message) when the goal
   /// is unreachable. Never hangs: the search ends when the open list empties.
   PlanResult plan(Cell start, Cell goal);
+  /// The same query into a caller's result, for repeated queries: `out` is reset
+  /// (every field as a fresh PlanResult has it) and its vectors and message keep
+  /// their capacity, so once they have grown to the longest path a query allocates
+  /// nothing (the lean door: plan() above is this with a fresh result). The cells
+  /// are written in place (one sizing, no growth), the world points and the length
+  /// in one pass. Same result, field by field, as plan(). When it throws (the
+  /// InvalidInput cases of plan()), `out` is left as it was.
+  void plan(Cell start, Cell goal, PlanResult& out);
   /// The same from world points (each must lie inside the map; the cell containing it is used).
   PlanResult plan_world(Vec2 start, Vec2 goal);
+  /// plan_world() into a caller's result (as plan(start, goal, out)).
+  void plan_world(Vec2 start, Vec2 goal, PlanResult& out);
   const SearchOptions& options() const noexcept;
   const GridMap& map() const noexcept;
   /// Replaces the planner's scratch state by `ws` (e.g. one reserved for this map on
