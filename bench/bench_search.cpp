@@ -9,6 +9,7 @@
 // - Jump Point Search (planner jps, search/jps.hpp) beside traditional A* on
 //   every problem of Berlin_0_256 (city), den520d (game) and arena (room), and on
 //   the random512 / maze512 problems above (its "expansions" are jump points).
+// Our planners run through the reusing door Planner::plan(start, goal, out).
 // One iteration = every problem once. Counters: us_per_query, expansions_per_s
 // (whole query, path building included), loop_Mexp_per_s (the search loop
 // alone, SearchStats::search_time_s), ns_per_expansion. At the end the program
@@ -78,13 +79,17 @@ void set_counters(benchmark::State& state, double queries, double expanded, doub
   state.counters["exp_per_query"] = queries > 0 ? expanded / queries : 0.0;
 }
 
+/// Every problem through one Planner and the reusing door Planner::plan(s, g, out)
+/// (one PlanResult for the whole run: no allocation once its buffers have grown),
+/// the same door for every planner, ours and JPS alike.
 void run_ours(benchmark::State& state, const Dataset& d, const SearchOptions& opt) {
   const MapFields fields = MapFields::compute_for_search(d.map, opt);  // once, not timed
   Planner planner(d.map, opt, &fields);
+  PlanResult r;
   double queries = 0, expanded = 0, loop_s = 0, length = 0;
   for (auto _ : state) {
     for (const auto& p : d.problems) {
-      const PlanResult r = planner.plan(p.start, p.goal);
+      planner.plan(p.start, p.goal, r);
       if (!r.found) state.SkipWithError("a problem had no path");
       expanded += static_cast<double>(r.stats.expanded);
       loop_s += r.stats.search_time_s;

@@ -110,7 +110,8 @@ bool JpsWorkspace::bind(const GridMap& grid) {
     }
     return table_ready_;
   }
-  // NB: O(W*H) once per map (or per edit of it); the memcmp above is what a query pays.
+  // NB: O(W*H) once per map (or per edit of it); a query pays the revision test above
+  // (and the memcmp only when the revision changed).
   occ_copy_.assign(occ, occ + n);
   table_ready_ = false;
   const int S = grid.stride(), H = grid.height() + 2;
@@ -314,8 +315,11 @@ JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell go
   JpsWorkspace::Node* nodes = ws.nodes_.data();
   const std::uint32_t open_s = ws.gen_, closed_s = ws.gen_ + 1u;
   // Octile distance in cells between two padded coordinates.
+  // NB: (max - min) + sqrt2 min is the same expression, bit for bit, as the branchy
+  // form (ax > ay ? (ax - ay) + sqrt2 ay : (ay - ax) + sqrt2 ax).
   auto octile = [](int ax, int ay) {
-    return ax > ay ? (ax - ay) + std::numbers::sqrt2 * ay : (ay - ax) + std::numbers::sqrt2 * ax;
+    const int lo = std::min(ax, ay), hi = std::max(ax, ay);
+    return (hi - lo) + std::numbers::sqrt2 * lo;
   };
   // The open list: a binary max-heap under `worse` (lower F first, then higher G:
   // deeper nodes first on an F plateau), on the workspace's storage (heap_'s size
