@@ -324,7 +324,8 @@ JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell go
   // The open list: a binary max-heap under `worse` (lower F first, then higher G:
   // deeper nodes first on an F plateau), on the workspace's storage (heap_'s size
   // is its capacity; hn entries live). NB: push and pop are libstdc++'s push_heap /
-  // pop_heap steps written out, so entries leave in the same order as with those.
+  // pop_heap steps written out; with the slot below, entries equal in both F and G
+  // may leave in another order (any order of those is a valid A* tie-break).
   using Entry = JpsWorkspace::Entry;
   auto worse = [](const Entry& x, const Entry& y) { return x.f > y.f || (x.f == y.f && x.g < y.g); };
   std::vector<Entry>& heap_store = ws.heap_;
