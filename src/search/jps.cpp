@@ -456,7 +456,8 @@ JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell go
     const int goal_card_n = adx + ady;  // NB: one of them is 0 when goal_card >= 0
     const int goal_diag = ddx != 0 && ddy != 0 ? dir_index(sdx, sdy) : -1;
     const int goal_diag_n = std::min(adx, ady);
-    const std::int16_t* Ju = J + static_cast<std::size_t>(u) * 8;
+    // NB: J is null without a table (a null pointer plus an offset is undefined).
+    const std::int16_t* Ju = table ? J + static_cast<std::size_t>(u) * 8 : nullptr;
     // NB: with the table, only the directions with a jump point ahead or the goal's.
     if (table)
       dirs &= jmask[u] | (goal_card >= 0 ? 1u << goal_card : 0u) | (goal_diag >= 0 ? 1u << goal_diag : 0u);
