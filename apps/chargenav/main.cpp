@@ -13,8 +13,28 @@
 #include "cli_common.hpp"
 #include "cmd_merge.hpp"
 
+namespace {
+/// The flags renamed by the one-spelling change (issue 11, docs/cli.md): a user's old
+/// command line gets the new name instead of CLI11's "arguments were not expected".
+const char* renamed_flag(const std::string& arg) {
+  static const std::map<std::string, const char*> renamed = {
+      {"--robot-radius", "--robot-radius-m"},   {"--timeout", "--timeout-s"},
+      {"--corners", "--corner-rule"},           {"--density-radius", "--density-radius-m"},
+      {"--ob-radius", "--ob-radius-m"},         {"--min-turn-radius", "--smooth-min-turning-radius-m"},
+      {"--smooth-clearance", "--smooth-robot-radius-m"}, {"--smooth-step", "--smooth-sample-step-m"}};
+  const auto it = renamed.find(arg.substr(0, arg.find('=')));
+  return it == renamed.end() ? nullptr : it->second;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace chargenav;
+  for (int i = 1; i < argc; ++i) {
+    if (const char* now = renamed_flag(argv[i])) {
+      std::cerr << "chargenav: error: " << argv[i] << ": this flag is now " << now << " (docs/cli.md)\n";
+      return cli::kExitError;
+    }
+  }
   CLI::App app{"chargenav: global and local path planning for a Mecanum-wheel mobile charging robot "
                "(Zhu & Chen, Electronics 2025)"};
   app.require_subcommand(1);

@@ -125,10 +125,10 @@ std::vector<OptionAssignment> YamlReader::declared(const YAML::Node& n, const st
     YAML::Node node;
     std::string path, prefix;
   };
-  std::vector<Level> todo{{n, path, ""}};
-  while (!todo.empty()) {
-    const Level lv = todo.back();
-    todo.pop_back();
+  std::vector<Level> pending{{n, path, ""}};
+  while (!pending.empty()) {
+    const Level lv = pending.back();
+    pending.pop_back();
     std::vector<std::string> allowed = lv.prefix.empty() ? extra : std::vector<std::string>{};
     std::vector<std::string> sublevels;
     for (const OptionSpec* s : specs) {
@@ -146,7 +146,7 @@ std::vector<OptionAssignment> YamlReader::declared(const YAML::Node& n, const st
     }
     keys(lv.node, lv.path, allowed);
     for (const std::string& k : sublevels)
-      if (const YAML::Node c = lv.node[k]) todo.push_back({c, join_option_path(lv.path, k), lv.prefix + k + "."});
+      if (const YAML::Node c = lv.node[k]) pending.push_back({c, join_option_path(lv.path, k), lv.prefix + k + "."});
   }
   // 2. Each declared value present, parsed and checked at its own line.
   std::vector<OptionAssignment> out;

@@ -30,6 +30,15 @@ TEST(CliRobot, PlansForTheRobotOnARealMapAndReportsFieldsTime) {
   EXPECT_EQ(j["metrics"]["clearance_radius_m"], 0.3);
 }
 
+TEST(CliRobot, ARenamedFlagNamesItsNewSpelling) {
+  const CliRun r = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius 0.3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--robot-radius: this flag is now --robot-radius-m"), std::string::npos) << r.err;
+  const CliRun t = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --timeout=1");
+  EXPECT_EQ(t.code, 2);
+  EXPECT_NE(t.err.find("--timeout-s"), std::string::npos) << t.err;
+}
+
 TEST(CliRobot, CompareJsonEchoesTheClearanceRadiusItMeasuredFor) {
   // NB: compare measures the minimum clearance for the planning disc; its JSON's
   // metrics block must say so (it once echoed the flag's default 0 instead).
