@@ -1,4 +1,8 @@
 find_package(GTest REQUIRED)
+# NB: after the build type's flags on the command line, so it wins (CHARGENAV_TEST_OPTIMIZE).
+if(CHARGENAV_TEST_OPTIMIZE)
+  add_compile_options(${CHARGENAV_TEST_OPTIMIZE})
+endif()
 include(GoogleTest)
 
 # Where the external benchmark data lives (../shared/data from the project root).
