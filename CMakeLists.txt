@@ -62,6 +62,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 set(CHARGENAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# NB: GCC 12 warns -Wrestrict on std::string concatenations at -O3, a known false
+# positive inside libstdc++ (GCC bug 105329); it is the only warning of the Release build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND CHARGENAV_WARNINGS -Wno-restrict)
+endif()
 
 # One static library per module (see docs/architecture.md); the dependency
 # graph below is the architecture: nothing points back up.

@@ -1,10 +1,26 @@
 find_package(CLI11 CONFIG REQUIRED)
+# The CLI's flag, map and cluster helpers, built once and linked by the CLI, test_cli
+# (which parses the declared flags in-process) and fuzz_cli_parse.
+set(cli_shared_srcs chargenav/cli_options.cpp chargenav/cli_common.cpp chargenav/cli_map.cpp chargenav/cmd_merge.cpp)
+add_library(chargenav_cli_shared STATIC ${cli_shared_srcs})
+target_include_directories(chargenav_cli_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/chargenav)
+target_compile_options(chargenav_cli_shared PRIVATE ${CHARGENAV_WARNINGS})
+# NB: cmd_merge.cpp stamps the version into a shard's identity.
+target_compile_definitions(chargenav_cli_shared PRIVATE CHARGENAV_VERSION="${PROJECT_VERSION}")
+target_link_libraries(chargenav_cli_shared PUBLIC chargenav::chargenav chargenav::internal CLI11::CLI11 Threads::Threads)
+if(CHARGENAV_FUZZ)
+  target_compile_options(chargenav_cli_shared PRIVATE -fsanitize=fuzzer-no-link)  # fuzz_cli_parse's coverage
+endif()
+
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/chargenav/*.cpp)
+foreach(s IN LISTS cli_shared_srcs)
+  list(REMOVE_ITEM app_srcs ${CMAKE_CURRENT_SOURCE_DIR}/${s})
+endforeach()
 add_executable(chargenav_cli ${app_srcs})
 set_target_properties(chargenav_cli PROPERTIES OUTPUT_NAME chargenav
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_options(chargenav_cli PRIVATE ${CHARGENAV_WARNINGS})
-target_link_libraries(chargenav_cli PRIVATE chargenav::chargenav chargenav::internal CLI11::CLI11 Threads::Threads)
+target_link_libraries(chargenav_cli PRIVATE chargenav_cli_shared)
 target_compile_definitions(chargenav_cli PRIVATE CHARGENAV_VERSION="${PROJECT_VERSION}")
 if(CHARGENAV_INSTALL)
   install(TARGETS chargenav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

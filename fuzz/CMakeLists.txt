@@ -29,12 +29,9 @@ chargenav_fuzz_target(fuzz_npy LIBS chargenav::grid)
 chargenav_fuzz_target(fuzz_text_grid LIBS chargenav::grid)
 chargenav_fuzz_target(fuzz_scenario LIBS chargenav::sim)
 chargenav_fuzz_target(fuzz_trace LIBS chargenav::render)
-find_package(CLI11 CONFIG REQUIRED)
-chargenav_fuzz_target(fuzz_cli_parse LIBS chargenav::chargenav CLI11::CLI11)
-target_sources(fuzz_cli_parse PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_common.cpp
-                                      ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_map.cpp
-                                      ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_options.cpp
-                                      ${PROJECT_SOURCE_DIR}/apps/chargenav/cmd_merge.cpp)
-# NB: cmd_sweep.cpp (included by the target) calls the cluster options of cmd_merge.cpp,
-# which stamps the version into a shard's identity.
-target_compile_definitions(fuzz_cli_parse PRIVATE CHARGENAV_VERSION="${PROJECT_VERSION}")
+# NB: the CLI's shared sources (apps/), cmd_merge.cpp among them, which cmd_sweep.cpp
+# (included by the target) calls; built with the coverage flags when CHARGENAV_FUZZ.
+if(NOT TARGET chargenav_cli_shared)
+  message(FATAL_ERROR "CHARGENAV_FUZZ needs CHARGENAV_BUILD_CLI=ON (fuzz_cli_parse parses the CLI's flags)")
+endif()
+chargenav_fuzz_target(fuzz_cli_parse LIBS chargenav_cli_shared)

@@ -1,7 +1,10 @@
 find_package(GTest REQUIRED)
 # NB: after the build type's flags on the command line, so it wins (CHARGENAV_TEST_OPTIMIZE).
+# The test files whose bodies are brute-force references (hot loops over every cell) are
+# compiled at -O1 whatever the level: at -O0 under the sanitizers they took a minute.
 if(CHARGENAV_TEST_OPTIMIZE)
   add_compile_options(${CHARGENAV_TEST_OPTIMIZE})
+  set_source_files_properties(grid/test_fields.cpp grid/test_clearance.cpp PROPERTIES COMPILE_OPTIONS -O1)
 endif()
 include(GoogleTest)
 
@@ -80,12 +83,7 @@ chargenav_module_tests(cli chargenav)
 if(TARGET test_cli)
   add_dependencies(test_cli chargenav_cli)
   # test_option_agreement.cpp parses the declared flags in-process (apps/chargenav/cli_options.cpp).
-  find_package(CLI11 CONFIG REQUIRED)
-  target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_options.cpp
-                                  ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_common.cpp
-                                  ${PROJECT_SOURCE_DIR}/apps/chargenav/cli_map.cpp)
-  target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps/chargenav)
-  target_link_libraries(test_cli PRIVATE CLI11::CLI11)
+  target_link_libraries(test_cli PRIVATE chargenav_cli_shared)
 endif()
 
 # The examples (examples/), built outside the source tree against a copy installed

@@ -2,7 +2,6 @@
 /// Shared pieces of the chargenav command-line program: option groups that several
 /// subcommands use, map loading, coordinate parsing, and output helpers. The CLI
 /// only parses, calls the library and prints; no algorithm lives here.
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <functional>
@@ -16,7 +15,7 @@
 #include "chargenav/metrics/metric_policy.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/smooth/smoother.hpp"
-#include "cli_options.hpp"
+#include "cli_options.hpp"  // also declares CLI::App (files that add flags include <CLI/CLI.hpp>)
 #include "sim/sim_json.hpp"  // the JSON of scenarios, results and traces (not installed)
 
 namespace chargenav::cli {

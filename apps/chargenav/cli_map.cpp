@@ -1,4 +1,6 @@
 /// The map flags, coordinate parsing and the map's description of every command (cli_common.hpp).
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>

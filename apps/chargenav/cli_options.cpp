@@ -1,5 +1,7 @@
 #include "cli_options.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 
 #include "chargenav/core/error.hpp"

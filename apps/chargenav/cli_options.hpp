@@ -3,8 +3,6 @@
 /// CLI surface, named as the field with dashes (`improved.w1_min` -> `--w1-min`, with a
 /// group prefix: `--smooth-sample-step-m`), its --help text the field's doc, default and
 /// constraint. A bad value is refused while parsing, with the declaration's message.
-#include <CLI/CLI.hpp>
-
 #include <functional>
 #include <map>
 #include <optional>
@@ -12,6 +10,13 @@
 #include <vector>
 
 #include "chargenav/core/options.hpp"
+
+// NB: declared, not included: CLI11 (header-only) costs ~5 s of compile per file, so
+// only the files that register flags include <CLI/CLI.hpp>.
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace chargenav::cli {
 

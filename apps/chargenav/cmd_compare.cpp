@@ -2,6 +2,8 @@
 /// paper's Table 1 (search time, length, searched nodes, minimum safety distance,
 /// collision rate), plus the paper's "Bezier" row (Tables 2 and 4), turning points,
 /// the paper-like segment rate and corner touches.
+#include <CLI/CLI.hpp>
+
 #include <iostream>
 #include <memory>
 

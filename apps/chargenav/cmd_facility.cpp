@@ -9,6 +9,8 @@
 ///
 /// The scenario and its traffic are the library's (sim/facility_scenario.hpp); this
 /// file parses the flags, calls it and prints.
+#include <CLI/CLI.hpp>
+
 #include <filesystem>
 #include <iostream>
 #include <memory>

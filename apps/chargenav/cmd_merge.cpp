@@ -4,6 +4,8 @@
 /// (experiments/sweep_shard.hpp, experiments/sweep_slurm.hpp).
 #include "cmd_merge.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>

@@ -2,8 +2,6 @@
 /// The cluster side of `chargenav sweep` (--shard K/N, --slurm N) and the `merge`
 /// subcommand (cmd_merge.cpp; docs/cluster.md). The logic lives in the library
 /// (experiments/sweep_shard.hpp, experiments/sweep_slurm.hpp).
-#include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
 #include <vector>

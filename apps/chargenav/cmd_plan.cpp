@@ -1,4 +1,6 @@
 /// `chargenav plan MAP --start X,Y --goal X,Y --planner NAME [options]`
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <filesystem>
 #include <iostream>

@@ -3,6 +3,8 @@
 /// and DIR/report.md with chargenav's figures next to the paper's and a verdict on
 /// each of the paper's claims. `--quick` runs the same deterministic tables with few
 /// seeds and small sweeps (the report-drift tests use it).
+#include <CLI/CLI.hpp>
+
 #include <unistd.h>
 
 #include <chrono>

@@ -2,6 +2,8 @@
 /// MovingAI scenario file with an optimal planner under the MovingAI rule
 /// (8-connected, no corner cutting; octile A* by default), each length checked
 /// against the file's optimal length within the file's printed precision.
+#include <CLI/CLI.hpp>
+
 #include <iostream>
 #include <memory>
 

@@ -4,6 +4,8 @@
 /// Runs closed-loop episodes of the fused planner (docs/simulation.md) and prints their
 /// metrics; --compare runs both presets and prints a table shaped like the paper's
 /// Table 5 (path length, time) with the other metrics beside it.
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>

@@ -3,6 +3,8 @@
 /// moving-obstacle scenarios, in parallel; writes CSV tables, a Markdown summary
 /// and metric-vs-density charts (docs/sweep.md). The statistics live in the
 /// library (experiments/sweep.hpp); this file parses, runs and reports.
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <climits>
 #include <cmath>

@@ -89,7 +89,10 @@ TEST(CliRobot, StartTooCloseIsExit2UnlessEscaping) {
   const CliRun point = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --json");
   EXPECT_EQ(point.code, 0) << point.err;
   EXPECT_NE(point.err.find("planning for a point robot"), std::string::npos) << point.err;
-  EXPECT_NO_THROW((void)nlohmann::json::parse(point.out));
+  EXPECT_NO_THROW({
+    const nlohmann::json parsed = nlohmann::json::parse(point.out);
+    EXPECT_TRUE(parsed.is_object());
+  });
 }
 
 TEST(CliRobot, CutoffsGiveAClearResult) {

@@ -195,7 +195,7 @@ TEST(Sensing, KnownMapConstApiNeverMutates) {
     for (int k = 0; k < 200; ++k) {
       const DistanceField& f = view.field();
       seen[i] = &f;
-      equal[i] = view.field_current() && &view.dwa_field() != nullptr && f.values().size() == ref.values().size();
+      equal[i] = view.field_current() && !view.dwa_field().values().empty() && f.values().size() == ref.values().size();
     }
   };
   std::thread a(reader, 0), b(reader, 1);
