@@ -42,6 +42,10 @@ endif()
 # scripts/sanitize.sh passes -O0 (the instrumented test bodies build 2.5x faster).
 # Empty: the build type's flags for the tests too.
 set(CHARGENAV_TEST_OPTIMIZE "-O1" CACHE STRING "Optimisation flag for the test executables' own code (empty: the build type's)")
+# The same for the CLI's own code (apps/: parsing flags, writing reports; the work is in
+# the libraries). Empty by default: the installed tool is built with the build type's
+# flags; scripts/sanitize.sh passes -O0, which halves the instrumented CLI's compile.
+set(CHARGENAV_CLI_OPTIMIZE "" CACHE STRING "Optimisation flag for the CLI's own code (empty: the build type's)")
 
 if(CHARGENAV_BUILD_TESTS AND NOT CHARGENAV_BUILD_CLI)
   message(FATAL_ERROR "CHARGENAV_BUILD_TESTS=ON needs CHARGENAV_BUILD_CLI=ON (the CLI tests run the binary)")

@@ -11,6 +11,9 @@ target_link_libraries(chargenav_cli_shared PUBLIC chargenav::chargenav chargenav
 if(CHARGENAV_FUZZ)
   target_compile_options(chargenav_cli_shared PRIVATE -fsanitize=fuzzer-no-link)  # fuzz_cli_parse's coverage
 endif()
+if(CHARGENAV_CLI_OPTIMIZE)
+  target_compile_options(chargenav_cli_shared PRIVATE ${CHARGENAV_CLI_OPTIMIZE})
+endif()
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/chargenav/*.cpp)
 foreach(s IN LISTS cli_shared_srcs)
@@ -22,6 +25,9 @@ set_target_properties(chargenav_cli PROPERTIES OUTPUT_NAME chargenav
 target_compile_options(chargenav_cli PRIVATE ${CHARGENAV_WARNINGS})
 target_link_libraries(chargenav_cli PRIVATE chargenav_cli_shared)
 target_compile_definitions(chargenav_cli PRIVATE CHARGENAV_VERSION="${PROJECT_VERSION}")
+if(CHARGENAV_CLI_OPTIMIZE)
+  target_compile_options(chargenav_cli PRIVATE ${CHARGENAV_CLI_OPTIMIZE})
+endif()
 if(CHARGENAV_INSTALL)
   install(TARGETS chargenav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

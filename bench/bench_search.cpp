@@ -8,7 +8,9 @@
 //   graph with the same move rule and heuristic, built once outside the loop;
 // - Jump Point Search (planner jps, search/jps.hpp) beside traditional A* on
 //   every problem of Berlin_0_256 (city), den520d (game) and arena (room), and on
-//   the random512 / maze512 problems above (its "expansions" are jump points).
+//   the random512 / maze512 problems above (its "expansions" are jump points);
+//   the JPS pairs also untimed (SearchOptions::measure_time = false for both planners:
+//   no clock read per query), as a caller planning many tiny queries runs them.
 // Our planners run through the reusing door Planner::plan(start, goal, out).
 // One iteration = every problem once. Counters: us_per_query, expansions_per_s
 // (whole query, path building included), loop_Mexp_per_s (the search loop
@@ -123,6 +125,18 @@ void BM_Traditional_Den520d(benchmark::State& s) { run_ours(s, whole("den520d"),
 void BM_Jps_Den520d(benchmark::State& s) { run_ours(s, whole("den520d"), default_options(PlannerKind::jps)); }
 void BM_Traditional_Arena(benchmark::State& s) { run_ours(s, whole("arena"), movingai_options()); }
 void BM_Jps_Arena(benchmark::State& s) { run_ours(s, whole("arena"), default_options(PlannerKind::jps)); }
+// The same pairs untimed (SearchOptions::measure_time = false, both planners): without
+// the two clock reads a query (~55 ns here), which are ~18 % of a JPS query on arena.
+SearchOptions untimed(SearchOptions o) {
+  o.measure_time = false;
+  return o;
+}
+void BM_TraditionalUntimed_Berlin256(benchmark::State& s) { run_ours(s, whole("Berlin_0_256"), untimed(movingai_options())); }
+void BM_JpsUntimed_Berlin256(benchmark::State& s) { run_ours(s, whole("Berlin_0_256"), untimed(default_options(PlannerKind::jps))); }
+void BM_TraditionalUntimed_Den520d(benchmark::State& s) { run_ours(s, whole("den520d"), untimed(movingai_options())); }
+void BM_JpsUntimed_Den520d(benchmark::State& s) { run_ours(s, whole("den520d"), untimed(default_options(PlannerKind::jps))); }
+void BM_TraditionalUntimed_Arena(benchmark::State& s) { run_ours(s, whole("arena"), untimed(movingai_options())); }
+void BM_JpsUntimed_Arena(benchmark::State& s) { run_ours(s, whole("arena"), untimed(default_options(PlannerKind::jps))); }
 // The other shared MovingAI maps (issue 13: >= 8 M expansions/s on every one).
 void BM_Traditional_Den312d(benchmark::State& s) { run_ours(s, whole("den312d"), movingai_options()); }
 void BM_Traditional_Random32(benchmark::State& s) {
@@ -259,6 +273,12 @@ BENCHMARK(BM_Traditional_Den520d)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Jps_Den520d)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Traditional_Arena)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Jps_Arena)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TraditionalUntimed_Berlin256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_JpsUntimed_Berlin256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TraditionalUntimed_Den520d)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_JpsUntimed_Den520d)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TraditionalUntimed_Arena)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_JpsUntimed_Arena)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Traditional_Den312d)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Traditional_Random32)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Traditional_Maze32)->Unit(benchmark::kMillisecond);
@@ -295,6 +315,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ratio("(ns per expansion)", ns_, "BM_Improved_Maze512", "BM_Traditional_Maze512");
     for (const char* m : {"Berlin256", "Den520d", "Arena", "Random512", "Maze512"})
       ratio("(time per query)", us_, std::string("BM_Traditional_") + m, std::string("BM_Jps_") + m);
+    for (const char* m : {"Berlin256", "Den520d", "Arena"})
+      ratio("(time per query, untimed)", us_, std::string("BM_TraditionalUntimed_") + m, std::string("BM_JpsUntimed_") + m);
   }
 
  private:

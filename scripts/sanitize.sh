@@ -18,13 +18,14 @@ SANITIZE_FUZZ="${SANITIZE_FUZZ:-ON}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}"
-# NB: -O1 keeps the instrumented libraries fast to build and run, and the test
-# bodies (GoogleTest macros, no hot loop) are built at -O0, 2.5x faster than at -O1
-# (CHARGENAV_TEST_OPTIMIZE); the benchmarks are not built (they are not tests). One clang build serves the tests and the fuzz
+# NB: -O1 keeps the instrumented libraries fast to build and run; the test bodies
+# (GoogleTest macros, no hot loop) and the CLI's glue are built at -O0, 2-2.5x faster
+# than at -O1 (CHARGENAV_TEST_OPTIMIZE, CHARGENAV_CLI_OPTIMIZE); the benchmarks are not
+# built (they are not tests). One clang build serves the tests and the fuzz
 # targets: CI builds the instrumented library once, not twice.
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX_CLANG" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DCHARGENAV_SANITIZE="$SANITIZE" -DCHARGENAV_FUZZ="$SANITIZE_FUZZ" -DCHARGENAV_TEST_OPTIMIZE=-O0 -DCHARGENAV_BUILD_BENCH=OFF ${CHARGENAV_CMAKE_ARGS:-}
+  -DCHARGENAV_SANITIZE="$SANITIZE" -DCHARGENAV_FUZZ="$SANITIZE_FUZZ" -DCHARGENAV_TEST_OPTIMIZE=-O0 -DCHARGENAV_CLI_OPTIMIZE=-O0 -DCHARGENAV_BUILD_BENCH=OFF ${CHARGENAV_CMAKE_ARGS:-}
 cmake --build "$BUILD_DIR" -j "$(nproc)"
 # NB: the seed batches (the same episode code over 20-100 seeds: Soak, the 50-seed
 # moving-obstacle episode, the four ROS scenarios x 20 seeds) and the viewer's headless

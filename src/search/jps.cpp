@@ -299,7 +299,9 @@ void detail::jps_check_endpoints(const GridMap& grid, Cell start, Cell goal) {
 
 JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& ws,
                                         const JpsOptions& opt, std::vector<Cell>& cells) {
-  const auto t0 = std::chrono::steady_clock::now();
+  // NB: the clock is read only to time the query or to enforce a timeout.
+  const bool timed = opt.timeout_s > 0.0;
+  const auto t0 = opt.measure_time || timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   JpsOutcome out;
   ws.begin(grid.padded_size());
   const bool table = ws.bind(grid);
@@ -399,7 +401,6 @@ JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell go
   push(w_res * octile(std::abs(start.x - goal.x), std::abs(start.y - goal.y)), 0.0, s_idx, kNoDir);
   std::uint64_t expanded = 0, generated = 0;
   const std::uint64_t max_exp = opt.max_expansions > 0 ? opt.max_expansions : std::numeric_limits<std::uint64_t>::max();
-  const bool timed = opt.timeout_s > 0.0;
   const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(timed ? opt.timeout_s : 0.0));
   const std::uint8_t* o = k.occ;
@@ -534,7 +535,8 @@ JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell go
   }
   out.stats.expanded = expanded;
   out.stats.generated = generated;
-  out.stats.search_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (opt.measure_time)
+    out.stats.search_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

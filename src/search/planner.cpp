@@ -377,14 +377,15 @@ void plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, C
     if (&grid != &map) detail::jps_check_endpoints(grid, start, goal);
     reset_result(r, start_clearance, goal_clearance);
     const JpsOutcome j = detail::jps_search_unchecked(grid, start, goal, ws.jps(),
-                                                      {opt.heuristic_weight, opt.max_expansions, opt.timeout_s}, r.cells);
+                                                      {opt.heuristic_weight, opt.max_expansions, opt.timeout_s, opt.measure_time},
+                                                      r.cells);
     finish_result(q, opt, CornerRule::need_both, start, goal, {j.found, j.status, j.cost, j.stats}, &j.length_m, r);
     return;
   }
   reset_result(r, start_clearance, goal_clearance);
   const double res = map.resolution();
   ws.begin(map.padded_size());
-  const detail::SearchLimits limits{opt.max_expansions, opt.timeout_s};
+  const detail::SearchLimits limits{opt.max_expansions, opt.timeout_s, opt.measure_time};
   const CornerRule corner = effective_corner_rule(opt);
 
   // Guideline of reference8 in cell coordinates (cell centres at integers).

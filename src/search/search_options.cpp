@@ -238,6 +238,7 @@ const OptionSet<SearchOptions>& search_option_set() {
       o.endpoints = keep.endpoints;
       o.max_expansions = keep.max_expansions;
       o.timeout_s = keep.timeout_s;
+      o.measure_time = keep.measure_time;
     });
     return d;
   }();

@@ -366,6 +366,48 @@ TEST(GlobalPath, WindowedProjectionMatchesDenseSampling) {
   EXPECT_THROW(GlobalPath({{0, 0}, {std::nan(""), 1}}), InvalidInput);
 }
 
+// The pruned projection (blocks) is the full scan's result bit for bit, from any hint: on wiggly and on straight, densely sampled paths (the
+// DWA's case: many collinear segments, equal distances at shared vertices), with points
+// on the path, near it and far off.
+TEST(GlobalPath, PrunedProjectionsEqualTheFullScanBitForBit) {
+  Rng rng(97);
+  int checked = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    std::vector<Vec2> pts;
+    const bool straight = trial % 3 == 0;
+    const int n = 2 + static_cast<int>(rng.uniform(0, 90));
+    Vec2 p{rng.uniform(-50, 50), rng.uniform(-50, 50)};
+    const Vec2 dir{rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    for (int i = 0; i < n; ++i) {
+      pts.push_back(p);
+      p += straight ? dir * 0.1 : Vec2{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)};
+    }
+    const GlobalPath path(pts);
+    std::vector<PathSegment> window;
+    path.window_segments(rng.uniform(-1, path.length()), path.length() + 1, window);
+    if (window.empty()) continue;
+    std::vector<PathBlock> blocks;
+    GlobalPath::block_segments(window, 1 + static_cast<int>(rng.uniform(0, 6)), blocks);
+    ASSERT_EQ(blocks.front().begin, 0);
+    ASSERT_EQ(blocks.back().end, static_cast<int>(window.size()));
+    int hint = -1;
+    for (int q = 0; q < 60; ++q) {
+      const PathSegment& on = window[static_cast<std::size_t>(rng.uniform(0, static_cast<double>(window.size()) - 1e-9))];
+      const double off = q % 3 == 0 ? 0.0 : q % 3 == 1 ? rng.uniform(-0.2, 0.2) : rng.uniform(-5, 5);
+      const Vec2 x = on.a + on.ab * (q % 5 == 0 ? 1.0 : rng.uniform(0, 1)) + Vec2{off, rng.uniform(-1, 1) * off};
+      if (q % 7 == 0) hint = static_cast<int>(rng.uniform(-3, static_cast<double>(window.size()) + 3));
+      const PathProjection full = GlobalPath::project_onto(window, x);
+      const PathProjection pruned = GlobalPath::project_onto(window, blocks, x, hint);
+      ASSERT_EQ(pruned.segment, full.segment);
+      ASSERT_EQ(pruned.s, full.s);
+      ASSERT_EQ(pruned.distance, full.distance);
+      ASSERT_EQ(pruned.point, full.point);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 5000);
+}
+
 // Issue 9: project() and window_segments() on an empty path read s_.back() of an empty
 // vector. An empty path has nothing to project onto: distance +inf, segment -1, s 0; no
 // window segments; project_onto of no segments says the same.

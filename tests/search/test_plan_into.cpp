@@ -13,6 +13,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/random.hpp"
+#include "chargenav/search/engine.hpp"  // detail::kClockCheckInterval
 #include "chargenav/search/jps.hpp"
 #include "chargenav/search/planner.hpp"
 #include "search_test_util.hpp"
@@ -66,6 +67,49 @@ std::vector<Config> configs() {
   robot_a.endpoints = EndpointPolicy::escape;
   c.push_back({"traditional R 0.6 escape", robot_a});
   return c;
+}
+
+// SearchOptions::measure_time = false: every planner gives, field by field, the timed
+// query's result, with search_time_s left at 0; a timeout still stops the search (the
+// clock is read for it regardless).
+TEST(PlanInto, UntimedQueriesGiveTheTimedResultWithoutATime) {
+  Rng rng(2718);
+  int compared = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const GridMap m = test::random_map(rng, 30, 30, rng.uniform(0.05, 0.3), 0.5);
+    for (const Config& cfg : configs()) {
+      SearchOptions untimed = cfg.opt;
+      untimed.measure_time = false;
+      Planner timed_p(m, cfg.opt), untimed_p(m, untimed);
+      for (int q = 0; q < 6; ++q) {
+        const Cell s = test::random_free_cell(rng, m), g = test::random_free_cell(rng, m);
+        if (s.x < 0 || g.x < 0) continue;
+        const std::string what = cfg.name + ", trial " + std::to_string(trial) + ", query " + std::to_string(q);
+        PlanResult a, b;
+        try {
+          timed_p.plan(s, g, a);
+        } catch (const InvalidInput&) {
+          EXPECT_THROW(untimed_p.plan(s, g, b), InvalidInput) << what;
+          continue;
+        }
+        untimed_p.plan(s, g, b);
+        expect_same(a, b, what);
+        EXPECT_EQ(b.stats.search_time_s, 0.0) << what;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 500);
+  // A timeout is enforced without timing the query: A* stops at its first clock check.
+  GridMap wall(400, 400, 0.5);
+  for (int y = 0; y < 390; ++y) wall.set_blocked({200, y});  // a long detour
+  SearchOptions o = movingai_options();
+  o.measure_time = false;
+  o.timeout_s = 1e-12;  // over before the first clock read
+  const PlanResult r = plan_path(wall, {10, 10}, {390, 10}, o);
+  EXPECT_EQ(r.status, PlanStatus::timeout);
+  EXPECT_EQ(r.stats.expanded, detail::kClockCheckInterval);
+  EXPECT_EQ(r.stats.search_time_s, 0.0);
 }
 
 // 24 seeded maps x 10 configurations x 8 queries: one PlanResult reused across

@@ -335,6 +335,7 @@ struct SearchOutcome {
 struct SearchLimits {
   std::uint64_t max_expansions = 0;  ///< 0 = unlimited
   double timeout_s = 0.0;            ///< 0 = unlimited
+  bool measure_time = true;          ///< fill SearchStats::search_time_s (SearchOptions::measure_time)
 };
 
 /// Expansions between two reads of the clock when a timeout is set (a clock read
@@ -362,7 +363,9 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
   const int s_idx = map.index(start);
   const int g_idx = map.index(goal);
 
-  const auto t0 = std::chrono::steady_clock::now();
+  // NB: the clock is read only to time the query or to enforce a timeout.
+  const bool timed = limits.timeout_s > 0.0;
+  const auto t0 = limits.measure_time || timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   // 1. Seed the open list with the start.
   nodes[s_idx] = NodeRecord{0.0, 0u, open_t};
   open.push(OpenEntry::make(quantize_key(eval(0.0, heur(start.x, start.y), s_idx, start.x, start.y), inv_q),
@@ -373,7 +376,6 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
   // count at which to stop or to read the clock (UINT64_MAX when neither is set).
   const std::uint64_t max_exp = limits.max_expansions > 0 ? limits.max_expansions
                                                           : std::numeric_limits<std::uint64_t>::max();
-  const bool timed = limits.timeout_s > 0.0;
   const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(timed ? limits.timeout_s : 0.0));
   std::uint64_t next_check = timed ? std::min(max_exp, kClockCheckInterval) : max_exp;
@@ -450,10 +452,9 @@ SearchOutcome run_search(const GridMap& map, Cell start, Cell goal, SearchWorksp
       ++generated;
     }
   }
-  const auto t1 = std::chrono::steady_clock::now();
   out.stats.expanded = expanded;
   out.stats.generated = generated;
-  out.stats.search_time_s = std::chrono::duration<double>(t1 - t0).count();
+  if (limits.measure_time) out.stats.search_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

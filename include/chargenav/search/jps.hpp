@@ -49,6 +49,7 @@ struct JpsOptions {
   double heuristic_weight = 1.0;
   std::uint64_t max_expansions = 0;  ///< stop after this many jump points expanded (0 = unlimited)
   double timeout_s = 0.0;            ///< stop after this much wall time (s; 0 = unlimited)
+  bool measure_time = true;          ///< fill search_time_s (SearchOptions::measure_time)
 };
 
 /// How a JPS query ended.

@@ -129,6 +129,13 @@ struct SearchOptions {
   /// search that stops returns found = false with status max_expansions / timeout.
   std::uint64_t max_expansions = 0;
   double timeout_s = 0.0;
+  /// Time each query into SearchStats::search_time_s (two steady_clock reads, ~28 ns
+  /// each on this machine: about 18 % of a 0.3 us JPS query on a small map, 2 % of a
+  /// 3 us A* query). false: search_time_s stays 0, for callers that plan many tiny
+  /// queries and time them as a batch. A timeout reads the clock regardless. NB: a
+  /// setting of the program, not of the plan: not a declared option (no flag, no
+  /// scenario key, not in the JSON), and a planner or reading selection keeps it.
+  bool measure_time = true;
 };
 
 /// The corner rule a search actually uses: `opt.corner_rule`, raised to need_both
