@@ -33,7 +33,10 @@ cmake --build "$BUILD_DIR" -j "$(nproc)"
 # scripts/test.sh: under the sanitizers they took about a third of this run, and every
 # code path they exercise also runs here, on fewer seeds, in the other tests
 # (docs/reliability.md). The single-node Slurm cluster test (slurm.single_node) tests
-# Slurm's handling of the job array, not our code, which its unit tests cover here.
+# Slurm's handling of the job array, not our code, which its unit tests cover here. The
+# `reproduce --quick` run and the report check on it (36-55 s under the sanitizers) test
+# that the committed report is what the code makes: a Release question; every part of
+# the pipeline it runs is in the sanitizer run through the sweep, ablation and episode tests.
 # SANITIZE_EXCLUDE='' runs everything.
-SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-^(Soak\.|Episode\.MovingObstaclesImprovedHasNoCollisionOver50Seeds|Maps/RosScenario\.ImprovedReaches|ViewerChromium\.|slurm\.)}"
+SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-^(Soak\.|Episode\.MovingObstaclesImprovedHasNoCollisionOver50Seeds|Maps/RosScenario\.ImprovedReaches|ViewerChromium\.|slurm\.|reproduce_quick_|ReproduceReport\.)}"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900 ${SANITIZE_EXCLUDE:+-E "$SANITIZE_EXCLUDE"}
