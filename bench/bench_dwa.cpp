@@ -12,6 +12,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
 #include <vector>
 
 #include "chargenav/core/random.hpp"
@@ -70,10 +73,7 @@ Scene make_scene(double res, bool near) {
   return s;
 }
 
-void run(benchmark::State& state, const DwaOptions& opt) {
-  const double res = state.range(0) == 0 ? 0.1 : 0.5;
-  const Scene s = make_scene(res, state.range(1) != 0);
-  DwaPlanner dwa(default_mecanum_robot(), opt);
+DwaContext context_of(const Scene& s) {
   DwaContext ctx;
   ctx.pose = s.pose;
   ctx.velocity = {0.5, 0.1, 0.2};
@@ -81,6 +81,14 @@ void run(benchmark::State& state, const DwaOptions& opt) {
   ctx.goal = s.goal;
   ctx.path = &s.path;
   ctx.obstacles = ObstacleView{&s.map, &s.field, s.moving};
+  return ctx;
+}
+
+void run(benchmark::State& state, const DwaOptions& opt) {
+  const double res = state.range(0) == 0 ? 0.1 : 0.5;
+  const Scene s = make_scene(res, state.range(1) != 0);
+  DwaPlanner dwa(default_mecanum_robot(), opt);
+  const DwaContext ctx = context_of(s);
   std::size_t samples = 0;
   int admissible = 0, chosen = -1;
   double checksum = 0.0;
@@ -113,4 +121,29 @@ void BM_DwaImproved(benchmark::State& state) { run(state, improved_dwa()); }
 BENCHMARK(BM_DwaTraditional)->ArgNames({"cell", "near"})->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DwaImproved)->ArgNames({"cell", "near"})->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kMicrosecond);
 
-BENCHMARK_MAIN();
+/// `bench_dwa --cycles N traditional|improved CELL NEAR` (CELL, NEAR: 0 or 1 as the
+/// benchmark arguments): N plan() calls of that scene and nothing else, for counting
+/// instructions per cycle under callgrind (docs/performance.md): run it with N = 8 and
+/// N = 3 and take the difference / 5, so the first call's allocations cancel.
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string_view(argv[1]) == "--cycles") {
+    const std::string_view preset = argc == 6 ? argv[3] : "";
+    if (preset != "traditional" && preset != "improved") {
+      std::fprintf(stderr, "usage: bench_dwa --cycles N traditional|improved CELL NEAR\n");
+      return 2;
+    }
+    const int n = std::atoi(argv[2]);
+    const Scene s = make_scene(std::atoi(argv[4]) == 0 ? 0.1 : 0.5, std::atoi(argv[5]) != 0);
+    DwaPlanner dwa(default_mecanum_robot(), preset == "improved" ? improved_dwa() : traditional_dwa());
+    const DwaContext ctx = context_of(s);
+    int chosen = -1;
+    for (int i = 0; i < n; ++i) chosen = dwa.plan(ctx).chosen;
+    std::printf("chosen %d after %d cycles\n", chosen, n);
+    return 0;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

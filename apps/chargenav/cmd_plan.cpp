@@ -109,13 +109,16 @@ int run_plan(const PlanArgs& a) {
   if (a.figure) {
     Figure f;
     f.map = &map.grid;
-    f.title = std::filesystem::path(map.source).filename().string() + ": " + std::string(to_string(kind)) +
-              (sm ? " A* + Bezier" : " A*");
+    // NB: what the figure's reader calls the planner ("jps A*" or "dijkstra A*" is neither).
+    const std::string planner_label = kind == PlannerKind::jps        ? "JPS"
+                                      : kind == PlannerKind::dijkstra ? "Dijkstra"
+                                                                      : std::string(to_string(kind)) + " A*";
+    f.title = std::filesystem::path(map.source).filename().string() + ": " + planner_label + (sm ? " + Bezier" : "");
     if (opt.robot_radius_m > 0.0) f.title += ", R " + fmt(opt.robot_radius_m, 2) + " m (grey: no-go)";
     const Rgb color = kind == PlannerKind::traditional ? colors::yellow
                       : kind == PlannerKind::improved  ? colors::purple
                                                        : colors::blue;
-    f.paths.push_back({r.path, color, 2.5, false, std::string(to_string(kind)) + " A*"});
+    f.paths.push_back({r.path, color, 2.5, false, planner_label});
     if (sm) f.paths.push_back({sm->path, colors::red, 2.5, false, "Bezier smoothing"});
     f.markers.push_back(start_marker(map.grid.cell_center(start)));
     f.markers.push_back(goal_marker(map.grid.cell_center(goal)));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 
 #include "chargenav/core/error.hpp"
@@ -339,9 +340,11 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
     }
   }
   res.candidates = candidates_;
-  res.poses = std::span<const Pose2>(poses_.data(), candidates_.size() * n_pose);
   res.poses_per_trajectory = static_cast<int>(n_pose);
   res.dt = dt;
+  res.source_ = this;
+  lazy_poses_ = batch;
+  start_pose_ = ctx.pose;
   return res;
 }
 
@@ -374,10 +377,35 @@ DwaResult DwaPlanner::check(const DwaContext& ctx, const Twist2& twist) {
     res.command = stop_command(ctx);
   }
   res.candidates = candidates_;
-  res.poses = std::span<const Pose2>(poses_.data(), n_pose);
   res.poses_per_trajectory = static_cast<int>(n_pose);
   res.dt = options_.rollout.dt_s;
+  res.source_ = this;
+  lazy_poses_ = false;
   return res;
+}
+
+Trajectory DwaResult::trajectory(int i) const {
+  if (source_ == nullptr) throw std::logic_error("DwaResult::trajectory: a result not made by DwaPlanner");
+  return source_->trajectory(i);
+}
+
+Trajectory DwaPlanner::trajectory(int i) {
+  if (i < 0 || static_cast<std::size_t>(i) >= candidates_.size())
+    throw std::out_of_range("DwaResult::trajectory: candidate " + std::to_string(i) + " of " +
+                            std::to_string(candidates_.size()));
+  const auto n_pose = static_cast<std::size_t>(steps_ + 1);
+  const auto idx = static_cast<std::size_t>(i);
+  const DwaCandidate& c = candidates_[idx];
+  const double dt = options_.rollout.dt_s;
+  const std::span<Pose2> slot(poses_.data() + idx * n_pose, n_pose);
+  // NB: the batch's rows follow rollout_euler operation for operation from the same
+  // start, twist and sines and cosines, so this gives the poses it judged bit for bit
+  // (the escape manoeuvre, the last candidate, is stored).
+  if (lazy_poses_ && !c.escape_manoeuvre) {
+    const TurnTrig& trig = turn_trig_[static_cast<std::size_t>(batch_.turn_of[idx])];
+    rollout_euler(start_pose_, c.twist, dt, cos_start_, sin_start_, trig.cos_step, trig.sin_step, slot);
+  }
+  return {c.twist, dt, slot};
 }
 
 bool DwaPlanner::start_unsafe(const DwaContext& ctx, const CriticContext& cc) const {
@@ -407,7 +435,11 @@ void DwaPlanner::evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2>
 
 void DwaPlanner::score(DwaCandidate& cand, const Trajectory& tr, const ClearanceEval& ce, const CriticContext& cc,
                        bool unsafe_now, bool use_goal, bool use_align, const TurnTrig* trig, int* path_hint) const {
-  cand = DwaCandidate{};
+  // NB: every field but `normalised` set here (no zeroing of the whole candidate first,
+  // 2001 a cycle); plan() and check() set `normalised` for every candidate.
+  cand.total = 0.0;
+  cand.brake_sample = false;
+  cand.escape_manoeuvre = false;
   cand.twist = tr.twist;
   cand.min_clearance = ce.min_clearance;
   cand.safe_time = ce.safe_time;
@@ -512,14 +544,11 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
       sr = sr * trig.cos_step + cr * trig.sin_step;
       cr = c2;
     }
-    // The AoS poses every later step (and DwaResult) reads; the group's headings.
+    // The group's headings. NB: the members' poses stay in the rows (DwaResult::
+    // trajectory() rolls one out again on request).
     double max_turn = 0.0;
     b.theta.resize(n_pose);
     for (std::size_t k = 0; k < n_pose; ++k) b.theta[k] = buf0[k].theta;
-    for (std::size_t m = 0; m < cnt; ++m) {
-      Pose2* out = poses_.data() + static_cast<std::size_t>(mem[m]) * n_pose;
-      for (std::size_t k = 0; k < n_pose; ++k) out[k] = Pose2{b.x[k * str + m], b.y[k * str + m], b.theta[k]};
-    }
     for (std::size_t k = 0; k < n_pose; ++k) {
       const double th = b.theta[k];
       if (!single) {
@@ -540,15 +569,18 @@ void DwaPlanner::evaluate_batch(const DwaContext& ctx, const CriticContext& cc, 
     detail::moving_clearance_batch(cc, g, b.scratch, b.group_min, b.group_first);
     detail::static_clearance_batch(cc, g, b.step2, max_turn, b.group_min, b.group_first);
     // 4. The rest of each member's evaluation (the critics). NB: safe_time as
-    //    ClearanceCritic::evaluate's.
+    //    ClearanceCritic::evaluate's; score() reads only the end pose of a trajectory.
     const int n = static_cast<int>(n_pose);
+    const double* end_x = b.x.data() + (n_pose - 1) * str;
+    const double* end_y = b.y.data() + (n_pose - 1) * str;
     for (std::size_t m = 0; m < cnt; ++m) {
       const auto i = static_cast<std::size_t>(mem[m]);
       ClearanceEval ce;
       ce.min_clearance = b.group_min[m];
       ce.first_unsafe = b.group_first[m];
       ce.safe_time = ce.first_unsafe == n ? dt * (n - 1) : dt * (ce.first_unsafe - 1);
-      const Trajectory tr{samples_[i], dt, std::span<const Pose2>(poses_.data() + i * n_pose, n_pose)};
+      const Pose2 end{end_x[m], end_y[m], b.theta[n_pose - 1]};
+      const Trajectory tr{samples_[i], dt, std::span<const Pose2>(&end, 1)};
       score(candidates_[i], tr, ce, cc, unsafe_now, use_goal, use_align, &trig, &path_hint);
     }
   }

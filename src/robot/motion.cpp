@@ -98,17 +98,6 @@ Twist2 brake_per_axis(const RobotModel& robot, const Twist2& current, double dt)
           toward_zero(current.wz, robot.accel.awz * dt)};
 }
 
-double stopping_time_on_rollout(const RobotModel& robot, const Twist2& t, double control_period) noexcept {
-  const double full_stop = std::max({std::abs(t.vx) / robot.accel.ax, std::abs(t.vy) / robot.accel.ay,
-                                     std::abs(t.wz) / robot.accel.awz});
-  if (full_stop <= 0.0) return 0.0;
-  if (!(control_period > 0.0)) return 0.5 * full_stop;
-  const double s = std::min(1.0, control_period / full_stop);
-  // Terms 1 - k s for k = 0..m stay positive, m = ceil(1/s) - 1.
-  const double m = std::ceil(1.0 / s - 1e-12) - 1.0;
-  return control_period * ((m + 1.0) - s * m * (m + 1.0) / 2.0);
-}
-
 Twist2 accelerate_toward(const RobotModel& robot, const Twist2& current, const Twist2& desired,
                          double dt) noexcept {
   Twist2 t{toward(current.vx, desired.vx, robot.accel.ax * dt),

@@ -148,8 +148,9 @@ TEST(Dwa, ScoresAreNormalisedOverTheAdmissibleSetAndBuffersAreReused) {
     ctx.path = &path;
     const DwaResult r = dwa.plan(ctx);
     ASSERT_EQ(r.status, DwaStatus::ok);
-    EXPECT_EQ(static_cast<int>(r.poses.size()), static_cast<int>(r.candidates.size()) * r.poses_per_trajectory);
     EXPECT_EQ(r.poses_per_trajectory, 21);
+    for (std::size_t i = 0; i < r.candidates.size(); ++i)
+      ASSERT_EQ(static_cast<int>(r.trajectory(static_cast<int>(i)).poses.size()), r.poses_per_trajectory);
     std::array<double, kCriticCount> sum{};
     for (const DwaCandidate& c : r.candidates) {
       if (!c.admissible) continue;
@@ -172,11 +173,11 @@ TEST(Dwa, ScoresAreNormalisedOverTheAdmissibleSetAndBuffersAreReused) {
     EXPECT_NEAR(best.total, g, 1e-12);
     EXPECT_EQ(r.command, best.twist);
     // A second cycle reuses the same buffers (no per-cycle allocation of trajectories).
-    const Pose2* first = r.poses.data();
+    const Pose2* first = r.trajectory(0).poses.data();
     const DwaCandidate* cands = r.candidates.data();
     ctx.velocity = r.command;
     const DwaResult r2 = dwa.plan(ctx);
-    EXPECT_EQ(r2.poses.data(), first);
+    EXPECT_EQ(r2.trajectory(0).poses.data(), first);
     EXPECT_EQ(r2.candidates.data(), cands);
   }
 }
@@ -193,8 +194,19 @@ TEST(Dwa, DiffDriveNeverCommandsOrSamplesStrafing) {
                                            {rng.uniform(0, 1), 0.0, rng.uniform(-1, 1)}, {5.5, 3}, &m, &f));
       EXPECT_EQ(r.command.vy, 0.0);
       for (const DwaCandidate& c : r.candidates) EXPECT_EQ(c.twist.vy, 0.0);
-      for (const Pose2& p : r.poses) {  // and no pose moves sideways in the body frame
-        (void)p;
+      // ... and no rollout moves sideways in the body frame: each Euler step goes
+      // along the heading it starts from, each step of the escape manoeuvre (exact
+      // arcs) along the mean of its two headings.
+      for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+        const Trajectory tr = r.trajectory(static_cast<int>(i));
+        const bool arcs = r.candidates[i].escape_manoeuvre;
+        for (std::size_t k = 1; k < tr.poses.size(); ++k) {
+          const Pose2& a = tr.poses[k - 1];
+          const double h = arcs ? a.theta + 0.5 * wrap_angle(tr.poses[k].theta - a.theta) : a.theta;
+          const Vec2 d = tr.poses[k].position() - a.position();
+          ASSERT_NEAR(cross(Vec2{std::cos(h), std::sin(h)}, d), 0.0, 1e-12)
+              << "candidate " << i << " of " << r.candidates.size() << ", escape " << r.escape;
+        }
       }
     }
   }

@@ -32,6 +32,7 @@ struct RefCandidate {
   bool admissible = false;
   double safe_time = 0.0;
   double capped_min = 0.0;  ///< min(min_clearance, cap)
+  std::vector<Pose2> poses;  ///< the rollout
 };
 
 struct RefResult {
@@ -121,6 +122,7 @@ RefResult reference_plan(DwaPlanner& dwa, const DwaContext& ctx) {
     const auto [lo, first] = clearance(poses, tw);
     RefCandidate c;
     c.twist = tw;
+    c.poses = poses;
     c.safe_time = first == steps + 1 ? tr.duration() : dt * (first - 1);
     c.admissible = !unsafe_now && c.safe_time >= 0.0 &&
                    stopping_time_on_rollout(robot, tw, opt.control_period_s) <= c.safe_time + 1e-12;
@@ -266,6 +268,13 @@ void compare_trial(Rng& rng, int trial, bool stress, Tally& tally) {
       EXPECT_EQ(c.normalised[k], e.normalised[k]) << "trial " << trial << " sample " << i << " critic " << k;
     }
     EXPECT_EQ(c.total, e.total) << "trial " << trial << " sample " << i;
+    // The rollout a tool draws (rolled out again on request) is the one judged.
+    const Trajectory tr = r.trajectory(static_cast<int>(i));
+    ASSERT_EQ(tr.poses.size(), e.poses.size()) << "trial " << trial << " sample " << i;
+    for (std::size_t k = 0; k < e.poses.size(); ++k)
+      ASSERT_TRUE(tr.poses[k].x == e.poses[k].x && tr.poses[k].y == e.poses[k].y &&
+                  tr.poses[k].theta == e.poses[k].theta)
+          << "trial " << trial << " sample " << i << " pose " << k;
     ++tally.compared;
     tally.inadmissible += e.admissible ? 0 : 1;
     tally.below_cap += e.capped_min < opt.safety.clearance_cap_m ? 1 : 0;

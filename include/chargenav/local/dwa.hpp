@@ -243,8 +243,11 @@ struct DwaCandidate {
   bool escape_manoeuvre = false;
 };
 
-/// The output of one cycle. NB: `candidates` and `poses` view the planner's buffers and
-/// stay valid until the next plan() on the same planner (copy what you keep).
+class DwaPlanner;
+
+/// The output of one cycle. NB: `candidates` and trajectory() view the planner's buffers
+/// and stay valid until the next plan() or check() on the same planner, while the
+/// planner is neither moved nor destroyed (copy what you keep).
 struct DwaResult {
   DwaStatus status = DwaStatus::no_admissible;
   Twist2 command{};  ///< the twist to apply for the next control period
@@ -256,15 +259,20 @@ struct DwaResult {
   double heading_weight = 0.0;  ///< the alpha (or alpha(d)) used this cycle
   double path_s0 = 0.0;         ///< projection of the pose on the path (feed back as path_hint_s)
   std::span<const DwaCandidate> candidates{};
-  std::span<const Pose2> poses{};  ///< candidates.size() * poses_per_trajectory poses
-  int poses_per_trajectory = 0;    ///< horizon / dt + 1
+  int poses_per_trajectory = 0;  ///< horizon / dt + 1
   double dt = 0.0;
 
-  /// Candidate i's rollout (0 <= i < candidates.size()).
-  Trajectory trajectory(int i) const noexcept {
-    const auto n = static_cast<std::size_t>(poses_per_trajectory);
-    return {candidates[static_cast<std::size_t>(i)].twist, dt, poses.subspan(static_cast<std::size_t>(i) * n, n)};
-  }
+  /// Candidate i's rollout (0 <= i < candidates.size()), poses_per_trajectory poses.
+  /// NB: a controller needs none of them, so plan() does not store the batch's
+  /// rollouts (2001 x 21 poses, 1 MB a cycle); this rolls candidate i out again into
+  /// the planner's buffer, bit for bit the poses plan() judged. Each call rewrites only
+  /// candidate i's slot, so it is cheap for the few a tool draws, and calls for
+  /// different candidates may not run concurrently on one result.
+  Trajectory trajectory(int i) const;
+
+ private:
+  friend class DwaPlanner;
+  DwaPlanner* source_ = nullptr;  ///< the planner whose buffers this result views
 };
 
 /// A DWA controller instance: options, robot and reusable buffers.
@@ -290,6 +298,9 @@ class DwaPlanner {
   /// status. NB: no allocation after the first plan() (the same buffers).
   DwaResult check(const DwaContext& ctx, const Twist2& twist);
 
+  /// DwaResult::trajectory(): candidate i of the last plan() or check().
+  Trajectory trajectory(int i);
+
   /// The CriticContext plan() scores with (exposed for tests, tools and drawing).
   CriticContext critic_context(const DwaContext& ctx, double& path_s0);
 
@@ -313,7 +324,8 @@ class DwaPlanner {
                 ClearanceHint* hint = nullptr, TurnTrig* trig = nullptr, int* path_hint = nullptr) const;
   /// Fills `cand` from a rolled-out trajectory and its clearance: stop time,
   /// admissibility (NB: it can stop on its own curve before the first unsafe pose) and
-  /// raw scores. evaluate() and the batch share it.
+  /// raw scores. evaluate() and the batch share it. NB: it reads only the end pose of
+  /// `tr` (the batch passes that one alone): a critic that needs more must change that.
   void score(DwaCandidate& cand, const Trajectory& tr, const ClearanceEval& ce, const CriticContext& cc,
              bool start_unsafe, bool use_goal, bool use_align, const TurnTrig* trig, int* path_hint) const;
   /// plan()'s step 3 with the batch: per turn-rate group, the Euler rollouts, then
@@ -335,7 +347,11 @@ class DwaPlanner {
   int steps_ = 0;  ///< rollout steps per trajectory
   bool align_active_ = false;  ///< align enabled, holonomic, footprint not one centred disc
   std::vector<Twist2> samples_;
+  /// [candidate * (steps_ + 1) + k]: the rollouts, stored by the non-batch path, the
+  /// escape manoeuvre and check(); the batch's are rolled out again on request.
   std::vector<Pose2> poses_;
+  bool lazy_poses_ = false;  ///< the last plan() used the batch (poses_ not filled)
+  Pose2 start_pose_{};       ///< the last plan()'s pose (the lazy rollouts' start)
   std::vector<DwaCandidate> candidates_;
   std::vector<MovingObstacle> moving_;  ///< the cycle's relevant moving obstacles
   std::vector<MovingObstacle> escape_moving_;  ///< moving_ one rollout step on (escape)

@@ -46,7 +46,13 @@ Twist2 mecanum_forward(const MecanumGeometry& g, const MecanumWheels& w) noexcep
 /// Inverse kinematics, the exact inverse of mecanum_forward (docs/robot.md derives it):
 ///   w1 = (vx - vy - l wz) / r    w2 = (vx + vy + l wz) / r
 ///   w3 = (vx + vy - l wz) / r    w4 = (vx - vy + l wz) / r
-MecanumWheels mecanum_inverse(const MecanumGeometry& g, const Twist2& t) noexcept;
+/// NB: inline (with RobotModel::feasible): the DWA checks every sample with it.
+inline MecanumWheels mecanum_inverse(const MecanumGeometry& g, const Twist2& t) noexcept {
+  const double inv_r = 1.0 / g.wheel_radius_m;
+  const double lw = g.lever_m() * t.wz;
+  return {(t.vx - t.vy - lw) * inv_r, (t.vx + t.vy + lw) * inv_r, (t.vx + t.vy - lw) * inv_r,
+          (t.vx - t.vy + lw) * inv_r};
+}
 
 /// Two wheel speeds (rad/s) of a differential drive: left, right.
 struct DiffWheels {
@@ -63,6 +69,9 @@ struct DiffDriveGeometry {
 /// vx = r (wl + wr) / 2, wz = r (wr - wl) / (2 b); vy is always 0.
 Twist2 diff_forward(const DiffDriveGeometry& g, const DiffWheels& w) noexcept;
 /// wl = (vx - b wz) / r, wr = (vx + b wz) / r. NB: ignores t.vy (a unicycle cannot strafe).
-DiffWheels diff_inverse(const DiffDriveGeometry& g, const Twist2& t) noexcept;
+inline DiffWheels diff_inverse(const DiffDriveGeometry& g, const Twist2& t) noexcept {
+  const double bw = g.half_track_m * t.wz;
+  return {(t.vx - bw) / g.wheel_radius_m, (t.vx + bw) / g.wheel_radius_m};
+}
 
 }  // namespace chargenav

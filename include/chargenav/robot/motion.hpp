@@ -1,6 +1,8 @@
 #pragma once
 /// Motion of the body under a twist: the SPEC's discrete motion model, the exact
 /// constant-twist arc, rollouts into caller-owned buffers, and braking.
+#include <algorithm>
+#include <cmath>
 #include <span>
 
 #include "chargenav/core/geometry.hpp"
@@ -59,7 +61,17 @@ Twist2 brake_per_axis(const RobotModel& robot, const Twist2& current, double dt)
 /// tau -> T/2 and, for a pure translation at speed v with deceleration a, the test
 /// becomes v * v/(2a) <= dist, i.e. exactly the SPEC's v <= sqrt(2 dist a_brake).
 /// Returns 0 for a zero twist.
-double stopping_time_on_rollout(const RobotModel& robot, const Twist2& t, double control_period) noexcept;
+/// NB: inline: the DWA asks it of every sample.
+inline double stopping_time_on_rollout(const RobotModel& robot, const Twist2& t, double control_period) noexcept {
+  const double full_stop = std::max({std::abs(t.vx) / robot.accel.ax, std::abs(t.vy) / robot.accel.ay,
+                                     std::abs(t.wz) / robot.accel.awz});
+  if (full_stop <= 0.0) return 0.0;
+  if (!(control_period > 0.0)) return 0.5 * full_stop;
+  const double s = std::min(1.0, control_period / full_stop);
+  // Terms 1 - k s for k = 0..m stay positive, m = ceil(1/s) - 1.
+  const double m = std::ceil(1.0 / s - 1e-12) - 1.0;
+  return control_period * ((m + 1.0) - s * m * (m + 1.0) / 2.0);
+}
 
 /// Moves `current` toward `desired` by at most a_i dt per axis, then clamps to the
 /// body bounds; a helper for simulators applying a commanded twist with acceleration

@@ -1,6 +1,8 @@
 #pragma once
 /// RobotModel: drive kind, velocity/acceleration limits and footprint, as one value
 /// type every local planner and the simulator share (docs/robot.md).
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -78,5 +80,28 @@ std::string to_string(DriveKind k);
 /// keys and the JSON key `robot` of traces; `kind` selects the default robot first.
 /// RobotModel::validate() checks every field against it (and vx_min <= 0 <= vx_max).
 const OptionSet<RobotModel>& robot_option_set();
+
+// NB: inline: the DWA checks every sample against them.
+inline double RobotModel::max_wheel_speed(const Twist2& t) const noexcept {
+  if (kind == DriveKind::mecanum) {
+    const MecanumWheels w = mecanum_inverse(mecanum, t);
+    return std::max({std::abs(w[0]), std::abs(w[1]), std::abs(w[2]), std::abs(w[3])});
+  }
+  const DiffWheels w = diff_inverse(diff, t);
+  return std::max(std::abs(w.left), std::abs(w.right));
+}
+
+inline bool RobotModel::within_velocity_limits(const Twist2& t, double tol) const noexcept {
+  if (!(t.vx >= velocity.vx_min - tol && t.vx <= velocity.vx_max + tol)) return false;
+  const double vy_max = holonomic() ? velocity.vy_max : 0.0;
+  if (!(std::abs(t.vy) <= vy_max + tol)) return false;
+  return std::abs(t.wz) <= velocity.wz_max + tol;
+}
+
+inline bool RobotModel::feasible(const Twist2& t, double tol) const noexcept {
+  if (!within_velocity_limits(t, tol)) return false;
+  if (std::isinf(wheel_speed_max)) return true;
+  return max_wheel_speed(t) <= wheel_speed_max * (1.0 + 1e-12) + tol;
+}
 
 }  // namespace chargenav
