@@ -4,6 +4,7 @@
 /// the paper-like segment rate and corner touches.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -63,7 +64,7 @@ int run_compare(const CompareArgs& a) {
   }
   if (a.figure) {
     render_figure(comparison_figure(runs, {"reference8", "traditional", "improved", "bezier"},
-                               map.source + ": every planner"),
+                               std::filesystem::path(map.source).filename().string() + ": every planner"),
                   *a.figure);
   }
   if (a.json) {
