@@ -128,8 +128,9 @@ BENCHMARK(BM_DwaImproved)->ArgNames({"cell", "near"})->ArgsProduct({{0, 1}, {1, 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string_view(argv[1]) == "--cycles") {
     const std::string_view preset = argc == 6 ? argv[3] : "";
-    if (preset != "traditional" && preset != "improved") {
-      std::fprintf(stderr, "usage: bench_dwa --cycles N traditional|improved CELL NEAR\n");
+    const auto bit = [&](int i) { return argc == 6 && (std::string_view(argv[i]) == "0" || std::string_view(argv[i]) == "1"); };
+    if ((preset != "traditional" && preset != "improved") || !bit(4) || !bit(5) || std::atoi(argv[2]) < 1) {
+      std::fprintf(stderr, "usage: bench_dwa --cycles N traditional|improved CELL NEAR (N >= 1; CELL, NEAR: 0 or 1)\n");
       return 2;
     }
     const int n = std::atoi(argv[2]);

@@ -2,7 +2,7 @@
 """Plan on a ROS map with chargenav's Python package and draw the path over the map.
 
     /usr/bin/python3 examples/python/plan_ros_map.py [MAP.yaml] [--start X,Y] [--goal X,Y]
-        [--robot-radius R] [--out plan_ros_map.png]
+        [--robot-radius-m R] [--out plan_ros_map.png]
 
 The improved A* (SPEC Eq. 3-8) for a disc robot of radius R on the map's configuration
 space, then the segmented Bezier smoother; the figure shows the map in metres (row 0 at
@@ -35,13 +35,13 @@ def main():
     ap.add_argument("map", nargs="?", default=str(ROOT.parent / "shared" / "data" / "ros" / "depot.yaml"))
     ap.add_argument("--start", type=xy, default=(2.0, 2.0), help="start X,Y (m)")
     ap.add_argument("--goal", type=xy, default=(28.0, 13.0), help="goal X,Y (m)")
-    ap.add_argument("--robot-radius", type=float, default=0.35, help="robot disc radius (m)")
+    ap.add_argument("--robot-radius-m", type=float, default=0.35, help="robot disc radius (m), as chargenav plan's flag")
     ap.add_argument("--out", default="plan_ros_map.png", help="PNG to write")
     a = ap.parse_args()
 
     m = cn.load_map(a.map)
     try:
-        r = cn.plan(m, a.start, a.goal, robot_radius=a.robot_radius, smooth="bezier")
+        r = cn.plan(m, a.start, a.goal, robot_radius=a.robot_radius_m, smooth="bezier")
     except cn.NoPathError as e:
         print(f"{a.map}: {e}", file=sys.stderr)
         return 3
@@ -52,7 +52,7 @@ def main():
 
     occ = m.to_numpy()  # (rows, cols), row 0 at the bottom
     clearance = cn.distance_field(m).values  # a view of the library's field (no copy)
-    no_go = (clearance < a.robot_radius) & ~occ
+    no_go = (clearance < a.robot_radius_m) & ~occ
     fig, ax = plt.subplots(figsize=(11, 5.2), dpi=110)
     # NB: origin='lower' puts array row 0 at the bottom, extent gives the axes in metres.
     ax.imshow(np.where(occ, 0.0, 1.0), cmap="gray", vmin=0, vmax=1, origin="lower", extent=m.extent,
@@ -63,7 +63,7 @@ def main():
     ax.plot(r.path[:, 0], r.path[:, 1], color="tab:red", lw=2.0, label="Bezier smoothed")
     ax.plot(*a.start, marker="^", ms=11, color="tab:green", mec="black", ls="none", label="start")
     ax.plot(*a.goal, marker="o", ms=11, color="tab:blue", mec="black", ls="none", label="goal")
-    ax.plot([], [], color="tab:orange", alpha=0.6, lw=8, label=f"closer than R = {a.robot_radius} m")
+    ax.plot([], [], color="tab:orange", alpha=0.6, lw=8, label=f"closer than R = {a.robot_radius_m} m")
     # The mapped area (the map's unknown margin is cut off), with a margin.
     free = np.argwhere(~occ)
     lo, hi = free.min(axis=0), free.max(axis=0)
@@ -73,7 +73,7 @@ def main():
     ax.set_ylim(oy + lo[0] * res - pad, oy + (hi[0] + 1) * res + pad)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title(f"{pathlib.Path(a.map).name}: improved A* + Bezier, {r.length_m:.1f} m, R {a.robot_radius} m")
+    ax.set_title(f"{pathlib.Path(a.map).name}: improved A* + Bezier, {r.length_m:.1f} m, R {a.robot_radius_m} m")
     ax.set_aspect("equal")
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0.0)
     fig.tight_layout()

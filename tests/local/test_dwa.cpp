@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -180,6 +181,39 @@ TEST(Dwa, ScoresAreNormalisedOverTheAdmissibleSetAndBuffersAreReused) {
     EXPECT_EQ(r2.trajectory(0).poses.data(), first);
     EXPECT_EQ(r2.candidates.data(), cands);
   }
+}
+
+// DwaResult::trajectory() rolls a batch candidate out again: out of range it throws
+// (naming the index and the count) instead of reading past the buffer, a result no
+// planner made says so, and a check()'s one candidate is the twist it was given.
+TEST(Dwa, TrajectoryOfAResultChecksItsIndexAndItsSource) {
+  GridMap m(60, 60, 0.1);
+  fill_rect(m, 3.0, 3.5, 1.0, 5.0);
+  const DistanceField f = DistanceField::compute(m);
+  DwaPlanner dwa(default_mecanum_robot(), improved_dwa());
+  const DwaContext ctx = context({1, 3, 0.3}, {0.5, 0.1, 0.2}, {5.5, 3}, &m, &f);
+  const DwaResult r = dwa.plan(ctx);
+  const int n = static_cast<int>(r.candidates.size());
+  ASSERT_GT(n, 0);
+  for (const int bad : {-1, n}) {
+    try {
+      (void)r.trajectory(bad);
+      ADD_FAILURE() << "no exception for candidate " << bad;
+    } catch (const std::out_of_range& e) {
+      EXPECT_NE(std::string(e.what()).find("candidate " + std::to_string(bad) + " of " + std::to_string(n)),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(r.trajectory(n - 1).poses.front().x, 1.0);
+  EXPECT_THROW((void)DwaResult{}.trajectory(0), std::logic_error);
+  const Twist2 tw{0.2, 0.0, 0.1};
+  const DwaResult c = dwa.check(ctx, tw);
+  ASSERT_EQ(c.candidates.size(), 1u);
+  const Trajectory t = c.trajectory(0);
+  EXPECT_EQ(t.twist, tw);
+  ASSERT_EQ(static_cast<int>(t.poses.size()), c.poses_per_trajectory);
+  EXPECT_GT(t.poses.back().x, 1.0);  // it drove forward along +x (heading 0.3)
 }
 
 TEST(Dwa, DiffDriveNeverCommandsOrSamplesStrafing) {
