@@ -64,6 +64,9 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# Eigen is header-only and used by the sources of perception/ only (the tracker's
+# Kalman filter): no public header includes it.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 set(CHARGENAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # NB: GCC 12 warns -Wrestrict on std::string concatenations at -O3, a known false
@@ -75,7 +78,8 @@ endif()
 # One static library per module (see docs/architecture.md); the dependency
 # graph below is the architecture: nothing points back up.
 #   core <- grid <- search, metrics <- smooth
-#   core <- robot <- local (also grid)  <- sim (also search, smooth, metrics)
+#   core <- robot <- local (also grid)  <- sim (also perception, search, smooth, metrics)
+#   grid <- perception (scans, ray casting, clustering, tracking; knows no local or sim)
 #   render (grid) ; experiments (search, smooth, metrics, sim, render)
 # Each is installed and exported as chargenav::<module>; PRIVATE_BUILD lists
 # header-only dependencies of its sources only (not exported).
@@ -125,7 +129,8 @@ chargenav_module(metrics DEPS grid)
 chargenav_module(smooth  DEPS grid metrics)
 chargenav_module(robot   DEPS core)
 chargenav_module(local   DEPS robot grid)
-chargenav_module(sim     DEPS local search smooth metrics EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
+chargenav_module(perception DEPS grid PRIVATE_BUILD Eigen3::Eigen)
+chargenav_module(sim     DEPS local perception search smooth metrics EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(render  DEPS grid EXTERNAL PkgConfig::CAIRO PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(experiments DEPS search smooth metrics sim render EXTERNAL Threads::Threads
                  PRIVATE_BUILD nlohmann_json::nlohmann_json)

@@ -5,7 +5,7 @@ set -euo pipefail
 PKGS=(
   build-essential cmake ninja-build pkg-config git
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libcairo2-dev libfftw3-dev libboost-graph-dev
+  libcairo2-dev libfftw3-dev libboost-graph-dev libeigen3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang libclang-rt-14-dev llvm   # fuzz targets (libFuzzer, ASan/UBSan runtimes, llvm-symbolizer)
   python3
