@@ -100,14 +100,16 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
   bool use_list = true;
   for (std::size_t i = 0; i < c.moving.size(); ++i) {
     const MovingObstacle& o = c.moving[i];
-    const double o_speed = len(o.velocity);
+    // NB: a growing obstacle's boundary moves by at most |v| + growth per second (the
+    // growth is 0, and so every value here unchanged, for an exactly known obstacle).
+    const double o_speed = len(o.velocity) + o.growth_mps;
     const double extra = (predict && c.sweep_margin) ? 0.5 * o_speed * dt : 0.0;
     const double need = std::max(c.clearance_cap_m, c.safety_margin_m + (c.sweep_margin ? max_half_step : 0.0) + extra);
     // The obstacle's box over the horizon (a point without prediction) vs the rollout's box.
     const Vec2 o1 = predict ? o.position_at(duration) : o.position;
     const double gx = std::max({0.0, std::min(o.position.x, o1.x) - hi.x, lo.x - std::max(o.position.x, o1.x)});
     const double gy = std::max({0.0, std::min(o.position.y, o1.y) - hi.y, lo.y - std::max(o.position.y, o1.y)});
-    const double lb = len(gx, gy) - fp_bound - o.bounding_radius();
+    const double lb = len(gx, gy) - fp_bound - o.bounding_radius() - (predict ? o.growth_mps * duration : 0.0);
     if (lb > need) continue;
     if (n_listed == kMaxListed) {
       use_list = false;
@@ -180,17 +182,22 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
     const MovingObstacle& o = c.moving[idx];
     const Vec2 q = disc_at(t.poses[static_cast<std::size_t>(k)], d);
     const Vec2 oc = predict ? o.position_at(dt * k) : o.position;
+    // The shape grown by growth * t (docs/dwa.md, "Uncertain obstacles"); NB: x - 0.0 is x,
+    // so an obstacle without growth gives the same values bit for bit.
+    const double grown = predict ? o.growth_mps * (dt * k) : 0.0;
     const double ax = std::abs(q.x - oc.x), ay = std::abs(q.y - oc.y);
-    if (o.shape == ObstacleShape::circle) return std::sqrt(ax * ax + ay * ay) - reach;
+    if (o.shape == ObstacleShape::circle) return std::sqrt(ax * ax + ay * ay) - reach - grown;
     const double ex = ax - o.size, ey = ay - o.size;
-    if (ex <= 0.0 && ey <= 0.0) return std::max(ex, ey) - reach;
+    if (ex <= 0.0 && ey <= 0.0) return std::max(ex, ey) - reach - grown;
     const double ux = std::max(ex, 0.0), uy = std::max(ey, 0.0);
-    return std::sqrt(ux * ux + uy * uy) - reach;
+    return std::sqrt(ux * ux + uy * uy) - reach - grown;
   };
   auto reach_of = [](const MovingObstacle& o, const Circle& d) {
     return o.shape == ObstacleShape::circle ? o.size + d.radius : d.radius;
   };
-  auto extra_of = [&](const MovingObstacle& o) { return (predict && c.sweep_margin) ? 0.5 * len(o.velocity) * dt : 0.0; };
+  auto extra_of = [&](const MovingObstacle& o) {
+    return (predict && c.sweep_margin) ? 0.5 * (len(o.velocity) + o.growth_mps) * dt : 0.0;
+  };
   // 2. Static obstacles, after the seed (2a below), pose by pose with skipping.
   auto run_static = [&] {
     if (!c.static_clearance.empty()) {
@@ -294,7 +301,7 @@ ClearanceEval evaluate_impl(const Trajectory& t, const CriticContext& c, Clearan
   for (int j = 0; j < n_moving; ++j) {
     const std::size_t idx = use_list ? listed[static_cast<std::size_t>(j)].index : static_cast<std::size_t>(j);
     const MovingObstacle& o = c.moving[idx];
-    const double o_speed = use_list ? listed[static_cast<std::size_t>(j)].speed : len(o.velocity);
+    const double o_speed = use_list ? listed[static_cast<std::size_t>(j)].speed : len(o.velocity) + o.growth_mps;
     const double extra = (predict && c.sweep_margin) ? 0.5 * o_speed * dt : 0.0;  // = extra_of(o)
     for (std::size_t jd = 0; jd < n_discs; ++jd) {
       const Circle& d = c.footprint[jd];

@@ -213,8 +213,12 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   cos_start_ = std::cos(ctx.pose.theta);
   sin_start_ = std::sin(ctx.pose.theta);
   // NB: the batch needs the shared headings (Euler) and pose 0 from the start cache.
+  // NB: the batch does not model growing obstacles (MovingObstacle::growth_mps): with
+  // any under prediction, every sample takes the reference evaluation (the same values).
   const bool batch = euler && cc.start_cache.valid &&
-                     cc.start_cache.moving_clearance.size() == cc.moving.size() * cc.footprint.size();
+                     cc.start_cache.moving_clearance.size() == cc.moving.size() * cc.footprint.size() &&
+                     !(cc.predict_moving && std::any_of(cc.moving.begin(), cc.moving.end(),
+                                                        [](const MovingObstacle& o) { return o.growth_mps > 0.0; }));
   int path_hint = -1;
   if (batch) evaluate_batch(ctx, cc, unsafe_now, use_goal, use_align);
   for (std::size_t i = 0; i < samples_.size(); ++i) {
@@ -305,7 +309,10 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
       shifted.sweep_margin = false;
       escape_moving_.assign(cc.moving.begin(), cc.moving.end());
       if (cc.predict_moving)
-        for (MovingObstacle& o : escape_moving_) o.position = o.position_at(dt);
+        for (MovingObstacle& o : escape_moving_) {
+          o.position = o.position_at(dt);
+          o.size += o.growth_mps * dt;  // NB: grown by one step (conservative for a square)
+        }
       shifted.moving = escape_moving_;
       const std::span<Pose2> buf(escape_poses_.data(), m + 1);
       int best_safe = -1;

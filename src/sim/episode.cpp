@@ -12,6 +12,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/options.hpp"
 #include "chargenav/robot/motion.hpp"
+#include "chargenav/sim/realism.hpp"
 #include "chargenav/sim/sensing.hpp"
 #include "chargenav/sim/world.hpp"
 #include "trace_recorder.hpp"
@@ -40,8 +41,8 @@ void count_step(EpisodeResult& res, const ControlStep& s) {
 
 /// What the episode keeps between control cycles (the controller keeps the rest).
 struct EpisodeState {
-  Pose2 pose{};
-  Twist2 twist{};
+  Pose2 pose{};    ///< the true pose
+  Twist2 twist{};  ///< the wheels' twist (the measured one; the body moves by RobotRealism::body of it)
   double t = 0.0;
   bool in_contact = false;
   double best_goal = 0.0, t_best_goal = 0.0;  ///< the stuck check's best distance to the goal, and when
@@ -80,19 +81,22 @@ bool end_checks(const Scenario& sc, const FusedController& ctl, EpisodeState& st
 /// arc, the moving obstacles, the exact contact test). True when the episode ends (a
 /// collision under CollisionPolicy::stop, or the goal reached).
 bool physics_period(const Scenario& sc, World& world, const FusedController& ctl, const Twist2& cmd,
-                    EpisodeState& st, EpisodeResult& res, detail::TraceRecorder* rec) {
+                    RobotRealism& real, EpisodeState& st, EpisodeResult& res, detail::TraceRecorder* rec) {
   const EpisodeOptions& eo = sc.episode;
   const RobotModel& robot = sc.robot;
   const double T = eo.control_period_s, h = T / eo.physics_substeps, tol = eo.contact_tolerance_m;
   bool done = false;
+  real.draw_slip();
   for (int k = 0; k < eo.physics_substeps && !done; ++k) {
     const Pose2 prev_pose = st.pose;
     st.prev_moving.assign(world.moving().begin(), world.moving().end());
     if (eo.actuation == Actuation::ramp) st.twist = accelerate_toward(robot, st.twist, cmd, h);
     else if (k == 0) st.twist = accelerate_toward(robot, st.twist, cmd, T);
     if (!robot.holonomic()) st.twist.vy = 0.0;
-    const Pose2 next = integrate_twist(st.pose, st.twist, h);
-    res.travel_length_m += distance(st.pose.position(), next.position());
+    const Pose2 next = integrate_twist(st.pose, real.body(st.twist), h);
+    const double moved = distance(st.pose.position(), next.position());
+    res.travel_length_m += moved;
+    real.drove(moved);
     st.pose = next;
     world.step(h);
     st.t += h;
@@ -191,6 +195,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   }
   const double range = eo.sensor.range_m;
   const Vec2 goal = sc.goal.position();
+  RobotRealism real(eo.realism, seed);
 
   EpisodeResult res;
   res.preset = opt.preset;
@@ -207,7 +212,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   // 0. Look around, then plan.
   std::span<const Cell> revealed = sensor.sense(st.pose.position(), range);
   res.revealed_cells += static_cast<int>(revealed.size());
-  if (ctl.start(0.0, st.pose, Perception{revealed, {}})) {
+  if (ctl.start(0.0, real.estimate(st.pose), Perception{revealed, {}})) {
     res.global_path_length_m = ctl.plan().length_m;
     res.key_points = static_cast<int>(ctl.plan().key_points.size());
   } else {
@@ -231,7 +236,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
         seen_idx.push_back(static_cast<int>(i));
       }
     if (rec) rec->set_world(truth_moving, seen_idx, revealed);
-    const ControlStep step = ctl.step(st.t, st.pose, st.twist, Perception{revealed, seen});
+    const ControlStep step = ctl.step(st.t, real.estimate(st.pose), st.twist, Perception{revealed, seen});
     const double ct = seconds(c0, Clock::now());
     count_step(res, step);
     cycle_sum += ct;
@@ -240,7 +245,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     ++res.cycles;
     if (rec) rec->set_cycle_time(ct);
     // 6. Physics.
-    done = physics_period(sc, world, ctl, step.command, st, res, rec ? &*rec : nullptr);
+    done = physics_period(sc, world, ctl, real.delay(step.command), real, st, res, rec ? &*rec : nullptr);
   }
 
   res.success = res.outcome == Outcome::goal && res.collisions == 0;

@@ -162,6 +162,7 @@ const OptionSet<EpisodeOptions>& episode_option_set() {
               "most control cycles (docs/scenarios.md, Limits)");
     d.integer("limits.max_physics_steps", [](auto& o) -> auto& { return o.limits.max_physics_steps; }, 1, kMax,
               "most physics steps");
+    d.include("realism", realism_option_set(), [](auto& o) -> auto& { return o.realism; });
     return d;
   }();
   return set;

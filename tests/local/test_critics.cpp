@@ -269,6 +269,81 @@ TEST(ClearanceCritic, SeededEvaluationMatchesThePlainOne) {
   EXPECT_GT(unsafe, 300);
 }
 
+/// A growing obstacle (MovingObstacle::growth_mps, docs/dwa.md "Uncertain obstacles")
+/// against its definition, pose by pose: the clearance of disc j at pose k is the
+/// signed distance from the disc centre to the shape at position + velocity t_k, minus
+/// the disc radius and growth * t_k; the evaluation (with its Lipschitz skipping and
+/// broad phase) must find the same minimum below the cap and the same first unsafe pose.
+TEST(ClearanceCritic, GrowingObstaclesMatchTheirDefinition) {
+  Rng rng(2207);
+  int grown_matters = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Footprint fp;
+    if (trial % 2 == 1) {
+      fp.shape = FootprintShape::rectangle;
+      fp.length_m = 0.7;
+      fp.width_m = 0.4;
+    } else {
+      fp.radius_m = 0.3;
+    }
+    const std::vector<Circle> discs = covering_circles(fp);
+    std::vector<MovingObstacle> moving;
+    for (int i = 0; i < static_cast<int>(rng.uniform_int(1, 6)); ++i) {
+      MovingObstacle o{{rng.uniform(-1, 4), rng.uniform(-2, 2)}, {rng.uniform(-1, 1), rng.uniform(-1, 1)},
+                       rng.bernoulli(0.5) ? ObstacleShape::circle : ObstacleShape::square, rng.uniform(0.1, 0.4)};
+      o.growth_mps = rng.bernoulli(0.2) ? 0.0 : rng.uniform(0.0, 0.6);
+      moving.push_back(o);
+    }
+    CriticContext c;
+    c.footprint = discs;
+    c.moving = moving;
+    c.predict_moving = true;
+    c.sweep_margin = false;
+    c.clearance_cap_m = 1.5;
+    c.safety_margin_m = trial % 3 == 0 ? 0.05 : 0.0;
+    std::vector<Pose2> buf;
+    const Twist2 tw{rng.uniform(-0.5, 1.0), rng.uniform(-0.5, 0.5), rng.uniform(-1.5, 1.5)};
+    const Trajectory t = make_trajectory({0, 0, rng.uniform(-3, 3)}, tw, 0.1, 20, buf);
+    double expect = 1e300, without = 1e300;
+    int first = 21;
+    for (int k = 0; k <= 20; ++k) {
+      const Pose2& p = buf[static_cast<std::size_t>(k)];
+      for (const Circle& d : discs) {
+        const Vec2 q{p.x + std::cos(p.theta) * d.center.x - std::sin(p.theta) * d.center.y,
+                     p.y + std::sin(p.theta) * d.center.x + std::cos(p.theta) * d.center.y};
+        for (const MovingObstacle& o : moving) {
+          const double base = signed_distance(o, o.position_at(0.1 * k), q) - d.radius;
+          const double cl = base - o.growth_mps * 0.1 * k;
+          expect = std::min(expect, cl);
+          without = std::min(without, base);
+          if (cl < c.safety_margin_m) first = std::min(first, k);
+        }
+      }
+    }
+    const ClearanceEval e = ClearanceCritic{}.evaluate(t, c);
+    EXPECT_EQ(e.first_unsafe, first) << "trial " << trial;
+    if (expect < c.clearance_cap_m) {
+      EXPECT_NEAR(e.min_clearance, expect, 1e-9) << "trial " << trial;
+    } else {
+      EXPECT_GE(e.min_clearance, c.clearance_cap_m - 1e-9) << "trial " << trial;
+    }
+    grown_matters += std::min(expect, 1.5) < std::min(without, 1.5) - 1e-3 ? 1 : 0;
+    // Without prediction the growth is not read: the obstacles stay as they are now.
+    c.predict_moving = false;
+    double now = 1e300;
+    for (const Circle& d : discs)
+      for (const MovingObstacle& o : moving)
+        for (int k = 0; k <= 20; ++k) {
+          const Pose2& p = buf[static_cast<std::size_t>(k)];
+          const Vec2 q{p.x + std::cos(p.theta) * d.center.x - std::sin(p.theta) * d.center.y,
+                       p.y + std::sin(p.theta) * d.center.x + std::cos(p.theta) * d.center.y};
+          now = std::min(now, signed_distance(o, o.position, q) - d.radius);
+        }
+    if (now < c.clearance_cap_m) EXPECT_NEAR(ClearanceCritic{}.evaluate(t, c).min_clearance, now, 1e-9);
+  }
+  EXPECT_GT(grown_matters, 100);  // the growth changed the answer in many trials
+}
+
 TEST(ClearanceCritic, RectangleFootprintUsesEveryCoveringDisc) {
   Footprint fp;
   fp.shape = FootprintShape::rectangle;

@@ -29,6 +29,13 @@ struct MovingObstacle {
   Vec2 velocity{};  ///< world velocity (m/s)
   ObstacleShape shape = ObstacleShape::circle;
   double size = 0.3;  ///< radius or half side (m)
+  /// How fast the predicted shape grows with the prediction time (m/s; >= 0; docs/dwa.md,
+  /// "Uncertain obstacles"): at rollout time t the DWA keeps a clearance from the shape
+  /// grown by growth_mps * t (its Minkowski sum with a disc of that radius), so a tracked
+  /// obstacle whose velocity is uncertain claims the region it may reach. 0 for an
+  /// obstacle known exactly (the ideal sensor). Read only where obstacles are predicted
+  /// (DwaOptions::predict_moving_obstacles).
+  double growth_mps = 0.0;
 
   /// Position after `t` seconds at constant velocity.
   constexpr Vec2 position_at(double t) const noexcept { return position + velocity * t; }

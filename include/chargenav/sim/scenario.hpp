@@ -15,6 +15,7 @@
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/sim/fusion.hpp"
+#include "chargenav/sim/realism.hpp"
 #include "chargenav/sim/sensing.hpp"
 #include "chargenav/sim/world.hpp"
 
@@ -83,6 +84,9 @@ struct EpisodeOptions {
   /// 0.05 m on coarse maps, the map itself on maps of 0.1 m or finer, within a cell budget.
   DwaMapOptions dwa_map{};
   EpisodeLimits limits{};
+  /// What the controller is told and what the robot does (sim/realism.hpp; YAML block
+  /// `realism`, CLI `simulate --realism LEVEL`). Default: the ideal world.
+  RealismOptions realism{};
   /// ceil(time_limit_s / control_period_s - 1e-9): the most control cycles the episode can run.
   double max_cycle_count() const noexcept;
   /// Throws InvalidInput naming the first bad field (and, for sizes, the limit).
