@@ -77,7 +77,12 @@ void ControllerGoal::validate() const {
 
 FusedController::FusedController(const RobotModel& robot, const FusionOptions& options, GridMap known,
                                  const ControllerGoal& goal, int dwa_factor)
-    : robot_(robot), opt_(options), goal_(goal), map_(std::move(known), dwa_factor), dwa_(robot, options.dwa) {
+    : robot_(robot),
+      opt_(options),
+      goal_(goal),
+      map_(std::move(known), dwa_factor),
+      dwa_(robot, options.dwa),
+      tracking_(options.tracking) {
   opt_.validate();
   goal_.validate();
   inflation_m_ = inflation_radius(robot_, opt_.inflation);
@@ -103,7 +108,25 @@ void FusedController::set_goal(const ControllerGoal& goal) {
   path_ = GlobalPath{};
 }
 
-std::span<const Cell> FusedController::perceive_(const Perception& p) { return map_.add_obstacles(p.obstacle_cells); }
+std::span<const Cell> FusedController::perceive_(const Perception& p, const Pose2& pose) {
+  // NB: the scan is tracked against the known map before its returns are marked in it.
+  if (p.scan != nullptr) {
+    tracking_.process(*p.scan, pose, map_.dwa_grid(), map_.dwa_field());
+    tracking_on_ = true;
+  } else if (!p.detections.empty()) {
+    tracking_.process(p.detections_stamp, p.detections);
+    tracking_on_ = true;
+  }
+  return map_.add_obstacles(p.obstacle_cells);
+}
+
+std::span<const MovingObstacle> FusedController::moving_(double t, const Perception& p) {
+  if (!tracking_on_) return p.moving;
+  const std::span<const MovingObstacle> tracks = tracking_.obstacles(t);
+  moving_buf_.assign(p.moving.begin(), p.moving.end());
+  moving_buf_.insert(moving_buf_.end(), tracks.begin(), tracks.end());
+  return moving_buf_;
+}
 
 bool FusedController::start(double t, const Pose2& pose, const Perception& perception) {
   if (observer_ != nullptr) return start_(t, pose, perception, *observer_);
@@ -119,7 +142,7 @@ ControlStep FusedController::step(double t, const Pose2& pose, const Twist2& twi
 
 template <class Observer>
 bool FusedController::start_(double t, const Pose2& pose, const Perception& p, Observer& obs) {
-  (void)perceive_(p);
+  (void)perceive_(p, pose);
   plan_ = plan_global(map_.grid(), map_.update_field(), pose.position(), goal_.pose.position(), robot_, opt_);
   obs.on_plan(t, PlanReason::initial, plan_);
   path_ = GlobalPath(plan_.path);
@@ -142,7 +165,7 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
   const double T = opt_.dwa.control_period_s;
 
   // Sensed obstacles into the known map.
-  const std::span<const Cell> revealed = perceive_(p);
+  const std::span<const Cell> revealed = perceive_(p, pose);
   out.new_obstacle_cells = static_cast<int>(revealed.size());
 
   // Re-plan triggers.
@@ -198,7 +221,7 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
   ctx.goal = goal;
   ctx.path = &path_;
   ctx.path_hint_s = path_s_;
-  ctx.obstacles = ObstacleView{&map_.dwa_grid(), &map_.dwa_field(), p.moving};
+  ctx.obstacles = ObstacleView{&map_.dwa_grid(), &map_.dwa_field(), moving_(t, p)};
   const auto d0 = Clock::now();
   const GoalApproachOptions& ap = opt_.approach;
   const double settle = robot_.holonomic() ? ap.settle_share * goal_.tolerance_m : goal_.tolerance_m;

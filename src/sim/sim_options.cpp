@@ -107,6 +107,7 @@ void FusionOptions::validate() const {
   if (smoothing) validate_smooth_options(smooth);
   dwa.validate();
   fusion_own_option_set().validate(*this, "fusion");
+  tracking.validate();
 }
 
 // ------------------------------------------------------------- episode ---

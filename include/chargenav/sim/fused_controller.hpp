@@ -36,7 +36,10 @@
 #include "chargenav/local/global_path.hpp"
 #include "chargenav/local/obstacles.hpp"
 #include "chargenav/robot/robot_model.hpp"
+#include "chargenav/perception/clustering.hpp"
+#include "chargenav/perception/scan.hpp"
 #include "chargenav/sim/fusion.hpp"
+#include "chargenav/sim/obstacle_tracking.hpp"
 #include "chargenav/sim/sensing.hpp"
 
 namespace chargenav {
@@ -77,8 +80,18 @@ struct Perception {
   /// Map cells newly observed to be obstacles (any order). Cells already blocked in the
   /// known map are ignored; a cell off the map is an error (InvalidInput).
   std::span<const Cell> obstacle_cells{};
-  /// The moving obstacles seen now (world frame: position, velocity, shape).
+  /// The moving obstacles seen now (world frame: position, velocity, shape), when the
+  /// robot knows them exactly (the paper's ideal sensor). A real robot gives `scan` or
+  /// `detections` instead and the controller tracks them itself.
   std::span<const MovingObstacle> moving{};
+  /// A lidar scan taken at the pose given to step() (the estimate; its stamp is the
+  /// scan's time): its returns mark and clear the known map and its unexplained
+  /// returns are clustered and tracked (sim/obstacle_tracking.hpp). Null: none this cycle.
+  const LaserScan* scan = nullptr;
+  /// Detections made elsewhere (cluster centroids, positions only) at time
+  /// `detections_stamp`, tracked like a scan's.
+  std::span<const Detection> detections{};
+  double detections_stamp = 0.0;
 };
 
 /// The result of one control step.
@@ -162,7 +175,10 @@ class FusedController {
   template <class Observer>
   ControlStep step_(double t, const Pose2& pose, const Twist2& twist, const Perception& p, Observer& obs);
   /// The perception's obstacle cells into the known map; returns the cells that were new.
-  std::span<const Cell> perceive_(const Perception& p);
+  std::span<const Cell> perceive_(const Perception& p, const Pose2& pose);
+  /// The moving obstacles the DWA sees at time t: the perception's exact ones, and
+  /// (once a scan or detections were given) every track, predicted and grown.
+  std::span<const MovingObstacle> moving_(double t, const Perception& p);
 
   RobotModel robot_;
   FusionOptions opt_;
@@ -180,6 +196,14 @@ class FusedController {
   int no_adm_streak_ = 0;
   double last_replan_ = 0.0;
   bool rotating_ = false;
+  ObstacleTracking tracking_;
+  bool tracking_on_ = false;  ///< a scan or detections were given once
+  std::vector<MovingObstacle> moving_buf_;
+
+ public:
+  /// The tracker and its last scan (observers, traces).
+  const ObstacleTracking& tracking() const noexcept { return tracking_; }
+  bool tracking_on() const noexcept { return tracking_on_; }
 };
 
 }  // namespace chargenav

@@ -22,6 +22,7 @@
 #include "chargenav/local/goal_approach.hpp"
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/search/planner.hpp"
+#include "chargenav/sim/obstacle_tracking.hpp"
 #include "chargenav/smooth/smoother.hpp"
 
 namespace chargenav {
@@ -118,6 +119,9 @@ struct FusionOptions {
   /// The final approach and the rotation to the goal heading (docs/simulation.md,
   /// "Final approach"); the same for both presets.
   GoalApproachOptions approach{};
+  /// From scans or detections to tracked, growing obstacles (sim/obstacle_tracking.hpp);
+  /// used only when the perception gives scans or detections.
+  ObstacleTrackingOptions tracking{};
   /// Throws InvalidInput naming the first bad field (search, smooth, dwa, ...).
   void validate() const;
 };

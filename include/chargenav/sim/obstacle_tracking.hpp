@@ -1,0 +1,99 @@
+#pragma once
+/// From lidar returns to the DWA's moving obstacles (docs/perception.md, "From scans to
+/// obstacles"; docs/dwa.md, "Uncertain obstacles"): the controller's side of perception.
+///
+/// Per scan, through the robot's *estimated* pose:
+///   1. the returns the known map does not explain (perception/clustering.hpp) are
+///      clustered into detections (positions only, time-stamped);
+///   2. the multi-object tracker (perception/tracker.hpp) associates them with its tracks
+///      and estimates each track's velocity and covariance;
+///   3. each beam whose return belongs to a track that moves, or whose motion is not yet
+///      known (a tentative track), is flagged not to be marked into the static map;
+///   4. every track becomes a predicted, growing obstacle for the DWA (track_obstacle()).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "chargenav/grid/fields.hpp"
+#include "chargenav/grid/grid_map.hpp"
+#include "chargenav/local/obstacles.hpp"
+#include "chargenav/perception/clustering.hpp"
+#include "chargenav/perception/scan.hpp"
+#include "chargenav/perception/tracker.hpp"
+
+namespace chargenav {
+
+/// How a track becomes an obstacle for the DWA (docs/dwa.md, "Uncertain obstacles").
+/// With sigma_p = sqrt(lambda_max(P_pos)) and sigma_v = sqrt(lambda_max(P_vel)) of the
+/// track's covariance, the obstacle is a disc of radius r + k sigma_p (r: the track's
+/// smoothed cluster radius plus size_margin_m, at least min_size_m) that grows by
+/// k sigma_v per second of prediction: the standard deviation of u . (e_p + t e_v)
+/// along any direction u is at most sigma_p + t sigma_v, so the grown disc holds the
+/// k-sigma region of the obstacle's position at every rollout time.
+struct UncertaintyOptions {
+  double k_sigma = 2.0;  ///< how many standard deviations the obstacle claims
+  /// A track whose sigma_v exceeds this (m/s), or that is not yet confirmed, is
+  /// predicted standing (velocity 0) with its growth capped at untrusted_growth_mps.
+  double trust_velocity_sigma_mps = 0.4;
+  double untrusted_growth_mps = 0.3;
+  double max_growth_mps = 1.0;  ///< cap of any growth (m/s)
+  double min_size_m = 0.15;     ///< smallest radius of a tracked obstacle (m)
+  /// Added to the cluster radius: a lidar sees one side of a shape, so the cluster is
+  /// smaller than the obstacle (m).
+  double size_margin_m = 0.1;
+  /// Speed (m/s) above which a confirmed track counts as moving when it is also above
+  /// 2 sigma_v: its returns are not marked into the static map.
+  double moving_speed_mps = 0.15;
+  void validate() const;
+};
+
+/// The obstacle of a track predicted to time t (see UncertaintyOptions).
+MovingObstacle track_obstacle(const Track& track, const TrackPrediction& at, const UncertaintyOptions& opt) noexcept;
+/// sqrt of the largest eigenvalue of a row-major symmetric 2x2 matrix.
+double max_sigma(const std::array<double, 4>& cov) noexcept;
+
+struct ObstacleTrackingOptions {
+  ClusterOptions cluster{};
+  TrackerOptions tracker{};
+  UncertaintyOptions uncertainty{};
+  /// A return within this distance (m) of a known obstacle cell is explained by the map.
+  double explained_tolerance_m = 0.15;
+  /// A return within a track's radius plus this (m) belongs to it (step 3).
+  double association_margin_m = 0.2;
+  void validate() const;
+};
+
+/// The perception pipeline of the file comment. Reuses its buffers: no allocation once
+/// warmed up, for scans of the same size.
+class ObstacleTracking {
+ public:
+  explicit ObstacleTracking(const ObstacleTrackingOptions& opt = {});
+  const ObstacleTrackingOptions& options() const noexcept { return opt_; }
+
+  /// Steps 1-3 for one scan taken at `pose` (the estimate), against the known map
+  /// `known` and its field (exact below at least explained_tolerance_m + a cell).
+  void process(const LaserScan& scan, const Pose2& pose, const GridMap& known, const DistanceField& field);
+  /// Step 2 alone, for detections made elsewhere (a robot's own clustering).
+  void process(double stamp, std::span<const Detection> detections);
+  /// Per beam of the last scan: 1 = do not mark (a moving or tentative track's return).
+  std::span<const std::uint8_t> no_mark() const noexcept { return no_mark_; }
+  /// Step 4: every track as an obstacle predicted to time t (>= the last stamp).
+  std::span<const MovingObstacle> obstacles(double t);
+  const MultiObjectTracker& tracker() const noexcept { return tracker_; }
+  /// The last scan's detections.
+  std::span<const Detection> detections() const noexcept { return detections_; }
+  /// The last scan's returns (world frame, through the pose given).
+  std::span<const ScanPoint> returns() const noexcept { return points_; }
+  /// True when the track moves, or its motion is not known yet (step 3).
+  bool moving_or_unknown(const Track& t) const noexcept;
+
+ private:
+  ObstacleTrackingOptions opt_;
+  MultiObjectTracker tracker_;
+  std::vector<ScanPoint> points_, unexplained_;
+  std::vector<Detection> detections_;
+  std::vector<std::uint8_t> no_mark_;
+  std::vector<MovingObstacle> obstacles_;
+};
+
+}  // namespace chargenav
