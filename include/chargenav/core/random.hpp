@@ -3,7 +3,9 @@
 /// generator, so the same seed gives the same result on every platform:
 /// std::mt19937_64's sequence is fixed by the standard, but the standard
 /// distributions are not, so we draw through our own helpers.
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 
 namespace chargenav {
@@ -24,6 +26,17 @@ class Rng {
     return lo + static_cast<std::int64_t>(r % span);
   }
   bool bernoulli(double p) { return uniform() < p; }
+  /// Gaussian with the given mean and standard deviation, by Box-Muller from two
+  /// uniform() draws (always exactly two, so the sequence after it does not depend
+  /// on the value; the second variate of the pair is not kept). NB: the same seed
+  /// gives the same sequence of uniforms everywhere; the value goes through
+  /// std::log / std::sqrt / std::cos, so it may differ in the last bits between C
+  /// libraries. sigma = 0 gives `mean` exactly.
+  double normal(double mean, double sigma) {
+    const double u1 = 1.0 - uniform();  // (0, 1]: the log is finite
+    const double u2 = uniform();
+    return mean + sigma * (std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2));
+  }
   std::mt19937_64& engine() { return engine_; }
 
  private:
