@@ -219,4 +219,87 @@ void DistanceField::update(const GridMap& map, std::span<const Cell> new_obstacl
   has_obstacles_ = true;
 }
 
+void DistanceField::update_freed(const GridMap& map, std::span<const Cell> freed, double cap_m) {
+  if (!(cap_m > 0.0))
+    throw InvalidInput("DistanceField::update_freed: cap_m must be a positive distance in m (or +inf), got " +
+                       std::to_string(cap_m));
+  if (values_.size() != map.padded_size() || stride_ != map.stride())
+    throw InvalidInput("DistanceField::update_freed: the field was computed for another map size (padded size " +
+                       std::to_string(values_.size()) + ", this " + std::to_string(map.width()) + "x" +
+                       std::to_string(map.height()) + " map's is " + std::to_string(map.padded_size()) + ")");
+  if (freed.empty()) return;
+  int bx0 = map.width(), by0 = map.height(), bx1 = -1, by1 = -1;
+  for (Cell c : freed) {
+    if (!map.in_bounds(c) || map.blocked(c))
+      throw InvalidInput("DistanceField::update_freed: freed cell (" + std::to_string(c.x) + "," +
+                         std::to_string(c.y) + ") must be a free cell of the " + std::to_string(map.width()) + "x" +
+                         std::to_string(map.height()) + " map after the change");
+    bx0 = std::min(bx0, c.x);
+    by0 = std::min(by0, c.y);
+    bx1 = std::max(bx1, c.x);
+    by1 = std::max(by1, c.y);
+  }
+  const int w = map.width();
+  const int h = map.height();
+  // R cells: a cell centre within cap_m of a freed square is < cap/res + 1/2 cells away.
+  const double rd = std::ceil(cap_m / map.resolution()) + 1.0;
+  const double big = static_cast<double>(std::max(w, h));
+  const int r = rd < big ? static_cast<int>(rd) : static_cast<int>(big);
+  // The inner box (values rewritten) and the window (obstacles seen), both clamped.
+  const int ix0 = std::max(0, bx0 - r), iy0 = std::max(0, by0 - r);
+  const int ix1 = std::min(w - 1, bx1 + r), iy1 = std::min(h - 1, by1 + r);
+  const int wx0 = std::max(0, bx0 - 2 * r), wy0 = std::max(0, by0 - 2 * r);
+  const int wx1 = std::min(w - 1, bx1 + 2 * r), wy1 = std::min(h - 1, by1 + 2 * r);
+  const int ww = wx1 - wx0 + 1, wh = wy1 - wy0 + 1;
+  if (!std::isfinite(cap_m) || 2.0 * static_cast<double>(ww) * wh >= static_cast<double>(map.cell_count())) {
+    *this = compute(map);
+    return;
+  }
+  // The EDT of compute() on the window alone (cells outside it are not obstacles).
+  const std::uint8_t* occ = map.occupancy();
+  const int ms = map.stride();
+  auto occ_at = [&](int x, int y) { return occ[static_cast<std::size_t>((y + 1) * ms + x + 1)] != 0; };
+  // 1. Columns: the distance (rows) to the nearest obstacle at or below, then at or above.
+  constexpr int kNoRow = std::numeric_limits<int>::max();
+  std::vector<int> col(static_cast<std::size_t>(ww) * static_cast<std::size_t>(wh), kNoRow);
+  auto col_at = [&](int x, int y) -> int& {
+    return col[static_cast<std::size_t>(y - wy0) * static_cast<std::size_t>(ww) + static_cast<std::size_t>(x - wx0)];
+  };
+  bool any = false;
+  for (int x = wx0; x <= wx1; ++x) {
+    int last = -1;
+    for (int y = wy0; y <= wy1; ++y) {
+      if (occ_at(x, y)) last = y;
+      if (last >= 0) col_at(x, y) = y - last;
+    }
+    int next = -1;
+    for (int y = wy1; y >= wy0; --y) {
+      if (occ_at(x, y)) next = y;
+      if (next >= 0) col_at(x, y) = std::min(col_at(x, y), next - y);
+    }
+    any = any || last >= 0;
+  }
+  // 2. Rows of the inner box: the exact lower envelope of compute().
+  EnvelopeScratch s(ww);
+  const double half_res = 0.5 * map.resolution();
+  double* val = values_.data();
+  for (int y = iy0; y <= iy1; ++y) {
+    std::int64_t* g = s.g.data();
+    for (int x = wx0; x <= wx1; ++x) {
+      const int k = col_at(x, y);
+      g[x - wx0] = k == kNoRow ? kNone : quarter_sq(k);
+    }
+    envelope_row(ww, s);
+    const std::int64_t* d = s.d.data();
+    double* row = val + static_cast<std::size_t>((y + 1) * ms + 1);
+    for (int x = ix0; x <= ix1; ++x) {
+      const std::int64_t q = d[x - wx0];
+      row[x] = q == kNone ? kInf : std::sqrt(static_cast<double>(q)) * half_res;
+    }
+  }
+  // NB: has_obstacles() as compute() would give it: the window saw one, or the rest of
+  // the map still holds one (only scanned when the window is empty).
+  if (!any && has_obstacles_) has_obstacles_ = map.obstacle_count() > 0;
+}
+
 }  // namespace chargenav

@@ -59,10 +59,29 @@ class DistanceField {
   /// compute()); values >= cap_m may be stale (too large) but stay >= cap_m.
   /// cap_m = +infinity gives an exact field at O(W*H) per cell. Touches only the cells
   /// within cap_m of each new cell (pi (cap_m/res)^2 cells each, no allocation per cell).
-  /// NB: only additions (free -> obstacle); a cell that became free needs compute().
+  /// NB: only additions (free -> obstacle); for cells that became free see update_freed().
   /// Throws InvalidInput for a cap that is NaN or <= 0, a cell off the map or not
   /// blocked in `map`, or a field of another map size.
   void update(const GridMap& map, std::span<const Cell> new_obstacles, double cap_m);
+
+  /// Local update after `freed` cells stopped being obstacles of `map` (`map` is the
+  /// map *after* the change; the field must be exact below cap_m for the map before,
+  /// e.g. from compute() or update() with the same cap). Afterwards every value below
+  /// cap_m is exact (bit-identical to a full compute()); values >= cap_m may be stale
+  /// but stay >= cap_m, and their truth is >= cap_m too (a freed cell can leave a value
+  /// too small there, never below cap_m).
+  /// How: every value within cap_m of a freed cell (the freed cells' bounding box
+  /// grown by R = ceil(cap_m / res) + 1 cells) is recomputed by the exact EDT of
+  /// compute() run on the box grown by 2 R, which holds every obstacle within cap_m of
+  /// those cells; the values elsewhere cannot change below cap_m (distance to a set
+  /// only grows when cells leave it, and their nearest obstacle there is not freed).
+  /// A full compute() is run instead when that box covers half the map or more, or
+  /// for cap_m = +infinity. The map may also have gained obstacles in the same change
+  /// (they are seen inside the box); call update() with them afterwards for the rest.
+  /// NB: cost O(box cells), one allocation of the box's scratch per call. Throws
+  /// InvalidInput for a cap that is NaN or <= 0, a cell off the map or not free in
+  /// `map`, or a field of another map size.
+  void update_freed(const GridMap& map, std::span<const Cell> freed, double cap_m);
 
  private:
   int index_of(Cell c) const noexcept { return (c.y + 1) * stride_ + (c.x + 1); }
