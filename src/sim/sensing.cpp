@@ -9,6 +9,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/options.hpp"
 #include "chargenav/grid/clearance.hpp"
+#include "chargenav/perception/ray_cast.hpp"
 
 namespace chargenav {
 
@@ -108,6 +109,7 @@ KnownMap::KnownMap(GridMap known, int dwa_factor, double exact_below_m)
     : grid_(std::move(known)), exact_below_m_(exact_below_m), factor_(dwa_factor) {
   if (factor_ < 1 || factor_ > 1000) throw InvalidInput("known map: dwa_factor must be 1..1000");
   if (!(exact_below_m_ > 0.0)) throw InvalidInput("known map: exact_below_m must be > 0");
+  static_.assign(grid_.occupancy(), grid_.occupancy() + grid_.padded_size());
   field_ = DistanceField::compute(grid_);
   if (factor_ > 1) {
     fine_ = upsample_map(grid_, factor_);
@@ -182,6 +184,135 @@ std::span<const Cell> KnownMap::add_obstacles(std::span<const Cell> cells) {
   }
   refresh_revealed_();
   return revealed_;
+}
+
+// ---------------------------------------------------------------------------
+// Marking and clearing from a lidar scan
+
+void ScanMarkingOptions::validate() const {
+  require_non_negative(static_tolerance_m, "scan_marking.static_tolerance_m");
+  require_option(mark_max_m > 0.0, "scan_marking.mark_max_m", "a positive number or inf", mark_max_m);
+  require_option(raytrace_max_m > 0.0, "scan_marking.raytrace_max_m", "a positive number or inf", raytrace_max_m);
+}
+
+bool KnownMap::scan_marked(Cell c) const noexcept {
+  return grid_.in_bounds(c) && !marks_.empty() && marks_[static_cast<std::size_t>(grid_.index(c))] != 0;
+}
+
+bool KnownMap::static_obstacle(Cell c) const noexcept {
+  return grid_.in_bounds(c) && static_[static_cast<std::size_t>(grid_.index(c))] != 0;
+}
+
+bool KnownMap::near_static_(Vec2 p, double tol) const noexcept {
+  const Cell lo = grid_.world_to_cell(p - Vec2{tol, tol}), hi = grid_.world_to_cell(p + Vec2{tol, tol});
+  const int x0 = std::max(lo.x, 0), y0 = std::max(lo.y, 0);
+  const int x1 = std::min(hi.x, grid_.width() - 1), y1 = std::min(hi.y, grid_.height() - 1);
+  const double r = grid_.resolution();
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      if (!static_[static_cast<std::size_t>(grid_.index(Cell{x, y}))]) continue;
+      const Vec2 a{grid_.origin().x + x * r, grid_.origin().y + y * r};
+      if (point_box_distance(p, a, a + Vec2{r, r}) <= tol) return true;
+    }
+  return false;
+}
+
+void KnownMap::unblock_(Cell c) {
+  grid_.set_blocked(c, false);
+  if (factor_ > 1)
+    for (int j = 0; j < factor_; ++j)
+      for (int k = 0; k < factor_; ++k) fine_.set_blocked(Cell{c.x * factor_ + k, c.y * factor_ + j}, false);
+}
+
+ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, const ScanMarkingOptions& opt,
+                                     std::span<const std::uint8_t> no_mark) {
+  opt.validate();
+  if (!no_mark.empty() && no_mark.size() != scan.size())
+    throw InvalidInput("known map: integrate_scan: no_mark has " + std::to_string(no_mark.size()) +
+                       " entries for a scan of " + std::to_string(scan.size()) + " beams");
+  marked_.clear();
+  cleared_.clear();
+  to_mark_.clear();
+  if (marks_.size() != grid_.padded_size()) {
+    marks_.assign(grid_.padded_size(), 0);
+    pending_.assign(grid_.padded_size(), 0);
+  }
+  const Vec2 from = pose.position();
+  const double mark_max = std::min(opt.mark_max_m, scan.range_max);
+  const double trace_max = std::min(opt.raytrace_max_m, scan.range_max);
+  auto idx = [&](Cell c) { return static_cast<std::size_t>(grid_.index(c)); };
+  // 1. The cells this scan marks (flagged in pending_, so clearing skips them).
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (!scan.valid(i) || scan.ranges[i] > mark_max || (!no_mark.empty() && no_mark[i] != 0)) continue;
+    const double a = pose.theta + scan.angle(i);
+    const double r = scan.ranges[i];
+    // NB: the same expression as scan_points(): the return's world point.
+    const Vec2 p{pose.x + r * std::cos(a), pose.y + r * std::sin(a)};
+    const Cell c = grid_.world_to_cell(p);
+    if (!grid_.in_bounds(c) || static_[idx(c)] || pending_[idx(c)]) continue;
+    if (near_static_(p, opt.static_tolerance_m)) continue;
+    pending_[idx(c)] = 1;
+    to_mark_.push_back(c);
+  }
+  // 2. Clearing along every beam that saw something or nothing within range.
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const double r = scan.ranges[i];
+    double len = 0.0;
+    bool hit = false;
+    if (scan.valid(i)) {
+      hit = r <= trace_max;
+      len = std::min(r, trace_max);
+    } else if (r > scan.range_max) {  // +inf: nothing within range
+      len = trace_max;
+    } else {
+      continue;  // NaN (dropped), below range_min: no information
+    }
+    const double a = pose.theta + scan.angle(i);
+    const Vec2 end{pose.x + len * std::cos(a), pose.y + len * std::sin(a)};
+    segment_cells(grid_, from, end, ray_);
+    std::size_t m = ray_.size();
+    const Cell hc = grid_.world_to_cell(end);
+    if (hit && m > 0) --m;  // the last cell is the return's
+    for (std::size_t k = 0; k < m; ++k) {
+      const Cell c = ray_[k];
+      const std::size_t j = idx(c);
+      if (!marks_[j] || pending_[j] || (hit && c == hc)) continue;
+      unblock_(c);
+      marks_[j] = 0;
+      cleared_.push_back(c);
+    }
+  }
+  // 3. Marking.
+  for (const Cell& c : to_mark_) {
+    const std::size_t j = idx(c);
+    pending_[j] = 0;
+    if (grid_.blocked(c)) continue;  // already known (sensed, added or marked before)
+    grid_.set_blocked(c, true);
+    if (factor_ > 1)
+      for (int y = 0; y < factor_; ++y)
+        for (int x = 0; x < factor_; ++x) fine_.set_blocked(Cell{c.x * factor_ + x, c.y * factor_ + y}, true);
+    marks_[j] = 1;
+    marked_.push_back(c);
+  }
+  // 4. The fields: the freed cells first (update_freed sees the new marks in its box),
+  // then the new obstacles (and, with dwa_factor > 1, what sense() left stale).
+  if (factor_ > 1) {
+    auto expand = [&](const std::vector<Cell>& cells, std::vector<Cell>& out) {
+      out.clear();
+      for (const Cell& c : cells)
+        for (int y = 0; y < factor_; ++y)
+          for (int x = 0; x < factor_; ++x) out.push_back(Cell{c.x * factor_ + x, c.y * factor_ + y});
+    };
+    expand(cleared_, fine_freed_);
+    expand(marked_, fine_revealed_);
+    fine_field_.update_freed(fine_, fine_freed_, exact_below_m_);
+    refresh_(fine_field_, fine_, fine_revealed_);
+  }
+  field_.update_freed(grid_, cleared_, exact_below_m_);
+  stale_.insert(stale_.end(), marked_.begin(), marked_.end());
+  update_field();
+  if (!marked_.empty() || !cleared_.empty()) ++version_;
+  return ScanChanges{marked_, cleared_};
 }
 
 }  // namespace chargenav

@@ -13,6 +13,7 @@
 /// known map). A cell the known map wrongly marks blocked stays blocked.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/local/obstacles.hpp"
+#include "chargenav/perception/scan.hpp"
 
 namespace chargenav {
 
@@ -63,6 +65,33 @@ struct DwaMapOptions {
 /// The factor k >= 1 of the DWA's copy of `map` under `opt` (see DwaMapOptions).
 /// NB: (W k + 2) (H k + 2) <= min(max_cells, 2^30) whenever k > 1.
 int dwa_map_factor(const GridMap& map, const DwaMapOptions& opt);
+
+/// How a lidar scan marks and clears the known map (KnownMap::integrate_scan,
+/// docs/perception.md "Marking and clearing"; Nav2's obstacle layer is the reference:
+/// its obstacle_max_range, raytrace_max_range and the static layer underneath).
+struct ScanMarkingOptions {
+  /// Returns within this distance (m) of an obstacle of the static map (the map the
+  /// robot started with) are explained by it and not marked, >= 0. With pose noise a
+  /// wall's returns scatter about it by the position error plus the range noise; the
+  /// default 0.15 m is 3 cells of 5 cm (Nav2 AMCL-grade localisation: ~5-10 cm).
+  double static_tolerance_m = 0.15;
+  /// Returns farther than this (m) are not marked (Nav2 obstacle_max_range), > 0;
+  /// +infinity (default): the scan's range_max.
+  double mark_max_m = std::numeric_limits<double>::infinity();
+  /// Beams clear at most this far (m) (Nav2 raytrace_max_range), > 0; beams without a
+  /// return clear to min(range_max, this). +infinity (default): the scan's range_max.
+  double raytrace_max_m = std::numeric_limits<double>::infinity();
+  /// Throws InvalidInput naming the field ("scan_marking.mark_max_m: ...").
+  void validate() const;
+};
+
+/// What one KnownMap::integrate_scan() changed (planning-grid cells; valid until the
+/// next call). A cell is in at most one list: the net change of the call.
+struct ScanChanges {
+  std::span<const Cell> marked;   ///< free before, now blocked
+  std::span<const Cell> cleared;  ///< marked by an earlier scan, now free again
+  bool empty() const noexcept { return marked.empty() && cleared.empty(); }
+};
 
 /// The simulated sensor's static part: the unknown obstacle cells (blocked in the true
 /// map, free in the known one) the robot has not seen yet.
@@ -135,6 +164,32 @@ class KnownMap {
   /// the order given (valid until the next call; `cells` must not be such a span).
   std::span<const Cell> add_obstacles(std::span<const Cell> cells);
 
+  /// Marks and clears the map from one lidar scan taken at `pose`, the robot's
+  /// ESTIMATED pose (every return enters the map through it, as on a real robot).
+  /// - Marking: the cell of each valid return within opt.mark_max_m is blocked,
+  ///   except returns within opt.static_tolerance_m of an obstacle of the static map
+  ///   (the map given to the constructor: explained by it) and beams i with
+  ///   no_mark[i] != 0 (returns of tracked moving obstacles; the caller decides).
+  /// - Clearing: the cells each beam crosses (segment_cells) up to its return, not
+  ///   the return's cell, or up to min(range_max, opt.raytrace_max_m) for a beam with
+  ///   no return (+infinity; NaN, a dropped beam, and returns below range_min clear
+  ///   nothing), are freed when an earlier integrate_scan() marked them. NB: cells of
+  ///   the static map and cells from sense() / add_obstacles() are never cleared
+  ///   (they are the static layer); all clearing happens before marking, so a cell
+  ///   one beam crosses and another hits stays blocked (Nav2's order).
+  /// Both grids (planning and DWA copy) change together; both fields are brought up
+  /// to date (DistanceField::update_freed and update: exact below exact_below_m), the
+  /// planning field included (with dwa_factor > 1 also for what sense() left stale:
+  /// field_current() is true afterwards). version() counts one change when anything
+  /// changed. `no_mark` is empty or has one entry per beam (else InvalidInput); opt
+  /// is validated. No allocation once the scratch has grown (O(cells crossed)).
+  ScanChanges integrate_scan(const LaserScan& scan, const Pose2& pose, const ScanMarkingOptions& opt = {},
+                             std::span<const std::uint8_t> no_mark = {});
+  /// True when cell c was marked by integrate_scan() and not cleared since.
+  bool scan_marked(Cell c) const noexcept;
+  /// True when c is an obstacle of the static map (the map given to the constructor).
+  bool static_obstacle(Cell c) const noexcept;
+
  private:
   /// Blocks `c` in both grids and records it in revealed_.
   void block_(Cell c);
@@ -154,6 +209,15 @@ class KnownMap {
   std::optional<UnknownObstacleSensor> sensor_;  ///< the pending unknown cells (truth constructor)
   std::vector<Cell> revealed_;
   std::uint64_t version_ = 0;
+  // --- integrate_scan() ---
+  /// Returns within opt.static_tolerance_m of a static obstacle square.
+  bool near_static_(Vec2 p, double tol) const noexcept;
+  /// Unblocks `c` in both grids.
+  void unblock_(Cell c);
+  std::vector<std::uint8_t> static_;  ///< padded occupancy of the map given to the constructor
+  std::vector<std::uint8_t> marks_;   ///< padded: 1 = marked by a scan (empty until the first)
+  std::vector<std::uint8_t> pending_; ///< padded scratch: 1 = to be marked by this scan
+  std::vector<Cell> to_mark_, marked_, cleared_, ray_, fine_freed_;
 };
 
 }  // namespace chargenav
