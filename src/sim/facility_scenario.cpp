@@ -201,7 +201,7 @@ FacilityTraffic make_facility_traffic(const Facility& fac, const RobotModel& rob
     const Vec2 a1{a0.x, lo.area.y1 + 0.8}, a2{a3.x, hi.area.y0 - 0.8};
     tr.moving.push_back(
         "{name: pedestrian" + std::to_string(p + 1) +
-        ", shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: " + fmt_trim(rng.uniform(0.0, 1.0)) +
+        ", kind: pedestrian, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: " + fmt_trim(rng.uniform(0.0, 1.0)) +
         ", waypoints: [" + pt(a0) + ", " + pt(a1) + ", " + pt(a2) + ", " + pt(a3) + "]}");
     // Neither the same bays twice.
     crossings.erase(std::remove_if(crossings.begin(), crossings.end(),

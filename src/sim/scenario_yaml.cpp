@@ -365,9 +365,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
     for (std::size_t i = 0; i < mv.size(); ++i) {
       const YAML::Node e = mv[i];
       const std::string q = "moving_obstacles[" + std::to_string(i) + "]";
-      rd.keys(e, q, {"name", "shape", "size", "motion", "speed", "position", "heading_deg", "waypoints", "phase", "train"});
+      rd.keys(e, q, {"name", "shape", "size", "motion", "speed", "position", "heading_deg", "waypoints", "phase", "train", "kind"});
       MovingObstacleSpec s;
       if (e["name"]) s.name = rd.string(e["name"], q + ".name");
+      if (e["kind"]) s.kind = parse_moving_kind(rd.choice(e["kind"], q + ".kind", {"vehicle", "pedestrian"}));
       if (!e["shape"]) rd.fail(e, q + ".shape", "required: circle or square");
       s.shape = rd.choice(e["shape"], q + ".shape", {"circle", "square"}) == "circle" ? ObstacleShape::circle : ObstacleShape::square;
       if (!e["size"]) rd.fail(e, q + ".size", "required: radius (circle) or half side (square), m");

@@ -162,6 +162,7 @@ json scenario_json(const Scenario& sc) {
               {"shape", m.shape == ObstacleShape::circle ? "circle" : "square"},
               {"size", m.size},
               {"motion", std::string(to_string(m.motion))},
+              {"kind", std::string(to_string(m.kind))},
               {"speed", {m.speed_min, m.speed_max}}};
     if (m.motion == MotionKind::bounce) {
       o["position"] = {m.position.x, m.position.y};

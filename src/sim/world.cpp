@@ -78,6 +78,27 @@ bool PlacedFootprint::contains(Vec2 p) const noexcept {
   return std::abs(bx) <= half_length && std::abs(by) <= half_width;
 }
 
+BorderPoint nearest_footprint_point(const PlacedFootprint& f, Vec2 p) noexcept {
+  if (f.shape == FootprintShape::circle) {
+    MovingObstacle disc;
+    disc.shape = ObstacleShape::circle;
+    disc.position = f.center;
+    disc.size = f.radius;
+    return nearest_obstacle_point(disc, p);
+  }
+  // In the body frame the rectangle is the box [-hl, hl] x [-hw, hw].
+  const double c = std::cos(f.theta), s = std::sin(f.theta);
+  const Vec2 d = p - f.center;
+  const Vec2 body{d.x * c + d.y * s, -d.x * s + d.y * c};
+  const BorderPoint b = nearest_box_point(body, Vec2{-f.half_length, -f.half_width}, Vec2{f.half_length, f.half_width});
+  auto to_world = [&](Vec2 v) { return Vec2{v.x * c - v.y * s, v.x * s + v.y * c}; };
+  BorderPoint w;
+  w.point = f.center + to_world(b.point);
+  w.normal = to_world(b.normal);
+  w.distance = b.distance;
+  return w;
+}
+
 double footprint_box_distance(const PlacedFootprint& f, Vec2 lo, Vec2 hi) noexcept {
   if (f.shape == FootprintShape::circle) return std::max(0.0, point_box_distance(f.center, lo, hi) - f.radius);
   // NB: for two disjoint convex polygons the distance is attained between a vertex of
@@ -143,9 +164,25 @@ MotionKind parse_motion_kind(std::string_view s) {
   throw InvalidInput("motion: expected bounce, ping_pong or loop, got '" + std::string(s) + "'");
 }
 
+std::string_view to_string(MovingKind k) noexcept {
+  switch (k) {
+    case MovingKind::vehicle: return "vehicle";
+    case MovingKind::pedestrian: return "pedestrian";
+  }
+  return "?";
+}
+
+MovingKind parse_moving_kind(std::string_view s) {
+  if (s == "vehicle") return MovingKind::vehicle;
+  if (s == "pedestrian") return MovingKind::pedestrian;
+  throw InvalidInput("kind: expected vehicle or pedestrian, got '" + std::string(s) + "'");
+}
+
 void MovingObstacleSpec::validate() const {
   const std::string who = "moving obstacle" + (name.empty() ? std::string() : " '" + name + "'") + ".";
   require_positive(size, who + "size");
+  if (kind == MovingKind::pedestrian && shape != ObstacleShape::circle)
+    throw InvalidInput(who + "kind: a pedestrian must be a circle (shape: circle), not a square");
   if (!(std::isfinite(speed_min) && std::isfinite(speed_max) && speed_min >= 0.0 && speed_max >= speed_min))
     throw InvalidInput(who + "speed: expected 0 <= min <= max, finite (m/s)");
   require_count(train_count, 1, 100, who + "train.count");
@@ -175,6 +212,7 @@ World::World(GridMap truth, std::vector<MovingObstacleSpec> specs, std::uint64_t
       specs_(std::move(specs)) {
   if (!(std::isfinite(opt_.clearance_cap_m) && opt_.clearance_cap_m > 0.0))
     throw InvalidInput("world: clearance_cap_m must be positive and finite");
+  if (opt_.social_pedestrians) opt_.social.validate();
   Rng rng(seed);
   cum_.resize(specs_.size());
   for (std::size_t k = 0; k < specs_.size(); ++k) {
@@ -219,6 +257,39 @@ World::World(GridMap truth, std::vector<MovingObstacleSpec> specs, std::uint64_t
       place_on_path_(moving_.size() - 1);
     }
   }
+  // Social pedestrians: their start is the scripted one (same draws); then their own
+  // state (target waypoint, desired direction).
+  if (!opt_.social_pedestrians) return;
+  for (std::size_t i = 0; i < moving_.size(); ++i) {
+    Track& t = tracks_[i];
+    const MovingObstacleSpec& sp = specs_[static_cast<std::size_t>(t.spec)];
+    if (sp.kind != MovingKind::pedestrian) continue;
+    t.social = has_social_ = true;
+    if (shape_overlaps_static(moving_[i], moving_[i].position))
+      throw InvalidInput("moving obstacle " + std::to_string(t.spec) + (sp.name.empty() ? "" : " '" + sp.name + "'") +
+                         ": a social pedestrian must start clear of the static obstacles and inside the map");
+    if (sp.motion == MotionKind::bounce) {
+      const double v = norm(moving_[i].velocity);
+      // NB: a pedestrian drawn at speed 0 still has a heading: the drawn one.
+      t.desired = v > 0.0 ? moving_[i].velocity / v
+                          : Vec2{std::cos(sp.heading_rad.value_or(0.0)), std::sin(sp.heading_rad.value_or(0.0))};
+      continue;
+    }
+    // The segment the start lies on, and which way along it the scripted motion went.
+    const std::vector<double>& cum = cum_[static_cast<std::size_t>(t.spec)];
+    const bool closed = sp.motion == MotionKind::loop;
+    const std::size_t n = sp.waypoints.size();
+    const std::size_t n_seg = closed ? n : n - 1;
+    const double len = cum.back();
+    const bool back = !closed && t.u > len;
+    const double s = back ? 2.0 * len - t.u : t.u;
+    std::size_t seg = static_cast<std::size_t>(
+        std::lower_bound(cum.begin() + 1, cum.begin() + static_cast<long>(n_seg) + 1, s) - (cum.begin() + 1));
+    seg = std::min(seg, n_seg - 1);
+    t.dir = back ? -1 : 1;
+    t.target = static_cast<int>(back ? seg : (seg + 1) % n);
+  }
+  social_velocity_.resize(moving_.size());
 }
 
 void World::place_on_path_(std::size_t i) {
@@ -241,10 +312,16 @@ void World::place_on_path_(std::size_t i) {
   moving_[i].velocity = dir * (sign * t.speed);
 }
 
-void World::step(double dt) {
+void World::step(double dt) { step(dt, nullptr); }
+
+void World::step(double dt, const PlacedFootprint* robot) {
   if (!(std::isfinite(dt) && dt >= 0.0)) throw InvalidInput("world.step: dt must be finite and >= 0");
+  // NB: the pedestrians' forces are computed from the state at the start of the step
+  // (before the vehicles move), then the scripted motions, then the pedestrians move.
+  if (has_social_) step_social_(dt, robot);
   for (std::size_t i = 0; i < moving_.size(); ++i) {
     Track& t = tracks_[i];
+    if (t.social) continue;
     if (specs_[static_cast<std::size_t>(t.spec)].motion != MotionKind::bounce) {
       t.u += t.speed * dt;
       place_on_path_(i);
@@ -263,6 +340,99 @@ void World::step(double dt) {
     o.position = p;
   }
   time_ += dt;
+}
+
+Vec2 World::desired_direction_(std::size_t i) {
+  Track& t = tracks_[i];
+  const MovingObstacleSpec& sp = specs_[static_cast<std::size_t>(t.spec)];
+  if (sp.motion == MotionKind::bounce) return t.desired;
+  const Vec2 p = moving_[i].position;
+  const int n = static_cast<int>(sp.waypoints.size());
+  const double reach = opt_.social.waypoint_radius_m;
+  // NB: at most n advances, so coincident waypoints cannot loop for ever.
+  for (int k = 0; k < n && distance(p, sp.waypoints[static_cast<std::size_t>(t.target)]) < reach; ++k) {
+    if (sp.motion == MotionKind::loop) {
+      t.target = (t.target + 1) % n;
+    } else {
+      if (t.target + t.dir < 0 || t.target + t.dir >= n) t.dir = -t.dir;
+      t.target += t.dir;
+    }
+  }
+  const Vec2 d = sp.waypoints[static_cast<std::size_t>(t.target)] - p;
+  const double len = norm(d);
+  return len > 0.0 ? d / len : Vec2{};
+}
+
+void World::step_social_(double dt, const PlacedFootprint* robot) {
+  const SocialForceOptions& so = opt_.social;
+  // 1. Every social pedestrian's state now.
+  peds_.clear();
+  ped_index_.clear();
+  for (std::size_t i = 0; i < moving_.size(); ++i) {
+    if (!tracks_[i].social) continue;
+    PedestrianState a;
+    a.position = moving_[i].position;
+    a.velocity = moving_[i].velocity;
+    a.desired_dir = desired_direction_(i);
+    a.desired_speed = tracks_[i].speed;
+    peds_.push_back(a);
+    ped_index_.push_back(i);
+  }
+  // 2. Forces from that state (Jacobi: no pedestrian sees another's new state).
+  std::vector<PedestrianState> others;
+  others.reserve(peds_.size());
+  for (std::size_t k = 0; k < peds_.size(); ++k) {
+    const std::size_t i = ped_index_[k];
+    const PedestrianState& a = peds_[k];
+    others.clear();
+    for (std::size_t m = 0; m < peds_.size(); ++m)
+      if (m != k) others.push_back(peds_[m]);
+    borders_.clear();
+    const std::optional<BorderPoint> wall = nearest_static_point(grid_, field_, opt_.outside, a.position, so.wall_search_m);
+    if (wall) borders_.push_back(*wall);
+    for (std::size_t j = 0; j < moving_.size(); ++j) {
+      if (tracks_[j].social) continue;
+      const BorderPoint b = nearest_obstacle_point(moving_[j], a.position);
+      if (b.distance <= so.wall_search_m) borders_.push_back(b);
+    }
+    SocialSurroundings around;
+    around.others = others;
+    around.borders = borders_;
+    if (robot != nullptr) around.robot = nearest_footprint_point(*robot, a.position);
+    social_velocity_[i] = social_velocity_step(a, social_force(a, around, so), dt, so);
+    // Bounce pedestrians turn at a wall they are walking into (its normal component
+    // of the desired direction reversed), as the scripted bounce does.
+    Track& t = tracks_[i];
+    if (specs_[static_cast<std::size_t>(t.spec)].motion == MotionKind::bounce && wall &&
+        wall->distance - moving_[i].size < so.bounce_turn_m && dot(t.desired, wall->normal) < 0.0)
+      t.desired = t.desired - wall->normal * (2.0 * dot(t.desired, wall->normal));
+  }
+  // 3. Move, one axis at a time; an axis whose move would overlap a static obstacle
+  // (or leave the map) is not taken and its velocity component is zeroed.
+  if (dt <= 0.0) return;
+  for (const std::size_t i : ped_index_) {
+    MovingObstacle& o = moving_[i];
+    Track& t = tracks_[i];
+    const bool bounce = specs_[static_cast<std::size_t>(t.spec)].motion == MotionKind::bounce;
+    Vec2 v = social_velocity_[i];
+    Vec2 p = o.position;
+    const Vec2 try_x{p.x + v.x * dt, p.y};
+    if (shape_overlaps_static(o, try_x)) {
+      v.x = 0.0;
+      if (bounce && t.desired.x * social_velocity_[i].x > 0.0) t.desired.x = -t.desired.x;
+    } else {
+      p = try_x;
+    }
+    const Vec2 try_y{p.x, p.y + v.y * dt};
+    if (shape_overlaps_static(o, try_y)) {
+      v.y = 0.0;
+      if (bounce && t.desired.y * social_velocity_[i].y > 0.0) t.desired.y = -t.desired.y;
+    } else {
+      p = try_y;
+    }
+    o.position = p;
+    o.velocity = v;
+  }
 }
 
 bool World::shape_overlaps_static(const MovingObstacle& o, Vec2 at) const {

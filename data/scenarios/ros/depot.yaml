@@ -32,9 +32,9 @@ moving_obstacles:
   - {name: forklift, shape: square, size: 0.45, motion: ping_pong, speed: [0.2, 0.4], phase: random,
      waypoints: [[4.0, 7.0], [11.5, 7.0]]}
   # Two people crossing the hall north-south and east-west.
-  - {name: walker1, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
+  - {name: walker1, kind: pedestrian, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
      waypoints: [[10.5, 1.5], [10.5, 13.5]]}
-  - {name: walker2, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
+  - {name: walker2, kind: pedestrian, shape: circle, size: 0.3, motion: ping_pong, speed: [0.3, 0.5], phase: random,
      waypoints: [[9.0, 10.2], [20.0, 10.2]]}
 overrides:
   common:

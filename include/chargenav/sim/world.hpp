@@ -10,7 +10,10 @@
 /// - ping_pong: along a waypoint polyline at constant speed, reversing at its ends;
 /// - loop: along the closed waypoint polygon at constant speed.
 /// Speeds, headings and phases may be drawn from a seed (same seed, same motion).
-/// Moving obstacles do not react to the robot or to each other.
+/// Moving obstacles do not react to the robot or to each other, except pedestrians
+/// (MovingKind::pedestrian) when WorldOptions::social_pedestrians is on: they then walk
+/// by the social force model (social_force.hpp) toward their waypoints, around each
+/// other, the robot, the vehicles and the walls.
 ///
 /// NB: all collision distances here are exact (no lower bounds): they are the
 /// reference the episode's collision count and minimum clearance are measured with.
@@ -28,6 +31,7 @@
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/local/obstacles.hpp"
 #include "chargenav/robot/footprint.hpp"
+#include "chargenav/sim/social_force.hpp"
 
 namespace chargenav {
 
@@ -51,6 +55,10 @@ struct PlacedFootprint {
 };
 
 PlacedFootprint place_footprint(const Footprint& f, const Pose2& pose) noexcept;
+
+/// The nearest point of the footprint to world point p (exact; p inside: the nearest
+/// point of its boundary, distance 0, the normal pointing out through it).
+BorderPoint nearest_footprint_point(const PlacedFootprint& f, Vec2 p) noexcept;
 
 /// Exact Euclidean distance (m) between the footprint and the closed axis-aligned box
 /// [lo, hi]; 0 when they touch or overlap.
@@ -96,6 +104,18 @@ std::string_view to_string(MotionKind k) noexcept;
 /// "bounce", "ping_pong", "loop"; throws InvalidInput otherwise.
 MotionKind parse_motion_kind(std::string_view s);
 
+/// What a moving obstacle is (docs/scenarios.md, `kind`).
+enum class MovingKind {
+  /// A car, cart or anything driven: always follows its scripted motion (default).
+  vehicle,
+  /// A person: a circle that, with WorldOptions::social_pedestrians, walks by the
+  /// social force model; otherwise scripted like a vehicle.
+  pedestrian,
+};
+std::string_view to_string(MovingKind k) noexcept;
+/// "vehicle", "pedestrian"; throws InvalidInput otherwise.
+MovingKind parse_moving_kind(std::string_view s);
+
 /// A moving obstacle as a scenario describes it.
 struct MovingObstacleSpec {
   std::string name;  ///< for traces and messages (may be empty)
@@ -117,8 +137,12 @@ struct MovingObstacleSpec {
   /// waypoints, `train_spacing_m` of arc length apart (a car as three squares).
   int train_count = 1;
   double train_spacing_m = 0.0;
+  /// Vehicle (default) or pedestrian. NB: without WorldOptions::social_pedestrians the
+  /// kind changes nothing: a pedestrian follows its scripted motion bit for bit.
+  MovingKind kind = MovingKind::vehicle;
 
-  /// Throws InvalidInput naming the field (non-finite, negative, too few waypoints...).
+  /// Throws InvalidInput naming the field (non-finite, negative, too few waypoints, a
+  /// square pedestrian...).
   void validate() const;
 };
 
@@ -128,6 +152,15 @@ struct WorldOptions {
   OutsideMap outside = OutsideMap::blocked;
   /// Distances (clearance) are only computed exactly up to this value (m).
   double clearance_cap_m = 5.0;
+  /// false (default): every moving obstacle follows its scripted motion (bit-identical
+  /// to a world without pedestrians' kinds). true: pedestrians (MovingKind::pedestrian)
+  /// walk by the social force model toward their waypoints (ping_pong: the next
+  /// waypoint, reversing at the ends; loop: cycling; bounce: along their heading,
+  /// mirrored at walls) at the drawn speed as desired speed; vehicles keep their
+  /// scripted motion and repel pedestrians like walls of their shape.
+  bool social_pedestrians = false;
+  /// The model's parameters (used when social_pedestrians is on).
+  SocialForceOptions social{};
 };
 
 /// The true world. Owns the true grid, its distance field and the moving obstacles.
@@ -153,8 +186,17 @@ class World {
   std::span<const int> moving_spec() const noexcept { return spec_of_; }
   const std::vector<MovingObstacleSpec>& specs() const noexcept { return specs_; }
 
-  /// Advances the moving obstacles by dt (s).
+  /// Advances the moving obstacles by dt (s); pedestrians (with social_pedestrians)
+  /// see no robot. Same as step(dt, nullptr).
   void step(double dt);
+  /// Advances the moving obstacles by dt (s). With social_pedestrians, pedestrians are
+  /// repelled by `robot` (the robot's footprint at the start of the step; nullptr: no
+  /// robot) and move by one semi-implicit Euler step of the social force computed from
+  /// the state at the start of the step (vehicles at their positions then).
+  /// NB: a pedestrian never overlaps a static obstacle or (blocked edge) leaves the
+  /// map: a step's axis whose move would overlap is not taken and that velocity
+  /// component is zeroed, so moving() reports its true velocity (displacement / dt).
+  void step(double dt, const PlacedFootprint* robot);
 
   /// Exact distance (m, capped) from the footprint to the static world; 0 on contact.
   double static_distance(const PlacedFootprint& f) const;
@@ -173,8 +215,16 @@ class World {
     int spec = 0;
     double speed = 0.0;
     double u = 0.0;  ///< waypoint motions: unfolded arc length
+    // --- social pedestrians ---
+    bool social = false;
+    int target = 0;   ///< index of the waypoint walked toward
+    int dir = 1;      ///< ping_pong: +1 forward, -1 back
+    Vec2 desired{};   ///< bounce: the desired direction (unit)
   };
   void place_on_path_(std::size_t i);
+  /// Social pedestrian i: advances its target when reached and returns e_a.
+  Vec2 desired_direction_(std::size_t i);
+  void step_social_(double dt, const PlacedFootprint* robot);
 
   GridMap grid_;
   DistanceField field_;
@@ -186,6 +236,11 @@ class World {
   std::vector<MovingObstacle> moving_;
   std::vector<int> spec_of_;
   std::vector<Track> tracks_;
+  bool has_social_ = false;
+  std::vector<Vec2> social_velocity_;   ///< scratch: each pedestrian's new velocity
+  std::vector<PedestrianState> peds_;   ///< scratch: the social pedestrians' states
+  std::vector<std::size_t> ped_index_;  ///< scratch: their moving() indices
+  std::vector<BorderPoint> borders_;    ///< scratch
   double time_ = 0.0;
 };
 

@@ -29,9 +29,9 @@ moving_obstacles:
   - {name: car1, shape: square, size: 0.9, motion: loop, speed: [0.7, 1.0], phase: 0.41, train: {count: 3, spacing_m: 1.4}, waypoints: [[3.05, 8.65], [96.9, 8.65], [96.9, 32.15], [3.05, 32.15]]}
   - {name: car2, shape: square, size: 0.9, motion: loop, speed: [0.7, 1.0], phase: 0.371, train: {count: 3, spacing_m: 1.4}, waypoints: [[3.05, 27.65], [96.9, 27.65], [96.9, 51.3], [3.05, 51.3]]}
   - {name: car3, shape: square, size: 0.9, motion: loop, speed: [0.7, 1.0], phase: 0.335, train: {count: 3, spacing_m: 1.4}, waypoints: [[3.05, 8.65], [96.9, 8.65], [96.9, 32.15], [3.05, 32.15]]}
-  - {name: pedestrian1, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: 0.348, waypoints: [[84.75, 22.9], [84.75, 26.2], [78.95, 33.6], [78.95, 36.9]]}
-  - {name: pedestrian2, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: 0.012, waypoints: [[64.85, 22.9], [64.85, 26.2], [70.65, 33.6], [70.65, 36.9]]}
-  - {name: pedestrian3, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: 0.099, waypoints: [[89.75, 22.9], [89.75, 26.2], [87.25, 33.6], [87.25, 36.9]]}
+  - {name: pedestrian1, kind: pedestrian, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: 0.348, waypoints: [[84.75, 22.9], [84.75, 26.2], [78.95, 33.6], [78.95, 36.9]]}
+  - {name: pedestrian2, kind: pedestrian, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: 0.012, waypoints: [[64.85, 22.9], [64.85, 26.2], [70.65, 33.6], [70.65, 36.9]]}
+  - {name: pedestrian3, kind: pedestrian, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: 0.099, waypoints: [[89.75, 22.9], [89.75, 26.2], [87.25, 33.6], [87.25, 36.9]]}
 overrides:
   common:
     dwa: {samples: {vx: 7, vy: 5, wz: 7}}
