@@ -31,11 +31,18 @@ void count_step(EpisodeResult& res, const ControlStep& s) {
     if (s.replan_reason == PlanReason::blocked) ++res.replans_blocked;
     if (s.replan_reason == PlanReason::no_admissible) ++res.replans_no_admissible;
     if (s.replan_reason == PlanReason::no_progress) ++res.replans_no_progress;
+    if (s.replan_reason == PlanReason::recovery) ++res.replans_recovery;
     if (!s.replan_found) ++res.replan_failures;
   }
   if (s.mode == ControlMode::rotate) ++res.rotate_cycles;
   if (s.mode == ControlMode::approach) ++res.approach_cycles;
   if (s.dwa_status != DwaStatus::ok) ++res.no_admissible_cycles;
+  if (s.recovery_began) ++res.recoveries;
+  auto ran = [&](RecoveryAction a) { return (s.recovery_ran >> static_cast<unsigned>(a)) & 1u; };
+  res.recovery_clear += static_cast<int>(ran(RecoveryAction::clear));
+  res.recovery_back_up += static_cast<int>(ran(RecoveryAction::back_up));
+  res.recovery_rotate += static_cast<int>(ran(RecoveryAction::rotate));
+  res.recovery_replan += static_cast<int>(ran(RecoveryAction::replan));
 }
 
 /// What the episode keeps between control cycles (the controller keeps the rest).
@@ -239,6 +246,14 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     res.cycle_time_max_s = std::max(res.cycle_time_max_s, ct);
     ++res.cycles;
     if (rec) rec->set_cycle_time(ct);
+    // The recovery gave up (outcome stuck, the controller says why); a recovery action
+    // that begins is something tried, so the stuck check's clock starts again.
+    if (step.recovery_gave_up) {
+      res.recovery_gave_up = true;
+      end_with(res, Outcome::stuck, ctl.recovery_message());
+      break;
+    }
+    if (step.recovery_ran != 0) st.t_best_goal = st.t;
     // 6. Physics.
     done = physics_period(sc, world, ctl, step.command, st, res, rec ? &*rec : nullptr);
   }

@@ -11,6 +11,7 @@
 #include "chargenav/core/options.hpp"
 #include "chargenav/local/goal_approach.hpp"
 #include "chargenav/robot/footprint.hpp"
+#include "chargenav/robot/motion.hpp"
 
 namespace chargenav {
 
@@ -22,7 +23,20 @@ using Clock = std::chrono::steady_clock;
 struct NoObserver {
   void on_plan(double, PlanReason, const GlobalPlan&) {}
   void on_step(double, const Pose2&, const Twist2&, const ControlStep&, const DwaResult&) {}
+  void on_recovery(double, const RecoveryEvent&) {}
 };
+
+/// The action after `a` in the sequence (replan is the last: none).
+RecoveryAction next_action(RecoveryAction a) noexcept {
+  switch (a) {
+    case RecoveryAction::clear: return RecoveryAction::back_up;
+    case RecoveryAction::back_up: return RecoveryAction::rotate;
+    case RecoveryAction::rotate: return RecoveryAction::replan;
+    default: return RecoveryAction::none;
+  }
+}
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 /// True when the path, from arc length s_from on, passes within `radius` of one of
 /// the newly revealed cells (the way is blocked: SPEC section 4's re-planning trigger).
@@ -54,6 +68,7 @@ std::string_view to_string(PlanReason r) noexcept {
     case PlanReason::blocked: return "blocked";
     case PlanReason::no_admissible: return "no_admissible";
     case PlanReason::no_progress: return "no_progress";
+    case PlanReason::recovery: return "recovery";
   }
   return "?";
 }
@@ -63,6 +78,7 @@ std::string_view to_string(ControlMode m) noexcept {
     case ControlMode::dwa: return "dwa";
     case ControlMode::approach: return "approach";
     case ControlMode::rotate: return "rotate";
+    case ControlMode::recovery: return "recovery";
   }
   return "?";
 }
@@ -77,7 +93,12 @@ void ControllerGoal::validate() const {
 
 FusedController::FusedController(const RobotModel& robot, const FusionOptions& options, GridMap known,
                                  const ControllerGoal& goal, int dwa_factor)
-    : robot_(robot), opt_(options), goal_(goal), map_(std::move(known), dwa_factor), dwa_(robot, options.dwa) {
+    : robot_(robot),
+      opt_(options),
+      goal_(goal),
+      map_(std::move(known), dwa_factor),
+      dwa_(robot, options.dwa),
+      rec_monitor_(options.recovery) {
   opt_.validate();
   goal_.validate();
   inflation_m_ = inflation_radius(robot_, opt_.inflation);
@@ -120,7 +141,8 @@ ControlStep FusedController::step(double t, const Pose2& pose, const Twist2& twi
 template <class Observer>
 bool FusedController::start_(double t, const Pose2& pose, const Perception& p, Observer& obs) {
   (void)perceive_(p);
-  plan_ = plan_global(map_.grid(), map_.update_field(), pose.position(), goal_.pose.position(), robot_, opt_);
+  rec_blocks_.clear();
+  plan_ = plan_from_(pose.position());
   obs.on_plan(t, PlanReason::initial, plan_);
   path_ = GlobalPath(plan_.path);
   key_ = 0;
@@ -129,8 +151,250 @@ bool FusedController::start_(double t, const Pose2& pose, const Perception& p, O
   no_adm_streak_ = 0;
   last_replan_ = -std::numeric_limits<double>::infinity();
   rotating_ = false;
+  rec_monitor_.reset(t);
+  rec_pending_ = false;
+  rec_action_ = RecoveryAction::none;
+  rec_attempts_ = 0;
+  rec_progress_ = 0.0;
+  rec_gave_up_ = false;
+  rec_message_.clear();
+  rec_last_ = RecoveryEvent{};
   return plan_.found;
 }
+
+GlobalPlan FusedController::plan_from_(Vec2 from) {
+  const Vec2 goal = goal_.pose.position();
+  if (rec_blocks_.empty()) return plan_global(map_.grid(), map_.update_field(), from, goal, robot_, opt_);
+  // NB: the blocks go into a copy; the known map (and the truth) never see them. The
+  // robot's and the goal's surroundings stay as known, so the plan can leave and end.
+  GridMap g = map_.grid();
+  const double keep = inflation_m_ + g.resolution();
+  for (const Cell& c : rec_blocks_) {
+    const Vec2 cc = g.cell_center(c);
+    if (distance(cc, from) > keep && distance(cc, goal) > keep) g.set_blocked(c, true);
+  }
+  const DistanceField field = DistanceField::compute(g);
+  GlobalPlan gp = plan_global(g, field, from, goal, robot_, opt_);
+  if (!gp.found) gp = plan_global(map_.grid(), map_.update_field(), from, goal, robot_, opt_);
+  return gp;
+}
+
+DwaContext FusedController::context_(const Pose2& pose, const Twist2& twist, const Perception& p) const {
+  DwaContext ctx;
+  ctx.pose = pose;
+  ctx.velocity = twist;
+  ctx.local_target = plan_.key_points[key_].point;
+  ctx.goal = goal_.pose.position();
+  ctx.path = &path_;
+  ctx.path_hint_s = path_s_;
+  ctx.obstacles = ObstacleView{&map_.dwa_grid(), &map_.dwa_field(), p.moving};
+  return ctx;
+}
+
+double FusedController::path_heading_(const Pose2& pose) const {
+  const Vec2 ahead = path_.point_at(std::min(path_.length(), path_s_ + std::max(0.5, reach_m_)));
+  const Vec2 d = ahead - pose.position();
+  return norm(d) > 1e-6 ? std::atan2(d.y, d.x) : pose.theta;
+}
+
+double FusedController::footprint_clearance_(const Pose2& pose) const {
+  const GridMap& g = map_.dwa_grid();
+  const DistanceField& f = map_.dwa_field();
+  const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+  double out = std::numeric_limits<double>::infinity();
+  for (const Circle& d : dwa_.footprint_circles()) {
+    const Vec2 w{pose.x + c * d.center.x - sn * d.center.y, pose.y + sn * d.center.x + c * d.center.y};
+    const Cell cell = g.world_to_cell(w);
+    out = std::min(out, (g.in_bounds(cell) ? f.clearance(cell) : 0.0) - d.radius);
+  }
+  return out;
+}
+
+template <class Observer>
+bool FusedController::begin_action_(double t, const Pose2& pose, const Twist2& twist, const Perception& p,
+                                    Observer& obs, ControlStep& out) {
+  const RecoveryOptions& ro = opt_.recovery;
+  RecoveryEvent e;
+  e.action = rec_action_;
+  e.trigger = rec_trigger_;
+  e.attempt = rec_attempts_;
+  e.pose = pose;
+  rec_t0_ = t;
+  rec_cycles_ = 0;
+  rec_pose0_ = pose;
+  const DwaContext ctx = context_(pose, twist, p);
+  switch (rec_action_) {
+    case RecoveryAction::clear:
+      e.ran = ro.clear_radius_m > 0.0;
+      if (e.ran) out.clear_radius_m = ro.clear_radius_m;
+      break;
+    case RecoveryAction::back_up: {
+      // The body directions (8 for a holonomic base, forward and back otherwise) whose
+      // whole segment is safe (the rollout of the twist that covers it in the horizon)
+      // and whose first command is admissible; the one ending with the most clearance.
+      e.ran = false;
+      if (ro.back_up_m <= 0.0) break;
+      const double hz = opt_.dwa.rollout.horizon_s;
+      const int n = robot_.holonomic() ? 8 : 2;
+      double best = -std::numeric_limits<double>::infinity();
+      const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+      for (int k = 0; k < n; ++k) {
+        // Backwards first, so that a tie prefers backing up.
+        const double a = 3.14159265358979323846 * (1.0 + 2.0 * k / n);
+        const Vec2 dir{std::cos(a), std::sin(a)};
+        const Twist2 seg{dir.x * ro.back_up_m / hz, dir.y * ro.back_up_m / hz, 0.0};
+        if (!robot_.within_velocity_limits(seg)) continue;
+        if (dwa_.check(ctx, seg).candidates[0].safe_time < hz - 1e-9) continue;
+        const Twist2 cmd = accelerate_toward(robot_, twist, Twist2{dir.x * ro.back_up_speed_mps,
+                                                                   dir.y * ro.back_up_speed_mps, 0.0},
+                                             opt_.dwa.control_period_s);
+        if (dwa_.check(ctx, cmd).status != DwaStatus::ok) continue;
+        const Pose2 end{pose.x + ro.back_up_m * (c * dir.x - sn * dir.y),
+                        pose.y + ro.back_up_m * (sn * dir.x + c * dir.y), pose.theta};
+        const double cl = footprint_clearance_(end);
+        if (cl > best + 1e-9) {
+          best = cl;
+          rec_dir_ = dir;
+          e.where = Vec2{c * dir.x - sn * dir.y, sn * dir.x + c * dir.y};
+          e.ran = true;
+        }
+      }
+      break;
+    }
+    case RecoveryAction::rotate: {
+      rec_theta_ = path_heading_(pose);
+      const bool needed = std::abs(wrap_angle(rec_theta_ - pose.theta)) > ro.rotate_tolerance_deg * kDegToRad;
+      e.ran = needed && dwa_.check(ctx, rotate_in_place_twist(robot_, pose, twist, rec_theta_,
+                                                              opt_.dwa.control_period_s))
+                                .status == DwaStatus::ok;
+      break;
+    }
+    case RecoveryAction::replan: {
+      // Block the narrowest point of the path ahead (where the footprint did not get
+      // through) in the planner's copy, then plan from here.
+      const Vec2 at = narrowest_point_ahead(path_, path_s_, ro.block_ahead_m, map_.grid(), map_.update_field());
+      const Vec2 keep[] = {pose.position(), goal_.pose.position()};
+      for (const Cell& c : cells_to_block(map_.grid(), at, ro.block_radius_m, keep, 0.0))
+        if (std::find(rec_blocks_.begin(), rec_blocks_.end(), c) == rec_blocks_.end()) rec_blocks_.push_back(c);
+      GlobalPlan np = plan_from_(pose.position());
+      e.where = at;
+      e.found = np.found;
+      e.ran = true;
+      rec_last_ = e;
+      obs.on_recovery(t, e);
+      obs.on_plan(t, PlanReason::recovery, np);
+      last_replan_ = t;
+      out.replanned = true;
+      out.replan_reason = PlanReason::recovery;
+      out.replan_found = np.found;
+      if (np.found) {
+        plan_ = std::move(np);
+        path_ = GlobalPath(plan_.path);
+        key_ = 0;
+        path_s_ = 0.0;
+        best_s_ = 0.0;
+      }
+      t_best_s_ = t;
+      no_adm_streak_ = 0;
+      out.recovery_ran |= 1u << static_cast<unsigned>(RecoveryAction::replan);
+      return true;
+    }
+    default: break;
+  }
+  rec_last_ = e;
+  obs.on_recovery(t, e);
+  if (e.ran) out.recovery_ran |= 1u << static_cast<unsigned>(rec_action_);
+  return e.ran;
+}
+
+bool FusedController::run_action_(double t, const Pose2& pose, const Twist2& twist, const Perception& p,
+                                  DwaResult& dr) {
+  const RecoveryOptions& ro = opt_.recovery;
+  const double T = opt_.dwa.control_period_s;
+  const bool late = t - rec_t0_ >= ro.action_timeout_s - 1e-9;
+  const DwaContext ctx = context_(pose, twist, p);
+  switch (rec_action_) {
+    case RecoveryAction::clear:
+      if (rec_cycles_ > 0) return false;
+      dr = dwa_.check(ctx, accelerate_toward(robot_, twist, Twist2{}, T));  // stand while the sensor looks again
+      return true;
+    case RecoveryAction::back_up: {
+      const double left = ro.back_up_m - distance(pose.position(), rec_pose0_.position());
+      if (late || left <= 0.01) return false;
+      const double v = std::min(ro.back_up_speed_mps, left / T);
+      // NB: the body direction at the heading the action began with (it does not turn).
+      const double a = rec_pose0_.theta - pose.theta;
+      const Vec2 d{std::cos(a) * rec_dir_.x - std::sin(a) * rec_dir_.y,
+                   std::sin(a) * rec_dir_.x + std::cos(a) * rec_dir_.y};
+      dr = dwa_.check(ctx, accelerate_toward(robot_, twist, Twist2{d.x * v, d.y * v, 0.0}, T));
+      return dr.status == DwaStatus::ok;
+    }
+    case RecoveryAction::rotate: {
+      if (late || std::abs(wrap_angle(rec_theta_ - pose.theta)) <= ro.rotate_tolerance_deg * kDegToRad) return false;
+      dr = dwa_.check(ctx, rotate_in_place_twist(robot_, pose, twist, rec_theta_, T));
+      return dr.status == DwaStatus::ok;
+    }
+    default: return false;
+  }
+}
+
+template <class Observer>
+bool FusedController::recovery_step_(double t, const Pose2& pose, const Twist2& twist, const Perception& p,
+                                     Observer& obs, ControlStep& out, DwaResult& dr) {
+  if (rec_pending_ && rec_action_ == RecoveryAction::none) {
+    rec_pending_ = false;
+    if (rec_attempts_ >= opt_.recovery.max_attempts) {
+      rec_gave_up_ = true;
+      RecoveryEvent e;
+      e.action = RecoveryAction::give_up;
+      e.trigger = rec_trigger_;
+      e.attempt = rec_attempts_;
+      e.pose = pose;
+      e.ran = true;
+      rec_message_ = "recovery gave up: still " + std::string(to_string(rec_trigger_)) + " after " +
+                     std::to_string(rec_attempts_) + " attempt" + (rec_attempts_ == 1 ? "" : "s") +
+                     " of clear, back_up, rotate, replan (last action: " +
+                     std::string(to_string(rec_last_.action)) + ")";
+      rec_last_ = e;
+      obs.on_recovery(t, e);
+    } else {
+      ++rec_attempts_;
+      rec_progress_ = 0.0;
+      rec_action_ = RecoveryAction::clear;
+      rec_fresh_ = true;
+      out.recovery_began = true;
+    }
+  }
+  out.recovery_trigger = rec_trigger_;
+  if (rec_gave_up_) {
+    out.recovery_gave_up = true;
+    out.recovery_action = RecoveryAction::give_up;
+    dr = dwa_.check(context_(pose, twist, p), accelerate_toward(robot_, twist, Twist2{}, opt_.dwa.control_period_s));
+    return true;
+  }
+  while (rec_action_ != RecoveryAction::none) {
+    if (rec_fresh_) {
+      rec_fresh_ = false;
+      if (!begin_action_(t, pose, twist, p, obs, out) || rec_action_ == RecoveryAction::replan) {
+        rec_action_ = next_action(rec_action_);
+        rec_fresh_ = true;
+        continue;
+      }
+    }
+    if (run_action_(t, pose, twist, p, dr)) {
+      ++rec_cycles_;
+      out.recovery_action = rec_action_;
+      return true;
+    }
+    rec_action_ = next_action(rec_action_);
+    rec_fresh_ = true;
+  }
+  // The sequence is over: track the (new) path again, the triggers from now.
+  rec_fresh_ = false;
+  rec_monitor_.reset(t);
+  return false;
+}
+
 
 template <class Observer>
 ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& twist, const Perception& p,
@@ -144,6 +408,18 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
   // Sensed obstacles into the known map.
   const std::span<const Cell> revealed = perceive_(p);
   out.new_obstacle_cells = static_cast<int>(revealed.size());
+
+  // The recovery (recovery.hpp) runs its actions; otherwise the re-plan triggers.
+  const bool recovering =
+      opt_.recovery.enabled && (rec_pending_ || rec_gave_up_ || rec_action_ != RecoveryAction::none);
+  DwaResult dr;
+  bool decided = false;
+  double rec_time = 0.0;
+  if (recovering) {
+    const auto r0 = Clock::now();
+    decided = recovery_step_(t, pose, twist, p, obs, out, dr);
+    rec_time = std::chrono::duration<double>(Clock::now() - r0).count();
+  }
 
   // Re-plan triggers.
   const ReplanOptions& rp = opt_.replan;
@@ -160,8 +436,8 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
     replan = true;
     why = PlanReason::no_progress;
   }
-  if (replan) {
-    GlobalPlan np = plan_global(map_.grid(), map_.update_field(), pose.position(), goal, robot_, opt_);
+  if (replan && !recovering) {
+    GlobalPlan np = plan_from_(pose.position());
     obs.on_plan(t, why, np);
     last_replan_ = t;
     out.replanned = true;
@@ -181,9 +457,16 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
   // Progress along the path and the key point.
   const PathProjection pr = path_.project(pose.position(), path_s_ - 1.0, path_s_ + std::max(2.0, 3.0 * reach_m_));
   path_s_ = pr.s;
+  bool progressed = false;
   if (path_s_ > best_s_ + rp.progress_min_m) {
+    rec_progress_ += path_s_ - best_s_;
     best_s_ = path_s_;
     t_best_s_ = t;
+    progressed = true;
+  }
+  if (rec_progress_ >= opt_.recovery.reset_progress_m && rec_action_ == RecoveryAction::none) {
+    rec_attempts_ = 0;  // got on: the next recovery starts the count again
+    rec_progress_ = 0.0;
   }
   const auto& kps = plan_.key_points;
   while (key_ + 1 < kps.size() && (distance(pose.position(), kps[key_].point) <= reach_m_ || path_s_ >= kps[key_].s))
@@ -191,20 +474,13 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
 
   // The final approach (local/goal_approach.hpp): rotate in place at the goal position,
   // or (holonomic) translate straight to it when the line is clear; else the DWA.
-  DwaContext ctx;
-  ctx.pose = pose;
-  ctx.velocity = twist;
-  ctx.local_target = kps[key_].point;
-  ctx.goal = goal;
-  ctx.path = &path_;
-  ctx.path_hint_s = path_s_;
-  ctx.obstacles = ObstacleView{&map_.dwa_grid(), &map_.dwa_field(), p.moving};
+  const DwaContext ctx = context_(pose, twist, p);
   const auto d0 = Clock::now();
   const GoalApproachOptions& ap = opt_.approach;
   const double settle = robot_.holonomic() ? ap.settle_share * goal_.tolerance_m : goal_.tolerance_m;
-  DwaResult dr;
-  bool decided = false;
-  if (ap.enabled) {
+  if (decided) {
+    out.mode = ControlMode::recovery;
+  } else if (ap.enabled) {
     if (rotating_ && dgoal > goal_.tolerance_m) rotating_ = false;  // pushed away: approach again
     if (!rotating_ && goal_.heading && dgoal <= settle && heading_error(pose) > goal_.heading_tolerance_rad)
       rotating_ = true;
@@ -233,12 +509,19 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
     }
   }
   if (!decided) dr = dwa_.plan(ctx);
-  out.dwa_time_s = std::chrono::duration<double>(Clock::now() - d0).count();
+  out.dwa_time_s = std::chrono::duration<double>(Clock::now() - d0).count() + rec_time;
   out.command = dr.command;
   out.dwa_status = dr.status;
   out.heading_weight = dr.heading_weight;
-  if (dr.status != DwaStatus::ok) ++no_adm_streak_;
+  if (dr.status != DwaStatus::ok && out.mode != ControlMode::recovery) ++no_adm_streak_;
   else no_adm_streak_ = 0;
+  // NB: the triggers watch the DWA only; the final approach and rotation are progress.
+  if (opt_.recovery.enabled && out.mode != ControlMode::recovery && rec_action_ == RecoveryAction::none &&
+      !rec_gave_up_) {
+    const bool zero = out.mode == ControlMode::dwa && zero_command(dr.command, opt_.recovery);
+    const bool fine = out.mode != ControlMode::dwa;
+    rec_pending_ = rec_monitor_.observe(t, progressed || fine, dr.status == DwaStatus::ok, zero, rec_trigger_);
+  }
   out.key_index = key_;
   out.target = kps[key_].point;
   out.path_s = path_s_;

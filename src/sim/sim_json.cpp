@@ -76,6 +76,22 @@ json map_json(const GridMap& m) {
 }
 
 json event_json(const TraceEvent& e, const Rounder& r) {
+  if (e.type == TraceEvent::Type::recovery) {
+    const RecoveryEvent& rv = e.recovery;
+    json j = {{"t", r(e.t)},
+              {"type", "recovery"},
+              {"action", std::string(to_string(rv.action))},
+              {"reason", std::string(to_string(rv.trigger))},
+              {"attempt", rv.attempt},
+              {"ran", rv.ran},
+              {"pose", pose_json(rv.pose, r)}};
+    if (rv.action == RecoveryAction::back_up && rv.ran) j["direction"] = xy(rv.where, r);
+    if (rv.action == RecoveryAction::replan) {
+      j["blocked_at"] = xy(rv.where, r);
+      j["found"] = rv.found;
+    }
+    return j;
+  }
   if (e.type == TraceEvent::Type::replan)
     return {{"t", r(e.t)}, {"type", "replan"}, {"reason", std::string(to_string(e.reason))}, {"found", e.found}};
   return {{"t", r(e.t)},
@@ -102,6 +118,7 @@ json step_json(const TraceStep& st, const Rounder& r) {
   s["path_s"] = r(st.path_s);
   s["dwa_status"] = std::string(to_string(st.dwa_status));
   s["mode"] = std::string(to_string(st.mode));
+  if (st.mode == ControlMode::recovery) s["recovery"] = std::string(to_string(st.recovery_action));
   s["heading_error"] = r(st.heading_error);
   s["heading_weight"] = r(st.heading_weight);
   json mv = json::array();
@@ -200,7 +217,14 @@ json episode_result_json(const EpisodeResult& r) {
   j["replans_blocked"] = r.replans_blocked;
   j["replans_no_admissible"] = r.replans_no_admissible;
   j["replans_no_progress"] = r.replans_no_progress;
+  j["replans_recovery"] = r.replans_recovery;
   j["replan_failures"] = r.replan_failures;
+  j["recoveries"] = r.recoveries;
+  j["recovery_clear"] = r.recovery_clear;
+  j["recovery_back_up"] = r.recovery_back_up;
+  j["recovery_rotate"] = r.recovery_rotate;
+  j["recovery_replan"] = r.recovery_replan;
+  j["recovery_gave_up"] = r.recovery_gave_up;
   j["cycles"] = r.cycles;
   j["cycle_time_mean_s"] = r.cycle_time_mean_s;
   j["cycle_time_max_s"] = r.cycle_time_max_s;

@@ -74,6 +74,7 @@ const OptionSet<FusionOptions>& fusion_own_option_set() {
     d.include("replan", replan_option_set(), [](FusionOptions& f) -> ReplanOptions& { return f.replan; });
     d.include("approach", goal_approach_option_set(),
               [](FusionOptions& f) -> GoalApproachOptions& { return f.approach; });
+    d.include("recovery", recovery_option_set(), [](FusionOptions& f) -> RecoveryOptions& { return f.recovery; });
     return d;
   }();
   return set;

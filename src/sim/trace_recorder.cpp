@@ -79,6 +79,7 @@ void TraceRecorder::on_step(double t, const Pose2& pose, const Twist2& twist, co
   s.path_s = step.path_s;
   s.dwa_status = step.dwa_status;
   s.mode = step.mode;
+  s.recovery_action = step.recovery_action;
   s.heading_error = std::abs(wrap_angle(pose.theta - trace_.scenario.goal.theta));
   s.heading_weight = step.heading_weight;
   s.moving.assign(moving_.begin(), moving_.end());
@@ -92,6 +93,15 @@ void TraceRecorder::on_step(double t, const Pose2& pose, const Twist2& twist, co
   }
   s.candidate_count = dr.candidates.size();
   trace_.steps.push_back(std::move(s));
+}
+
+void TraceRecorder::on_recovery(double t, const RecoveryEvent& event) {
+  TraceEvent e;
+  e.type = TraceEvent::Type::recovery;
+  e.t = t;
+  e.recovery = event;
+  e.pose = event.pose;
+  trace_.events.push_back(e);
 }
 
 void TraceRecorder::on_collision(double t, bool with_static, const ContactCause& cause, const Twist2& twist,

@@ -28,6 +28,7 @@ class TraceRecorder final : public FusedControllerObserver {
   void on_plan(double t, PlanReason reason, const GlobalPlan& plan) override;
   void on_step(double t, const Pose2& pose, const Twist2& twist, const ControlStep& step,
                const DwaResult& dwa) override;
+  void on_recovery(double t, const RecoveryEvent& event) override;
   void on_collision(double t, bool with_static, const ContactCause& cause, const Twist2& twist, const Pose2& pose);
 
  private:

@@ -79,6 +79,7 @@ struct EpisodeResult {
   double min_moving_clearance_m = 0.0;
   int replans = 0;              ///< global re-plans after the initial plan
   int replans_blocked = 0, replans_no_admissible = 0, replans_no_progress = 0;
+  int replans_recovery = 0;     ///< re-plans of the recovery's replan action (also in replans)
   int replan_failures = 0;      ///< re-plans that found no path (the old path is kept)
   int cycles = 0;               ///< control cycles run
   double cycle_time_mean_s = 0.0;  ///< wall time of steps 2-5, mean over cycles
@@ -94,6 +95,12 @@ struct EpisodeResult {
   bool goal_heading_checked = false;     ///< the heading was a goal condition (Scenario::goal_heading)
   int approach_cycles = 0;  ///< cycles driven by the straight final approach (local/goal_approach.hpp)
   int rotate_cycles = 0;    ///< cycles rotating in place to the goal heading
+  /// Recovery sequences begun (FusionOptions::recovery; docs/simulation.md, "Recovery"),
+  /// and the actions that ran, by action (skipped ones are not counted).
+  int recoveries = 0;
+  int recovery_clear = 0, recovery_back_up = 0, recovery_rotate = 0, recovery_replan = 0;
+  /// The recovery gave up after max_attempts sequences: outcome stuck, the message says why.
+  bool recovery_gave_up = false;
   double mean_speed_mps = 0.0;           ///< travel_length / travel_time
   double wall_time_s = 0.0;              ///< wall time of the whole episode
 };
@@ -105,14 +112,17 @@ struct TracePlan {
   GlobalPlan plan;
 };
 
-/// Something that happened between two steps: a re-plan or the start of a contact.
+/// Something that happened between two steps: a re-plan, a recovery action beginning
+/// (or the recovery giving up) or the start of a contact.
 struct TraceEvent {
-  enum class Type { replan, collision };
+  enum class Type { replan, collision, recovery };
   Type type = Type::replan;
   double t = 0.0;
   // --- replan ---
   PlanReason reason = PlanReason::initial;
   bool found = false;
+  // --- recovery (also pose: where the action began) ---
+  RecoveryEvent recovery{};
   // --- collision ---
   bool with_static = false;  ///< a static obstacle (or the map edge), else a moving one
   bool active = false;       ///< ContactCause::active
@@ -144,6 +154,7 @@ struct TraceStep {
   double path_s = 0.0;
   DwaStatus dwa_status = DwaStatus::ok;
   ControlMode mode = ControlMode::dwa;
+  RecoveryAction recovery_action = RecoveryAction::none;  ///< when mode == recovery
   double heading_error = 0.0;
   double heading_weight = 0.0;
   std::vector<MovingObstacle> moving;  ///< every moving obstacle, true state

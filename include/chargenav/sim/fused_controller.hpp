@@ -23,12 +23,19 @@
 /// Nothing reads the wall clock except the reported DWA time, so the same inputs give
 /// the same commands. run_episode() (episode.hpp) is a World + this controller + physics.
 ///
+/// Recovery (recovery.hpp, FusionOptions::recovery; off by default): when the robot gets
+/// stuck the controller runs clear, back up, rotate and a re-plan with the stuck passage
+/// blocked in the planner's copy of the map (ControlMode::recovery), and gives up after
+/// RecoveryOptions::max_attempts sequences (ControlStep::recovery_gave_up).
+///
 /// Observing: set_observer() attaches a FusedControllerObserver that sees every plan
 /// and every step with the DWA's full result (traces, logging, visualisation). Without
 /// one, step() runs an instantiation with no observer calls at all.
 #include <cstddef>
 #include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "chargenav/core/geometry.hpp"
 #include "chargenav/grid/grid_map.hpp"
@@ -37,6 +44,7 @@
 #include "chargenav/local/obstacles.hpp"
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/sim/fusion.hpp"
+#include "chargenav/sim/recovery.hpp"
 #include "chargenav/sim/sensing.hpp"
 
 namespace chargenav {
@@ -47,8 +55,9 @@ enum class PlanReason {
   blocked,        ///< a newly sensed obstacle lies within the inflation radius of the remaining path
   no_admissible,  ///< ReplanOptions::no_admissible_cycles cycles without an admissible DWA sample
   no_progress,    ///< no progress along the path for ReplanOptions::no_progress_s
+  recovery,       ///< the recovery's replan action (RecoveryAction::replan)
 };
-/// "initial", "blocked", "no_admissible", "no_progress" (the trace's names).
+/// "initial", "blocked", "no_admissible", "no_progress", "recovery" (the trace's names).
 std::string_view to_string(PlanReason r) noexcept;
 
 /// What drove the command of a step.
@@ -56,8 +65,9 @@ enum class ControlMode {
   dwa,       ///< the DWA (DwaPlanner::plan)
   approach,  ///< the straight final approach (holonomic robots, clear line to the goal)
   rotate,    ///< rotation in place to the goal heading at the goal position
+  recovery,  ///< a recovery action (ControlStep::recovery_action; recovery.hpp)
 };
-/// "dwa", "approach", "rotate".
+/// "dwa", "approach", "rotate", "recovery".
 std::string_view to_string(ControlMode m) noexcept;
 
 /// The goal of a FusedController and when it counts as reached.
@@ -97,6 +107,22 @@ struct ControlStep {
   double path_s = 0.0;         ///< the pose's projection on the global path (arc length, m)
   double heading_weight = 0.0; ///< the DWA's alpha (or alpha(d)) this step
   double dwa_time_s = 0.0;     ///< wall time of the approach checks and the DWA (the only clock read)
+  /// The recovery action that chose the command (mode == recovery), else none; and
+  /// the trigger of the running (or last) recovery sequence.
+  RecoveryAction recovery_action = RecoveryAction::none;
+  RecoveryTrigger recovery_trigger = RecoveryTrigger::no_progress;
+  bool recovery_began = false;  ///< a recovery sequence (attempt) began this step
+  /// Bit (1 << action) for every recovery action that began and ran this step
+  /// (FusedControllerObserver::on_recovery sees skipped ones too).
+  unsigned recovery_ran = 0;
+  /// > 0: the clear action asks the caller's sensor to forget the remembered obstacles
+  /// within this radius (m) of the pose and to sense again. NB: the integration point
+  /// for a map built from scans; the ideal sensor's known map holds only true
+  /// obstacles, so run_episode() has nothing to forget and the action is a no-op there.
+  double clear_radius_m = 0.0;
+  /// The recovery gave up (RecoveryOptions::max_attempts): the command brakes, and
+  /// FusedController::recovery_message() says why. Every later step says so too.
+  bool recovery_gave_up = false;
 };
 
 /// Sees what a FusedController does (traces, logs). Every hook has an empty default.
@@ -110,6 +136,9 @@ class FusedControllerObserver {
   /// (candidates and rollouts; valid until the next step).
   virtual void on_step(double /*t*/, const Pose2& /*pose*/, const Twist2& /*twist*/, const ControlStep& /*step*/,
                        const DwaResult& /*dwa*/) {}
+  /// When a recovery action begins (ran or skipped) or the recovery gives up, before the
+  /// step's on_step (and, for replan, before its on_plan).
+  virtual void on_recovery(double /*t*/, const RecoveryEvent& /*event*/) {}
 };
 
 /// The fused planner's per-cycle controller (see the file comment).
@@ -156,6 +185,19 @@ class FusedController {
   double reach_radius_m() const noexcept { return reach_m_; }
   std::size_t key_index() const noexcept { return key_; }
 
+  /// Recovery sequences begun since start() or the last reset of the count.
+  int recovery_attempts() const noexcept { return rec_attempts_; }
+  /// The running recovery action (none when tracking the path).
+  RecoveryAction recovery_action() const noexcept { return rec_action_; }
+  /// The last recovery event (action none before the first).
+  const RecoveryEvent& last_recovery() const noexcept { return rec_last_; }
+  bool recovery_gave_up() const noexcept { return rec_gave_up_; }
+  /// Why the recovery gave up (empty before), naming the attempts, the trigger and the last action.
+  const std::string& recovery_message() const noexcept { return rec_message_; }
+  /// The cells the recovery blocked in the planner's copy of the known map (never in
+  /// known_map() itself); every plan after the first replan action reads them.
+  std::span<const Cell> recovery_blocks() const noexcept { return rec_blocks_; }
+
  private:
   template <class Observer>
   bool start_(double t, const Pose2& pose, const Perception& p, Observer& obs);
@@ -163,6 +205,26 @@ class FusedController {
   ControlStep step_(double t, const Pose2& pose, const Twist2& twist, const Perception& p, Observer& obs);
   /// The perception's obstacle cells into the known map; returns the cells that were new.
   std::span<const Cell> perceive_(const Perception& p);
+  /// The global plan from `from` on the known map, with the recovery's blocks when
+  /// there are some (and, should they cut every way, without them).
+  GlobalPlan plan_from_(Vec2 from);
+  /// The DWA context of the current key point and path.
+  DwaContext context_(const Pose2& pose, const Twist2& twist, const Perception& p) const;
+  /// Runs the recovery actions of this step; true when one of them chose the command
+  /// (in `dr`). Advances through skipped and finished actions.
+  template <class Observer>
+  bool recovery_step_(double t, const Pose2& pose, const Twist2& twist, const Perception& p, Observer& obs,
+                      ControlStep& out, DwaResult& dr);
+  /// Begins rec_action_ (event, state); false when it is skipped.
+  template <class Observer>
+  bool begin_action_(double t, const Pose2& pose, const Twist2& twist, const Perception& p, Observer& obs,
+                     ControlStep& out);
+  /// One cycle of rec_action_; false when it is done (no command).
+  bool run_action_(double t, const Pose2& pose, const Twist2& twist, const Perception& p, DwaResult& dr);
+  /// The heading toward the path ahead (the rotate action's target).
+  double path_heading_(const Pose2& pose) const;
+  /// The footprint discs' clearance at `pose` on the DWA's map (m; the comparison of back_up).
+  double footprint_clearance_(const Pose2& pose) const;
 
   RobotModel robot_;
   FusionOptions opt_;
@@ -180,6 +242,24 @@ class FusedController {
   int no_adm_streak_ = 0;
   double last_replan_ = 0.0;
   bool rotating_ = false;
+
+  // Recovery (recovery.hpp).
+  RecoveryMonitor rec_monitor_;
+  bool rec_pending_ = false;  ///< a trigger fired last step: begin a sequence
+  RecoveryTrigger rec_trigger_ = RecoveryTrigger::no_progress;
+  RecoveryAction rec_action_ = RecoveryAction::none;
+  bool rec_fresh_ = false;    ///< rec_action_ has not begun yet
+  double rec_t0_ = 0.0;       ///< when rec_action_ began
+  int rec_cycles_ = 0;        ///< cycles rec_action_ has run
+  Pose2 rec_pose0_{};         ///< the pose when rec_action_ began
+  Vec2 rec_dir_{};            ///< back_up: the body-frame direction
+  double rec_theta_ = 0.0;    ///< rotate: the target heading
+  int rec_attempts_ = 0;
+  double rec_progress_ = 0.0;  ///< progress along the paths since the last sequence began
+  bool rec_gave_up_ = false;
+  std::string rec_message_;
+  RecoveryEvent rec_last_{};
+  std::vector<Cell> rec_blocks_;
 };
 
 }  // namespace chargenav

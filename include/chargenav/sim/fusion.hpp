@@ -22,6 +22,7 @@
 #include "chargenav/local/goal_approach.hpp"
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/search/planner.hpp"
+#include "chargenav/sim/recovery.hpp"
 #include "chargenav/smooth/smoother.hpp"
 
 namespace chargenav {
@@ -118,6 +119,9 @@ struct FusionOptions {
   /// The final approach and the rotation to the goal heading (docs/simulation.md,
   /// "Final approach"); the same for both presets.
   GoalApproachOptions approach{};
+  /// The recovery behaviours (recovery.hpp, docs/simulation.md "Recovery"): off in both
+  /// presets; `fusion.recovery.enabled: true` turns them on.
+  RecoveryOptions recovery{};
   /// Throws InvalidInput naming the first bad field (search, smooth, dwa, ...).
   void validate() const;
 };
@@ -125,7 +129,7 @@ struct FusionOptions {
 /// The declared options of a scenario's override block (core/options.hpp, docs/scenarios.md):
 /// `preset` (JSON only), `global.*` (search_option_set()), `smoothing.enabled` and
 /// `smoothing.*` (smooth_option_set()), `dwa.*` (dwa_option_set()) and `fusion.*`
-/// (key points, reach radius, inflation, `replan.*`, `approach.*`). The same names are the
+/// (key points, reach radius, inflation, `replan.*`, `approach.*`, `recovery.*`). The same names are the
 /// JSON keys of traces (fusion_options_json) and the `--set` names of `simulate`.
 const OptionSet<FusionOptions>& fusion_option_set();
 
