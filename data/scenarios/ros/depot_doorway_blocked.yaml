@@ -14,7 +14,7 @@
 # (fusion.recovery.enabled: the one option) the robot backs away, turns, blocks that
 # gap in the planner's copy of the map and re-plans around the west end of the row:
 #   chargenav simulate data/scenarios/ros/depot_doorway_blocked.yaml --trace t.json --figure f.png
-# reaches the goal after 2 recoveries (improved preset).
+# reaches the goal after one recovery (improved preset; without it: stuck).
 name: ros_depot_doorway_blocked
 description: >
   Nav2 depot map. Mecanum robot 0.6 x 0.5 m from (17.0, 9.0) facing south to
