@@ -426,6 +426,7 @@ function main() {
       }
       rows.push(null);
       if (s.dwa_status !== undefined) rows.push(['DWA status', s.dwa_status]);
+      if (s.mode !== undefined) rows.push(['Mode', s.mode + (s.recovery ? ': ' + s.recovery : '')]);
       if (s.heading_weight !== undefined) rows.push(['Heading weight', fmt(s.heading_weight, 3)]);
       if (Array.isArray(s.candidates)) rows.push(['Candidates', s.candidates.length + (isNum(s.candidate_count) ? ' of ' + s.candidate_count : '')]);
       // NB: the simulator keeps the chosen candidate first (docs/simulation.md).
@@ -444,6 +445,7 @@ function main() {
     }
     $('step-table').innerHTML = kv(rows);
     var status = (!fr.fin && s.dwa_status && s.dwa_status !== 'ok') ? ' \u00b7 DWA: ' + s.dwa_status : '';
+    if (!fr.fin && s.recovery) status += ' \u00b7 recovery: ' + s.recovery;
     $('ov-step').textContent = (fr.fin ? 'final' : 'step ' + cur + ' / ' + (STEPS.length - 1)) + ' \u00b7 t = ' + fmt(tOf(cur), 2) + ' s' + status;
     $('ov-step').style.color = status ? '#c62828' : '';
     $('time').textContent = 't = ' + fmt(tOf(cur), 2) + ' / ' + fmt(NF ? tOf(NF - 1) : 0, 2) + ' s';
@@ -470,7 +472,8 @@ function main() {
   var RESULT_ORDER = ['outcome', 'success', 'message', 'collisions', 'travel_time_s', 'travel_length_m', 'mean_speed_mps',
     'min_clearance_m', 'min_static_clearance_m', 'min_moving_clearance_m', 'final_goal_distance_m', 'final_heading_error_rad',
     'global_path_length_m', 'key_points', 'replans', 'replans_blocked', 'replans_no_admissible', 'replans_no_progress',
-    'replan_failures', 'no_admissible_cycles', 'revealed_cells', 'cycles', 'cycle_time_mean_s', 'cycle_time_max_s',
+    'replans_recovery', 'replan_failures', 'recoveries', 'recovery_clear', 'recovery_back_up', 'recovery_rotate',
+    'recovery_replan', 'recovery_gave_up', 'no_admissible_cycles', 'revealed_cells', 'cycles', 'cycle_time_mean_s', 'cycle_time_max_s',
     'dwa_time_mean_s', 'initial_plan_time_s', 'wall_time_s', 'realtime_factor', 'preset', 'seed'];
   function buildStatic() {
     var name = (typeof SC.name === 'string' && SC.name) ? SC.name : '';
@@ -508,6 +511,8 @@ function main() {
     EVENTS.forEach(function (e) {
       if (!e) return;
       var what = e.type === 'collision' ? '<b style="color:#c62828">collision</b> (' + esc(e.with || '?') + ')'
+               : e.type === 'recovery' ? '<b style="color:#7b3fa0">recovery</b> ' + esc(e.action || '?') + ' (' + esc(e.reason || '?') + ', attempt ' +
+                 esc(String(e.attempt)) + ')' + (e.ran === false ? ', skipped' : '') + (e.found === false ? ', not found' : '')
                : esc(e.type || 'event') + (e.reason ? ' (' + esc(e.reason) + ')' : '') + (e.found === false ? ', not found' : '');
       eh += '<div class="row" data-t="' + (isNum(e.t) ? e.t : 0) + '"><span class="t">' + fmt(e.t, 2) + ' s</span><span>' + what + '</span></div>';
     });
@@ -594,6 +599,7 @@ function main() {
     series(function (tw) { return Math.hypot(tw[0] || 0, tw[1] || 0); }, vmax, '#0072bd');
     PLANS.forEach(function (p, j) { if (j > 0 && isNum(p.t)) { sctx.fillStyle = p.found === false ? '#c62828' : COL.global; sctx.fillRect(stripX(p.t) - 1, top - 2, 2, stripH); } });
     EVENTS.forEach(function (e) { if (e && e.type === 'collision' && isNum(e.t)) { sctx.fillStyle = COL.collision; sctx.fillRect(stripX(e.t) - 1.5, top - 2, 3, stripH); } });
+    EVENTS.forEach(function (e) { if (e && e.type === 'recovery' && e.ran !== false && isNum(e.t)) { sctx.fillStyle = '#7b3fa0'; sctx.fillRect(stripX(e.t) - 1, top - 2, 2, stripH); } });
     sctx.font = '11px system-ui, "DejaVu Sans", sans-serif'; sctx.textBaseline = 'alphabetic';
     var lx = 8;
     function label(text, color) { sctx.fillStyle = color; sctx.fillText(text, lx, 11); lx += sctx.measureText(text).width + 14; }
@@ -601,6 +607,7 @@ function main() {
     label('|\u03c9z| (max ' + fmt(wmax, 2) + ' rad/s)', '#d95319');
     label('\u258d re-plan', COL.global);
     label('\u258d collision', COL.collision);
+    if (EVENTS.some(function (e) { return e && e.type === 'recovery'; })) label('\u258d recovery', '#7b3fa0');
     if (NF) { var cx = stripX(tOf(cur)); sctx.fillStyle = '#1d2430'; sctx.fillRect(cx - 1, top - 2, 2, stripH); }
   }
 
