@@ -23,6 +23,7 @@
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/sim/obstacle_tracking.hpp"
+#include "chargenav/sim/recovery.hpp"
 #include "chargenav/smooth/smoother.hpp"
 
 namespace chargenav {
@@ -122,6 +123,9 @@ struct FusionOptions {
   /// From scans or detections to tracked, growing obstacles (sim/obstacle_tracking.hpp);
   /// used only when the perception gives scans or detections.
   ObstacleTrackingOptions tracking{};
+  /// The recovery behaviours (recovery.hpp, docs/simulation.md "Recovery"): off in both
+  /// presets; `fusion.recovery.enabled: true` turns them on.
+  RecoveryOptions recovery{};
   /// Throws InvalidInput naming the first bad field (search, smooth, dwa, ...).
   void validate() const;
 };
@@ -129,7 +133,7 @@ struct FusionOptions {
 /// The declared options of a scenario's override block (core/options.hpp, docs/scenarios.md):
 /// `preset` (JSON only), `global.*` (search_option_set()), `smoothing.enabled` and
 /// `smoothing.*` (smooth_option_set()), `dwa.*` (dwa_option_set()) and `fusion.*`
-/// (key points, reach radius, inflation, `replan.*`, `approach.*`). The same names are the
+/// (key points, reach radius, inflation, `replan.*`, `approach.*`, `recovery.*`). The same names are the
 /// JSON keys of traces (fusion_options_json) and the `--set` names of `simulate`.
 const OptionSet<FusionOptions>& fusion_option_set();
 
