@@ -38,6 +38,7 @@ struct SimulateArgs {
   int trace_candidates = TraceOptions{}.max_candidates;
   std::string shared_data;
   std::vector<std::string> settings;  ///< --set NAME=VALUE (ScenarioLoadOptions::settings)
+  std::string realism;                ///< --realism LEVEL: realism.level=LEVEL before the --set settings
   bool compare = false;
   bool json = false;
   bool markdown = false;
@@ -85,7 +86,9 @@ int run_simulate(const SimulateArgs& a) {
     throw InvalidInput("--trace, --viewer and --figure record one episode: use them with --runs 1");
   ScenarioLoadOptions lo;
   lo.shared_data_dir = a.shared_data;
-  lo.settings = a.settings;
+  // NB: the level first, so a --set realism.* after it overrides one of its fields.
+  if (!a.realism.empty()) lo.settings.push_back("realism.level=" + a.realism);
+  lo.settings.insert(lo.settings.end(), a.settings.begin(), a.settings.end());
   const Scenario sc = load_scenario(a.scenario, lo);
   const std::uint64_t seed0 = a.seed.value_or(sc.seed);
 
@@ -217,6 +220,10 @@ Action add_simulate_command(CLI::App& app) {
   sub->add_option("--set", a->settings,
                   "NAME=VALUE: a scenario key set on top of the file, as the file spells it (docs/scenarios.md), "
                   "e.g. --set overrides.common.dwa.weights.alpha=0.1; repeatable");
+  sub->add_option("--realism", a->realism,
+                  "ideal | realistic | harsh: the robot's perception and imperfections (docs/simulation.md, "
+                  "Realism); the same as --set realism.level=LEVEL, before the --set settings")
+      ->check(CLI::IsMember({"ideal", "realistic", "harsh"}));
   sub->add_option("--shared-data", a->shared_data,
                   "Folder replacing ${CHARGENAV_SHARED_DATA} in scenario paths (default: the environment "
                   "variable, else ../shared/data above the scenario)");

@@ -12,6 +12,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/options.hpp"
 #include "chargenav/robot/motion.hpp"
+#include "chargenav/sim/lidar.hpp"
 #include "chargenav/sim/realism.hpp"
 #include "chargenav/sim/sensing.hpp"
 #include "chargenav/sim/world.hpp"
@@ -105,7 +106,12 @@ bool physics_period(const Scenario& sc, World& world, const FusedController& ctl
     res.travel_length_m += moved;
     real.drove(moved);
     st.pose = next;
-    world.step(h);
+    if (world.options().social_pedestrians) {
+      const PlacedFootprint robot_now = place_footprint(robot.footprint, st.pose);
+      world.step(h, &robot_now);  // NB: pedestrians that react see the robot
+    } else {
+      world.step(h);
+    }
     st.t += h;
     const PlacedFootprint fp = place_footprint(robot.footprint, st.pose);
     // NB: the exact test only runs when the cheap lower bound could lower the
@@ -178,7 +184,10 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
                        " cycles is more than the limit of " + std::to_string(topt.max_steps) +
                        " trace steps (TraceOptions::max_steps); shorten time_limit_s to trace this episode");
   const RobotModel& robot = sc.robot;
-  World world(sc.truth(), sc.moving, seed, eo.world);
+  WorldOptions wo = eo.world;
+  wo.social_pedestrians = wo.social_pedestrians || eo.realism.social_pedestrians;
+  if (eo.realism.recovery) opt.recovery.enabled = true;
+  World world(sc.truth(), sc.moving, seed, wo);
   if (world.static_distance(place_footprint(robot.footprint, sc.start)) <= eo.contact_tolerance_m)
     throw InvalidInput("scenario: the robot's footprint at the start touches an obstacle or the map edge");
   const int dwa_factor = dwa_map_factor(sc.known, eo.dwa_map);
@@ -216,10 +225,24 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   std::vector<int> seen_idx;
   bool done = false;
 
-  // 0. Look around, then plan.
-  std::span<const Cell> revealed = sensor.sense(st.pose.position(), range);
-  res.revealed_cells += static_cast<int>(revealed.size());
-  if (ctl.start(0.0, real.estimate(st.pose), Perception{revealed, {}})) {
+  // 0. Look around, then plan. NB: with the lidar, what the robot learns of its world
+  // comes from its scans only (through its estimated pose), and the controller tracks
+  // the moving obstacles itself (sim/obstacle_tracking.hpp).
+  const bool lidar_mode = eo.realism.perception == PerceptionMode::lidar;
+  std::optional<SimulatedLidar> lidar;
+  LaserScan scan;
+  if (lidar_mode) lidar.emplace(eo.realism.lidar, seed * 0x9E3779B97F4A7C15ull + 0x54);
+  std::span<const Cell> revealed;
+  Perception first;
+  if (lidar_mode) {
+    lidar->scan(world, st.pose, 0.0, scan);
+    first.scan = &scan;
+  } else {
+    revealed = sensor.sense(st.pose.position(), range);
+    res.revealed_cells += static_cast<int>(revealed.size());
+    first.obstacle_cells = revealed;
+  }
+  if (ctl.start(0.0, real.estimate(st.pose), first)) {
     res.global_path_length_m = ctl.plan().length_m;
     res.key_points = static_cast<int>(ctl.plan().key_points.size());
   } else {
@@ -232,18 +255,29 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   while (!done && !end_checks(sc, ctl, st, res)) {  // 1. End checks.
     // 2. Sense; 3-5. the controller: re-plan, key point, final approach or DWA.
     const auto c0 = Clock::now();
-    revealed = sensor.sense(st.pose.position(), range);
-    res.revealed_cells += static_cast<int>(revealed.size());
     seen.clear();
     seen_idx.clear();
     const auto truth_moving = world.moving();
-    for (std::size_t i = 0; i < truth_moving.size(); ++i)
-      if (moving_in_range(truth_moving[i], st.pose.position(), range)) {
-        seen.push_back(truth_moving[i]);
-        seen_idx.push_back(static_cast<int>(i));
+    Perception perception;
+    if (lidar_mode) {
+      revealed = {};
+      if (lidar->due(st.t)) {
+        lidar->scan(world, st.pose, st.t, scan);
+        perception.scan = &scan;
       }
+    } else {
+      revealed = sensor.sense(st.pose.position(), range);
+      res.revealed_cells += static_cast<int>(revealed.size());
+      for (std::size_t i = 0; i < truth_moving.size(); ++i)
+        if (moving_in_range(truth_moving[i], st.pose.position(), range)) {
+          seen.push_back(truth_moving[i]);
+          seen_idx.push_back(static_cast<int>(i));
+        }
+      perception = Perception{revealed, seen};
+    }
     if (rec) rec->set_world(truth_moving, seen_idx, revealed);
-    const ControlStep step = ctl.step(st.t, real.estimate(st.pose), st.twist, Perception{revealed, seen});
+    const ControlStep step = ctl.step(st.t, real.estimate(st.pose), st.twist, perception);
+    if (lidar_mode) res.revealed_cells += step.new_obstacle_cells;
     const double ct = seconds(c0, Clock::now());
     count_step(res, step);
     cycle_sum += ct;

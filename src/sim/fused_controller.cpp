@@ -127,14 +127,23 @@ void FusedController::set_goal(const ControllerGoal& goal) {
 
 std::span<const Cell> FusedController::perceive_(const Perception& p, const Pose2& pose) {
   // NB: the scan is tracked against the known map before its returns are marked in it.
-  if (p.scan != nullptr) {
-    tracking_.process(*p.scan, pose, map_.dwa_grid(), map_.dwa_field());
-    tracking_on_ = true;
-  } else if (!p.detections.empty()) {
-    tracking_.process(p.detections_stamp, p.detections);
-    tracking_on_ = true;
+  if (p.scan == nullptr) {
+    if (!p.detections.empty()) {
+      tracking_.process(p.detections_stamp, p.detections);
+      tracking_on_ = true;
+    }
+    return map_.add_obstacles(p.obstacle_cells);
   }
-  return map_.add_obstacles(p.obstacle_cells);
+  if (!tracking_on_ && opt_.tracking.field_exact_below_m < map_.exact_below_m())
+    map_.lower_exact_below(opt_.tracking.field_exact_below_m);
+  tracking_.process(*p.scan, pose, map_.dwa_grid(), map_.dwa_field());
+  tracking_on_ = true;
+  // NB: the scan's returns of moving (or not yet known) tracks are not marked.
+  const ScanChanges ch = map_.integrate_scan(*p.scan, pose, opt_.tracking.marking, tracking_.no_mark());
+  perceived_.assign(ch.marked.begin(), ch.marked.end());
+  const std::span<const Cell> added = map_.add_obstacles(p.obstacle_cells);
+  perceived_.insert(perceived_.end(), added.begin(), added.end());
+  return perceived_;
 }
 
 std::span<const MovingObstacle> FusedController::moving_(double t, const Perception& p) {
@@ -447,7 +456,12 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
   bool replan = false;
   PlanReason why = PlanReason::initial;
   const bool may = t - last_replan_ >= rp.min_interval_s;
-  if (rp.on_blocked && !revealed.empty() && path_blocked(path_, path_s_, revealed, map_.grid(), inflation_m_)) {
+  // NB: a lidar marks (and clears) cells every scan, many of them transient (a slow
+  // obstacle standing for a moment, a return through a noisy pose): its blocked trigger
+  // keeps the re-plan interval too. The ideal sensor reveals each cell once.
+  const bool may_block = !tracking_on_ || may;
+  if (rp.on_blocked && may_block && !revealed.empty() &&
+      path_blocked(path_, path_s_, revealed, map_.grid(), inflation_m_)) {
     replan = true;
     why = PlanReason::blocked;
   } else if (may && rp.no_admissible_cycles > 0 && no_adm_streak_ >= rp.no_admissible_cycles) {

@@ -28,6 +28,9 @@ void ObstacleTrackingOptions::validate() const {
   cluster.validate();
   tracker.validate();
   uncertainty.validate();
+  marking.validate();
+  if (!(field_exact_below_m > 0.0) || !std::isfinite(field_exact_below_m))
+    throw InvalidInput("tracking.field_exact_below_m: expected a positive number, got " + std::to_string(field_exact_below_m));
   require_nonneg(explained_tolerance_m, "tracking.explained_tolerance_m");
   require_nonneg(association_margin_m, "tracking.association_margin_m");
 }

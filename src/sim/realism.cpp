@@ -29,7 +29,7 @@ bool RealismOptions::active() const noexcept {
   const RealismOptions ideal{};
   return perception != ideal.perception || pose_noise_m != 0.0 || pose_noise_rad != 0.0 || drift_m_per_m != 0.0 ||
          drift_rad_per_m != 0.0 || latency_cycles != 0 || slip_scale_vx != 1.0 || slip_scale_vy != 1.0 ||
-         slip_scale_wz != 1.0 || slip_noise_mps != 0.0 || slip_noise_radps != 0.0 || social_pedestrians;
+         slip_scale_wz != 1.0 || slip_noise_mps != 0.0 || slip_noise_radps != 0.0 || social_pedestrians || recovery;
 }
 
 RealismOptions realism_level(RealismLevel level) {
@@ -52,6 +52,11 @@ RealismOptions realism_level(RealismLevel level) {
   o.slip_noise_mps = 0.03 * k;
   o.slip_noise_radps = 0.05 * k;
   o.social_pedestrians = true;
+  o.recovery = true;
+  o.lidar.beams = 360;
+  o.lidar.range_max_m = 8.0;
+  o.lidar.range_noise_m = 0.01 * k;
+  o.lidar.dropout = 0.01 * k;
   return o;
 }
 
@@ -90,6 +95,22 @@ const OptionSet<RealismOptions>& realism_option_set() {
            "noise of the body's wz per period (rad/s, standard deviation)");
     d.flag("social_pedestrians", [](auto& o) -> auto& { return o.social_pedestrians; },
            "pedestrians move by the social force model and react to the robot");
+    d.flag("recovery", [](auto& o) -> auto& { return o.recovery; },
+           "turn the recovery behaviours on for both presets (fusion.recovery.enabled)");
+    d.integer("lidar.beams", [](auto& o) -> auto& { return o.lidar.beams; }, 1, 100000, "lidar beams per scan");
+    d.real("lidar.fov_deg", [](auto& o) -> auto& { return o.lidar.fov_rad; }, OptionBounds::open_closed(0.0, 360.0),
+           "lidar field of view (deg), centred on the robot's heading")
+        .scaled(180.0, 3.14159265358979323846);
+    d.real("lidar.range_min_m", [](auto& o) -> auto& { return o.lidar.range_min_m; }, nonneg,
+           "returns closer than this are invalid (m)");
+    d.real("lidar.range_max_m", [](auto& o) -> auto& { return o.lidar.range_max_m; }, OptionBounds::positive(),
+           "lidar range (m); nothing within it is +inf");
+    d.real("lidar.rate_hz", [](auto& o) -> auto& { return o.lidar.rate_hz; }, OptionBounds::positive(),
+           "scans per second (at most one per control cycle)");
+    d.real("lidar.range_noise_m", [](auto& o) -> auto& { return o.lidar.range_noise_m; }, nonneg,
+           "Gaussian range noise (m, standard deviation)");
+    d.real("lidar.dropout", [](auto& o) -> auto& { return o.lidar.dropout; }, OptionBounds::closed(0.0, 1.0),
+           "probability that a beam returns nothing (NaN)");
     d.on_select([](RealismOptions& o, const std::vector<OptionAssignment>& given) {
       for (const auto& [n, v] : given)
         if (n == "level") o = realism_level(parse_realism_level(std::get<std::string>(v)));
@@ -99,7 +120,10 @@ const OptionSet<RealismOptions>& realism_option_set() {
   return set;
 }
 
-void RealismOptions::validate() const { realism_option_set().validate(*this, "realism"); }
+void RealismOptions::validate() const {
+  realism_option_set().validate(*this, "realism");
+  lidar.validate();
+}
 
 RobotRealism::RobotRealism(const RealismOptions& opt, std::uint64_t seed)
     : opt_(opt),

@@ -315,4 +315,11 @@ ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, c
   return ScanChanges{marked_, cleared_};
 }
 
+void KnownMap::lower_exact_below(double m) {
+  if (!(m > 0.0) || m > exact_below_m_)
+    throw InvalidInput("known map: exact_below_m can only be lowered (is " + std::to_string(exact_below_m_) + ", got " +
+                       std::to_string(m) + ")");
+  exact_below_m_ = m;
+}
+
 }  // namespace chargenav

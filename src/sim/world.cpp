@@ -265,6 +265,17 @@ World::World(GridMap truth, std::vector<MovingObstacleSpec> specs, std::uint64_t
     const MovingObstacleSpec& sp = specs_[static_cast<std::size_t>(t.spec)];
     if (sp.kind != MovingKind::pedestrian) continue;
     t.social = has_social_ = true;
+    // NB: a scripted walker may pass through a rack (a scenario copied to another map):
+    // a reacting one starts at the first clear point at or after its drawn start along
+    // its path (0.05 m steps over one period), and is an error only when there is none.
+    if (sp.motion != MotionKind::bounce && shape_overlaps_static(moving_[i], moving_[i].position)) {
+      const double period = cum_[static_cast<std::size_t>(t.spec)].back() * (sp.motion == MotionKind::loop ? 1.0 : 2.0);
+      const double u0 = t.u;
+      for (double du = 0.05; du < period && shape_overlaps_static(moving_[i], moving_[i].position); du += 0.05) {
+        t.u = std::fmod(u0 + du, period);
+        place_on_path_(i);
+      }
+    }
     if (shape_overlaps_static(moving_[i], moving_[i].position))
       throw InvalidInput("moving obstacle " + std::to_string(t.spec) + (sp.name.empty() ? "" : " '" + sp.name + "'") +
                          ": a social pedestrian must start clear of the static obstacles and inside the map");

@@ -280,6 +280,7 @@ class FusedController {
   ObstacleTracking tracking_;
   bool tracking_on_ = false;  ///< a scan or detections were given once
   std::vector<MovingObstacle> moving_buf_;
+  std::vector<Cell> perceived_;  ///< perceive_()'s cells: the perception's new ones and the scan's marks
   /// This step's moving obstacles for the DWA (moving_(), set once per step).
   std::span<const MovingObstacle> step_moving_{};
 

@@ -20,6 +20,7 @@
 #include "chargenav/perception/clustering.hpp"
 #include "chargenav/perception/scan.hpp"
 #include "chargenav/perception/tracker.hpp"
+#include "chargenav/sim/sensing.hpp"
 
 namespace chargenav {
 
@@ -60,6 +61,12 @@ struct ObstacleTrackingOptions {
   double explained_tolerance_m = 0.15;
   /// A return within a track's radius plus this (m) belongs to it (step 3).
   double association_margin_m = 0.2;
+  /// How the scan marks and clears the known map (KnownMap::integrate_scan).
+  ScanMarkingOptions marking{};
+  /// With scans, the known map's fields are kept exact only below this distance (m;
+  /// KnownMap::lower_exact_below): above the DWA's 1.5 m clearance cap and the
+  /// planner's inflation radii, so each scan's local updates stay small.
+  double field_exact_below_m = 2.0;
   void validate() const;
 };
 

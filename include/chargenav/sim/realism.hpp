@@ -25,6 +25,7 @@
 #include "chargenav/core/options.hpp"
 #include "chargenav/core/random.hpp"
 #include "chargenav/robot/kinematics.hpp"
+#include "chargenav/sim/lidar.hpp"
 
 namespace chargenav {
 
@@ -69,6 +70,11 @@ struct RealismOptions {
   /// Pedestrians (moving obstacles of kind pedestrian) move by the social force model
   /// and react to the robot and each other (docs/simulation.md, "Pedestrians that react").
   bool social_pedestrians = false;
+  /// The lidar of PerceptionMode::lidar (sim/lidar.hpp).
+  LidarOptions lidar{};
+  /// Turn on the recovery behaviours (FusionOptions::recovery, docs/simulation.md
+  /// "Recovery") for both presets: a robot that meets the real world needs them.
+  bool recovery = false;
 
   /// True when anything differs from the ideal world.
   bool active() const noexcept;

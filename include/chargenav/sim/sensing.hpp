@@ -187,6 +187,13 @@ class KnownMap {
                              std::span<const std::uint8_t> no_mark = {});
   /// True when cell c was marked by integrate_scan() and not cleared since.
   bool scan_marked(Cell c) const noexcept;
+  /// The distance below which the fields stay exact from now on (m, > 0). Lowering it
+  /// is always valid (every value below the new bound is exact) and makes the local
+  /// updates cheaper: a lidar changes the map every scan, and the DWA and the planner
+  /// read the fields only below ~1.5 m. Raising it is refused (InvalidInput): values
+  /// above the old bound may be stale.
+  void lower_exact_below(double m);
+  double exact_below_m() const noexcept { return exact_below_m_; }
   /// True when c is an obstacle of the static map (the map given to the constructor).
   bool static_obstacle(Cell c) const noexcept;
 
