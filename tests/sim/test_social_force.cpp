@@ -515,12 +515,17 @@ TEST(SocialWorld, SquarePedestrianAndBadStartAreErrors) {
     EXPECT_NE(m.find("'cart_person'"), std::string::npos) << m;
     EXPECT_NE(m.find("kind"), std::string::npos) << m;
   }
-  // A social pedestrian starting in a wall: named.
+  // A social pedestrian whose drawn start lies in a wall starts at the first clear point
+  // along its path (a scripted walker may cross a rack); with no clear point: named.
   GridMap g(20, 20, 0.1);
   g.set_blocked(Cell{10, 10});
   EXPECT_NO_THROW(World(g, {walker("in_wall", {{1.05, 1.05}, {1.5, 1.5}})}, 1, WorldOptions{}));
+  {
+    const World w(g, {walker("through_wall", {{1.05, 1.05}, {1.9, 1.9}})}, 1, social_on());
+    EXPECT_FALSE(w.shape_overlaps_static(w.moving()[0], w.moving()[0].position));
+  }
   try {
-    const World w(g, {walker("in_wall", {{1.05, 1.05}, {1.5, 1.5}})}, 1, social_on());
+    const World w(g, {walker("in_wall", {{1.05, 1.05}, {1.1, 1.1}})}, 1, social_on());
     ADD_FAILURE() << "no error";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("'in_wall'"), std::string::npos) << e.what();
