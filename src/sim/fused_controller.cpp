@@ -207,6 +207,22 @@ GlobalPlan FusedController::plan_from_(Vec2 from) {
   return gp;
 }
 
+void FusedController::adopt_plan_(double t, PlanReason why, GlobalPlan np, ControlStep& out) {
+  last_replan_ = t;
+  out.replanned = true;
+  out.replan_reason = why;
+  out.replan_found = np.found;
+  if (np.found) {  // NB: otherwise the old path is kept
+    plan_ = std::move(np);
+    path_ = GlobalPath(plan_.path);
+    key_ = 0;
+    path_s_ = 0.0;
+    best_s_ = 0.0;
+  }
+  t_best_s_ = t;
+  no_adm_streak_ = 0;
+}
+
 DwaContext FusedController::context_(const Pose2& pose, const Twist2& twist, const Perception& p) const {
   DwaContext ctx;
   ctx.pose = pose;
@@ -312,19 +328,7 @@ bool FusedController::begin_action_(double t, const Pose2& pose, const Twist2& t
       rec_last_ = e;
       obs.on_recovery(t, e);
       obs.on_plan(t, PlanReason::recovery, np);
-      last_replan_ = t;
-      out.replanned = true;
-      out.replan_reason = PlanReason::recovery;
-      out.replan_found = np.found;
-      if (np.found) {
-        plan_ = std::move(np);
-        path_ = GlobalPath(plan_.path);
-        key_ = 0;
-        path_s_ = 0.0;
-        best_s_ = 0.0;
-      }
-      t_best_s_ = t;
-      no_adm_streak_ = 0;
+      adopt_plan_(t, PlanReason::recovery, std::move(np), out);
       out.recovery_ran |= 1u << static_cast<unsigned>(RecoveryAction::replan);
       return true;
     }
@@ -474,19 +478,7 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
   if (replan && !recovering) {
     GlobalPlan np = plan_from_(pose.position());
     obs.on_plan(t, why, np);
-    last_replan_ = t;
-    out.replanned = true;
-    out.replan_reason = why;
-    out.replan_found = np.found;
-    if (np.found) {
-      plan_ = std::move(np);
-      path_ = GlobalPath(plan_.path);
-      key_ = 0;
-      path_s_ = 0.0;
-      best_s_ = 0.0;
-    }
-    t_best_s_ = t;
-    no_adm_streak_ = 0;
+    adopt_plan_(t, why, std::move(np), out);
   }
 
   // Progress along the path and the key point.

@@ -276,6 +276,11 @@ TEST(ClearanceCritic, SeededEvaluationMatchesThePlainOne) {
 /// broad phase) must find the same minimum below the cap and the same first unsafe pose.
 TEST(ClearanceCritic, GrowingObstaclesMatchTheirDefinition) {
   Rng rng(2207);
+  // The world position of covering disc d at pose p (the critic's disc_at).
+  auto at = [](const Pose2& p, const Circle& d) {
+    return Vec2{p.x + std::cos(p.theta) * d.center.x - std::sin(p.theta) * d.center.y,
+                p.y + std::sin(p.theta) * d.center.x + std::cos(p.theta) * d.center.y};
+  };
   int grown_matters = 0;
   for (int trial = 0; trial < 400; ++trial) {
     Footprint fp;
@@ -309,8 +314,7 @@ TEST(ClearanceCritic, GrowingObstaclesMatchTheirDefinition) {
     for (int k = 0; k <= 20; ++k) {
       const Pose2& p = buf[static_cast<std::size_t>(k)];
       for (const Circle& d : discs) {
-        const Vec2 q{p.x + std::cos(p.theta) * d.center.x - std::sin(p.theta) * d.center.y,
-                     p.y + std::sin(p.theta) * d.center.x + std::cos(p.theta) * d.center.y};
+        const Vec2 q = at(p, d);
         for (const MovingObstacle& o : moving) {
           const double base = signed_distance(o, o.position_at(0.1 * k), q) - d.radius;
           const double cl = base - o.growth_mps * 0.1 * k;
@@ -335,8 +339,7 @@ TEST(ClearanceCritic, GrowingObstaclesMatchTheirDefinition) {
       for (const MovingObstacle& o : moving)
         for (int k = 0; k <= 20; ++k) {
           const Pose2& p = buf[static_cast<std::size_t>(k)];
-          const Vec2 q{p.x + std::cos(p.theta) * d.center.x - std::sin(p.theta) * d.center.y,
-                       p.y + std::sin(p.theta) * d.center.x + std::cos(p.theta) * d.center.y};
+          const Vec2 q = at(p, d);
           now = std::min(now, signed_distance(o, o.position, q) - d.radius);
         }
     if (now < c.clearance_cap_m) EXPECT_NEAR(ClearanceCritic{}.evaluate(t, c).min_clearance, now, 1e-9);

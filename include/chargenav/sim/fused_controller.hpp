@@ -224,6 +224,8 @@ class FusedController {
   /// The global plan from `from` on the known map, with the recovery's blocks when
   /// there are some (and, should they cut every way, without them).
   GlobalPlan plan_from_(Vec2 from);
+  /// A re-plan's result into the step and the controller's state (the path when found).
+  void adopt_plan_(double t, PlanReason why, GlobalPlan np, ControlStep& out);
   /// The DWA context of the current key point and path.
   DwaContext context_(const Pose2& pose, const Twist2& twist, const Perception& p) const;
   /// Runs the recovery actions of this step; true when one of them chose the command
