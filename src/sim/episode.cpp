@@ -57,6 +57,25 @@ struct EpisodeState {
   std::vector<MovingObstacle> prev_moving;    ///< the moving obstacles before a physics step
 };
 
+/// Adds the squared velocity error of every confirmed track against the true moving
+/// obstacle nearest to it (within 0.5 m) to `sum2` (EpisodeResult::track_velocity_rmse_mps).
+void track_velocity_error(const FusedController& ctl, std::span<const MovingObstacle> truth, double& sum2, int& n) {
+  for (const Track& tr : ctl.tracking().tracker().tracks()) {
+    if (!tr.confirmed) continue;
+    double best = 0.5;
+    const MovingObstacle* near = nullptr;
+    for (const MovingObstacle& o : truth)
+      if (distance(o.position, tr.position) < best) {
+        best = distance(o.position, tr.position);
+        near = &o;
+      }
+    if (near == nullptr) continue;
+    const Vec2 e = tr.velocity - near->velocity;
+    sum2 += dot(e, e);
+    ++n;
+  }
+}
+
 void end_with(EpisodeResult& res, Outcome o, std::string msg) {
   res.outcome = o;
   res.message = std::move(msg);
@@ -220,7 +239,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   res.min_static_clearance_m = res.min_moving_clearance_m = eo.world.clearance_cap_m;
   EpisodeState st;
   st.pose = sc.start;
-  double cycle_sum = 0.0, dwa_sum = 0.0;
+  double cycle_sum = 0.0, dwa_sum = 0.0, vel_err2 = 0.0;
   std::vector<MovingObstacle> seen;
   std::vector<int> seen_idx;
   bool done = false;
@@ -277,7 +296,10 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     }
     if (rec) rec->set_world(truth_moving, seen_idx, revealed);
     const ControlStep step = ctl.step(st.t, real.estimate(st.pose), st.twist, perception);
-    if (lidar_mode) res.revealed_cells += step.new_obstacle_cells;
+    if (lidar_mode) {
+      res.revealed_cells += step.new_obstacle_cells;
+      track_velocity_error(ctl, truth_moving, vel_err2, res.track_velocity_samples);
+    }
     const double ct = seconds(c0, Clock::now());
     count_step(res, step);
     cycle_sum += ct;
@@ -298,6 +320,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   }
 
   res.success = res.outcome == Outcome::goal && res.collisions == 0;
+  if (res.track_velocity_samples > 0) res.track_velocity_rmse_mps = std::sqrt(vel_err2 / res.track_velocity_samples);
   res.travel_time_s = st.t;
   res.min_clearance_m = std::min(res.min_static_clearance_m, res.min_moving_clearance_m);
   res.cycle_time_mean_s = res.cycles > 0 ? cycle_sum / res.cycles : 0.0;

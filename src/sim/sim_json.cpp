@@ -235,6 +235,8 @@ json episode_result_json(const EpisodeResult& r) {
   j["key_points"] = r.key_points;
   j["no_admissible_cycles"] = r.no_admissible_cycles;
   j["revealed_cells"] = r.revealed_cells;
+  j["track_velocity_rmse_mps"] = r.track_velocity_rmse_mps;
+  j["track_velocity_samples"] = r.track_velocity_samples;
   j["final_goal_distance_m"] = r.final_goal_distance_m;
   j["final_heading_error_rad"] = r.final_heading_error_rad;
   j["goal_heading_checked"] = r.goal_heading_checked;

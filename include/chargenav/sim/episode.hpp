@@ -89,7 +89,12 @@ struct EpisodeResult {
   double global_path_length_m = 0.0;  ///< of the initial global path (smoothed or raw)
   int key_points = 0;                 ///< of the initial global path
   int no_admissible_cycles = 0;       ///< cycles whose DWA found no admissible sample
-  int revealed_cells = 0;             ///< unknown obstacle cells sensed
+  int revealed_cells = 0;             ///< unknown obstacle cells sensed (lidar: cells marked)
+  /// Lidar perception: the RMS error (m/s) of every confirmed track's velocity against
+  /// the true velocity of the moving obstacle nearest to it (within 0.5 m), over every
+  /// such (track, cycle) pair; 0 when there were none (track_velocity_samples).
+  double track_velocity_rmse_mps = 0.0;
+  int track_velocity_samples = 0;
   double final_goal_distance_m = 0.0;
   double final_heading_error_rad = 0.0;  ///< |wrap(theta - goal.theta)| at the end
   bool goal_heading_checked = false;     ///< the heading was a goal condition (Scenario::goal_heading)
