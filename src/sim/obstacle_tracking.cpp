@@ -7,32 +7,72 @@
 
 namespace chargenav {
 
-namespace {
-void require_nonneg(double v, const char* field) {
-  if (!(v >= 0.0) || !std::isfinite(v))
-    throw InvalidInput(std::string(field) + ": expected a non-negative number, got " + std::to_string(v));
+const OptionSet<ObstacleTrackingOptions>& tracking_option_set() {
+  static const OptionSet<ObstacleTrackingOptions> set = [] {
+    const OptionBounds nonneg = OptionBounds::non_negative(), pos = OptionBounds::positive();
+    OptionSet<ObstacleTrackingOptions> d;
+    d.real("tracker.measurement_sigma_m", [](auto& o) -> auto& { return o.tracker.measurement_sigma_m; }, pos,
+           "standard deviation of a detection's position (m)");
+    d.real("tracker.accel_sigma", [](auto& o) -> auto& { return o.tracker.accel_sigma; }, nonneg,
+           "white-acceleration spectral density's square root (m/s^2): how fast tracked things change speed");
+    d.real("tracker.initial_velocity_sigma", [](auto& o) -> auto& { return o.tracker.initial_velocity_sigma; }, pos,
+           "a new track's velocity standard deviation (m/s)");
+    d.real("tracker.gate_chi2", [](auto& o) -> auto& { return o.tracker.gate_chi2; }, pos,
+           "association gate on the squared Mahalanobis distance (9.21: 99 % in 2 dof)");
+    d.real("tracker.gate_distance_m", [](auto& o) -> auto& { return o.tracker.gate_distance_m; }, pos,
+           "association gate in metres");
+    d.integer("tracker.confirm_hits", [](auto& o) -> auto& { return o.tracker.confirm_hits; }, 1, 1000000,
+              "a track is confirmed after this many detections");
+    d.integer("tracker.max_misses", [](auto& o) -> auto& { return o.tracker.max_misses; }, 1, 1000000,
+              "a confirmed track is dropped after this many updates without a detection");
+    d.real("cluster.max_gap_m", [](auto& o) -> auto& { return o.cluster.max_gap_m; }, pos,
+           "consecutive returns farther apart than this (m) start a new cluster");
+    d.integer("cluster.min_points", [](auto& o) -> auto& { return o.cluster.min_points; }, 1, 1000000000,
+              "smaller clusters are dropped");
+    d.real("cluster.max_radius_m", [](auto& o) -> auto& { return o.cluster.max_radius_m; }, pos,
+           "larger clusters (walls, not objects) are dropped (m)");
+    d.real("uncertainty.k_sigma", [](auto& o) -> auto& { return o.uncertainty.k_sigma; }, nonneg,
+           "standard deviations a tracked obstacle claims (docs/dwa.md, Uncertain obstacles)");
+    d.real("uncertainty.trust_velocity_sigma_mps", [](auto& o) -> auto& { return o.uncertainty.trust_velocity_sigma_mps; },
+           nonneg, "a track with a larger velocity sigma (m/s) is predicted standing");
+    d.real("uncertainty.untrusted_growth_mps", [](auto& o) -> auto& { return o.uncertainty.untrusted_growth_mps; },
+           nonneg, "growth cap of a track predicted standing (m/s)");
+    d.real("uncertainty.max_growth_mps", [](auto& o) -> auto& { return o.uncertainty.max_growth_mps; }, nonneg,
+           "growth cap of every track (m/s)");
+    d.real("uncertainty.min_size_m", [](auto& o) -> auto& { return o.uncertainty.min_size_m; }, nonneg,
+           "smallest radius of a tracked obstacle (m)");
+    d.real("uncertainty.size_margin_m", [](auto& o) -> auto& { return o.uncertainty.size_margin_m; }, nonneg,
+           "added to the cluster radius (m): a lidar sees one side of a shape");
+    d.real("uncertainty.moving_speed_mps", [](auto& o) -> auto& { return o.uncertainty.moving_speed_mps; }, nonneg,
+           "a confirmed track faster than this and than 2 sigma_v counts as moving (its returns are not marked)");
+    d.real("explained_tolerance_m", [](auto& o) -> auto& { return o.explained_tolerance_m; }, nonneg,
+           "a return this close (m) to a known obstacle cell is explained by the map");
+    d.real("association_margin_m", [](auto& o) -> auto& { return o.association_margin_m; }, nonneg,
+           "a return within a track's radius plus this (m) belongs to it");
+    d.real("field_exact_below_m", [](auto& o) -> auto& { return o.field_exact_below_m; }, pos,
+           "with scans the known map's fields are exact below this distance (m)");
+    d.real("marking.static_tolerance_m", [](auto& o) -> auto& { return o.marking.static_tolerance_m; }, nonneg,
+           "returns this close (m) to the starting map's obstacles are not marked");
+    d.real("marking.mark_max_m", [](auto& o) -> auto& { return o.marking.mark_max_m; }, pos.or_infinity(),
+           "returns farther than this (m) are not marked (inf: the scan's range_max)");
+    d.real("marking.raytrace_max_m", [](auto& o) -> auto& { return o.marking.raytrace_max_m; }, pos.or_infinity(),
+           "beams clear at most this far (m; inf: the scan's range_max)");
+    return d;
+  }();
+  return set;
 }
-}  // namespace
 
 void UncertaintyOptions::validate() const {
-  require_nonneg(k_sigma, "tracking.uncertainty.k_sigma");
-  require_nonneg(trust_velocity_sigma_mps, "tracking.uncertainty.trust_velocity_sigma_mps");
-  require_nonneg(untrusted_growth_mps, "tracking.uncertainty.untrusted_growth_mps");
-  require_nonneg(max_growth_mps, "tracking.uncertainty.max_growth_mps");
-  require_nonneg(min_size_m, "tracking.uncertainty.min_size_m");
-  require_nonneg(size_margin_m, "tracking.uncertainty.size_margin_m");
-  require_nonneg(moving_speed_mps, "tracking.uncertainty.moving_speed_mps");
+  ObstacleTrackingOptions o;
+  o.uncertainty = *this;
+  tracking_option_set().validate(o, "fusion.tracking");
 }
 
 void ObstacleTrackingOptions::validate() const {
+  tracking_option_set().validate(*this, "fusion.tracking");
   cluster.validate();
   tracker.validate();
-  uncertainty.validate();
   marking.validate();
-  if (!(field_exact_below_m > 0.0) || !std::isfinite(field_exact_below_m))
-    throw InvalidInput("tracking.field_exact_below_m: expected a positive number, got " + std::to_string(field_exact_below_m));
-  require_nonneg(explained_tolerance_m, "tracking.explained_tolerance_m");
-  require_nonneg(association_margin_m, "tracking.association_margin_m");
 }
 
 double max_sigma(const std::array<double, 4>& c) noexcept {

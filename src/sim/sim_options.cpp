@@ -75,6 +75,7 @@ const OptionSet<FusionOptions>& fusion_own_option_set() {
     d.include("approach", goal_approach_option_set(),
               [](FusionOptions& f) -> GoalApproachOptions& { return f.approach; });
     d.include("recovery", recovery_option_set(), [](FusionOptions& f) -> RecoveryOptions& { return f.recovery; });
+    d.include("tracking", tracking_option_set(), [](FusionOptions& f) -> ObstacleTrackingOptions& { return f.tracking; });
     return d;
   }();
   return set;

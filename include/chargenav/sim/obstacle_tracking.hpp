@@ -14,6 +14,7 @@
 #include <span>
 #include <vector>
 
+#include "chargenav/core/options.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/local/obstacles.hpp"
@@ -69,6 +70,10 @@ struct ObstacleTrackingOptions {
   double field_exact_below_m = 2.0;
   void validate() const;
 };
+
+/// The declared options (the override block's `fusion.tracking.*`, docs/scenarios.md):
+/// `tracker.*`, `cluster.*`, `uncertainty.*`, `marking.*` and the pipeline's own.
+const OptionSet<ObstacleTrackingOptions>& tracking_option_set();
 
 /// The perception pipeline of the file comment. Reuses its buffers: no allocation once
 /// warmed up, for scans of the same size.
