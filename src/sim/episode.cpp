@@ -253,9 +253,11 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   if (lidar_mode) lidar.emplace(eo.realism.lidar, seed * 0x9E3779B97F4A7C15ull + 0x54);
   std::span<const Cell> revealed;
   Perception first;
+  const Pose2 odom0 = real.odometry(st.pose);
   if (lidar_mode) {
     lidar->scan(world, st.pose, 0.0, scan);
     first.scan = &scan;
+    first.odom_pose = &odom0;
   } else {
     revealed = sensor.sense(st.pose.position(), range);
     res.revealed_cells += static_cast<int>(revealed.size());
@@ -278,7 +280,9 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     seen_idx.clear();
     const auto truth_moving = world.moving();
     Perception perception;
+    const Pose2 odom = real.odometry(st.pose);
     if (lidar_mode) {
+      perception.odom_pose = &odom;  // NB: tracks live in the smooth odometry frame
       revealed = {};
       if (lidar->due(st.t)) {
         lidar->scan(world, st.pose, st.t, scan);

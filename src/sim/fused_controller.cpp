@@ -127,6 +127,7 @@ void FusedController::set_goal(const ControllerGoal& goal) {
 
 std::span<const Cell> FusedController::perceive_(const Perception& p, const Pose2& pose) {
   // NB: the scan is tracked against the known map before its returns are marked in it.
+  if (p.odom_pose != nullptr) tracking_.set_frame(pose, *p.odom_pose);
   if (p.scan == nullptr) {
     if (!p.detections.empty()) {
       tracking_.process(p.detections_stamp, p.detections);
@@ -136,7 +137,7 @@ std::span<const Cell> FusedController::perceive_(const Perception& p, const Pose
   }
   if (!tracking_on_ && opt_.tracking.field_exact_below_m < map_.exact_below_m())
     map_.lower_exact_below(opt_.tracking.field_exact_below_m);
-  tracking_.process(*p.scan, pose, map_.dwa_grid(), map_.dwa_field());
+  tracking_.process(*p.scan, pose, map_.dwa_grid(), map_.dwa_field(), p.odom_pose);
   tracking_on_ = true;
   // NB: the scan's returns of moving (or not yet known) tracks are not marked.
   const ScanChanges ch = map_.integrate_scan(*p.scan, pose, opt_.tracking.marking, tracking_.no_mark());

@@ -104,13 +104,39 @@ bool ObstacleTracking::moving_or_unknown(const Track& t) const noexcept {
   return speed > opt_.uncertainty.moving_speed_mps && speed > 2.0 * max_sigma(t.velocity_cov);
 }
 
+Frame2 Frame2::between(const Pose2& from, const Pose2& to) noexcept {
+  Frame2 f;
+  const double d = to.theta - from.theta;
+  if (d != 0.0) {
+    f.c = std::cos(d);
+    f.s = std::sin(d);
+  }
+  const Vec2 r = f.rotate(from.position());
+  f.t = Vec2{to.x - r.x, to.y - r.y};
+  return f;
+}
+
+Frame2 Frame2::inverse() const noexcept {
+  Frame2 i;
+  i.c = c;
+  i.s = -s;
+  const Vec2 r = i.rotate(t);
+  i.t = Vec2{-r.x, -r.y};
+  return i;
+}
+
 void ObstacleTracking::process(const LaserScan& scan, const Pose2& pose, const GridMap& known,
-                               const DistanceField& field) {
-  // 1. The returns the map does not explain, clustered.
+                               const DistanceField& field, const Pose2* odom) {
+  // 1. The returns the map does not explain, clustered (map frame).
   scan_points(scan, pose, points_);
   unexplained_returns(points_, known, field, opt_.explained_tolerance_m, unexplained_);
   cluster_returns(unexplained_, opt_.cluster, scan.stamp, detections_, scan_wraps(scan));
-  // 2. Tracking.
+  // 2. Tracking (odometry frame when given: the clusters through the odometry pose).
+  if (odom != nullptr) set_frame(pose, *odom);
+  if (!map_from_odom_.identity()) {
+    const Frame2 to_odom = map_from_odom_.inverse();
+    for (Detection& d : detections_) d.position = to_odom.apply(d.position);
+  }
   tracker_.update(scan.stamp, detections_);
   // 3. Which returns not to mark: those of the unexplained ones near a track that moves
   //    or is not known to stand (NB: a return the map explains is never marked anyway).
@@ -119,7 +145,7 @@ void ObstacleTracking::process(const LaserScan& scan, const Pose2& pose, const G
     for (const Track& t : tracker_.tracks()) {
       if (!moving_or_unknown(t)) continue;
       const double r = t.radius + opt_.association_margin_m;
-      if (distance(p.point, t.position) <= r) {
+      if (distance(p.point, map_from_odom_.apply(t.position)) <= r) {
         no_mark_[p.beam] = 1;
         break;
       }
@@ -137,7 +163,16 @@ void ObstacleTracking::process(double stamp, std::span<const Detection> detectio
 std::span<const MovingObstacle> ObstacleTracking::obstacles(double t) {
   obstacles_.clear();
   const double at = std::max(t, tracker_.stamp());
-  for (const Track& tr : tracker_.tracks()) obstacles_.push_back(track_obstacle(tr, tracker_.predict(tr, at), opt_.uncertainty));
+  const bool frame = !map_from_odom_.identity();
+  for (const Track& tr : tracker_.tracks()) {
+    MovingObstacle o = track_obstacle(tr, tracker_.predict(tr, at), opt_.uncertainty);
+    if (frame) {
+      // NB: a disc: its radius and growth do not depend on the frame.
+      o.position = map_from_odom_.apply(o.position);
+      o.velocity = map_from_odom_.rotate(o.velocity);
+    }
+    obstacles_.push_back(o);
+  }
   return obstacles_;
 }
 

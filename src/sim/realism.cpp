@@ -141,6 +141,11 @@ double RobotRealism::normal_(Rng& rng) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
+Pose2 RobotRealism::odometry(const Pose2& truth) const noexcept {
+  if (!active_) return truth;
+  return Pose2{truth.x + drift_.x, truth.y + drift_.y, wrap_angle(truth.theta + drift_.theta)};
+}
+
 Pose2 RobotRealism::estimate(const Pose2& truth) {
   if (!active_) return truth;
   Pose2 e{truth.x + drift_.x, truth.y + drift_.y, truth.theta + drift_.theta};

@@ -102,6 +102,11 @@ struct Perception {
   /// `detections_stamp`, tracked like a scan's.
   std::span<const Detection> detections{};
   double detections_stamp = 0.0;
+  /// The robot's pose in its odometry frame now (smooth, drifting wheel odometry), when
+  /// the pose given to step() is a map-frame estimate that jitters (localisation): the
+  /// tracks then live in the odometry frame (ObstacleTracking::process). Null: the two
+  /// frames are one.
+  const Pose2* odom_pose = nullptr;
 };
 
 /// The result of one control step.

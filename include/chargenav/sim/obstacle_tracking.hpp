@@ -37,8 +37,12 @@ struct UncertaintyOptions {
   /// A track whose sigma_v exceeds this (m/s), or that is not yet confirmed, is
   /// predicted standing (velocity 0) with its growth capped at untrusted_growth_mps.
   double trust_velocity_sigma_mps = 0.4;
-  double untrusted_growth_mps = 0.3;
-  double max_growth_mps = 1.0;  ///< cap of any growth (m/s)
+  double untrusted_growth_mps = 0.15;
+  /// Cap of any growth (m/s). NB: the k-sigma region of a track whose velocity is known
+  /// to 0.4 m/s grows by 0.8 m/s, 1.6 m over the DWA's 2 s horizon: that bound is true
+  /// but claims every trajectory, and the robot stood in the obstacles' lanes unable to
+  /// choose (paper_moving under realistic: 41/50 with a 1 m/s cap, 46-48/50 with 0.2-0.25).
+  double max_growth_mps = 0.25;
   double min_size_m = 0.15;     ///< smallest radius of a tracked obstacle (m)
   /// Added to the cluster radius: a lidar sees one side of a shape, so the cluster is
   /// smaller than the obstacle (m).
@@ -71,6 +75,20 @@ struct ObstacleTrackingOptions {
   void validate() const;
 };
 
+/// A rigid transform of the plane: p -> R(theta) p + t (here: from the odometry frame,
+/// in which tracks live, to the map frame, in which the controller plans).
+struct Frame2 {
+  double c = 1.0, s = 0.0;  ///< cos, sin of the rotation
+  Vec2 t{};
+  /// The transform that takes the pose `from` (in its frame) onto `to` (in the other):
+  /// to = T(from). NB: the identity when the two poses are equal.
+  static Frame2 between(const Pose2& from, const Pose2& to) noexcept;
+  Vec2 apply(Vec2 p) const noexcept { return Vec2{c * p.x - s * p.y + t.x, s * p.x + c * p.y + t.y}; }
+  Vec2 rotate(Vec2 v) const noexcept { return Vec2{c * v.x - s * v.y, s * v.x + c * v.y}; }
+  Frame2 inverse() const noexcept;
+  bool identity() const noexcept { return c == 1.0 && s == 0.0 && t == Vec2{}; }
+};
+
 /// The declared options (the override block's `fusion.tracking.*`, docs/scenarios.md):
 /// `tracker.*`, `cluster.*`, `uncertainty.*`, `marking.*` and the pipeline's own.
 const OptionSet<ObstacleTrackingOptions>& tracking_option_set();
@@ -84,7 +102,16 @@ class ObstacleTracking {
 
   /// Steps 1-3 for one scan taken at `pose` (the estimate), against the known map
   /// `known` and its field (exact below at least explained_tolerance_m + a cell).
-  void process(const LaserScan& scan, const Pose2& pose, const GridMap& known, const DistanceField& field);
+  /// `odom`: the robot's pose in its odometry frame at the scan (smooth, drifting: a
+  /// robot's wheel odometry), when it differs from `pose` (map frame: localisation,
+  /// which jitters). Tracks then live in the odometry frame, as Nav2's do, so the
+  /// localisation's jitter does not enter their velocities; obstacles() brings them
+  /// into the map frame through the latest set_frame().
+  void process(const LaserScan& scan, const Pose2& pose, const GridMap& known, const DistanceField& field,
+               const Pose2* odom = nullptr);
+  /// The transform from the odometry frame to the map frame for this cycle (the same
+  /// robot at `odom` there and at `pose` here).
+  void set_frame(const Pose2& pose, const Pose2& odom) noexcept { map_from_odom_ = Frame2::between(odom, pose); }
   /// Step 2 alone, for detections made elsewhere (a robot's own clustering).
   void process(double stamp, std::span<const Detection> detections);
   /// Per beam of the last scan: 1 = do not mark (a moving or tentative track's return).
@@ -106,6 +133,7 @@ class ObstacleTracking {
   std::vector<Detection> detections_;
   std::vector<std::uint8_t> no_mark_;
   std::vector<MovingObstacle> obstacles_;
+  Frame2 map_from_odom_{};
 };
 
 }  // namespace chargenav

@@ -101,6 +101,8 @@ class RobotRealism {
   const RealismOptions& options() const noexcept { return opt_; }
   /// The controller's pose estimate of this cycle: truth + drift + white noise.
   Pose2 estimate(const Pose2& truth);
+  /// The odometry's pose: truth + drift, without the localisation's white noise (smooth).
+  Pose2 odometry(const Pose2& truth) const noexcept;
   /// The current drift (the estimate's error without the white noise).
   const Pose2& drift() const noexcept { return drift_; }
   /// The command the motors receive this period, given the one computed now
