@@ -32,6 +32,7 @@ struct SweepArgs {
   std::optional<int> maps, threads, episodes;
   std::uint64_t seed = 1;
   std::vector<std::string> scenarios;
+  std::string realism;  ///< --realism LEVEL: realism.level=LEVEL on every --scenario (as simulate's)
   bool quick = false;
   bool quiet = false;
   bool no_png = false, no_svg = false;
@@ -115,7 +116,12 @@ int run_sweep_command(const SweepArgs& a) {
   if (a.metrics.cr_radius && *a.metrics.cr_radius < 0.0) {
     throw InvalidInput("--cr-radius must be >= 0, got " + fmt(*a.metrics.cr_radius, 3));
   }
-  for (const std::string& f : a.scenarios) cfg.scenarios.push_back(load_scenario(f));
+  // NB: as `simulate --realism`: the setting realism.level=LEVEL, before any other setting,
+  // so the scenario file's own realism.* keys still override the level's fields.
+  ScenarioLoadOptions lo;
+  if (!a.realism.empty()) lo.settings.push_back("realism.level=" + a.realism);
+  for (const std::string& f : a.scenarios) cfg.scenarios.push_back(load_scenario(f, lo));
+  if (!a.realism.empty() && a.scenarios.empty()) throw InvalidInput("--realism needs at least one --scenario FILE");
   if (a.episodes) {
     if (*a.episodes < 1) throw InvalidInput("--episodes must be >= 1, got " + std::to_string(*a.episodes));
     if (a.scenarios.empty()) throw InvalidInput("--episodes needs at least one --scenario FILE");
@@ -209,6 +215,10 @@ Action add_sweep_command(CLI::App& app) {
                   "Comma-separated rows: traditional, improved, bezier (improved + smoothing), dijkstra, reference8 "
                   "(default all), ablation (the 21 A* ablation variants)");
   sub->add_option("--scenario", a->scenarios, "Moving-obstacle scenario YAML for the fused presets (repeatable)");
+  sub->add_option("--realism", a->realism,
+                  "ideal | realistic | harsh: the robot's perception and imperfections in the --scenario episodes "
+                  "(docs/simulation.md, Realism); as simulate's --realism, the setting realism.level=LEVEL")
+      ->check(CLI::IsMember({"ideal", "realistic", "harsh"}));
   sub->add_option("--episodes", a->episodes, "Seeds per scenario, each run with both presets (default 10; --quick 2)");
   sub->add_flag("--quick", a->quick, "A seconds-long sweep (sizes 10,20, densities 0.1,0.3, 3 maps)");
   sub->add_option("--confidence", a->confidence, "Level of every interval, in (0, 1)")->capture_default_str();

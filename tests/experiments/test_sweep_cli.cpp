@@ -79,6 +79,36 @@ TEST(SweepCli, AblationAddsThe21AStarVariantsAsPlannerRows) {
   fs::remove_all(dir);
 }
 
+/// sweep_episodes.csv without its last column (wall_time_s, the one that is not deterministic).
+std::string episode_rows(const fs::path& out) {
+  std::ifstream in(out / "sweep_episodes.csv");
+  std::string rows;
+  for (std::string l; std::getline(in, l);) rows += l.substr(0, l.rfind(',')) + "\n";
+  return rows;
+}
+
+TEST(SweepCli, RealismLevelAppliesToTheScenarioEpisodes) {
+  ASSERT_TRUE(fs::exists(CHARGENAV_CLI)) << "the chargenav CLI was not built: " << CHARGENAV_CLI;
+  const fs::path dir = fresh_dir();
+  const std::string base = "sweep --sizes 8 --densities 0.2 --maps 1 --planners improved,traditional --threads 2 "
+                           "--quiet --no-png --no-svg --episodes 1 --scenario " CHARGENAV_SOURCE_DIR
+                           "/data/scenarios/paper_moving.yaml";
+  auto run = [&](const std::string& name, const std::string& flags) {
+    const CliRun r = run_cli(base + flags + " --out " + (dir / name).string(), dir);
+    EXPECT_EQ(r.code, 0) << flags << ": " << r.err;
+    return episode_rows(dir / name);
+  };
+  const std::string none = run("none", "");
+  const std::string ideal = run("ideal", " --realism ideal");
+  const std::string realistic = run("realistic", " --realism realistic");
+  const std::string again = run("again", " --realism realistic");
+  ASSERT_NE(none.find("paper_moving,improved,0,"), std::string::npos) << none;
+  EXPECT_EQ(ideal, none);             // ideal is the default world, bit for bit
+  EXPECT_NE(realistic, ideal);        // the lidar, the noise, the latency and the slip change the episodes
+  EXPECT_EQ(realistic, again);        // and the same seeds give the same episodes
+  fs::remove_all(dir);
+}
+
 TEST(SweepCli, BadInputIsAClearErrorWithExitCode2) {
   ASSERT_TRUE(fs::exists(CHARGENAV_CLI)) << "the chargenav CLI was not built: " << CHARGENAV_CLI;
   const fs::path dir = fresh_dir();
@@ -94,7 +124,9 @@ TEST(SweepCli, BadInputIsAClearErrorWithExitCode2) {
                         {"sweep --quick --threads 0", "--threads must be >= 1"},
                         {"sweep --quick --planners improved,astar", "astar"},
                         {"sweep --quick --episodes 3", "needs at least one --scenario"},
-                        {"sweep --quick --scenario /nonexistent.yaml", "nonexistent.yaml"}};
+                        {"sweep --quick --scenario /nonexistent.yaml", "nonexistent.yaml"},
+                        {"sweep --quick --realism perfect", "--realism"},
+                        {"sweep --quick --realism realistic", "--realism needs at least one --scenario"}};
   std::ofstream(dir / "a_file") << "x";
   {
     const CliRun r = run_cli("sweep --quick --out " + (dir / "a_file").string(), dir);
