@@ -145,7 +145,8 @@ class DwaPlanner:
 
 class Scenario:
     @staticmethod
-    def load(path: str, shared_data_dir: str = "") -> "Scenario": ...
+    def load(path: str, shared_data_dir: str = "", *, realism: Optional[str] = None,
+             settings: Optional[Sequence[str]] = None) -> "Scenario": ...
     name: str
     description: str
     source: str
@@ -160,13 +161,15 @@ class Scenario:
     goal_heading: bool
     seed: int
     preset: str
+    realism: str
     control_period_s: float
     time_limit_s: float
     sensor_range_m: float
     goal_tolerance_m: float
 
 def run_episode(scenario: Scenario, preset: Optional[str] = None, seed: Optional[int] = None, *, trace: bool = True,
-                max_candidates: int = 0, pose_stride: int = 4) -> Record: ...
+                max_candidates: int = 0, pose_stride: int = 4, realism: Optional[str] = None,
+                **realism_options: Any) -> Record: ...
 
 class FusedController:
     def __init__(self, robot: RobotModel, known_map: GridMap, goal: Pose, preset: str = "improved",

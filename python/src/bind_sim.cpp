@@ -2,6 +2,9 @@
 /// Scenario.load, run_episode with its typed trace as numpy arrays, FusedController step
 /// by step, and the robot motion helpers a hand-written loop needs.
 #include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/robot/motion.hpp"
@@ -9,6 +12,7 @@
 #include "chargenav/sim/fused_controller.hpp"
 #include "chargenav/sim/scenario.hpp"
 #include "common.hpp"
+#include "options.hpp"
 
 namespace chargenav::python {
 
@@ -197,16 +201,24 @@ options. Scenario.load(path) reads a YAML file.
 )doc");
   sc.def_static(
       "load",
-      [](const std::string& path, const std::string& shared_data_dir) {
+      [](const std::string& path, const std::string& shared_data_dir, std::optional<std::string> realism,
+         std::optional<std::vector<std::string>> settings) {
         ScenarioLoadOptions o;
         o.shared_data_dir = shared_data_dir;
+        // NB: as simulate: the level first, so a realism.* setting after it overrides one of its fields.
+        if (realism) o.settings.push_back("realism.level=" + *realism);
+        if (settings) o.settings.insert(o.settings.end(), settings->begin(), settings->end());
         py::gil_scoped_release nogil;
         return load_scenario(path, o);
       },
-      py::arg("path"), py::arg("shared_data_dir") = "",
+      py::arg("path"), py::arg("shared_data_dir") = "", py::kw_only(), py::arg("realism") = py::none(),
+      py::arg("settings") = py::none(),
       "Reads a scenario YAML file. shared_data_dir replaces ${CHARGENAV_SHARED_DATA} (default: the environment "
-      "variable, else the first ancestor A with A/shared/data). FileNotFoundError for a missing file, "
-      "chargenav.ParseError ('FILE:LINE: field ...') for a bad one.");
+      "variable, else the first ancestor A with A/shared/data). realism='realistic' and settings=['NAME=VALUE', "
+      "...] are `chargenav simulate`'s --realism and --set (the level first). FileNotFoundError for a missing file, "
+      "chargenav.ParseError ('FILE:LINE: field ...') for a bad one or a bad setting.");
+  sc.def_property_readonly("realism", [](const Scenario& s) { return std::string(to_string(s.episode.realism.level)); },
+                           "The realism level the scenario's episodes start from ('ideal', 'realistic', 'harsh').");
   sc.def_property_readonly("name", [](const Scenario& s) { return s.name; });
   sc.def_property_readonly("description", [](const Scenario& s) { return s.description; });
   sc.def_property_readonly("source", [](const Scenario& s) { return s.source; });
@@ -237,16 +249,26 @@ options. Scenario.load(path) reads a YAML file.
   m.def(
       "run_episode",
       [](const Scenario& s, py::object preset, std::optional<std::uint64_t> seed, bool trace, int max_candidates,
-         int pose_stride) {
+         int pose_stride, py::object realism, py::kwargs kwargs) {
         const Preset p = preset_or(preset, s.preset);
         EpisodeTrace tr;
         TraceOptions topt;
         topt.max_candidates = max_candidates;
         topt.pose_stride = pose_stride;
+        Kwargs kw(kwargs, "run_episode");
+        const RealismOptions ro = realism_options(s.episode.realism, realism, kw);
+        kw.finish();
+        // NB: a copy only when the realism changes (the scenario holds the maps).
+        std::optional<Scenario> with;
+        if (!realism.is_none() || !kwargs.empty()) {
+          with.emplace(s);
+          with->episode.realism = ro;
+        }
+        const Scenario& run = with ? *with : s;
         EpisodeResult r;
         {
           py::gil_scoped_release nogil;
-          r = run_episode(s, s.options(p), seed.value_or(s.seed), trace ? &tr : nullptr, topt);
+          r = run_episode(run, run.options(p), seed.value_or(run.seed), trace ? &tr : nullptr, topt);
         }
         py::dict d;
         d["outcome"] = std::string(to_string(r.outcome));
@@ -254,18 +276,27 @@ options. Scenario.load(path) reads a YAML file.
         d["message"] = r.message;
         d["preset"] = std::string(to_string(p));
         d["seed"] = r.seed;
+        d["realism"] = std::string(to_string(ro.level));
         d["result"] = from_json(episode_result_json_text(r));
         if (trace) add_trace(d, tr);
         return make_record(d);
       },
       py::arg("scenario"), py::arg("preset") = py::none(), py::arg("seed") = py::none(), py::kw_only(),
       py::arg("trace") = true, py::arg("max_candidates") = 0, py::arg("pose_stride") = TraceOptions{}.pose_stride,
+      py::arg("realism") = py::none(),
       R"doc(
-run_episode(scenario, preset=None, seed=None, *, trace=True) -> Record
+run_episode(scenario, preset=None, seed=None, *, trace=True, realism=None, **realism_options) -> Record
 
 One closed-loop episode (docs/simulation.md) with the preset's options ('traditional' or
 'improved'; None: the scenario's) and seed (None: the scenario's). The GIL is released.
-Returns outcome, success, message, `result` (the keys of `chargenav simulate --json`) and,
+realism: 'ideal', 'realistic' or 'harsh' (docs/simulation.md, "Realism"; None: the
+scenario's realism); it resets every realism option to the level's, as `simulate --realism`.
+realism_options: the declared realism.* options with '_' for '.' (pose_noise_m,
+latency_cycles, perception='lidar', slip_scale_vx, lidar_beams, recovery, ...) on top of
+the level (or of the scenario's realism). ValueError for an unknown level or a bad value
+(naming the field), TypeError for an unknown keyword.
+Returns outcome, success, message, realism (the level run), `result` (the keys of
+`chargenav simulate --json`) and,
 with trace=True, the typed trace as arrays: t (S,), poses, twists, commands (S, 3), wheels,
 targets, path_s, key_index, plan_index, modes, dwa_status, cycle_time_s; obstacles
 (positions and velocities (S, M, 2), seen (S, M), shapes, sizes); revealed (R, 3: step, x,

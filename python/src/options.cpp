@@ -86,6 +86,26 @@ SearchOptions search_options(PlannerKind kind, const std::string& reading, doubl
   return o;
 }
 
+RealismOptions realism_options(const RealismOptions& base, py::handle level, Kwargs& kw) {
+  // NB: the level is the set's selector: applied first, it resets every field, and the
+  // keywords then override single fields (the order of simulate's --realism and --set).
+  std::vector<OptionAssignment> given;
+  if (!level.is_none()) {
+    if (!py::isinstance<py::str>(level)) throw py::type_error("realism: expected a level name (str) or None");
+    given.emplace_back("level", level.cast<std::string>());
+  }
+  for (const OptionField<RealismOptions>& f : realism_option_set().fields()) {
+    if (f.name == "level") continue;
+    std::string key = f.name;
+    std::replace(key.begin(), key.end(), '.', '_');
+    if (auto v = keyword_value(f, kw, key)) given.emplace_back(f.name, std::move(*v));
+  }
+  RealismOptions o = base;
+  realism_option_set().apply(o, given, "realism");
+  o.validate();
+  return o;
+}
+
 SmoothOptions smooth_options(py::handle dict) {
   SmoothOptions o;
   if (dict.is_none()) return o;

@@ -9,6 +9,7 @@
 #include "chargenav/metrics/metric_policy.hpp"
 #include "chargenav/metrics/path_metrics.hpp"
 #include "chargenav/search/planner.hpp"
+#include "chargenav/sim/realism.hpp"
 #include "chargenav/smooth/smoother.hpp"
 #include "common.hpp"
 
@@ -31,6 +32,14 @@ SmoothOptions smooth_options(py::handle dict);
 /// The smoother's options for a path planned for a disc of radius R: with R > 0 it keeps
 /// R and the map edge counts as an obstacle (as `chargenav plan --smooth bezier`).
 SmoothOptions smooth_for_radius(SmoothOptions o, double robot_radius);
+
+/// The realism options of an episode (docs/python.md, "Realism"): `base` (the scenario's),
+/// or realism_level(level) when `level` is given (a str: ideal, realistic, harsh), with
+/// the keywords named as the declared realism.* options with '_' for '.' (pose_noise_m,
+/// latency_cycles, slip_scale_vx, lidar_beams, ...) on top, as `simulate --realism LEVEL
+/// --set realism.NAME=VALUE` applies them. Validated: ValueError naming the field
+/// ("realism.level: expected one of ideal, realistic, harsh, got 'perfect'").
+RealismOptions realism_options(const RealismOptions& base, py::handle level, Kwargs& kw);
 
 /// The two metric discs of `chargenav plan` (the library's MetricPolicy, docs/metrics.md):
 /// clearance for the planning disc, collisions for cr_radius, else the planning disc,
