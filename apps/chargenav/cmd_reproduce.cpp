@@ -47,6 +47,7 @@ struct ReproduceArgs {
   std::string data_dir = "data";
   bool no_sweep = false;
   bool no_sim = false;
+  bool no_robustness = false;
   bool quick = false;
   int seeds = 0;  // 0: 50 (--quick: 2)
   int reps = 21;
@@ -68,7 +69,7 @@ int run_reproduce(const ReproduceArgs& a) {
   ctx.seeds = a.seeds > 0 ? a.seeds : (a.quick ? 1 : 50);
   ctx.reps = a.reps;
 
-  const int sim_steps = a.no_sim ? 0 : 2;
+  const int sim_steps = a.no_sim ? 0 : 2 + (a.no_robustness ? 0 : 1);
   const int sweep_steps = a.no_sweep ? 0 : 1;
   Progress progress(4 + 1 + 1 + 5 + sim_steps + sweep_steps);
 
@@ -100,6 +101,8 @@ int run_reproduce(const ReproduceArgs& a) {
   if (!a.no_sim) {
     sim = run_sim_experiments(ctx, progress);
     report << sim_report(ctx, *sim);
+    // 3b. The same presets under the simulator's realism conditions.
+    if (!a.no_robustness) report << robustness_report(ctx, run_robustness(ctx, progress), st);
   }
 
   // 4. The resolution study.
@@ -131,6 +134,8 @@ Action add_reproduce_command(CLI::App& app) {
   sub->add_option("--data", a->data_dir, "The repo's data directory (maps, scenarios)")->capture_default_str();
   sub->add_flag("--no-sweep", a->no_sweep, "Skip the sweep beyond the paper");
   sub->add_flag("--no-sim", a->no_sim, "Skip the closed-loop experiments (Table 5, Figures 8-9)");
+  sub->add_flag("--no-robustness", a->no_robustness,
+                "Skip the robustness study (the fused presets under the realism conditions)");
   sub->add_flag("--quick", a->quick,
                 "Few seeds and small sweeps (the deterministic tables are those of the full run; for tests)");
   sub->add_option("--seeds", a->seeds, "Seeds of the fused-planner batches (default 50; --quick 1)")

@@ -6,6 +6,7 @@
 ///   reproduce_ablation.cpp    the improved A*'s ablation (paper maps and a sweep)
 ///   reproduce_resolution.cpp  timings and the resolution study
 ///   reproduce_ablation_findings.cpp  what the ablation shows, in words
+///   reproduce_robustness.cpp  the robustness study (realism conditions), claims 16-18 under realistic
 ///   reproduce_sweep.cpp       the moderate sweep
 ///   reproduce_claims.cpp      the paper's claims, judged
 /// Tables whose values depend only on the code and the data carry a drift-check
@@ -19,6 +20,7 @@
 #include "chargenav/experiments/ablation.hpp"
 #include "chargenav/experiments/claims.hpp"  // kPaperMaps
 #include "chargenav/experiments/episode_batch.hpp"
+#include "chargenav/experiments/robustness.hpp"
 #include "chargenav/experiments/sweep.hpp"
 #include "chargenav/sim/episode.hpp"
 #include "cli_common.hpp"
@@ -110,6 +112,20 @@ struct SimResults {
 SimResults run_sim_experiments(const ReportContext& ctx, Progress& progress);
 std::string sim_report(const ReportContext& ctx, const SimResults& sim);
 const BatchSummary* find_batch(const SimResults& sim, const std::string& exp, const std::string& variant);
+
+// --- the robustness study (reproduce_robustness.cpp) ---
+struct RobustnessRun {
+  RobustnessResult study;
+  std::map<std::string, std::string> files;  ///< [scenario] -> its file
+  std::vector<std::string> skipped;          ///< scenarios not run (their maps were not found), with why
+  std::uint64_t moving_seed = 0;             ///< paper_moving's one-seed column (in the study's seeds)
+};
+/// Runs the study (--quick: paper_moving and parking_garage, 1 seed) and draws
+/// FIG_DIR/robustness.{png,svg}.
+RobustnessRun run_robustness(const ReportContext& ctx, Progress& progress);
+/// The report's section: conditions, one table per scenario, the figure, whether the
+/// improved preset's success stays above, and claims 16-18 under realistic.
+std::string robustness_report(const ReportContext& ctx, const RobustnessRun& run, const StaticResults& st);
 
 // --- the sweep and the claims (reproduce_claims.cpp) ---
 using SweepSummary = SweepResult;

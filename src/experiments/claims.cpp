@@ -64,6 +64,42 @@ std::string_view to_string(Verdict v) noexcept {
   return "not testable";
 }
 
+std::vector<Claim> judge_moving_claims(const FusionEvidence& e) {
+  std::vector<Claim> out;
+  auto add = [&](const std::string& c, const std::string& p, const std::string& o, const std::string& w, Verdict v,
+                 const std::string& why) {
+    out.push_back(
+        {c, p, without_trailing_separators(o), without_trailing_separators(w), v, without_trailing_separators(why)});
+  };
+  const BatchSummary* tb = e.moving_traditional_batch ? &*e.moving_traditional_batch : nullptr;
+  const BatchSummary* ib = e.moving_improved_batch ? &*e.moving_improved_batch : nullptr;
+  if (tb && ib) {
+    const bool shorter =
+        ib->travel_length_m.n > 1 && tb->travel_length_m.n > 1 && ib->travel_length_m.hi < tb->travel_length_m.lo;
+    const bool faster =
+        ib->travel_time_s.n > 1 && tb->travel_time_s.n > 1 && ib->travel_time_s.hi < tb->travel_time_s.lo;
+    add("the improved fusion drives 13.8 % shorter and 31.4 % faster (Table 5)",
+        "34.88 vs 40.46 m, 178.48 vs 260.23 s",
+        "seed " + std::to_string(e.moving_seed) + ": " + fmt(e.moving_improved.travel_length_m, 2) + " vs " +
+            fmt(e.moving_traditional.travel_length_m, 2) + " m",
+        std::to_string(ib->n) + " seeds: " + ci(ib->travel_length_m, 2) + " vs " + ci(tb->travel_length_m, 2) +
+            " m, " + ci(ib->travel_time_s, 1) + " vs " + ci(tb->travel_time_s, 1) + " s",
+        verdict_of(shorter && faster, ib->travel_length_m.mean >= tb->travel_length_m.mean),
+        "successful episodes only; traditional succeeds in " + fmt(100 * tb->success.p, 0) + " %");
+    add("the improved DWA avoids the moving obstacles (Fig. 9)", "no collision shown",
+        std::to_string(e.moving_improved.collisions) + " contacts at seed " + std::to_string(e.moving_seed),
+        "collided in " + rate_ci_text(ib->collided) + " seeds (traditional " + rate_ci_text(tb->collided) + ")",
+        verdict_of(ib->collided.successes == 0, ib->collided.successes > 0), "");
+    const bool less = ib->min_clearance_m.hi < tb->min_clearance_m.lo;
+    add("the improved fusion keeps a more reasonable distance to obstacles (Fig. 8-9 prose)", "qualitative",
+        fmt(e.moving_improved.min_clearance_m, 3) + " vs " + fmt(e.moving_traditional.min_clearance_m, 3) +
+            " m min clearance",
+        ci(ib->min_clearance_m, 3) + " vs " + ci(tb->min_clearance_m, 3) + " m", verdict_of(false, less),
+        less ? "it keeps less clearance than traditional (Table 5 section)" : "no significant difference");
+  }
+  return out;
+}
+
 std::vector<Claim> judge_paper_claims(const PaperMaps& st, const SweepResult* sw, const FusionEvidence* sim) {
   require_maps(st);
   std::vector<Claim> out;
@@ -228,32 +264,7 @@ std::vector<Claim> judge_paper_claims(const PaperMaps& st, const SweepResult* sw
         it ? share(it->collision_le, "<=") : "-", verdict_of(all, !all), "");
   }
   if (sim) {
-    const BatchSummary* tb = sim->moving_traditional_batch ? &*sim->moving_traditional_batch : nullptr;
-    const BatchSummary* ib = sim->moving_improved_batch ? &*sim->moving_improved_batch : nullptr;
-    if (tb && ib) {
-      const bool shorter =
-          ib->travel_length_m.n > 1 && tb->travel_length_m.n > 1 && ib->travel_length_m.hi < tb->travel_length_m.lo;
-      const bool faster =
-          ib->travel_time_s.n > 1 && tb->travel_time_s.n > 1 && ib->travel_time_s.hi < tb->travel_time_s.lo;
-      add("the improved fusion drives 13.8 % shorter and 31.4 % faster (Table 5)",
-          "34.88 vs 40.46 m, 178.48 vs 260.23 s",
-          "seed " + std::to_string(sim->moving_seed) + ": " + fmt(sim->moving_improved.travel_length_m, 2) + " vs " +
-              fmt(sim->moving_traditional.travel_length_m, 2) + " m",
-          std::to_string(ib->n) + " seeds: " + ci(ib->travel_length_m, 2) + " vs " + ci(tb->travel_length_m, 2) +
-              " m, " + ci(ib->travel_time_s, 1) + " vs " + ci(tb->travel_time_s, 1) + " s",
-          verdict_of(shorter && faster, ib->travel_length_m.mean >= tb->travel_length_m.mean),
-          "successful episodes only; traditional succeeds in " + fmt(100 * tb->success.p, 0) + " %");
-      add("the improved DWA avoids the moving obstacles (Fig. 9)", "no collision shown",
-          std::to_string(sim->moving_improved.collisions) + " contacts at seed " + std::to_string(sim->moving_seed),
-          "collided in " + rate_ci_text(ib->collided) + " seeds (traditional " + rate_ci_text(tb->collided) + ")",
-          verdict_of(ib->collided.successes == 0, ib->collided.successes > 0), "");
-      const bool less = ib->min_clearance_m.hi < tb->min_clearance_m.lo;
-      add("the improved fusion keeps a more reasonable distance to obstacles (Fig. 8-9 prose)", "qualitative",
-          fmt(sim->moving_improved.min_clearance_m, 3) + " vs " + fmt(sim->moving_traditional.min_clearance_m, 3) +
-              " m min clearance",
-          ci(ib->min_clearance_m, 3) + " vs " + ci(tb->min_clearance_m, 3) + " m", verdict_of(false, less),
-          less ? "it keeps less clearance than traditional (Table 5 section)" : "no significant difference");
-    }
+    for (const Claim& c : judge_moving_claims(*sim)) out.push_back(c);
     const EpisodeResult& ut = sim->unknown_traditional;
     const EpisodeResult& ui = sim->unknown_improved;
     const bool better = ui.success && (!ut.success || ui.travel_length_m < ut.travel_length_m);

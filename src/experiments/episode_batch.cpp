@@ -31,25 +31,19 @@ std::vector<EpisodeVariant> dwa_ablation_variants(const Scenario& sc) {
   return v;
 }
 
-std::vector<BatchEpisode> run_episode_batch(const Scenario& sc, const std::vector<EpisodeVariant>& variants,
-                                            std::uint64_t first_seed, int seeds, int threads) {
-  require_count(seeds, 1, std::numeric_limits<int>::max(), "episode_batch.seeds");
-  if (threads < 0) option_error("episode_batch.threads", "an integer >= 0 (0 = one per core)", std::to_string(threads));
-  for (const EpisodeVariant& v : variants) v.options.validate();
-  const std::size_t total = variants.size() * static_cast<std::size_t>(seeds);
-  std::vector<BatchEpisode> rows(total);
+void parallel_for_index(std::size_t total, int threads, const std::function<void(std::size_t)>& job) {
+  if (threads < 0) option_error("threads", "an integer >= 0 (0 = one per core)", std::to_string(threads));
+  if (total == 0) return;
   const int workers = std::max(
       1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
-                       static_cast<int>(total)));
+                       static_cast<int>(std::min<std::size_t>(total, std::numeric_limits<int>::max()))));
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   auto work = [&] {
     for (std::size_t i = next++; i < total; i = next++) {
-      const std::size_t vi = i / static_cast<std::size_t>(seeds);
-      const std::uint64_t seed = first_seed + i % static_cast<std::size_t>(seeds);
       try {
-        rows[i] = {variants[vi].name, seed, run_episode(sc, variants[vi].options, seed)};
+        job(i);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
@@ -62,6 +56,20 @@ std::vector<BatchEpisode> run_episode_batch(const Scenario& sc, const std::vecto
   work();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+std::vector<BatchEpisode> run_episode_batch(const Scenario& sc, const std::vector<EpisodeVariant>& variants,
+                                            std::uint64_t first_seed, int seeds, int threads) {
+  require_count(seeds, 1, std::numeric_limits<int>::max(), "episode_batch.seeds");
+  if (threads < 0) option_error("episode_batch.threads", "an integer >= 0 (0 = one per core)", std::to_string(threads));
+  for (const EpisodeVariant& v : variants) v.options.validate();
+  const std::size_t total = variants.size() * static_cast<std::size_t>(seeds);
+  std::vector<BatchEpisode> rows(total);
+  parallel_for_index(total, threads, [&](std::size_t i) {
+    const std::size_t vi = i / static_cast<std::size_t>(seeds);
+    const std::uint64_t seed = first_seed + i % static_cast<std::size_t>(seeds);
+    rows[i] = {variants[vi].name, seed, run_episode(sc, variants[vi].options, seed)};
+  });
   return rows;
 }
 

@@ -62,4 +62,10 @@ struct FusionEvidence {
 std::vector<Claim> judge_paper_claims(const std::map<std::string, PlannerComparison>& paper_maps,
                                       const SweepResult* sweep, const FusionEvidence* fusion);
 
+/// The claims judged on the moving-obstacle experiment over seeds (Table 5, Fig. 9:
+/// shorter and faster, no contact, more clearance), in the order and wording of
+/// judge_paper_claims(), which includes them; empty without both batches. The
+/// robustness study judges them again on its own batches (experiments/robustness.hpp).
+std::vector<Claim> judge_moving_claims(const FusionEvidence& fusion);
+
 }  // namespace chargenav

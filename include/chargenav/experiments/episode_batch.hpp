@@ -5,7 +5,9 @@
 ///
 /// NB: the episodes are deterministic for (scenario, options, seed), so the rows do
 /// not depend on the thread count or the order the workers take them in.
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,13 @@
 #include "chargenav/sim/scenario.hpp"
 
 namespace chargenav {
+
+/// Calls job(i) for every i in [0, total) on `threads` workers (0 = one per core,
+/// never more than `total`), the calling thread being one of them. The first
+/// exception stops the workers from starting further jobs and is rethrown.
+/// NB: job(i) must write only its own slot i: that is what makes the batches'
+/// results independent of the thread count. InvalidInput for threads < 0.
+void parallel_for_index(std::size_t total, int threads, const std::function<void(std::size_t)>& job);
 
 /// One configuration: a label and the fused planner's options.
 struct EpisodeVariant {

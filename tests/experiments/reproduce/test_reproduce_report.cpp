@@ -56,6 +56,8 @@ void check_sections(const std::string& path) {
       {"The improved DWA's additions, each off in turn", 4},
       {"Table 5 and Figure 9 at one seed", 2},
       {"Figure 8 at one seed", 2},
+      {"Robustness conditions", 9},
+      {"Robustness on parking_garage", 9},
       {"Resolution study", 15},
       {"The paper's claims, judged", 12},
   };
@@ -82,7 +84,7 @@ void check_sections(const std::string& path) {
   EXPECT_NE(std::find(t1->header.begin(), t1->header.end(), "segment CR %"), t1->header.end());
   // Figures the report links.
   for (const char* f : {"figures/ablation_sweep.png", "figures/resolution.png", "figures/table5_clearance.png",
-                        "figures/fig9b.png"})
+                        "figures/fig9b.png", "figures/robustness.png"})
     EXPECT_NE(md.find(f), std::string::npos) << f;
 }
 
