@@ -50,6 +50,7 @@ struct ReproduceArgs {
   bool no_robustness = false;
   bool quick = false;
   int seeds = 0;  // 0: 50 (--quick: 2)
+  int robustness_seeds = 0;  // 0: 50 (--quick: 2)
   int reps = 21;
   PlannerArgs planner;
   MetricArgs metrics;
@@ -68,6 +69,7 @@ int run_reproduce(const ReproduceArgs& a) {
   ctx.quick = a.quick;
   ctx.seeds = a.seeds > 0 ? a.seeds : (a.quick ? 1 : 50);
   ctx.reps = a.reps;
+  ctx.robustness_seeds = a.robustness_seeds > 0 ? a.robustness_seeds : (a.quick ? 2 : 50);
 
   const int sim_steps = a.no_sim ? 0 : 2 + (a.no_robustness ? 0 : 1);
   const int sweep_steps = a.no_sweep ? 0 : 1;
@@ -139,6 +141,9 @@ Action add_reproduce_command(CLI::App& app) {
   sub->add_flag("--quick", a->quick,
                 "Few seeds and small sweeps (the deterministic tables are those of the full run; for tests)");
   sub->add_option("--seeds", a->seeds, "Seeds of the fused-planner batches (default 50; --quick 1)")
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--robustness-seeds", a->robustness_seeds,
+                  "Seeds per cell of the robustness study (default 50; --quick 2)")
       ->check(CLI::Range(1, 100000));
   sub->add_option("--reps", a->reps, "Repetitions of every timed search (median, min, max)")
       ->capture_default_str()

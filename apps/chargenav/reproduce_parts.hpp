@@ -50,6 +50,7 @@ struct ReportContext {
   bool quick = false;  ///< --quick: few seeds and small sweeps (the deterministic tables are the same)
   int seeds = 50;      ///< seeds of the fused-planner batches
   int reps = 21;       ///< repetitions of every timed search
+  int robustness_seeds = 50;  ///< seeds per cell of the robustness study (--quick: 2)
 };
 
 /// A table with its drift-check marker (the named columns are deterministic).

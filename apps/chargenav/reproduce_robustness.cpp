@@ -23,10 +23,9 @@ constexpr std::pair<const char*, const char*> kStudyScenarios[] = {
     {"smoothers_world", "ros/smoothers_world.yaml"}, {"map_circular", "ros/map_circular.yaml"},
 };
 /// NB: --quick keeps the CI's reproduce run within a few seconds of what it was:
-/// parking_garage alone at 2 seeds (36 episodes, ~4 s of CPU). paper_moving's lidar
+/// parking_garage alone at 2 seeds (ReportContext::robustness_seeds; 36 episodes, ~4 s of CPU). paper_moving's lidar
 /// episodes cost ~2 ms per cycle (a `realistic` + `harsh` pair of both presets ~7 s of
 /// CPU at one seed), so the quick run leaves it, and claims 16-18, to the full run.
-constexpr int kQuickSeeds = 2;
 constexpr const char* kQuickScenario = "parking_garage";
 constexpr const char* kFigureScenarios[] = {"paper_moving", "parking_garage"};
 
@@ -127,7 +126,7 @@ RobustnessRun run_robustness(const ReportContext& ctx, Progress& progress) {
     }
   }
   RobustnessOptions opt;
-  opt.seeds = ctx.quick ? kQuickSeeds : ctx.seeds;
+  opt.seeds = ctx.robustness_seeds;
   // The scenario file's seed (Fig. 9's) when the study runs it, else its first seed.
   const std::uint64_t fig9 = scenarios.front().name == "paper_moving" ? scenarios.front().scenario.seed : 0;
   out.moving_seed = fig9 >= opt.first_seed && fig9 < opt.first_seed + static_cast<std::uint64_t>(opt.seeds)
@@ -164,7 +163,7 @@ std::string robustness_report(const ReportContext& ctx, const RobustnessRun& run
        "traditional one's.\n\n";
   if (ctx.quick)
     s << "**Quick run**: " << r.options.seeds << " seeds on " << kQuickScenario
-      << " only; the published report runs 50 seeds on six scenarios and judges claims 16-18 again.\n\n";
+      << " only; the full run covers six scenarios and judges claims 16-18 again.\n\n";
   s << "### Robustness conditions\n\n";
   Table ct({"condition", "noise level", "realism fields set"});
   for (const RobustnessCondition& c : r.conditions)
