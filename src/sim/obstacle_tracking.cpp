@@ -44,7 +44,7 @@ const OptionSet<ObstacleTrackingOptions>& tracking_option_set() {
     d.real("uncertainty.size_margin_m", [](auto& o) -> auto& { return o.uncertainty.size_margin_m; }, nonneg,
            "added to the cluster radius (m): a lidar sees one side of a shape");
     d.real("uncertainty.moving_speed_mps", [](auto& o) -> auto& { return o.uncertainty.moving_speed_mps; }, nonneg,
-           "a confirmed track faster than this and than 2 sigma_v counts as moving (its returns are not marked)");
+           "a confirmed track faster than this (m/s) counts as moving (its returns are not marked)");
     d.real("explained_tolerance_m", [](auto& o) -> auto& { return o.explained_tolerance_m; }, nonneg,
            "a return this close (m) to a known obstacle cell is explained by the map");
     d.real("association_margin_m", [](auto& o) -> auto& { return o.association_margin_m; }, nonneg,
@@ -100,8 +100,12 @@ ObstacleTracking::ObstacleTracking(const ObstacleTrackingOptions& opt) : opt_(op
 
 bool ObstacleTracking::moving_or_unknown(const Track& t) const noexcept {
   if (!t.confirmed) return true;
-  const double speed = norm(t.velocity);
-  return speed > opt_.uncertainty.moving_speed_mps && speed > 2.0 * max_sigma(t.velocity_cov);
+  // NB: not "faster than 2 sigma_v": the filter's sigma_v depends on its noise model
+  // only (about 0.4 m/s at the defaults), so that test called every walker standing and
+  // marked it into the map, scan after scan. A standing obstacle whose estimate is
+  // noisy is still marked on the scans where it reads slow, and a mark stays until a
+  // beam passes through the cell, which a standing obstacle's returns never do.
+  return norm(t.velocity) > opt_.uncertainty.moving_speed_mps;
 }
 
 Frame2 Frame2::between(const Pose2& from, const Pose2& to) noexcept {

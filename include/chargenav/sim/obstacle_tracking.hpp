@@ -47,9 +47,9 @@ struct UncertaintyOptions {
   /// Added to the cluster radius: a lidar sees one side of a shape, so the cluster is
   /// smaller than the obstacle (m).
   double size_margin_m = 0.1;
-  /// Speed (m/s) above which a confirmed track counts as moving when it is also above
-  /// 2 sigma_v: its returns are not marked into the static map.
-  double moving_speed_mps = 0.15;
+  /// Speed (m/s) above which a confirmed track counts as moving: its returns are not
+  /// marked into the static map.
+  double moving_speed_mps = 0.2;
   void validate() const;
 };
 
