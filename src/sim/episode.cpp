@@ -262,6 +262,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     revealed = sensor.sense(st.pose.position(), range);
     res.revealed_cells += static_cast<int>(revealed.size());
     first.obstacle_cells = revealed;
+    if (eo.realism.active()) first.odom_pose = &odom0;
   }
   if (ctl.start(0.0, real.estimate(st.pose), first)) {
     res.global_path_length_m = ctl.plan().length_m;
@@ -297,6 +298,8 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
           seen_idx.push_back(static_cast<int>(i));
         }
       perception = Perception{revealed, seen};
+      // NB: the odometry pose goes with every realism: ideal gives none (the same path).
+      if (eo.realism.active()) perception.odom_pose = &odom;
     }
     if (rec) rec->set_world(truth_moving, seen_idx, revealed);
     const ControlStep step = ctl.step(st.t, real.estimate(st.pose), st.twist, perception);

@@ -155,13 +155,37 @@ std::span<const MovingObstacle> FusedController::moving_(double t, const Percept
   return moving_buf_;
 }
 
-bool FusedController::start(double t, const Pose2& pose, const Perception& perception) {
+Pose2 FusedController::smooth_pose_(double t, const Pose2& pose, const Perception& p) {
+  if (p.odom_pose == nullptr || !(opt_.pose_smoothing_s > 0.0)) return pose;
+  // The measured correction of the odometry pose, taken at the robot (a position and a
+  // heading offset: no lever arm from the frame's origin enters it).
+  const Pose2& odom = *p.odom_pose;
+  const Pose2 e{pose.x - odom.x, pose.y - odom.y, wrap_angle(pose.theta - odom.theta)};
+  if (!corr_set_) {
+    corr_ = e;
+    corr_set_ = true;
+  } else {
+    // NB: an exponential filter of time constant pose_smoothing_s (per-step weight
+    // dt / tau, at most 1): white localisation noise averages out, slow drift is followed.
+    const double a = std::min(1.0, std::max(0.0, t - corr_t_) / opt_.pose_smoothing_s);
+    corr_.x += a * (e.x - corr_.x);
+    corr_.y += a * (e.y - corr_.y);
+    corr_.theta = wrap_angle(corr_.theta + a * wrap_angle(e.theta - corr_.theta));
+  }
+  corr_t_ = t;
+  return Pose2{odom.x + corr_.x, odom.y + corr_.y, wrap_angle(odom.theta + corr_.theta)};
+}
+
+bool FusedController::start(double t, const Pose2& pose_in, const Perception& perception) {
+  corr_set_ = false;
+  const Pose2 pose = smooth_pose_(t, pose_in, perception);
   if (observer_ != nullptr) return start_(t, pose, perception, *observer_);
   NoObserver none;
   return start_(t, pose, perception, none);
 }
 
-ControlStep FusedController::step(double t, const Pose2& pose, const Twist2& twist, const Perception& perception) {
+ControlStep FusedController::step(double t, const Pose2& pose_in, const Twist2& twist, const Perception& perception) {
+  const Pose2 pose = smooth_pose_(t, pose_in, perception);
   if (observer_ != nullptr) return step_(t, pose, twist, perception, *observer_);
   NoObserver none;
   return step_(t, pose, twist, perception, none);

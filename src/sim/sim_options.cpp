@@ -76,6 +76,8 @@ const OptionSet<FusionOptions>& fusion_own_option_set() {
               [](FusionOptions& f) -> GoalApproachOptions& { return f.approach; });
     d.include("recovery", recovery_option_set(), [](FusionOptions& f) -> RecoveryOptions& { return f.recovery; });
     d.include("tracking", tracking_option_set(), [](FusionOptions& f) -> ObstacleTrackingOptions& { return f.tracking; });
+    d.real("pose_smoothing_s", [](auto& o) -> auto& { return o.pose_smoothing_s; }, OptionBounds::non_negative(),
+           "time constant (s) of the map <- odom correction filter when the odometry pose is given (0 = off)");
     return d;
   }();
   return set;

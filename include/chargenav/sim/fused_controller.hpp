@@ -104,8 +104,9 @@ struct Perception {
   double detections_stamp = 0.0;
   /// The robot's pose in its odometry frame now (smooth, drifting wheel odometry), when
   /// the pose given to step() is a map-frame estimate that jitters (localisation): the
-  /// tracks then live in the odometry frame (ObstacleTracking::process). Null: the two
-  /// frames are one.
+  /// tracks then live in the odometry frame (ObstacleTracking::process), and the pose
+  /// the controller works with is the odometry pose through a smoothed map <- odom
+  /// correction (FusionOptions::pose_smoothing_s). Null: the two frames are one.
   const Pose2* odom_pose = nullptr;
 };
 
@@ -287,6 +288,15 @@ class FusedController {
   ObstacleTracking tracking_;
   bool tracking_on_ = false;  ///< a scan or detections were given once
   std::vector<MovingObstacle> moving_buf_;
+  /// The smoothed correction of the odometry pose into the map frame, taken at the
+  /// robot (position and heading offsets), and when it was last updated (smooth_pose_).
+  Pose2 corr_{};
+  double corr_t_ = 0.0;
+  bool corr_set_ = false;
+  /// The pose the controller works with: `pose` itself, or, with Perception::odom_pose
+  /// and FusionOptions::pose_smoothing_s > 0, the odometry pose through the smoothed
+  /// correction (a robot's map -> odom transform).
+  Pose2 smooth_pose_(double t, const Pose2& pose, const Perception& p);
   std::vector<Cell> perceived_;  ///< perceive_()'s cells: the perception's new ones and the scan's marks
   /// This step's moving obstacles for the DWA (moving_(), set once per step).
   std::span<const MovingObstacle> step_moving_{};

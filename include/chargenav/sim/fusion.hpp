@@ -123,6 +123,12 @@ struct FusionOptions {
   /// From scans or detections to tracked, growing obstacles (sim/obstacle_tracking.hpp);
   /// used only when the perception gives scans or detections.
   ObstacleTrackingOptions tracking{};
+  /// With Perception::odom_pose, the controller drives on the odometry pose corrected
+  /// into the map frame by an exponential filter (this time constant, s) of the
+  /// measured corrections, as a robot composes AMCL's map -> odom with its odometry: the
+  /// localisation's white noise averages out, the odometry's slow drift is followed.
+  /// 0: the given pose as it is. Without odom_pose it is not used.
+  double pose_smoothing_s = 1.0;
   /// The recovery behaviours (recovery.hpp, docs/simulation.md "Recovery"): off in both
   /// presets; `fusion.recovery.enabled: true` turns them on.
   RecoveryOptions recovery{};
