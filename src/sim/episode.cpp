@@ -301,7 +301,10 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
       // NB: the odometry pose goes with every realism: ideal gives none (the same path).
       if (eo.realism.active()) perception.odom_pose = &odom;
     }
-    if (rec) rec->set_world(truth_moving, seen_idx, revealed);
+    if (rec) {
+      rec->set_world(truth_moving, seen_idx, revealed);
+      rec->set_truth(st.pose);
+    }
     const ControlStep step = ctl.step(st.t, real.estimate(st.pose), st.twist, perception);
     if (lidar_mode) {
       res.revealed_cells += step.new_obstacle_cells;

@@ -296,7 +296,12 @@ bool FusedController::begin_action_(double t, const Pose2& pose, const Twist2& t
   switch (rec_action_) {
     case RecoveryAction::clear:
       e.ran = ro.clear_radius_m > 0.0;
-      if (e.ran) out.clear_radius_m = ro.clear_radius_m;
+      if (e.ran) {
+        out.clear_radius_m = ro.clear_radius_m;
+        // NB: the marks a lidar left near the robot are forgotten here (the next scans
+        // mark what is really there); the ideal sensor's cells are the truth and stay.
+        (void)map_.clear_marks(pose.position(), ro.clear_radius_m);
+      }
       break;
     case RecoveryAction::back_up: {
       // The body directions (8 for a holonomic base, forward and back otherwise) whose

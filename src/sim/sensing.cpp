@@ -297,14 +297,8 @@ ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, c
   // 4. The fields: the freed cells first (update_freed sees the new marks in its box),
   // then the new obstacles (and, with dwa_factor > 1, what sense() left stale).
   if (factor_ > 1) {
-    auto expand = [&](const std::vector<Cell>& cells, std::vector<Cell>& out) {
-      out.clear();
-      for (const Cell& c : cells)
-        for (int y = 0; y < factor_; ++y)
-          for (int x = 0; x < factor_; ++x) out.push_back(Cell{c.x * factor_ + x, c.y * factor_ + y});
-    };
-    expand(cleared_, fine_freed_);
-    expand(marked_, fine_revealed_);
+    expand_(cleared_, fine_freed_);
+    expand_(marked_, fine_revealed_);
     fine_field_.update_freed(fine_, fine_freed_, exact_below_m_);
     refresh_(fine_field_, fine_, fine_revealed_);
   }
@@ -313,6 +307,44 @@ ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, c
   update_field();
   if (!marked_.empty() || !cleared_.empty()) ++version_;
   return ScanChanges{marked_, cleared_};
+}
+
+void KnownMap::expand_(std::span<const Cell> cells, std::vector<Cell>& out) const {
+  out.clear();
+  for (const Cell& c : cells)
+    for (int y = 0; y < factor_; ++y)
+      for (int x = 0; x < factor_; ++x) out.push_back(Cell{c.x * factor_ + x, c.y * factor_ + y});
+}
+
+std::span<const Cell> KnownMap::clear_marks(Vec2 center, double radius) {
+  if (!(radius >= 0.0) || !std::isfinite(center.x) || !std::isfinite(center.y))
+    throw InvalidInput("known map: clear_marks: expected a finite centre and a radius >= 0, got radius " +
+                       std::to_string(radius));
+  cleared_.clear();
+  marked_.clear();
+  if (marks_.empty()) return cleared_;
+  const double res = grid_.resolution();
+  const Cell lo = grid_.world_to_cell(center - Vec2{radius, radius});
+  const Cell hi = grid_.world_to_cell(center + Vec2{radius, radius});
+  for (int y = std::max(0, lo.y); y <= std::min(grid_.height() - 1, hi.y); ++y)
+    for (int x = std::max(0, lo.x); x <= std::min(grid_.width() - 1, hi.x); ++x) {
+      const Cell c{x, y};
+      const std::size_t j = static_cast<std::size_t>(grid_.index(c));
+      const Vec2 a{grid_.origin().x + x * res, grid_.origin().y + y * res};
+      // NB: a cell counts when any point of its square lies within the radius.
+      if (!marks_[j] || point_box_distance(center, a, a + Vec2{res, res}) > radius) continue;
+      unblock_(c);
+      marks_[j] = 0;
+      cleared_.push_back(c);
+    }
+  if (cleared_.empty()) return cleared_;
+  if (factor_ > 1) {
+    expand_(cleared_, fine_freed_);
+    fine_field_.update_freed(fine_, fine_freed_, exact_below_m_);
+  }
+  field_.update_freed(grid_, cleared_, exact_below_m_);
+  ++version_;
+  return cleared_;
 }
 
 void KnownMap::lower_exact_below(double m) {

@@ -107,6 +107,7 @@ json step_json(const TraceStep& st, const Rounder& r) {
   json s;
   s["t"] = r(st.t);
   s["pose"] = pose_json(st.pose, r);
+  if (st.estimate) s["estimate"] = pose_json(*st.estimate, r);
   s["twist"] = twist_json(st.twist, r);
   s["command"] = twist_json(st.command, r);
   json w = json::array();

@@ -63,7 +63,9 @@ void TraceRecorder::on_step(double t, const Pose2& pose, const Twist2& twist, co
   const RobotModel& robot = trace_.scenario.robot;
   TraceStep s;
   s.t = t;
-  s.pose = pose;
+  s.pose = truth_.value_or(pose);
+  if (truth_ && (truth_->x != pose.x || truth_->y != pose.y || truth_->theta != pose.theta)) s.estimate = pose;
+  truth_.reset();
   s.twist = twist;
   s.command = step.command;
   if (robot.kind == DriveKind::mecanum) {

@@ -1,6 +1,7 @@
 #pragma once
 /// Records an EpisodeTrace through the FusedController's observer (run_episode's
 /// tracing; private to the sim module).
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -21,6 +22,8 @@ class TraceRecorder final : public FusedControllerObserver {
     seen_ = seen;
     revealed_ = revealed;
   }
+  /// The true pose of the coming step (the controller is told an estimate).
+  void set_truth(const Pose2& pose) { truth_ = pose; }
   /// The wall time of the last recorded step.
   void set_cycle_time(double seconds) {
     if (!trace_.steps.empty()) trace_.steps.back().cycle_time_s = seconds;
@@ -36,6 +39,7 @@ class TraceRecorder final : public FusedControllerObserver {
   std::span<const MovingObstacle> moving_{};
   std::span<const int> seen_{};
   std::span<const Cell> revealed_{};
+  std::optional<Pose2> truth_;
 };
 
 /// The candidates kept in a trace step: the chosen one, the best admissible ones, then

@@ -31,6 +31,15 @@ inline Scenario load_shipped(const std::string& rel) {
   return load_scenario(scenario_dir() + "/" + rel, o);
 }
 
+/// Blocks every cell of `m` whose centre lies in the box [lo, hi].
+inline void block_rect(GridMap& m, Vec2 lo, Vec2 hi) {
+  for (int y = 0; y < m.height(); ++y)
+    for (int x = 0; x < m.width(); ++x) {
+      const Vec2 c = m.cell_center(Cell{x, y});
+      if (c.x >= lo.x && c.x <= hi.x && c.y >= lo.y && c.y <= hi.y) m.set_blocked(Cell{x, y}, true);
+    }
+}
+
 /// A width x height map with each cell blocked with probability p.
 inline GridMap random_map(Rng& rng, int width, int height, double res, double p, Vec2 origin = {0.0, 0.0}) {
   GridMap m(width, height, res, origin);

@@ -15,6 +15,7 @@
 #include "chargenav/core/random.hpp"
 #include "chargenav/perception/ray_cast.hpp"
 #include "chargenav/sim/lidar.hpp"
+#include "sim_test_util.hpp"
 #include "chargenav/sim/world.hpp"
 
 namespace chargenav {
@@ -22,14 +23,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Blocks every cell whose centre lies in [lo, hi].
-void block_rect(GridMap& m, Vec2 lo, Vec2 hi) {
-  for (int y = 0; y < m.height(); ++y)
-    for (int x = 0; x < m.width(); ++x) {
-      const Vec2 c = m.cell_center(Cell{x, y});
-      if (c.x >= lo.x && c.x <= hi.x && c.y >= lo.y && c.y <= hi.y) m.set_blocked(Cell{x, y}, true);
-    }
-}
+using test::block_rect;
 
 MovingObstacleSpec car(Vec2 at, double heading, double speed, double half = 0.4) {
   MovingObstacleSpec s;

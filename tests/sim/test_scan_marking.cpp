@@ -15,6 +15,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/random.hpp"
 #include "chargenav/sim/lidar.hpp"
+#include "sim_test_util.hpp"
 #include "chargenav/sim/sensing.hpp"
 #include "chargenav/sim/world.hpp"
 
@@ -23,13 +24,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void block_rect(GridMap& m, Vec2 lo, Vec2 hi) {
-  for (int y = 0; y < m.height(); ++y)
-    for (int x = 0; x < m.width(); ++x) {
-      const Vec2 c = m.cell_center(Cell{x, y});
-      if (c.x >= lo.x && c.x <= hi.x && c.y >= lo.y && c.y <= hi.y) m.set_blocked(Cell{x, y}, true);
-    }
-}
+using test::block_rect;
 
 /// A 10 m x 8 m room with walls, at `res`.
 GridMap room(double res) {
@@ -297,6 +292,52 @@ TEST(ScanMarking, GridsAndFieldsMatchAFromScratchBuildAfterRandomScans) {
   // The sequences really mark (unknown walls, passing shapes) and clear (shapes gone).
   EXPECT_GT(total_marked, 200u);
   EXPECT_GT(total_cleared, 50u);
+}
+
+/// The recovery's clear: the marks within the radius are forgotten (and only they),
+/// the static map stays, both fields equal a recompute of the map below the cap, and
+/// the next scan marks what is really there again.
+TEST(ScanMarking, ClearMarksForgetsTheMarksNearAPointOnly) {
+  for (int factor : {1, 2}) {
+    const GridMap map = room(0.1);
+    KnownMap km(map, factor, 1.0);
+    SimulatedLidar lidar(exact_lidar(), 2);
+    LaserScan s;
+    const Pose2 robot{2.0, 4.0, 0.0};
+    World w(map, {parked({4.0, 4.0}, 0.3), parked({2.0, 6.5}, 0.3)}, 1);
+    lidar.scan(w, robot, 0.0, s);
+    (void)km.integrate_scan(s, robot);
+    const std::size_t before = count_marked(km);
+    ASSERT_GT(before, 2u);
+    const auto v0 = km.version();
+    const std::span<const Cell> freed = km.clear_marks({4.0, 4.0}, 0.6);
+    ASSERT_FALSE(freed.empty());
+    EXPECT_EQ(km.version(), v0 + 1);
+    EXPECT_EQ(count_marked(km) + freed.size(), before);
+    for (const Cell& c : freed) {
+      EXPECT_FALSE(km.grid().blocked(c));
+      EXPECT_LE(distance(km.grid().cell_center(c), {4.0, 4.0}), 0.6 + 0.1);
+    }
+    EXPECT_GT(count_marked(km), 0u);  // the other car's marks stay
+    for (int y = 0; y < map.height(); ++y)
+      for (int x = 0; x < map.width(); ++x)
+        if (map.blocked(Cell{x, y})) EXPECT_TRUE(km.grid().blocked(Cell{x, y}));  // the static layer stays
+    const DistanceField ref = DistanceField::compute(km.grid());
+    const DistanceField fine_ref = DistanceField::compute(km.dwa_grid());
+    for (int y = 0; y < km.grid().height(); ++y)
+      for (int x = 0; x < km.grid().width(); ++x)
+        if (ref.clearance(Cell{x, y}) < 1.0) EXPECT_EQ(km.field().clearance(Cell{x, y}), ref.clearance(Cell{x, y}));
+    for (int y = 0; y < km.dwa_grid().height(); ++y)
+      for (int x = 0; x < km.dwa_grid().width(); ++x)
+        if (fine_ref.clearance(Cell{x, y}) < 1.0)
+          EXPECT_EQ(km.dwa_field().clearance(Cell{x, y}), fine_ref.clearance(Cell{x, y}));
+    // Nothing marked there any more: a second clear frees nothing; a scan marks again.
+    EXPECT_TRUE(km.clear_marks({4.0, 4.0}, 0.6).empty());
+    EXPECT_EQ(km.version(), v0 + 1);
+    lidar.scan(w, robot, 0.1, s);
+    EXPECT_FALSE(km.integrate_scan(s, robot).marked.empty());
+    EXPECT_THROW((void)km.clear_marks({4.0, 4.0}, -1.0), InvalidInput);
+  }
 }
 
 }  // namespace

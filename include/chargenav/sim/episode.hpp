@@ -149,7 +149,10 @@ struct TraceCandidate {
 /// One control cycle of a trace.
 struct TraceStep {
   double t = 0.0;
-  Pose2 pose{};
+  Pose2 pose{};  ///< the true pose (what happened; the viewer and figures draw it)
+  /// The pose the controller worked with, when it differs from the truth (realism:
+  /// localisation noise, drift, smoothing); unset in the ideal world.
+  std::optional<Pose2> estimate;
   Twist2 twist{};
   Twist2 command{};
   std::vector<double> wheels;  ///< the command's wheel speeds (rad/s): 4 Mecanum, 2 differential

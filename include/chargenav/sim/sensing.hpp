@@ -193,6 +193,12 @@ class KnownMap {
   /// read the fields only below ~1.5 m. Raising it is refused (InvalidInput): values
   /// above the old bound may be stale.
   void lower_exact_below(double m);
+  /// Forgets the cells integrate_scan() marked within `radius` of `center` (any point
+  /// of the cell's square; the static layer and sensed cells stay), with both fields
+  /// updated: the recovery's "clear" (Nav2's clear_costmap_around_robot); the next scans
+  /// mark what is really there again. Returns the freed cells (valid until the next
+  /// call that changes the map). Throws InvalidInput for a negative radius.
+  std::span<const Cell> clear_marks(Vec2 center, double radius);
   double exact_below_m() const noexcept { return exact_below_m_; }
   /// True when c is an obstacle of the static map (the map given to the constructor).
   bool static_obstacle(Cell c) const noexcept;
@@ -221,6 +227,8 @@ class KnownMap {
   bool near_static_(Vec2 p, double tol) const noexcept;
   /// Unblocks `c` in both grids.
   void unblock_(Cell c);
+  /// `cells` of the planning grid as the dwa_factor^2 cells of the fine copy each.
+  void expand_(std::span<const Cell> cells, std::vector<Cell>& out) const;
   std::vector<std::uint8_t> static_;  ///< padded occupancy of the map given to the constructor
   std::vector<std::uint8_t> marks_;   ///< padded: 1 = marked by a scan (empty until the first)
   std::vector<std::uint8_t> pending_; ///< padded scratch: 1 = to be marked by this scan
