@@ -100,6 +100,8 @@ HandEpisode drive(const Scenario& sc, const FusionOptions& opt_in, std::uint64_t
   lidar.scan(world, pose, 0.0, scan);
   Perception first;
   first.scan = &scan;
+  const Pose2 odom0 = real.odometry(pose);  // NB: as run_episode: the odometry goes with the estimate
+  first.odom_pose = &odom0;
   if (!ctl.start(0.0, real.estimate(pose), first)) {
     out.outcome = Outcome::no_path;
     return out;
@@ -127,6 +129,8 @@ HandEpisode drive(const Scenario& sc, const FusionOptions& opt_in, std::uint64_t
     // 2-5. The measured cycle: the scan when due, then the controller.
     const double c0 = thread_cpu_s();
     Perception p;
+    const Pose2 odom = real.odometry(pose);
+    p.odom_pose = &odom;
     if (lidar.due(t)) {
       lidar.scan(world, pose, t, scan);
       p.scan = &scan;
