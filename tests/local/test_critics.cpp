@@ -215,6 +215,20 @@ TEST(ClearanceCritic, StaticObstacleBoundAndSweepMargin) {
   EXPECT_EQ(dist.evaluate(still, c).first_unsafe, 21);
 }
 
+/// The footprint of a random trial: a 0.7 x 0.4 m rectangle on odd trials, a disc of
+/// radius 0.3 m on even ones.
+Footprint trial_footprint(int trial) {
+  Footprint fp;
+  if (trial % 2 == 1) {
+    fp.shape = FootprintShape::rectangle;
+    fp.length_m = 0.7;
+    fp.width_m = 0.4;
+  } else {
+    fp.radius_m = 0.3;
+  }
+  return fp;
+}
+
 /// The seeded evaluation (ClearanceHint) against the plain one on seeded random
 /// trajectories, with hints from the previous trajectory (as plan() passes them), from
 /// an unrelated one, and out of range: the same first_unsafe and safe_time, the same
@@ -225,15 +239,7 @@ TEST(ClearanceCritic, SeededEvaluationMatchesThePlainOne) {
   for (int trial = 0; trial < 300; ++trial) {
     GridMap m = random_map(rng, 40, 40, 0.1, 0.03);
     const DistanceField f = DistanceField::compute(m);
-    Footprint fp;
-    if (trial % 2 == 1) {
-      fp.shape = FootprintShape::rectangle;
-      fp.length_m = 0.7;
-      fp.width_m = 0.4;
-    } else {
-      fp.radius_m = 0.3;
-    }
-    const std::vector<Circle> discs = covering_circles(fp);
+    const std::vector<Circle> discs = covering_circles(trial_footprint(trial));
     std::vector<MovingObstacle> moving;
     const Vec2 o = m.origin();
     for (int i = 0; i < static_cast<int>(rng.uniform_int(0, 8)); ++i)
@@ -283,15 +289,7 @@ TEST(ClearanceCritic, GrowingObstaclesMatchTheirDefinition) {
   };
   int grown_matters = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    Footprint fp;
-    if (trial % 2 == 1) {
-      fp.shape = FootprintShape::rectangle;
-      fp.length_m = 0.7;
-      fp.width_m = 0.4;
-    } else {
-      fp.radius_m = 0.3;
-    }
-    const std::vector<Circle> discs = covering_circles(fp);
+    const std::vector<Circle> discs = covering_circles(trial_footprint(trial));
     std::vector<MovingObstacle> moving;
     for (int i = 0; i < static_cast<int>(rng.uniform_int(1, 6)); ++i) {
       MovingObstacle o{{rng.uniform(-1, 4), rng.uniform(-2, 2)}, {rng.uniform(-1, 1), rng.uniform(-1, 1)},
