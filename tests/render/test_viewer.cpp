@@ -136,8 +136,12 @@ json synthetic_trace() {
         poses.push_back({x + 0.25 * i * std::cos(a), y + 0.25 * i * std::sin(a)});
       }
       if (c == 0) chosen = poses;
+      // Per-critic scores with many digits, as the simulator writes them (the Step
+      // panel shows the chosen one's: the row that once pushed the values off the panel).
+      const json raw = {0.123456 * (c + 4), 1.234567, 0.456789, 12.345678, 0.987654};
+      const json normalised = {0.111111 * (c + 4), 0.765432, 0.333333, 0.999999, 0.654321};
       cands.push_back({{"twist", {0.6, 0.0, w}}, {"total", 1.0 - 0.1 * std::abs(c)}, {"admissible", c != 3},
-                       {"clearance", 0.5}, {"poses", poses}});
+                       {"raw", raw}, {"normalised", normalised}, {"clearance", 0.5}, {"poses", poses}});
     }
     s["chosen"] = chosen;
     s["candidates"] = cands;
@@ -146,6 +150,7 @@ json synthetic_trace() {
     steps.push_back(s);
   }
   t["steps"] = steps;
+  t["critics"] = json::array({"head", "dist", "vel", "goal", "align"});
   t["final"] = {{"t", 0.1 * S::N}, {"pose", {10.0, 5.6, 0.0}}, {"twist", {0.0, 0.0, 0.0}}};
   t["result"] = {{"success", true}, {"outcome", "goal"}, {"message", "reached the goal"}, {"collisions", 1},
                  {"travel_length_m", 10.6}, {"travel_time_s", 2.1}, {"min_clearance_m", 0.0}, {"cycles", S::N},
@@ -398,6 +403,7 @@ struct ChromiumJob {
   std::string url;   ///< file://...#fragment
   std::string mode;  ///< "--dump-dom", "--screenshot=PATH" or both
   std::string tag;   ///< names the profile and output files
+  std::string window = "1280,800";  ///< --window-size W,H (CSS pixels at scale factor 1)
 };
 struct ChromiumRun {
   int rc = -1;
@@ -417,7 +423,7 @@ ChromiumRun run_chromium(const TempDir& dir, const ChromiumJob& job) {
           " --disable-background-networking --disable-component-update --disable-sync"
           " --disable-dev-shm-usage --hide-scrollbars --force-device-scale-factor=1"
           " --user-data-dir=" + profile.string() +
-          " --window-size=1280,800 --virtual-time-budget=5000 " + job.mode + " '" + job.url + "' >" + out.string() +
+          " --window-size=" + job.window + " --virtual-time-budget=5000 " + job.mode + " '" + job.url + "' >" + out.string() +
           " 2>" + err.string();
   r.rc = std::system(r.cmd.c_str());
   r.out = slurp(out);
@@ -613,6 +619,63 @@ TEST(ViewerChromium, ShowsTracesWithoutOptionalParts) {
   ASSERT_FALSE(r2.is_discarded());
   EXPECT_TRUE(r2.value("ok", false)) << r2.dump();
   EXPECT_EQ(r2.at("frames"), 0);
+}
+
+// The Step panel at the window sizes users have (issue 23: at 1400x900 and 1920x1080 the
+// per-critic row and `white-space: nowrap` pushed the right-aligned values past the
+// panel's edge, so it showed labels without values). The page's selftest reports the
+// rendered box (getBoundingClientRect) of every key and value cell of the Step panel and
+// of the panel itself; each value must be non-empty and lie inside the panel and the window.
+TEST(ViewerChromium, StepPanelShowsEveryValueInsideThePanel) {
+  if (!chromium_present()) FAIL() << chromium_missing();
+  TempDir dir;
+  const fs::path html = dir.path / "viewer.html";
+  write_viewer(synthetic_trace(), html.string());
+  const std::vector<std::pair<int, int>> sizes = {{1366, 768}, {1400, 900}, {1920, 1080}};
+  std::vector<ChromiumJob> jobs;
+  for (const auto& [w, h] : sizes) {
+    // Step 12: a step with every optional row (twist, wheels, critics, plan, moving, ...).
+    jobs.push_back({file_url(html, "selftest&step=12"), "--dump-dom", "panel" + std::to_string(w),
+                    std::to_string(w) + "," + std::to_string(h)});
+  }
+  const std::vector<ChromiumRun> runs = run_chromium(dir, jobs);
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    const auto [w, h] = sizes[i];
+    SCOPED_TRACE("window " + std::to_string(w) + "x" + std::to_string(h));
+    const json r = selftest_report(runs[i].out);
+    ASSERT_FALSE(r.is_discarded()) << "the selftest report is not JSON";
+    ASSERT_FALSE(r.contains("dump_error")) << r.dump();
+    ASSERT_TRUE(r.value("ok", false)) << "the page reported errors: " << r.dump();
+    const json& sp = r.at("step_panel");
+    EXPECT_EQ(sp.at("window")[0], w) << "Chromium did not open the requested window width";
+    const json& card = sp.at("panel");
+    const double l = card.at("left"), rt = card.at("right"), t = card.at("top"), b = card.at("bottom");
+    EXPECT_LE(rt, sp.at("window")[0].get<double>() + 0.5) << "the panel itself is cut off: " << card.dump();
+    const json& rows = sp.at("rows");
+    // Every row of step 12's panel: the two times, pose and goal, twist (3), command,
+    // wheels (2), DWA status, heading weight, candidates, the chosen score and its five
+    // critics, key point, progress, plan, moving, cycle time.
+    ASSERT_GE(rows.size(), 20u) << sp.dump();
+    std::size_t critics = 0;
+    for (const json& row : rows) {
+      const std::string key = row.at("key"), value = row.at("value");
+      SCOPED_TRACE("row '" + key + "' = '" + value + "'");
+      EXPECT_FALSE(key.empty());
+      EXPECT_NE(value.find_first_not_of(" \t\n"), std::string::npos) << "an empty value";
+      const json& v = row.at("value_box");
+      EXPECT_GT(v.at("width").get<double>(), 0.0);
+      EXPECT_GE(v.at("left").get<double>(), l - 0.5) << v.dump() << " panel " << card.dump();
+      EXPECT_LE(v.at("right").get<double>(), rt + 0.5) << v.dump() << " panel " << card.dump();
+      EXPECT_GE(v.at("top").get<double>(), t - 0.5) << v.dump() << " panel " << card.dump();
+      EXPECT_LE(v.at("bottom").get<double>(), b + 0.5) << v.dump() << " panel " << card.dump();
+      // The text itself, not only its cell: its ink ends inside the cell (nothing clipped).
+      const json& ink = row.at("value_text");
+      EXPECT_LE(ink.at("right").get<double>(), rt + 0.5) << ink.dump() << " panel " << card.dump();
+      EXPECT_GE(ink.at("left").get<double>(), l - 0.5) << ink.dump() << " panel " << card.dump();
+      if (key.rfind("critic ", 0) == 0) ++critics;
+    }
+    EXPECT_EQ(critics, 5u) << "each critic of the chosen candidate in its own row: " << rows.dump();
+  }
 }
 
 }  // namespace

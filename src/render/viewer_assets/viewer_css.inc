@@ -32,10 +32,12 @@ aside { overflow-y: auto; background: var(--bg); border-left: 1px solid var(--li
 .card h2 { font-size: 11px; text-transform: uppercase; letter-spacing: .07em; color: var(--muted);
   margin: 0; padding: 7px 10px 6px; border-bottom: 1px solid var(--line); font-weight: 600; }
 .card .body { padding: 6px 10px 8px; }
-table.kv { width: 100%; border-collapse: collapse; font-size: 12px; }
-table.kv td { padding: 1.5px 0; vertical-align: top; }
-table.kv td.k { color: var(--muted); padding-right: 8px; white-space: nowrap; }
-table.kv td.v { font-family: var(--mono); text-align: right; white-space: nowrap; }
+/* Fixed columns and wrapping values: no row can widen the table past the panel
+   (a long unbreakable row once pushed every right-aligned value off it, issue 23). */
+table.kv { width: 100%; border-collapse: collapse; font-size: 12px; table-layout: fixed; }
+table.kv td { padding: 1.5px 0; vertical-align: top; overflow-wrap: anywhere; }
+table.kv td.k { color: var(--muted); padding-right: 8px; width: 46%; }
+table.kv td.v { font-family: var(--mono); text-align: right; }
 table.kv tr.sep td { border-top: 1px solid #eef0f3; padding-top: 3px; }
 .legend { display: grid; grid-template-columns: 1fr 1fr; gap: 1px 4px; font-size: 12px; }
 .legend .item { display: flex; align-items: center; gap: 5px; padding: 2px 3px; line-height: 1.15; border-radius: 4px; user-select: none; }

@@ -433,8 +433,10 @@ function main() {
       var ch0 = Array.isArray(s.chosen) && Array.isArray(s.candidates) ? s.candidates[0] : null;
       var sig = function (v) { return isNum(v) ? Number(v.toPrecision(3)).toString() : DASH; };
       if (ch0 && isNum(ch0.total)) rows.push(['Chosen score', sig(ch0.total)]);
+      // One row per critic (its normalised score): a single "head / dist / ..." row was
+      // wider than the panel and pushed every value past its edge (issue 23).
       if (ch0 && Array.isArray(ch0.normalised) && Array.isArray(T.critics))
-        rows.push([T.critics.join(' / '), ch0.normalised.map(sig).join(' / ')]);
+        T.critics.forEach(function (name, k) { rows.push(['critic ' + name, sig(ch0.normalised[k])]); });
       var plan = PLANS[planIndexOf(cur)];
       if (isNum(s.key_index)) rows.push(['Key point', (s.key_index + 1) + (plan && Array.isArray(plan.key_points) ? ' of ' + plan.key_points.length : '')]);
       if (isNum(s.path_s)) rows.push(['Path progress s', fmt(s.path_s, 2) + ' m']);
@@ -764,7 +766,22 @@ function main() {
       if (px >= 0 && py >= 0 && px < canvas.width && py < canvas.height) rgba = Array.prototype.slice.call(ctx.getImageData(px, py, 1, 1).data);
       probes.push({ world: [a[0], a[1]], canvas: [px, py], page: [rect.left + cx, rect.top + cy], rgba: rgba });
     });
+    // The Step panel's rendered boxes (CSS pixels in the page): the panel (its card), and
+    // per row the value cell and the value's text, so a test can check that every value
+    // is shown inside the panel at a given window size.
+    function box(r) { return { left: r.left, right: r.right, top: r.top, bottom: r.bottom, width: r.width, height: r.height }; }
+    var table = $('step-table'), card = table.closest('.card'), panelRows = [];
+    Array.prototype.forEach.call(table.querySelectorAll('tr'), function (tr) {
+      var k = tr.querySelector('td.k'), v = tr.querySelector('td.v');
+      if (!k || !v) return;
+      var range = document.createRange();
+      range.selectNodeContents(v);
+      panelRows.push({ key: k.textContent, value: v.textContent, key_box: box(k.getBoundingClientRect()),
+        value_box: box(v.getBoundingClientRect()), value_text: box(range.getBoundingClientRect()) });
+    });
+    var stepPanel = { window: [window.innerWidth, window.innerHeight], panel: box(card.getBoundingClientRect()), rows: panelRows };
     return {
+      step_panel: stepPanel,
       frame: cur, frames: NF, steps: STEPS.length, final: !!(fr && fr.fin), t: NF ? tOf(cur) : null,
       pose: fr ? fr.s.pose : null, dpr: dpr,
       canvas: { width: canvas.width, height: canvas.height, css_width: cw, css_height: ch, left: rect.left, top: rect.top },
