@@ -130,5 +130,6 @@ Action add_sweep_command(CLI::App& app);
 Action add_reproduce_command(CLI::App& app);
 Action add_simulate_command(CLI::App& app);
 Action add_facility_command(CLI::App& app);
+Action add_viewer_command(CLI::App& app);
 
 }  // namespace chargenav::cli

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   reg(&cli::add_sweep_command);
   reg(&cli::add_merge_command);
   reg(&cli::add_facility_command);
+  reg(&cli::add_viewer_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -41,7 +41,7 @@ def main():
 
     m = cn.load_map(a.map)
     try:
-        r = cn.plan(m, a.start, a.goal, robot_radius=a.robot_radius_m, smooth="bezier")
+        r = cn.plan(m, a.start, a.goal, robot_radius_m=a.robot_radius_m, smooth="bezier")
     except cn.NoPathError as e:
         print(f"{a.map}: {e}", file=sys.stderr)
         return 3

@@ -5,7 +5,7 @@ fusion, from the C++ library, with numpy arrays in and out (docs/python.md):
 
     import chargenav as cn
     m = cn.load_map("../shared/data/ros/depot.yaml")
-    r = cn.plan(m, (2, 2), (28, 13), robot_radius=0.35, smooth="bezier")
+    r = cn.plan(m, (2, 2), (28, 13), robot_radius_m=0.35, smooth="bezier")
     r.path            # (N, 2) float64, world metres
     r.metrics         # the keys `chargenav plan --json` prints
 
@@ -14,11 +14,14 @@ FileNotFoundError for a missing file, chargenav.ParseError (a ValueError) for a 
 cannot be parsed, chargenav.NoPathError when the goal cannot be reached. Long calls
 (plan, fields, smoothing, run_episode, sweep) release the GIL, so threads run in parallel.
 """
-from __future__ import annotations
-
-import csv
-import io
-from typing import Any, Dict, Iterable, List, Optional, Sequence
+# NB: the standard modules and typing names under private aliases, so that dir(chargenav)
+# shows the package's API and nothing else (__all__ lists it).
+import csv as _csv
+import io as _io
+import json as _json
+import os as _os
+from typing import Any as _Any, Dict as _Dict, Iterable as _Iterable, List as _List, Optional as _Optional
+from typing import Sequence as _Sequence, Union as _Union
 
 from . import _chargenav
 from ._chargenav import (  # noqa: F401  (re-exported API)
@@ -53,7 +56,7 @@ __all__ = [
     "DistanceField", "DiffDrive", "DwaPlanner", "FusedController", "GridMap", "Mecanum", "MovingObstacle",
     "NoPathError", "ObstacleDensity", "ObstacleInfluence", "ParseError", "Planner", "PlanResult", "Record",
     "RobotModel", "Scenario", "accelerate_toward", "compare", "distance_field", "dwa_step", "integrate_twist",
-    "load_map", "obstacle_density", "obstacle_influence", "plan", "run_episode", "smooth", "sweep",
+    "load_map", "obstacle_density", "obstacle_influence", "plan", "run_episode", "smooth", "sweep", "write_viewer",
 ]
 
 
@@ -65,13 +68,13 @@ class Record(dict):
 
     __slots__ = ()
 
-    def __getattr__(self, name: str) -> Any:
+    def __getattr__(self, name: str) -> _Any:
         try:
             return self[name]
         except KeyError:
             raise AttributeError(name) from None
 
-    def __dir__(self) -> List[str]:
+    def __dir__(self) -> _List[str]:
         return sorted(set(super().__dir__()) | set(self.keys()))
 
     def __repr__(self) -> str:
@@ -102,7 +105,7 @@ class Mecanum(RobotModel):
     covering_circles. ValueError for an invalid robot (the library's message).
     """
 
-    def __init__(self, **fields: Any) -> None:
+    def __init__(self, **fields: _Any) -> None:
         super().__init__("mecanum", **fields)
 
 
@@ -112,20 +115,20 @@ class DiffDrive(RobotModel):
     footprint. Keywords as Mecanum, with half_track_m instead of half_length_m/half_width_m.
     """
 
-    def __init__(self, **fields: Any) -> None:
+    def __init__(self, **fields: _Any) -> None:
         super().__init__("differential", **fields)
 
 
-def dwa_step(robot: RobotModel, map: GridMap, pose: Sequence[float], velocity: Sequence[float],
-             target: Sequence[float], preset: str = "improved", *, goal: Optional[Sequence[float]] = None,
-             path: Any = None, moving: Optional[Iterable[MovingObstacle]] = None,
-             field: Optional[DistanceField] = None, **options: Any) -> Record:
+def dwa_step(robot: RobotModel, map: GridMap, pose: _Sequence[float], velocity: _Sequence[float],
+             target: _Sequence[float], preset: str = "improved", *, goal: _Optional[_Sequence[float]] = None,
+             path: _Any = None, moving: _Optional[_Iterable[MovingObstacle]] = None,
+             field: _Optional[DistanceField] = None, **options: _Any) -> Record:
     """One DWA cycle with a hand-made context: DwaPlanner(robot, preset, **options).step(...)."""
     return DwaPlanner(robot, preset, **options).step(map, pose, velocity, target, goal=goal, path=path,
                                                      moving=moving, field=field)
 
 
-def _value(text: str) -> Any:
+def _value(text: str) -> _Any:
     """A CSV cell as the number it writes (integers exactly), else the text."""
     try:
         return int(text)
@@ -137,11 +140,11 @@ def _value(text: str) -> Any:
         return text
 
 
-def _rows(text: str) -> List[Dict[str, Any]]:
-    return [{k: _value(v) for k, v in row.items()} for row in csv.DictReader(io.StringIO(text))]
+def _rows(text: str) -> _List[_Dict[str, _Any]]:
+    return [{k: _value(v) for k, v in row.items()} for row in _csv.DictReader(_io.StringIO(text))]
 
 
-def sweep(*args: Any, **kwargs: Any) -> Record:
+def sweep(*args: _Any, **kwargs: _Any) -> Record:
     r = _chargenav._sweep(*args, **kwargs)
     out = Record()
     for table in ("maps", "summary", "paired", "episodes", "episode_summary"):
@@ -151,3 +154,29 @@ def sweep(*args: Any, **kwargs: Any) -> Record:
 
 
 sweep.__doc__ = _chargenav._sweep.__doc__
+
+
+def write_viewer(trace: _Union[str, "_os.PathLike[str]", _Dict[str, _Any]], out_path: _Union[str, "_os.PathLike[str]"],
+                 *, title: str = "", step: int = 0, speed: float = 1.0, autoplay: bool = False) -> None:
+    """Writes the self-contained HTML replay viewer of one episode (docs/viewer.md), as
+    ``chargenav viewer TRACE.json OUT.html`` does.
+
+    trace: the path of a JSON trace (what ``chargenav simulate --trace FILE`` writes), or
+    that trace parsed (a dict, e.g. ``json.load``). out_path: the HTML file, replaced
+    atomically. title, step, speed (0.25 .. 8), autoplay: how the page opens.
+
+    Raises FileNotFoundError for a missing trace file, chargenav.ParseError (a ValueError)
+    for a file that is not JSON (``line``: where) or lacks what the viewer needs (the
+    message names the key, e.g. ``trace.steps[2].pose``), ValueError for such a dict or a
+    bad option, TypeError for another kind of ``trace``. Nothing is written on an error.
+    """
+    if isinstance(trace, (str, _os.PathLike)):
+        _chargenav._write_viewer(_os.fspath(trace), None, _os.fspath(out_path), title, step, speed, autoplay)
+    elif isinstance(trace, dict):
+        try:
+            text = _json.dumps(trace, allow_nan=False)
+        except ValueError as e:  # NaN or infinity: not JSON
+            raise ValueError(f"write_viewer: the trace is not JSON: {e}") from None
+        _chargenav._write_viewer(None, text, _os.fspath(out_path), title, step, speed, autoplay)
+    else:
+        raise TypeError(f"write_viewer: trace must be a path or a dict (a parsed trace), got {type(trace).__name__}")

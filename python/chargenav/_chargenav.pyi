@@ -94,7 +94,7 @@ class PlanResult:
     def to_dict(self) -> Dict[str, Any]: ...
 
 class Planner:
-    def __init__(self, map: GridMap, planner: str = "improved", robot_radius: float = 0.0, *,
+    def __init__(self, map: GridMap, planner: str = "improved", robot_radius_m: float = 0.0, *,
                  footprint: Optional[Point] = None, reading: str = "physical", cr_radius: Optional[float] = None,
                  sample_step: float = 0.0, **options: Any) -> None: ...
     def plan(self, start: Optional[Point] = None, goal: Optional[Point] = None, *, cells: bool = False,
@@ -105,10 +105,10 @@ class Planner:
     fields_time_s: float
 
 def plan(map: GridMap, start: Optional[Point] = None, goal: Optional[Point] = None, planner: str = "improved",
-         robot_radius: float = 0.0, smooth: str = "none", *, cells: bool = False, footprint: Optional[Point] = None,
+         robot_radius_m: float = 0.0, smooth: str = "none", *, cells: bool = False, footprint: Optional[Point] = None,
          reading: str = "physical", cr_radius: Optional[float] = None, sample_step: float = 0.0,
          smooth_options: Optional[Dict[str, Any]] = None, check: bool = True, **options: Any) -> PlanResult: ...
-def compare(map: GridMap, start: Optional[Point] = None, goal: Optional[Point] = None, robot_radius: float = 0.0, *,
+def compare(map: GridMap, start: Optional[Point] = None, goal: Optional[Point] = None, robot_radius_m: float = 0.0, *,
             cells: bool = False, smooth_options: Optional[Dict[str, Any]] = None, reading: str = "physical",
             cr_radius: Optional[float] = None, sample_step: float = 0.0, **options: Any) -> List[Record]: ...
 def smooth(map: GridMap, path: Points, field: Optional[DistanceField] = None, **options: Any) -> Record: ...
@@ -192,3 +192,5 @@ def _sweep(sizes: Optional[Sequence[int]] = None, densities: Optional[Sequence[f
            scenarios: Optional[Sequence[Union[str, Scenario]]] = None, episodes_per_scenario: Optional[int] = None,
            threads: int = 0, quick: bool = False, **options: Any) -> Dict[str, Any]: ...
 def _set_record_type(type: Any) -> None: ...
+def _write_viewer(trace_path: Optional[str], trace_json: Optional[str], out_path: str, title: str = "",
+                  step: int = 0, speed: float = 1.0, autoplay: bool = False) -> None: ...

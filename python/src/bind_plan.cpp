@@ -135,9 +135,11 @@ PyPlanResult run_query(PyPlanner& p, Cell start, Cell goal, const std::optional<
 }
 
 std::optional<SmoothOptions> smoothing_for(const std::string& smooth, py::handle smooth_opts, double radius) {
+  if (smooth != "none" && smooth != "bezier") throw InvalidInput("smooth: expected 'none' or 'bezier', got '" + smooth + "'");
+  // NB: checked whether or not it is used, so a typo is never silently ignored.
+  SmoothOptions o = smooth_options(smooth_opts);
   if (smooth == "none") return std::nullopt;
-  if (smooth != "bezier") throw InvalidInput("smooth: expected 'none' or 'bezier', got '" + smooth + "'");
-  return smooth_for_radius(smooth_options(smooth_opts), radius);
+  return smooth_for_radius(o, radius);
 }
 
 py::dict result_dict(const PyPlanResult& res, py::handle self) {
@@ -180,7 +182,7 @@ docs/cli.md, named as the CLI flags with underscores):
   w1_max, w2_min, w2_max, density_radius_m, ob_radius_m, ob_scaling,
   ob_outside_is_obstacle, ob_scale, ob_placement ('heuristic', 'cost'), progress
   ('remaining_ratio', 'one_minus_remaining'); reference8: guideline_weight, guideline.
-Robot: robot_radius (m) or footprint=(length, width) (planned for its circumscribed disc).
+Robot: robot_radius_m (m) or footprint=(length, width) (planned for its circumscribed disc).
 Metrics (as `chargenav plan`): clearance for the planning disc, collisions for cr_radius
 (default: the planning disc, else a quarter cell); sample_step (0: resolution / 10).
 )doc";
@@ -254,7 +256,7 @@ improved planner), then answers queries without reallocating (the library's Plan
 Not thread-safe: use one Planner per thread over a shared GridMap (a second thread calling
 the same Planner while it runs gets RuntimeError).
 
-Planner(map, planner='improved', robot_radius=0.0, *, footprint=None, reading='physical',
+Planner(map, planner='improved', robot_radius_m=0.0, *, footprint=None, reading='physical',
         cr_radius=None, sample_step=0.0, **options)
 )doc") + kOptionsDoc).c_str());
   pl.def(py::init([](py::object map, const std::string& planner, double robot_radius, py::object footprint,
@@ -265,7 +267,7 @@ Planner(map, planner='improved', robot_radius=0.0, *, footprint=None, reading='p
            kw.finish();
            return p;
          }),
-         py::arg("map"), py::arg("planner") = "improved", py::arg("robot_radius") = 0.0, py::kw_only(),
+         py::arg("map"), py::arg("planner") = "improved", py::arg("robot_radius_m") = 0.0, py::kw_only(),
          py::arg("footprint") = py::none(), py::arg("reading") = "physical", py::arg("cr_radius") = py::none(),
          py::arg("sample_step") = 0.0);
   pl.def(
@@ -293,7 +295,7 @@ for a start or goal off the map or blocked. The GIL is released while it runs.
   pl.def_property_readonly("map", [](const PyPlanner& p) { return p.map_owner; });
   pl.def_property_readonly("fields_time_s", [](const PyPlanner& p) { return p.fields_time_s; });
   pl.def("__repr__", [](const PyPlanner& p) {
-    return "Planner(" + std::string(to_string(p.opt.planner)) + ", robot_radius=" + fmt(p.opt.robot_radius_m) +
+    return "Planner(" + std::string(to_string(p.opt.planner)) + ", robot_radius_m=" + fmt(p.opt.robot_radius_m) +
            ", map " + std::to_string(p.map->grid.width()) + "x" + std::to_string(p.map->grid.height()) + ")";
   });
   // For bench/python_plan.py: `reps` calls of the library's Planner::plan timed in C++
@@ -339,11 +341,11 @@ for a start or goal off the map or blocked. The GIL is released while it runs.
         return res;
       },
       py::arg("map"), py::arg("start") = py::none(), py::arg("goal") = py::none(), py::arg("planner") = "improved",
-      py::arg("robot_radius") = 0.0, py::arg("smooth") = "none", py::kw_only(), py::arg("cells") = false,
+      py::arg("robot_radius_m") = 0.0, py::arg("smooth") = "none", py::kw_only(), py::arg("cells") = false,
       py::arg("footprint") = py::none(), py::arg("reading") = "physical", py::arg("cr_radius") = py::none(),
       py::arg("sample_step") = 0.0, py::arg("smooth_options") = py::none(), py::arg("check") = true,
       (std::string(R"doc(
-plan(map, start=None, goal=None, planner='improved', robot_radius=0.0, smooth='none', **options)
+plan(map, start=None, goal=None, planner='improved', robot_radius_m=0.0, smooth='none', **options)
 
 What `chargenav plan` does: the fields, the search, the Bezier smoothing when
 smooth='bezier', and the path's metrics, in one call (the GIL released throughout).
@@ -391,11 +393,11 @@ for bad options or endpoints (the library's message, naming the field).
         }
         return rows;
       },
-      py::arg("map"), py::arg("start") = py::none(), py::arg("goal") = py::none(), py::arg("robot_radius") = 0.0,
+      py::arg("map"), py::arg("start") = py::none(), py::arg("goal") = py::none(), py::arg("robot_radius_m") = 0.0,
       py::kw_only(), py::arg("cells") = false, py::arg("smooth_options") = py::none(), py::arg("reading") = "physical",
       py::arg("cr_radius") = py::none(), py::arg("sample_step") = 0.0,
       (std::string(R"doc(
-compare(map, start=None, goal=None, robot_radius=0.0, *, cells=False, smooth_options=None, **options)
+compare(map, start=None, goal=None, robot_radius_m=0.0, *, cells=False, smooth_options=None, **options)
 
 What `chargenav compare` does (the library's run_planner_comparison): every planner
 (reference8, traditional, improved, dijkstra) on one map with shared fields, and the Bezier

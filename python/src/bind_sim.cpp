@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/render/viewer.hpp"
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/sim/episode.hpp"
 #include "chargenav/sim/fused_controller.hpp"
@@ -194,6 +195,30 @@ py::object step_record(const ControlStep& s) {
 }  // namespace
 
 void bind_sim(py::module_& m) {
+  // The replay viewer (docs/viewer.md); chargenav.write_viewer (__init__.py) takes a path
+  // or a parsed trace and calls this with one of the two.
+  m.def(
+      "_write_viewer",
+      [](py::object trace_path, py::object trace_json, const std::string& out_path, const std::string& title,
+         int step, double speed, bool autoplay) {
+        ViewerOptions o;
+        o.title = title;
+        o.initial_step = step;
+        o.speed = speed;
+        o.autoplay = autoplay;
+        if (!trace_path.is_none()) {
+          const std::string path = py::str(trace_path);
+          py::gil_scoped_release nogil;
+          write_viewer_file(path, out_path, o);
+        } else {
+          const std::string text = py::str(trace_json);
+          py::gil_scoped_release nogil;
+          write_viewer(std::string_view(text), out_path, o);
+        }
+      },
+      py::arg("trace_path"), py::arg("trace_json"), py::arg("out_path"), py::arg("title") = "",
+      py::arg("step") = 0, py::arg("speed") = 1.0, py::arg("autoplay") = false,
+      "Internal: chargenav.write_viewer with a trace file path or the trace's JSON text.");
   py::class_<Scenario> sc(m, "Scenario", R"doc(
 A simulation scenario (docs/scenarios.md): the known map, the unknown obstacle cells, the
 moving obstacles, the robot, start and goal, the episode options and both presets'

@@ -114,7 +114,13 @@ void Kwargs::finish() const {
     for (const auto& u : used_) used = used || u == k;
     if (!used) unknown += (unknown.empty() ? "'" : ", '") + k + "'";
   }
-  if (!unknown.empty()) throw py::type_error(fn_ + "() got unexpected keyword argument(s) " + unknown);
+  if (unknown.empty()) return;
+  // NB: keywords are the declared options' names (docs/python.md); the one spelled
+  // otherwise before issue 23 gets its new name in the message.
+  std::string hint;
+  for (auto item : kw_)
+    if (std::string(py::str(item.first)) == "robot_radius") hint = " ('robot_radius' is now 'robot_radius_m', as --robot-radius-m)";
+  throw py::type_error(fn_ + "() got unexpected keyword argument(s) " + unknown + hint);
 }
 
 BusyGuard::BusyGuard(std::mutex& mu, const char* what) : mu_(mu) {
@@ -143,6 +149,19 @@ void translate(std::exception_ptr p) {
     if (p) std::rethrow_exception(p);
   } catch (const ParseError& e) {
     std::error_code ec;
+    // NB: a file named inside another (a ROS yaml's image) that does not exist: the
+    // loader nests the ParseError of the missing file in its own (std::throw_with_nested),
+    // and that is FileNotFoundError too, with the outer message (file and line of the field).
+    try {
+      std::rethrow_if_nested(e);
+    } catch (const ParseError& inner) {
+      if (!inner.file().empty() && inner.line() == 0 && !std::filesystem::exists(inner.file(), ec)) {
+        py::object err = py::reinterpret_borrow<py::object>(PyExc_FileNotFoundError)(ENOENT, e.what(), inner.file());
+        PyErr_SetObject(PyExc_FileNotFoundError, err.ptr());
+        return;
+      }
+    } catch (...) {
+    }
     // NB: a file that does not exist is FileNotFoundError (errno, message, filename),
     // whatever the loader says about it; any other failure to read or parse it is a
     // ParseError with the library's message.

@@ -15,7 +15,7 @@ py::object num(double v) { return std::isfinite(v) ? py::object(py::float_(v)) :
 RobotSize robot_size(double robot_radius, py::handle footprint) {
   RobotSize s;
   if (!footprint.is_none()) {
-    if (robot_radius != 0.0) throw InvalidInput("robot_radius and footprint both give the robot's size: pass one");
+    if (robot_radius != 0.0) throw InvalidInput("robot_radius_m and footprint both give the robot's size: pass one");
     const Vec2 v = to_vec2(footprint, "footprint");
     if (!(v.x > 0.0 && v.y > 0.0 && std::isfinite(v.x) && std::isfinite(v.y)))
       throw InvalidInput("footprint: length and width must be positive metres, got (" + fmt(v.x) + ", " +
@@ -26,7 +26,7 @@ RobotSize robot_size(double robot_radius, py::handle footprint) {
     return s;
   }
   if (!std::isfinite(robot_radius) || robot_radius < 0.0)
-    throw InvalidInput("robot_radius must be a finite radius >= 0 in metres, got " + fmt(robot_radius));
+    throw InvalidInput("robot_radius_m must be a finite radius >= 0 in metres, got " + fmt(robot_radius));
   s.radius = robot_radius;
   return s;
 }

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -321,9 +322,11 @@ LoadedMap load_ros_map(const std::string& yaml_path, const MapLoadOptions& opt) 
   try {
     img_bytes = detail::read_file_bytes(img_path.string(), opt.max_file_bytes);
   } catch (const ParseError& e) {
-    throw ParseError(yaml_path, image_line,
-                     "cannot read the image '" + image + "' (resolved to '" + img_path.string() +
-                         "'): " + e.what());
+    // NB: nested, so a caller can tell a missing image from a bad one (Python raises
+    // FileNotFoundError for the former, docs/python.md).
+    std::throw_with_nested(ParseError(yaml_path, image_line,
+                                      "cannot read the image '" + image + "' (resolved to '" + img_path.string() +
+                                          "'): " + e.what()));
   }
   const PgmImage img = parse_pgm(img_bytes, img_path.string(), opt.max_cells);
 

@@ -2,10 +2,13 @@
 
 #include "viewer_json.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -317,6 +320,44 @@ std::string viewer_html(std::string_view trace_json, const ViewerOptions& opt) {
 
 void write_viewer(std::string_view trace_json, const std::string& html_path, const ViewerOptions& opt) {
   write_viewer(parse_trace(trace_json), html_path, opt);
+}
+
+void write_viewer_file(const std::string& trace_path, const std::string& html_path, const ViewerOptions& opt) {
+  if (trace_path.empty()) throw InvalidInput("write_viewer_file: empty trace path");
+  if (html_path.empty()) throw InvalidInput("write_viewer_file: empty output path");
+  opt.validate();
+  struct stat st{};
+  if (::stat(trace_path.c_str(), &st) != 0)
+    throw ParseError(trace_path, 0, std::string("cannot open the trace: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw ParseError(trace_path, 0, "cannot read the trace: not a regular file");
+  errno = 0;
+  std::ifstream in(trace_path, std::ios::binary);
+  if (!in) throw ParseError(trace_path, 0, std::string("cannot open the trace: ") + std::strerror(errno));
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  const std::string text = buf.str();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw ParseError(trace_path, 0, "empty file; expected the JSON trace `chargenav simulate --trace` writes");
+  json trace;
+  try {
+    trace = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // NB: the line of the byte where parsing failed (1-based), for the user's editor.
+    const std::size_t upto = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
+    std::string why = e.what();
+    // nlohmann's "[json.exception.parse_error.101] parse error at line 3, column 5: ..." -> after the last ": ".
+    const std::size_t colon = why.find(": ");
+    if (colon != std::string::npos) why = why.substr(colon + 2);
+    throw ParseError(trace_path, line, "not JSON: " + why);
+  }
+  try {
+    validate_viewer_trace(trace);
+  } catch (const InvalidInput& e) {
+    // The key that is missing or malformed, in the file the user named.
+    throw ParseError(trace_path, 0, e.what());
+  }
+  write_viewer(trace, html_path, opt);
 }
 
 }  // namespace chargenav

@@ -46,7 +46,7 @@ def test_plan_equals_cli_on_paper_map(paper20, planner):
 def test_plan_equals_cli_on_ros_map_with_robot_and_smoothing(depot):
     j = run_cli("plan", shared("ros", "depot.yaml"), "--start", "2,2", "--goal", "28,13", "--robot-radius-m", "0.35",
                 "--smooth", "bezier", "--json")
-    r = cn.plan(depot, (2, 2), (28, 13), robot_radius=0.35, smooth="bezier")
+    r = cn.plan(depot, (2, 2), (28, 13), robot_radius_m=0.35, smooth="bezier")
     assert_same_as_cli(r, j)
     assert r.smoothing["status"] == "ok" and len(r.path) > len(r.grid_path)
 
@@ -88,7 +88,7 @@ def test_compare_for_a_robot_equals_cli(depot):
     # The metric policy with a planning disc: clearance for 0.3 m, collisions for it too.
     j = run_cli("compare", shared("ros", "depot.yaml"), "--start", "2,2", "--goal", "28,13",
                 "--robot-radius-m", "0.3", "--json")
-    rows = cn.compare(depot, (2, 2), (28, 13), robot_radius=0.3)
+    rows = cn.compare(depot, (2, 2), (28, 13), robot_radius_m=0.3)
     assert [r.planner for r in rows] == [r["planner"] for r in j["rows"]]
     for mine, ref in zip(rows, j["rows"]):
         assert mine.found == ref["found"], mine.planner
@@ -100,12 +100,12 @@ def test_compare_for_a_robot_equals_cli(depot):
 
 
 def test_smooth_any_polyline(depot):
-    r = cn.plan(depot, (2, 2), (28, 13), robot_radius=0.35)
+    r = cn.plan(depot, (2, 2), (28, 13), robot_radius_m=0.35)
     field = cn.distance_field(depot)
     opts = dict(robot_radius_m=0.35, outside="blocked")
     s = cn.smooth(depot, r.grid_path, field, **opts)
     s2 = cn.smooth(depot, r.grid_path.tolist(), **opts)  # a list works, the field is computed
-    ref = cn.plan(depot, (2, 2), (28, 13), robot_radius=0.35, smooth="bezier")
+    ref = cn.plan(depot, (2, 2), (28, 13), robot_radius_m=0.35, smooth="bezier")
     assert np.array_equal(s.path, ref.path) and np.array_equal(s2.path, s.path)
     assert s["status"] == "ok" and s["max_curvature"] <= s["kappa_max"] + 1e-9
     # A hand-made polyline on the paper map: an L with a right angle gets a fillet.
@@ -138,7 +138,7 @@ def test_no_path_error(depot):
     occ[9:11, 20] = False  # a 2-cell door
     m = cn.GridMap.from_numpy(occ, resolution=0.1)
     with pytest.raises(cn.NoPathError) as e:
-        cn.plan(m, (0.5, 1.0), (3.5, 1.0), robot_radius=0.3)
+        cn.plan(m, (0.5, 1.0), (3.5, 1.0), robot_radius_m=0.3)
     b = e.value.result.bottleneck
     assert b is not None and b["width_m"] < 0.6
 
@@ -158,9 +158,9 @@ def test_plan_errors(paper20):
     with pytest.raises(ValueError, match="heuristic"):
         cn.plan(paper20, heuristic="straight")
     with pytest.raises(ValueError, match="robot_radius"):
-        cn.plan(paper20, robot_radius=float("nan"))
+        cn.plan(paper20, robot_radius_m=float("nan"))
     with pytest.raises(ValueError, match="both"):
-        cn.plan(paper20, robot_radius=0.3, footprint=(0.6, 0.5))
+        cn.plan(paper20, robot_radius_m=0.3, footprint=(0.6, 0.5))
     with pytest.raises(ValueError, match="smooth"):
         cn.plan(paper20, smooth="spline")
     with pytest.raises(TypeError, match="max_expansions"):

@@ -76,6 +76,16 @@ std::string viewer_html(std::string_view trace_json, const ViewerOptions& opt = 
 /// be written (e.g. its directory does not exist).
 void write_viewer(std::string_view trace_json, const std::string& html_path, const ViewerOptions& opt = {});
 
+/// `write_viewer()` for a trace file (what `chargenav simulate --trace FILE` writes):
+/// `chargenav viewer TRACE.json OUT.html` and Python's `chargenav.write_viewer`.
+/// Throws ParseError(trace_path, line, why) for a file that is missing, unreadable,
+/// empty or not JSON (the line of the syntax error), or that lacks what the viewer
+/// needs (line 0; the message names the key, as validate_viewer_trace); InvalidInput
+/// for bad options; ParseError(html_path, 0, why) when the page cannot be written.
+/// Nothing is written on any failure (a temporary file beside the target is renamed
+/// onto it only when the page is complete).
+void write_viewer_file(const std::string& trace_path, const std::string& html_path, const ViewerOptions& opt = {});
+
 // The same for a parsed trace (nlohmann::json): render/viewer_json.hpp, inside this
 // project only (the installed headers do not depend on nlohmann json).
 
