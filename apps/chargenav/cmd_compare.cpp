@@ -63,8 +63,9 @@ int run_compare(const CompareArgs& a) {
     rows.push_back(row);
   }
   if (a.figure) {
-    render_figure(comparison_figure(runs, {"reference8", "traditional", "improved", "bezier"},
-                               std::filesystem::path(map.source).filename().string() + ": every planner"),
+    // Every row of the table, and the no-go band of the radius planned for.
+    render_figure(comparison_figure(runs, {}, std::filesystem::path(map.source).filename().string() + ": every planner",
+                                    a.planner.planning_radius()),
                   *a.figure);
   }
   if (a.json) {

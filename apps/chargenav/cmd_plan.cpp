@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/experiments/planner_comparison.hpp"
 #include "chargenav/render/figure.hpp"
 #include "chargenav/search/config_space.hpp"
 #include "chargenav/search/workspace.hpp"
@@ -123,23 +124,15 @@ int run_plan(const PlanArgs& a) {
     f.markers.push_back(start_marker(map.grid.cell_center(start)));
     f.markers.push_back(goal_marker(map.grid.cell_center(goal)));
     if (map.grid.width() > 64 || map.grid.height() > 64) f.opt.axis_units = AxisUnits::metres;
-    if (opt.robot_radius_m > 0.0) {
-      // Shade the free cells the robot's centre may not enter (closer than R to an
-      // obstacle, an unknown cell or the edge), so the figure shows where it fits.
-      const ConfigurationSpace cs = ConfigurationSpace::build(map.grid, fields.clearance, opt.robot_radius_m);
-      HeatLayer h;
-      h.values.assign(map.grid.cell_count(), std::numeric_limits<double>::quiet_NaN());
-      for (int y = 0; y < map.grid.height(); ++y)
-        for (int x = 0; x < map.grid.width(); ++x)
-          if (map.grid.is_free({x, y}) && cs.grid().blocked({x, y}))
-            h.values[static_cast<std::size_t>(y) * static_cast<std::size_t>(map.grid.width()) +
-                     static_cast<std::size_t>(x)] = 1.0;
-      h.lo = 0.0;
-      h.hi = 1.0;
-      h.ramp = ColorRamp::greys;
-      h.alpha = 0.35;
-      h.show_scale = false;
-      f.heat = std::move(h);
+    // The free cells the robot's centre may not enter, shaded grey, with a legend entry.
+    if (opt.robot_radius_m > 0.0) f.heat = no_go_band(map.grid, fields.clearance, opt.robot_radius_m);
+    f.opt.obstacle_label = "obstacle";
+    if (f.opt.axis_units == AxisUnits::metres) {
+      f.opt.x_label = "x [m]";
+      f.opt.y_label = "y [m]";
+    } else {
+      f.opt.x_label = "x [cell]";
+      f.opt.y_label = "y [cell]";
     }
     std::vector<Vec2> drawn = r.path;
     if (sm) drawn.insert(drawn.end(), sm->path.begin(), sm->path.end());

@@ -6,10 +6,14 @@ Figure episode_figure(const EpisodeTrace& tr, const GridMap& map, const std::str
   Figure f;
   f.map = &map;
   f.title = title;
-  // 1. Unknown obstacles (in the true world, not in the planning map) are drawn in
-  //    the map like the others; crosses show the reader which they are.
+  // 1. The map: known obstacles black; unknown obstacles (in the true world, not in the
+  //    planner's map; `map` has them blocked) grey over them, so the reader sees which
+  //    obstacles the robot had to discover.
+  f.opt.obstacle_label = "obstacle (in the map)";
+  std::vector<Cell> unknown;
   for (const Cell& c : tr.scenario.unknown_cells)
-    f.markers.push_back({map.cell_center(c), MarkerShape::cross, colors::red, 8.0, colors::red, 1.2, ""});
+    if (map.in_bounds(c)) unknown.push_back(c);
+  if (!unknown.empty()) f.cells.push_back({std::move(unknown), colors::unknown_grey, "unknown obstacle (not in the map)"});
   // 2. Every global plan, dashed.
   for (std::size_t i = 0; i < tr.plans.size(); ++i) {
     PathLayer l;
@@ -38,19 +42,28 @@ Figure episode_figure(const EpisodeTrace& tr, const GridMap& map, const std::str
     tracks[k].width_px = 1.2;
     tracks[k].label = k == 0 ? "moving obstacle track" : "";
     if (tracks[k].points.empty()) continue;
-    // NB: the square's side is the spec's size, as the figures have always drawn it.
-    const double size =
-        k < tr.moving_spec.size() ? tr.scenario.moving.at(static_cast<std::size_t>(tr.moving_spec[k])).size : 1.0;
-    // The obstacle where it was last seen in the trace, as in Fig. 9.
-    f.moving.push_back(
-        {tracks[k].points.back(), size, colors::moving_yellow, colors::orange, 1.0, k == 0 ? "moving obstacle" : ""});
+    // The obstacle where it was last seen in the trace, as in Fig. 9, at its true size
+    // and shape: the scenario's `size` is a circle's radius or a square's half side
+    // (sim/world.hpp, MovingObstacleSpec), so the drawn side or diameter is twice it.
+    FigureSquare sq{tracks[k].points.back(), 0.6, colors::moving_yellow, colors::orange, 1.0, ""};
+    sq.disc = true;
+    sq.label = "moving obstacle";
+    if (k < tr.moving_spec.size()) {
+      const MovingObstacleSpec& spec = tr.scenario.moving.at(static_cast<std::size_t>(tr.moving_spec[k]));
+      sq.side_m = 2.0 * spec.size;
+      sq.disc = spec.shape == ObstacleShape::circle;
+      sq.label = spec.kind == MovingKind::pedestrian ? "walker" : "moving obstacle";
+    }
+    f.moving.push_back(sq);
     f.tracks.push_back(tracks[k]);
   }
-  // 4. Start and goal markers, axes and view.
+  // 4. Start and goal markers, axes in metres, the view.
   if (!tr.steps.empty()) f.markers.push_back(start_marker(tr.steps.front().pose.position()));
   if (!tr.plans.empty() && !tr.plans.front().plan.path.empty())
     f.markers.push_back(goal_marker(tr.plans.front().plan.path.back()));
-  if (map.width() > 64 || map.height() > 64) f.opt.axis_units = AxisUnits::metres;
+  f.opt.axis_units = AxisUnits::metres;
+  f.opt.x_label = "x [m]";
+  f.opt.y_label = "y [m]";
   // The mapped area, not the unknown space around it (SLAM maps; paper maps: all of it).
   std::vector<Vec2> drawn;
   for (const PathLayer& l : f.paths) drawn.insert(drawn.end(), l.points.begin(), l.points.end());

@@ -5,7 +5,9 @@
 #include <limits>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
 #include "chargenav/core/options.hpp"
+#include "chargenav/search/config_space.hpp"
 #include "chargenav/experiments/ablation.hpp"
 
 namespace chargenav {
@@ -100,29 +102,72 @@ std::string label_of(const std::string& name) {
   if (name == "improved") return "improved A*";
   if (name == "bezier") return "Bezier smoothing";
   if (name == "reference8") return "Reference [8]";
+  if (name == "dijkstra") return "Dijkstra";
+  if (name == "jps") return "JPS";
   return name;
 }
 }  // namespace
 
+HeatLayer no_go_band(const GridMap& map, const DistanceField& clearance, double robot_radius_m) {
+  HeatLayer h;
+  h.values.assign(map.cell_count(), std::numeric_limits<double>::quiet_NaN());
+  h.lo = 0.0;
+  h.hi = 1.0;
+  h.ramp = ColorRamp::greys;
+  h.alpha = 0.35;
+  h.show_scale = false;
+  if (!(robot_radius_m > 0.0)) return h;
+  // Shade the free cells the robot's centre may not enter (closer than R to an
+  // obstacle, an unknown cell or the edge), so the figure shows where it fits.
+  const ConfigurationSpace cs = ConfigurationSpace::build(map, clearance, robot_radius_m);
+  bool any = false;
+  for (int y = 0; y < map.height(); ++y)
+    for (int x = 0; x < map.width(); ++x)
+      if (map.is_free({x, y}) && cs.grid().blocked({x, y})) {
+        h.values[static_cast<std::size_t>(y) * static_cast<std::size_t>(map.width()) + static_cast<std::size_t>(x)] = 1.0;
+        any = true;
+      }
+  // NB: a legend entry only for a band that is drawn (R below half a cell shades nothing).
+  if (any) h.legend = "no-go for R = " + fmt_g(robot_radius_m, 3) + " m";
+  return h;
+}
+
 Figure comparison_figure(const PlannerComparison& runs, const std::vector<std::string>& names,
-                         const std::string& title) {
+                         const std::string& title, double robot_radius_m) {
   Figure f;
   f.map = &runs.map.grid;
   f.title = title;
-  for (const std::string& n : names) {
+  std::vector<std::string> wanted = names;
+  if (wanted.empty())
+    for (const PlannerRun& r : runs.rows) wanted.push_back(r.name);
+  for (const std::string& n : wanted) {
     const PlannerRun* r = runs.find(n);
     if (!r || !r->found) continue;
     PathLayer l;
     l.points = r->path;
     l.color = color_of(n);
     l.width_px = 2.5;
+    // NB: Dijkstra often finds the traditional planner's path; dashed, both show.
+    if (n == "dijkstra") {
+      l.dashed = true;
+      l.width_px = 2.0;
+    }
     l.label = label_of(n);
     f.paths.push_back(std::move(l));
   }
   f.markers.push_back(start_marker(runs.map.grid.cell_center(runs.start)));
   f.markers.push_back(goal_marker(runs.map.grid.cell_center(runs.goal)));
+  if (robot_radius_m > 0.0) f.heat = no_go_band(runs.map.grid, runs.fields.clearance, robot_radius_m);
+  f.opt.obstacle_label = "obstacle";
   // NB: the paper's 1-based cell axes for its small grids, metres for real maps.
-  if (runs.map.grid.width() > 64 || runs.map.grid.height() > 64) f.opt.axis_units = AxisUnits::metres;
+  if (runs.map.grid.width() > 64 || runs.map.grid.height() > 64) {
+    f.opt.axis_units = AxisUnits::metres;
+    f.opt.x_label = "x [m]";
+    f.opt.y_label = "y [m]";
+  } else {
+    f.opt.x_label = "x [cell]";
+    f.opt.y_label = "y [cell]";
+  }
   return f;
 }
 

@@ -106,6 +106,17 @@ void validate(const Figure& fig) {
   };
   check_lines(fig.paths, "paths");
   check_lines(fig.tracks, "tracks");
+  for (std::size_t i = 0; i < fig.cells.size(); ++i) {
+    if (fig.cells[i].cells.empty()) continue;
+    if (fig.map == nullptr) throw InvalidInput("figure: cells[" + std::to_string(i) + "] needs the figure's map");
+    for (std::size_t j = 0; j < fig.cells[i].cells.size(); ++j) {
+      const Cell c = fig.cells[i].cells[j];
+      if (!fig.map->in_bounds(c))
+        throw InvalidInput("figure: cells[" + std::to_string(i) + "] cell " + std::to_string(j) + " (" +
+                           std::to_string(c.x) + ", " + std::to_string(c.y) + ") is off the " +
+                           std::to_string(fig.map->width()) + "x" + std::to_string(fig.map->height()) + " map");
+    }
+  }
   for (std::size_t i = 0; i < fig.markers.size(); ++i) {
     require_point(fig.markers[i].at, "markers", i, 0);
     require_positive(fig.markers[i].size_px, "marker size_px", i);
@@ -332,6 +343,8 @@ void draw_figure(cairo_t* cr, const Figure& fig, const FigureLayout& L) {
   const bool has_map = fig.map != nullptr && !fig.map->empty();
   if (has_map && fig.heat) draw_heat(cr, fig, L);
   if (has_map) draw_obstacles(cr, fig, L);
+  if (has_map)
+    for (const CellLayer& c : fig.cells) draw_cell_layer(cr, L, *fig.map, c);
   if (grid_lines_wanted(fig, L)) draw_grid_lines(cr, fig, L);
   for (const auto& t : fig.tracks) draw_polyline(cr, L, t);
   for (const auto& c : fig.circles) draw_circle(cr, L, c);

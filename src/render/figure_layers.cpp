@@ -119,10 +119,15 @@ void draw_circle(cairo_t* cr, const FigureLayout& L, const FigureCircle& c) {
 }
 
 void draw_square(cairo_t* cr, const FigureLayout& L, const FigureSquare& s) {
-  const Vec2 a = L.to_pixel({s.center.x - 0.5 * s.side_m, s.center.y + 0.5 * s.side_m});
   const double side = s.side_m * L.px_per_m;
   cairo_new_path(cr);
-  cairo_rectangle(cr, a.x, a.y, side, side);
+  if (s.disc) {
+    const Vec2 c = L.to_pixel(s.center);
+    cairo_arc(cr, c.x, c.y, 0.5 * side, 0.0, 2.0 * std::numbers::pi);
+  } else {
+    const Vec2 a = L.to_pixel({s.center.x - 0.5 * s.side_m, s.center.y + 0.5 * s.side_m});
+    cairo_rectangle(cr, a.x, a.y, side, side);
+  }
   set_rgb(cr, s.fill);
   if (s.outline_px > 0.0) {
     cairo_fill_preserve(cr);

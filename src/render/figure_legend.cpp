@@ -14,22 +14,38 @@ namespace chargenav::detail {
 
 namespace {
 
-enum class EntryKind { line, marker, square, circle, arrow };
-struct LegendEntry {
+enum class EntryKind { line, marker, square, circle, arrow, cells, heat, obstacles };
+struct Entry {
   EntryKind kind;
   std::size_t index;  // into the figure's vector of that kind (line: paths then tracks)
   bool track;         // line entries: from fig.tracks
   const std::string* label;
 };
 
-std::vector<LegendEntry> legend_entries(const Figure& fig) {
-  std::vector<LegendEntry> out;
-  auto seen = [&](EntryKind k, const std::string& l) {
+/// The heat layer's legend swatch: its top colour at its alpha over the free colour.
+Rgb heat_swatch(const Figure& fig) {
+  const HeatLayer& h = *fig.heat;
+  const Rgb top = ramp_color(h.ramp, 1.0), f = fig.opt.free_color;
+  const double a = h.alpha;
+  return {a * top.r + (1.0 - a) * f.r, a * top.g + (1.0 - a) * f.g, a * top.b + (1.0 - a) * f.b};
+}
+
+std::vector<Entry> legend_entries(const Figure& fig) {
+  std::vector<Entry> out;
+  auto seen = [&](EntryKind k, const std::string& l, bool disc = false) {
     for (const auto& e : out) {
-      if (e.kind == k && *e.label == l) return true;
+      if (e.kind == k && *e.label == l && (k != EntryKind::square || fig.moving[e.index].disc == disc)) return true;
     }
     return false;
   };
+  // The map's layers first (what the background means), then the drawn layers.
+  if (fig.map != nullptr && !fig.opt.obstacle_label.empty())
+    out.push_back({EntryKind::obstacles, 0, false, &fig.opt.obstacle_label});
+  for (std::size_t i = 0; i < fig.cells.size(); ++i) {
+    const auto& l = fig.cells[i].label;
+    if (!l.empty() && !fig.cells[i].cells.empty() && !seen(EntryKind::cells, l)) out.push_back({EntryKind::cells, i, false, &l});
+  }
+  if (fig.heat && !fig.heat->legend.empty()) out.push_back({EntryKind::heat, 0, false, &fig.heat->legend});
   for (std::size_t i = 0; i < fig.paths.size(); ++i) {
     if (!fig.paths[i].label.empty()) out.push_back({EntryKind::line, i, false, &fig.paths[i].label});
   }
@@ -39,7 +55,7 @@ std::vector<LegendEntry> legend_entries(const Figure& fig) {
   }
   for (std::size_t i = 0; i < fig.moving.size(); ++i) {
     const auto& l = fig.moving[i].label;
-    if (!l.empty() && !seen(EntryKind::square, l)) out.push_back({EntryKind::square, i, false, &l});
+    if (!l.empty() && !seen(EntryKind::square, l, fig.moving[i].disc)) out.push_back({EntryKind::square, i, false, &l});
   }
   for (std::size_t i = 0; i < fig.circles.size(); ++i) {
     const auto& l = fig.circles[i].label;
@@ -54,6 +70,22 @@ std::vector<LegendEntry> legend_entries(const Figure& fig) {
     if (!l.empty() && !seen(EntryKind::marker, l)) out.push_back({EntryKind::marker, i, false, &l});
   }
   return out;
+}
+
+/// A filled square swatch of the legend, outlined in `outline` when outline_px > 0.
+void swatch(cairo_t* cr, Vec2 c, double side, Rgb fill, Rgb outline, double outline_px) {
+  cairo_new_path(cr);
+  cairo_rectangle(cr, c.x - 0.5 * side, c.y - 0.5 * side, side, side);
+  set_rgb(cr, fill);
+  if (outline_px > 0.0) {
+    cairo_fill_preserve(cr);
+    set_rgb(cr, outline);
+    cairo_set_line_width(cr, outline_px);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+    cairo_stroke(cr);
+  } else {
+    cairo_fill(cr);
+  }
 }
 
 double legend_row_h(const FigureOptions& o) { return 1.55 * o.font_px; }
@@ -117,8 +149,12 @@ void draw_legend(cairo_t* cr, const Figure& fig, const FigureLayout& L) {
       case EntryKind::square: {
         const FigureSquare& s = fig.moving[e.index];
         const double side = 0.7 * row;
+        if (!s.disc) {
+          swatch(cr, sc, side, s.fill, s.outline, s.outline_px);
+          break;
+        }
         cairo_new_path(cr);
-        cairo_rectangle(cr, sc.x - 0.5 * side, sc.y - 0.5 * side, side, side);
+        cairo_arc(cr, sc.x, sc.y, 0.5 * side, 0.0, 2.0 * std::numbers::pi);
         set_rgb(cr, s.fill);
         if (s.outline_px > 0.0) {
           cairo_fill_preserve(cr);
@@ -130,6 +166,15 @@ void draw_legend(cairo_t* cr, const Figure& fig, const FigureLayout& L) {
         }
         break;
       }
+      case EntryKind::cells:
+        swatch(cr, sc, 0.7 * row, fig.cells[e.index].color, colors::black, 0.0);
+        break;
+      case EntryKind::heat:
+        swatch(cr, sc, 0.7 * row, heat_swatch(fig), colors::grid_grey, 1.0);
+        break;
+      case EntryKind::obstacles:
+        swatch(cr, sc, 0.7 * row, o.obstacle_color, colors::black, 0.0);
+        break;
       case EntryKind::circle: {
         const FigureCircle& c = fig.circles[e.index];
         cairo_new_path(cr);
@@ -156,3 +201,37 @@ void draw_legend(cairo_t* cr, const Figure& fig, const FigureLayout& L) {
 }
 
 }  // namespace chargenav::detail
+
+namespace chargenav {
+
+std::vector<LegendEntry> figure_legend(const Figure& fig) {
+  std::vector<LegendEntry> out;
+  if (fig.opt.legend == LegendPlacement::none) return out;
+  using detail::EntryKind;
+  for (const auto& e : detail::legend_entries(fig)) {
+    LegendEntry r;
+    r.label = *e.label;
+    switch (e.kind) {
+      case EntryKind::line: {
+        const PathLayer& p = e.track ? fig.tracks[e.index] : fig.paths[e.index];
+        r.kind = "line";
+        r.color = p.color;
+        break;
+      }
+      case EntryKind::marker: r.kind = "marker"; r.color = fig.markers[e.index].color; break;
+      case EntryKind::square:
+        r.kind = fig.moving[e.index].disc ? "disc" : "square";
+        r.color = fig.moving[e.index].fill;
+        break;
+      case EntryKind::circle: r.kind = "circle"; r.color = fig.circles[e.index].color; break;
+      case EntryKind::arrow: r.kind = "arrow"; r.color = fig.arrows[e.index].color; break;
+      case EntryKind::cells: r.kind = "cells"; r.color = fig.cells[e.index].color; break;
+      case EntryKind::heat: r.kind = "heat"; r.color = detail::heat_swatch(fig); break;
+      case EntryKind::obstacles: r.kind = "obstacles"; r.color = fig.opt.obstacle_color; break;
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace chargenav

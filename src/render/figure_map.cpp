@@ -169,6 +169,21 @@ void draw_obstacles(cairo_t* cr, const Figure& fig, const FigureLayout& L) {
   cairo_fill(cr);
 }
 
+void draw_cell_layer(cairo_t* cr, const FigureLayout& L, const GridMap& m, const CellLayer& layer) {
+  if (layer.cells.empty()) return;
+  const double res = m.resolution();
+  const Vec2 o = m.origin();
+  cairo_new_path(cr);
+  for (const Cell c : layer.cells) {
+    const Vec2 a = L.to_pixel({o.x + c.x * res, o.y + (c.y + 1) * res});
+    const Vec2 b = L.to_pixel({o.x + (c.x + 1) * res, o.y + c.y * res});
+    cairo_rectangle(cr, a.x, a.y, b.x - a.x, b.y - a.y);
+  }
+  set_rgb(cr, layer.color);
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+  cairo_fill(cr);
+}
+
 bool grid_lines_wanted(const Figure& fig, const FigureLayout& L) {
   if (fig.map == nullptr || fig.map->empty() || fig.opt.grid_line_px <= 0.0) return false;
   const int big = std::max(fig.map->width(), fig.map->height());

@@ -41,6 +41,8 @@ HeatRange heat_range(const HeatLayer& h, const GridMap& m);
 std::string scale_label(double v);
 void draw_heat(cairo_t* cr, const Figure& fig, const FigureLayout& L);
 void draw_obstacles(cairo_t* cr, const Figure& fig, const FigureLayout& L);
+/// The cells of `layer` filled in its colour (whole cells, as the obstacles).
+void draw_cell_layer(cairo_t* cr, const FigureLayout& L, const GridMap& m, const CellLayer& layer);
 /// Grid lines are drawn on small maps (FigureOptions::grid_lines_max_cells) whose cells are >= 4 px.
 bool grid_lines_wanted(const Figure& fig, const FigureLayout& L);
 void draw_grid_lines(cairo_t* cr, const Figure& fig, const FigureLayout& L);

@@ -3,10 +3,15 @@
 // called directly.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/experiments/planner_comparison.hpp"
+#include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/map_io.hpp"
 
 using namespace chargenav;
@@ -121,6 +126,88 @@ TEST(PlannerComparison, FigureDrawsTheFoundRowsInThePaperColours) {
   EXPECT_EQ(f.markers[1].at, c.map.grid.cell_center(c.goal));
   EXPECT_EQ(f.opt.axis_units, AxisUnits::cells);  // a paper grid: its 1-based cells
   EXPECT_NO_THROW(figure_layout(f));
+}
+
+// Issue 23: `compare --figure` (comparison_figure with no names and the planning radius)
+// draws every row of the table, Dijkstra included, the no-go band with a legend entry,
+// and axis captions. Read back from the pixels: free cells closer than R to an obstacle
+// show the band's grey, free cells well clear of every obstacle and of the edge are white.
+TEST(PlannerComparison, CompareFigureDrawsEveryRowAndTheNoGoBand) {
+  // A 6 x 4 m hall of 0.1 m cells with two blocks between start and goal.
+  LoadedMap m;
+  m.grid = GridMap(60, 40, 0.1);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 60; ++x)
+      if ((x >= 18 && x < 24 && y < 26) || (x >= 36 && x < 42 && y >= 14)) m.grid.set_blocked({x, y});
+  m.start = Cell{6, 6};
+  m.goal = Cell{54, 34};
+  m.source = "hall";
+  const double R = 0.35;
+  ComparisonOptions opt = paper_options();
+  for (SearchOptions& o : opt.planners) o.robot_radius_m = R;
+  const PlannerComparison c = run_planner_comparison(m, opt);
+  const Figure f = comparison_figure(c, {}, "t", R);
+  std::vector<std::string> want;
+  for (const PlannerRun& r : c.rows)
+    if (r.found) want.push_back(r.name);
+  ASSERT_GE(want.size(), 4u);
+  ASSERT_EQ(f.paths.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(f.paths[i].points, c.found_row(want[i]).path) << want[i];
+  const std::vector<LegendEntry> legend = figure_legend(f);
+  auto label = [&](const std::string& l) {
+    for (const LegendEntry& e : legend)
+      if (e.label == l) return true;
+    return false;
+  };
+  EXPECT_TRUE(label("Dijkstra"));
+  for (const PathLayer& p : f.paths) EXPECT_TRUE(label(p.label)) << p.label;
+  ASSERT_TRUE(f.heat.has_value());
+  EXPECT_TRUE(label("no-go for R = 0.35 m"));
+  EXPECT_EQ(f.opt.x_label, "x [cell]");  // a small map: the paper's cell axes, captioned
+  // The pixels.
+  const FigureLayout L = figure_layout(f);
+  int w = 0, h = 0;
+  const std::vector<std::uint32_t> px = render_to_pixels(f, w, h);
+  Rgb band{};
+  for (const LegendEntry& e : legend)
+    if (e.kind == "heat") band = e.color;
+  auto diff = [&](Vec2 world, Rgb col) {
+    const Vec2 p = L.to_pixel(world);
+    const std::uint32_t v = px[static_cast<std::size_t>(std::floor(p.y)) * static_cast<std::size_t>(w) +
+                               static_cast<std::size_t>(std::floor(p.x))];
+    const auto ch = [](double x) { return static_cast<int>(std::lround(255.0 * x)); };
+    return std::max({std::abs(static_cast<int>((v >> 16) & 0xFF) - ch(col.r)),
+                     std::abs(static_cast<int>((v >> 8) & 0xFF) - ch(col.g)),
+                     std::abs(static_cast<int>(v & 0xFF) - ch(col.b))});
+  };
+  auto on_a_path = [&](Cell q) {
+    const Vec2 cc = c.map.grid.cell_center(q);
+    for (const PathLayer& p : f.paths)
+      for (Vec2 v : p.points)
+        if (std::hypot(v.x - cc.x, v.y - cc.y) < 0.15) return true;
+    return std::hypot(cc.x - c.map.grid.cell_center(c.start).x, cc.y - c.map.grid.cell_center(c.start).y) < 0.4 ||
+           std::hypot(cc.x - c.map.grid.cell_center(c.goal).x, cc.y - c.map.grid.cell_center(c.goal).y) < 0.4;
+  };
+  const GridMap& g = c.map.grid;
+  const DistanceField field = DistanceField::compute(g);
+  int shaded = 0, white = 0;
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x) {
+      const Cell q{x, y};
+      if (!g.is_free(q) || on_a_path(q)) continue;
+      const double cl = field.clearance(q);
+      const Vec2 at = g.cell_center(q);
+      const bool inner = at.x > R + 0.3 && at.y > R + 0.3 && at.x < 6.0 - R - 0.3 && at.y < 4.0 - R - 0.3;
+      if (cl < R - 0.1) {
+        EXPECT_LE(diff(at, band), 3) << "cell " << x << "," << y << " (clearance " << cl << ") not shaded";
+        ++shaded;
+      } else if (cl > R + 0.3 && inner) {
+        EXPECT_LE(diff(at, colors::white), 3) << "cell " << x << "," << y << " (clearance " << cl << ") shaded";
+        ++white;
+      }
+    }
+  EXPECT_GT(shaded, 20);
+  EXPECT_GT(white, 3);
 }
 
 TEST(PlannerComparison, FieldsAndSearchAreTimedTogetherReps) {

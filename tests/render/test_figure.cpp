@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -484,6 +485,61 @@ TEST(Figure, MovingSquaresTracksCirclesAndArrows) {
               }()).legend_h, 1e-9);
   EXPECT_GT(count_near(img, L.legend_x, L.legend_y, L.legend_w, L.legend_h, colors::moving_yellow), 20);
   EXPECT_GT(count_near(img, L.legend_x, L.legend_y, L.legend_w, L.legend_h, colors::crimson), 5);
+}
+
+// Discs (walkers), cell layers over the obstacles and the legend entries of the map, the
+// cell layer and a heat layer without a colour bar (figure_legend, issue 23).
+TEST(Figure, DiscsCellLayersAndTheirLegendEntries) {
+  GridMap m = free_map(20, 20);
+  m.set_blocked({3, 3});
+  m.set_blocked({4, 3});
+  Figure fig;
+  fig.map = &m;
+  fig.opt.obstacle_label = "obstacle";
+  fig.cells.push_back({{{4, 3}, {10, 10}}, colors::unknown_grey, "unknown obstacle"});
+  FigureSquare walker{{15.0, 5.0}, 3.0, colors::moving_yellow, colors::orange, 1.0, "walker"};
+  walker.disc = true;
+  fig.moving.push_back(walker);
+  fig.moving.push_back(FigureSquare{{5.0, 15.0}, 3.0, colors::moving_yellow, colors::orange, 1.0, "cart"});
+  HeatLayer h;
+  h.values.assign(m.cell_count(), std::numeric_limits<double>::quiet_NaN());
+  h.values[0] = 1.0;
+  h.lo = 0.0;
+  h.hi = 1.0;
+  h.ramp = ColorRamp::greys;
+  h.alpha = 0.35;
+  h.show_scale = false;
+  h.legend = "no-go";
+  fig.heat = h;
+  const FigureLayout L = figure_layout(fig);
+  const Image img = render(fig);
+  EXPECT_TRUE(near(img.at(L.to_pixel(m.cell_center({3, 3}))), colors::black, 0));
+  EXPECT_TRUE(near(img.at(L.to_pixel(m.cell_center({4, 3}))), colors::unknown_grey, 1));  // over the obstacle
+  EXPECT_TRUE(near(img.at(L.to_pixel(m.cell_center({10, 10}))), colors::unknown_grey, 1));
+  // The disc: filled 1.3 m from its centre along the axes, not at its bounding square's corner.
+  EXPECT_TRUE(near(img.at(L.to_pixel({16.3, 5.0})), colors::moving_yellow));
+  EXPECT_FALSE(near(img.at(L.to_pixel({16.3, 6.3})), colors::moving_yellow, 60));
+  EXPECT_TRUE(near(img.at(L.to_pixel({6.3, 16.3})), colors::moving_yellow));  // the square's corner
+  const std::vector<LegendEntry> legend = figure_legend(fig);
+  ASSERT_EQ(legend.size(), 5u);
+  const char* kinds[] = {"obstacles", "cells", "heat", "disc", "square"};
+  const char* labels[] = {"obstacle", "unknown obstacle", "no-go", "walker", "cart"};
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(legend[i].kind, kinds[i]);
+    EXPECT_EQ(legend[i].label, labels[i]);
+  }
+  // The heat swatch is the shade the band has in the map (cell (0, 0)).
+  EXPECT_TRUE(near(img.at(L.to_pixel(m.cell_center({0, 0}))), legend[2].color, 2));
+  EXPECT_GT(count_near(img, L.legend_x, L.legend_y, L.legend_w, L.legend_h, colors::unknown_grey), 20);
+  // A cell layer needs the map and cells on it.
+  Figure bad = fig;
+  bad.cells[0].cells.push_back({20, 0});
+  EXPECT_THROW(figure_layout(bad), InvalidInput);
+  bad.map = nullptr;
+  bad.heat.reset();
+  EXPECT_THROW(figure_layout(bad), InvalidInput);
+  fig.opt.legend = LegendPlacement::none;
+  EXPECT_TRUE(figure_legend(fig).empty());
 }
 
 TEST(Figure, FigureWithoutMapFitsItsContent) {

@@ -73,11 +73,22 @@ PlannerComparison run_planner_comparison(LoadedMap map, const ComparisonOptions&
 /// MapFields::compute_for_search() and then the search, timed `reps` >= 1 times.
 TimingSummary time_fields_and_search(const GridMap& map, const SearchOptions& opt, Cell start, Cell goal, int reps);
 
-/// A figure of the map with the named rows' paths in the paper's colours
-/// (traditional yellow, improved purple, Bezier red, Reference [8] blue, others
-/// green), a start triangle and a goal circle; rows without a path are left out.
-/// The figure points at `runs.map.grid`, which must outlive it.
+/// A figure of the map with the named rows' paths (empty `names`: every row of the
+/// table, in its order) in the paper's colours (traditional yellow, improved purple,
+/// Bezier red, Reference [8] blue, Dijkstra green and dashed so that a path it shares
+/// with another planner shows both), a start triangle and a goal circle; rows without
+/// a path are left out. With `robot_radius_m` > 0 the no-go band (no_go_band) is
+/// shaded grey. Axes: the paper's 1-based cells on maps up to 64 cells a side ("x
+/// [cell]"), else metres ("x [m]"). The figure points at `runs.map.grid`, which must
+/// outlive it.
 Figure comparison_figure(const PlannerComparison& runs, const std::vector<std::string>& names,
-                         const std::string& title);
+                         const std::string& title, double robot_radius_m = 0.0);
+
+/// The free cells a robot's centre may not enter when it is a disc of radius
+/// `robot_radius_m` (closer than R to an obstacle or the map's edge: the planner's
+/// configuration space, search/config_space.hpp), as a heat layer of one value shaded
+/// light grey with the legend entry "no-go for R = ... m" (no entry when no cell is
+/// shaded; R <= 0: an empty layer). The same band `chargenav plan --figure` draws.
+HeatLayer no_go_band(const GridMap& map, const DistanceField& clearance, double robot_radius_m);
 
 }  // namespace chargenav

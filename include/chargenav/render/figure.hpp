@@ -60,6 +60,9 @@ inline constexpr Rgb green{0.466, 0.674, 0.188};   ///< MATLAB order #5; start m
 inline constexpr Rgb cyan{0.301, 0.745, 0.933};    ///< MATLAB order #6
 inline constexpr Rgb crimson{0.635, 0.078, 0.184}; ///< MATLAB order #7
 inline constexpr Rgb moving_yellow{1.0, 0.90, 0.0};  ///< moving-obstacle squares (Fig. 9)
+/// Cells blocked in the world but not in the planner's map (unknown obstacles): a mid
+/// grey, distinct from the black of known obstacles and from the white of free cells.
+inline constexpr Rgb unknown_grey{0.55, 0.55, 0.55};
 }  // namespace colors
 
 /// The i-th of a cycle of distinct colours (blue, orange, yellow, purple, green,
@@ -103,14 +106,16 @@ struct Marker {
   std::string label;              ///< legend text; empty = not in the legend
 };
 
-/// A square obstacle, e.g. a moving obstacle at one instant (Fig. 9: yellow squares).
+/// A square obstacle, e.g. a moving obstacle at one instant (Fig. 9: yellow squares),
+/// or with `disc` a round one (a walker) of diameter `side_m`.
 struct FigureSquare {
   Vec2 center;
-  double side_m = 1.0;              ///< side (world metres), > 0
+  double side_m = 1.0;              ///< side, or with `disc` diameter (world metres), > 0
   Rgb fill = colors::moving_yellow;
   Rgb outline = colors::orange;
   double outline_px = 1.0;
-  std::string label;                ///< legend text; equal labels share one entry
+  std::string label;                ///< legend text; equal labels (and shapes) share one entry
+  bool disc = false;                ///< a disc of diameter side_m instead of a square (walkers)
 };
 
 /// A circle of world radius, e.g. the robot footprint.
@@ -135,6 +140,15 @@ struct FigureArrow {
 /// The arrow of length `length_m` along a pose's heading.
 FigureArrow heading_arrow(Pose2 pose, double length_m, Rgb color = colors::black);
 
+/// Map cells filled in one colour over the obstacles, e.g. the unknown obstacles of an
+/// episode (in the world, not in the planner's map) in grey. Needs the figure's map;
+/// every cell must lie on it.
+struct CellLayer {
+  std::vector<Cell> cells;
+  Rgb color = colors::unknown_grey;
+  std::string label;  ///< legend text; empty = not in the legend
+};
+
 /// A scalar field drawn per cell as a colour ramp under the obstacles, e.g. the
 /// clearance of grid/fields.hpp or the obstacle influence Ob (SPEC Eq. 3).
 struct HeatLayer {
@@ -151,6 +165,10 @@ struct HeatLayer {
   double alpha = 1.0;       ///< opacity over the free colour, in [0, 1]
   bool show_scale = true;   ///< a colour bar with the range at the right
   std::string label;        ///< colour-bar caption
+  /// Legend text for a layer without a colour bar (e.g. the no-go band: one value shaded
+  /// grey): an entry whose swatch is the ramp's top colour at `alpha` over the free
+  /// colour. Empty = not in the legend.
+  std::string legend;
 };
 
 /// Axis tick units.
@@ -194,6 +212,8 @@ struct FigureOptions {
   double grid_line_px = 1.0;
   Rgb free_color = colors::white;
   Rgb obstacle_color = colors::black;
+  /// Legend text for the map's obstacles (a swatch of obstacle_color); empty = none.
+  std::string obstacle_label;
   Rgb background = colors::white;
   /// Obstacles are drawn as vector rectangles (crisp in SVG) up to this many map
   /// cells in view, above it as one raster image scaled with nearest-neighbour
@@ -212,10 +232,11 @@ struct FigureOptions {
 };
 
 /// What to draw. Layers are drawn in this order, bottom to top: free cells, heat,
-/// obstacles, grid lines, tracks, circles, paths, squares, arrows, markers.
+/// obstacles, cell layers, grid lines, tracks, circles, paths, squares, arrows, markers.
 struct Figure {
   const GridMap* map = nullptr;  ///< optional; must outlive rendering
   std::optional<HeatLayer> heat; ///< needs `map`
+  std::vector<CellLayer> cells;  ///< needs `map`
   std::string title;
   std::vector<PathLayer> paths;
   std::vector<Marker> markers;
@@ -250,6 +271,20 @@ struct FigureLayout {
     return {view.x0 + (pixel.x - plot_x) / px_per_m, view.y1 - (pixel.y - plot_y) / px_per_m};
   }
 };
+
+/// One entry of a figure's legend, in the order drawn (top to bottom).
+struct LegendEntry {
+  /// What its sample shows: "line" (paths, tracks), "marker", "square", "disc" (moving
+  /// obstacles), "circle", "arrow", "cells" (a cell layer), "heat" (HeatLayer::legend),
+  /// "obstacles" (FigureOptions::obstacle_label).
+  std::string kind;
+  std::string label;
+  Rgb color;  ///< the layer's colour (fill for squares, discs and markers)
+};
+/// The legend entries the figure draws: one per distinct (kind, label) of its labelled
+/// layers (none with LegendPlacement::none), so a caller or test can check that every
+/// layer drawn is explained.
+std::vector<LegendEntry> figure_legend(const Figure& fig);
 
 /// Validates the figure and computes its layout. Throws InvalidInput for a bad
 /// option (image size, widths, sizes), a non-finite coordinate (naming the layer
