@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
-project(chargenav VERSION 0.1.0 LANGUAGES CXX)
+# The version, declared here only (docs/versions.md): the CLI's --version, the Python
+# package's __version__, chargenavConfigVersion.cmake, the .deb and setup.py read it.
+project(chargenav VERSION 0.12.0 LANGUAGES CXX)
+include(cmake/version.cmake)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -184,4 +187,14 @@ include(python/find_python.cmake)
 option(CHARGENAV_PYTHON "Build the Python package (pybind11-dev, python3-dev)" ${CHARGENAV_PYTHON_FOUND})
 if(CHARGENAV_PYTHON)
   add_subdirectory(python)
+endif()
+
+# The Debian package (cpack -G DEB; scripts/package.sh, docs/install.md), after apps/
+# and python/ so that it sees the CLI and the Python module.
+if(CHARGENAV_INSTALL AND PROJECT_IS_TOP_LEVEL)
+  include(cmake/packaging.cmake)
+endif()
+# Its tests and pip's (tests/package: label package), after python/ (the interpreter).
+if(CHARGENAV_BUILD_TESTS)
+  add_subdirectory(tests/package)
 endif()

@@ -25,6 +25,10 @@ set_target_properties(chargenav_cli PROPERTIES OUTPUT_NAME chargenav
 target_compile_options(chargenav_cli PRIVATE ${CHARGENAV_WARNINGS})
 target_link_libraries(chargenav_cli PRIVATE chargenav_cli_shared)
 target_compile_definitions(chargenav_cli PRIVATE CHARGENAV_VERSION="${PROJECT_VERSION}")
+# NB: the git describe text only on main.cpp (--version), so that a new commit
+# recompiles one file.
+set_source_files_properties(chargenav/main.cpp PROPERTIES
+  COMPILE_DEFINITIONS "CHARGENAV_VERSION_TEXT=\"${CHARGENAV_VERSION_TEXT}\"")
 if(CHARGENAV_CLI_OPTIMIZE)
   target_compile_options(chargenav_cli PRIVATE ${CHARGENAV_CLI_OPTIMIZE})
 endif()

@@ -6,7 +6,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(chargenav_examples LANGUAGES CXX)
 
-find_package(chargenav 0.1 REQUIRED)
+find_package(chargenav 0.12 REQUIRED)
 
 set(CHARGENAV_SHARED_DATA "" CACHE PATH "The shared benchmark data (its ros/ folder has the ROS maps)")
 

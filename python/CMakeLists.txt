@@ -64,9 +64,28 @@ if(NOT DEFINED CHARGENAV_PYTHON_INSTALL_DIR)
   endif()
   set(CHARGENAV_PYTHON_INSTALL_DIR ${py_dir} CACHE STRING "Install folder of the Python package, relative to the prefix")
 endif()
-install(TARGETS chargenav_python LIBRARY DESTINATION ${CHARGENAV_PYTHON_INSTALL_DIR}/chargenav COMPONENT python)
-install(FILES ${py_files} DESTINATION ${CHARGENAV_PYTHON_INSTALL_DIR}/chargenav COMPONENT python)
-message(STATUS "chargenav: Python package for ${Python3_EXECUTABLE} (${Python3_VERSION}), installed into PREFIX/${CHARGENAV_PYTHON_INSTALL_DIR}")
+# The prefix /usr is the distribution's own (the .deb, cmake/packaging.cmake): there
+# Debian's policy puts modules for every python3 version in /usr/lib/python3/dist-packages.
+# Chosen when the install runs (the same build installs into /usr/local, a scratch
+# prefix or the package), so the .deb needs no build of its own.
+if(NOT DEFINED CHARGENAV_PYTHON_INSTALL_DIR_USR)
+  if(CHARGENAV_PYTHON_INSTALL_DIR MATCHES "^lib/python3[.][0-9]+/dist-packages$")
+    set(py_usr_dir lib/python3/dist-packages)
+  else()
+    set(py_usr_dir ${CHARGENAV_PYTHON_INSTALL_DIR})
+  endif()
+  set(CHARGENAV_PYTHON_INSTALL_DIR_USR ${py_usr_dir} CACHE STRING
+      "Install folder of the Python package, relative to the prefix, when the prefix is /usr")
+endif()
+install(CODE "
+  if(CMAKE_INSTALL_PREFIX STREQUAL \"/usr\")
+    set(_chargenav_py_dir \"${CHARGENAV_PYTHON_INSTALL_DIR_USR}\")
+  else()
+    set(_chargenav_py_dir \"${CHARGENAV_PYTHON_INSTALL_DIR}\")
+  endif()" COMPONENT python)
+install(TARGETS chargenav_python LIBRARY DESTINATION "\${_chargenav_py_dir}/chargenav" COMPONENT python)
+install(FILES ${py_files} DESTINATION "\${_chargenav_py_dir}/chargenav" COMPONENT python)
+message(STATUS "chargenav: Python package for ${Python3_EXECUTABLE} (${Python3_VERSION}), installed into PREFIX/${CHARGENAV_PYTHON_INSTALL_DIR} (/usr/${CHARGENAV_PYTHON_INSTALL_DIR_USR} for the prefix /usr)")
 
 if(CHARGENAV_BUILD_TESTS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/python_tests.cmake)

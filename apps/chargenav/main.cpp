@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
   CLI::App app{"chargenav: global and local path planning for a Mecanum-wheel mobile charging robot "
                "(Zhu & Chen, Electronics 2025)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("chargenav ") + CHARGENAV_VERSION);
+  // The version and, when built from a git checkout, its `git describe` (cmake/version.cmake).
+  app.set_version_flag("--version", std::string("chargenav ") + CHARGENAV_VERSION_TEXT);
   std::map<CLI::App*, cli::Action> actions;
   auto reg = [&](cli::Action (*add)(CLI::App&)) {
     const std::size_t before = app.get_subcommands({}).size();
