@@ -190,8 +190,9 @@ if(CHARGENAV_PYTHON)
 endif()
 
 # The Debian package (cpack -G DEB; scripts/package.sh, docs/install.md), after apps/
-# and python/ so that it sees the CLI and the Python module.
-if(CHARGENAV_INSTALL AND PROJECT_IS_TOP_LEVEL)
+# and python/ so that it sees the CLI and the Python module. Never from a sanitizer
+# or fuzz build (help2man would run the instrumented CLI; such a build is not shipped).
+if(CHARGENAV_INSTALL AND PROJECT_IS_TOP_LEVEL AND NOT CHARGENAV_SANITIZE AND NOT CHARGENAV_FUZZ)
   include(cmake/packaging.cmake)
 endif()
 # Its tests and pip's (tests/package: label package), after python/ (the interpreter).

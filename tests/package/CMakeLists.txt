@@ -21,12 +21,23 @@ if(CHARGENAV_INSTALL AND CHARGENAV_PYTHON)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR}/package-test ${Python3_EXECUTABLE} ${CMAKE_GENERATOR}
                    ${CMAKE_CXX_COMPILER} "${CHARGENAV_SHARED_DATA}" "${launcher}")
-  set_tests_properties(package.deb PROPERTIES LABELS "package;slow" TIMEOUT 600)
+  # NB: COST: started first under ctest -j (a clean clone has no timing history), so
+# that they overlap the rest of the suite instead of ending it.
+set_tests_properties(package.deb PROPERTIES LABELS "package;slow" TIMEOUT 600 COST 500)
 endif()
 
 if(CHARGENAV_PYTHON)
   add_test(NAME package.pip
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/pip-test
                    ${Python3_EXECUTABLE} $<TARGET_FILE:chargenav_cli> "${CHARGENAV_SHARED_DATA}" ${PROJECT_VERSION})
-  set_tests_properties(package.pip PROPERTIES LABELS "package;slow;python" TIMEOUT 900)
+  set_tests_properties(package.pip PROPERTIES LABELS "package;slow;python" TIMEOUT 900 COST 1000)
 endif()
+
+# The version text without a git checkout (a tarball, the .deb's build from an unpacked
+# source): cmake/version.cmake on a source folder with no .git gives the number alone.
+add_test(NAME package.version_without_git
+         COMMAND ${CMAKE_COMMAND} -DPROJECT_SOURCE_DIR=${CMAKE_CURRENT_BINARY_DIR}/no-such-checkout
+                 -DPROJECT_VERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake)
+string(REPLACE "." "[.]" version_re "${PROJECT_VERSION}")
+set_tests_properties(package.version_without_git PROPERTIES LABELS package
+  PASS_REGULAR_EXPRESSION "-- chargenav ${version_re}\n" FAIL_REGULAR_EXPRESSION "[(]git")
