@@ -12,7 +12,7 @@ PKGS=(
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib   # the Python package (docs/python.md)
   slurm-wlm munge   # the single-node Slurm cluster of tests/slurm/slurm_test.sh (docs/cluster.md)
   chromium
-  help2man lintian   # the Debian package: its man page and its check (scripts/package.sh, docs/install.md)
+  help2man lintian   # the Debian package: its man page and its check (lintian brings file and dpkg-dev, which CPack's dpkg-shlibdeps step runs; docs/install.md)
   python3-pip python3-setuptools python3-wheel python3-venv   # pip install --no-build-isolation . (docs/install.md)
 )
 missing=()

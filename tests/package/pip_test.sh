@@ -31,6 +31,10 @@ export CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-2}
 (cd "$work" && "$venv/bin/python" -m pip install --no-build-isolation --no-index --no-cache-dir \
    --disable-pip-version-check "$src" >"$work/pip.log" 2>&1) || { tail -50 "$work/pip.log"; fail "pip install failed"; }
 grep "Successfully installed" "$work/pip.log"
+# The build wrote only into CHARGENAV_PIP_BUILD_DIR, nothing into the source tree.
+for f in "$src/python/chargenav.egg-info" "$src/chargenav.egg-info"; do
+  [[ ! -e $f ]] || fail "pip install wrote $f into the source tree (CHARGENAV_PIP_BUILD_DIR=$CHARGENAV_PIP_BUILD_DIR)"
+done
 
 step "import"
 site=$("$venv/bin/python" -c "import sysconfig; print(sysconfig.get_path('platlib'))")
