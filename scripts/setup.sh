@@ -4,6 +4,7 @@
 set -euo pipefail
 PKGS=(
   build-essential cmake ninja-build pkg-config git
+  ccache   # used when installed: the examples' and the pip test's builds (docs/install.md)
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libcairo2-dev libfftw3-dev libboost-graph-dev libeigen3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
