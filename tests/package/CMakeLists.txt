@@ -16,14 +16,14 @@ if(CHARGENAV_CCACHE)
   set(launcher ${CHARGENAV_CCACHE})
 endif()
 
-if(CHARGENAV_INSTALL AND CHARGENAV_PYTHON)
+if(CHARGENAV_INSTALL AND CHARGENAV_PYTHON AND PROJECT_IS_TOP_LEVEL)  # cmake/packaging.cmake included
   add_test(NAME package.deb
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR}/package-test ${Python3_EXECUTABLE} ${CMAKE_GENERATOR}
                    ${CMAKE_CXX_COMPILER} "${CHARGENAV_SHARED_DATA}" "${launcher}")
   # NB: COST: started first under ctest -j (a clean clone has no timing history), so
-# that they overlap the rest of the suite instead of ending it.
-set_tests_properties(package.deb PROPERTIES LABELS "package;slow" TIMEOUT 600 COST 500)
+  # that they overlap the rest of the suite instead of ending it.
+  set_tests_properties(package.deb PROPERTIES LABELS "package;slow" TIMEOUT 600 COST 500)
 endif()
 
 if(CHARGENAV_PYTHON)
