@@ -4,6 +4,7 @@
 set -euo pipefail
 PKGS=(
   build-essential cmake ninja-build pkg-config git
+  ccache   # used when installed: the examples' and the pip test's builds (docs/install.md)
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libcairo2-dev libfftw3-dev libboost-graph-dev libeigen3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
@@ -12,6 +13,8 @@ PKGS=(
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib   # the Python package (docs/python.md)
   slurm-wlm munge   # the single-node Slurm cluster of tests/slurm/slurm_test.sh (docs/cluster.md)
   chromium
+  help2man lintian   # the Debian package: its man page and its check (lintian brings file and dpkg-dev, which CPack's dpkg-shlibdeps step runs; docs/install.md)
+  python3-pip python3-setuptools python3-wheel python3-venv   # pip install --no-build-isolation . (docs/install.md)
 )
 missing=()
 for p in "${PKGS[@]}"; do
