@@ -34,6 +34,8 @@ struct MapArgs {
   std::string unknown = "blocked";
   double npy_resolution = 0.15;
   void add(CLI::App& app);
+  /// Loads the map; for a ROS map, prints near_threshold_notes() to stderr as notes
+  /// (pixels a grey level or two inside a threshold: why unexplored space may be free).
   LoadedMap load() const;
 };
 
@@ -109,6 +111,8 @@ Vec2 parse_xy(const std::string& text, const std::string& what);
 Cell resolve_cell(const LoadedMap& map, const std::optional<std::string>& flag, bool cells,
                   const std::optional<Cell>& from_file, const std::string& what);
 
+/// The map's file, size, resolution and obstacle share; for a ROS map also its image's
+/// free / occupied / unknown pixel counts and how the unknown ones were read.
 std::string describe_map(const LoadedMap& map);
 /// One line: the planner and its main options, by their declared names.
 std::string describe_options(const SearchOptions& opt);

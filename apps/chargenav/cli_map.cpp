@@ -25,7 +25,11 @@ LoadedMap MapArgs::load() const {
   MapLoadOptions opt;
   opt.unknown = unknown == "free" ? UnknownCells::free : UnknownCells::blocked;
   opt.npy_resolution_m = npy_resolution;
-  return load_map(path, opt);
+  LoadedMap m = load_map(path, opt);
+  if (m.ros_image)
+    for (const std::string& note : near_threshold_notes(*m.ros_image))
+      std::cerr << "chargenav: note: " << m.source << ": " << note << "\n";
+  return m;
 }
 
 void note_point_robot(const GridMap& map, double robot_radius_m) {
@@ -102,7 +106,14 @@ std::pair<Cell, Cell> EndpointArgs::resolve(const LoadedMap& map) const {
 std::string describe_map(const LoadedMap& m) {
   std::ostringstream s;
   s << m.source << " (" << m.grid.width() << "x" << m.grid.height() << " cells, " << m.grid.resolution()
-    << " m/cell, " << fmt(100.0 * m.grid.obstacle_ratio(), 1) << " % obstacles)";
+    << " m/cell, " << fmt(100.0 * m.grid.obstacle_ratio(), 1) << " % obstacles";
+  if (const auto& r = m.ros_image) {
+    s << "; image: " << r->free << " free, " << r->occupied << " occupied, " << r->unknown << " unknown pixels"
+      << (r->unknown > 0 ? (r->unknown_blocked ? " (unknown blocked)" : " (unknown free)") : "");
+    if (r->near_free + r->near_occupied > 0)
+      s << ", " << r->near_free + r->near_occupied << " of them near a threshold, see the notes";
+  }
+  s << ")";
   return s.str();
 }
 

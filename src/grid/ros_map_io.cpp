@@ -343,13 +343,66 @@ LoadedMap load_ros_map(const std::string& yaml_path, const MapLoadOptions& opt) 
     else blocked = unknown_blocked;
     blocked_of[v] = blocked ? 1 : 0;
   }
+  std::vector<std::size_t> histogram(blocked_of.size(), 0);
   for (int r = 0; r < img.height; ++r) {
     const int y = img.height - 1 - r;
     const std::uint16_t* row = img.pixels.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(img.width);
-    for (int x = 0; x < img.width; ++x)
+    for (int x = 0; x < img.width; ++x) {
+      ++histogram[row[x]];
       if (blocked_of[row[x]] != 0) grid.set_blocked({x, y});
+    }
   }
-  return LoadedMap{std::move(grid), std::nullopt, std::nullopt, yaml_path};
+
+  // 5. The summary: the classes by the same comparisons, and the pixels near a threshold.
+  RosImageSummary sum;
+  sum.free_thresh = free_th;
+  sum.occupied_thresh = occ_th;
+  sum.negate = negate;
+  sum.maxval = static_cast<std::uint32_t>(img.maxval);
+  sum.unknown_blocked = unknown_blocked;
+  const auto note_near = [](std::size_t& count, std::uint32_t& lo, std::uint32_t& hi, std::uint32_t v, std::size_t n) {
+    if (count == 0 || v < lo) lo = v;
+    if (count == 0 || v > hi) hi = v;
+    count += n;
+  };
+  constexpr double band = RosImageSummary::kNearBand;
+  for (std::size_t v = 0; v < histogram.size(); ++v) {
+    const std::size_t n = histogram[v];
+    if (n == 0) continue;
+    const double dv = static_cast<double>(v);
+    const double occ = negate ? dv / maxv : (maxv - dv) / maxv;
+    const auto grey = static_cast<std::uint32_t>(v);
+    if (occ > occ_th) sum.occupied += n;
+    else if (occ < free_th) sum.free += n;
+    else sum.unknown += n;
+    if (occ < free_th && occ >= free_th - band)
+      note_near(sum.near_free, sum.near_free_grey_min, sum.near_free_grey_max, grey, n);
+    if (occ <= occ_th && occ >= occ_th - band)
+      note_near(sum.near_occupied, sum.near_occupied_grey_min, sum.near_occupied_grey_max, grey, n);
+  }
+  return LoadedMap{std::move(grid), std::nullopt, std::nullopt, yaml_path, sum};
+}
+
+std::vector<std::string> near_threshold_notes(const RosImageSummary& s) {
+  const auto grey = [&](std::uint32_t lo, std::uint32_t hi) {
+    return "grey " + std::to_string(lo) + (lo == hi ? "" : ".." + std::to_string(hi)) + " of " +
+           std::to_string(s.maxval);
+  };
+  const std::string band = detail::format_double(RosImageSummary::kNearBand);
+  std::vector<std::string> out;
+  if (s.near_free > 0) {
+    out.push_back(std::to_string(s.near_free) + " pixels (" + grey(s.near_free_grey_min, s.near_free_grey_max) +
+                  ") lie within " + band + " of free_thresh " + detail::format_double(s.free_thresh) +
+                  " and are read as free: unexplored space may be read as free (map_server's rule; lower "
+                  "free_thresh or paint unexplored space with map_saver's unknown grey 205, docs/real_maps.md)");
+  }
+  if (s.near_occupied > 0) {
+    out.push_back(std::to_string(s.near_occupied) + " pixels (" +
+                  grey(s.near_occupied_grey_min, s.near_occupied_grey_max) + ") lie within " + band +
+                  " of occupied_thresh " + detail::format_double(s.occupied_thresh) +
+                  " and are not read as occupied: faint walls may be read as free or unknown");
+  }
+  return out;
 }
 
 void write_ros_map(const std::string& yaml_path, const GridMap& map) {

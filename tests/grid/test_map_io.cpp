@@ -58,11 +58,11 @@ std::string read_bytes(const fs::path& p) {
   return ss.str();
 }
 
-/// Fails the test (never skips) when the shared data is missing.
+/// Fails the test (never skips) when the third-party data is missing.
 #define REQUIRE_SHARED(rel)                                                                 \
   ASSERT_TRUE(fs::exists(kShared / (rel)))                                                  \
-      << "shared benchmark data missing: " << (kShared / (rel)).string()                    \
-      << " (CHARGENAV_SHARED_DATA must point at the folder described in its README.md)"
+      << "third-party benchmark data missing: " << (kShared / (rel)).string()               \
+      << " (the repository's data/third_party, or CHARGENAV_SHARED_DATA; see its README.md)"
 
 const int kBarnIds[] = {0, 15, 30, 45, 60, 75, 90, 105, 120, 135};
 
@@ -437,6 +437,94 @@ TEST(RosMap, TrinaryThresholdsNegateAndUnknown) {
   EXPECT_TRUE(h.grid.blocked({1, 0}));   // p = 0.5: unknown -> blocked
   EXPECT_FALSE(h.grid.blocked({2, 0}));  // p = 0
   EXPECT_FALSE(load_ros_map((d.path() / "h.yaml").string(), free_unknown).grid.blocked({1, 0}));
+}
+
+// Issue 23, point 9: a hand-made map whose exterior is grey 206, one level lighter than
+// map_server's free threshold 0.196 (p = 49/255 = 0.192), is free by map_server's rule,
+// so unexplored space is planned through; the load summary counts those pixels (and a
+// faint wall just under occupied_thresh) so a user sees why. The expected counts come
+// from the image as built here, not from the loader's classification.
+TEST(RosMap, SummaryCountsPixelsNearTheThresholds) {
+  TempDir d("chargenav_map_io");
+  constexpr int kW = 24, kH = 16;
+  const auto image = [&](unsigned char exterior) {
+    std::vector<unsigned char> px(static_cast<std::size_t>(kW * kH), 254);   // free
+    for (int r = 0; r < kH; ++r)
+      for (int c = 0; c < kW; ++c) {
+        unsigned char& v = px[static_cast<std::size_t>(r * kW + c)];
+        if (r < 2 || r >= kH - 2 || c < 2 || c >= kW - 2) v = exterior;    // a 2-pixel ring outside
+        else if (c == 6 && r >= 4 && r < 12) v = 0;                         // a wall
+        else if (c == 12 && r >= 4 && r < 12) v = 90;                       // p = 0.647: a faint wall
+        else if (r == 3 && c >= 16 && c < 20) v = 205;                      // map_saver's unknown
+      }
+    return px;
+  };
+  const auto write = [&](const std::string& name, const std::vector<unsigned char>& px) {
+    d.write(name + ".pgm", "P5\n" + std::to_string(kW) + " " + std::to_string(kH) + "\n255\n" +
+                               std::string(px.begin(), px.end()));
+    d.write(name + ".yaml", "image: " + name + ".pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                            "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+    return load_ros_map((d.path() / (name + ".yaml")).string());
+  };
+  const auto count = [](const std::vector<unsigned char>& px, unsigned char v) {
+    return static_cast<std::size_t>(std::count(px.begin(), px.end(), v));
+  };
+
+  const std::vector<unsigned char> px = image(206);
+  const LoadedMap m = write("grey206", px);
+  ASSERT_TRUE(m.ros_image.has_value());
+  const RosImageSummary& s = *m.ros_image;
+  const std::size_t ring = count(px, 206);
+  ASSERT_EQ(ring, static_cast<std::size_t>(2 * 2 * kW + 2 * 2 * (kH - 4)));
+  EXPECT_EQ(s.free, ring + count(px, 254));
+  EXPECT_EQ(s.occupied, count(px, 0));
+  EXPECT_EQ(s.unknown, count(px, 90) + count(px, 205));
+  EXPECT_EQ(s.free + s.occupied + s.unknown, static_cast<std::size_t>(kW * kH));
+  EXPECT_EQ(s.near_free, ring);
+  EXPECT_EQ(s.near_free_grey_min, 206u);
+  EXPECT_EQ(s.near_free_grey_max, 206u);
+  EXPECT_EQ(s.near_occupied, count(px, 90));
+  EXPECT_EQ(s.near_occupied_grey_min, 90u);
+  EXPECT_FALSE(m.grid.blocked({0, 0}));  // the exterior is free, as map_server reads it
+  const std::vector<std::string> notes = near_threshold_notes(s);
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_NE(notes[0].find(std::to_string(ring) + " pixels (grey 206 of 255) lie within 0.02 of free_thresh 0.196"),
+            std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("unexplored space may be read as free"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[1].find(std::to_string(count(px, 90)) + " pixels (grey 90 of 255)"), std::string::npos) << notes[1];
+  EXPECT_NE(notes[1].find("occupied_thresh 0.65"), std::string::npos) << notes[1];
+
+  // The exterior painted with map_saver's unknown grey 205 (p = 0.196078, just above
+  // free_thresh) is unknown: nothing near the free threshold, only the faint wall.
+  const std::vector<unsigned char> px205 = image(205);
+  const LoadedMap u = write("grey205", px205);
+  ASSERT_TRUE(u.ros_image.has_value());
+  EXPECT_EQ(u.ros_image->near_free, 0u);
+  EXPECT_EQ(u.ros_image->unknown, count(px205, 205) + count(px205, 90));
+  EXPECT_TRUE(u.grid.blocked({0, 0}));
+  EXPECT_EQ(near_threshold_notes(*u.ros_image).size(), 1u);
+  // Other formats carry no image summary.
+  EXPECT_FALSE(parse_text_grid("..\n.#\n").ros_image.has_value());
+}
+
+// The shipped ROS maps: the summary's classes agree with the grid (unknown read as
+// blocked: blocked cells = occupied + unknown pixels), and none has pixels near a
+// threshold, so loading them prints no note.
+TEST(RosMap, SummaryOfTheSharedMapsAgreesWithTheGrid) {
+  for (const char* name : {"depot", "tb3_sandbox", "map_circular", "smoothers_world"}) {
+    const fs::path yaml = kShared / "ros" / (std::string(name) + ".yaml");
+    REQUIRE_SHARED(fs::path("ros") / (std::string(name) + ".yaml"));
+    SCOPED_TRACE(yaml.string());
+    const LoadedMap m = load_ros_map(yaml.string());
+    ASSERT_TRUE(m.ros_image.has_value());
+    const RosImageSummary& s = *m.ros_image;
+    EXPECT_EQ(s.free + s.occupied + s.unknown, m.grid.cell_count());
+    std::size_t blocked = 0;
+    for (int y = 0; y < m.grid.height(); ++y)
+      for (int x = 0; x < m.grid.width(); ++x) blocked += m.grid.blocked({x, y}) ? 1 : 0;
+    EXPECT_EQ(blocked, s.occupied + s.unknown);
+    EXPECT_TRUE(near_threshold_notes(s).empty());
+  }
 }
 
 TEST(RosMap, SixteenBitP5AndImagePaths) {

@@ -119,6 +119,33 @@ class GridMap {
   static std::uint64_t next_id() noexcept;
 };
 
+/// What load_ros_map read from a map_server image, pixel by pixel, by map_server's
+/// rules (occupancy p per pixel: > occupied_thresh occupied, < free_thresh free, else
+/// unknown). The counts near a threshold say why a map plans where its author did not
+/// mean it to: grey a level or two lighter than free_thresh is free, so unexplored space
+/// drawn that way is planned through (map_server agrees); a faint wall just under
+/// occupied_thresh is not an obstacle. near_threshold_notes() (map_io.hpp) words them.
+struct RosImageSummary {
+  /// How close to a threshold counts as near, in occupancy (0..1): about 5 grey
+  /// levels of 255.
+  static constexpr double kNearBand = 0.02;
+  double free_thresh = 0.0;
+  double occupied_thresh = 0.0;
+  bool negate = false;
+  std::uint32_t maxval = 255;  ///< the image's maximum grey value
+  bool unknown_blocked = true; ///< how the unknown pixels entered the grid (MapLoadOptions::unknown)
+  std::size_t free = 0;        ///< pixels with p < free_thresh
+  std::size_t occupied = 0;    ///< pixels with p > occupied_thresh
+  std::size_t unknown = 0;     ///< the others
+  /// Free pixels with p in [free_thresh - kNearBand, free_thresh), and their grey range.
+  std::size_t near_free = 0;
+  std::uint32_t near_free_grey_min = 0, near_free_grey_max = 0;
+  /// Pixels not occupied with p in [occupied_thresh - kNearBand, occupied_thresh], and
+  /// their grey range.
+  std::size_t near_occupied = 0;
+  std::uint32_t near_occupied_grey_min = 0, near_occupied_grey_max = 0;
+};
+
 /// A map as read from a file, with the start and goal the file marks (text
 /// grids, the paper maps), if any.
 struct LoadedMap {
@@ -126,6 +153,8 @@ struct LoadedMap {
   std::optional<Cell> start;
   std::optional<Cell> goal;
   std::string source;  ///< the path it was read from
+  /// ROS map_server maps: what the image held (the others: none).
+  std::optional<RosImageSummary> ros_image = std::nullopt;
 };
 
 }  // namespace chargenav

@@ -55,7 +55,15 @@ LoadedMap load_movingai_map(const std::string& path, const MapLoadOptions& opt =
 /// (v/maxval with negate), then, as map_server does: p > occupied_thresh -> blocked,
 /// else p < free_thresh -> free, else unknown (opt.unknown). A nonzero yaw is
 /// rejected (GridMap is axis-aligned). Image row 0 (top) becomes grid row height-1.
+/// LoadedMap::ros_image says how many pixels were free, occupied and unknown and how
+/// many lie near a threshold (RosImageSummary).
 LoadedMap load_ros_map(const std::string& yaml_path, const MapLoadOptions& opt = {});
+
+/// One sentence per kind of pixel near a threshold in `s` (none when there is none):
+/// how many, their grey values and what it may mean, e.g. "412 pixels (grey 206 of 255)
+/// lie within 0.02 of free_thresh 0.196 and are read as free: unexplored space may be
+/// read as free ...". The CLI prints them as notes when it loads a map.
+std::vector<std::string> near_threshold_notes(const RosImageSummary& s);
 
 /// NPY v1/v2/v3 2-D array (BARN grids: int64, 30x30, C order); integer or bool
 /// dtypes (`<i8` `<i4` `<i2` `|i1` `|u1` `<u2` `<u4` `<u8` `|b1`, either byte order),
