@@ -47,6 +47,18 @@ set(CHARGENAV_TEST_OPTIMIZE "-O1" CACHE STRING "Optimisation flag for the test e
 # flags; scripts/sanitize.sh passes -O0, which halves the instrumented CLI's compile.
 set(CHARGENAV_CLI_OPTIMIZE "" CACHE STRING "Optimisation flag for the CLI's own code (empty: the build type's)")
 
+# The third-party benchmark data (movingai/, ros/, barn/) the tests, the benchmarks, the
+# fuzz targets and the Python tests read: the repository's own copy by default
+# (data/third_party/README.md), so a clone needs nothing beside it. Another folder with
+# the same layout can be given with -DCHARGENAV_SHARED_DATA=DIR. A cache still holding
+# the old default (../shared/data beside the clone) is moved to the new one.
+set(CHARGENAV_SHARED_DATA "${PROJECT_SOURCE_DIR}/data/third_party" CACHE PATH
+    "Third-party benchmark data (movingai/, ros/, barn/); default: data/third_party")
+if(CHARGENAV_SHARED_DATA STREQUAL "${PROJECT_SOURCE_DIR}/../shared/data")
+  set_property(CACHE CHARGENAV_SHARED_DATA PROPERTY VALUE "${PROJECT_SOURCE_DIR}/data/third_party")
+  set(CHARGENAV_SHARED_DATA "${PROJECT_SOURCE_DIR}/data/third_party")
+endif()
+
 if(CHARGENAV_BUILD_TESTS AND NOT CHARGENAV_BUILD_CLI)
   message(FATAL_ERROR "CHARGENAV_BUILD_TESTS=ON needs CHARGENAV_BUILD_CLI=ON (the CLI tests run the binary)")
 endif()

@@ -6,7 +6,7 @@ foreach(src IN LISTS bench_srcs)
   target_link_libraries(${n} PRIVATE chargenav::chargenav chargenav::internal benchmark::benchmark)
   target_compile_definitions(${n} PRIVATE
     CHARGENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CHARGENAV_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    CHARGENAV_SHARED_DATA="${CHARGENAV_SHARED_DATA}"
     CHARGENAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
 endforeach()
 # Boost only for the Boost Graph Library A* that bench_search compares against.

@@ -298,7 +298,7 @@ void BM_WarehouseUpdate(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(cells.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-/// ../shared/data/ros/depot.yaml (604 x 307 at 0.05 m, unknown = blocked) upsampled 3x:
+/// data/third_party/ros/depot.yaml (604 x 307 at 0.05 m, unknown = blocked) upsampled 3x:
 /// 1812 x 921 = 1.67 M cells at 1/60 m. Null when the data is missing.
 const GridMap* depot_map() {
   static const std::optional<GridMap> m = []() -> std::optional<GridMap> {
@@ -321,7 +321,7 @@ const GridMap* depot_map() {
 void BM_DepotAllFields(benchmark::State& state) {
   const GridMap* m = depot_map();
   if (m == nullptr) {
-    state.SkipWithError("../shared/data/ros/depot.yaml not found");
+    state.SkipWithError(CHARGENAV_SHARED_DATA "/ros/depot.yaml not found");
     return;
   }
   for (auto _ : state) {

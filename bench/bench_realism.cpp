@@ -16,7 +16,7 @@
 //   episode), target_met (cycle_med_ms <= the target: 1 ms parking_garage, 2 ms the
 //   0.05 m facility).
 // - BM_RosEpisode/<scenario>: whole run_episode() calls on the ROS scenarios (maps in
-//   ${CHARGENAV_SHARED_DATA}/ros), wall time. Counters: sim_s, realtime_x (simulated /
+//   data/third_party/ros), wall time. Counters: sim_s, realtime_x (simulated /
 //   wall time, target >= 50), realtime_cpu_x (simulated / the thread's CPU time: what
 //   realtime_x would be on an idle core), cycle_ms (run_episode's mean cycle wall time),
 //   goal (1: reached it), target_met (realtime_x >= 50).

@@ -137,7 +137,7 @@ void BM_TraditionalUntimed_Den520d(benchmark::State& s) { run_ours(s, whole("den
 void BM_JpsUntimed_Den520d(benchmark::State& s) { run_ours(s, whole("den520d"), untimed(default_options(PlannerKind::jps))); }
 void BM_TraditionalUntimed_Arena(benchmark::State& s) { run_ours(s, whole("arena"), untimed(movingai_options())); }
 void BM_JpsUntimed_Arena(benchmark::State& s) { run_ours(s, whole("arena"), untimed(default_options(PlannerKind::jps))); }
-// The other shared MovingAI maps (issue 13: >= 8 M expansions/s on every one).
+// The other MovingAI maps of data/third_party (issue 13: >= 8 M expansions/s on every one).
 void BM_Traditional_Den312d(benchmark::State& s) { run_ours(s, whole("den312d"), movingai_options()); }
 void BM_Traditional_Random32(benchmark::State& s) {
   run_ours(s, whole("random-32-32-10", "random-32-32-10-random-1.scen"), movingai_options());

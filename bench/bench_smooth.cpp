@@ -10,7 +10,7 @@
 //   precomputed; the repairs (splits) run here.
 // - Maze: the improved A* path of the first problem of maze512-1-0's last bucket.
 // - RosDepot / RosDepotUpsampled25mm: fine grids (docs/smoothing.md "Fine grids"):
-//   the longest of 40 seeded grid paths on the shared ROS map depot.yaml (0.05 m)
+//   the longest of 40 seeded grid paths on the ROS map depot.yaml (0.05 m)
 //   and on its 2x upsampled copy (0.025 m), planned in the configuration space of
 //   R = 0.3 m (cells closer than R to an obstacle or the edge blocked; traditional
 //   A*, need_both, octile), smoothed with R = 0.3 m and the edge blocked.

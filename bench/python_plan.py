@@ -4,7 +4,7 @@
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_plan.py [--rounds 15] [--problems 10]
 
-On MovingAI random512-10-0 (../shared/data/movingai), the longest `--problems` problems of
+On MovingAI random512-10-0 (data/third_party/movingai), the longest `--problems` problems of
 its .scen file, for the traditional planner (its defaults, SPEC Eq. 1-2, and the MovingAI
 rule) and the improved planner (fields computed once per Planner): each round times, per problem, one Python call (time.perf_counter around
 `Planner.plan(start, goal, cells=True, metrics=False)`: argument conversion, the GIL
@@ -61,7 +61,7 @@ def bench(planner, problems, rounds, cpu):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--data", default=str(ROOT.parent / "shared" / "data" / "movingai"))
+    ap.add_argument("--data", default=str(ROOT / "data" / "third_party" / "movingai"))
     ap.add_argument("--rounds", type=int, default=15)
     ap.add_argument("--problems", type=int, default=10)
     ap.add_argument("--clock", choices=["wall", "cpu"], default="cpu",

@@ -1,14 +1,25 @@
 # Examples of chargenav as a library, built against an installed copy (docs/embedding.md):
 #   cmake --install build --prefix /tmp/chargenav
-#   cmake -S examples -B build-examples -DCMAKE_PREFIX_PATH=/tmp/chargenav
+#   cmake -S examples -B build-examples -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=/tmp/chargenav
 #   cmake --build build-examples && ctest --test-dir build-examples
 # The project's own CTest does exactly this (tests/CMakeLists.txt, examples.*).
 cmake_minimum_required(VERSION 3.25)
 project(chargenav_examples LANGUAGES CXX)
+# Optimised unless told otherwise, as the library itself (docs/embedding.md).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
 
 find_package(chargenav 0.1 REQUIRED)
 
-set(CHARGENAV_SHARED_DATA "" CACHE PATH "The shared benchmark data (its ros/ folder has the ROS maps)")
+# The third-party data (its ros/ folder has the ROS maps): the repository's
+# data/third_party next to this folder when there is one (docs/embedding.md).
+set(chargenav_repo_data "${CMAKE_CURRENT_SOURCE_DIR}/../data/third_party")
+if(NOT IS_DIRECTORY "${chargenav_repo_data}/ros")
+  set(chargenav_repo_data "")
+endif()
+set(CHARGENAV_SHARED_DATA "${chargenav_repo_data}" CACHE PATH
+    "The third-party benchmark data (its ros/ folder has the ROS maps; default: ../data/third_party)")
 
 # Plan and smooth on a ROS map (map_server YAML + PGM): search and smooth only.
 add_executable(plan_ros_map plan_ros_map.cpp)

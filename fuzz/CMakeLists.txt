@@ -6,7 +6,7 @@
 #   ninja -C build-fuzz fuzz_all
 #   build-fuzz/fuzz/fuzz_npy -max_total_time=20 fuzz/corpus/fuzz_npy
 # Seed corpora: fuzz/corpus/<target>/ (committed, small).
-set(CHARGENAV_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "External benchmark data")
+# The third-party data: CHARGENAV_SHARED_DATA (top-level CMakeLists.txt; default data/third_party).
 
 add_custom_target(fuzz_all)
 function(chargenav_fuzz_target name)

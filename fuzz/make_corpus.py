@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Writes the seed corpora fuzz/corpus/<target>/ from the shared benchmark data
-(../shared/data) and the repo's own files, cropped small (docs/reliability.md).
+"""Writes the seed corpora fuzz/corpus/<target>/ from the third-party benchmark data
+(data/third_party) and the repo's own files, cropped small (docs/reliability.md).
 Deterministic: running it again gives the same files. Usage:
-    python3 fuzz/make_corpus.py [--shared ../shared/data]
+    python3 fuzz/make_corpus.py [--shared data/third_party]
 """
 import argparse
 import os
@@ -76,7 +76,7 @@ def npy(descr, shape, data, fortran=False, major=1):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--shared", default=os.path.join(ROOT, "..", "shared", "data"))
+    ap.add_argument("--shared", default=os.path.join(ROOT, "data", "third_party"))
     ap.add_argument("--trace", help="a trace of `chargenav simulate --trace` to crop into the trace seeds "
                     "(without it the committed trace seeds are kept)")
     a = ap.parse_args()
@@ -146,15 +146,19 @@ def main():
     put("fuzz_text_grid", "parking_crop.txt", "\n".join(head + [r[:40] for r in rows[:20]]) + "\n")
     put("fuzz_text_grid", "crlf.txt", "# resolution: 0.25\r\n# origin: -1 2.5\r\nS.#\r\n..G\r\n")
 
-    # Scenarios: the repo's own scenario files (maps resolve against data/scenarios).
+    # Scenarios: the repo's own scenario files (maps resolve against data/scenarios, so
+    # the BARN and ROS files' ../../third_party/ paths, relative to their subfolder, become
+    # ${CHARGENAV_SHARED_DATA}/, which fuzz_scenario sets to data/third_party).
     sc = os.path.join(ROOT, "data", "scenarios")
+    def placeholder(b):
+        return b.replace(b"../../third_party/", b"${CHARGENAV_SHARED_DATA}/")
     for n in ["paper_moving.yaml", "paper_unknown.yaml", "parking_garage.yaml"]:
         put("fuzz_scenario", n, read(os.path.join(sc, n)))
-    put("fuzz_scenario", "barn_000.yaml", read(os.path.join(sc, "barn", "barn_000.yaml")))
+    put("fuzz_scenario", "barn_000.yaml", placeholder(read(os.path.join(sc, "barn", "barn_000.yaml"))))
     for n in ["smoothers_world.yaml"]:  # NB: the depot map (185k cells) makes each input slow
         p = os.path.join(sc, "ros", n)
         if os.path.exists(p):
-            put("fuzz_scenario", "ros_" + n, read(p))
+            put("fuzz_scenario", "ros_" + n, placeholder(read(p)))
 
     # Traces: a real trace cropped to a few steps (the map, scenario and global
     # paths kept), and a minimal one.

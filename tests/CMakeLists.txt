@@ -8,9 +8,8 @@ if(CHARGENAV_TEST_OPTIMIZE)
 endif()
 include(GoogleTest)
 
-# Where the external benchmark data lives (../shared/data from the project root).
-# Tests that need it fail with a clear message when it is missing.
-set(CHARGENAV_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "External benchmark data")
+# The third-party benchmark data: CHARGENAV_SHARED_DATA (top-level CMakeLists.txt;
+# default data/third_party). Tests that need it fail with a clear message when it is missing.
 
 # One test executable per module: tests/<module>/*.cpp -> test_<module>.
 function(chargenav_module_tests name)
@@ -86,6 +85,14 @@ if(TARGET test_cli)
   # test_option_agreement.cpp parses the declared flags in-process (apps/chargenav/cli_options.cpp).
   target_link_libraries(test_cli PRIVATE chargenav_cli_shared)
 endif()
+
+# The third-party data the tests read (CHARGENAV_SHARED_DATA, default data/third_party)
+# is the published bytes: every file of data/third_party/SHA256SUMS is there, unchanged
+# (a git end-of-line conversion or a stale copy would show here; data/third_party/README.md).
+add_test(NAME third_party.checksums
+         COMMAND sha256sum --quiet --strict -c ${PROJECT_SOURCE_DIR}/data/third_party/SHA256SUMS
+         WORKING_DIRECTORY ${CHARGENAV_SHARED_DATA})
+set_tests_properties(third_party.checksums PROPERTIES LABELS data)
 
 # The examples (examples/), built outside the source tree against a copy installed
 # into a temporary prefix, found through find_package(chargenav), and run: five

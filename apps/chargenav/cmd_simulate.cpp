@@ -226,7 +226,7 @@ Action add_simulate_command(CLI::App& app) {
       ->check(CLI::IsMember({"ideal", "realistic", "harsh"}));
   sub->add_option("--shared-data", a->shared_data,
                   "Folder replacing ${CHARGENAV_SHARED_DATA} in scenario paths (default: the environment "
-                  "variable, else ../shared/data above the scenario)");
+                  "variable, else data/third_party in the nearest folder above the scenario that has one)");
   sub->add_flag("--compare", a->compare, "Run both presets and print a table like the paper's Table 5");
   sub->add_flag("--json", a->json, "Print one JSON object instead of the table");
   sub->add_flag("--markdown", a->markdown, "--compare: print the table as GitHub Markdown");

@@ -116,11 +116,12 @@ RobustnessRun run_robustness(const ReportContext& ctx, Progress& progress) {
     if (ctx.quick && std::string(name) != kQuickScenario) continue;
     const std::string path = (fs::path(ctx.data_dir) / "scenarios" / file).string();
     try {
-      Scenario sc = load_scenario(path);  // NB: ${CHARGENAV_SHARED_DATA}: the variable, else ../shared/data above
+      Scenario sc = load_scenario(path);
       out.files[name] = path;
       scenarios.push_back({name, std::move(sc)});
     } catch (const std::exception& e) {
-      // The ROS maps live outside the repository: a missing one is said, not fatal.
+      // The ROS scenarios read their maps from data/third_party/ros (paths relative to the
+      // scenario file): a data folder without them (a trimmed copy) is said, not fatal.
       if (std::string(file).rfind("ros/", 0) != 0) throw;
       out.skipped.push_back(std::string(name) + " (" + e.what() + ")");
     }

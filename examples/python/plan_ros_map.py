@@ -8,7 +8,8 @@ The improved A* (SPEC Eq. 3-8) for a disc robot of radius R on the map's configu
 space, then the segmented Bezier smoother; the figure shows the map in metres (row 0 at
 the bottom, as the map's world frame), the cells the robot's centre may not enter
 (closer than R to an obstacle: from the distance field, without a copy), the grid path,
-the smoothed path, start and goal. Default map: ../shared/data/ros/depot.yaml.
+the smoothed path, start and goal. Default map: the repository's
+data/third_party/ros/depot.yaml (Nav2's depot, data/third_party/README.md).
 """
 import argparse
 import pathlib
@@ -32,7 +33,7 @@ def xy(text):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("map", nargs="?", default=str(ROOT.parent / "shared" / "data" / "ros" / "depot.yaml"))
+    ap.add_argument("map", nargs="?", default=str(ROOT / "data" / "third_party" / "ros" / "depot.yaml"))
     ap.add_argument("--start", type=xy, default=(2.0, 2.0), help="start X,Y (m)")
     ap.add_argument("--goal", type=xy, default=(28.0, 13.0), help="goal X,Y (m)")
     ap.add_argument("--robot-radius-m", type=float, default=0.35, help="robot disc radius (m), as chargenav plan's flag")

@@ -4,7 +4,7 @@ The improved A* (SPEC Eq. 3-8), segmented Bezier smoothing, the improved DWA and
 fusion, from the C++ library, with numpy arrays in and out (docs/python.md):
 
     import chargenav as cn
-    m = cn.load_map("../shared/data/ros/depot.yaml")
+    m = cn.load_map("data/third_party/ros/depot.yaml")  # from the repository root
     r = cn.plan(m, (2, 2), (28, 13), robot_radius=0.35, smooth="bezier")
     r.path            # (N, 2) float64, world metres
     r.metrics         # the keys `chargenav plan --json` prints

@@ -214,8 +214,8 @@ options. Scenario.load(path) reads a YAML file.
       py::arg("path"), py::arg("shared_data_dir") = "", py::kw_only(), py::arg("realism") = py::none(),
       py::arg("settings") = py::none(),
       "Reads a scenario YAML file. shared_data_dir replaces ${CHARGENAV_SHARED_DATA} (default: the environment "
-      "variable, else the first ancestor A with A/shared/data). realism='realistic' and settings=['NAME=VALUE', "
-      "...] are `chargenav simulate`'s --realism and --set (the level first). FileNotFoundError for a missing file, "
+      "variable, else A/data/third_party for the nearest ancestor A of the file that has one). "
+      "realism='realistic' and settings=['NAME=VALUE', ...] are `chargenav simulate`'s --realism and --set (the level first). FileNotFoundError for a missing file, "
       "chargenav.ParseError ('FILE:LINE: field ...') for a bad one or a bad setting.");
   sc.def_property_readonly("realism", [](const Scenario& s) { return std::string(to_string(s.episode.realism.level)); },
                            "The realism level the scenario's episodes start from ('ideal', 'realistic', 'harsh').");

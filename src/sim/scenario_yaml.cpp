@@ -98,13 +98,18 @@ void apply_setting(YAML::Node root, const std::string& setting, const std::strin
 
 // --- paths -----------------------------------------------------------------
 
+/// The folder `${CHARGENAV_SHARED_DATA}` stands for: the option, else the environment
+/// variable, else A/data/third_party for the nearest ancestor A of the scenario's folder
+/// that has one (the repository's own copy, or an installed copy with the same layout),
+/// so a clone needs nothing beside it. Empty when none applies.
 std::string shared_data_dir(const ScenarioLoadOptions& opt, const std::string& base_dir) {
   if (!opt.shared_data_dir.empty()) return opt.shared_data_dir;
   if (const char* e = std::getenv("CHARGENAV_SHARED_DATA"); e != nullptr && *e != '\0') return e;
   std::error_code ec;
-  fs::path d = fs::absolute(base_dir.empty() ? fs::path(".") : fs::path(base_dir), ec);
+  fs::path d = fs::absolute(base_dir.empty() ? fs::path(".") : fs::path(base_dir), ec).lexically_normal();
   for (; !d.empty(); d = d.parent_path()) {
-    if (fs::is_directory(d / "shared" / "data", ec)) return (d / "shared" / "data").string();
+    const fs::path candidate = d / "data" / "third_party";
+    if (fs::is_directory(candidate, ec)) return candidate.string();
     if (d == d.parent_path()) break;
   }
   return {};
@@ -117,8 +122,9 @@ std::string resolve_path(const Reader& rd, const YAML::Node& n, const std::strin
   if (const auto pos = s.find(var); pos != std::string::npos) {
     const std::string dir = shared_data_dir(opt, base_dir);
     if (dir.empty())
-      rd.fail(n, field, "cannot resolve ${CHARGENAV_SHARED_DATA}: set the environment variable CHARGENAV_SHARED_DATA "
-                        "(the folder holding barn/ and movingai/)");
+      rd.fail(n, field, "cannot resolve ${CHARGENAV_SHARED_DATA}: no folder data/third_party above the scenario; "
+                        "set the environment variable CHARGENAV_SHARED_DATA (or --shared-data) to the folder "
+                        "holding barn/, movingai/ and ros/");
     s.replace(pos, var.size(), dir);
   }
   fs::path p(s);

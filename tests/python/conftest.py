@@ -1,8 +1,9 @@
 """Shared fixtures of the Python package's tests (docs/python.md, "Tests").
 
 CTest runs them with Debian's python3 and PYTHONPATH pointing at the built package
-(python/python_tests.cmake), passing the CLI's path, the source tree and the shared
-data through the environment; the reference results come from the CLI's JSON output
+(python/python_tests.cmake), passing the CLI's path, the source tree and the third-party
+data (CHARGENAV_SHARED_DATA, default the repository's data/third_party) through the
+environment; the reference results come from the CLI's JSON output
 (`chargenav plan/compare/simulate --json`, `chargenav sweep`), i.e. the C++ library.
 """
 import json
@@ -13,7 +14,7 @@ import subprocess
 import pytest
 
 SOURCE_DIR = pathlib.Path(os.environ.get("CHARGENAV_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
-SHARED_DATA = pathlib.Path(os.environ.get("CHARGENAV_SHARED_DATA", SOURCE_DIR.parent / "shared" / "data"))
+SHARED_DATA = pathlib.Path(os.environ.get("CHARGENAV_SHARED_DATA") or SOURCE_DIR / "data" / "third_party")
 CLI = os.environ.get("CHARGENAV_CLI", str(SOURCE_DIR / "build" / "chargenav"))
 DATA = SOURCE_DIR / "data"
 
@@ -28,9 +29,11 @@ def run_cli(*args, expect=0, parse=True):
 
 
 def shared(*parts):
+    """A file of the third-party data (data/third_party/README.md); fails, never skips, when missing."""
     path = SHARED_DATA.joinpath(*parts)
     if not path.exists():
-        pytest.fail(f"the shared data is missing: {path} (set CHARGENAV_SHARED_DATA)")
+        pytest.fail(f"the third-party data is missing: {path} (the repository's data/third_party, "
+                    "or the folder CHARGENAV_SHARED_DATA names)")
     return path
 
 

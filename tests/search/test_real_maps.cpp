@@ -26,7 +26,7 @@ constexpr double kR = 0.3;
 std::string ros_map(const std::string& name) {
   const std::string p = std::string(CHARGENAV_SHARED_DATA) + "/ros/" + name + ".yaml";
   if (!std::filesystem::exists(p))
-    throw std::runtime_error("shared data missing: " + p + " (tests expect ../shared/data beside the repo)");
+    throw std::runtime_error("third-party data missing: " + p + " (the repository's data/third_party)");
   return p;
 }
 

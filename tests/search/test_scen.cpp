@@ -1,5 +1,5 @@
 // MovingAI scenarios: the parser, the tolerance rule, and our A* against the
-// published optimal lengths of /work/shared/data/movingai.
+// published optimal lengths of data/third_party/movingai.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,7 +18,7 @@ std::string movingai_dir() {
   const std::string d = std::string(CHARGENAV_SHARED_DATA) + "/movingai";
   if (!std::filesystem::is_directory(d))
     ADD_FAILURE() << "MovingAI benchmark data missing: expected the folder " << d
-                  << " (CHARGENAV_SHARED_DATA; see /work/shared/data/README.md)";
+                  << " (the repository's data/third_party, or CHARGENAV_SHARED_DATA; data/third_party/README.md)";
   return d;
 }
 

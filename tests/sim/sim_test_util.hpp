@@ -13,13 +13,14 @@ namespace chargenav::test {
 
 inline std::string scenario_dir() { return std::string(CHARGENAV_SOURCE_DIR) + "/data/scenarios"; }
 
-/// The shared benchmark data folder; a test that needs it fails (never skips) when it
-/// is missing.
+/// The third-party benchmark data folder (CHARGENAV_SHARED_DATA, default the repository's
+/// data/third_party); a test that needs it fails (never skips) when it is missing.
 inline std::string shared_data_or_fail() {
   const std::string d = CHARGENAV_SHARED_DATA;
   if (!std::filesystem::is_directory(d + "/barn")) {
-    ADD_FAILURE() << "the shared benchmark data is missing: expected " << d
-                  << "/barn (CHARGENAV_SHARED_DATA; see /work/shared/data/README.md)";
+    ADD_FAILURE() << "the third-party benchmark data is missing: expected " << d
+                  << "/barn (the repository's data/third_party, or CHARGENAV_SHARED_DATA; "
+                     "data/third_party/README.md)";
     return {};
   }
   return d;

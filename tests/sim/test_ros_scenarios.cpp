@@ -1,7 +1,7 @@
-// The fused loop on the shared ROS maps (data/scenarios/ros/, docs/scenarios.md "ROS
-// maps"): the parking robot reaches the charging pose, position and heading, without a
-// contact on 20 seeds with the improved preset; the traditional preset is printed
-// beside it. Episodes of a scenario run on two threads.
+// The fused loop on the ROS maps of data/third_party (data/scenarios/ros/,
+// docs/scenarios.md "ROS maps"): the parking robot reaches the charging pose, position
+// and heading, without a contact on 20 seeds with the improved preset; the traditional
+// preset is printed beside it. Episodes of a scenario run on two threads.
 #include <gtest/gtest.h>
 
 #include <atomic>

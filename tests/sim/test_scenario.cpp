@@ -5,8 +5,12 @@
 #include <numbers>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <string>
 
 #include "chargenav/core/error.hpp"
@@ -57,6 +61,53 @@ TEST(Scenario, EveryShippedScenarioLoads) {
   EXPECT_NEAR(b0.start.y, (29 - 26 + 0.5) * 0.15, 1e-12);  // path row 26 (top-down)
   EXPECT_NEAR(b0.goal.x, 29.5 * 0.15, 1e-12);
   EXPECT_NEAR(b0.goal.y, (29 - 18 + 0.5) * 0.15, 1e-12);
+}
+
+/// Unsets an environment variable for the scope and restores it after.
+class EnvGuard {
+ public:
+  explicit EnvGuard(const char* name) : name_(name) {
+    if (const char* v = std::getenv(name)) old_ = v;
+    ::unsetenv(name);
+  }
+  ~EnvGuard() {
+    if (old_) ::setenv(name_, old_->c_str(), 1);
+    else ::unsetenv(name_);
+  }
+  EnvGuard(const EnvGuard&) = delete;
+  EnvGuard& operator=(const EnvGuard&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+// A clone needs nothing beside it: every shipped scenario, loaded with no option and no
+// CHARGENAV_SHARED_DATA, reads its map from inside the repository (the ROS and BARN
+// ones from data/third_party).
+TEST(Scenario, ShippedScenariosReadOnlyTheRepository) {
+  const EnvGuard env("CHARGENAV_SHARED_DATA");
+  const fs::path root = fs::weakly_canonical(fs::path(CHARGENAV_SOURCE_DIR));
+  const fs::path third_party = root / "data" / "third_party";
+  int scenarios = 0, third_party_maps = 0;
+  for (const auto& e : fs::recursive_directory_iterator(test::scenario_dir())) {
+    if (e.path().extension() != ".yaml") continue;
+    std::ifstream in(e.path());
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("\nimage:") != std::string::npos || text.rfind("image:", 0) == 0) continue;  // a ROS map, not a scenario
+    SCOPED_TRACE(e.path().string());
+    Scenario sc;
+    ASSERT_NO_THROW(sc = load_scenario(e.path().string()));
+    ++scenarios;
+    const fs::path map = fs::weakly_canonical(fs::path(sc.map_source));
+    const auto [r, m] = std::mismatch(root.begin(), root.end(), map.begin(), map.end());
+    EXPECT_TRUE(r == root.end()) << "the map " << map << " lies outside the repository " << root;
+    const auto [t, m2] = std::mismatch(third_party.begin(), third_party.end(), map.begin(), map.end());
+    if (t == third_party.end()) ++third_party_maps;
+  }
+  // The 3 paper / garage files, 3 facility, 10 BARN and 5 ROS scenarios.
+  EXPECT_GE(scenarios, 21);
+  EXPECT_GE(third_party_maps, 15);
 }
 
 /// A scratch folder with a small map, for malformed scenario files.
@@ -288,6 +339,47 @@ TEST_F(BadScenario, SharedDataPlaceholder) {
   o.shared_data_dir = sub.string();
   const Scenario sc = load_scenario((dir_ / "ph.yaml").string(), o);
   EXPECT_EQ(sc.map_source, (sub / "m.txt").lexically_normal().string());
+}
+
+// Without the option and the environment variable, ${CHARGENAV_SHARED_DATA} is
+// A/data/third_party for the nearest ancestor A of the scenario's folder that has one; a
+// shared/data folder (the old layout beside the clone) is not looked for; the variable
+// beats the search and the option beats the variable.
+TEST_F(BadScenario, SharedDataFallsBackToTheNearestThirdPartyFolder) {
+  const EnvGuard env("CHARGENAV_SHARED_DATA");
+  const std::string text = "map: ${CHARGENAV_SHARED_DATA}/m.txt\nstart: {x: 0.5, y: 0.5}\n"
+                           "goal: {x: 9.5, y: 4.5}\nrobot: {kind: mecanum}\n";
+  const auto put = [&](const fs::path& dir, const std::string& file) {
+    fs::create_directories(dir);
+    if (file == "m.txt") fs::copy_file(dir_ / "map.txt", dir / file);
+    else std::ofstream(dir / file) << text;
+    return (dir / file).lexically_normal();
+  };
+  const fs::path outer = put(dir_ / "a" / "data" / "third_party", "m.txt");
+  const fs::path inner = put(dir_ / "a" / "inner" / "data" / "third_party", "m.txt");
+  const fs::path old_layout = put(dir_ / "b" / "shared" / "data", "m.txt");
+  const fs::path near_inner = put(dir_ / "a" / "inner" / "data" / "scenarios" / "ros", "s.yaml");
+  const fs::path near_outer = put(dir_ / "a" / "other", "s.yaml");
+  const fs::path lone = put(dir_ / "b" / "x", "s.yaml");
+
+  EXPECT_EQ(load_scenario(near_inner.string()).map_source, inner.string());
+  EXPECT_EQ(load_scenario(near_outer.string()).map_source, outer.string());
+  // No data/third_party above dir_/b/x (temp_directory_path()'s ancestors have none).
+  try {
+    load_scenario(lone.string());
+    ADD_FAILURE() << "no error for ${CHARGENAV_SHARED_DATA} with nothing to resolve it";
+  } catch (const ParseError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(e.line(), 1) << msg;
+    EXPECT_NE(msg.find("cannot resolve ${CHARGENAV_SHARED_DATA}"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("data/third_party"), std::string::npos) << msg;
+  }
+  ::setenv("CHARGENAV_SHARED_DATA", old_layout.parent_path().c_str(), 1);
+  EXPECT_EQ(load_scenario(near_inner.string()).map_source, old_layout.string());
+  EXPECT_EQ(load_scenario(lone.string()).map_source, old_layout.string());
+  ScenarioLoadOptions o;
+  o.shared_data_dir = outer.parent_path().string();
+  EXPECT_EQ(load_scenario(lone.string(), o).map_source, outer.string());
 }
 
 }  // namespace

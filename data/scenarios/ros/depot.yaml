@@ -1,4 +1,4 @@
-# The parking robot on Nav2's depot map (shared data ros/depot.yaml: a 30.2 x 15.35 m
+# The parking robot on Nav2's depot map (data/third_party/ros/depot.yaml: a 30.2 x 15.35 m
 # warehouse at 0.05 m per cell, ROS map_server format): from the north-west corner to
 # the west face of the first pallet row, past a pallet that is not in the map, with a
 # forklift and two people crossing the aisles (docs/scenarios.md, "ROS maps").
@@ -7,7 +7,7 @@ description: >
   Nav2 depot map (604 x 307 cells of 0.05 m). Mecanum robot 0.6 x 0.5 m from
   (2.5, 12.5) to the charging pose (13.2, 5.7) facing east, 0.75 m from the pallet
   row; an unknown 1 x 1 m pallet on the direct route; three moving obstacles.
-map: ${CHARGENAV_SHARED_DATA}/ros/depot.yaml
+map: ../../third_party/ros/depot.yaml
 start: {x: 2.5, y: 12.5, theta_deg: 0}
 goal: {x: 13.2, y: 5.7, theta_deg: 0}
 robot:

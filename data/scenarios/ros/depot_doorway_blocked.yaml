@@ -1,4 +1,4 @@
-# Recovery on Nav2's depot map (shared data ros/depot.yaml, 0.05 m cells;
+# Recovery on Nav2's depot map (data/third_party/ros/depot.yaml, 0.05 m cells;
 # docs/simulation.md, "Recovery"): the parking robot drives from the open hall south
 # through the 1.6 m gap between the first two pallet racks of the north row
 # (x 16.2 .. 17.8, the racks y 4.8 .. 6.2) to a charging pose in the aisle between the
@@ -20,7 +20,7 @@ description: >
   Nav2 depot map. Mecanum robot 0.6 x 0.5 m from (17.0, 9.0) facing south to
   (17.0, 4.2) facing east in the aisle; an unknown pallet (x 16.2 .. 17.35) narrows
   the rack gap to 0.45 m; sensor range 1.2 m; inflation 0.2 m; recovery on.
-map: ${CHARGENAV_SHARED_DATA}/ros/depot.yaml
+map: ../../third_party/ros/depot.yaml
 start: {x: 17.0, y: 9.0, theta_deg: -90}
 goal: {x: 17.0, y: 4.2, theta_deg: 0}
 robot:

@@ -1,4 +1,4 @@
-# The parking robot on Nav2's map_circular (shared data ros/map_circular.yaml: the
+# The parking robot on Nav2's map_circular (data/third_party/ros/map_circular.yaml: the
 # same hexagonal arena as the TurtleBot3 sandbox, 0.05 m cells, ROS map_server
 # format), the other way round: from the south wall to the west corner, facing west,
 # past a box that is not in the map, with three small robots in the aisles
@@ -9,7 +9,7 @@ description: >
   the origin). Mecanum robot 0.6 x 0.5 m from (0.58, -1.9) facing east to (-2.0, 0.03)
   facing west; an unknown 0.3 m box in the south-west ring; three 0.1 m robots in
   the aisles between the posts.
-map: ${CHARGENAV_SHARED_DATA}/ros/map_circular.yaml
+map: ../../third_party/ros/map_circular.yaml
 start: {x: 0.58, y: -1.9, theta_deg: 0}
 goal: {x: -2.0, y: 0.03, theta_deg: 180}
 robot:

@@ -1,4 +1,4 @@
-# The parking robot on Nav2's smoothers_world (shared data ros/smoothers_world.yaml:
+# The parking robot on Nav2's smoothers_world (data/third_party/ros/smoothers_world.yaml:
 # a 15 x 15 m walled world at 0.05 m per cell with wall segments, a U-shaped room,
 # an ellipse and crosses, ROS map_server format): from the south-west corridor round
 # the long wall into the north-east bay, past a crate that is not in the map, with
@@ -8,7 +8,7 @@ description: >
   Nav2 smoothers_world (300 x 300 cells of 0.05 m). Mecanum robot 0.6 x 0.5 m from
   (3.5, 1.2) facing east to (13.9, 11.2) facing east in the bay behind the east wall
   segments; an unknown 1 x 1 m crate in the middle; two people crossing the route.
-map: ${CHARGENAV_SHARED_DATA}/ros/smoothers_world.yaml
+map: ../../third_party/ros/smoothers_world.yaml
 start: {x: 3.5, y: 1.2, theta_deg: 0}
 goal: {x: 13.9, y: 11.2, theta_deg: 0}
 robot:

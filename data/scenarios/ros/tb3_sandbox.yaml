@@ -1,4 +1,4 @@
-# The parking robot in the TurtleBot3 sandbox (shared data ros/tb3_sandbox.yaml: a
+# The parking robot in the TurtleBot3 sandbox (data/third_party/ros/tb3_sandbox.yaml: a
 # hexagonal arena about 5.5 m across with a 3 x 3 grid of posts 1.1 m apart, 0.05 m
 # cells, ROS map_server format): from the west corner to the north wall, past a box
 # that is not in the map, with two small robots shuttling in aisles beside the route
@@ -17,7 +17,7 @@ description: >
   around the origin). Mecanum robot 0.6 x 0.5 m from (-2.0, 0.03) facing east to
   (0.58, 1.9) facing east along the north wall; an unknown 0.3 m box in the west
   ring; two 0.1 m robots in the aisles x = 0.55 (up to y = 1.2) and y = -0.55.
-map: ${CHARGENAV_SHARED_DATA}/ros/tb3_sandbox.yaml
+map: ../../third_party/ros/tb3_sandbox.yaml
 start: {x: -2.0, y: 0.03, theta_deg: 0}
 goal: {x: 0.58, y: 1.9, theta_deg: 0}
 robot:

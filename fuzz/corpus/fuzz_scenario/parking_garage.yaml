@@ -37,10 +37,10 @@ moving_obstacles:
      train: {count: 3, spacing_m: 1.4},
      waypoints: [[3.0, 8.3], [36.9, 8.3], [36.9, 24.3], [3.0, 24.3]]}
   # A driver walking from an empty bay in row A across lane 1 to an empty bay in row B.
-  - {name: pedestrian1, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: random,
+  - {name: pedestrian1, kind: pedestrian, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.9], phase: random,
      waypoints: [[12.55, 2.5], [12.55, 9.0], [10.05, 10.5], [10.05, 14.0]]}
   # Someone walking along lane 1's north side.
-  - {name: pedestrian2, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.8], phase: random,
+  - {name: pedestrian2, kind: pedestrian, shape: circle, size: 0.3, motion: ping_pong, speed: [0.5, 0.8], phase: random,
      waypoints: [[8.0, 10.6], [32.0, 10.6]]}
 overrides:
   common:

@@ -1,4 +1,4 @@
-# The parking robot on Nav2's smoothers_world (shared data ros/smoothers_world.yaml:
+# The parking robot on Nav2's smoothers_world (data/third_party/ros/smoothers_world.yaml:
 # a 15 x 15 m walled world at 0.05 m per cell with wall segments, a U-shaped room,
 # an ellipse and crosses, ROS map_server format): from the south-west corridor round
 # the long wall into the north-east bay, past a crate that is not in the map, with

@@ -134,8 +134,9 @@ struct Scenario {
 
 struct ScenarioLoadOptions {
   /// Replaces `${CHARGENAV_SHARED_DATA}` in file paths. Empty: the environment
-  /// variable CHARGENAV_SHARED_DATA, else the first ancestor folder A of the scenario
-  /// file with A/shared/data present (the project's layout: ../shared/data).
+  /// variable CHARGENAV_SHARED_DATA, else A/data/third_party for the nearest ancestor
+  /// folder A of the scenario file that has one (the repository's third-party data,
+  /// data/third_party/README.md, or an installed copy with the same layout).
   std::string shared_data_dir;
   /// `NAME=VALUE` settings applied on top of the file, as if the file held them (the
   /// same key paths: `time_limit_s=60`, `overrides.common.dwa.weights.alpha=0.1`;
