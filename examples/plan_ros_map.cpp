@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     std::printf("%s: %d x %d cells of %.3f m\n", argv[1], map.grid.width(), map.grid.height(), map.grid.resolution());
     std::printf("grid path: %zu cells, %.2f m, %llu nodes expanded\n", plan.cells.size(), plan.length_m,
                 static_cast<unsigned long long>(plan.stats.expanded));
-    std::printf("smoothed: %s, %.2f m, %d Bezier pieces, max curvature %.3f 1/m, clearance %.3f m\n",
+    std::printf("smoothed: %s, %.2f m, %d Bezier pieces, max curvature %.3f 1/m, min clearance %.3f m beyond R\n",
                 std::string(to_string(s.status)).c_str(), s.length_m, s.curve_count, s.max_curvature,
                 s.min_clearance_m);
     return s.status == SmoothStatus::fallback_input ? 1 : 0;

@@ -29,12 +29,28 @@ nlohmann::json smooth_json(const SmoothResult& r) {
           {"input_length_m", r.input_length_m},
           {"length_m", r.length_m},
           {"kappa_max", r.kappa_max},
+          {"min_turning_radius_m", r.kappa_max > 0.0 ? 1.0 / r.kappa_max : 0.0},
+          {"fine_grid", r.fine_grid},
           {"max_curvature", r.max_curvature},
           {"max_tangent_jump_rad", r.max_tangent_jump_rad},
           {"min_clearance_m", num(r.min_clearance_m)},
+          {"min_centre_distance_m", num(r.min_centre_distance_m)},
+          {"robot_radius_m", r.robot_radius_m},
           {"curves", r.curve_count},
           {"max_order", r.max_order},
           {"time_s", r.time_s}};
+}
+
+std::string describe_robot(double robot_radius_m, const std::optional<RectFootprint>& rect) {
+  std::string s;
+  if (rect)
+    s = "footprint " + fmt(rect->length_m) + " x " + fmt(rect->width_m) + " m, planned for its circumscribed disc R " +
+        fmt(robot_radius_m) + " m";
+  else if (robot_radius_m > 0.0)
+    s = "disc R " + fmt(robot_radius_m) + " m";
+  else
+    s = "point (R 0 m)";
+  return s + "; every *_clearance_m is the free space beyond the robot" + (rect ? "'s disc (footprint_*: the rectangle)" : "");
 }
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }

@@ -27,6 +27,10 @@ using Action = std::function<int()>;
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitError = 2;   ///< bad input: file, option or value
 inline constexpr int kExitNoPath = 3;  ///< valid input, but the goal is unreachable / the run failed
+/// `plan --smooth bezier`: a path was found, but the smoothed path breaks the
+/// curvature limit (status curvature_limited_failed, or the grid path returned as
+/// fallback_input) and --accept-curvature-violation was not given.
+inline constexpr int kExitCurvature = 4;
 
 /// Map-loading flags shared by every command that reads a map.
 struct MapArgs {
@@ -110,6 +114,9 @@ Cell resolve_cell(const LoadedMap& map, const std::optional<std::string>& flag, 
                   const std::optional<Cell>& from_file, const std::string& what);
 
 std::string describe_map(const LoadedMap& map);
+/// One line: the robot the clearances are measured for (R, or the --footprint
+/// rectangle and its circumscribed disc) and the clearance convention.
+std::string describe_robot(double robot_radius_m, const std::optional<RectFootprint>& rect);
 /// One line: the planner and its main options, by their declared names.
 std::string describe_options(const SearchOptions& opt);
 /// Every declared SearchOptions option (search_option_set(), the scenario files' spelling)

@@ -85,6 +85,12 @@ Cell resolve_cell(const LoadedMap& map, const std::optional<std::string>& flag, 
     s << ")";
     throw InvalidInput(s.str());
   }
+  // A blocked endpoint: say where (world and cell) and what the cell is.
+  if (const std::string why = endpoint_cell_problem(map, c); !why.empty()) {
+    const std::string where = point_and_cell(cells ? map.grid.cell_center(c) : v, c);
+    throw InvalidInput("--" + what + " " + where + " " + why +
+                       (map.is_unknown(c) ? " (--unknown free treats unknown cells as free)" : ""));
+  }
   return c;
 }
 

@@ -134,6 +134,8 @@ void SmoothArgs::add(CLI::App& app, bool with_mode_flag) {
 
 SmoothOptions SmoothArgs::options_for_radius(double robot_radius_m) const {
   SmoothOptions o = opt;
+  // NB: --smooth-min-turning-radius-m given alone holds on fine grids too (never silently replaced).
+  keep_given_turning_radius(o, flags.has("min_turning_radius_m"), flags.has("fine_grid_min_turning_radius_m"));
   if (robot_radius_m > 0.0) {
     o.robot_radius_m = robot_radius_m;
     o.outside = OutsideMap::blocked;

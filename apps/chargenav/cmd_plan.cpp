@@ -25,8 +25,15 @@ struct PlanArgs {
   SmoothArgs smooth;
   EndpointArgs ends;
   bool json = false;
+  bool accept_curvature_violation = false;
   std::optional<std::string> figure;
 };
+
+/// Whether the smoothing result is a path the robot can follow at the curvature
+/// limit (ok or trivial); curvature_limited_failed and fallback_input are not.
+bool meets_curvature_limit(const SmoothResult& r) {
+  return r.status == SmoothStatus::ok || r.status == SmoothStatus::trivial;
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -100,6 +107,18 @@ int run_plan(const PlanArgs& a) {
   if (a.smooth.enabled())
     sm = smooth_segmented_bezier(map.grid, fields.clearance, r.path, a.smooth.options_for_radius(opt.robot_radius_m));
   const std::vector<Vec2>& path = sm ? sm->path : r.path;
+  // A path the robot cannot follow is not a success unless the user accepts it
+  // (the output is still printed, so the failure can be inspected).
+  const bool curvature_failed = sm && !meets_curvature_limit(*sm);
+  const int exit_code = curvature_failed && !a.accept_curvature_violation ? kExitCurvature : kExitOk;
+  if (curvature_failed) {
+    std::cerr << "chargenav: " << (a.accept_curvature_violation ? "warning" : "error")
+              << ": the smoothed path does not keep the curvature limit " << fmt(sm->kappa_max) << " 1/m (minimum turning radius "
+              << fmt(1.0 / sm->kappa_max) << " m; status " << to_string(sm->status) << "): " << sm->message
+              << (a.accept_curvature_violation ? " (accepted: --accept-curvature-violation)"
+                                               : "; pass --accept-curvature-violation to accept it (exit 4)")
+              << "\n";
+  }
   PathMetrics m = metric_args.policy().measure(map.grid, fields.clearance, path);
   m.search_time_s = r.stats.search_time_s;
   m.expanded = r.stats.expanded;
@@ -157,7 +176,11 @@ int run_plan(const PlanArgs& a) {
     j["goal_cell"] = {goal.x, goal.y};
     j["path"] = path_json(path);
     j["grid_path"] = path_json(r.path);
-    if (sm) j["smoothing"] = smooth_json(*sm);
+    if (sm) {
+      j["smoothing"] = smooth_json(*sm);
+      j["smoothing"]["meets_curvature_limit"] = !curvature_failed;
+      j["smoothing"]["curvature_violation_accepted"] = curvature_failed && a.accept_curvature_violation;
+    }
     j["cells"] = nlohmann::json::array();
     for (const Cell& c : r.cells) j["cells"].push_back({c.x, c.y});
     j["cost"] = r.cost;
@@ -173,16 +196,18 @@ int run_plan(const PlanArgs& a) {
       j["footprint_min_clearance_m"] = num(*rect_clearance);
     }
     std::cout << j.dump() << "\n";
-    return kExitOk;
+    return exit_code;
   }
   std::cout << "map:      " << describe_map(map) << "\n"
             << "planner:  " << describe_options(opt) << "\n"
+            << "robot:    " << describe_robot(opt.robot_radius_m, rect) << "\n"
             << "start:    cell (" << start.x << "," << start.y << ")  goal: cell (" << goal.x << "," << goal.y
             << ")\n";
   if (sm) {
     std::cout << "smoothing: bezier, status " << to_string(sm->status) << (sm->message.empty() ? "" : ": ")
               << sm->message << " (grid path " << fmt(sm->input_length_m) << " m, kappa_max " << fmt(sm->kappa_max)
-              << " 1/m)\n";
+              << " 1/m = minimum turning radius " << fmt(1.0 / sm->kappa_max) << " m"
+              << (sm->fine_grid ? " on this fine grid" : "") << ")\n";
   }
   Table t({"metric", "value"});
   t.row({"length_m", fmt(m.length_m)});
@@ -191,6 +216,7 @@ int run_plan(const PlanArgs& a) {
   t.row({"max_curvature_1/m", fmt(m.max_curvature)});
   t.row({"smoothness", fmt(m.smoothness)});
   t.row({"max_tangent_jump_rad", fmt(m.max_tangent_jump_rad, 4)});
+  t.row({"robot_radius_m", fmt(opt.robot_radius_m)});
   t.row({"min_clearance_m", fmt(m.min_clearance_m)});
   t.row({"mean_clearance_m", fmt(m.mean_clearance_m)});
   if (rect_clearance) t.row({"footprint_min_clearance_m", fmt(*rect_clearance)});
@@ -202,7 +228,7 @@ int run_plan(const PlanArgs& a) {
   t.row({"search_time_s", fmt(r.stats.search_time_s, 6)});
   t.row({"fields_time_s", fmt(fields_time_s, 6)});
   std::cout << t.str();
-  return kExitOk;
+  return exit_code;
 }
 }  // namespace
 
@@ -215,6 +241,9 @@ Action add_plan_command(CLI::App& app) {
   a->metrics.add(*sub);
   a->smooth.add(*sub);
   sub->add_flag("--json", a->json, "Print one JSON object instead of the table");
+  sub->add_flag("--accept-curvature-violation", a->accept_curvature_violation,
+                "With --smooth bezier: exit 0 even when the smoothed path breaks the curvature limit "
+                "(status curvature_limited_failed or fallback_input; otherwise exit 4)");
   sub->add_option("--figure", a->figure, "Also draw the map and the path (PNG or SVG by extension)");
   return [a] { return run_plan(*a); };
 }

@@ -45,6 +45,9 @@ Cell resolve(const LoadedMap& lm, py::handle p, bool cells, const std::optional<
                        "' marks none)");
   }
   const Vec2 v = to_vec2(p, what);
+  if (!std::isfinite(v.x) || !std::isfinite(v.y))
+    throw InvalidInput(std::string(what) + " (" + fmt(v.x) + ", " + fmt(v.y) + ") is not a finite number (expected x, y" +
+                       (cells ? " cell indices)" : " in metres)"));
   Cell c;
   if (cells) {
     if (v.x != std::floor(v.x) || v.y != std::floor(v.y) || std::abs(v.x) > 1e9 || std::abs(v.y) > 1e9)
@@ -62,6 +65,9 @@ Cell resolve(const LoadedMap& lm, py::handle p, bool cells, const std::optional<
                        "), y in [" + fmt(g.origin().y) + ", " + fmt(g.origin().y + g.height() * g.resolution()) +
                        ") m)");
   }
+  // A blocked endpoint: where (world and cell) and what the cell is (occupied, unknown space).
+  if (const std::string why = endpoint_cell_problem(lm, c); !why.empty())
+    throw InvalidInput(std::string(what) + " " + point_and_cell(cells ? lm.grid.cell_center(c) : v, c) + " " + why);
   return c;
 }
 
@@ -220,7 +226,10 @@ the result's own buffers; `cells` is (N, 2) int32. `metrics` has the keys `charg
   pr.def_property_readonly("fields_time_s", [](const PyPlanResult& r) { return r.fields_time_s; });
   pr.def_property_readonly("metrics", [](const PyPlanResult& r) -> py::object {
     if (!r.metrics) return py::none();
-    return metrics_dict(*r.metrics);
+    py::dict d = metrics_dict(*r.metrics);
+    // NB: the same keys as to_dict() and `plan --json` (the rectangle's clearance with a footprint).
+    if (r.footprint_clearance) d["footprint_min_clearance_m"] = num(*r.footprint_clearance);
+    return d;
   });
   pr.def_property_readonly("smoothing", [](const PyPlanResult& r) -> py::object {
     if (!r.smoothing) return py::none();

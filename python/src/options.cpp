@@ -116,6 +116,12 @@ SmoothOptions smooth_options(py::handle dict) {
   declared_keywords(smooth_option_set(), kOptionJson, kw, {}, given);
   kw.finish();
   smooth_option_set().apply(o, given, "smooth_options");
+  bool min_given = false, fine_given = false;
+  for (const OptionAssignment& a : given) {
+    min_given = min_given || a.first == "min_turning_radius_m";
+    fine_given = fine_given || a.first == "fine_grid_min_turning_radius_m";
+  }
+  keep_given_turning_radius(o, min_given, fine_given);  // an explicit radius holds on fine grids too
   validate_smooth_options(o);
   return o;
 }
@@ -165,9 +171,13 @@ py::dict smooth_dict(const SmoothResult& r) {
   d["input_length_m"] = r.input_length_m;
   d["length_m"] = r.length_m;
   d["kappa_max"] = r.kappa_max;
+  d["min_turning_radius_m"] = r.kappa_max > 0.0 ? 1.0 / r.kappa_max : 0.0;
+  d["fine_grid"] = r.fine_grid;
   d["max_curvature"] = r.max_curvature;
   d["max_tangent_jump_rad"] = r.max_tangent_jump_rad;
   d["min_clearance_m"] = num(r.min_clearance_m);
+  d["min_centre_distance_m"] = num(r.min_centre_distance_m);
+  d["robot_radius_m"] = r.robot_radius_m;
   d["curves"] = r.curve_count;
   d["max_order"] = r.max_order;
   d["time_s"] = r.time_s;

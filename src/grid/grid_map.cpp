@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -157,6 +158,19 @@ std::size_t GridMap::obstacle_count() const noexcept {
 
 double GridMap::obstacle_ratio() const noexcept {
   return empty() ? 0.0 : static_cast<double>(obstacle_count()) / static_cast<double>(cell_count());
+}
+
+std::string endpoint_cell_problem(const LoadedMap& map, Cell c) {
+  const GridMap& g = map.grid;
+  if (!g.in_bounds(c)) return "is outside the " + std::to_string(g.width()) + "x" + std::to_string(g.height()) + "-cell map";
+  if (!g.blocked(c)) return {};
+  return map.is_unknown(c) ? "is unknown space (unexplored in the map file; loaded as blocked)" : "is occupied";
+}
+
+std::string point_and_cell(Vec2 p, Cell c) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f) m = cell (%d, %d)", p.x, p.y, c.x, c.y);
+  return buf;
 }
 
 }  // namespace chargenav

@@ -333,23 +333,33 @@ LoadedMap load_ros_map(const std::string& yaml_path, const MapLoadOptions& opt) 
   const bool unknown_blocked = opt.unknown == UnknownCells::blocked;
   // NB: the rule per pixel value, tabulated once (maxval + 1 <= 65536 entries), so the
   // per-pixel work is one lookup: the same doubles and comparisons as map_server.
+  // Bit 0: blocked; bit 1: unknown (recorded in LoadedMap::unknown for the messages).
   std::vector<std::uint8_t> blocked_of(static_cast<std::size_t>(img.maxval) + 1);
   for (std::size_t v = 0; v < blocked_of.size(); ++v) {
     const double dv = static_cast<double>(v);
     const double occ = negate ? dv / maxv : (maxv - dv) / maxv;
-    bool blocked;
+    bool blocked, unknown = false;
     if (occ > occ_th) blocked = true;
     else if (occ < free_th) blocked = false;
-    else blocked = unknown_blocked;
-    blocked_of[v] = blocked ? 1 : 0;
+    else blocked = unknown_blocked, unknown = true;
+    blocked_of[v] = static_cast<std::uint8_t>((blocked ? 1 : 0) | (unknown ? 2 : 0));
   }
+  std::vector<std::uint8_t> unknown;
   for (int r = 0; r < img.height; ++r) {
     const int y = img.height - 1 - r;
     const std::uint16_t* row = img.pixels.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(img.width);
-    for (int x = 0; x < img.width; ++x)
-      if (blocked_of[row[x]] != 0) grid.set_blocked({x, y});
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint8_t k = blocked_of[row[x]];
+      if ((k & 1) != 0) grid.set_blocked({x, y});
+      if ((k & 2) != 0) {
+        if (unknown.empty()) unknown.assign(grid.cell_count(), 0);
+        unknown[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] = 1;
+      }
+    }
   }
-  return LoadedMap{std::move(grid), std::nullopt, std::nullopt, yaml_path};
+  LoadedMap out{std::move(grid), std::nullopt, std::nullopt, yaml_path};
+  out.unknown = std::move(unknown);
+  return out;
 }
 
 void write_ros_map(const std::string& yaml_path, const GridMap& map) {

@@ -290,6 +290,9 @@ void validate_metric_options(const MetricOptions& opt) {
   check_nonneg(opt.turn_threshold_rad, "turn_threshold_rad");
   require_bounds(opt.turn_threshold_rad, OptionBounds::closed(0.0, std::numbers::pi), "metrics.turn_threshold_rad",
                  "an angle in [0, pi] rad");
+  check_nonneg(opt.min_turn_rad, "min_turn_rad");
+  require_bounds(opt.min_turn_rad, OptionBounds::closed(0.0, std::numbers::pi), "metrics.min_turn_rad",
+                 "an angle in [0, pi] rad");
   check_nonneg(opt.touch_tol_m, "touch_tol_m");
   check_nonneg(opt.duplicate_tol_m, "duplicate_tol_m");
   check_nonneg(opt.corner_margin_m, "corner_margin_m");
@@ -359,7 +362,7 @@ PathMetrics measure_path(const GridMap& map, const DistanceField& field, std::sp
   // 1. Geometry.
   const std::vector<Vec2> q = remove_consecutive_duplicates(path, opt.duplicate_tol_m);
   m.length_m = detail::polyline_length(path);
-  m.turning_points = turning_points(q, opt.turn_threshold_rad, 0.0);
+  m.turning_points = count_turns(q, opt.min_turn_rad, opt.turn_threshold_rad, 0.0);
   m.max_curvature = max_curvature(q, opt.curvature, opt.duplicate_tol_m);
   m.smoothness = ompl_smoothness(q);
   m.max_tangent_jump_rad = max_tangent_jump(q, 0.0);
@@ -390,7 +393,7 @@ double mean_clearance(const GridMap& map, const DistanceField& field, std::span<
   // each exact query costs O(clearance / res) cells.
   const double step = std::max(effective_sample_step(map, opt), 0.5 * map.resolution());
   detail::check_sample_step(step, length, "mean_clearance");
-  if (!(length > 0.0)) return q.point(path.front());
+  if (!(length > 0.0)) return q.point(path.front()) - opt.robot_radius_m;
   // Trapezoid rule over consecutive samples (s_k, c_k).
   double sum = 0.0, prev_s = 0.0, prev_c = 0.0;
   bool first = true;
@@ -401,7 +404,8 @@ double mean_clearance(const GridMap& map, const DistanceField& field, std::span<
     prev_s = s;
     prev_c = c;
   });
-  return sum / length;
+  // NB: minus the radius, like every *_clearance_m (the free space beyond the robot's disc).
+  return sum / length - opt.robot_radius_m;
 }
 
 double min_footprint_clearance(const GridMap& map, const DistanceField& field, std::span<const Vec2> path,

@@ -84,6 +84,39 @@ int turning_points(std::span<const Vec2> path, double threshold_rad, double dupl
   return count;
 }
 
+int count_turns(std::span<const Vec2> path, double min_turn_rad, double noise_rad, double duplicate_tol_m) {
+  for (const auto& [v, name] : {std::pair{min_turn_rad, "min_turn_rad"}, std::pair{noise_rad, "noise_rad"}})
+    if (!(std::isfinite(v) && v >= 0.0))
+      throw InvalidInput(std::string("count_turns: ") + name + " must be a finite angle >= 0 rad, got " + std::to_string(v));
+  const std::vector<Vec2> q = remove_consecutive_duplicates(path, duplicate_tol_m);
+  int count = 0;
+  // The run being accumulated: its turning direction (0 = none), total turn and sharp corners.
+  int run_sign = 0, run_sharp = 0;
+  double run_total = 0.0;
+  const auto close_run = [&] {
+    if (run_sign != 0) count += run_sharp > 0 ? run_sharp : (run_total >= min_turn_rad ? 1 : 0);
+    run_sign = 0;
+    run_sharp = 0;
+    run_total = 0.0;
+  };
+  for (std::size_t i = 1; i + 1 < q.size(); ++i) {
+    const double theta = turn_angle(q[i - 1], q[i], q[i + 1]);
+    if (!(theta > noise_rad)) {
+      close_run();
+      continue;
+    }
+    // NB: a reversal (theta = pi) has no side: it is its own run.
+    const double c = cross(q[i] - q[i - 1], q[i + 1] - q[i]);
+    const int sign = c > 0.0 ? 1 : (c < 0.0 ? -1 : 2);
+    if (sign != run_sign || sign == 2) close_run();
+    run_sign = sign;
+    run_total += theta;
+    if (theta >= min_turn_rad) ++run_sharp;
+  }
+  close_run();
+  return count;
+}
+
 double max_tangent_jump(std::span<const Vec2> path, double duplicate_tol_m) {
   const std::vector<Vec2> q = remove_consecutive_duplicates(path, duplicate_tol_m);
   double best = 0.0;

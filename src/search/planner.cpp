@@ -149,7 +149,10 @@ std::string cell_str(Cell c) {
   if (!map.in_bounds(c))
     throw InvalidInput(std::string(which) + " cell " + cell_str(c) + " is outside the " +
                        std::to_string(map.width()) + "x" + std::to_string(map.height()) + " map");
-  throw InvalidInput(std::string(which) + " cell " + cell_str(c) + " is blocked");
+  // NB: the GridMap alone cannot tell an obstacle from unknown space (LoadedMap::unknown can:
+  //     endpoint_cell_problem(), which the CLI and Python check first).
+  throw InvalidInput(std::string(which) + " " + point_and_cell(map.cell_center(c), c) +
+                     " is blocked (an obstacle or unknown space)");
 }
 
 /// Throws InvalidInput naming the endpoint when it is off the map or blocked.
@@ -254,10 +257,10 @@ void check_endpoint_clearance(const QueryContext& q, const SearchOptions& opt, C
   clearance_out = cell_clearance_with_edge(*q.map, *q.clearance, c);
   if (opt.endpoints == EndpointPolicy::escape) return;
   if (clearance_out + kClearanceSlackM < opt.robot_radius_m)
-    throw InvalidInput(std::string(which) + " " + xy_str(q.map->cell_center(c)) + " (cell " + cell_str(c) + ") is " +
-                       m_str(clearance_out) + " from the nearest obstacle or the map edge, closer than the robot radius " +
+    throw InvalidInput(std::string(which) + " " + point_and_cell(q.map->cell_center(c), c) +
+                       " is too close to an obstacle or the map edge (" + m_str(clearance_out) + " < robot radius " +
                        m_str(opt.robot_radius_m) +
-                       ": move it, plan for a smaller robot, or let the planner drive out of it (endpoints escape)");
+                       "): move it, plan for a smaller robot, or let the planner drive out of it (endpoints escape)");
 }
 
 /// Resets `r` for a new query, keeping the capacity of its vectors and message.

@@ -41,8 +41,11 @@ void Scenario::validate(bool check_start_footprint) const {
     if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta)))
       throw InvalidInput(std::string("scenario: the ") + what + " pose is not finite");
     const Cell c = t.world_to_cell(p.position());
-    if (!t.in_bounds(c)) throw InvalidInput(std::string("scenario: the ") + what + " lies off the map");
-    if (t.blocked(c)) throw InvalidInput(std::string("scenario: the ") + what + " lies in an obstacle cell");
+    if (!t.in_bounds(c))
+      throw InvalidInput(std::string("scenario: the ") + what + " " + point_and_cell(p.position(), c) + " lies off the map");
+    if (t.blocked(c))
+      throw InvalidInput(std::string("scenario: the ") + what + " " + point_and_cell(p.position(), c) +
+                         " lies in an obstacle cell");
   };
   check_pose(start, "start");
   check_pose(goal, "goal");

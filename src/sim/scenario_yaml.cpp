@@ -10,11 +10,15 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/core/format.hpp"
+#include "chargenav/grid/clearance.hpp"
+#include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/map_io.hpp"
 #include "chargenav/sim/scenario.hpp"
 #include "yaml_reader.hpp"
@@ -352,9 +356,33 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
           }
         if (!any) rd.fail(e["box"], q + ".box", "covers no cell of the map");
       }
+      // NB: an obstacle wholly inside the map's walls would be dropped without a
+      //     trace (a scenario copied to another map, docs/real_maps.md): an error that
+      //     names it; one that only touches a wall keeps its free part.
+      const std::string label = q + (e["name"] ? " '" + rd.string(e["name"], q + ".name") + "'" : std::string());
+      if (e["box"]) {
+        const auto v = rd.numbers(e["box"], q + ".box", 4);
+        const GridMap& g = sc.known;
+        const Vec2 mlo = g.origin(), mhi{g.origin().x + g.width() * g.resolution(), g.origin().y + g.height() * g.resolution()};
+        if (std::min(v[0], v[2]) < mlo.x - 1e-9 || std::max(v[0], v[2]) > mhi.x + 1e-9 ||
+            std::min(v[1], v[3]) < mlo.y - 1e-9 || std::max(v[1], v[3]) > mhi.y + 1e-9)
+          rd.fail(e["box"], q + ".box",
+                  label + ", box [" + fmt(v[0]) + ", " + fmt(v[1]) + ", " + fmt(v[2]) + ", " + fmt(v[3]) +
+                      "] m, reaches off the map (x in [" + fmt(mlo.x) + ", " + fmt(mhi.x) + "], y in [" + fmt(mlo.y) +
+                      ", " + fmt(mhi.y) + "] m)");
+      }
+      std::size_t fresh = 0;
       for (const Cell& c : cells) {
         if (sc.known.blocked(c)) continue;  // already a known obstacle
+        ++fresh;
         if (added.insert({c.x, c.y}).second) sc.unknown_cells.push_back(c);
+      }
+      if (fresh == 0) {
+        const Vec2 lo = sc.known.cell_center(cells.front()), hi = sc.known.cell_center(cells.back());
+        rd.fail(e, q, label + " (cells (" + std::to_string(cells.front().x) + ", " + std::to_string(cells.front().y) + ") to (" +
+                          std::to_string(cells.back().x) + ", " + std::to_string(cells.back().y) + "), centres (" + fmt(lo.x) +
+                          ", " + fmt(lo.y) + ") to (" + fmt(hi.x) + ", " + fmt(hi.y) +
+                          ") m) lies wholly inside the map's obstacles: it would change nothing; move it or remove it");
       }
     }
   }
@@ -362,6 +390,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
   // 6. Moving obstacles.
   if (const YAML::Node mv = root["moving_obstacles"]) {
     if (!mv.IsSequence()) rd.fail(mv, "moving_obstacles", "expected a list of obstacles");
+    GridMap truth;  // the true static world and its field, for the walkers' routes (once)
+    std::optional<DistanceField> route_field;
     for (std::size_t i = 0; i < mv.size(); ++i) {
       const YAML::Node e = mv[i];
       const std::string q = "moving_obstacles[" + std::to_string(i) + "]";
@@ -411,13 +441,59 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
         }
       }
       checked(rd, e, q, [&] { s.validate(); });
+      // A walker's route must run through free space: a waypoint off the map or in an
+      // obstacle, or a leg crossing one (a route copied to another map), is an error
+      // naming the obstacle, the point and the line.
+      if (s.motion != MotionKind::bounce) {
+        if (!route_field) {
+          truth = sc.truth();
+          route_field = DistanceField::compute(truth);
+        }
+        const GridMap& t = truth;
+        const ClearanceQuery cq(t, *route_field, OutsideMap::ignored);
+        const YAML::Node w = e["waypoints"];
+        const std::string label = q + (s.name.empty() ? std::string() : " '" + s.name + "'");
+        const std::size_t n = s.waypoints.size();
+        for (std::size_t k = 0; k < n; ++k) {
+          const Vec2 a = s.waypoints[k];
+          const Cell c = t.world_to_cell(a);
+          const std::string wq = q + ".waypoints[" + std::to_string(k) + "]";
+          if (!t.in_bounds(c)) rd.fail(w[k], wq, label + ": waypoint " + point_and_cell(a, c) + " is off the map");
+          if (t.blocked(c)) rd.fail(w[k], wq, label + ": waypoint " + point_and_cell(a, c) + " lies in an obstacle cell");
+        }
+        const std::size_t legs = s.motion == MotionKind::loop ? n : n - 1;
+        for (std::size_t k = 0; k < legs; ++k) {
+          const Vec2 a = s.waypoints[k], b = s.waypoints[(k + 1) % n];
+          if (cq.segment(a, b, 1e-6) > 0.0) continue;
+          const std::size_t kb = (k + 1) % n;
+          rd.fail(w[kb], q + ".waypoints[" + std::to_string(kb) + "]",
+                  label + ": the leg from (" + fmt(a.x) + ", " + fmt(a.y) + ") to (" + fmt(b.x) + ", " + fmt(b.y) +
+                      ") m crosses an obstacle cell (walkers follow their waypoints straight; add a waypoint around it)");
+        }
+      }
       // A bounce obstacle must start clear of the true static obstacles.
       if (s.motion == MotionKind::bounce) checked(rd, e, q, [&] { const World w(sc.truth(), {s}, sc.seed, eo.world); });
       sc.moving.push_back(std::move(s));
     }
   }
 
-  // 7. The whole scenario (start and goal free, footprint clear, ...).
+  // 7. Start and goal free in the true world, at their lines; then the whole
+  //    scenario (footprint clear, ...).
+  {
+    const GridMap t = sc.truth();
+    std::set<std::pair<int, int>> unknown_set;
+    for (const Cell& c : sc.unknown_cells) unknown_set.insert({c.x, c.y});
+    for (const auto& [pose, field] : {std::pair{&sc.start, "start"}, std::pair{&sc.goal, "goal"}}) {
+      const Vec2 p = pose->position();
+      const Cell c = t.world_to_cell(p);
+      const YAML::Node at = root[field] ? root[field] : (root["barn_path"] ? root["barn_path"] : root["map"]);
+      if (!t.in_bounds(c)) rd.fail(at, field, "the " + std::string(field) + " " + point_and_cell(p, c) + " lies off the map");
+      if (t.blocked(c))
+        rd.fail(at, field, "the " + std::string(field) + " " + point_and_cell(p, c) +
+                               (unknown_set.count({c.x, c.y}) ? " lies in an unknown obstacle (unknown_obstacles)"
+                                                              : " lies in an obstacle cell of the map"));
+    }
+  }
   try {
     sc.validate();
   } catch (const InvalidInput& e) {

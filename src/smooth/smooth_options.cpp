@@ -84,4 +84,13 @@ void validate_smooth_options(const SmoothOptions& o) {
   if (o.max_order == 1) option_error("smoothing.max_order", "0 (no cap) or an integer in 2..1000", "1");
 }
 
+void keep_given_turning_radius(SmoothOptions& opt, bool min_given, bool fine_given) {
+  if (min_given && !fine_given) opt.fine_grid_min_turning_radius_m = 0.0;
+}
+
+double effective_min_turning_radius(const SmoothOptions& opt, double resolution_m) {
+  const bool fine = resolution_m < opt.fine_grid_resolution_m;
+  return fine && opt.fine_grid_min_turning_radius_m > 0.0 ? opt.fine_grid_min_turning_radius_m : opt.min_turning_radius_m;
+}
+
 }  // namespace chargenav

@@ -29,7 +29,20 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
   const auto t0 = std::chrono::steady_clock::now();
   SmoothResult res;
   res.kappa_max = kappa_max_;
+  // NB: the checks read clearances capped at cap_m_ (enough for every requirement);
+  // a path that stays farther than the cap everywhere has its exact minimum
+  // measured here, so a reported figure is never the cap.
+  auto exact_min = [&](const std::vector<Vec2>& p) {
+    if (p.size() == 1) return cq_.point(p[0]);
+    double m = kInf;
+    for (std::size_t i = 1; i < p.size(); ++i) m = std::min(m, cq_.segment(p[i - 1], p[i]));
+    return m;
+  };
   auto finish = [&]() -> SmoothResult {
+    if (res.min_centre_distance_m >= cap_m_ && !res.path.empty()) res.min_centre_distance_m = exact_min(res.path);
+    if (res.input_min_centre_distance_m >= cap_m_ && !in_.empty()) res.input_min_centre_distance_m = exact_min(in_);
+    res.robot_radius_m = opt_.robot_radius_m;
+    res.min_clearance_m = res.min_centre_distance_m - opt_.robot_radius_m;
     res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return std::move(res);
   };
@@ -39,7 +52,7 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
     res.path.assign(grid_path.begin(), grid_path.end());
     res.pieces.clear();
     res.length_m = res.input_length_m;
-    res.min_clearance_m = res.input_min_clearance_m;
+    res.min_centre_distance_m = res.input_min_centre_distance_m;
     res.max_curvature = 0.0;
     res.max_tangent_jump_rad = 0.0;
     for (std::size_t i = 1; i + 1 < res.path.size(); ++i)
@@ -53,17 +66,17 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
   if (n_in < 2) {
     res.status = SmoothStatus::trivial;
     res.path = in_;
-    res.min_clearance_m = pt_clear(in_.front());
-    res.input_min_clearance_m = res.min_clearance_m;
+    res.min_centre_distance_m = pt_clear(in_.front());
+    res.input_min_centre_distance_m = res.min_centre_distance_m;
     return finish();
   }
   in_clear_.resize(static_cast<std::size_t>(n_in) - 1);
   in_cum_.assign(static_cast<std::size_t>(n_in), 0.0);
-  res.input_min_clearance_m = kInf;
+  res.input_min_centre_distance_m = kInf;
   for (std::size_t i = 0; i + 1 < in_.size(); ++i) {
     in_clear_[i] = seg_clear(in_[i], in_[i + 1]);
     in_cum_[i + 1] = in_cum_[i] + distance(in_[i], in_[i + 1]);
-    res.input_min_clearance_m = std::min(res.input_min_clearance_m, in_clear_[i]);
+    res.input_min_centre_distance_m = std::min(res.input_min_centre_distance_m, in_clear_[i]);
   }
   res.input_length_m = in_cum_.back();
   res.fine_grid = fine_;
@@ -207,13 +220,13 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
   // NB: a chord's clearance bounds its end points' from below, so a sample's own
   //    point query is only needed when neither of its chords already meets its
   //    piece's requirement (half the queries of the old point-and-chord check).
-  res.min_clearance_m = kInf;
+  res.min_centre_distance_m = kInf;
   const std::size_t ns = res.path.size();
   std::vector<double> chord(ns, kInf);  // chord[i]: clearance of [path[i-1], path[i]]
   for (std::size_t i = 1; i < ns; ++i) {
     const double c = seg_clear(res.path[i - 1], res.path[i]);
     chord[i] = c;
-    res.min_clearance_m = std::min(res.min_clearance_m, c);
+    res.min_centre_distance_m = std::min(res.min_centre_distance_m, c);
     const double need = std::min(pieces[static_cast<std::size_t>(owner[i])].pub.required_clearance_m,
                                  pieces[static_cast<std::size_t>(owner[i - 1])].pub.required_clearance_m);
     if (c < need - opt_.clearance_tol_m) {
@@ -232,7 +245,7 @@ SmoothResult Smoother::run(std::span<const Vec2> grid_path) {
       return fallback(os.str());
     }
   }
-  if (res.path.size() == 1) res.min_clearance_m = pt_clear(res.path[0]);
+  if (res.path.size() == 1) res.min_centre_distance_m = pt_clear(res.path[0]);
   res.max_curvature = 0.0;
   for (const Piece& p : pieces) {
     res.max_curvature = std::max(res.max_curvature, p.pub.max_curvature);

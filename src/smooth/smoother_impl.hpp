@@ -83,8 +83,7 @@ class Smoother {
     R_ = opt.robot_radius_m;
     res_ = map.resolution();
     fine_ = res_ < opt.fine_grid_resolution_m;
-    const double turn = fine_ && opt.fine_grid_min_turning_radius_m > 0.0 ? opt.fine_grid_min_turning_radius_m
-                                                                          : opt.min_turning_radius_m;
+    const double turn = effective_min_turning_radius(opt, res_);
     kappa_max_ = 1.0 / turn;
     fillet_r_ = opt.fillet_radius_m > 0.0 ? std::max(opt.fillet_radius_m, turn) : turn;
     mode_ = opt.collinear_nodes;

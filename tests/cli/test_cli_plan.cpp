@@ -63,6 +63,10 @@ TEST(CliPlan, BadInputGivesAClearMessageAndNonZeroExit) {
   const auto empty = dir.write("empty.txt", "");
   const auto zero_res = dir.write("zero.txt", "# resolution: 0\nS.G\n");
   const auto neg_res = dir.write("neg.txt", "# resolution: -1\nS.G\n");
+  // A ROS map whose top-left cell is unknown space (205), the rest free.
+  dir.write("u.pgm", "P2\n2 2\n255\n205 254\n254 254\n");
+  const auto unknown = dir.write("u.yaml", "image: u.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 0\n"
+                                           "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   struct Case {
     std::string args;
     int code;
@@ -72,7 +76,13 @@ TEST(CliPlan, BadInputGivesAClearMessageAndNonZeroExit) {
       {"plan " + split.string() + " --planner improved", 3, "no path"},
       {"plan " + kMap20 + " --start 100,100 --goal 1,1", 2, "off the map"},
       {"plan " + kMap20 + " --cells --start -1,0 --goal 1,1", 2, "off the map"},
-      {"plan " + blocked_start.string() + " --cells --start 1,1", 2, "blocked"},
+      // Issue 23: where (world metres and cell) and what the cell is.
+      {"plan " + blocked_start.string() + " --cells --start 1,1", 2, "--start (1.500, 1.500) m = cell (1, 1) is occupied"},
+      {"plan " + blocked_start.string() + " --start 1.2,1.9", 2, "--start (1.200, 1.900) m = cell (1, 1) is occupied"},
+      {"plan " + unknown.string() + " --start 0.25,0.75 --goal 0.75,0.25", 2,
+       "--start (0.250, 0.750) m = cell (0, 1) is unknown space"},
+      {"plan " + unknown.string() + " --start 0.75,0.25 --goal 0.1,0.9", 2, "--goal (0.100, 0.900) m = cell (0, 1) is unknown"},
+      {"plan " + kMap20 + " --start nan,1 --goal 1,1", 2, "is not a finite number"},
       {"plan " + empty.string(), 2, empty.filename().string()},
       {"plan " + zero_res.string(), 2, "resolution"},
       {"plan " + neg_res.string(), 2, "resolution"},

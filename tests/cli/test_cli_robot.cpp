@@ -69,11 +69,67 @@ TEST(CliRobot, TooBigARobotExits3NamingTheNarrowestPassage) {
   EXPECT_NE(r.err.find("the robot needs 3.000 m"), std::string::npos) << r.err;
 }
 
+// Issue 23: one clearance convention in the table, the JSON and the smoothing, and R printed.
+TEST(CliRobot, EveryClearanceIsBeyondTheRadiusAndRIsPrinted) {
+  const CliRun r = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius-m 0.3 --smooth bezier --json "
+                           "--accept-curvature-violation");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot_radius_m"].get<double>(), 0.3);
+  const auto& s = j["smoothing"];
+  EXPECT_NEAR(s["min_clearance_m"].get<double>(), s["min_centre_distance_m"].get<double>() - 0.3, 1e-12);
+  // The smoother's own figure and the metrics' exact one measure the same polyline.
+  EXPECT_NEAR(s["min_clearance_m"].get<double>(), j["min_clearance_m"].get<double>(), 1e-6);
+  EXPECT_GE(j["mean_clearance_m"].get<double>(), j["min_clearance_m"].get<double>());
+  // The path keeps R, so beyond R it is >= 0, while the centre is >= R away.
+  EXPECT_GE(j["min_clearance_m"].get<double>(), -1e-9);
+  EXPECT_GE(s["min_centre_distance_m"].get<double>(), 0.3 - 1e-9);
+  const CliRun t = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --footprint 0.5,0.3");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("robot:    footprint 0.500 x 0.300 m, planned for its circumscribed disc R 0.292 m"),
+            std::string::npos)
+      << t.out;
+  EXPECT_NE(t.out.find("robot_radius_m"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("footprint_min_clearance_m"), std::string::npos) << t.out;
+}
+
+// Issue 23: a path the robot cannot follow is exit 4 unless accepted, and an explicit
+// --smooth-min-turning-radius-m is not replaced by the fine-grid default on a SLAM map.
+TEST(CliRobot, CurvatureLimitThatCannotBeMetIsExit4UnlessAccepted) {
+  const std::string base = "plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius-m 0.3 --smooth bezier --json";
+  const CliRun def = run_cli(base);
+  const auto jd = nlohmann::json::parse(def.out);
+  EXPECT_EQ(jd["smoothing"]["kappa_max"].get<double>(), 4.0);  // the documented fine-grid default, 0.25 m
+  EXPECT_EQ(def.code, jd["smoothing"]["meets_curvature_limit"].get<bool>() ? 0 : 4) << def.err;
+  const CliRun big = run_cli(base + " --smooth-min-turning-radius-m 2.0");
+  ASSERT_FALSE(big.out.empty()) << big.err;
+  const auto jb = nlohmann::json::parse(big.out);
+  EXPECT_EQ(jb["smoothing"]["kappa_max"].get<double>(), 0.5);  // 1 / 2.0 m: the user's value holds
+  EXPECT_EQ(jb["smoothing"]["min_turning_radius_m"].get<double>(), 2.0);
+  // A 2 m turning radius cannot be met between the depot's racks.
+  EXPECT_FALSE(jb["smoothing"]["meets_curvature_limit"].get<bool>()) << jb["smoothing"].dump();
+  EXPECT_EQ(big.code, 4) << big.err;
+  EXPECT_NE(big.err.find("does not keep the curvature limit 0.500 1/m"), std::string::npos) << big.err;
+  EXPECT_NE(big.err.find("--accept-curvature-violation"), std::string::npos) << big.err;
+  const CliRun ok = run_cli(base + " --smooth-min-turning-radius-m 2.0 --accept-curvature-violation");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_TRUE(nlohmann::json::parse(ok.out)["smoothing"]["curvature_violation_accepted"].get<bool>());
+  EXPECT_NE(ok.err.find("warning"), std::string::npos) << ok.err;
+  // Both flags given: the fine-grid one applies on the fine grid, as documented.
+  const CliRun both = run_cli(base + " --smooth-min-turning-radius-m 2.0 --smooth-fine-grid-min-turning-radius-m 0.3 "
+                              "--accept-curvature-violation");
+  EXPECT_NEAR(nlohmann::json::parse(both.out)["smoothing"]["kappa_max"].get<double>(), 1.0 / 0.3, 1e-12);
+}
+
 TEST(CliRobot, StartTooCloseIsExit2UnlessEscaping) {
   // (5, 0.4) m is 0.175 m from the depot's outer wall.
   const CliRun bad = run_cli("plan " + kDepot + " --start 5,0.4 --goal 28,13 --robot-radius-m 0.3");
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("closer than the robot radius 0.300 m"), std::string::npos) << bad.err;
+  // Where (world and cell), what (too close) and by how much.
+  EXPECT_NE(bad.err.find("start (5.025, 0.425) m = cell ("), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("is too close to an obstacle or the map edge (0.175 m < robot radius 0.300 m)"),
+            std::string::npos)
+      << bad.err;
   const CliRun ok = run_cli("plan " + kDepot + " --start 5,0.4 --goal 28,13 --robot-radius-m 0.3 --endpoints escape");
   EXPECT_EQ(ok.code, 0) << ok.err;
   const CliRun neg = run_cli("plan " + kDepot + " --start 2,2 --goal 28,13 --robot-radius-m -1");

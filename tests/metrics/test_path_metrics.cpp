@@ -64,6 +64,30 @@ TEST(PathMetrics, StraightPathInFreeSpace) {
   EXPECT_NEAR(min_clearance_vertices(w.map, w.field, under), 1.5, 1e-12);
 }
 
+// Issue 23: one clearance convention. Every *_clearance_m is beyond the robot's disc:
+// the mean too (it was the raw centre distance while the minimum was beyond R).
+TEST(PathMetrics, MeanClearanceIsBeyondTheRadiusLikeTheMinimum) {
+  const World w = world(5, 3, {{0, 2}, {1, 2}, {2, 2}, {3, 2}, {4, 2}});  // a wall along y in [2, 3]
+  const std::vector<Vec2> p{{0.5, 0.5}, {4.5, 0.5}};                   // 1.5 m below it all along
+  for (const double r : {0.0, 0.4, 1.0}) {
+    MetricOptions o;
+    o.robot_radius_m = r;
+    const PathMetrics m = measure_path(w.map, w.field, p, o);
+    EXPECT_NEAR(m.mean_clearance_m, 1.5 - r, 1e-12) << r;
+    EXPECT_NEAR(m.min_clearance_m, 1.5 - r, 1e-12) << r;
+    EXPECT_NEAR(mean_clearance(w.map, w.field, p, o), 1.5 - r, 1e-12) << r;
+  }
+  // A path with varying clearance: mean - min is the same for every radius, and the
+  // mean is never below the minimum.
+  const World b = world(6, 4, {{2, 2}});
+  const std::vector<Vec2> q{{0.5, 0.5}, {5.5, 3.5}};
+  MetricOptions o0, o3;
+  o3.robot_radius_m = 0.3;
+  const PathMetrics a0 = measure_path(b.map, b.field, q, o0), a3 = measure_path(b.map, b.field, q, o3);
+  EXPECT_NEAR(a0.mean_clearance_m - a3.mean_clearance_m, 0.3, 1e-12);
+  EXPECT_GE(a3.mean_clearance_m, a3.min_clearance_m);
+}
+
 TEST(PathMetrics, LPathWithKnownAnswers) {
   const World w = world(4, 4, {{2, 1}});  // square [2,3] x [1,2]
   // (0.5,0.5) -> (3.5,0.5) -> (3.5,3.5): passes 0.5 below and 0.5 right of the square.

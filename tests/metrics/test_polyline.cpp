@@ -2,6 +2,7 @@
 // known curvature, OMPL's smoothness formula, resampling invariants, edge cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -248,5 +249,98 @@ TEST(Polyline, RejectsBadInput) {
     FAIL();
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("vertex 1"), std::string::npos) << e.what();
+  }
+}
+
+// --- turning_points = count_turns (issue 23: 1016 "turning points" on a smooth path) --
+
+namespace {
+
+/// Straight leg a -> b sampled every h (a included, b excluded).
+void append_line(std::vector<Vec2>& p, Vec2 a, Vec2 b, double h) {
+  const double l = distance(a, b);
+  const int n = std::max(1, static_cast<int>(std::round(l / h)));
+  for (int i = 0; i < n; ++i) p.push_back(a + (b - a) * (static_cast<double>(i) / n));
+}
+
+/// Arc of radius r around c from angle t0 to t1 (rad), sampled every h of arc length.
+void append_arc(std::vector<Vec2>& p, Vec2 c, double r, double t0, double t1, double h) {
+  const int n = std::max(2, static_cast<int>(std::ceil(std::abs(t1 - t0) * r / h)));
+  for (int i = 0; i < n; ++i) {
+    const double t = t0 + (t1 - t0) * i / n;
+    p.push_back(c + Vec2{r * std::cos(t), r * std::sin(t)});
+  }
+}
+
+}  // namespace
+
+TEST(Turns, AnLIsOneTurnSharpOrFilleted) {
+  const std::vector<Vec2> sharp{{0, 0}, {1, 0}, {2, 0}, {2, 1}, {2, 2}};
+  EXPECT_EQ(count_turns(sharp), 1);
+  EXPECT_EQ(turning_points(sharp), 1);
+  // The same L with a 0.5 m fillet sampled every 2 cm: ~40 vertices turning ~2.3 deg each.
+  std::vector<Vec2> fil;
+  append_line(fil, {0, 0}, {1.5, 0}, 0.02);
+  append_arc(fil, {1.5, 0.5}, 0.5, -pi / 2, 0.0, 0.02);
+  append_line(fil, {2, 0.5}, {2, 2}, 0.02);
+  fil.push_back({2, 2});
+  EXPECT_GT(turning_points(fil), 30);  // the vertex count counts every sample of the arc
+  EXPECT_EQ(count_turns(fil), 1);
+  // Finer sampling changes nothing.
+  std::vector<Vec2> fine;
+  append_line(fine, {0, 0}, {1.5, 0}, 0.002);
+  append_arc(fine, {1.5, 0.5}, 0.5, -pi / 2, 0.0, 0.002);
+  append_line(fine, {2, 0.5}, {2, 2}, 0.002);
+  fine.push_back({2, 2});
+  EXPECT_EQ(count_turns(fine), 1);
+}
+
+TEST(Turns, SBendIsTwoAndGentleDriftIsNone) {
+  std::vector<Vec2> s;
+  append_arc(s, {0, 1}, 1.0, -pi / 2, 0.0, 0.01);   // left 90 deg
+  append_arc(s, {2, 1}, 1.0, pi, pi / 2, 0.01);     // right 90 deg
+  s.push_back({2, 2});
+  EXPECT_EQ(count_turns(s), 2);
+  // A 5 deg bend (below the 10 deg minimum) spread over 50 samples counts nothing;
+  // as one sharp 5 deg corner too. At min_turn_rad = 1 deg both count.
+  std::vector<Vec2> drift;
+  append_arc(drift, {0, 100}, 100.0, -pi / 2, -pi / 2 + 5.0 * pi / 180.0, 0.2);
+  EXPECT_EQ(count_turns(drift), 0);
+  EXPECT_EQ(count_turns(drift, pi / 180.0), 1);
+  const std::vector<Vec2> kink{{0, 0}, {1, 0}, {2, std::tan(5.0 * pi / 180.0)}};
+  EXPECT_EQ(count_turns(kink), 0);
+  EXPECT_EQ(count_turns(kink, pi / 180.0), 1);
+  EXPECT_THROW(count_turns(kink, -1.0), InvalidInput);
+  EXPECT_THROW(count_turns(kink, 0.1, std::numeric_limits<double>::quiet_NaN()), InvalidInput);
+}
+
+TEST(Turns, GridCornerAndItsSmoothCurveAgree) {
+  // An 8-connected corner east -> north through one diagonal: two 45 deg grid corners,
+  // and the 90 deg arc a smoother puts through it: 2 and 1 (within one of each other).
+  const std::vector<Vec2> grid{{0.5, 0.5}, {1.5, 0.5}, {2.5, 0.5}, {3.5, 1.5}, {3.5, 2.5}, {3.5, 3.5}};
+  EXPECT_EQ(count_turns(grid), 2);
+  std::vector<Vec2> smooth;
+  append_line(smooth, {0.5, 0.5}, {2.0, 0.5}, 0.05);
+  append_arc(smooth, {2.0, 2.0}, 1.5, -pi / 2, 0.0, 0.05);
+  append_line(smooth, {3.5, 2.0}, {3.5, 3.5}, 0.05);
+  smooth.push_back({3.5, 3.5});
+  EXPECT_EQ(count_turns(smooth), 1);
+  EXPECT_LE(std::abs(count_turns(grid) - count_turns(smooth)), 1);
+}
+
+TEST(Turns, GridWalksCountEveryTurningVertex) {
+  // Cross-check: every turn of an 8-connected walk is a multiple of 45 deg, so the
+  // turns are exactly the turning vertices (the paper's count is unchanged).
+  Rng rng(23);
+  const Vec2 moves[8] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<Vec2> w{{0.5, 0.5}};
+    int dir = static_cast<int>(rng.uniform() * 8) % 8;
+    const int n = 2 + static_cast<int>(rng.uniform() * 30);
+    for (int i = 0; i < n; ++i) {
+      if (rng.uniform() < 0.4) dir = (dir + 8 + static_cast<int>(rng.uniform() * 7) - 3) % 8;
+      w.push_back(w.back() + moves[dir]);
+    }
+    EXPECT_EQ(count_turns(w), turning_points(w)) << "trial " << trial;
   }
 }

@@ -25,10 +25,16 @@ def assert_same_as_cli(r, j):
         assert d[k] == want, k
     if "smoothing" in j:
         for k, v in j["smoothing"].items():
-            if k != "time_s":
+            # NB: the CLI's verdict on its exit code is not a property of the smoothing.
+            if k not in ("time_s", "meets_curvature_limit", "curvature_violation_accepted"):
                 assert r.smoothing[k] == v, k
+        # One clearance convention: beyond R, the centre distance R more.
+        s = r.smoothing
+        assert s["min_clearance_m"] == pytest.approx(s["min_centre_distance_m"] - s["robot_radius_m"], abs=1e-12)
     if "footprint_min_clearance_m" in j:
         assert d["footprint_min_clearance_m"] == j["footprint_min_clearance_m"]
+        # r.metrics has it too (issue 23: only to_dict() had it).
+        assert r.metrics["footprint_min_clearance_m"] == j["footprint_min_clearance_m"]
     for k, v in j["options"].items():
         if k != "improved":
             assert r.options[k] == v, k
@@ -149,8 +155,11 @@ def test_plan_errors(paper20):
     with pytest.raises(ValueError, match="off the map"):
         cn.plan(paper20, (50, 50))
     blocked = tuple(int(v) for v in np.argwhere(paper20.to_numpy())[0][::-1])
-    with pytest.raises(ValueError, match="blocked|obstacle"):
+    with pytest.raises(ValueError, match=r"= cell \(%d, %d\) is occupied" % blocked):
         cn.plan(paper20, blocked, cells=True)
+    # A NaN start is not a number, not "off the map" (issue 23).
+    with pytest.raises(ValueError, match=r"start \(.*\) is not a finite number"):
+        cn.plan(paper20, (float("nan"), 1.0))
     with pytest.raises(ValueError, match="heuristic_weight"):
         cn.plan(paper20, heuristic_weight=-1.0)
     with pytest.raises(ValueError, match="planner"):

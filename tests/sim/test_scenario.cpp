@@ -253,7 +253,7 @@ TEST_F(BadScenario, StartGoalAndObstacles) {
   // (4.5, 2.5) is inside the 2x2 block.
   expect_error("map: map.txt\nstart: {x: 4.5, y: 2.5}\ngoal: {x: 9.5, y: 4.5}\nrobot: {kind: mecanum, footprint: "
                "{shape: circle, radius_m: 0.3}}\n",
-               0, "the start lies in an obstacle cell");
+               2, "the start (4.500, 2.500) m = cell (4, 2) lies in an obstacle cell of the map");
   expect_error(base() + "unknown_obstacles:\n  - {cells: [0, 0, 30, 1]}\n", 8,
                "field 'unknown_obstacles[0].cells': the rectangle leaves the map");
   expect_error(base() + "moving_obstacles:\n  - {shape: circle, size: 0.3, motion: bounce, speed: 0.5}\n", 8,
@@ -264,6 +264,50 @@ TEST_F(BadScenario, StartGoalAndObstacles) {
                8, "field 'moving_obstacles[0].shape': expected one of circle, square");
   expect_error(base() + "moving_obstacles:\n  - {shape: circle, size: 0.3, motion: loop, speed: 1, waypoints: [[1, 1]]}\n",
                8, "field 'moving_obstacles[0].waypoints': expected at least 2 points");
+}
+
+// Issue 23: an obstacle that a scenario copied to another map puts inside a wall or off
+// the map, or a walker whose route crosses a wall, is an error naming it, where it is and
+// the line; not dropped silently. The same obstacles placed in free space load.
+TEST_F(BadScenario, ObstaclesInsideWallsOrOffTheMapAreNamed) {
+  // The block is cells x 4..5, y 1..2 (world [4, 6] x [1, 3] m).
+  expect_error(base() + "unknown_obstacles:\n  - {name: crate, cells: [4, 1, 5, 2]}\n", 8,
+               "field 'unknown_obstacles[0]': unknown_obstacles[0] 'crate' (cells (4, 1) to (5, 2), centres (4.500, "
+               "1.500) to (5.500, 2.500) m) lies wholly inside the map's obstacles");
+  expect_error(base() + "unknown_obstacles:\n  - {box: [4.2, 1.2, 5.8, 2.8]}\n", 8, "lies wholly inside the map's obstacles");
+  expect_error(base() + "unknown_obstacles:\n  - {name: pallet, box: [8.5, 3.5, 11, 4.5]}\n", 8,
+               "unknown_obstacles[0] 'pallet', box [8.500, 3.500, 11.000, 4.500] m, reaches off the map");
+  // A walker's leg through the block, a waypoint inside it, a loop's closing leg through it.
+  const std::string walker = "moving_obstacles:\n  - name: bob\n    shape: circle\n    size: 0.2\n    motion: ping_pong\n"
+                             "    speed: 0.5\n    waypoints:\n";
+  expect_error(base() + walker + "      - [3.5, 1.5]\n      - [6.5, 1.5]\n", 15,
+               "moving_obstacles[0] 'bob': the leg from (3.500, 1.500) to (6.500, 1.500) m crosses an obstacle cell");
+  expect_error(base() + walker + "      - [1.5, 1.5]\n      - [4.5, 1.5]\n", 15,
+               "moving_obstacles[0] 'bob': waypoint (4.500, 1.500) m = cell (4, 1) lies in an obstacle cell");
+  expect_error(base() + "moving_obstacles:\n  - {shape: circle, size: 0.2, motion: loop, speed: 0.5, waypoints: [[3.5, 0.5], "
+                        "[6.5, 0.5], [6.5, 3.5]]}\n",
+               8, "moving_obstacles[0]: the leg from (6.500, 3.500) to (3.500, 0.500) m crosses");
+  // Partly against the block, or beside it: they load, and the free part is kept.
+  std::ofstream(dir_ / "ok.yaml") << base() + "unknown_obstacles:\n  - {cells: [3, 1, 4, 1]}\n" + walker +
+                                         "      - [1.5, 0.5]\n      - [8.5, 0.5]\n      - [8.5, 3.5]\n";
+  const Scenario ok = load_scenario((dir_ / "ok.yaml").string());
+  ASSERT_EQ(ok.unknown_cells.size(), 1u);
+  EXPECT_EQ(ok.unknown_cells[0], (Cell{3, 1}));
+  EXPECT_EQ(ok.moving.size(), 1u);
+}
+
+TEST(Scenario, EveryFileUnderDataScenariosLoads) {
+  ASSERT_FALSE(test::shared_data_or_fail().empty());
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(test::scenario_dir())) {
+    if (e.path().extension() != ".yaml") continue;
+    // NB: data/scenarios/maps holds map YAMLs the scenarios read, not scenarios.
+    if (e.path().parent_path().filename() == "maps") continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(test::load_shipped(fs::relative(e.path(), test::scenario_dir()).string()));
+    ++n;
+  }
+  EXPECT_GT(n, 10);
 }
 
 TEST_F(BadScenario, FilesAndSyntax) {

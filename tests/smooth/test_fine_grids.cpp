@@ -323,7 +323,7 @@ TEST(FineGrids, MapEdgeIsAnObstacleWhenBlocked) {
   opt.outside = OutsideMap::blocked;
   const SmoothResult r = smooth_segmented_bezier(map, field, p, opt);
   ASSERT_NE(r.status, SmoothStatus::fallback_input) << r.message;
-  EXPECT_NEAR(r.input_min_clearance_m, 0.325, 1e-9);  // the edge, not an obstacle (there is none)
+  EXPECT_NEAR(r.input_min_centre_distance_m, 0.325, 1e-9);  // the edge, not an obstacle (there is none)
   double edge = 1e9;
   for (const Vec2& q : r.path) edge = std::min({edge, q.x, q.y, 6.0 - q.x, 6.0 - q.y});
   EXPECT_GE(edge, 0.3 - 1e-9);

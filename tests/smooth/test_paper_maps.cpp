@@ -31,8 +31,8 @@ void check_paper_map(const std::string& name) {
   std::cout << "[ paper   ] " << name << ": improved A* " << plan.length_m << " m (" << plan.path.size()
             << " nodes) -> Bezier " << r.length_m << " m (polyline " << path_length(r.path) << " m), status "
             << to_string(r.status) << ", max curvature " << r.max_curvature << " 1/m, max tangent jump "
-            << r.max_tangent_jump_rad << " rad, min clearance " << r.min_clearance_m << " m (input "
-            << r.input_min_clearance_m << "), " << r.curve_count << " curves (max order " << r.max_order << "), "
+            << r.max_tangent_jump_rad << " rad, min clearance " << r.min_centre_distance_m << " m (input "
+            << r.input_min_centre_distance_m << "), " << r.curve_count << " curves (max order " << r.max_order << "), "
             << r.time_s * 1e3 << " ms\n";
   ASSERT_NE(r.status, SmoothStatus::fallback_input) << r.message;
   EXPECT_EQ(r.path.front(), plan.path.front());
@@ -40,8 +40,8 @@ void check_paper_map(const std::string& name) {
   // Tables 2 and 4: the smoothed path is shorter than the improved path.
   EXPECT_LT(r.length_m, plan.length_m) << name;
   EXPECT_LT(path_length(r.path), plan.length_m) << name;
-  if (r.input_min_clearance_m >= opt.robot_radius_m) {
-    EXPECT_GE(r.min_clearance_m, opt.robot_radius_m - 1e-9);
+  if (r.input_min_centre_distance_m >= opt.robot_radius_m) {
+    EXPECT_GE(r.min_centre_distance_m, opt.robot_radius_m - 1e-9);
   }
   if (r.status == SmoothStatus::ok) {
     EXPECT_LE(r.max_curvature, 1.0 / opt.min_turning_radius_m + 1e-6);

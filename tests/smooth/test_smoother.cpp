@@ -272,8 +272,8 @@ TEST(Smoother, LShapeKeepsStraightRunsAndFilletsTheCorner) {
   }
   // The arc is centred on the obstacle's corner: clearance exactly 0.5 m; the
   // sampled polyline's chords cut inside the arc by at most a sagitta.
-  EXPECT_LE(r.min_clearance_m, 0.5);
-  EXPECT_GE(r.min_clearance_m, 0.5 - 0.5 * (1 - std::cos(0.5 * opt.sample_step_m / 0.5)) - 1e-12);
+  EXPECT_LE(r.min_centre_distance_m, 0.5);
+  EXPECT_GE(r.min_centre_distance_m, 0.5 - 0.5 * (1 - std::cos(0.5 * opt.sample_step_m / 0.5)) - 1e-12);
 }
 
 // 45 deg turns only: one Bezier whose control points are the nodes (dynamic order).
@@ -381,7 +381,7 @@ TEST(Smoother, UnsafeCurveIsSplitUntilSafe) {
   ASSERT_NE(r.status, SmoothStatus::fallback_input) << r.message;
   check_result(map, field, p, opt, r, true, "around block");
   EXPECT_GT(r.repair_rounds, 0);
-  EXPECT_GE(r.min_clearance_m, opt.robot_radius_m - 1e-9);
+  EXPECT_GE(r.min_centre_distance_m, opt.robot_radius_m - 1e-9);
 }
 
 // A corner whose inner side holds the obstacle nearest to the corner node and
@@ -404,7 +404,7 @@ TEST(Smoother, ImpossibleCornerFallsBackToTheInput) {
   const SmoothOptions legs;
   const auto l = smooth_segmented_bezier(map, field, p, legs);
   EXPECT_EQ(l.status, SmoothStatus::curvature_limited_failed) << l.message;
-  EXPECT_GE(l.min_clearance_m, 0.2 - 1e-9);
+  EXPECT_GE(l.min_centre_distance_m, 0.2 - 1e-9);
   check_result(map, field, p, legs, l, true, "impossible, legs");
 }
 

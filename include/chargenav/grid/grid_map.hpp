@@ -126,6 +126,24 @@ struct LoadedMap {
   std::optional<Cell> start;
   std::optional<Cell> goal;
   std::string source;  ///< the path it was read from
+  /// One byte per cell (row-major from row 0), 1 = unknown space in the file (ROS
+  /// maps: neither free nor occupied, whether loaded as blocked or free); empty when
+  /// the file has no unknown cells. Only for messages: `grid` holds what is blocked.
+  std::vector<std::uint8_t> unknown;
+  /// Whether in-map cell `c` is unknown space in the file.
+  bool is_unknown(Cell c) const noexcept {
+    return !unknown.empty() && grid.in_bounds(c) &&
+           unknown[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(grid.width()) + static_cast<std::size_t>(c.x)] != 0;
+  }
 };
+
+/// What is wrong with `c` as a start or goal of `map` without a robot size: "" for
+/// a free in-map cell, else "is occupied", "is unknown space (loaded as blocked)"
+/// or "is outside the WxH-cell map".
+std::string endpoint_cell_problem(const LoadedMap& map, Cell c);
+
+/// "(x, y) m = cell (cx, cy)": a point and its cell, for messages (the point as
+/// given, with 3 decimals).
+std::string point_and_cell(Vec2 p, Cell c);
 
 }  // namespace chargenav

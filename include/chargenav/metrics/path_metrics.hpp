@@ -36,8 +36,14 @@ struct MetricOptions {
   /// Arc-length step (m) of the sampled collision_rate; 0 (default) = the map
   /// resolution / 10 (0.1 m on the paper's 1 m cells).
   double sample_step_m = 0.0;
-  /// A vertex whose direction changes by more than this (rad) is a turning point.
+  /// A vertex whose direction changes by more than this (rad) turns at all (below:
+  /// rounding noise, a straight vertex): the straight runs of run_collision_rate,
+  /// and the noise level of turning_points (count_turns()).
   double turn_threshold_rad = kDefaultTurnThresholdRad;
+  /// The smallest turn (rad) turning_points counts: a corner turning at least this,
+  /// or a bend of same-direction vertices totalling at least this (count_turns();
+  /// 10 deg).
+  double min_turn_rad = kDefaultMinTurnRad;
   /// "Touch": a distance <= robot_radius_m + touch_tol_m counts as contact, so a
   /// path grazing an obstacle's corner is detected despite rounding (1e-9 m).
   double touch_tol_m = 1e-9;
@@ -82,15 +88,16 @@ struct PathMetrics {
   std::size_t vertices = 0;  ///< vertices as given (before de-duplication)
   // Geometry (metrics/polyline.hpp).
   double length_m = 0.0;
-  int turning_points = 0;
+  int turning_points = 0;  ///< count_turns(): corners and bends of at least min_turn_rad
   double max_curvature = 0.0;         ///< 1/m
   double smoothness = 0.0;            ///< OMPL PathGeometric::smoothness(), 1/m^2
   double max_tangent_jump_rad = 0.0;  ///< rad in [0, pi]
   // Clearance (m), minus the robot radius; +inf for an empty path or a map without obstacles.
   double min_clearance_m = std::numeric_limits<double>::infinity();           ///< continuous path
   double min_clearance_vertices_m = std::numeric_limits<double>::infinity();  ///< vertices only
-  /// Mean distance (m) from the path line to the nearest obstacle square (NOT
-  /// minus the radius), weighted by arc length (mean_clearance()).
+  /// Mean clearance (m) of the robot's disc along the path: the distance from the
+  /// path line to the nearest obstacle square minus the radius, weighted by arc
+  /// length (mean_clearance()).
   double mean_clearance_m = std::numeric_limits<double>::infinity();
   // Collisions.
   CollisionStats collisions;
@@ -129,7 +136,8 @@ double min_clearance_vertices(const GridMap& map, const DistanceField& field,
                               std::span<const Vec2> path, const MetricOptions& opt = {});
 
 /// Arc-length mean of the distance from the path line to the nearest obstacle
-/// square (edge counted as opt.outside says), NOT minus the robot radius: the
+/// square (edge counted as opt.outside says), minus the robot radius (like every
+/// *_clearance_m: the free space beyond the robot's disc): the
 /// trapezoid rule over arc-length samples max(effective_sample_step(), res / 2)
 /// apart. A single point:
 /// its clearance. +inf on a map without obstacles (and no blocked edge), NaN for

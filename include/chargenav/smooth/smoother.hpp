@@ -186,6 +186,18 @@ const OptionSet<SmoothOptions>& smooth_option_set();
 /// ("smoothing.sample_step_m: expected a positive number, got 0").
 void validate_smooth_options(const SmoothOptions& opt);
 
+/// A user's explicit min_turning_radius_m is never replaced on fine grids: when it
+/// was given (`min_given`) and fine_grid_min_turning_radius_m was not
+/// (`fine_given`), the latter becomes 0 (= min_turning_radius_m on every grid).
+/// Callers that parse user options (the CLI's --smooth-* flags, Python's
+/// smooth_options) call it after applying them.
+void keep_given_turning_radius(SmoothOptions& opt, bool min_given, bool fine_given);
+
+/// The minimum turning radius (m) the smoother uses on `map`'s resolution:
+/// fine_grid_min_turning_radius_m on fine grids when it is > 0, else
+/// min_turning_radius_m (1 / SmoothResult::kappa_max).
+double effective_min_turning_radius(const SmoothOptions& opt, double resolution_m);
+
 enum class SmoothStatus {
   /// The path is G1, every piece keeps max |kappa| <= kappa_max, and the safety
   /// contract holds.
@@ -267,9 +279,18 @@ struct SmoothResult {
   /// Largest difference between the analytic tangent directions of consecutive
   /// samples (rad). For a G1 path with curvature <= k and spacing h it is <= k h.
   double max_tangent_jump_rad = 0.0;
-  /// min over the output's sample segments of ClearanceQuery::segment (m).
+  /// Exact distance (m) from the output's polyline (its sample segments) to the
+  /// nearest obstacle square, from the robot's centre: min over the sample segments
+  /// of ClearanceQuery::segment.
+  double min_centre_distance_m = 0.0;
+  /// The same for the input path (m).
+  double input_min_centre_distance_m = 0.0;
+  /// The radius (m) the output keeps clearance for (SmoothOptions::robot_radius_m).
+  double robot_radius_m = 0.0;
+  /// min_centre_distance_m - robot_radius_m: the free space (m) between the robot's
+  /// disc and the nearest obstacle, the convention of every *_clearance_m
+  /// (PathMetrics::min_clearance_m, docs/metrics.md).
   double min_clearance_m = 0.0;
-  double input_min_clearance_m = 0.0;
   double kappa_max = 0.0;           ///< the limit used (1 / min_turning_radius_m)
   double sample_spacing_m = 0.0;    ///< the actual spacing of `path` (<= sample_step_m)
   int repair_rounds = 0;            ///< verify-and-repair rounds used
