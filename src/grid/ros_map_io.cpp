@@ -357,9 +357,7 @@ LoadedMap load_ros_map(const std::string& yaml_path, const MapLoadOptions& opt) 
       }
     }
   }
-  LoadedMap out{std::move(grid), std::nullopt, std::nullopt, yaml_path};
-  out.unknown = std::move(unknown);
-  return out;
+  return LoadedMap{std::move(grid), std::nullopt, std::nullopt, yaml_path, std::move(unknown)};
 }
 
 void write_ros_map(const std::string& yaml_path, const GridMap& map) {

@@ -363,13 +363,13 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
       if (e["box"]) {
         const auto v = rd.numbers(e["box"], q + ".box", 4);
         const GridMap& g = sc.known;
-        const Vec2 mlo = g.origin(), mhi{g.origin().x + g.width() * g.resolution(), g.origin().y + g.height() * g.resolution()};
-        if (std::min(v[0], v[2]) < mlo.x - 1e-9 || std::max(v[0], v[2]) > mhi.x + 1e-9 ||
-            std::min(v[1], v[3]) < mlo.y - 1e-9 || std::max(v[1], v[3]) > mhi.y + 1e-9)
+        const Vec2 edge_lo = g.origin(), edge_hi{g.origin().x + g.width() * g.resolution(), g.origin().y + g.height() * g.resolution()};
+        if (std::min(v[0], v[2]) < edge_lo.x - 1e-9 || std::max(v[0], v[2]) > edge_hi.x + 1e-9 ||
+            std::min(v[1], v[3]) < edge_lo.y - 1e-9 || std::max(v[1], v[3]) > edge_hi.y + 1e-9)
           rd.fail(e["box"], q + ".box",
                   label + ", box [" + fmt(v[0]) + ", " + fmt(v[1]) + ", " + fmt(v[2]) + ", " + fmt(v[3]) +
-                      "] m, reaches off the map (x in [" + fmt(mlo.x) + ", " + fmt(mhi.x) + "], y in [" + fmt(mlo.y) +
-                      ", " + fmt(mhi.y) + "] m)");
+                      "] m, reaches off the map (x in [" + fmt(edge_lo.x) + ", " + fmt(edge_hi.x) + "], y in [" + fmt(edge_lo.y) +
+                      ", " + fmt(edge_hi.y) + "] m)");
       }
       std::size_t fresh = 0;
       for (const Cell& c : cells) {
