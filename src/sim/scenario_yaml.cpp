@@ -47,6 +47,11 @@ void checked(const Reader& rd, const YAML::Node& n, const std::string& field, F&
 /// section's library validation at that section's line, then the whole.
 void read_override(const Reader& rd, const YAML::Node& n, const std::string& p, FusionOptions& f) {
   rd.read(n, p, fusion_option_set(), f);
+  // NB: a turning radius the file (or --set) gives holds on fine grids too, unless it
+  //     gives the fine-grid one as well (keep_given_turning_radius; docs/cli.md).
+  if (const YAML::Node sm = n["smoothing"]; sm && sm.IsMap())
+    keep_given_turning_radius(f.smooth, static_cast<bool>(sm["min_turning_radius_m"]),
+                              static_cast<bool>(sm["fine_grid_min_turning_radius_m"]));
   const std::string q = p + ".";
   if (n["global"]) checked(rd, n["global"], q + "global", [&] { validate(f.search); });
   if (n["smoothing"]) checked(rd, n["smoothing"], q + "smoothing", [&] { validate_smooth_options(f.smooth); });

@@ -268,7 +268,7 @@ TEST(Jps, BadEndpointsThrowInvalidInput) {
     p.plan({2, 2}, {0, 0});
     FAIL() << "no throw";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("start cell (2,2) is blocked"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("start (2.500, 2.500) m = cell (2, 2) is blocked"), std::string::npos) << e.what();
   }
 }
 

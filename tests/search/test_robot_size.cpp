@@ -135,7 +135,7 @@ TEST(RobotRadius, EndpointTooCloseIsRejectedOrEscaped) {
   } catch (const InvalidInput& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("start (2.925, 0.525) m"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("0.075 m from the nearest obstacle"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("is too close to an obstacle or the map edge (0.075 m < robot radius 0.300 m)"), std::string::npos) << msg;
     EXPECT_NE(msg.find("escape"), std::string::npos) << msg;
   }
   // The goal too, and the map edge counts: (100, 1) is 0.075 m from the bottom edge.

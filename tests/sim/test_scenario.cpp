@@ -296,13 +296,37 @@ TEST_F(BadScenario, ObstaclesInsideWallsOrOffTheMapAreNamed) {
   EXPECT_EQ(ok.moving.size(), 1u);
 }
 
+// Issue 23: a turning radius the scenario gives is not replaced by the fine-grid default.
+TEST_F(BadScenario, AGivenTurningRadiusHoldsOnFineGrids) {
+  std::ofstream(dir_ / "r.yaml") << base() + "overrides:\n  common:\n    smoothing: {min_turning_radius_m: 2.0}\n";
+  const Scenario a = load_scenario((dir_ / "r.yaml").string());
+  for (const FusionOptions* f : {&a.traditional, &a.improved}) {
+    EXPECT_EQ(effective_min_turning_radius(f->smooth, 0.05), 2.0);
+    EXPECT_EQ(effective_min_turning_radius(f->smooth, 1.0), 2.0);
+  }
+  std::ofstream(dir_ / "b.yaml") << base() + "overrides:\n  common:\n    smoothing: {min_turning_radius_m: 2.0, "
+                                              "fine_grid_min_turning_radius_m: 0.3}\n";
+  const Scenario b = load_scenario((dir_ / "b.yaml").string());
+  EXPECT_EQ(effective_min_turning_radius(b.improved.smooth, 0.05), 0.3);
+  EXPECT_EQ(effective_min_turning_radius(b.improved.smooth, 1.0), 2.0);
+  // Neither given: the documented defaults (0.25 m on fine grids, 0.5 m otherwise).
+  std::ofstream(dir_ / "c.yaml") << base();
+  const Scenario c = load_scenario((dir_ / "c.yaml").string());
+  EXPECT_EQ(effective_min_turning_radius(c.improved.smooth, 0.05), 0.25);
+  EXPECT_EQ(effective_min_turning_radius(c.improved.smooth, 1.0), 0.5);
+}
+
 TEST(Scenario, EveryFileUnderDataScenariosLoads) {
   ASSERT_FALSE(test::shared_data_or_fail().empty());
   int n = 0;
   for (const auto& e : fs::recursive_directory_iterator(test::scenario_dir())) {
     if (e.path().extension() != ".yaml") continue;
-    // NB: data/scenarios/maps holds map YAMLs the scenarios read, not scenarios.
-    if (e.path().parent_path().filename() == "maps") continue;
+    // NB: a ROS map YAML beside its scenarios (`image:`) is not a scenario.
+    std::ifstream in(e.path());
+    std::string line;
+    bool is_map = false;
+    while (std::getline(in, line)) is_map = is_map || line.rfind("image:", 0) == 0;
+    if (is_map) continue;
     SCOPED_TRACE(e.path().string());
     EXPECT_NO_THROW(test::load_shipped(fs::relative(e.path(), test::scenario_dir()).string()));
     ++n;
