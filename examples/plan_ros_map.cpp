@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
     const DistanceField field = DistanceField::compute(map.grid);
     SmoothOptions smooth;
     smooth.robot_radius_m = radius;  // the smoothed curve keeps the same clearance
+    if (radius > 0.0) smooth.outside = OutsideMap::blocked;  // and keeps it from the map edge, as `chargenav plan` does
     const SmoothResult s = smooth_segmented_bezier(map.grid, field, plan.path, smooth);
     std::printf("%s: %d x %d cells of %.3f m\n", argv[1], map.grid.width(), map.grid.height(), map.grid.resolution());
     std::printf("grid path: %zu cells, %.2f m, %llu nodes expanded\n", plan.cells.size(), plan.length_m,

@@ -120,12 +120,12 @@ GlobalPlan plan_global(const GridMap& known, const DistanceField& field, Vec2 st
   GlobalPlan gp;
   const Cell sc = known.world_to_cell(start), gc = known.world_to_cell(goal);
   if (!known.in_bounds(sc) || known.blocked(sc)) {
-    gp.message = "the start lies off the map or in a known obstacle";
+    gp.message = "the start " + point_and_cell(start, sc) + (known.in_bounds(sc) ? " lies in a known obstacle" : " lies off the map");
     gp.plan_time_s = seconds_since(t0);
     return gp;
   }
   if (!known.in_bounds(gc) || known.blocked(gc)) {
-    gp.message = "the goal lies off the map or in a known obstacle";
+    gp.message = "the goal " + point_and_cell(goal, gc) + (known.in_bounds(gc) ? " lies in a known obstacle" : " lies off the map");
     gp.plan_time_s = seconds_since(t0);
     return gp;
   }
