@@ -293,6 +293,9 @@ void validate_metric_options(const MetricOptions& opt) {
   check_nonneg(opt.min_turn_rad, "min_turn_rad");
   require_bounds(opt.min_turn_rad, OptionBounds::closed(0.0, std::numbers::pi), "metrics.min_turn_rad",
                  "an angle in [0, pi] rad");
+  check_nonneg(opt.corner_rad, "corner_rad");
+  require_bounds(opt.corner_rad, OptionBounds::closed(0.0, std::numbers::pi), "metrics.corner_rad",
+                 "an angle in [0, pi] rad");
   check_nonneg(opt.touch_tol_m, "touch_tol_m");
   check_nonneg(opt.duplicate_tol_m, "duplicate_tol_m");
   check_nonneg(opt.corner_margin_m, "corner_margin_m");
@@ -362,7 +365,7 @@ PathMetrics measure_path(const GridMap& map, const DistanceField& field, std::sp
   // 1. Geometry.
   const std::vector<Vec2> q = remove_consecutive_duplicates(path, opt.duplicate_tol_m);
   m.length_m = detail::polyline_length(path);
-  m.turning_points = count_turns(q, opt.min_turn_rad, opt.turn_threshold_rad, 0.0);
+  m.turning_points = count_turns(q, opt.min_turn_rad, opt.corner_rad, opt.turn_threshold_rad, 0.0);
   m.max_curvature = max_curvature(q, opt.curvature, opt.duplicate_tol_m);
   m.smoothness = ompl_smoothness(q);
   m.max_tangent_jump_rad = max_tangent_jump(q, 0.0);

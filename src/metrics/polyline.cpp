@@ -84,8 +84,10 @@ int turning_points(std::span<const Vec2> path, double threshold_rad, double dupl
   return count;
 }
 
-int count_turns(std::span<const Vec2> path, double min_turn_rad, double noise_rad, double duplicate_tol_m) {
-  for (const auto& [v, name] : {std::pair{min_turn_rad, "min_turn_rad"}, std::pair{noise_rad, "noise_rad"}})
+int count_turns(std::span<const Vec2> path, double min_turn_rad, double corner_rad, double noise_rad,
+                double duplicate_tol_m) {
+  for (const auto& [v, name] : {std::pair{min_turn_rad, "min_turn_rad"}, std::pair{corner_rad, "corner_rad"},
+                                std::pair{noise_rad, "noise_rad"}})
     if (!(std::isfinite(v) && v >= 0.0))
       throw InvalidInput(std::string("count_turns: ") + name + " must be a finite angle >= 0 rad, got " + std::to_string(v));
   const std::vector<Vec2> q = remove_consecutive_duplicates(path, duplicate_tol_m);
@@ -111,7 +113,7 @@ int count_turns(std::span<const Vec2> path, double min_turn_rad, double noise_ra
     if (sign != run_sign || sign == 2) close_run();
     run_sign = sign;
     run_total += theta;
-    if (theta >= min_turn_rad) ++run_sharp;
+    if (theta >= corner_rad) ++run_sharp;
   }
   close_run();
   return count;

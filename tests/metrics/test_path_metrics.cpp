@@ -443,7 +443,7 @@ TEST(PathMetricsCrossCheck, ClearanceAndCollisionsOnRandomPolylines) {
     // (count_turns), at most one per turning vertex.
     const int turning_vertices = turning_points(q, o.turn_threshold_rad, 0.0);
     ASSERT_EQ(turning_vertices + (q.size() > 1 ? 1 : 0), static_cast<int>(runs));
-    ASSERT_EQ(m.turning_points, count_turns(q, o.min_turn_rad, o.turn_threshold_rad, 0.0));
+    ASSERT_EQ(m.turning_points, count_turns(q, o.min_turn_rad, o.corner_rad, o.turn_threshold_rad, 0.0));
     ASSERT_LE(m.turning_points, turning_vertices);
     ASSERT_EQ(m.obstacle_cells_touched, touched.size()) << trial;
     ASSERT_EQ(m.collisions.footprint_cells_touched, footprint.size()) << trial;

@@ -293,6 +293,15 @@ TEST(Turns, AnLIsOneTurnSharpOrFilleted) {
   append_line(fine, {2, 0.5}, {2, 2}, 0.002);
   fine.push_back({2, 2});
   EXPECT_EQ(count_turns(fine), 1);
+  // A tight fillet sampled coarsely (0.25 m radius every 5 cm, the smoother's fine-grid
+  // limit): every sample turns 11.5 deg, above the 10 deg bend minimum but no corner.
+  std::vector<Vec2> tight;
+  append_line(tight, {0, 0}, {1.75, 0}, 0.05);
+  append_arc(tight, {1.75, 0.25}, 0.25, -pi / 2, 0.0, 0.05);
+  append_line(tight, {2, 0.25}, {2, 2}, 0.05);
+  tight.push_back({2, 2});
+  EXPECT_EQ(count_turns(tight), 1);
+  EXPECT_GE(turning_points(tight), 6);
 }
 
 TEST(Turns, SBendIsTwoAndGentleDriftIsNone) {

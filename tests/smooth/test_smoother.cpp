@@ -594,3 +594,47 @@ TEST(Smoother, FineGridPathsAndPolylinesKeepTheContract) {
             << ", curvature_limited_failed " << c.curvature_failed << ", fallback_input " << c.fallback << "\n";
   EXPECT_GE(c.total, 30);
 }
+
+// Issue 23: the smoother's clearance figures follow the one convention
+// (min_clearance_m beyond R, min_centre_distance_m from the centre) and are exact
+// even where the whole path is farther than the checks' cap (R + 2 cells).
+TEST(Smoother, ReportedClearanceIsExactBeyondTheRadiusAndPastTheCap) {
+  GridMap map(200, 200, 0.05);
+  map.set_blocked({190, 100});  // one obstacle square, [9.5, 9.55] x [5, 5.05]
+  const DistanceField field = DistanceField::compute(map);
+  const std::vector<Vec2> p{{1.025, 1.025}, {5.025, 1.025}, {5.025, 5.025}};
+  SmoothOptions opt;
+  opt.robot_radius_m = 0.3;
+  const SmoothResult r = smooth_segmented_bezier(map, field, p, opt);
+  ASSERT_EQ(r.status, SmoothStatus::ok) << r.message;
+  const ClearanceQuery q(map, field, opt.outside);
+  double exact = std::numeric_limits<double>::infinity(), input = exact;
+  for (std::size_t i = 1; i < r.path.size(); ++i) exact = std::min(exact, q.segment(r.path[i - 1], r.path[i]));
+  for (std::size_t i = 1; i < p.size(); ++i) input = std::min(input, q.segment(p[i - 1], p[i]));
+  EXPECT_GT(exact, 4.0);  // far past the cap of 0.4 m
+  EXPECT_DOUBLE_EQ(r.min_centre_distance_m, exact);
+  EXPECT_DOUBLE_EQ(r.input_min_centre_distance_m, input);
+  EXPECT_DOUBLE_EQ(r.robot_radius_m, 0.3);
+  EXPECT_DOUBLE_EQ(r.min_clearance_m, exact - 0.3);
+  // turning_points (count_turns) means the same on the L and on its smoothing: one
+  // turn, where the vertex count counts every sample of the fillet.
+  EXPECT_EQ(count_turns(p), 1);
+  EXPECT_EQ(count_turns(r.path), 1);
+  EXPECT_GT(turning_points(r.path), 5);
+}
+
+// Issue 23: a grid staircase corner (8-connected, two 45 deg turns) and its Bezier
+// smoothing give similar turn counts, on the paper's 1 m cells.
+TEST(Smoother, GridCornerAndItsSmoothingCountSimilarTurns) {
+  GridMap map(12, 12, 1.0);
+  const DistanceField field = DistanceField::compute(map);
+  const std::vector<Vec2> p{{0.5, 0.5}, {1.5, 0.5}, {2.5, 0.5}, {3.5, 0.5}, {4.5, 1.5}, {5.5, 2.5},
+                            {5.5, 3.5}, {5.5, 4.5}, {5.5, 5.5}, {5.5, 6.5}};
+  const SmoothResult r = smooth_segmented_bezier(map, field, p, SmoothOptions{});
+  ASSERT_NE(r.status, SmoothStatus::fallback_input) << r.message;
+  const int grid = count_turns(p), smooth = count_turns(r.path);
+  EXPECT_EQ(grid, 2);
+  EXPECT_GE(smooth, 1);
+  EXPECT_LE(std::abs(grid - smooth), 1) << smooth;
+  EXPECT_GT(turning_points(r.path), 3 * smooth);  // the samples' vertex count is not a turn count
+}

@@ -40,10 +40,12 @@ struct MetricOptions {
   /// rounding noise, a straight vertex): the straight runs of run_collision_rate,
   /// and the noise level of turning_points (count_turns()).
   double turn_threshold_rad = kDefaultTurnThresholdRad;
-  /// The smallest turn (rad) turning_points counts: a corner turning at least this,
-  /// or a bend of same-direction vertices totalling at least this (count_turns();
-  /// 10 deg).
+  /// The smallest bend (rad) turning_points counts: same-direction vertices
+  /// totalling at least this (count_turns(); 10 deg).
   double min_turn_rad = kDefaultMinTurnRad;
+  /// A vertex turning by at least this (rad) is a corner, one turn of its own
+  /// (count_turns(); 40 deg: every grid turn is one).
+  double corner_rad = kDefaultCornerRad;
   /// "Touch": a distance <= robot_radius_m + touch_tol_m counts as contact, so a
   /// path grazing an obstacle's corner is detected despite rounding (1e-9 m).
   double touch_tol_m = 1e-9;
@@ -88,7 +90,7 @@ struct PathMetrics {
   std::size_t vertices = 0;  ///< vertices as given (before de-duplication)
   // Geometry (metrics/polyline.hpp).
   double length_m = 0.0;
-  int turning_points = 0;  ///< count_turns(): corners and bends of at least min_turn_rad
+  int turning_points = 0;  ///< count_turns(): corners (>= corner_rad) and bends (>= min_turn_rad)
   double max_curvature = 0.0;         ///< 1/m
   double smoothness = 0.0;            ///< OMPL PathGeometric::smoothness(), 1/m^2
   double max_tangent_jump_rad = 0.0;  ///< rad in [0, pi]

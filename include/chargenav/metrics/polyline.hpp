@@ -61,27 +61,32 @@ double turn_angle(Vec2 a, Vec2 b, Vec2 c) noexcept;
 /// exceeds `threshold_rad` (default 1e-6 rad). Collinear repeats (turn 0) and
 /// zero-length segments never count; a reversal (turn pi) counts. NB: a densely
 /// sampled curve turns at every sample; the `turning_points` metric is
-/// count_turns(), which this equals on polylines whose corners all turn by at
-/// least its min_turn_rad and are not next to each other in the same direction.
+/// count_turns(), which this equals on polylines whose turning vertices all turn
+/// by at least its corner_rad (grid paths).
 int turning_points(std::span<const Vec2> path, double threshold_rad = kDefaultTurnThresholdRad,
                    double duplicate_tol_m = kDefaultDuplicateTolM);
 
 /// Default smallest turn (rad) that count_turns() counts: 10 degrees.
 inline constexpr double kDefaultMinTurnRad = 10.0 * 3.14159265358979323846 / 180.0;
+/// Default smallest turn (rad) of one vertex that count_turns() counts as a corner of
+/// its own: 40 degrees (every 8-connected grid turn is >= 45 deg; a smoothed path's
+/// samples turn by kappa * step, 11.5 deg at the fine-grid defaults).
+inline constexpr double kDefaultCornerRad = 40.0 * 3.14159265358979323846 / 180.0;
 
 /// The turns a robot following the path makes (the `turning_points` metric,
 /// docs/metrics.md): meaningful on grid paths and on densely sampled smooth curves
-/// alike. The interior vertices of the de-duplicated path whose signed direction
-/// change exceeds `noise_rad` in size are grouped into runs of consecutive
-/// vertices turning the same way (a vertex turning by at most noise_rad, or the
-/// other way, ends a run). A run counts as many turns as it has vertices turning
-/// by at least `min_turn_rad` (the corners of a polyline), and as one when it has
-/// none but its total turn is at least `min_turn_rad` (a curve's bend); gentler
-/// drift counts nothing. So an L is 1 whether its corner is sharp or a fillet, a
-/// grid path counts each of its corners (every 8-connected turn is >= 45 deg), and
-/// a smooth S-bend is 2. Throws InvalidInput for a negative or non-finite angle.
+/// alike. The interior vertices of the de-duplicated path whose direction change
+/// exceeds `noise_rad` are grouped into runs of consecutive vertices turning the
+/// same way (a vertex turning by at most noise_rad, or the other way, ends a run).
+/// A run counts as many turns as it has corners (vertices turning by at least
+/// `corner_rad`: the corners of a polyline); a run without a corner counts one
+/// when its total turn is at least `min_turn_rad` (a curve's bend), else nothing
+/// (gentle drift). So an L is 1 whether its corner is sharp or a sampled fillet, a
+/// grid path counts each of its turning vertices, and a smooth S-bend is 2.
+/// Throws InvalidInput for a negative or non-finite angle.
 int count_turns(std::span<const Vec2> path, double min_turn_rad = kDefaultMinTurnRad,
-                double noise_rad = kDefaultTurnThresholdRad, double duplicate_tol_m = kDefaultDuplicateTolM);
+                double corner_rad = kDefaultCornerRad, double noise_rad = kDefaultTurnThresholdRad,
+                double duplicate_tol_m = kDefaultDuplicateTolM);
 
 /// The largest turn_angle over the interior vertices of the de-duplicated path
 /// (rad, in [0, pi]); for a densely sampled curve, its largest G1 break. 0 for
