@@ -35,11 +35,12 @@ int main(int argc, char** argv) {
     const DistanceField field = DistanceField::compute(map.grid);
     SmoothOptions smooth;
     smooth.robot_radius_m = radius;  // the smoothed curve keeps the same clearance
+    if (radius > 0.0) smooth.outside = OutsideMap::blocked;  // and keeps it from the map edge, as `chargenav plan` does
     const SmoothResult s = smooth_segmented_bezier(map.grid, field, plan.path, smooth);
     std::printf("%s: %d x %d cells of %.3f m\n", argv[1], map.grid.width(), map.grid.height(), map.grid.resolution());
     std::printf("grid path: %zu cells, %.2f m, %llu nodes expanded\n", plan.cells.size(), plan.length_m,
                 static_cast<unsigned long long>(plan.stats.expanded));
-    std::printf("smoothed: %s, %.2f m, %d Bezier pieces, max curvature %.3f 1/m, clearance %.3f m\n",
+    std::printf("smoothed: %s, %.2f m, %d Bezier pieces, max curvature %.3f 1/m, min clearance %.3f m beyond R\n",
                 std::string(to_string(s.status)).c_str(), s.length_m, s.curve_count, s.max_curvature,
                 s.min_clearance_m);
     return s.status == SmoothStatus::fallback_input ? 1 : 0;
