@@ -268,7 +268,7 @@ LoadedMap load_movingai_map(const std::string& path, const MapLoadOptions& opt) 
                        "more map rows than the declared height " + std::to_string(H));
     }
   }
-  return LoadedMap{std::move(grid), std::nullopt, std::nullopt, path, {}};
+  return LoadedMap{std::move(grid), std::nullopt, std::nullopt, path, {}, {}};
 }
 
 // ---------------------------------------------------------------------------
@@ -404,7 +404,7 @@ LoadedMap parse_text_grid(const std::string& text, const std::string& name, cons
   };
   flip(start);
   flip(goal);
-  return LoadedMap{std::move(grid), start, goal, name, {}};
+  return LoadedMap{std::move(grid), start, goal, name, {}, {}};
 }
 
 LoadedMap load_text_grid(const std::string& path, const MapLoadOptions& opt) {

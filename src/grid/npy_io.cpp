@@ -261,7 +261,7 @@ LoadedMap load_npy_grid(const std::string& path, const MapLoadOptions& opt) {
     for (long long c = 0; c < W; ++c)
       if (a.nonzero(a.index2(r, c)))
         grid.set_blocked({static_cast<int>(c), static_cast<int>(H - 1 - r)});  // NB: row 0 = top
-  return LoadedMap{std::move(grid), std::nullopt, std::nullopt, path, {}};
+  return LoadedMap{std::move(grid), std::nullopt, std::nullopt, path, {}, {}};
 }
 
 std::vector<Cell> load_barn_path(const std::string& path, int grid_height, const MapLoadOptions& opt) {

@@ -228,14 +228,17 @@ TEST_F(OptionAgreement, PlannerAndSmoothingFlagsAgreeWithYamlAndJson) {
     const std::string v = text_of(other_value(f, f.get(SmoothOptions{})));
     SCOPED_TRACE(f.name + " = " + v);
     Parsed p(f.cli_flag("smooth-") + " " + v);
+    // NB: the options the CLI smooths with (a turning radius given alone holds on fine
+    // grids: keep_given_turning_radius), as the scenario loader resolves them too.
+    const SmoothOptions cli = p.smooth.options_for_radius(0.0);
     SmoothOptions js;
-    options_from_json(smooth_option_set(), options_to_json(smooth_option_set(), p.smooth.opt), js);
-    expect_same(smooth_option_set(), p.smooth.opt, js, "cli vs json");
+    options_from_json(smooth_option_set(), options_to_json(smooth_option_set(), cli), js);
+    expect_same(smooth_option_set(), cli, js, "cli vs json");
     if (f.on(kOptionYaml)) {
       const Scenario a = load(std::string(kRobot) + "overrides:\n  improved:\n    smoothing: {" + nest(f.name, v) + "}\n");
-      expect_same(smooth_option_set(), p.smooth.opt, a.improved.smooth, "cli vs yaml");
+      expect_same(smooth_option_set(), cli, a.improved.smooth, "cli vs yaml");
     }
-    EXPECT_NE(text_of(f.get(p.smooth.opt)), text_of(f.get(SmoothOptions{}))) << "the value did not arrive";
+    EXPECT_NE(text_of(f.get(cli)), text_of(f.get(SmoothOptions{}))) << "the value did not arrive";
   }
 }
 

@@ -188,11 +188,11 @@ def test_plan_errors(paper20):
 def test_given_turning_radius_holds_on_fine_grids(depot):
     # Issue 23: smooth_options={'min_turning_radius_m': 2.0} is not replaced by the
     # fine-grid default (0.25 m) on a 0.05 m SLAM map; both given: the fine-grid one.
-    d = cn.plan(depot, (2, 2), (28, 13), robot_radius=0.3, smooth="bezier")
+    d = cn.plan(depot, (2, 2), (28, 13), robot_radius_m=0.3, smooth="bezier")
     assert d.smoothing["kappa_max"] == 4.0 and d.smoothing["fine_grid"]
-    r = cn.plan(depot, (2, 2), (28, 13), robot_radius=0.3, smooth="bezier",
+    r = cn.plan(depot, (2, 2), (28, 13), robot_radius_m=0.3, smooth="bezier",
                 smooth_options={"min_turning_radius_m": 2.0})
     assert r.smoothing["kappa_max"] == 0.5 and r.smoothing["min_turning_radius_m"] == 2.0
-    b = cn.plan(depot, (2, 2), (28, 13), robot_radius=0.3, smooth="bezier",
+    b = cn.plan(depot, (2, 2), (28, 13), robot_radius_m=0.3, smooth="bezier",
                 smooth_options={"min_turning_radius_m": 2.0, "fine_grid_min_turning_radius_m": 0.3})
     assert b.smoothing["min_turning_radius_m"] == pytest.approx(0.3)
