@@ -145,6 +145,7 @@ int run_plan(const PlanArgs& a) {
     if (map.grid.width() > 64 || map.grid.height() > 64) f.opt.axis_units = AxisUnits::metres;
     // The free cells the robot's centre may not enter, shaded grey, with a legend entry.
     if (opt.robot_radius_m > 0.0) f.heat = no_go_band(map.grid, fields.clearance, opt.robot_radius_m);
+    if (CellLayer u = unknown_space_layer(map); !u.cells.empty()) f.cells.push_back(std::move(u));
     f.opt.obstacle_label = "obstacle";
     if (f.opt.axis_units == AxisUnits::metres) {
       f.opt.x_label = "x [m]";
@@ -183,7 +184,7 @@ int run_plan(const PlanArgs& a) {
     j["fields_time_s"] = fields_time_s;
     j["load_time_s"] = load_time_s;
     j["robot_radius_m"] = opt.robot_radius_m;
-    j["grid_min_cell_clearance_m"] = num(r.path_min_cell_clearance_m);
+    j["grid_min_cell_centre_distance_m"] = num(r.path_min_cell_centre_distance_m);
     if (rect) {
       j["footprint"] = {{"length_m", rect->length_m}, {"width_m", rect->width_m}};
       j["footprint_min_clearance_m"] = num(*rect_clearance);

@@ -167,7 +167,7 @@ py::dict result_dict(const PyPlanResult& res, py::handle self) {
     d["cells"] = cells_array(res.r.cells);
     d["cost"] = res.r.cost;
     d["robot_radius_m"] = res.options.robot_radius_m;
-    d["grid_min_cell_clearance_m"] = num(res.r.path_min_cell_clearance_m);
+    d["grid_min_cell_centre_distance_m"] = num(res.r.path_min_cell_centre_distance_m);
     if (res.smoothing) d["smoothing"] = smooth_dict(*res.smoothing);
     if (res.footprint_clearance) d["footprint_min_clearance_m"] = num(*res.footprint_clearance);
   } else if (res.r.bottleneck.reachable) {

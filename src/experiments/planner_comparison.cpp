@@ -132,6 +132,16 @@ HeatLayer no_go_band(const GridMap& map, const DistanceField& clearance, double 
   return h;
 }
 
+CellLayer unknown_space_layer(const LoadedMap& map) {
+  CellLayer l;
+  l.color = colors::unknown_space;
+  for (int y = 0; y < map.grid.height(); ++y)
+    for (int x = 0; x < map.grid.width(); ++x)
+      if (map.is_unknown({x, y})) l.cells.push_back({x, y});
+  if (!l.cells.empty()) l.label = "unknown space (in the map file)";
+  return l;
+}
+
 Figure comparison_figure(const PlannerComparison& runs, const std::vector<std::string>& names,
                          const std::string& title, double robot_radius_m) {
   Figure f;
@@ -158,6 +168,7 @@ Figure comparison_figure(const PlannerComparison& runs, const std::vector<std::s
   f.markers.push_back(start_marker(runs.map.grid.cell_center(runs.start)));
   f.markers.push_back(goal_marker(runs.map.grid.cell_center(runs.goal)));
   if (robot_radius_m > 0.0) f.heat = no_go_band(runs.map.grid, runs.fields.clearance, robot_radius_m);
+  if (CellLayer u = unknown_space_layer(runs.map); !u.cells.empty()) f.cells.push_back(std::move(u));
   f.opt.obstacle_label = "obstacle";
   // NB: the paper's 1-based cell axes for its small grids, metres for real maps.
   if (runs.map.grid.width() > 64 || runs.map.grid.height() > 64) {

@@ -269,9 +269,9 @@ void reset_result(PlanResult& r, double start_clearance, double goal_clearance) 
   r.status = PlanStatus::no_path;
   r.message.clear();
   r.bottleneck = Bottleneck{};
-  r.path_min_cell_clearance_m = std::numeric_limits<double>::infinity();
-  r.start_clearance_m = start_clearance;
-  r.goal_clearance_m = goal_clearance;
+  r.path_min_cell_centre_distance_m = std::numeric_limits<double>::infinity();
+  r.start_centre_distance_m = start_clearance;
+  r.goal_centre_distance_m = goal_clearance;
   // NB: cells and path keep their size here: the query sizes them (a resize that
   // does not shrink value-initialises only the new elements) or clears them.
   r.cost = 0.0;
@@ -357,7 +357,7 @@ void finish_result(const QueryContext& q, const SearchOptions& opt, CornerRule c
   }
   if (q.clearance != nullptr)
     for (Cell cc : r.cells)
-      r.path_min_cell_clearance_m = std::min(r.path_min_cell_clearance_m, cell_clearance_with_edge(map, *q.clearance, cc));
+      r.path_min_cell_centre_distance_m = std::min(r.path_min_cell_centre_distance_m, cell_clearance_with_edge(map, *q.clearance, cc));
 }
 
 /// One query into `r` (reset here, after every check that can throw: a throw leaves r as it was).

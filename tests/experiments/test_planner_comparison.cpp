@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -208,6 +211,59 @@ TEST(PlannerComparison, CompareFigureDrawsEveryRowAndTheNoGoBand) {
     }
   EXPECT_GT(shaded, 20);
   EXPECT_GT(white, 3);
+}
+
+TEST(PlannerComparison, CompareFigureDrawsUnknownSpaceApartFromWalls) {
+  // A ROS map of 40 x 20 cells of 0.1 m: unexplored space (grey 205, between the
+  // thresholds) on the left eighth, a wall (0) across the middle with a gap, free
+  // (254) elsewhere. Issue 23: unknown and occupied cells were the same black.
+  namespace fs = std::filesystem;
+  const fs::path d = fs::temp_directory_path() / ("chargenav_unknown_space_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  const int W = 40, H = 20;
+  std::string pgm = "P5\n" + std::to_string(W) + " " + std::to_string(H) + "\n255\n";
+  for (int r = 0; r < H; ++r)
+    for (int x = 0; x < W; ++x) pgm.push_back(static_cast<char>(x < 5 ? 205 : (x == 20 && r > 6) ? 0 : 254));
+  { std::ofstream(d / "m.pgm", std::ios::binary) << pgm; }
+  {
+    std::ofstream(d / "m.yaml") << "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  }
+  LoadedMap m = load_ros_map((d / "m.yaml").string());
+  fs::remove_all(d);
+  m.start = Cell{10, 10};
+  m.goal = Cell{32, 10};
+  const PlannerComparison c = run_planner_comparison(m, paper_options());
+  const Figure f = comparison_figure(c, {}, "t");
+  const std::vector<LegendEntry> legend = figure_legend(f);
+  bool entry = false;
+  for (const LegendEntry& e : legend) entry = entry || (e.kind == "cells" && e.color == colors::unknown_space);
+  EXPECT_TRUE(entry) << "no legend entry for the map's unknown space";
+  int w = 0, h = 0;
+  const std::vector<std::uint32_t> px = render_to_pixels(f, w, h);
+  const FigureLayout L = figure_layout(f);
+  auto diff = [&](Cell q, Rgb col) {
+    const Vec2 p = L.to_pixel(m.grid.cell_center(q));
+    const std::uint32_t v = px[static_cast<std::size_t>(std::floor(p.y)) * static_cast<std::size_t>(w) +
+                               static_cast<std::size_t>(std::floor(p.x))];
+    const auto ch = [](double x) { return static_cast<int>(std::lround(255.0 * x)); };
+    return std::max({std::abs(static_cast<int>((v >> 16) & 0xFF) - ch(col.r)),
+                     std::abs(static_cast<int>((v >> 8) & 0xFF) - ch(col.g)),
+                     std::abs(static_cast<int>(v & 0xFF) - ch(col.b))});
+  };
+  int unknown = 0, wall = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (m.is_unknown({x, y})) {
+        EXPECT_LE(diff({x, y}, colors::unknown_space), 3) << "unknown cell " << x << "," << y;
+        ++unknown;
+      } else if (m.grid.blocked({x, y})) {
+        EXPECT_LE(diff({x, y}, colors::black), 3) << "wall cell " << x << "," << y;
+        ++wall;
+      }
+    }
+  EXPECT_EQ(unknown, 5 * H);
+  EXPECT_EQ(wall, H - 7);
 }
 
 TEST(PlannerComparison, FieldsAndSearchAreTimedTogetherReps) {

@@ -19,7 +19,7 @@ def assert_same_as_cli(r, j):
     assert np.array_equal(r.grid_path, np.array(j["grid_path"]))
     assert np.array_equal(r.cells, np.array(j["cells"]))
     d = r.to_dict()
-    for k in METRIC_KEYS + ["cost", "expanded", "generated", "grid_min_cell_clearance_m", "start_cell", "goal_cell",
+    for k in METRIC_KEYS + ["cost", "expanded", "generated", "grid_min_cell_centre_distance_m", "start_cell", "goal_cell",
                             "status"]:
         want = tuple(j[k]) if isinstance(j[k], list) else j[k]
         assert d[k] == want, k

@@ -219,7 +219,7 @@ TEST(Jps, RobotRadiusEqualsDijkstraOnTheConfigurationSpace) {
       ++found;
       EXPECT_NEAR(r.length_m, ref, 1e-9) << trial;
       checked_length(cs.grid(), r.cells, s, g, "radius trial " + std::to_string(trial));
-      EXPECT_GE(r.path_min_cell_clearance_m + kClearanceSlackM, radius) << trial;
+      EXPECT_GE(r.path_min_cell_centre_distance_m + kClearanceSlackM, radius) << trial;
     }
   }
   EXPECT_GT(found, 60);

@@ -30,9 +30,9 @@ void expect_same(const PlanResult& a, const PlanResult& b, const std::string& wh
   EXPECT_EQ(a.bottleneck.clearance_m, b.bottleneck.clearance_m) << what;
   EXPECT_EQ(a.bottleneck.point, b.bottleneck.point) << what;
   EXPECT_EQ(a.bottleneck.width_m, b.bottleneck.width_m) << what;
-  EXPECT_EQ(a.path_min_cell_clearance_m, b.path_min_cell_clearance_m) << what;
-  EXPECT_EQ(a.start_clearance_m, b.start_clearance_m) << what;
-  EXPECT_EQ(a.goal_clearance_m, b.goal_clearance_m) << what;
+  EXPECT_EQ(a.path_min_cell_centre_distance_m, b.path_min_cell_centre_distance_m) << what;
+  EXPECT_EQ(a.start_centre_distance_m, b.start_centre_distance_m) << what;
+  EXPECT_EQ(a.goal_centre_distance_m, b.goal_centre_distance_m) << what;
   EXPECT_EQ(a.cells, b.cells) << what;
   EXPECT_EQ(a.path, b.path) << what;
   EXPECT_EQ(a.cost, b.cost) << what;

@@ -82,7 +82,7 @@ TEST(RobotRadius, EveryPlannerKeepsTheRadiusAndDijkstraIsOptimalOnTheSpace) {
                                        CornerRule::need_both));
         const double c = test::brute_force_min_clearance(m, pr.path, r + 1.0);
         ASSERT_GE(c, r - 1e-9) << "trial " << trial << " planner " << to_string(k);
-        EXPECT_GE(pr.path_min_cell_clearance_m, r - 1e-9);
+        EXPECT_GE(pr.path_min_cell_centre_distance_m, r - 1e-9);
         if (k == PlannerKind::dijkstra) EXPECT_NEAR(pr.length_m, ref, 1e-9);
         if (k != PlannerKind::dijkstra) EXPECT_GE(pr.length_m, ref - 1e-9);
       }
@@ -143,8 +143,8 @@ TEST(RobotRadius, EndpointTooCloseIsRejectedOrEscaped) {
   o.endpoints = EndpointPolicy::escape;
   const PlanResult r = plan_path(m, {58, 10}, {100, 1}, o);
   ASSERT_TRUE(r.found) << r.message;
-  EXPECT_LT(r.start_clearance_m, 0.3);
-  EXPECT_LT(r.goal_clearance_m, 0.3);
+  EXPECT_LT(r.start_centre_distance_m, 0.3);
+  EXPECT_LT(r.goal_centre_distance_m, 0.3);
   // Away from the two escape zones the path keeps the radius.
   const double zone = 0.3 + 2 * 0.05 + 1e-9;
   for (Vec2 p : r.path) {

@@ -91,4 +91,10 @@ Figure comparison_figure(const PlannerComparison& runs, const std::vector<std::s
 /// shaded; R <= 0: an empty layer). The same band `chargenav plan --figure` draws.
 HeatLayer no_go_band(const GridMap& map, const DistanceField& clearance, double robot_radius_m);
 
+/// The cells the map file marks as unknown space (LoadedMap::unknown: a ROS map's
+/// pixels between free_thresh and occupied_thresh), filled in colors::unknown_space
+/// with the legend entry "unknown space (in the map file)", so that unexplored space
+/// is not mistaken for a wall. Empty (and no legend entry) when the file has none.
+CellLayer unknown_space_layer(const LoadedMap& map);
+
 }  // namespace chargenav

@@ -63,6 +63,9 @@ inline constexpr Rgb moving_yellow{1.0, 0.90, 0.0};  ///< moving-obstacle square
 /// Cells blocked in the world but not in the planner's map (unknown obstacles): a mid
 /// grey, distinct from the black of known obstacles and from the white of free cells.
 inline constexpr Rgb unknown_grey{0.55, 0.55, 0.55};
+/// Cells a map file marks as unknown space (ROS maps: neither free nor occupied): a
+/// slate blue, distinct from the black of occupied cells and from unknown obstacles.
+inline constexpr Rgb unknown_space{0.34, 0.42, 0.60};
 }  // namespace colors
 
 /// The i-th of a cycle of distinct colours (blue, orange, yellow, purple, green,

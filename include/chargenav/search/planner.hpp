@@ -175,12 +175,14 @@ struct PlanResult {
   PlanStatus status = PlanStatus::no_path;
   std::string message;           ///< why not found (empty when found)
   Bottleneck bottleneck;         ///< where the robot does not fit (status no_path, R > 0)
-  /// Smallest cell-centre clearance (m) on the grid path (edge counted): >= R
-  /// except inside the zones carved by EndpointPolicy::escape. +inf when unknown (R = 0).
-  double path_min_cell_clearance_m = std::numeric_limits<double>::infinity();
-  /// Clearance of the start and goal cells (m, edge counted; R > 0 only, else +inf).
-  double start_clearance_m = std::numeric_limits<double>::infinity();
-  double goal_clearance_m = std::numeric_limits<double>::infinity();
+  /// Smallest distance (m) from a path cell's centre to the nearest obstacle or the map
+  /// edge: >= R except inside the zones carved by EndpointPolicy::escape; +inf when
+  /// unknown (R = 0). NB: a centre distance, not a clearance (docs/metrics.md: every
+  /// `*_clearance_m` is measured beyond the robot).
+  double path_min_cell_centre_distance_m = std::numeric_limits<double>::infinity();
+  /// The start and goal cells' centre distances (m, edge counted; R > 0 only, else +inf).
+  double start_centre_distance_m = std::numeric_limits<double>::infinity();
+  double goal_centre_distance_m = std::numeric_limits<double>::infinity();
   std::vector<Cell> cells;       ///< start..goal inclusive
   std::vector<Vec2> path;        ///< cell centres in world metres
   double cost = 0.0;             ///< G(goal): the path cost the search minimised
