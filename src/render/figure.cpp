@@ -306,8 +306,11 @@ FigureLayout figure_layout(const Figure& fig) {
     if (!fig.title.empty()) {
       select_font(cr.get(), 1.25 * o.font_px, true);
       const double half = 0.5 * text_width(cr.get(), fig.title) + kPad;
-      x0 = std::min(x0, L.plot_x + 0.5 * L.plot_w - half);
-      x1 = std::max(x1, L.plot_x + 0.5 * L.plot_w + half);
+      // NB: draw_figure shifts a title that would start left of the canvas to the right:
+      // the canvas then needs room for its whole width from the left edge.
+      const double t0 = std::max(0.0, L.plot_x + 0.5 * L.plot_w - half);
+      x0 = std::min(x0, t0);
+      x1 = std::max(x1, t0 + 2.0 * half);
     }
     if (L.legend_w > 0.0) y1 = std::max(y1, L.legend_y + L.legend_h + kPad);
     if (L.scale_h > 0.0) y1 = std::max(y1, L.scale_y + L.scale_h + o.font_px + kPad);
@@ -363,7 +366,11 @@ void draw_figure(cairo_t* cr, const Figure& fig, const FigureLayout& L) {
   if (!fig.title.empty()) {
     select_font(cr, 1.25 * o.font_px, true);
     set_rgb(cr, colors::black);
-    draw_text(cr, fig.title, L.plot_x + 0.5 * L.plot_w, L.title_baseline, 0.5);
+    // NB: centred over the plot, but never past the image's edges (a long title over a
+    // narrow plot with a wide legend: shifted right rather than cut).
+    const double half = 0.5 * text_width(cr, fig.title) + kPad;
+    const double cx = std::max(half, std::min(L.plot_x + 0.5 * L.plot_w, static_cast<double>(L.width_px) - half));
+    draw_text(cr, fig.title, cx, L.title_baseline, 0.5);
   }
   draw_legend(cr, fig, L);
   draw_scale(cr, fig, L);

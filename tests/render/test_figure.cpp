@@ -816,4 +816,27 @@ TEST(ContentView, CropsTheMappedAreaOfAMostlyUnknownMap) {
 }
 
 }  // namespace
+
+TEST(Figure, ALongTitleOverANarrowPlotStaysInsideTheImage) {
+  // A tall narrow map with a legend: the title centred over the plot alone would start
+  // left of the image (it was cut: "_sandbox.yaml: ..."). Its ink must stay off the
+  // image's left and right columns, and the whole title band must hold ink.
+  GridMap m(10, 60, 0.1);
+  Figure fig;
+  fig.map = &m;
+  fig.title = "a_rather_long_map_name.yaml: improved A* + Bezier, R 0.20 m (grey: no-go)";
+  fig.paths.push_back({{{0.1, 0.1}, {0.9, 5.9}}, colors::purple, 2.5, false, "improved A*"});
+  const FigureLayout L = figure_layout(fig);
+  const Image img = render(fig);
+  const int band_top = std::max(0, static_cast<int>(L.title_baseline - 1.5 * fig.opt.font_px));
+  const int band_bottom = std::min(img.h, static_cast<int>(L.title_baseline + 0.5 * fig.opt.font_px));
+  int ink = 0;
+  for (int y = band_top; y < band_bottom; ++y) {
+    EXPECT_TRUE(near(img.at(0, y), colors::white, 40)) << "title ink at the left edge, row " << y;
+    EXPECT_TRUE(near(img.at(img.w - 1, y), colors::white, 40)) << "title ink at the right edge, row " << y;
+    for (int x = 0; x < img.w; ++x) ink += diff(img.at(x, y), colors::white) > 128 ? 1 : 0;
+  }
+  EXPECT_GT(ink, 100);
+}
+
 }  // namespace chargenav
