@@ -25,10 +25,17 @@ set_target_properties(chargenav_cli PROPERTIES OUTPUT_NAME chargenav
 target_compile_options(chargenav_cli PRIVATE ${CHARGENAV_WARNINGS})
 target_link_libraries(chargenav_cli PRIVATE chargenav_cli_shared)
 target_compile_definitions(chargenav_cli PRIVATE CHARGENAV_VERSION="${PROJECT_VERSION}")
-# NB: the git describe text only on main.cpp (--version), so that a new commit
-# recompiles one file.
-set_source_files_properties(chargenav/main.cpp PROPERTIES
-  COMPILE_DEFINITIONS "CHARGENAV_VERSION_TEXT=\"${CHARGENAV_VERSION_TEXT}\"")
+# NB: the git describe text only in main.cpp (--version), through a header refreshed on
+# every build (cmake/version.cmake in script mode) and rewritten only when the text
+# changes: a new commit recompiles one file, and --version names the built commit.
+set(version_header ${CMAKE_CURRENT_BINARY_DIR}/generated/chargenav_version_text.hpp)
+add_custom_target(chargenav_version_text
+  COMMAND ${CMAKE_COMMAND} -DPROJECT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DCHARGENAV_VERSION_HEADER=${version_header} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${version_header}
+  VERBATIM)
+add_dependencies(chargenav_cli chargenav_version_text)
+target_include_directories(chargenav_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 if(CHARGENAV_CLI_OPTIMIZE)
   target_compile_options(chargenav_cli PRIVATE ${CHARGENAV_CLI_OPTIMIZE})
 endif()

@@ -3,8 +3,10 @@
 # chargenav.__version__, chargenavConfigVersion.cmake, the .deb's Version, setup.py)
 # takes it from there.
 #
-# CHARGENAV_GIT_DESCRIBE: `git describe --always --dirty` of the source tree, read once
-# at configure time (re-run cmake to refresh it), or empty when the sources are not a
+# CHARGENAV_GIT_DESCRIBE: `git describe --always --dirty` of the source tree, read at
+# configure time and again on every build (apps/CMakeLists.txt runs this file as a
+# script with CHARGENAV_VERSION_HEADER set, so that --version names the commit the CLI
+# was built from, not the one cmake last ran at), or empty when the sources are not a
 # git checkout (a tarball, an unpacked source package) or git is not installed: the
 # version number alone is then printed. It only labels the build; nothing depends on it.
 set(CHARGENAV_GIT_DESCRIBE "")
@@ -30,3 +32,17 @@ else()
   set(CHARGENAV_VERSION_TEXT "${PROJECT_VERSION}")
 endif()
 message(STATUS "chargenav ${CHARGENAV_VERSION_TEXT}")
+# Script mode with CHARGENAV_VERSION_HEADER: write the text as a header, touching it only
+# when the text changed (so a build with no new commit recompiles nothing).
+if(CHARGENAV_VERSION_HEADER)
+  set(_chargenav_header "#pragma once\n#define CHARGENAV_VERSION_TEXT \"${CHARGENAV_VERSION_TEXT}\"\n")
+  set(_chargenav_old "")
+  if(EXISTS "${CHARGENAV_VERSION_HEADER}")
+    file(READ "${CHARGENAV_VERSION_HEADER}" _chargenav_old)
+  endif()
+  if(NOT _chargenav_old STREQUAL _chargenav_header)
+    file(WRITE "${CHARGENAV_VERSION_HEADER}" "${_chargenav_header}")
+  endif()
+  unset(_chargenav_header)
+  unset(_chargenav_old)
+endif()

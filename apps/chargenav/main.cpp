@@ -10,6 +10,7 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav_version_text.hpp"  // CHARGENAV_VERSION_TEXT (apps/CMakeLists.txt)
 #include "cli_common.hpp"
 #include "cmd_merge.hpp"
 
