@@ -3,6 +3,7 @@
 // called directly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +31,18 @@ ComparisonOptions paper_options(int reps = 1) {
   for (const PlannerKind k : kComparedPlanners) o.planners.push_back(default_options(k));
   o.reps = reps;
   return o;
+}
+
+/// Largest per-channel difference (0..255) between the rendered pixel at world point
+/// `world` and `col` (px: render_to_pixels' raster of width w, L its layout).
+int pixel_diff(const std::vector<std::uint32_t>& px, int w, const FigureLayout& L, Vec2 world, Rgb col) {
+  const Vec2 p = L.to_pixel(world);
+  const std::uint32_t v = px[static_cast<std::size_t>(std::floor(p.y)) * static_cast<std::size_t>(w) +
+                             static_cast<std::size_t>(std::floor(p.x))];
+  const auto ch = [](double x) { return static_cast<int>(std::lround(255.0 * x)); };
+  return std::max({std::abs(static_cast<int>((v >> 16) & 0xFF) - ch(col.r)),
+                   std::abs(static_cast<int>((v >> 8) & 0xFF) - ch(col.g)),
+                   std::abs(static_cast<int>(v & 0xFF) - ch(col.b))});
 }
 
 }  // namespace
@@ -174,15 +187,7 @@ TEST(PlannerComparison, CompareFigureDrawsEveryRowAndTheNoGoBand) {
   Rgb band{};
   for (const LegendEntry& e : legend)
     if (e.kind == "heat") band = e.color;
-  auto diff = [&](Vec2 world, Rgb col) {
-    const Vec2 p = L.to_pixel(world);
-    const std::uint32_t v = px[static_cast<std::size_t>(std::floor(p.y)) * static_cast<std::size_t>(w) +
-                               static_cast<std::size_t>(std::floor(p.x))];
-    const auto ch = [](double x) { return static_cast<int>(std::lround(255.0 * x)); };
-    return std::max({std::abs(static_cast<int>((v >> 16) & 0xFF) - ch(col.r)),
-                     std::abs(static_cast<int>((v >> 8) & 0xFF) - ch(col.g)),
-                     std::abs(static_cast<int>(v & 0xFF) - ch(col.b))});
-  };
+  auto diff = [&](Vec2 world, Rgb col) { return pixel_diff(px, w, L, world, col); };
   auto on_a_path = [&](Cell q) {
     const Vec2 cc = c.map.grid.cell_center(q);
     for (const PathLayer& p : f.paths)
@@ -242,15 +247,7 @@ TEST(PlannerComparison, CompareFigureDrawsUnknownSpaceApartFromWalls) {
   int w = 0, h = 0;
   const std::vector<std::uint32_t> px = render_to_pixels(f, w, h);
   const FigureLayout L = figure_layout(f);
-  auto diff = [&](Cell q, Rgb col) {
-    const Vec2 p = L.to_pixel(m.grid.cell_center(q));
-    const std::uint32_t v = px[static_cast<std::size_t>(std::floor(p.y)) * static_cast<std::size_t>(w) +
-                               static_cast<std::size_t>(std::floor(p.x))];
-    const auto ch = [](double x) { return static_cast<int>(std::lround(255.0 * x)); };
-    return std::max({std::abs(static_cast<int>((v >> 16) & 0xFF) - ch(col.r)),
-                     std::abs(static_cast<int>((v >> 8) & 0xFF) - ch(col.g)),
-                     std::abs(static_cast<int>(v & 0xFF) - ch(col.b))});
-  };
+  auto diff = [&](Cell q, Rgb col) { return pixel_diff(px, w, L, m.grid.cell_center(q), col); };
   int unknown = 0, wall = 0;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
