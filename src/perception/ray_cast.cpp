@@ -146,25 +146,19 @@ double ray_circle(Vec2 from, Vec2 dir, Vec2 center, double radius) noexcept {
 }
 
 double ray_box(Vec2 from, Vec2 dir, Vec2 lo, Vec2 hi) noexcept {
+  // The slab method: the ray's parameter interval inside each axis' slab, intersected.
   double t_in = 0.0, t_out = kInf;
-  if (dir.x != 0.0) {
-    const double inv = 1.0 / dir.x;
-    double a = (lo.x - from.x) * inv, b = (hi.x - from.x) * inv;
+  const auto slab = [&](double o, double d, double l, double h) {
+    if (d == 0.0) return o >= l && o <= h;  // parallel: inside the slab or never
+    // NB: times the inverse, bit for bit the expression of the traversal's t_edge().
+    const double inv = 1.0 / d;
+    double a = (l - o) * inv, b = (h - o) * inv;
     if (a > b) std::swap(a, b);
     t_in = std::max(t_in, a);
     t_out = std::min(t_out, b);
-  } else if (from.x < lo.x || from.x > hi.x) {
-    return kInf;
-  }
-  if (dir.y != 0.0) {
-    const double inv = 1.0 / dir.y;
-    double a = (lo.y - from.y) * inv, b = (hi.y - from.y) * inv;
-    if (a > b) std::swap(a, b);
-    t_in = std::max(t_in, a);
-    t_out = std::min(t_out, b);
-  } else if (from.y < lo.y || from.y > hi.y) {
-    return kInf;
-  }
+    return true;
+  };
+  if (!slab(from.x, dir.x, lo.x, hi.x) || !slab(from.y, dir.y, lo.y, hi.y)) return kInf;
   return t_in <= t_out ? t_in : kInf;
 }
 

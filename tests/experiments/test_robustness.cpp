@@ -11,23 +11,16 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/experiments/robustness.hpp"
+#include "sim/sim_test_util.hpp"
 
 using namespace chargenav;
 
 namespace {
 
-/// A 12 x 8 m room at 0.25 m with a wall segment and one walker crossing the route.
-Scenario small_room() {
-  Scenario sc;
-  sc.name = "small_room";
-  sc.known = GridMap(48, 32, 0.25);
-  for (int y = 8; y < 24; ++y) sc.known.set_blocked(Cell{24, y}, true);
-  sc.robot = default_mecanum_robot();
-  sc.robot.footprint.shape = FootprintShape::circle;
-  sc.robot.footprint.radius_m = 0.3;
-  sc.start = Pose2{1.5, 4.0, 0.0};
-  sc.goal = Pose2{10.5, 4.0, 0.0};
-  sc.episode.time_limit_s = 40.0;
+/// test::small_room (a 12 x 8 m room at 0.25 m with a wall segment) with a 40 s limit
+/// and one walker crossing the route.
+Scenario room_with_walker() {
+  Scenario sc = test::small_room(40.0);
   MovingObstacleSpec walker;
   walker.kind = MovingKind::pedestrian;
   walker.shape = ObstacleShape::circle;
@@ -174,7 +167,7 @@ TEST(Robustness, CellsCountTheirEpisodes) {
 // A real (tiny) study: the cells agree with its episodes and its batch rows, the lidar
 // condition has track samples, and the results do not depend on the thread count.
 TEST(Robustness, StudyOnASmallRoomIsDeterministicAcrossThreads) {
-  const std::vector<RobustnessScenario> scen = {{"room", small_room()}};
+  const std::vector<RobustnessScenario> scen = {{"room", room_with_walker()}};
   const std::vector<RobustnessCondition> cs = subset({"ideal", "lidar"});
   RobustnessOptions opt;
   opt.seeds = 2;
@@ -243,7 +236,7 @@ TEST(Robustness, StudyOnASmallRoomIsDeterministicAcrossThreads) {
 }
 
 TEST(Robustness, RejectsInvalidStudies) {
-  const std::vector<RobustnessScenario> scen = {{"room", small_room()}};
+  const std::vector<RobustnessScenario> scen = {{"room", room_with_walker()}};
   RobustnessOptions opt;
   opt.seeds = 0;
   EXPECT_THROW(run_robustness_study(scen, subset({"ideal"}), opt), InvalidInput);
@@ -251,7 +244,7 @@ TEST(Robustness, RejectsInvalidStudies) {
   EXPECT_THROW(run_robustness_study({}, subset({"ideal"}), opt), InvalidInput);
   EXPECT_THROW(run_robustness_study(scen, {}, opt), InvalidInput);
   EXPECT_THROW(run_robustness_study(scen, subset({"ideal", "ideal"}), opt), InvalidInput);
-  EXPECT_THROW(run_robustness_study({{"a", small_room()}, {"a", small_room()}}, subset({"ideal"}), opt), InvalidInput);
+  EXPECT_THROW(run_robustness_study({{"a", room_with_walker()}, {"a", room_with_walker()}}, subset({"ideal"}), opt), InvalidInput);
 }
 
 // The batches' worker pool: every index once, on any number of threads; the first

@@ -7,6 +7,7 @@
 
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/grid_map.hpp"
+#include "chargenav/robot/robot_model.hpp"
 #include "chargenav/sim/scenario.hpp"
 
 namespace chargenav::test {
@@ -48,6 +49,23 @@ inline GridMap random_map(Rng& rng, int width, int height, double res, double p,
     for (int x = 0; x < width; ++x)
       if (rng.bernoulli(p)) m.set_blocked(Cell{x, y}, true);
   return m;
+}
+
+/// A small open scenario built in code: a 12 x 8 m room at 0.25 m with a wall segment
+/// (x = 6 m, y 2-6 m) between the start (1.5, 4) and the goal (10.5, 4), for a round
+/// Mecanum robot of radius 0.3 m; no moving obstacles.
+inline Scenario small_room(double time_limit_s = 60.0) {
+  Scenario sc;
+  sc.name = "small_room";
+  sc.known = GridMap(48, 32, 0.25);
+  for (int y = 8; y < 24; ++y) sc.known.set_blocked(Cell{24, y}, true);
+  sc.robot = default_mecanum_robot();
+  sc.robot.footprint.shape = FootprintShape::circle;
+  sc.robot.footprint.radius_m = 0.3;
+  sc.start = Pose2{1.5, 4.0, 0.0};
+  sc.goal = Pose2{10.5, 4.0, 0.0};
+  sc.episode.time_limit_s = time_limit_s;
+  return sc;
 }
 
 }  // namespace chargenav::test

@@ -24,20 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-/// A small open scenario built in code: a 12 x 8 m room at 0.25 m, a wall segment.
-Scenario small_room() {
-  Scenario sc;
-  sc.name = "small_room";
-  sc.known = GridMap(48, 32, 0.25);
-  for (int y = 8; y < 24; ++y) sc.known.set_blocked(Cell{24, y}, true);
-  sc.robot = default_mecanum_robot();
-  sc.robot.footprint.shape = FootprintShape::circle;
-  sc.robot.footprint.radius_m = 0.3;
-  sc.start = Pose2{1.5, 4.0, 0.0};
-  sc.goal = Pose2{10.5, 4.0, 0.0};
-  sc.episode.time_limit_s = 60.0;
-  return sc;
-}
+using test::small_room;
 
 /// Runs `fn(seed)` for every seed of [first, first + n) on two threads.
 template <class F>
