@@ -1,14 +1,13 @@
 #include "chargenav/render/viewer.hpp"
 
 #include "viewer_json.hpp"
+#include "grid/io_detail.hpp"
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -326,16 +325,9 @@ void write_viewer_file(const std::string& trace_path, const std::string& html_pa
   if (trace_path.empty()) throw InvalidInput("write_viewer_file: empty trace path");
   if (html_path.empty()) throw InvalidInput("write_viewer_file: empty output path");
   opt.validate();
-  struct stat st{};
-  if (::stat(trace_path.c_str(), &st) != 0)
-    throw ParseError(trace_path, 0, std::string("cannot open the trace: ") + std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) throw ParseError(trace_path, 0, "cannot read the trace: not a regular file");
-  errno = 0;
-  std::ifstream in(trace_path, std::ios::binary);
-  if (!in) throw ParseError(trace_path, 0, std::string("cannot open the trace: ") + std::strerror(errno));
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
+  // NB: the map loaders' reader: a missing file, a folder or a device is a ParseError
+  //     naming the file and the OS reason.
+  const std::string text = detail::read_file_bytes(trace_path);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw ParseError(trace_path, 0, "empty file; expected the JSON trace `chargenav simulate --trace` writes");
   json trace;

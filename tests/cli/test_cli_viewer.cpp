@@ -66,7 +66,7 @@ TEST(CliViewer, BadTracesNameTheFileAndLeaveTheOutputAlone) {
     std::string expect;
   };
   const std::vector<Case> cases = {
-      {"missing.json", "", "missing.json: cannot open the trace: No such file or directory"},
+      {"missing.json", "", "missing.json: cannot open file: No such file or directory"},
       {"empty.json", "  \n", "empty.json: empty file"},
       {"syntax.json", "{\n  \"map\": {\n    \"width\": 3,,\n", "syntax.json:3: not JSON"},
       {"array.json", "[1, 2]", "array.json: trace"},
@@ -84,6 +84,17 @@ TEST(CliViewer, BadTracesNameTheFileAndLeaveTheOutputAlone) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
     EXPECT_EQ(read_all(out), "old") << "a failed run replaced the output";
     EXPECT_EQ(entries(d.path), before) << "a failed run left a file behind";
+  }
+  // A folder given as the trace: named, refused before it is read.
+  {
+    const fs::path dir = d.path / "a_folder.json";
+    fs::create_directory(dir);
+    { std::ofstream(out, std::ios::binary) << "old"; }
+    const CliRun r = run_cli("viewer " + q(dir) + " " + q(out));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("a_folder.json: cannot open file: it is a directory"), std::string::npos) << r.err;
+    EXPECT_EQ(read_all(out), "old");
+    fs::remove(dir);
   }
   // An output folder that does not exist: named, nothing written.
   const CliRun r = run_cli("viewer " + q(trace) + " " + q(d.path / "no" / "v.html"));
