@@ -83,6 +83,7 @@ std::vector<std::string> realism_field_differences(const RealismOptions& a, cons
   cmp(a.slip_noise_radps != b.slip_noise_radps, "slip.noise_radps");
   cmp(a.social_pedestrians != b.social_pedestrians, "social_pedestrians");
   cmp(a.recovery != b.recovery, "recovery");
+  cmp(a.compensate_latency != b.compensate_latency, "compensate_latency");
   cmp(a.lidar.beams != b.lidar.beams, "lidar.beams");
   cmp(a.lidar.fov_rad != b.lidar.fov_rad, "lidar.fov_deg");
   cmp(a.lidar.range_min_m != b.lidar.range_min_m, "lidar.range_min_m");

@@ -315,14 +315,22 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
         }
       shifted.moving = escape_moving_;
       const std::span<Pose2> buf(escape_poses_.data(), m + 1);
-      int best_safe = -1;
+      CriticContext statics = shifted;
+      statics.moving = {};
+      const bool static_first = options_.escape.static_first && !shifted.moving.empty();
+      int best_static = -1, best_safe = -1;
       double best_cl = -1e300;
       const Twist2* best_target = nullptr;
       for (const Twist2& target : escape_targets_) {
         manoeuvre(ctx.pose, ctx.velocity, target, buf);
         const Trajectory tr{target, dt, std::span<const Pose2>(buf.data() + 1, m)};
         const ClearanceEval ev = critics_.dist.evaluate(tr, shifted);
-        if (ev.first_unsafe > best_safe || (ev.first_unsafe == best_safe && ev.min_clearance > best_cl + 1e-12)) {
+        // NB: without moving obstacles the static ranking is the overall one.
+        const int st = static_first ? critics_.dist.evaluate(tr, statics).first_unsafe : 0;
+        if (st > best_static ||
+            (st == best_static && (ev.first_unsafe > best_safe ||
+                                   (ev.first_unsafe == best_safe && ev.min_clearance > best_cl + 1e-12)))) {
+          best_static = st;
           best_safe = ev.first_unsafe;
           best_cl = ev.min_clearance;
           best_target = &target;

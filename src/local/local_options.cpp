@@ -103,6 +103,8 @@ const OptionSet<DwaOptions>& dwa_option_set() {
               "target values of vx over Vs");
     d.integer("escape.targets.vy", [](auto& o) -> auto& { return o.escape.vy_targets; }, 1, 100,
               "target values of vy (holonomic robots)");
+    d.flag("escape.static_first", [](auto& o) -> auto& { return o.escape.static_first; },
+           "rank manoeuvres by their time clear of the static obstacles first, then of everything");
     d.integer("escape.targets.wz", [](auto& o) -> auto& { return o.escape.wz_targets; }, 1, 100,
               "target values of wz");
     d.integer("limits.max_samples", [](auto& o) -> auto& { return o.limits.max_samples; }, 1, kMax,

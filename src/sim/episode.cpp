@@ -206,6 +206,8 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   WorldOptions wo = eo.world;
   wo.social_pedestrians = wo.social_pedestrians || eo.realism.social_pedestrians;
   if (eo.realism.recovery) opt.recovery.enabled = true;
+  if (eo.realism.compensate_latency && opt.command_latency_cycles == 0)
+    opt.command_latency_cycles = eo.realism.latency_cycles;
   World world(sc.truth(), sc.moving, seed, wo);
   if (world.static_distance(place_footprint(robot.footprint, sc.start)) <= eo.contact_tolerance_m)
     throw InvalidInput("scenario: the robot's footprint at the start touches an obstacle or the map edge");

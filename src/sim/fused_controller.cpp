@@ -137,7 +137,8 @@ std::span<const Cell> FusedController::perceive_(const Perception& p, const Pose
   }
   if (!tracking_on_ && opt_.tracking.field_exact_below_m < map_.exact_below_m())
     map_.lower_exact_below(opt_.tracking.field_exact_below_m);
-  tracking_.process(*p.scan, pose, map_.dwa_grid(), map_.dwa_field(), p.odom_pose);
+  if (opt_.tracking.explain_mark_age_s > 0.0) tracking_.process(*p.scan, pose, map_, p.odom_pose);
+  else tracking_.process(*p.scan, pose, map_.dwa_grid(), map_.dwa_field(), p.odom_pose);
   tracking_on_ = true;
   // NB: the scan's returns of moving (or not yet known) tracks are not marked.
   const ScanChanges ch = map_.integrate_scan(*p.scan, pose, opt_.tracking.marking, tracking_.no_mark());
@@ -148,10 +149,17 @@ std::span<const Cell> FusedController::perceive_(const Perception& p, const Pose
 }
 
 std::span<const MovingObstacle> FusedController::moving_(double t, const Perception& p) {
-  if (!tracking_on_) return p.moving;
-  const std::span<const MovingObstacle> tracks = tracking_.obstacles(t);
+  // NB: with a command latency the DWA plans from the state `ahead` seconds from now:
+  // the obstacles are predicted as far (tracks by their filter, exact ones at constant
+  // velocity).
+  const double ahead = static_cast<double>(in_flight_.size()) * opt_.dwa.control_period_s;
+  if (!tracking_on_ && ahead == 0.0) return p.moving;
   moving_buf_.assign(p.moving.begin(), p.moving.end());
-  moving_buf_.insert(moving_buf_.end(), tracks.begin(), tracks.end());
+  for (MovingObstacle& o : moving_buf_) o.position = o.position_at(ahead);
+  if (tracking_on_) {
+    const std::span<const MovingObstacle> tracks = tracking_.obstacles(t + ahead);
+    moving_buf_.insert(moving_buf_.end(), tracks.begin(), tracks.end());
+  }
   return moving_buf_;
 }
 
@@ -178,6 +186,9 @@ Pose2 FusedController::smooth_pose_(double t, const Pose2& pose, const Perceptio
 
 bool FusedController::start(double t, const Pose2& pose_in, const Perception& perception) {
   corr_set_ = false;
+  // NB: the robot stands at the start: nothing is in flight.
+  in_flight_.assign(static_cast<std::size_t>(opt_.command_latency_cycles), Twist2{});
+  in_flight_next_ = 0;
   const Pose2 pose = smooth_pose_(t, pose_in, perception);
   if (observer_ != nullptr) return start_(t, pose, perception, *observer_);
   NoObserver none;
@@ -186,9 +197,36 @@ bool FusedController::start(double t, const Pose2& pose_in, const Perception& pe
 
 ControlStep FusedController::step(double t, const Pose2& pose_in, const Twist2& twist, const Perception& perception) {
   const Pose2 pose = smooth_pose_(t, pose_in, perception);
-  if (observer_ != nullptr) return step_(t, pose, twist, perception, *observer_);
-  NoObserver none;
-  return step_(t, pose, twist, perception, none);
+  // NB: the scan is integrated through the pose it was taken at; everything else (the
+  // path, the DWA, the recovery) works on the state the next command will meet.
+  const State ahead = predict_ahead_(pose, twist);
+  ControlStep out;
+  if (observer_ != nullptr) {
+    out = step_(t, pose, ahead.pose, ahead.twist, perception, *observer_);
+  } else {
+    NoObserver none;
+    out = step_(t, pose, ahead.pose, ahead.twist, perception, none);
+  }
+  if (!in_flight_.empty()) {
+    in_flight_[in_flight_next_] = out.command;
+    in_flight_next_ = (in_flight_next_ + 1) % in_flight_.size();
+  }
+  return out;
+}
+
+FusedController::State FusedController::predict_ahead_(const Pose2& pose, const Twist2& twist) const {
+  State s{pose, twist};
+  const double T = opt_.dwa.control_period_s;
+  constexpr int kSub = 4;  // NB: the motors ramp within a period; a few sub-steps follow the ramp
+  for (std::size_t k = 0; k < in_flight_.size(); ++k) {
+    const Twist2& cmd = in_flight_[(in_flight_next_ + k) % in_flight_.size()];  // oldest first
+    for (int i = 0; i < kSub; ++i) {
+      s.twist = accelerate_toward(robot_, s.twist, cmd, T / kSub);
+      if (!robot_.holonomic()) s.twist.vy = 0.0;
+      s.pose = integrate_twist(s.pose, s.twist, T / kSub);
+    }
+  }
+  return s;
 }
 
 template <class Observer>
@@ -460,8 +498,8 @@ bool FusedController::recovery_step_(double t, const Pose2& pose, const Twist2& 
 
 
 template <class Observer>
-ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& twist, const Perception& p,
-                                   Observer& obs) {
+ControlStep FusedController::step_(double t, const Pose2& sensed, const Pose2& pose, const Twist2& twist,
+                                   const Perception& p, Observer& obs) {
   if (!plan_.found) throw std::logic_error("FusedController::step: no global plan (start() found no path)");
   ControlStep out;
   const Vec2 goal = goal_.pose.position();
@@ -469,7 +507,7 @@ ControlStep FusedController::step_(double t, const Pose2& pose, const Twist2& tw
   const double T = opt_.dwa.control_period_s;
 
   // Sensed obstacles into the known map.
-  const std::span<const Cell> revealed = perceive_(p, pose);
+  const std::span<const Cell> revealed = perceive_(p, sensed);
   step_moving_ = moving_(t, p);
   out.new_obstacle_cells = static_cast<int>(revealed.size());
 

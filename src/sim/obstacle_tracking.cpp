@@ -47,6 +47,8 @@ const OptionSet<ObstacleTrackingOptions>& tracking_option_set() {
            "a confirmed track faster than this (m/s) counts as moving (its returns are not marked)");
     d.real("explained_tolerance_m", [](auto& o) -> auto& { return o.explained_tolerance_m; }, nonneg,
            "a return this close (m) to a known obstacle cell is explained by the map");
+    d.real("explain_mark_age_s", [](auto& o) -> auto& { return o.explain_mark_age_s; }, nonneg.or_infinity(),
+           "a scan's mark explains the returns near it once it is this old (s; 0: at once)");
     d.real("association_margin_m", [](auto& o) -> auto& { return o.association_margin_m; }, nonneg,
            "a return within a track's radius plus this (m) belongs to it");
     d.real("field_exact_below_m", [](auto& o) -> auto& { return o.field_exact_below_m; }, pos,
@@ -134,6 +136,20 @@ void ObstacleTracking::process(const LaserScan& scan, const Pose2& pose, const G
   // 1. The returns the map does not explain, clustered (map frame).
   scan_points(scan, pose, points_);
   unexplained_returns(points_, known, field, opt_.explained_tolerance_m, unexplained_);
+  track_(scan, pose, odom);
+}
+
+void ObstacleTracking::process(const LaserScan& scan, const Pose2& pose, const KnownMap& known, const Pose2* odom) {
+  // 1. The returns the map does not explain (its young marks do not count).
+  scan_points(scan, pose, points_);
+  unexplained_.clear();
+  for (const ScanPoint& p : points_)
+    if (!known.explains(p.point, opt_.explained_tolerance_m, scan.stamp, opt_.explain_mark_age_s))
+      unexplained_.push_back(p);
+  track_(scan, pose, odom);
+}
+
+void ObstacleTracking::track_(const LaserScan& scan, const Pose2& pose, const Pose2* odom) {
   cluster_returns(unexplained_, opt_.cluster, scan.stamp, detections_, scan_wraps(scan));
   // 2. Tracking (odometry frame when given: the clusters through the odometry pose).
   if (odom != nullptr) set_frame(pose, *odom);
@@ -169,6 +185,9 @@ std::span<const MovingObstacle> ObstacleTracking::obstacles(double t) {
   const double at = std::max(t, tracker_.stamp());
   const bool frame = !map_from_odom_.identity();
   for (const Track& tr : tracker_.tracks()) {
+    // NB: a track known to stand has its returns marked: the map holds it. Given to the
+    // DWA as well it counted twice, and its growth claimed narrow aisles (tb3_sandbox).
+    if (opt_.explain_mark_age_s > 0.0 && !moving_or_unknown(tr)) continue;
     MovingObstacle o = track_obstacle(tr, tracker_.predict(tr, at), opt_.uncertainty);
     if (frame) {
       // NB: a disc: its radius and growth do not depend on the frame.

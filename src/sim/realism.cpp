@@ -29,7 +29,8 @@ bool RealismOptions::active() const noexcept {
   const RealismOptions ideal{};
   return perception != ideal.perception || pose_noise_m != 0.0 || pose_noise_rad != 0.0 || drift_m_per_m != 0.0 ||
          drift_rad_per_m != 0.0 || latency_cycles != 0 || slip_scale_vx != 1.0 || slip_scale_vy != 1.0 ||
-         slip_scale_wz != 1.0 || slip_noise_mps != 0.0 || slip_noise_radps != 0.0 || social_pedestrians || recovery;
+         slip_scale_wz != 1.0 || slip_noise_mps != 0.0 || slip_noise_radps != 0.0 || social_pedestrians || recovery ||
+         compensate_latency;
 }
 
 RealismOptions realism_level(RealismLevel level) {
@@ -53,6 +54,7 @@ RealismOptions realism_level(RealismLevel level) {
   o.slip_noise_radps = 0.05 * k;
   o.social_pedestrians = true;
   o.recovery = true;
+  o.compensate_latency = true;
   o.lidar.beams = 360;
   o.lidar.range_max_m = 8.0;
   o.lidar.range_noise_m = 0.01 * k;
@@ -97,6 +99,8 @@ const OptionSet<RealismOptions>& realism_option_set() {
            "pedestrians move by the social force model and react to the robot");
     d.flag("recovery", [](auto& o) -> auto& { return o.recovery; },
            "turn the recovery behaviours on for both presets (fusion.recovery.enabled)");
+    d.flag("compensate_latency", [](auto& o) -> auto& { return o.compensate_latency; },
+           "tell both presets the latency (fusion.command_latency_cycles = latency_cycles)");
     d.integer("lidar.beams", [](auto& o) -> auto& { return o.lidar.beams; }, 1, 100000, "lidar beams per scan");
     d.real("lidar.fov_deg", [](auto& o) -> auto& { return o.lidar.fov_rad; }, OptionBounds::open_closed(0.0, 360.0),
            "lidar field of view (deg), centred on the robot's heading")

@@ -203,6 +203,25 @@ bool KnownMap::static_obstacle(Cell c) const noexcept {
   return grid_.in_bounds(c) && static_[static_cast<std::size_t>(grid_.index(c))] != 0;
 }
 
+bool KnownMap::explains(Vec2 p, double tol, double now, double min_mark_age_s) const noexcept {
+  if (!grid_.in_bounds(grid_.world_to_cell(p))) return true;
+  const Cell lo = grid_.world_to_cell(p - Vec2{tol, tol}), hi = grid_.world_to_cell(p + Vec2{tol, tol});
+  const int x0 = std::max(lo.x, 0), y0 = std::max(lo.y, 0);
+  const int x1 = std::min(hi.x, grid_.width() - 1), y1 = std::min(hi.y, grid_.height() - 1);
+  const double r = grid_.resolution();
+  const bool any_marks = !marks_.empty();
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const Cell c{x, y};
+      if (!grid_.blocked(c)) continue;
+      const std::size_t j = static_cast<std::size_t>(grid_.index(c));
+      if (any_marks && marks_[j] && now - mark_t_[j] < min_mark_age_s) continue;  // too young
+      const Vec2 a{grid_.origin().x + x * r, grid_.origin().y + y * r};
+      if (point_box_distance(p, a, a + Vec2{r, r}) <= tol) return true;
+    }
+  return false;
+}
+
 bool KnownMap::near_static_(Vec2 p, double tol) const noexcept {
   const Cell lo = grid_.world_to_cell(p - Vec2{tol, tol}), hi = grid_.world_to_cell(p + Vec2{tol, tol});
   const int x0 = std::max(lo.x, 0), y0 = std::max(lo.y, 0);
@@ -235,6 +254,7 @@ ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, c
   to_mark_.clear();
   if (marks_.size() != grid_.padded_size()) {
     marks_.assign(grid_.padded_size(), 0);
+    mark_t_.assign(grid_.padded_size(), 0.0);
     pending_.assign(grid_.padded_size(), 0);
   }
   const Vec2 from = pose.position();
@@ -292,6 +312,7 @@ ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, c
       for (int y = 0; y < factor_; ++y)
         for (int x = 0; x < factor_; ++x) fine_.set_blocked(Cell{c.x * factor_ + x, c.y * factor_ + y}, true);
     marks_[j] = 1;
+    mark_t_[j] = scan.stamp;
     marked_.push_back(c);
   }
   // 4. The fields: the freed cells first (update_freed sees the new marks in its box),

@@ -78,6 +78,9 @@ const OptionSet<FusionOptions>& fusion_own_option_set() {
     d.include("tracking", tracking_option_set(), [](FusionOptions& f) -> ObstacleTrackingOptions& { return f.tracking; });
     d.real("pose_smoothing_s", [](auto& o) -> auto& { return o.pose_smoothing_s; }, OptionBounds::non_negative(),
            "time constant (s) of the map <- odom correction filter when the odometry pose is given (0 = off)");
+    d.integer("command_latency_cycles", [](auto& o) -> auto& { return o.command_latency_cycles; }, 0, 100,
+              "control periods a command takes to reach the motors: the controller plans from its pose and twist "
+              "predicted that far through the commands in flight (0 = off)");
     return d;
   }();
   return set;

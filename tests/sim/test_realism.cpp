@@ -47,6 +47,8 @@ TEST(Realism, LevelsSetEveryFieldAndLaterSettingsOverrideThem) {
   EXPECT_DOUBLE_EQ(harsh.drift_m_per_m, 2.0 * real.drift_m_per_m);
   EXPECT_DOUBLE_EQ(harsh.slip_noise_mps, 2.0 * real.slip_noise_mps);
   EXPECT_TRUE(real.social_pedestrians);
+  EXPECT_TRUE(real.compensate_latency);
+  EXPECT_FALSE(realism_level(RealismLevel::ideal).compensate_latency);
   EXPECT_EQ(real.lidar.beams, 360);
   // Through the declarations, in any order: the level first, then the fields.
   RealismOptions o;
@@ -208,6 +210,37 @@ TEST(Realism, AUserLoopFeedingDetectionsReachesTheGoal) {
 /// The lidar episode: unknown static obstacles are found from returns only (the known
 /// map grows), moving obstacles are tracked (the controller is told no velocity), and
 /// the same seed gives the same episode.
+// A command that reaches the motors one cycle late (realism.latency_cycles = 1) on the
+// TurtleBot3 sandbox, whose passages leave the parking robot centimetres: without
+// compensation the DWA builds its window around a twist the robot no longer has when
+// the command lands and the robot stalls in front of the first passage (5/50 seeds in
+// the robustness report); told the latency (fusion.command_latency_cycles, what
+// realism.compensate_latency sets), it plans from the predicted state and gets through.
+TEST(Realism, LatencyCompensationDrivesThroughTheSandboxsPassages) {
+  ASSERT_FALSE(test::shared_data_or_fail().empty());
+  Scenario sc = test::load_shipped("ros/tb3_sandbox.yaml");
+  sc.episode.realism.latency_cycles = 1;
+  int with = 0, without = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    FusionOptions o = sc.options(Preset::improved);
+    without += run_episode(sc, o, seed).success;
+    o.command_latency_cycles = 1;
+    with += run_episode(sc, o, seed).success;
+  }
+  std::printf("[ latency ] tb3_sandbox, 1 cycle, seeds 1-6: %d/6 compensated, %d/6 not\n", with, without);
+  EXPECT_EQ(with, 6);
+  EXPECT_LE(without, 3);
+  // The remedy of the realism block sets the same option.
+  Scenario rc = sc;
+  rc.episode.realism.compensate_latency = true;
+  const EpisodeResult a = run_episode(rc, rc.options(Preset::improved), 2);
+  FusionOptions o = sc.options(Preset::improved);
+  o.command_latency_cycles = 1;
+  const EpisodeResult b = run_episode(sc, o, 2);
+  EXPECT_EQ(a.travel_time_s, b.travel_time_s);
+  EXPECT_EQ(a.travel_length_m, b.travel_length_m);
+}
+
 TEST(Realism, LidarEpisodesSenseTrackAndRepeat) {
   Scenario sc = test::load_shipped("paper_unknown.yaml");
   sc.episode.realism.perception = PerceptionMode::lidar;

@@ -139,6 +139,12 @@ struct EscapeOptions {
   /// Three: -wz_max, 0, wz_max. Finer turning targets made it worse: turning swings a
   /// rectangle's corners, which the covering discs the clearance is judged on only bound.
   int wz_targets = 3;
+  /// Rank manoeuvres by how long they stay clear of the *static* obstacles first, then
+  /// by how long they stay safe of everything, then by their smallest clearance. A
+  /// static contact is certain; a predicted moving obstacle (a track grown by its
+  /// uncertainty) is not: ranked together, a manoeuvre fled a tracked disc into a post
+  /// (map_circular under the lidar). false: one ranking over both (before 0.13).
+  bool static_first = false;
 };
 
 /// Size limits, checked by DwaOptions::validate() (so before DwaPlanner allocates its

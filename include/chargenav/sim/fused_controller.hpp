@@ -220,8 +220,18 @@ class FusedController {
  private:
   template <class Observer>
   bool start_(double t, const Pose2& pose, const Perception& p, Observer& obs);
+  /// `sensed`: the pose the perception was taken at; `pose`, `twist`: the state the
+  /// command will meet (predict_ahead_).
   template <class Observer>
-  ControlStep step_(double t, const Pose2& pose, const Twist2& twist, const Perception& p, Observer& obs);
+  ControlStep step_(double t, const Pose2& sensed, const Pose2& pose, const Twist2& twist, const Perception& p,
+                    Observer& obs);
+  struct State {
+    Pose2 pose{};
+    Twist2 twist{};
+  };
+  /// The pose and twist after the commands in flight (FusionOptions::command_latency_cycles),
+  /// oldest first, under the acceleration limits; the given ones without latency.
+  State predict_ahead_(const Pose2& pose, const Twist2& twist) const;
   /// The perception's obstacle cells into the known map; returns the cells that were new.
   std::span<const Cell> perceive_(const Perception& p, const Pose2& pose);
   /// The moving obstacles the DWA sees at time t: the perception's exact ones, and
@@ -288,6 +298,10 @@ class FusedController {
   ObstacleTracking tracking_;
   bool tracking_on_ = false;  ///< a scan or detections were given once
   std::vector<MovingObstacle> moving_buf_;
+  /// The commands computed but not yet at the motors (a ring, command_latency_cycles
+  /// long; in_flight_next_ is the oldest, overwritten by this step's command).
+  std::vector<Twist2> in_flight_;
+  std::size_t in_flight_next_ = 0;
   /// The smoothed correction of the odometry pose into the map frame, taken at the
   /// robot (position and heading offsets), and when it was last updated (smooth_pose_).
   Pose2 corr_{};

@@ -129,6 +129,13 @@ struct FusionOptions {
   /// localisation's white noise averages out, the odometry's slow drift is followed.
   /// 0: the given pose as it is. Without odom_pose it is not used.
   double pose_smoothing_s = 1.0;
+  /// Control periods between computing a command and the motors receiving it, as
+  /// measured on the robot (0: commands act at once, the paper's assumption). With N > 0
+  /// the controller predicts its pose and twist N periods ahead through the N commands
+  /// still in flight (under the acceleration limits), and plans from there, with the
+  /// moving obstacles predicted as far (a Smith predictor): without it the dynamic window
+  /// is built around a twist the robot will no longer have when the command lands.
+  int command_latency_cycles = 0;
   /// The recovery behaviours (recovery.hpp, docs/simulation.md "Recovery"): off in both
   /// presets; `fusion.recovery.enabled: true` turns them on.
   RecoveryOptions recovery{};

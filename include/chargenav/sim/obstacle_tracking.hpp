@@ -64,6 +64,16 @@ struct ObstacleTrackingOptions {
   UncertaintyOptions uncertainty{};
   /// A return within this distance (m) of a known obstacle cell is explained by the map.
   double explained_tolerance_m = 0.15;
+  /// A scan's mark explains the returns near it once it is this old (s): younger
+  /// marks may be something moving that no track explains yet (KnownMap::explains).
+  /// 0: every mark explains at once (before 0.13). NB: then an obstacle whose first
+  /// returns were marked (too few for a cluster far away, or before a track was born)
+  /// explained its own next returns: no track was ever made, its marks trailed it as it
+  /// walked, and the DWA saw a static blob that closed in on the robot (smoothers_world
+  /// under the lidar: 8 of 50 seeds hit a walker that was never tracked). With an age a
+  /// walker is tracked; an unknown box is tracked standing, its returns are marked, and
+  /// once the marks are old it is the map's.
+  double explain_mark_age_s = 1.0;
   /// A return within a track's radius plus this (m) belongs to it (step 3).
   double association_margin_m = 0.2;
   /// How the scan marks and clears the known map (KnownMap::integrate_scan).
@@ -109,6 +119,9 @@ class ObstacleTracking {
   /// into the map frame through the latest set_frame().
   void process(const LaserScan& scan, const Pose2& pose, const GridMap& known, const DistanceField& field,
                const Pose2* odom = nullptr);
+  /// Steps 1-3 with the returns explained by `known` itself (KnownMap::explains with
+  /// explained_tolerance_m and explain_mark_age_s at the scan's stamp).
+  void process(const LaserScan& scan, const Pose2& pose, const KnownMap& known, const Pose2* odom = nullptr);
   /// The transform from the odometry frame to the map frame for this cycle (the same
   /// robot at `odom` there and at `pose` here).
   void set_frame(const Pose2& pose, const Pose2& odom) noexcept { map_from_odom_ = Frame2::between(odom, pose); }
@@ -127,6 +140,9 @@ class ObstacleTracking {
   bool moving_or_unknown(const Track& t) const noexcept;
 
  private:
+  /// Steps 1 (clustering of unexplained_) to 3 for one scan.
+  void track_(const LaserScan& scan, const Pose2& pose, const Pose2* odom);
+
   ObstacleTrackingOptions opt_;
   MultiObjectTracker tracker_;
   std::vector<ScanPoint> points_, unexplained_;

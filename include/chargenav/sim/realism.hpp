@@ -75,6 +75,10 @@ struct RealismOptions {
   /// Turn on the recovery behaviours (FusionOptions::recovery, docs/simulation.md
   /// "Recovery") for both presets: a robot that meets the real world needs them.
   bool recovery = false;
+  /// Tell both presets the command latency (FusionOptions::command_latency_cycles =
+  /// latency_cycles), as an engineer who measured it would: the controller plans from
+  /// the state its command will meet. A remedy, like `recovery`.
+  bool compensate_latency = false;
 
   /// True when anything differs from the ideal world.
   bool active() const noexcept;

@@ -202,6 +202,13 @@ class KnownMap {
   double exact_below_m() const noexcept { return exact_below_m_; }
   /// True when c is an obstacle of the static map (the map given to the constructor).
   bool static_obstacle(Cell c) const noexcept;
+  /// True when an obstacle the map is sure of lies within `tol` of `p` (any point of a
+  /// blocked cell's square), or `p` is off the map: a cell of the static map, one from
+  /// sense() / add_obstacles(), or a scan's mark at least `min_mark_age_s` old at time
+  /// `now` (marked by a scan stamped <= now - min_mark_age_s and not cleared since).
+  /// NB: a younger mark may be something moving that no track explains yet; it does not
+  /// explain the returns near it (ObstacleTrackingOptions::explain_mark_age_s).
+  bool explains(Vec2 p, double tol, double now, double min_mark_age_s) const noexcept;
 
  private:
   /// Blocks `c` in both grids and records it in revealed_.
@@ -230,6 +237,7 @@ class KnownMap {
   /// `cells` of the planning grid as the dwa_factor^2 cells of the fine copy each.
   void expand_(std::span<const Cell> cells, std::vector<Cell>& out) const;
   std::vector<std::uint8_t> static_;  ///< padded occupancy of the map given to the constructor
+  std::vector<double> mark_t_;        ///< padded: the stamp of the scan that marked the cell
   std::vector<std::uint8_t> marks_;   ///< padded: 1 = marked by a scan (empty until the first)
   std::vector<std::uint8_t> pending_; ///< padded scratch: 1 = to be marked by this scan
   std::vector<Cell> to_mark_, marked_, cleared_, ray_, fine_freed_;
