@@ -11,12 +11,12 @@
 
 #include "chargenav/core/format.hpp"  // fmt, fmt_g: the one number formatter
 #include "chargenav/core/table.hpp"   // Table: plain text and Markdown
+#include "chargenav/experiments/planner_comparison.hpp"
 #include "chargenav/grid/map_io.hpp"
 #include "chargenav/metrics/metric_policy.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/smooth/smoother.hpp"
 #include "cli_options.hpp"  // also declares CLI::App (files that add flags include <CLI/CLI.hpp>)
-#include "sim/sim_json.hpp"  // the JSON of scenarios, results and traces (not installed)
 
 namespace chargenav::cli {
 
@@ -95,6 +95,12 @@ struct SmoothArgs {
 };
 nlohmann::json smooth_json(const SmoothResult& r);
 
+/// The planner comparison's options (experiments/planner_comparison.hpp) from the flags:
+/// every planner of kComparedPlanners with the flags on top, the metric policy, and
+/// the smoother's options for the planning radius. Used by `compare` and `reproduce`.
+ComparisonOptions comparison_options(const PlannerArgs& planner, const MetricPolicy& metrics,
+                                     const SmoothArgs& smooth, int reps = 1);
+
 /// On a fine map (< 0.5 m cells) without a robot size, tells the user on stderr that
 /// the path is planned for a point (it may pass half a cell from walls).
 void note_point_robot(const GridMap& map, double robot_radius_m);
@@ -124,7 +130,7 @@ std::string describe_robot(double robot_radius_m, const std::optional<RectFootpr
 /// One line: the planner and its main options, by their declared names.
 std::string describe_options(const SearchOptions& opt);
 /// Every declared SearchOptions option (search_option_set(), the scenario files' spelling)
-/// and effective_corner_rule.
+/// and effective_corner_rule: the library's search_options_json() text, parsed.
 nlohmann::json options_json(const SearchOptions& opt);
 nlohmann::json path_json(const std::vector<Vec2>& path);
 nlohmann::json metrics_json(const PathMetrics& m);

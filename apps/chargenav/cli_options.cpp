@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/experiments/options_json.hpp"
 #include "cli_common.hpp"
-#include "sim/option_json.hpp"
 
 namespace chargenav::cli {
 
@@ -143,6 +143,18 @@ SmoothOptions SmoothArgs::options_for_radius(double robot_radius_m) const {
   return o;
 }
 
+// ------------------------------------------------------ the comparison ---
+
+ComparisonOptions comparison_options(const PlannerArgs& planner, const MetricPolicy& metrics,
+                                     const SmoothArgs& smooth, int reps) {
+  ComparisonOptions o;
+  for (const PlannerKind kind : kComparedPlanners) o.planners.push_back(planner.options_for(kind));
+  o.metrics = metrics;
+  o.smooth = smooth.options_for_radius(metrics.clearance_radius_m);
+  o.reps = reps;
+  return o;
+}
+
 // ------------------------------------------------------------- output ---
 
 std::string describe_options(const SearchOptions& o) {
@@ -159,10 +171,6 @@ std::string describe_options(const SearchOptions& o) {
   return s + ")";
 }
 
-nlohmann::json options_json(const SearchOptions& o) {
-  nlohmann::json j = options_to_json(search_option_set(), o);
-  j["effective_corner_rule"] = std::string(to_string(effective_corner_rule(o)));
-  return j;
-}
+nlohmann::json options_json(const SearchOptions& o) { return nlohmann::json::parse(search_options_json(o)); }
 
 }  // namespace chargenav::cli

@@ -10,7 +10,6 @@
 
 #include "chargenav/core/error.hpp"
 #include "cli_common.hpp"
-#include "paper_runs.hpp"
 
 namespace chargenav::cli {
 

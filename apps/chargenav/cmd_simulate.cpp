@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 
+#include "chargenav/core/atomic_file.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/experiments/episode_figure.hpp"
 #include "chargenav/experiments/run_summary.hpp"
@@ -21,7 +22,6 @@
 #include "chargenav/sim/episode.hpp"
 #include "chargenav/sim/scenario.hpp"
 #include "cli_common.hpp"
-#include "render/viewer_json.hpp"
 
 namespace chargenav::cli {
 
@@ -53,7 +53,7 @@ std::string trace_path_for(const std::string& path, Preset p) {
 }
 
 nlohmann::json result_json(const Scenario& sc, const EpisodeResult& r) {
-  nlohmann::json j = episode_result_json(r);
+  nlohmann::json j = nlohmann::json::parse(episode_result_json_text(r));
   j["scenario"] = sc.name;
   j["scenario_file"] = sc.source;
   return j;
@@ -67,8 +67,8 @@ std::vector<EpisodeResult> run_preset(const SimulateArgs& a, const Scenario& sc,
     const bool want = a.trace || a.viewer || a.figure;
     out.push_back(run_episode(sc, sc.options(p), seed0 + static_cast<std::uint64_t>(k), want ? &trace : nullptr, topt));
     if (a.trace || a.viewer) {
-      const nlohmann::json j = trace_json(trace);  // the JSON only at the edge
-      if (a.trace) write_json_atomic(a.compare ? trace_path_for(*a.trace, p) : *a.trace, j);
+      const std::string j = episode_trace_json(trace);  // the JSON only at the edge, written once
+      if (a.trace) write_file_atomic(a.compare ? trace_path_for(*a.trace, p) : *a.trace, j + "\n");
       if (a.viewer) write_viewer(j, a.compare ? trace_path_for(*a.viewer, p) : *a.viewer);
     }
     if (a.figure) {

@@ -5,7 +5,7 @@
 #include "chargenav/experiments/sweep_report.hpp"
 #include "reproduce_parts.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
 namespace fs = std::filesystem;
 
@@ -38,4 +38,4 @@ std::string sweep_report(const ReportContext& ctx, const SweepSummary& sw) {
   return s.str();
 }
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail

@@ -6,9 +6,10 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/experiments/report_check.hpp"
+#include "chargenav/grid/map_io.hpp"
 #include "paper_values.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
 namespace {
 namespace fs = std::filesystem;
@@ -19,6 +20,17 @@ using namespace paper;
 std::string p(double v, int prec) { return std::isnan(v) ? "-" : fmt(v, prec); }
 
 }  // namespace
+
+const SearchOptions& planner_options(const ReportContext& ctx, PlannerKind kind) {
+  for (const SearchOptions& o : ctx.comparison.planners)
+    if (o.planner == kind) return o;
+  throw InvalidInput("reproduction: the comparison has no " + std::string(to_string(kind)) + " planner");
+}
+
+void render_png_svg(const Figure& fig, const std::string& stem) {
+  render_figure(fig, stem + ".png");
+  render_figure(fig, stem + ".svg");
+}
 
 std::string checked_table(const Table& t, const std::vector<std::string>& columns) {
   return drift_marker(columns) + "\n" + t.markdown();
@@ -34,8 +46,7 @@ StaticResults run_static_experiments(const ReportContext& ctx, Progress& progres
   StaticResults st;
   for (const char* m : kPaperMaps) {
     const std::string path = (fs::path(ctx.data_dir) / "maps" / ("paper_" + std::string(m) + ".txt")).string();
-    st.maps.emplace(m, run_planner_comparison(load_map(path),
-                                              comparison_options(ctx.planner, ctx.metrics, ctx.smooth, ctx.reps)));
+    st.maps.emplace(m, run_planner_comparison(load_map(path), ctx.comparison));
     progress.step(std::string("planners on the ") + m + " paper map");
   }
   return st;
@@ -165,4 +176,4 @@ std::string static_figures_md(const ReportContext&) {
   return s.str();
 }
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail

@@ -10,7 +10,7 @@
 #include "chargenav/render/chart.hpp"
 #include "reproduce_parts.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
 namespace fs = std::filesystem;
 
@@ -235,4 +235,4 @@ std::string robustness_report(const ReportContext& ctx, const RobustnessRun& run
   return s.str();
 }
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail

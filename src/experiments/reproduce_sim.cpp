@@ -12,7 +12,7 @@
 #include "paper_values.hpp"
 #include "reproduce_parts.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
 namespace fs = std::filesystem;
 
@@ -101,4 +101,4 @@ SimResults run_sim_experiments(const ReportContext& ctx, Progress& progress) {
   return out;
 }
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail

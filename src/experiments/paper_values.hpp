@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-namespace chargenav::cli::paper {
+namespace chargenav::reproduce_detail::paper {
 
 inline constexpr double NA = std::numeric_limits<double>::quiet_NaN();
 
@@ -35,4 +35,4 @@ inline const std::map<std::string, Row> kTable4 = {{"traditional", {0.047, 46.9,
 inline const std::map<std::string, std::pair<double, double>> kTable5 = {{"traditional", {40.46, 260.23}},
                                                                          {"improved", {34.88, 178.48}}};
 
-}  // namespace chargenav::cli::paper
+}  // namespace chargenav::reproduce_detail::paper

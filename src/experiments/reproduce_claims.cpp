@@ -3,9 +3,10 @@
 #include <sstream>
 
 #include "chargenav/experiments/claims.hpp"
+#include "chargenav/experiments/options_json.hpp"
 #include "reproduce_parts.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
 namespace {
 /// The fused planner's evidence from the reproduce runs.
@@ -47,10 +48,10 @@ std::string claims_report(const StaticResults& st, const SimResults* sim, const 
 
 std::string settings_md(const ReportContext& ctx) {
   std::ostringstream s;
-  s << "planners " << options_json(ctx.planner.options_for(PlannerKind::improved)).dump() << "; smoothing kappa_max "
-    << fmt(1.0 / ctx.smooth.opt.min_turning_radius_m, 2) << " 1/m, clearance " << ctx.smooth.opt.robot_radius_m
+  s << "planners " << search_options_json(planner_options(ctx, PlannerKind::improved)) << "; smoothing kappa_max "
+    << fmt(1.0 / ctx.smooth_given.min_turning_radius_m, 2) << " 1/m, clearance " << ctx.smooth_given.robot_radius_m
     << " m.";
   return s.str();
 }
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail

@@ -7,7 +7,7 @@
 
 #include "reproduce_parts.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
 namespace {
 constexpr CornerRule kRules[] = {CornerRule::allow, CornerRule::need_one, CornerRule::need_both};
@@ -121,4 +121,4 @@ std::string ablation_findings(const AblationResults& ab) {
   return s.str();
 }
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail

@@ -6,7 +6,7 @@
 #include "paper_values.hpp"
 #include "reproduce_parts.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
 namespace {
 
@@ -179,4 +179,4 @@ std::string sim_report(const ReportContext& ctx, const SimResults& sim) {
   return s.str();
 }
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail

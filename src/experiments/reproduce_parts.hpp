@@ -1,8 +1,11 @@
 #pragma once
-/// The parts of `chargenav reproduce`: each runs one group of the paper's
-/// experiments and renders its section of DIR/report.md.
+/// Private to the experiments module: the parts of run_reproduction()
+/// (include/chargenav/experiments/reproduction.hpp); each runs one group of the
+/// paper's experiments and renders its section of OUT/report.md.
+///   reproduction.cpp          the whole run: the steps in order, the report assembled
 ///   reproduce_parts.cpp       Tables 1-4 and Figures 2, 4-7 (static planning)
 ///   reproduce_sim.cpp         Table 5 and Figures 8-9 (one seed and over seeds), the DWA ablation
+///   reproduce_sim_report.cpp  their report section
 ///   reproduce_ablation.cpp    the improved A*'s ablation (paper maps and a sweep)
 ///   reproduce_resolution.cpp  timings and the resolution study
 ///   reproduce_ablation_findings.cpp  what the ablation shows, in words
@@ -17,41 +20,54 @@
 #include <string>
 #include <vector>
 
+#include "chargenav/core/format.hpp"
+#include "chargenav/core/table.hpp"
 #include "chargenav/experiments/ablation.hpp"
 #include "chargenav/experiments/claims.hpp"  // kPaperMaps
 #include "chargenav/experiments/episode_batch.hpp"
+#include "chargenav/experiments/planner_comparison.hpp"
+#include "chargenav/experiments/reproduction.hpp"
 #include "chargenav/experiments/robustness.hpp"
 #include "chargenav/experiments/sweep.hpp"
+#include "chargenav/render/figure.hpp"
 #include "chargenav/sim/episode.hpp"
-#include "cli_common.hpp"
-#include "paper_runs.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
-/// A progress bar on a terminal (stderr), plain progress lines otherwise.
+/// Counts the steps and passes each to ReproductionOptions::progress.
 class Progress {
  public:
-  explicit Progress(int total);
-  void step(const std::string& what);
+  Progress(int total, ReproductionProgress report) : total_(total), report_(std::move(report)) {}
+  void step(const std::string& what) {
+    ++done_;
+    if (report_) report_(done_, total_, what);
+  }
 
  private:
   int total_ = 0;
   int done_ = 0;
-  bool tty_ = false;
+  ReproductionProgress report_;
 };
 
+/// What every part reads: ReproductionOptions with the defaults resolved.
 struct ReportContext {
   std::string out_dir;
-  std::string fig_dir;
+  std::string fig_dir;   ///< OUT/figures
   std::string data_dir;
-  PlannerArgs planner;
-  MetricPolicy metrics;
-  SmoothArgs smooth;
-  bool quick = false;  ///< --quick: few seeds and small sweeps (the deterministic tables are the same)
+  ComparisonOptions comparison;  ///< the static experiments' planners, metrics and smoother (reps = `reps`)
+  MetricPolicy metrics;          ///< comparison.metrics
+  SmoothOptions smooth_given;    ///< the smoother's options as given (the settings line)
+  bool quick = false;  ///< few seeds and small sweeps (the deterministic tables are the same)
   int seeds = 50;      ///< seeds of the fused-planner batches
   int reps = 21;       ///< repetitions of every timed search
-  int robustness_seeds = 50;  ///< seeds per cell of the robustness study (--quick: 2)
+  int robustness_seeds = 50;  ///< seeds per cell of the robustness study (quick: 2)
 };
+
+/// The options of comparison.planners whose planner is `kind`; throws InvalidInput
+/// when there is none.
+const SearchOptions& planner_options(const ReportContext& ctx, PlannerKind kind);
+/// Renders `fig` to PNG and SVG: `stem`.png and `stem`.svg.
+void render_png_svg(const Figure& fig, const std::string& stem);
 
 /// A table with its drift-check marker (the named columns are deterministic).
 std::string checked_table(const Table& t, const std::vector<std::string>& columns);
@@ -136,4 +152,4 @@ std::string sweep_report(const ReportContext& ctx, const SweepSummary& sw);
 std::string claims_report(const StaticResults& st, const SimResults* sim, const SweepSummary* sweep);
 std::string settings_md(const ReportContext& ctx);
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail

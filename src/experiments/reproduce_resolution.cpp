@@ -13,7 +13,7 @@
 #include "chargenav/render/chart.hpp"
 #include "reproduce_parts.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
 namespace {
 namespace fs = std::filesystem;
@@ -189,4 +189,4 @@ std::string resolution_report(const ReportContext& ctx, const std::vector<Resolu
   return s.str();
 }
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail

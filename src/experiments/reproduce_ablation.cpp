@@ -12,7 +12,7 @@
 #include "chargenav/render/chart.hpp"
 #include "reproduce_parts.hpp"
 
-namespace chargenav::cli {
+namespace chargenav::reproduce_detail {
 
 namespace {
 namespace fs = std::filesystem;
@@ -158,4 +158,4 @@ std::string astar_ablation_report(const ReportContext& ctx, const AblationResult
   return s.str();
 }
 
-}  // namespace chargenav::cli
+}  // namespace chargenav::reproduce_detail
