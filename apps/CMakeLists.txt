@@ -2,7 +2,7 @@
 # (include/chargenav/...) and links the chargenav:: targets, so this file also builds it
 # on its own against an installed copy of the library (the CTest test install.cli,
 # tests/package/cli_installed_test.sh; docs/install.md):
-#   cmake -S apps -B build-cli -DCMAKE_PREFIX_PATH=PREFIX && cmake --build build-cli
+#   cmake -S apps -B build-cli -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=PREFIX && cmake --build build-cli
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.25)
   project(chargenav_cli LANGUAGES CXX)

@@ -129,4 +129,18 @@ if(CHARGENAV_INSTALL AND NOT CHARGENAV_SANITIZE)
     FIXTURES_REQUIRED "chargenav_installed;chargenav_examples_configured;chargenav_examples_built")
   set_tests_properties(examples.clean PROPERTIES
     FIXTURES_CLEANUP "chargenav_installed;chargenav_examples_configured;chargenav_examples_built")
+  # The CLI built against the same installed copy (apps/ as a project of its own, which
+  # reaches the installed headers only) and run beside the in-tree CLI
+  # (tests/package/cli_installed_test.sh). Labels `install`, `package`, `slow`: about
+  # 60 s cold on 2 cores (CLI11 is most of the compile), a few seconds with a warm ccache.
+  set(cli_launcher "")
+  if(CHARGENAV_CCACHE)
+    set(cli_launcher ${CHARGENAV_CCACHE})
+  endif()
+  add_test(NAME install.cli
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/cli_installed_test.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/examples-prefix ${PROJECT_BINARY_DIR}/install-cli-test ${CMAKE_GENERATOR}
+                   ${CMAKE_CXX_COMPILER} $<TARGET_FILE:chargenav_cli> "${cli_launcher}")
+  set_tests_properties(install.cli PROPERTIES LABELS "install;package;slow" TIMEOUT 600
+                       FIXTURES_REQUIRED chargenav_installed)
 endif()
