@@ -171,6 +171,8 @@ std::string describe_options(const SearchOptions& o) {
   return s + ")";
 }
 
-nlohmann::json options_json(const SearchOptions& o) { return nlohmann::json::parse(search_options_json(o)); }
+nlohmann::json options_json(const SearchOptions& o) {
+  return nlohmann::json::parse(search_options_json(o));  // NB: the library's text (no private JSON header)
+}
 
 }  // namespace chargenav::cli

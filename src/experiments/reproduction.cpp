@@ -56,6 +56,12 @@ std::string report_header(const ReproductionOptions& opt, const ReportContext& c
 
 }  // namespace
 
+ReproductionOptions paper_reproduction_options() {
+  ReproductionOptions o;
+  for (const PlannerKind kind : kComparedPlanners) o.comparison.planners.push_back(paper_options(kind));
+  return o;
+}
+
 ReproductionResult run_reproduction(const ReproductionOptions& opt) {
   namespace fs = std::filesystem;
   const auto t0 = std::chrono::steady_clock::now();

@@ -23,13 +23,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The options `chargenav reproduce` passes by default: every compared planner in the
-/// paper's reading.
 ReproductionOptions paper_reproduction(const std::string& out_dir) {
-  ReproductionOptions o;
+  ReproductionOptions o = paper_reproduction_options();
   o.out_dir = out_dir;
   o.data_dir = std::string(CHARGENAV_SOURCE_DIR) + "/data";
-  for (const PlannerKind k : kComparedPlanners) o.comparison.planners.push_back(paper_options(k));
   return o;
 }
 
@@ -71,6 +68,21 @@ TEST(Reproduction, ProgressCountsEveryStepUpToTheTotalAndTheReportIsWritten) {
   EXPECT_EQ(s.str().find("Table 5"), std::string::npos) << "sim = false runs no closed-loop experiment";
   EXPECT_GT(r.wall_time_s, 0.0);
   fs::remove_all(dir);
+}
+
+TEST(Reproduction, PaperOptionsAreWhatTheCliPassesWithoutFlags) {
+  // The CLI's defaults (reproduce's --reading paper, no robot, no smoothing flag), as the
+  // flags' own parser makes them: the declared selectors of search_option_set().
+  const ReproductionOptions o = paper_reproduction_options();
+  ASSERT_EQ(o.comparison.planners.size(), std::size(kComparedPlanners));
+  for (std::size_t i = 0; i < o.comparison.planners.size(); ++i) {
+    const std::string kind(to_string(kComparedPlanners[i]));
+    SearchOptions flags;
+    search_option_set().apply(flags, {{"planner", kind}, {"reading", std::string("paper")}});
+    EXPECT_EQ(search_options_json(o.comparison.planners[i]), search_options_json(flags)) << kind;
+  }
+  EXPECT_EQ(o.comparison.smooth.min_turning_radius_m, SmoothOptions{}.min_turning_radius_m);
+  EXPECT_EQ(o.comparison.metrics.clearance_radius_m, 0.0);
 }
 
 TEST(Reproduction, RefusesOptionsWithoutTheImprovedPlannerOrRepsBeforeWritingAnything) {

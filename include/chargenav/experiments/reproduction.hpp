@@ -45,6 +45,11 @@ struct ReproductionResult {
   double wall_time_s = 0.0;  ///< the whole reproduction (the report's last line)
 };
 
+/// The options of `chargenav reproduce` without flags: every planner of
+/// kComparedPlanners with paper_options() (the literal Eq. 3-8 of the paper's tables),
+/// a point robot, SmoothOptions{}.
+ReproductionOptions paper_reproduction_options();
+
 /// Runs the reproduction and writes OUT/report.md (its first line names the command
 /// `chargenav reproduce --out OUT [--quick] [--robustness-seeds N]`) (atomically, at the end), its
 /// figures under OUT/figures and the sweep's outputs under OUT/sweep. Throws
