@@ -25,6 +25,8 @@ const OptionSet<ObstacleTrackingOptions>& tracking_option_set() {
               "a track is confirmed after this many detections");
     d.integer("tracker.max_misses", [](auto& o) -> auto& { return o.tracker.max_misses; }, 1, 1000000,
               "a confirmed track is dropped after this many updates without a detection");
+    d.integer("tracker.tentative_max_misses", [](auto& o) -> auto& { return o.tracker.tentative_max_misses; }, 1,
+              1000000, "a tentative track is dropped after this many updates without a detection (<= max_misses)");
     d.real("cluster.max_gap_m", [](auto& o) -> auto& { return o.cluster.max_gap_m; }, pos,
            "consecutive returns farther apart than this (m) start a new cluster");
     d.integer("cluster.min_points", [](auto& o) -> auto& { return o.cluster.min_points; }, 1, 1000000000,
