@@ -6,6 +6,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/options.hpp"
 #include "chargenav/search/planner.hpp"
+#include "chargenav/search/planner_registry.hpp"
 
 namespace chargenav {
 
@@ -91,64 +92,9 @@ ProgressReading parse_progress_reading(std::string_view name) {
 
 // --------------------------------------------------------------- defaults ---
 
-SearchOptions default_options(PlannerKind kind) {
-  SearchOptions o = paper_options(kind);
-  if (kind != PlannerKind::improved) return o;
-  // The physical-units reading of Eq. 3-8 (docs/search.md): every quantity in
-  // metres or as a share of area, so the planner behaves the same at any cell size.
-  // 1. Octile H: admissible for the length, so only w1 in [1, 1.2] (Eq. 5) inflates it.
-  o.heuristic = Heuristic::octile;
-  ImprovedOptions& im = o.improved;
-  // 2. Ob: the 1/(1+d)-weighted obstacle share of the 1.5 m disc, the edge (and the
-  //    unknown cells, blocked by default) counted, in [0, 1].
-  im.ob.scaling = ObScaling::area_fraction;
-  im.ob.truncation_radius_m = kPhysicalRadiusM;
-  im.ob.outside_is_obstacle = true;
-  // 3. Ob along G: it shapes the path (a cost per metre), not only the expansion order.
-  im.ob_placement = ObPlacement::cost;
-  im.ob_scale = kPhysicalObScale;
-  // 4. E over the same disc (one FFT pass computes both).
-  im.density_radius_m = kPhysicalRadiusM;
-  return o;
-}
-
-SearchOptions paper_options(PlannerKind kind) {
-  SearchOptions o;
-  o.planner = kind;
-  o.connectivity = Connectivity::eight;
-  switch (kind) {
-    case PlannerKind::traditional:
-      // SPEC Eq. 1-2; corner rule allow: the paper's traditional paths graze
-      // obstacle corners (SPEC "Reading on corners", Fig. 4a).
-      o.corner_rule = CornerRule::allow;
-      o.heuristic = Heuristic::manhattan;
-      break;
-    case PlannerKind::improved:
-      // SPEC Eq. 3-8 as printed. need_both: the paper's improved paths never graze a
-      // corner and keep >= 0.5 m (half a cell) from every obstacle (Table 1, Fig. 5a);
-      // a path of cell centres under need_both keeps exactly that (docs/search.md).
-      // Manhattan: Eq. 4's H is Eq. 2's. ImprovedOptions{}: Ob over all cells, in F.
-      o.corner_rule = CornerRule::need_both;
-      o.heuristic = Heuristic::manhattan;
-      break;
-    case PlannerKind::dijkstra:
-      o.corner_rule = CornerRule::allow;
-      o.heuristic = Heuristic::zero;
-      break;
-    case PlannerKind::reference8:
-      // Same base as traditional (Manhattan, allow), so that the guideline term
-      // is the only difference; the paper's reference [8] paths also collide.
-      o.corner_rule = CornerRule::allow;
-      o.heuristic = Heuristic::manhattan;
-      break;
-    case PlannerKind::jps:
-      // Jump Point Search exists for this rule only (search/jps.hpp).
-      o.corner_rule = CornerRule::need_both;
-      o.heuristic = Heuristic::octile;
-      break;
-  }
-  return o;
-}
+// NB: each planner's defaults are its registry row's (planner_rows.cpp).
+SearchOptions default_options(PlannerKind kind) { return PlannerRegistry::builtin(kind).defaults(false); }
+SearchOptions paper_options(PlannerKind kind) { return PlannerRegistry::builtin(kind).defaults(true); }
 
 SearchOptions movingai_options() {
   SearchOptions o = default_options(PlannerKind::traditional);
@@ -259,14 +205,8 @@ void validate(const SearchOptions& opt) {
   for (std::size_t i = 0; i < gl.size(); ++i)
     if (!std::isfinite(gl[i].x) || !std::isfinite(gl[i].y))
       option_error("search.reference8.guideline[" + std::to_string(i) + "]", "a finite point", "a non-finite one");
-  if (opt.planner == PlannerKind::jps) {
-    if (opt.connectivity != Connectivity::eight) option_error("search.connectivity", "8 for planner jps", "4");
-    if (effective_corner_rule(opt) != CornerRule::need_both)
-      option_error("search.corner_rule", "need_both for planner jps (no corner cutting)",
-                   std::string(to_string(opt.corner_rule)));
-    if (opt.heuristic != Heuristic::octile)
-      option_error("search.heuristic", "octile for planner jps", std::string(to_string(opt.heuristic)));
-  }
+  // 3. What the planner's row checks (e.g. JPS's one move rule).
+  if (const PlannerRow& row = planner_row(opt); row.validate) row.validate(opt);
 }
 
 }  // namespace chargenav

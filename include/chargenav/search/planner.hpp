@@ -108,6 +108,11 @@ enum class EndpointPolicy {
 
 struct SearchOptions {
   PlannerKind planner = PlannerKind::traditional;
+  /// The name of a planner registered from outside the library (PlannerRegistry::add,
+  /// search/planner_registry.hpp); empty (default): the built-in `planner`. Not a
+  /// declared option: a program that registers a planner selects it in code
+  /// (registered_options()).
+  std::string registered_planner;
   Connectivity connectivity = Connectivity::eight;
   CornerRule corner_rule = CornerRule::allow;
   Heuristic heuristic = Heuristic::manhattan;
@@ -155,6 +160,10 @@ enum class PlanStatus {
   no_path,         ///< the open list emptied: the goal is unreachable for this robot
   max_expansions,  ///< SearchOptions::max_expansions reached first
   timeout,         ///< SearchOptions::timeout_s reached first
+  /// The start or goal keeps less than the robot radius (EndpointPolicy::reject):
+  /// only from queries that report it as a result (QueryInputs::endpoint_errors_as_results);
+  /// the others throw InvalidInput with the same message.
+  endpoint_rejected,
 };
 std::string_view to_string(PlanStatus s);
 
@@ -253,7 +262,7 @@ void validate(const SearchOptions& opt);
 /// and the cut-offs).
 const OptionSet<SearchOptions>& search_option_set();
 
-/// True when the planner reads Ob and E (the improved planner).
+/// True when the planner reads Ob and E (its registry row's needs_fields: the improved planner).
 bool needs_obstacle_fields(const SearchOptions& opt);
 
 }  // namespace chargenav
@@ -299,6 +308,26 @@ class SearchWorkspace;  // search/workspace.hpp
 /// Planner::plan(); validates `opt` first.
 PlanResult plan_with_workspace(const GridMap& map, const MapFields* fields, const SearchOptions& opt,
                                Cell start, Cell goal, SearchWorkspace& ws);
+
+/// Everything one query reads besides its options, for callers that keep their own
+/// state across queries and maps (the plan pipeline, pipeline/plan_pipeline.hpp).
+struct QueryInputs {
+  const GridMap* map = nullptr;           ///< required
+  const MapFields* fields = nullptr;      ///< required when needs_obstacle_fields(opt); trusted to be this map's
+  const DistanceField* clearance = nullptr;  ///< this map's DistanceField; required when robot_radius_m > 0
+  SearchWorkspace* workspace = nullptr;   ///< required
+  /// Storage for the configuration space (robot_radius_m > 0), rebuilt per query and
+  /// reused across them; null: a temporary.
+  GridMap* cspace = nullptr;
+  /// A start or goal too close for the radius (EndpointPolicy::reject) ends the query
+  /// with status endpoint_rejected and the message plan() would throw, instead of the throw.
+  bool endpoint_errors_as_results = false;
+};
+
+/// One query into `out` (reset as Planner::plan(start, goal, out) does). Validates
+/// `opt`; throws InvalidInput for endpoints off the map or blocked (and, unless
+/// in.endpoint_errors_as_results, too close for the radius).
+void plan_query(const QueryInputs& in, const SearchOptions& opt, Cell start, Cell goal, PlanResult& out);
 
 /// A planner bound to one map: owns its search workspace, so repeated queries do
 /// not reallocate. Not thread-safe; use one Planner per thread over a shared map.
