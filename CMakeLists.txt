@@ -92,8 +92,8 @@ endif()
 
 # One static library per module (see docs/architecture.md); the dependency
 # graph below is the architecture: nothing points back up.
-#   core <- grid <- search, metrics <- smooth
-#   core <- robot <- local (also grid)  <- sim (also perception, search, smooth, metrics)
+#   core <- grid <- search, metrics <- smooth ; search, smooth, metrics <- pipeline (plan -> smooth -> measure)
+#   core <- robot <- local (also grid)  <- sim (also perception, search, smooth, metrics, pipeline)
 #   grid <- perception (scans, ray casting, clustering, tracking; knows no local or sim)
 #   render (grid) ; experiments (search, smooth, metrics, sim, render)
 # Each is installed and exported as chargenav::<module>; PRIVATE_BUILD lists
@@ -142,12 +142,13 @@ chargenav_module(grid    DEPS core EXTERNAL PkgConfig::FFTW3 PkgConfig::FFTW3F y
 chargenav_module(search  DEPS grid EXTERNAL Threads::Threads)
 chargenav_module(metrics DEPS grid)
 chargenav_module(smooth  DEPS grid metrics)
+chargenav_module(pipeline DEPS search smooth metrics EXTERNAL Threads::Threads)
 chargenav_module(robot   DEPS core)
 chargenav_module(local   DEPS robot grid)
 chargenav_module(perception DEPS grid PRIVATE_BUILD Eigen3::Eigen)
-chargenav_module(sim     DEPS local perception search smooth metrics EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
+chargenav_module(sim     DEPS local perception search smooth metrics pipeline EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(render  DEPS grid EXTERNAL PkgConfig::CAIRO PRIVATE_BUILD nlohmann_json::nlohmann_json)
-chargenav_module(experiments DEPS search smooth metrics sim render EXTERNAL Threads::Threads
+chargenav_module(experiments DEPS search smooth metrics pipeline sim render EXTERNAL Threads::Threads
                  PRIVATE_BUILD nlohmann_json::nlohmann_json)
 
 add_library(chargenav INTERFACE)

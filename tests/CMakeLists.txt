@@ -31,8 +31,9 @@ chargenav_module_tests(core core)
 chargenav_module_tests(grid grid)
 chargenav_module_tests(search search)
 if(TARGET test_search)
-  # test_real_maps.cpp smooths and measures the real-map paths.
-  target_link_libraries(test_search PRIVATE chargenav::smooth chargenav::metrics)
+  # test_real_maps.cpp smooths and measures the real-map paths; test_plan_pipeline.cpp and
+  # test_planner_registry.cpp run the plan pipeline.
+  target_link_libraries(test_search PRIVATE chargenav::smooth chargenav::metrics chargenav::pipeline)
 endif()
 chargenav_module_tests(metrics metrics)
 chargenav_module_tests(smooth smooth)
@@ -84,6 +85,23 @@ if(TARGET test_cli)
   add_dependencies(test_cli chargenav_cli)
   # test_option_agreement.cpp parses the declared flags in-process (apps/chargenav/cli_options.cpp).
   target_link_libraries(test_cli PRIVATE chargenav_cli_shared)
+endif()
+
+# Size limits of the library's sources (DEVELOPERS guide; issue 24): no function over
+# 80 lines and no file over 600 lines in the folders listed (tests/style/size_limits.py
+# names each breach as file:line). More folders go on the command line.
+if(Python3_EXECUTABLE)
+  set(CHARGENAV_PYTHON3 ${Python3_EXECUTABLE})
+else()
+  find_program(CHARGENAV_PYTHON3 NAMES python3 HINTS /usr/bin)
+endif()
+if(CHARGENAV_PYTHON3)
+  add_test(NAME style.size_limits
+           COMMAND ${CHARGENAV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/size_limits.py
+                   ${PROJECT_SOURCE_DIR}/src/search ${PROJECT_SOURCE_DIR}/src/pipeline)
+  add_test(NAME style.size_limits_self_test
+           COMMAND ${CHARGENAV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/size_limits.py --self-test)
+  set_tests_properties(style.size_limits style.size_limits_self_test PROPERTIES LABELS style)
 endif()
 
 # The third-party data the tests read (CHARGENAV_SHARED_DATA, default data/third_party)

@@ -5,15 +5,14 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
-#include <exception>
 #include <memory>
-#include <thread>
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/experiments/planner_comparison.hpp"
 #include "chargenav/render/figure.hpp"
+#include "chargenav/pipeline/plan_pipeline.hpp"
 #include "chargenav/search/config_space.hpp"
-#include "chargenav/search/workspace.hpp"
+#include "chargenav/search/planner_registry.hpp"
 #include "cli_common.hpp"
 
 namespace chargenav::cli {
@@ -54,34 +53,18 @@ int run_plan(const PlanArgs& a) {
   note_point_robot(map.grid, opt.robot_radius_m);
   const auto [start, goal] = a.ends.resolve(map);
 
-  // 1. Fields, once per map (the clearance every query and metric reads; Ob and E for improved).
-  //    NB: meanwhile another thread populates the search's node records (16 B per
-  //    cell: on a 2.4 M-cell map their first touch costs as much as the EDT), so the
-  //    search does not start by faulting them in (docs/performance.md, "Real maps").
+  // 1. Fields, once per map (the clearance every query and metric reads; Ob and E
+  //    for improved), then the plan -> smooth -> measure pipeline (pipeline/plan_pipeline.hpp).
   const auto t_fields = Clock::now();
-  SearchWorkspace ws;
-  std::exception_ptr ws_error;
-  std::thread warm([&] {
-    try {
-      ws.reserve(map.grid.padded_size());
-    } catch (...) {
-      ws_error = std::current_exception();
-    }
-  });
-  MapFields fields;
-  try {
-    fields = MapFields::compute(map.grid, opt);
-  } catch (...) {
-    warm.join();
-    throw;
-  }
-  warm.join();
-  if (ws_error) std::rethrow_exception(ws_error);
-  Planner planner(map.grid, opt, &fields);
-  planner.set_workspace(std::move(ws));
+  PlanPipeline pipeline;
+  pipeline.bind_and_prepare(map.grid, opt);
   const double fields_time_s = seconds_since(t_fields);
+  const DistanceField& clearance = pipeline.clearance();
   // 2. The search.
-  const PlanResult r = planner.plan(start, goal);
+  PipelineResult res;
+  pipeline.search(start, goal, opt, res.plan);
+  const PlanResult& r = res.plan;
+  if (r.status == PlanStatus::endpoint_rejected) throw InvalidInput(r.message);
   if (!r.found) {
     std::cerr << "chargenav: no path (" << to_string(r.status) << "): " << r.message << "\n";
     if (a.json) {
@@ -102,12 +85,15 @@ int run_plan(const PlanArgs& a) {
     }
     return kExitNoPath;
   }
-  // 3. Smoothing. The path returned is the smoothed one when smoothing is on (its
-  //    status says whether it is smooth or the grid path returned as a fallback).
-  std::optional<SmoothResult> sm;
-  if (a.smooth.enabled())
-    sm = smooth_segmented_bezier(map.grid, fields.clearance, r.path, a.smooth.options_for_radius(opt.robot_radius_m));
-  const std::vector<Vec2>& path = sm ? sm->path : r.path;
+  // 3. Smoothing and the metrics. The path returned is the smoothed one when smoothing
+  //    is on (its status says whether it is smooth or the grid path returned as a fallback).
+  PipelineSteps steps;
+  if (a.smooth.enabled()) steps.smooth = a.smooth.options_for_radius(opt.robot_radius_m);
+  steps.measure = MeasureStep::of(metric_args.policy(), map.grid);
+  if (rect) steps.footprint = FootprintStep{*rect, metric_args.options()};
+  pipeline.complete(res, steps);
+  const std::optional<SmoothResult>& sm = res.smoothing;
+  const std::vector<Vec2>& path = res.path;
   // A path the robot cannot follow is not a success unless the user accepts it
   // (the output is still printed, so the failure can be inspected).
   const bool curvature_failed = sm && !meets_curvature_limit(*sm);
@@ -120,31 +106,25 @@ int run_plan(const PlanArgs& a) {
                                                : "; pass --accept-curvature-violation to accept it (exit 4)")
               << "\n";
   }
-  PathMetrics m = metric_args.policy().measure(map.grid, fields.clearance, path);
-  m.search_time_s = r.stats.search_time_s;
-  m.expanded = r.stats.expanded;
-  std::optional<double> rect_clearance;
-  if (rect) rect_clearance = min_footprint_clearance(map.grid, fields.clearance, path, *rect, metric_args.options());
+  const PathMetrics& m = *res.metrics;
+  const std::optional<double>& rect_clearance = res.footprint_min_clearance_m;
 
   if (a.figure) {
     Figure f;
     f.map = &map.grid;
-    // NB: what the figure's reader calls the planner ("jps A*" or "dijkstra A*" is neither).
-    const std::string planner_label = kind == PlannerKind::jps        ? "JPS"
-                                      : kind == PlannerKind::dijkstra ? "Dijkstra"
-                                                                      : std::string(to_string(kind)) + " A*";
+    // NB: what the figure's reader calls the planner (its registry row's label and colour).
+    const PlannerRow& row = planner_row(opt);
+    const std::string planner_label = row.label.empty() ? row.name : row.label;
     f.title = std::filesystem::path(map.source).filename().string() + ": " + planner_label + (sm ? " + Bezier" : "");
     if (opt.robot_radius_m > 0.0) f.title += ", R " + fmt(opt.robot_radius_m, 2) + " m (grey: no-go)";
-    const Rgb color = kind == PlannerKind::traditional ? colors::yellow
-                      : kind == PlannerKind::improved  ? colors::purple
-                                                       : colors::blue;
+    const Rgb color{row.colour[0], row.colour[1], row.colour[2]};
     f.paths.push_back({r.path, color, 2.5, false, planner_label});
     if (sm) f.paths.push_back({sm->path, colors::red, 2.5, false, "Bezier smoothing"});
     f.markers.push_back(start_marker(map.grid.cell_center(start)));
     f.markers.push_back(goal_marker(map.grid.cell_center(goal)));
     if (map.grid.width() > 64 || map.grid.height() > 64) f.opt.axis_units = AxisUnits::metres;
     // The free cells the robot's centre may not enter, shaded grey, with a legend entry.
-    if (opt.robot_radius_m > 0.0) f.heat = no_go_band(map.grid, fields.clearance, opt.robot_radius_m);
+    if (opt.robot_radius_m > 0.0) f.heat = no_go_band(map.grid, clearance, opt.robot_radius_m);
     if (CellLayer u = unknown_space_layer(map); !u.cells.empty()) f.cells.push_back(std::move(u));
     f.opt.obstacle_label = "obstacle";
     if (f.opt.axis_units == AxisUnits::metres) {

@@ -9,6 +9,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/experiments/planner_comparison.hpp"
 #include "chargenav/grid/map_io.hpp"
+#include "chargenav/pipeline/plan_pipeline.hpp"
 #include "chargenav/search/planner.hpp"
 #include "options.hpp"
 
@@ -88,8 +89,7 @@ struct PyPlanner {
   SearchOptions opt;
   RobotSize size;
   MetricPolicy metrics;
-  MapFields fields;
-  std::unique_ptr<Planner> planner;
+  PlanPipeline pipeline;  ///< plan -> smooth -> measure (pipeline/plan_pipeline.hpp)
   double fields_time_s = 0.0;
   std::mutex busy;
 };
@@ -106,8 +106,7 @@ std::unique_ptr<PyPlanner> make_planner(py::object map_obj, const std::string& p
   {
     py::gil_scoped_release nogil;
     const auto t0 = std::chrono::steady_clock::now();
-    p->fields = MapFields::compute(p->map->grid, p->opt);
-    p->planner = std::make_unique<Planner>(p->map->grid, p->opt, &p->fields);
+    p->pipeline.bind_and_prepare(p->map->grid, p->opt);
     p->fields_time_s = seconds_since(t0);
   }
   return p;
@@ -125,18 +124,26 @@ PyPlanResult run_query(PyPlanner& p, Cell start, Cell goal, const std::optional<
   res.collision_radius = p.metrics.collision_radius(p.map->grid);
   BusyGuard guard(p.busy, "this Planner");
   py::gil_scoped_release nogil;
-  res.r = p.planner->plan(start, goal);
-  if (!res.r.found) return res;
-  const GridMap& g = p.map->grid;
-  if (smooth) res.smoothing = smooth_segmented_bezier(g, p.fields.clearance, res.r.path, *smooth);
-  res.path = res.smoothing ? res.smoothing->path : res.r.path;
-  if (with_metrics) {
-    res.metrics = p.metrics.measure(g, p.fields.clearance, res.path);
-    res.metrics->search_time_s = res.r.stats.search_time_s;
-    res.metrics->expanded = res.r.stats.expanded;
-    if (p.size.rect)
-      res.footprint_clearance = min_footprint_clearance(g, p.fields.clearance, res.path, *p.size.rect, p.metrics.clearance_options());
+  PipelineResult out;
+  p.pipeline.search(start, goal, p.opt, out.plan);
+  // NB: the library's Planner throws for an endpoint too close for the radius.
+  if (out.plan.status == PlanStatus::endpoint_rejected) throw InvalidInput(out.plan.message);
+  if (!out.plan.found) {
+    res.r = std::move(out.plan);
+    return res;
   }
+  PipelineSteps steps;
+  steps.smooth = smooth;
+  if (with_metrics) {
+    steps.measure = MeasureStep::of(p.metrics, p.map->grid);
+    if (p.size.rect) steps.footprint = FootprintStep{*p.size.rect, p.metrics.clearance_options()};
+  }
+  p.pipeline.complete(out, steps);
+  res.r = std::move(out.plan);
+  res.smoothing = std::move(out.smoothing);
+  res.path = std::move(out.path);
+  res.metrics = std::move(out.metrics);
+  res.footprint_clearance = out.footprint_min_clearance_m;
   return res;
 }
 
@@ -307,7 +314,7 @@ for a start or goal off the map or blocked. The GIL is released while it runs.
     return "Planner(" + std::string(to_string(p.opt.planner)) + ", robot_radius_m=" + fmt(p.opt.robot_radius_m) +
            ", map " + std::to_string(p.map->grid.width()) + "x" + std::to_string(p.map->grid.height()) + ")";
   });
-  // For bench/python_plan.py: `reps` calls of the library's Planner::plan timed in C++
+  // For bench/python_plan.py: `reps` searches of the plan pipeline timed in C++
   // (steady_clock around each call), the reference a Python call is compared with.
   pl.def(
       "_time_cpp_plan",
@@ -324,7 +331,8 @@ for a start or goal off the map or blocked. The GIL is released while it runs.
         py::gil_scoped_release nogil;
         for (int i = 0; i < reps; ++i) {
           const double t0 = now();
-          const PlanResult r = p.planner->plan(Cell{start.first, start.second}, Cell{goal.first, goal.second});
+          PlanResult r;  // NB: a fresh result per call, as a Python call gets
+          p.pipeline.search(Cell{start.first, start.second}, Cell{goal.first, goal.second}, p.opt, r);
           times.push_back(now() - t0);
           if (!r.found) throw InvalidInput("_time_cpp_plan: no path");
         }

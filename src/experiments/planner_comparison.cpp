@@ -7,6 +7,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/format.hpp"
 #include "chargenav/core/options.hpp"
+#include "chargenav/pipeline/plan_pipeline.hpp"
 #include "chargenav/search/config_space.hpp"
 #include "chargenav/experiments/ablation.hpp"
 
@@ -42,23 +43,34 @@ PlannerComparison run_planner_comparison(LoadedMap map, const ComparisonOptions&
   for (const SearchOptions& o : opt.planners)
     if (o.planner == PlannerKind::improved) fields_opt = &o;
   out.fields = MapFields::compute(g, *fields_opt);
-  // 2. Every search, timed over the repetitions.
+  // 2. Every search, timed over the repetitions, through the plan pipeline
+  //    (pipeline/plan_pipeline.hpp) on those fields.
+  PlanPipeline pipeline;
+  pipeline.bind(g, out.fields.clearance);
+  pipeline.share_fields(out.fields);
+  const MeasureStep measure = MeasureStep::of(opt.metrics, g);
+  const auto search = [&](const SearchOptions& so) {
+    PipelineResult r;
+    pipeline.search(out.start, out.goal, so, r.plan);
+    if (r.plan.status == PlanStatus::endpoint_rejected) throw InvalidInput(r.plan.message);
+    return r;
+  };
   for (const SearchOptions& so : opt.planners) {
-    Planner p(g, so, &out.fields);
-    const PlanResult r = p.plan(out.start, out.goal);
+    PipelineResult res = search(so);
+    const PlanResult& r = res.plan;
     PlannerRun row;
     row.name = std::string(to_string(so.planner));
     if (out.find(row.name)) throw InvalidInput("planner comparison: planner " + row.name + " listed twice");
     row.found = r.found;
     row.message = r.message;
-    row.timing = time_repeated(opt.reps, [&] { return p.plan(out.start, out.goal).stats.search_time_s; });
+    row.timing = time_repeated(opt.reps, [&] { return search(so).plan.stats.search_time_s; });
     row.time_s = row.timing.median_s;
     if (needs_obstacle_fields(so))
       row.timing_with_fields = time_fields_and_search(g, so, out.start, out.goal, opt.reps);
     row.expanded = r.stats.expanded;
     if (r.found) {
       row.path = r.path;
-      row.metrics = opt.metrics.measure(g, out.fields.clearance, r.path);
+      row.metrics = pipeline.measure(r.path, measure);
     }
     out.rows.push_back(std::move(row));
   }
@@ -67,13 +79,12 @@ PlannerComparison run_planner_comparison(LoadedMap map, const ComparisonOptions&
   if (imp && imp->found) {
     PlannerRun row;
     row.name = "bezier";
-    row.smooth = smooth_segmented_bezier(g, out.fields.clearance, imp->path, opt.smooth);
+    row.smooth = pipeline.smooth(imp->path, opt.smooth);
     row.found = true;
     row.path = row.smooth->path;
-    row.timing = time_repeated(
-        opt.reps, [&] { return smooth_segmented_bezier(g, out.fields.clearance, imp->path, opt.smooth).time_s; });
+    row.timing = time_repeated(opt.reps, [&] { return pipeline.smooth(imp->path, opt.smooth).time_s; });
     row.time_s = imp->time_s + row.timing.median_s;
-    row.metrics = opt.metrics.measure(g, out.fields.clearance, row.path);
+    row.metrics = pipeline.measure(row.path, measure);
     out.rows.push_back(std::move(row));
   }
   return out;

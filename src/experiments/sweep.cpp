@@ -17,6 +17,7 @@
 #include "chargenav/core/options.hpp"
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/random_map.hpp"
+#include "chargenav/pipeline/plan_pipeline.hpp"
 #include "chargenav/search/workspace.hpp"
 #include "sweep_internal.hpp"
 
@@ -41,7 +42,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The key that decides whether two planners can share one MapFields: what
-/// MapFields::compute_for_search() derives from the options (planner.cpp's check_fields).
+/// MapFields::compute_for_search() derives from the options (query.cpp's check_fields).
 struct FieldsKey {
   double density_radius_m = 0.0;
   double truncation_radius_m = 0.0;
@@ -65,14 +66,6 @@ struct PreparedMap {
   MapFields base;                      ///< clearance (+ the obstacle fields of keys[0] if any)
   std::vector<FieldsKey> keys;         ///< obstacle-field keys, keys[k] <-> extra[k - 1] (k >= 1)
   std::vector<MapFields> extra;
-  const MapFields* fields_for(const SearchOptions& o) const {
-    if (!needs_obstacle_fields(o)) return &base;
-    const FieldsKey k = fields_key(o);
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      if (keys[i] == k) return i == 0 ? &base : &extra[i - 1];
-    }
-    return nullptr;  // NB: cannot happen: prepare() collected every planner's key
-  }
 };
 
 std::optional<PreparedMap> prepare_map(const SweepConfig& cfg, int size, double density, int index) {
@@ -130,10 +123,20 @@ std::vector<SweepMapRow> run_map(const SweepConfig& cfg, const PreparedMap& pm, 
   MetricOptions copt = cfg.metrics;
   copt.robot_radius_m = cfg.collision_radius_m >= 0.0 ? cfg.collision_radius_m : 0.25 * pm.map.resolution();
 
+  // The plan -> smooth -> measure pipeline on this map, with its fields and the thread's workspace.
+  PlanPipeline pipeline(&ws);
+  pipeline.bind(pm.map, field);
+  pipeline.share_fields(pm.base);
+  for (const MapFields& f : pm.extra) pipeline.share_fields(f);
+  const auto search = [&](const SearchOptions& o) {
+    PipelineResult r;
+    pipeline.search(pm.start, pm.goal, o, r.plan);
+    if (r.plan.status == PlanStatus::endpoint_rejected) throw InvalidInput(r.plan.message);
+    return r;
+  };
   // 1. The reference optimum.
-  const PlanResult ref =
-      plan_with_workspace(pm.map, pm.fields_for(cfg.reference), cfg.reference, pm.start, pm.goal, ws);
-  const double optimum = ref.found ? ref.length_m : kNaN;
+  const PipelineResult ref = search(cfg.reference);
+  const double optimum = ref.plan.found ? ref.plan.length_m : kNaN;
 
   // 2. Every planner, measured on the same map, pair and fields.
   for (const SweepPlanner& p : cfg.planners) {
@@ -149,15 +152,15 @@ std::vector<SweepMapRow> run_map(const SweepConfig& cfg, const PreparedMap& pm, 
     row.optimal_length_m = optimum;
     row.planner = p.name;
     row.smoothed = p.smooth;
-    const PlanResult r = plan_with_workspace(pm.map, pm.fields_for(p.search), p.search, pm.start, pm.goal, ws);
+    PipelineResult res = search(p.search);
+    const PlanResult& r = res.plan;
     row.found = r.found;
     row.search_time_s = r.stats.search_time_s;
     if (cfg.timing_repetitions > 1) {
       // NB: the median of the repetitions (the first run included); results are identical.
       std::vector<double> t{r.stats.search_time_s};
       for (int k = 1; k < cfg.timing_repetitions; ++k)
-        t.push_back(plan_with_workspace(pm.map, pm.fields_for(p.search), p.search, pm.start, pm.goal, ws)
-                        .stats.search_time_s);
+        t.push_back(search(p.search).plan.stats.search_time_s);
       row.search_time_s = summarize_times(t).median_s;
     }
     row.expanded = r.stats.expanded;
@@ -166,20 +169,20 @@ std::vector<SweepMapRow> run_map(const SweepConfig& cfg, const PreparedMap& pm, 
       rows.push_back(std::move(row));
       continue;
     }
-    std::vector<Vec2> smoothed;
-    const std::vector<Vec2>* path = &r.path;
-    if (p.smooth) {
-      SmoothResult sm = smooth_segmented_bezier(pm.map, field, r.path, cfg.smooth);
+    MetricOptions mopt = cfg.metrics;
+    if (p.smooth) mopt.turn_threshold_rad = std::max(mopt.turn_threshold_rad, cfg.smoothed_turn_threshold_rad);
+    PipelineSteps steps;
+    if (p.smooth) steps.smooth = cfg.smooth;
+    steps.measure = MeasureStep{mopt, copt};
+    pipeline.complete(res, steps);
+    if (res.smoothing) {
+      const SmoothResult& sm = *res.smoothing;
       row.smooth_status = std::string(to_string(sm.status));
       row.smooth_time_s = sm.time_s;
       if (sm.status != SmoothStatus::ok && sm.status != SmoothStatus::trivial) row.message = sm.message;
-      smoothed = std::move(sm.path);
-      path = &smoothed;
     }
-    MetricOptions mopt = cfg.metrics;
-    if (p.smooth) mopt.turn_threshold_rad = std::max(mopt.turn_threshold_rad, cfg.smoothed_turn_threshold_rad);
-    const PathMetrics m = measure_path(pm.map, field, *path, mopt);
-    const CollisionStats c = collision_stats(pm.map, field, *path, copt);
+    const PathMetrics& m = *res.metrics;
+    const CollisionStats& c = m.collisions;
     row.length_m = m.length_m;
     row.length_ratio = optimum > 0.0 ? m.length_m / optimum : kNaN;
     row.min_clearance_m = m.min_clearance_m;

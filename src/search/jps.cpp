@@ -12,6 +12,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/memory.hpp"
+#include "jps_open_list.hpp"
 
 namespace chargenav {
 
@@ -279,6 +280,150 @@ void check_endpoint(const GridMap& grid, Cell c, const char* which) {
   throw InvalidInput(m);
 }
 
+
+/// Octile distance in cells between two padded coordinates.
+/// NB: (max - min) + sqrt2 min is the same expression, bit for bit, as the branchy
+/// form (ax > ay ? (ax - ay) + sqrt2 ay : (ay - ax) + sqrt2 ax).
+inline double octile(int ax, int ay) noexcept {
+  const int lo = std::min(ax, ay), hi = std::max(ax, ay);
+  return (hi - lo) + std::numbers::sqrt2 * lo;
+}
+
+/// The pruned directions at padded cell u reached in direction `dir` (Harabor &
+/// Grastien 2011, without corner cutting), as a bit set of direction indices; all
+/// eight at the start (kNoDir).
+inline unsigned pruned_directions(int dir, const std::uint8_t* o, int u, int S) noexcept {
+  if (dir == kNoDir) return 0xffu;
+  const int dx = kDirDx[dir], dy = kDirDy[dir];
+  unsigned dirs = kNatural[dir];
+  if (dx == 0) {
+    for (int s : {1, -1})
+      if (!o[u + s] && o[u + s - dy * S]) dirs |= 1u << dir_index(s, 0) | 1u << dir_index(s, dy);
+  } else if (dy == 0) {
+    for (int s : {1, -1})  // forced: the side free, the side behind blocked
+      if (!o[u + s * S] && o[u - dx + s * S]) dirs |= 1u << dir_index(0, s) | 1u << dir_index(dx, s);
+  }
+  return dirs;
+}
+
+/// Where the goal lies from an expanded cell: the cardinal direction that passes it
+/// (-1: none) and its steps, the diagonal that first meets its row or column (-1:
+/// none) and its steps.
+struct GoalReach {
+  int card, card_n, diag, diag_n;
+};
+
+/// GoalReach of the goal at (ddx, ddy) cells from the expanded cell.
+inline GoalReach goal_reach(int ddx, int ddy) noexcept {
+  const int adx = std::abs(ddx), ady = std::abs(ddy), sdx = sign(ddx), sdy = sign(ddy);
+  return {ddy == 0 ? dir_index(sdx, 0) : ddx == 0 ? dir_index(0, sdy) : -1,
+          adx + ady,  // NB: one of them is 0 when card >= 0
+          ddx != 0 && ddy != 0 ? dir_index(sdx, sdy) : -1, std::min(adx, ady)};
+}
+
+/// Relaxes jump points: the per-query constants of the expansion loop.
+struct Relax {
+  JpsWorkspace::Node* nodes;
+  detail::JpsOpenList* open;
+  std::uint32_t open_s, closed_s;  ///< the stamps of open and closed nodes
+  double res, w_res;               ///< the resolution, and the weight on H times it
+  /// The jump point v, n steps from the expanded u (G gu) in direction d, the goal
+  /// (ddx, ddy) cells from u: pushed when new or improved (true), else left.
+  bool operator()(int u, double gu, int v, int d, int n, int ddx, int ddy) const {
+    JpsWorkspace::Node& vr = nodes[v];
+    if (vr.stamp == closed_s) return false;
+    // NB: res * octile(n |dx|, n |dy|) bit for bit: octile(n, n) = 0 + sqrt2 n, octile(n, 0) = n + 0.
+    const double gv = gu + res * ((kDiagonals >> d) & 1u ? std::numbers::sqrt2 * n : static_cast<double>(n));
+    if (vr.stamp == open_s && gv >= vr.g) return false;
+    vr = {gv, u, open_s};
+    open->push(gv + w_res * octile(std::abs(ddx - n * kDirDx[d]), std::abs(ddy - n * kDirDy[d])), gv, v, d);
+    return true;
+  }
+};
+
+/// The cut-offs of one query (JpsOptions::max_expansions, timeout_s).
+struct StopRule {
+  std::uint64_t max_exp;
+  bool timed;
+  std::chrono::steady_clock::time_point deadline;
+  StopRule(const JpsOptions& opt, std::chrono::steady_clock::time_point t0)
+      : max_exp(opt.max_expansions > 0 ? opt.max_expansions : std::numeric_limits<std::uint64_t>::max()),
+        timed(opt.timeout_s > 0.0),
+        deadline(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(timed ? opt.timeout_s : 0.0))) {}
+  /// Why the search stops before expanding its `expanded`-th node (found: it goes on).
+  PlanStatus check(std::uint64_t expanded) const {
+    if (expanded >= max_exp) return PlanStatus::max_expansions;
+    // NB: a jump point's scans cover many cells, so one clock read per 64 expansions.
+    if (timed && expanded % 64 == 0 && std::chrono::steady_clock::now() >= deadline) return PlanStatus::timeout;
+    return PlanStatus::found;
+  }
+};
+
+/// The steps of a jump in direction d read from the jump table entry D (0: none),
+/// stopping at the goal where the jump passes it or meets its row or column (a
+/// "target jump point": its own jumps reach the goal).
+inline int table_steps(int D, int d, const GoalReach& goal) noexcept {
+  const int reach = D > 0 ? D : -D;
+  int n = D > 0 ? D : 0;
+  if (d == goal.card) {
+    if (goal.card_n <= reach) n = goal.card_n;
+  } else if (d == goal.diag) {
+    if (goal.diag_n <= reach) n = goal.diag_n;
+  }
+  return n;
+}
+
+/// The steps of a jump in direction d found by scanning the bit rows (0: none).
+inline int scan_steps(const Grids& k, int u, int ux, int uy, int d, int S) noexcept {
+  const int v = jump(k, u, ux, uy, kDirDx[d], kDirDy[d]);
+  if (v < 0) return 0;
+  return kDirDx[d] != 0 ? (v % S - ux) * kDirDx[d] : (v / S - uy) * kDirDy[d];
+}
+
+/// The full cell path from the jump points' parents (every jump is straight or
+/// diagonal, so interpolated) into `cells`, start first; returns its length summed
+/// per move in path order (as the Planner sums it for A*). `chain`: scratch.
+double write_cells(std::vector<Cell>& chain, const JpsWorkspace::Node* nodes, int g_idx, int S, double res,
+                   std::vector<Cell>& cells) {
+  std::size_t count = 1;  // chain: padded coordinates, goal first
+  for (int i = g_idx;;) {
+    const int y = i / S;
+    const Cell c{i - y * S, y};
+    if (!chain.empty())
+      count += static_cast<std::size_t>(std::max(std::abs(c.x - chain.back().x), std::abs(c.y - chain.back().y)));
+    chain.push_back(c);
+    i = nodes[i].parent;
+    if (i < 0) break;
+  }
+  cells.resize(count);  // NB: one sizing for the whole path, written in place
+  // NB: a cell is written as one 64-bit word y * 2^32 + x (Cell's layout: x, then
+  // y, 32 bits each, little-endian), so a move is one add of dy * 2^32 + dx (exact
+  // in 64 bits, x stays >= 0); a static_assert below pins the layout.
+  static_assert(sizeof(Cell) == 8 && offsetof(Cell, y) == 4 && std::endian::native == std::endian::little);
+  auto packed = [](int x, int y) { return static_cast<std::int64_t>(y) * (std::int64_t{1} << 32) + x; };
+  Cell* out_cell = cells.data();
+  Cell a{chain.back().x - 1, chain.back().y - 1};
+  std::int64_t w = packed(a.x, a.y);
+  std::memcpy(static_cast<void*>(out_cell++), &w, sizeof w);
+  const double diag_len = res * std::numbers::sqrt2;
+  double length = 0.0;
+  for (std::size_t j = chain.size() - 1; j > 0; --j) {
+    const Cell b{chain[j - 1].x - 1, chain[j - 1].y - 1};
+    const int dx = sign(b.x - a.x), dy = sign(b.y - a.y);
+    const int n = std::max(std::abs(b.x - a.x), std::abs(b.y - a.y));
+    const double len = dx != 0 && dy != 0 ? diag_len : res;
+    const std::int64_t delta = packed(dx, dy);
+    for (Cell* const end = out_cell + n; out_cell != end; ++out_cell) {
+      w += delta;
+      std::memcpy(static_cast<void*>(out_cell), &w, sizeof w);
+      length += len;
+    }
+    a = b;
+  }
+  return length;
+}
+
 }  // namespace
 
 JpsOutcome jps_search(const GridMap& grid, Cell start, Cell goal, JpsWorkspace& ws, const JpsOptions& opt,
@@ -316,98 +461,17 @@ JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell go
                 grid.occupancy(), S, g_idx};
   JpsWorkspace::Node* nodes = ws.nodes_.data();
   const std::uint32_t open_s = ws.gen_, closed_s = ws.gen_ + 1u;
-  // Octile distance in cells between two padded coordinates.
-  // NB: (max - min) + sqrt2 min is the same expression, bit for bit, as the branchy
-  // form (ax > ay ? (ax - ay) + sqrt2 ay : (ay - ax) + sqrt2 ax).
-  auto octile = [](int ax, int ay) {
-    const int lo = std::min(ax, ay), hi = std::max(ax, ay);
-    return (hi - lo) + std::numbers::sqrt2 * lo;
-  };
-  // The open list: a binary max-heap under `worse` (lower F first, then higher G:
-  // deeper nodes first on an F plateau), on the workspace's storage (heap_'s size
-  // is its capacity; hn entries live). NB: push and pop are libstdc++'s push_heap /
-  // pop_heap steps written out; with the slot below, entries equal in both F and G
-  // may leave in another order (any order of those is a valid A* tie-break).
-  using Entry = JpsWorkspace::Entry;
-  auto worse = [](const Entry& x, const Entry& y) { return x.f > y.f || (x.f == y.f && x.g < y.g); };
-  std::vector<Entry>& heap_store = ws.heap_;
-  Entry* heap = heap_store.data();
-  std::size_t hn = 0, hcap = heap_store.size();
-  auto sift_up = [&](std::size_t hole, Entry e) {
-    std::size_t parent = (hole - 1) / 2;
-    while (hole > 0 && worse(heap[parent], e)) {
-      heap[hole] = heap[parent];
-      hole = parent;
-      parent = (hole - 1) / 2;
-    }
-    heap[hole] = e;
-  };
-  auto heap_push = [&](const Entry& e) {
-    if (hn == hcap) {
-      heap_store.resize(hn * 2 + 16);
-      heap = heap_store.data();
-      hcap = heap_store.size();
-    }
-    sift_up(hn++, e);
-  };
-  auto heap_pop = [&]() {
-    const Entry top = heap[0];
-    const Entry last = heap[--hn];
-    if (hn > 0) {  // move the hole at 0 down to a leaf along the better children, then place `last`
-      std::size_t hole = 0, child = 0;
-      while (child < (hn - 1) / 2) {
-        child = 2 * (child + 1);
-        if (worse(heap[child], heap[child - 1])) --child;
-        heap[hole] = heap[child];
-        hole = child;
-      }
-      if ((hn & 1) == 0 && child == (hn - 2) / 2) {
-        child = 2 * (child + 1);
-        heap[hole] = heap[child - 1];
-        hole = child - 1;
-      }
-      sift_up(hole, last);
-    }
-    return top;
-  };
-  // NB: one entry held in front of the heap: the best pushed since the last pop
-  // unless the heap holds a better one. A pop takes the better of it and the heap's
-  // top, so the open list still yields a best entry; it saves the heap operations
-  // of the common case where a successor is expanded next (in an open room, every
-  // jump point on the way to the goal keeps F).
-  Entry slot{};
-  bool has_slot = false;
-  auto push = [&](double f, double g, int idx, int dir) {
-    const Entry e{f, g, idx, dir};
-    if (!has_slot) {
-      slot = e;
-      has_slot = true;
-    } else if (worse(slot, e)) {
-      heap_push(slot);
-      slot = e;
-    } else {
-      heap_push(e);
-    }
-  };
-  auto pop = [&]() {
-    if (has_slot && (hn == 0 || !worse(slot, heap[0]))) {
-      has_slot = false;
-      return slot;
-    }
-    return heap_pop();
-  };
-
+  detail::JpsOpenList open(ws.heap_);
+  const Relax relax{nodes, &open, open_s, closed_s, res, w_res};
   nodes[s_idx] = {0.0, -1, open_s};
-  push(w_res * octile(std::abs(start.x - goal.x), std::abs(start.y - goal.y)), 0.0, s_idx, kNoDir);
+  open.push(w_res * octile(std::abs(start.x - goal.x), std::abs(start.y - goal.y)), 0.0, s_idx, kNoDir);
   std::uint64_t expanded = 0, generated = 0;
-  const std::uint64_t max_exp = opt.max_expansions > 0 ? opt.max_expansions : std::numeric_limits<std::uint64_t>::max();
-  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                 std::chrono::duration<double>(timed ? opt.timeout_s : 0.0));
+  const StopRule stop_rule(opt, t0);
   const std::uint8_t* o = k.occ;
   int step[8];  // padded index offset of one move in each direction
   for (int d = 0; d < 8; ++d) step[d] = kDirDx[d] + kDirDy[d] * S;
-  while (has_slot || hn > 0) {
-    const Entry top = pop();
+  while (!open.empty()) {
+    const JpsWorkspace::Entry top = open.pop();
     const int u = top.index;
     JpsWorkspace::Node& ur = nodes[u];
     if (ur.stamp == closed_s || top.g != ur.g) continue;  // stale
@@ -418,13 +482,8 @@ JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell go
       out.cost = ur.g;
       break;
     }
-    if (expanded >= max_exp) {
-      out.status = PlanStatus::max_expansions;
-      break;
-    }
-    // NB: a jump point's scans cover many cells, so one clock read per 64 expansions.
-    if (timed && expanded % 64 == 0 && std::chrono::steady_clock::now() >= deadline) {
-      out.status = PlanStatus::timeout;
+    if (const PlanStatus stop = stop_rule.check(expanded); stop != PlanStatus::found) {
+      out.status = stop;
       break;
     }
     ++expanded;
@@ -434,102 +493,26 @@ JpsOutcome detail::jps_search_unchecked(const GridMap& grid, Cell start, Cell go
     //    a bit set of direction indices; NB: a live entry's direction is the one its
     //    node was reached by (a node is re-pushed only with a smaller G, which makes
     //    older entries stale), so the parent need not be read.
-    unsigned dirs = 0xffu;
-    if (top.dir != kNoDir) {
-      const int dx = kDirDx[top.dir], dy = kDirDy[top.dir];
-      dirs = kNatural[top.dir];
-      if (dx == 0) {
-        for (int s : {1, -1})
-          if (!o[u + s] && o[u + s - dy * S]) dirs |= 1u << dir_index(s, 0) | 1u << dir_index(s, dy);
-      } else if (dy == 0) {
-        for (int s : {1, -1})  // forced: the side free, the side behind blocked
-          if (!o[u + s * S] && o[u - dx + s * S]) dirs |= 1u << dir_index(0, s) | 1u << dir_index(dx, s);
-      }
-    }
-    // 2. Jump in each and relax the jump points found: n steps (0: none). With the
-    //    table: one read, and the goal where the jump passes it (cardinal: the
-    //    direction goal_card, n = goal_card_n) or first meets its row or column
-    //    (diagonal: the direction goal_diag, n = goal_diag_n, a "target jump point";
-    //    its own jumps reach the goal).
+    unsigned dirs = pruned_directions(top.dir, o, u, S);
+    // 2. Jump in each and relax the jump points found: n steps (0: none; with the
+    //    table one read, stopping at the goal: table_steps).
     const int ddx = gx - ux, ddy = gy - uy;
-    const int adx = std::abs(ddx), ady = std::abs(ddy), sdx = sign(ddx), sdy = sign(ddy);
-    const int goal_card = ddy == 0 ? dir_index(sdx, 0) : ddx == 0 ? dir_index(0, sdy) : -1;
-    const int goal_card_n = adx + ady;  // NB: one of them is 0 when goal_card >= 0
-    const int goal_diag = ddx != 0 && ddy != 0 ? dir_index(sdx, sdy) : -1;
-    const int goal_diag_n = std::min(adx, ady);
+    const GoalReach reach = goal_reach(ddx, ddy);
     // NB: J is null without a table (a null pointer plus an offset is undefined).
     const std::int16_t* Ju = table ? J + static_cast<std::size_t>(u) * 8 : nullptr;
     // NB: with the table, only the directions with a jump point ahead or the goal's.
     if (table)
-      dirs &= jmask[u] | (goal_card >= 0 ? 1u << goal_card : 0u) | (goal_diag >= 0 ? 1u << goal_diag : 0u);
+      dirs &= jmask[u] | (reach.card >= 0 ? 1u << reach.card : 0u) | (reach.diag >= 0 ? 1u << reach.diag : 0u);
     for (; dirs != 0; dirs &= dirs - 1) {
       const int d = std::countr_zero(dirs);
-      int n = 0;
-      if (table) {
-        const int D = Ju[d];
-        const int reach = D > 0 ? D : -D;
-        n = D > 0 ? D : 0;
-        if (d == goal_card) {
-          if (goal_card_n <= reach) n = goal_card_n;
-        } else if (d == goal_diag) {
-          if (goal_diag_n <= reach) n = goal_diag_n;
-        }
-      } else {
-        const int v = jump(k, u, ux, uy, kDirDx[d], kDirDy[d]);
-        if (v >= 0) n = kDirDx[d] != 0 ? (v % S - ux) * kDirDx[d] : (v / S - uy) * kDirDy[d];
-      }
+      const int n = table ? table_steps(Ju[d], d, reach) : scan_steps(k, u, ux, uy, d, S);
       if (n <= 0) continue;
-      const int v = u + n * step[d];
-      JpsWorkspace::Node& vr = nodes[v];
-      if (vr.stamp == closed_s) continue;
-      // NB: res * octile(n |dx|, n |dy|) bit for bit: octile(n, n) = 0 + sqrt2 n, octile(n, 0) = n + 0.
-      const double gv = gu + res * ((kDiagonals >> d) & 1u ? std::numbers::sqrt2 * n : static_cast<double>(n));
-      if (vr.stamp == open_s && gv >= vr.g) continue;
-      vr = {gv, u, open_s};
-      push(gv + w_res * octile(std::abs(ddx - n * kDirDx[d]), std::abs(ddy - n * kDirDy[d])), gv, v, d);
-      ++generated;
+      if (relax(u, gu, u + n * step[d], d, n, ddx, ddy)) ++generated;
     }
   }
-  // 3. The full cell path: every jump is straight or diagonal, so interpolate; the
-  //    length is summed per move in path order (as the Planner sums it for A*).
+  // 3. The full cell path (write_cells).
   if (out.found) {
-    std::vector<Cell>& chain = ws.chain_;  // padded coordinates, goal first
-    std::size_t count = 1;
-    for (int i = g_idx;;) {
-      const int y = i / S;
-      const Cell c{i - y * S, y};
-      if (!chain.empty())
-        count += static_cast<std::size_t>(std::max(std::abs(c.x - chain.back().x), std::abs(c.y - chain.back().y)));
-      chain.push_back(c);
-      i = nodes[i].parent;
-      if (i < 0) break;
-    }
-    cells.resize(count);  // NB: one sizing for the whole path, written in place
-    // NB: a cell is written as one 64-bit word y * 2^32 + x (Cell's layout: x, then
-    // y, 32 bits each, little-endian), so a move is one add of dy * 2^32 + dx (exact
-    // in 64 bits, x stays >= 0); a static_assert below pins the layout.
-    static_assert(sizeof(Cell) == 8 && offsetof(Cell, y) == 4 && std::endian::native == std::endian::little);
-    auto packed = [](int x, int y) { return static_cast<std::int64_t>(y) * (std::int64_t{1} << 32) + x; };
-    Cell* out_cell = cells.data();
-    Cell a{chain.back().x - 1, chain.back().y - 1};
-    std::int64_t w = packed(a.x, a.y);
-    std::memcpy(static_cast<void*>(out_cell++), &w, sizeof w);
-    const double diag_len = res * std::numbers::sqrt2;
-    double length = 0.0;
-    for (std::size_t j = chain.size() - 1; j > 0; --j) {
-      const Cell b{chain[j - 1].x - 1, chain[j - 1].y - 1};
-      const int dx = sign(b.x - a.x), dy = sign(b.y - a.y);
-      const int n = std::max(std::abs(b.x - a.x), std::abs(b.y - a.y));
-      const double len = dx != 0 && dy != 0 ? diag_len : res;
-      const std::int64_t delta = packed(dx, dy);
-      for (Cell* const end = out_cell + n; out_cell != end; ++out_cell) {
-        w += delta;
-        std::memcpy(static_cast<void*>(out_cell), &w, sizeof w);
-        length += len;
-      }
-      a = b;
-    }
-    out.length_m = length;
+    out.length_m = write_cells(ws.chain_, nodes, g_idx, S, res, cells);
   } else {
     cells.clear();
   }

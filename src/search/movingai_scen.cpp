@@ -90,6 +90,44 @@ Printed parse_printed(std::string_view s, const std::string& file, int line) {
   return p;
 }
 
+/// The header line "version 1", else ParseError naming the file and line.
+void check_version_line(std::string_view l, const std::string& name, int line) {
+  const auto f = split(l, false);
+  if (f.size() != 2 || f[0] != "version")
+    throw ParseError(name, line, "expected the header 'version 1', got '" + std::string(l) + "'");
+  double v = 0.0;
+  const auto r = std::from_chars(f[1].data(), f[1].data() + f[1].size(), v);
+  if (r.ec != std::errc() || r.ptr != f[1].data() + f[1].size() || v != 1.0)
+    throw ParseError(name, line, "unsupported scenario version '" + std::string(f[1]) + "' (expected 1)");
+}
+
+/// Each problem's tolerance from how the file printed its optimum (see the header).
+void set_tolerances(const std::vector<Printed>& printed, std::vector<ScenProblem>& out) {
+  bool fixed = !printed.empty() && printed.front().decimals > 0;
+  int max_sig = 0;
+  for (const Printed& pr : printed) {
+    fixed = fixed && pr.decimals == printed.front().decimals;
+    max_sig = std::max(max_sig, pr.significant);
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Printed& pr = printed[i];
+    double tol;
+    if (fixed) {
+      tol = 0.5 * std::pow(10.0, -pr.decimals);
+    } else {
+      const int e = pr.value > 0.0 ? static_cast<int>(std::floor(std::log10(pr.value))) : 0;
+      tol = 0.5 * std::pow(10.0, e - max_sig + 1);
+      // A value printed with more decimals than that is at least that precise.
+      tol = std::min(tol, pr.decimals > 0 ? 0.5 * std::pow(10.0, -pr.decimals) : tol);
+      // NB: the "%g" files' lengths went through a 32-bit float before printing
+      // (den520d.map.scen line 588 prints 235.764 for 235.764502: float(235.764502)
+      // = 235.764496): allow one float ulp of the value.
+      if (pr.value > 0.0) tol += std::ldexp(1.0, std::ilogb(pr.value) - 23);
+    }
+    out[i].tolerance = tol + 1e-9 * std::max(1.0, pr.value);
+  }
+}
+
 }  // namespace
 
 std::vector<ScenProblem> parse_scenarios(const std::string& text, const std::string& name) {
@@ -105,13 +143,7 @@ std::vector<ScenProblem> parse_scenarios(const std::string& text, const std::str
     if (l.empty()) continue;
     // 1. The header: "version N".
     if (!have_version) {
-      const auto f = split(l, false);
-      if (f.size() != 2 || f[0] != "version")
-        throw ParseError(name, line, "expected the header 'version 1', got '" + std::string(l) + "'");
-      double v = 0.0;
-      const auto r = std::from_chars(f[1].data(), f[1].data() + f[1].size(), v);
-      if (r.ec != std::errc() || r.ptr != f[1].data() + f[1].size() || v != 1.0)
-        throw ParseError(name, line, "unsupported scenario version '" + std::string(f[1]) + "' (expected 1)");
+      check_version_line(l, name, line);
       have_version = true;
       continue;
     }
@@ -153,29 +185,7 @@ std::vector<ScenProblem> parse_scenarios(const std::string& text, const std::str
   if (!have_version) throw ParseError(name, 0, "empty scenario file: expected the header 'version 1'");
 
   // 3. Tolerances from the file's printing (see the header).
-  bool fixed = !printed.empty() && printed.front().decimals > 0;
-  int max_sig = 0;
-  for (const Printed& pr : printed) {
-    fixed = fixed && pr.decimals == printed.front().decimals;
-    max_sig = std::max(max_sig, pr.significant);
-  }
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    const Printed& pr = printed[i];
-    double tol;
-    if (fixed) {
-      tol = 0.5 * std::pow(10.0, -pr.decimals);
-    } else {
-      const int e = pr.value > 0.0 ? static_cast<int>(std::floor(std::log10(pr.value))) : 0;
-      tol = 0.5 * std::pow(10.0, e - max_sig + 1);
-      // A value printed with more decimals than that is at least that precise.
-      tol = std::min(tol, pr.decimals > 0 ? 0.5 * std::pow(10.0, -pr.decimals) : tol);
-      // NB: the "%g" files' lengths went through a 32-bit float before printing
-      // (den520d.map.scen line 588 prints 235.764 for 235.764502: float(235.764502)
-      // = 235.764496): allow one float ulp of the value.
-      if (pr.value > 0.0) tol += std::ldexp(1.0, std::ilogb(pr.value) - 23);
-    }
-    out[i].tolerance = tol + 1e-9 * std::max(1.0, pr.value);
-  }
+  set_tolerances(printed, out);
   return out;
 }
 

@@ -40,7 +40,8 @@ void plan_validated(const QueryInputs& in, const SearchOptions& opt, Cell start,
   q.clearance = in.clearance;
   GridMap temporary;
   GridMap& grid = in.cspace != nullptr ? *in.cspace : temporary;
-  grid = ConfigurationSpace::build(map, *q.clearance, opt.robot_radius_m).grid();
+  if (!in.cspace_ready || in.cspace == nullptr)
+    grid = ConfigurationSpace::build(map, *q.clearance, opt.robot_radius_m).grid();
   detail::CarveGuard carve(grid, map, opt, start, goal);
   q.search_grid = &grid;
   detail::plan_checked(q, opt, start, goal, *in.workspace, out);

@@ -37,10 +37,12 @@ PlannerRegistry& PlannerRegistry::instance() {
 const PlannerRow& PlannerRegistry::add(PlannerRow row) {
   if (row.name.empty()) throw InvalidInput("PlannerRegistry::add: a planner needs a name");
   if (!row.run) throw InvalidInput("PlannerRegistry::add: planner '" + row.name + "' has no run function");
-  if (find(row.name) != nullptr)
-    throw InvalidInput("PlannerRegistry::add: a planner named '" + row.name + "' is already registered");
   AddedRows& a = added();
-  const std::lock_guard lock(a.mutex);
+  const std::lock_guard lock(a.mutex);  // NB: the name checked and added under one lock
+  bool taken = false;
+  for (const PlannerKind k : kBuiltins) taken = taken || builtin(k).name == row.name;
+  for (const PlannerRow& r : a.rows) taken = taken || r.name == row.name;
+  if (taken) throw InvalidInput("PlannerRegistry::add: a planner named '" + row.name + "' is already registered");
   return a.rows.emplace_back(std::move(row));
 }
 

@@ -105,6 +105,57 @@ SearchOptions movingai_options() {
 
 // ------------------------------------------------------- declared options ---
 
+namespace {
+
+/// The improved planner's options (SPEC Eq. 3-8), in the order of the docs' tables.
+void declare_improved_options(OptionSet<SearchOptions>& d) {
+  const OptionBounds nonneg = OptionBounds::non_negative();
+  d.real("improved.w_base1", [](auto& o) -> auto& { return o.improved.w_base1; }, nonneg, "w_base1 (Eq. 5)");
+  d.real("improved.w_base2", [](auto& o) -> auto& { return o.improved.w_base2; }, nonneg, "w_base2 (Eq. 5)");
+  d.real("improved.delta_w", [](auto& o) -> auto& { return o.improved.delta_w; }, nonneg, "delta w (Eq. 5)");
+  d.real("improved.w1_min", [](auto& o) -> auto& { return o.improved.w1_min; }, nonneg, "lower bound of w1");
+  d.real("improved.w1_max", [](auto& o) -> auto& { return o.improved.w1_max; }, nonneg, "upper bound of w1");
+  d.real("improved.w2_min", [](auto& o) -> auto& { return o.improved.w2_min; }, nonneg, "lower bound of w2");
+  d.real("improved.w2_max", [](auto& o) -> auto& { return o.improved.w2_max; }, nonneg, "upper bound of w2");
+  d.real("improved.density_radius_m", [](auto& o) -> auto& { return o.improved.density_radius_m; },
+         OptionBounds::positive(), "radius r (m) of the obstacle density E (Eq. 7)");
+  d.real("improved.ob_radius_m", [](auto& o) -> auto& { return o.improved.ob.truncation_radius_m; },
+         nonneg.or_infinity(), "Ob (Eq. 3) counts the obstacle cells within this radius (m); 0 or inf: all");
+  d.choice("improved.ob_scaling", [](auto& o) -> auto& { return o.improved.ob.scaling; },
+           std::vector<std::pair<std::string, ObScaling>>{{"per_cell", ObScaling::per_cell},
+                                                          {"area_fraction", ObScaling::area_fraction}},
+           "Ob per obstacle cell (literal Eq. 3) or as the weighted share of the disc's area");
+  d.flag("improved.ob_outside_is_obstacle", [](auto& o) -> auto& { return o.improved.ob.outside_is_obstacle; },
+         "the cells beyond the map edge count as obstacles in Ob and E");
+  d.choice("improved.ob_placement", [](auto& o) -> auto& { return o.improved.ob_placement; },
+           choice_names({ObPlacement::heuristic, ObPlacement::cost}),
+           "Ob in the heuristic (literal Eq. 4) or accumulated as a cost along G");
+  d.real("improved.ob_scale", [](auto& o) -> auto& { return o.improved.ob_scale; }, nonneg,
+         "lambda: Ob enters as lambda Ob");
+  d.choice("improved.progress", [](auto& o) -> auto& { return o.improved.progress; },
+           choice_names({ProgressReading::remaining_ratio, ProgressReading::one_minus_remaining}),
+           "the progress P of Eq. 8: d(n,goal)/d(start,goal) or 1 minus it");
+}
+
+/// A planner or a reading selected: the options start from that planner's defaults.
+void select_planner_defaults(SearchOptions& o, const std::vector<OptionAssignment>& sel) {
+  PlannerKind kind = o.planner;
+  bool paper = false;
+  for (const auto& [name, v] : sel) {
+    if (name == "planner") kind = parse_planner_kind(std::get<std::string>(v));
+    if (name == "reading") paper = std::get<std::string>(v) == "paper";
+  }
+  const SearchOptions keep = o;
+  o = paper ? paper_options(kind) : default_options(kind);
+  o.robot_radius_m = keep.robot_radius_m;
+  o.endpoints = keep.endpoints;
+  o.max_expansions = keep.max_expansions;
+  o.timeout_s = keep.timeout_s;
+  o.measure_time = keep.measure_time;
+}
+
+}  // namespace
+
 const OptionSet<SearchOptions>& search_option_set() {
   static const OptionSet<SearchOptions> set = [] {
     constexpr long long kMax = std::numeric_limits<long long>::max();
@@ -132,31 +183,7 @@ const OptionSet<SearchOptions>& search_option_set() {
            "multiplier w on H (traditional, dijkstra, reference8)");
     d.real("guideline_weight", [](auto& o) -> auto& { return o.reference8.guideline_weight; }, nonneg,
            "reference8: weight k of the distance to the guideline");
-    d.real("improved.w_base1", [](auto& o) -> auto& { return o.improved.w_base1; }, nonneg, "w_base1 (Eq. 5)");
-    d.real("improved.w_base2", [](auto& o) -> auto& { return o.improved.w_base2; }, nonneg, "w_base2 (Eq. 5)");
-    d.real("improved.delta_w", [](auto& o) -> auto& { return o.improved.delta_w; }, nonneg, "delta w (Eq. 5)");
-    d.real("improved.w1_min", [](auto& o) -> auto& { return o.improved.w1_min; }, nonneg, "lower bound of w1");
-    d.real("improved.w1_max", [](auto& o) -> auto& { return o.improved.w1_max; }, nonneg, "upper bound of w1");
-    d.real("improved.w2_min", [](auto& o) -> auto& { return o.improved.w2_min; }, nonneg, "lower bound of w2");
-    d.real("improved.w2_max", [](auto& o) -> auto& { return o.improved.w2_max; }, nonneg, "upper bound of w2");
-    d.real("improved.density_radius_m", [](auto& o) -> auto& { return o.improved.density_radius_m; },
-           OptionBounds::positive(), "radius r (m) of the obstacle density E (Eq. 7)");
-    d.real("improved.ob_radius_m", [](auto& o) -> auto& { return o.improved.ob.truncation_radius_m; },
-           nonneg.or_infinity(), "Ob (Eq. 3) counts the obstacle cells within this radius (m); 0 or inf: all");
-    d.choice("improved.ob_scaling", [](auto& o) -> auto& { return o.improved.ob.scaling; },
-             std::vector<std::pair<std::string, ObScaling>>{{"per_cell", ObScaling::per_cell},
-                                                            {"area_fraction", ObScaling::area_fraction}},
-             "Ob per obstacle cell (literal Eq. 3) or as the weighted share of the disc's area");
-    d.flag("improved.ob_outside_is_obstacle", [](auto& o) -> auto& { return o.improved.ob.outside_is_obstacle; },
-           "the cells beyond the map edge count as obstacles in Ob and E");
-    d.choice("improved.ob_placement", [](auto& o) -> auto& { return o.improved.ob_placement; },
-             choice_names({ObPlacement::heuristic, ObPlacement::cost}),
-             "Ob in the heuristic (literal Eq. 4) or accumulated as a cost along G");
-    d.real("improved.ob_scale", [](auto& o) -> auto& { return o.improved.ob_scale; }, nonneg,
-           "lambda: Ob enters as lambda Ob");
-    d.choice("improved.progress", [](auto& o) -> auto& { return o.improved.progress; },
-             choice_names({ProgressReading::remaining_ratio, ProgressReading::one_minus_remaining}),
-             "the progress P of Eq. 8: d(n,goal)/d(start,goal) or 1 minus it");
+    declare_improved_options(d);
     d.real("robot_radius_m", [](auto& o) -> auto& { return o.robot_radius_m; }, nonneg,
            "plan for a disc of this radius (m): the path keeps it from obstacles, unknown cells and the map edge")
         .only(kOptionCli | kOptionJson);
@@ -171,21 +198,7 @@ const OptionSet<SearchOptions>& search_option_set() {
     // NB: a planner or a reading starts from that planner's defaults (default_options:
     // physical units; paper_options: the literal Eq. 3-8); the other options apply on
     // top. The robot's radius, the endpoint policy and the cut-offs are kept.
-    d.on_select([](SearchOptions& o, const std::vector<OptionAssignment>& sel) {
-      PlannerKind kind = o.planner;
-      bool paper = false;
-      for (const auto& [name, v] : sel) {
-        if (name == "planner") kind = parse_planner_kind(std::get<std::string>(v));
-        if (name == "reading") paper = std::get<std::string>(v) == "paper";
-      }
-      const SearchOptions keep = o;
-      o = paper ? paper_options(kind) : default_options(kind);
-      o.robot_radius_m = keep.robot_radius_m;
-      o.endpoints = keep.endpoints;
-      o.max_expansions = keep.max_expansions;
-      o.timeout_s = keep.timeout_s;
-      o.measure_time = keep.measure_time;
-    });
+    d.on_select(select_planner_defaults);
     return d;
   }();
   return set;

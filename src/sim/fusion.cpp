@@ -7,6 +7,7 @@
 #include <string>
 
 #include "chargenav/core/error.hpp"
+#include "chargenav/pipeline/plan_pipeline.hpp"
 #include "chargenav/robot/footprint.hpp"
 
 namespace chargenav {
@@ -116,6 +117,12 @@ GridMap inflate_map(const GridMap& known, const DistanceField& field, double rad
 
 GlobalPlan plan_global(const GridMap& known, const DistanceField& field, Vec2 start, Vec2 goal,
                        const RobotModel& robot, const FusionOptions& opt) {
+  PlanPipeline pipeline;
+  return plan_global(pipeline, known, field, start, goal, robot, opt);
+}
+
+GlobalPlan plan_global(PlanPipeline& pipeline, const GridMap& known, const DistanceField& field, Vec2 start,
+                       Vec2 goal, const RobotModel& robot, const FusionOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   GlobalPlan gp;
   const Cell sc = known.world_to_cell(start), gc = known.world_to_cell(goal);
@@ -138,49 +145,46 @@ GlobalPlan plan_global(const GridMap& known, const DistanceField& field, Vec2 st
   // NB: the search plans on the configuration space of a disc of the inflation radius
   // (SearchOptions::robot_radius_m: cell centres keep >= R from every known obstacle
   // and the map edge, diagonals need both side cells), leaving a tight start or goal
-  // the way Nav2 does (EndpointPolicy::escape). Ob and E (improved) are computed once
-  // on the known map and shared by every radius of the ladder.
+  // the way Nav2 does (EndpointPolicy::escape). The pipeline computes Ob and E
+  // (improved) once per call on the known map, shares them and its workspace between
+  // the radii of the ladder, and reads `field` in place.
   SearchOptions so = opt.search;
   so.endpoints = opt.inflation.carve_endpoints ? EndpointPolicy::escape : EndpointPolicy::reject;
-  MapFields fields = MapFields::compute_for_search(known, so);
-  fields.clearance = field;
-  PlanResult pr;
+  pipeline.bind(known, field);
+  PipelineResult pr;
   for (const double radius : ladder) {
     so.robot_radius_m = radius;
-    try {
-      Planner planner(known, so, &fields);
-      pr = planner.plan(sc, gc);
-    } catch (const InvalidInput& e) {
-      // reject policy: the start or goal keeps less than the radius; try a smaller one.
-      pr = PlanResult{};
-      pr.message = e.what();
-      continue;
-    }
-    gp.stats.expanded += pr.stats.expanded;
-    gp.stats.generated += pr.stats.generated;
-    gp.stats.search_time_s += pr.stats.search_time_s;
-    if (pr.found) {
+    // reject policy: an endpoint that keeps less than the radius (status
+    // endpoint_rejected) tries the next, smaller radius like a radius without a path.
+    pipeline.search(sc, gc, so, pr.plan);
+    gp.stats.expanded += pr.plan.stats.expanded;
+    gp.stats.generated += pr.plan.stats.generated;
+    gp.stats.search_time_s += pr.plan.stats.search_time_s;
+    if (pr.plan.found) {
       gp.inflation_m = radius;
       break;
     }
   }
-  if (!pr.found) {
-    gp.message = pr.message.empty() ? "no path on the inflated known map" : pr.message;
+  if (!pr.plan.found) {
+    gp.message = pr.plan.message.empty() ? "no path on the inflated known map" : pr.plan.message;
     gp.plan_time_s = seconds_since(t0);
     return gp;
   }
-  // 3. The raw path from the exact start to the exact goal.
-  gp.raw = pr.path;
-  if (gp.raw.size() < 2) gp.raw = {start, goal};
-  gp.raw.front() = start;
-  gp.raw.back() = goal;
-  for (std::size_t i = 1; i < gp.raw.size(); ++i) gp.raw_length_m += distance(gp.raw[i - 1], gp.raw[i]);
-  // 4. Smoothing (the clearance the smoother preserves is the inflation radius).
-  gp.path = gp.raw;
+  // 3. The raw path from the exact start to the exact goal, and its smoothing (the
+  //    clearance the smoother preserves is the inflation radius).
+  PipelineSteps steps;
+  steps.exact_ends = {start, goal};
   if (opt.smoothing) {
-    SmoothOptions smo = opt.smooth;
-    smo.robot_radius_m = std::max(gp.inflation_m, 1e-3);
-    const SmoothResult sr = smooth_segmented_bezier(known, field, gp.raw, smo);
+    steps.smooth = opt.smooth;
+    steps.smooth->robot_radius_m = std::max(gp.inflation_m, 1e-3);
+  }
+  pipeline.complete(pr, steps);
+  gp.raw = std::move(pr.grid_path);
+  for (std::size_t i = 1; i < gp.raw.size(); ++i) gp.raw_length_m += distance(gp.raw[i - 1], gp.raw[i]);
+  // 4. The path to track: the smoothed one unless the smoother gave the input back.
+  gp.path = gp.raw;
+  if (pr.smoothing) {
+    const SmoothResult& sr = *pr.smoothing;
     gp.smooth_status = sr.status;
     gp.smooth_message = sr.message;
     if (sr.status != SmoothStatus::fallback_input && sr.path.size() >= 2) {

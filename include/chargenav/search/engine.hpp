@@ -2,9 +2,10 @@
 /// The one A* loop every planner runs (docs/search.md, "Engine").
 ///
 /// `run_search<Moves, Heur, Cost, Eval>` is a template over four compile-time
-/// policies; a planner picks its instantiation once per query (planner.cpp), so
-/// the loop itself has no virtual call, no allocation once the workspace has grown,
-/// and no bounds check (the padded map has a blocked border).
+/// policies; a planner picks its instantiation once per query (its registry row,
+/// src/search/planner_rows.cpp), so the loop itself has no virtual call, no
+/// allocation once the workspace has grown, and no bounds check (the padded map
+/// has a blocked border).
 ///
 /// - Moves: connectivity and corner rule (FourMoves, EightMoves<CornerRule>).
 /// - Heur: H(n) in metres (ManhattanH, OctileH, EuclideanH, ChebyshevH, ZeroH).

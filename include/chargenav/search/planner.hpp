@@ -40,6 +40,8 @@ enum class Heuristic {
   zero,       ///< 0 (Dijkstra)
 };
 
+/// The built-in planners, each a row of the planner registry (search/planner_registry.hpp,
+/// src/search/planner_rows.cpp); a program adds its own rows there.
 /// `jps`: Jump Point Search (search/jps.hpp), the uniform-cost octile grid without
 /// corner cutting only (8-connected, need_both, octile H): the same optimal lengths as
 /// traditional A* with those options, expanding only jump points.
@@ -316,9 +318,12 @@ struct QueryInputs {
   const MapFields* fields = nullptr;      ///< required when needs_obstacle_fields(opt); trusted to be this map's
   const DistanceField* clearance = nullptr;  ///< this map's DistanceField; required when robot_radius_m > 0
   SearchWorkspace* workspace = nullptr;   ///< required
-  /// Storage for the configuration space (robot_radius_m > 0), rebuilt per query and
-  /// reused across them; null: a temporary.
+  /// Storage for the configuration space (robot_radius_m > 0), reused across queries;
+  /// null: a temporary.
   GridMap* cspace = nullptr;
+  /// *cspace already is the configuration space of this map for opt.robot_radius_m
+  /// (a query carves its escape zones and restores them); false: it is rebuilt.
+  bool cspace_ready = false;
   /// A start or goal too close for the radius (EndpointPolicy::reject) ends the query
   /// with status endpoint_rejected and the message plan() would throw, instead of the throw.
   bool endpoint_errors_as_results = false;

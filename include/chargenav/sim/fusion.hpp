@@ -20,6 +20,7 @@
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/local/dwa.hpp"
 #include "chargenav/local/goal_approach.hpp"
+#include "chargenav/pipeline/plan_pipeline.hpp"
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/sim/obstacle_tracking.hpp"
@@ -172,5 +173,11 @@ struct GlobalPlan {
 /// start or goal lies in a known obstacle or off the map).
 GlobalPlan plan_global(const GridMap& known, const DistanceField& field, Vec2 start, Vec2 goal,
                        const RobotModel& robot, const FusionOptions& opt);
+/// The same with a caller's pipeline (pipeline/plan_pipeline.hpp), kept across
+/// re-plans: its search workspace and configuration-space storage are reused, `field`
+/// is read in place (bound to `known` for this call), and "no path" or an endpoint
+/// too close for a radius of the ladder is a result, never an exception.
+GlobalPlan plan_global(PlanPipeline& pipeline, const GridMap& known, const DistanceField& field, Vec2 start,
+                       Vec2 goal, const RobotModel& robot, const FusionOptions& opt);
 
 }  // namespace chargenav

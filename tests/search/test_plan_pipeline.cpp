@@ -1,0 +1,140 @@
+// The plan -> smooth -> measure pipeline (pipeline/plan_pipeline.hpp) against its
+// parts run by hand (Planner, smooth_segmented_bezier, MetricPolicy::measure) for every
+// planner, with and without a robot radius; its reuse across queries, radii and
+// re-bindings never changes a result; an endpoint too close for the radius is a
+// result carrying the message a Planner throws.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "chargenav/core/error.hpp"
+#include "chargenav/core/random.hpp"
+#include "chargenav/metrics/metric_policy.hpp"
+#include "chargenav/pipeline/plan_pipeline.hpp"
+#include "chargenav/search/planner.hpp"
+#include "search_test_util.hpp"
+
+namespace chargenav {
+namespace {
+
+void expect_same_plan(const PlanResult& a, const PlanResult& b, const std::string& what) {
+  EXPECT_EQ(a.found, b.found) << what;
+  EXPECT_EQ(a.status, b.status) << what;
+  EXPECT_EQ(a.message, b.message) << what;
+  EXPECT_EQ(a.cells, b.cells) << what;
+  EXPECT_EQ(a.path, b.path) << what;
+  EXPECT_EQ(a.cost, b.cost) << what;
+  EXPECT_EQ(a.length_m, b.length_m) << what;
+  EXPECT_EQ(a.stats.expanded, b.stats.expanded) << what;
+  EXPECT_EQ(a.path_min_cell_centre_distance_m, b.path_min_cell_centre_distance_m) << what;
+}
+
+std::vector<SearchOptions> all_planners(double radius) {
+  std::vector<SearchOptions> v;
+  for (PlannerKind k : {PlannerKind::traditional, PlannerKind::improved, PlannerKind::dijkstra,
+                        PlannerKind::reference8, PlannerKind::jps}) {
+    SearchOptions o = default_options(k);
+    o.robot_radius_m = radius;
+    o.endpoints = EndpointPolicy::escape;
+    v.push_back(o);
+  }
+  return v;
+}
+
+TEST(PlanPipeline, GivesWhatItsPartsGiveForEveryPlanner) {
+  Rng rng(424242);
+  int found = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const GridMap map = test::random_map(rng, 40, 30, 0.15, 0.25);
+    const DistanceField field = DistanceField::compute(map);
+    const Cell s = test::random_free_cell(rng, map), g = test::random_free_cell(rng, map);
+    PlanPipeline pipeline;  // one for the whole trial: reused across planners and radii
+    pipeline.bind(map, field);
+    for (double radius : {0.0, 0.3, 0.0, 0.3}) {
+      for (const SearchOptions& o : all_planners(radius)) {
+        const std::string what = std::string(to_string(o.planner)) + " R " + std::to_string(radius) + " trial " +
+                                 std::to_string(trial);
+        MapFields fields = MapFields::compute(map, o);
+        Planner planner(map, o, &fields);
+        const PlanResult want = planner.plan(s, g);
+        const MetricPolicy policy{radius};
+        PipelineSteps steps;
+        steps.smooth = SmoothOptions{};
+        steps.smooth->robot_radius_m = std::max(radius, 1e-3);
+        steps.measure = MeasureStep::of(policy, map);
+        const PipelineResult got = pipeline.run(s, g, o, steps);
+        expect_same_plan(got.plan, want, what);
+        if (!want.found) continue;
+        ++found;
+        const SmoothResult sm = smooth_segmented_bezier(map, field, want.path, *steps.smooth);
+        ASSERT_TRUE(got.smoothing.has_value()) << what;
+        EXPECT_EQ(got.smoothing->status, sm.status) << what;
+        EXPECT_EQ(got.path, sm.path) << what;
+        const PathMetrics m = policy.measure(map, field, sm.path);
+        ASSERT_TRUE(got.metrics.has_value()) << what;
+        EXPECT_EQ(got.metrics->length_m, m.length_m) << what;
+        EXPECT_EQ(got.metrics->min_clearance_m, m.min_clearance_m) << what;
+        EXPECT_EQ(got.metrics->collision_rate, m.collision_rate) << what;
+        EXPECT_EQ(got.metrics->turning_points, m.turning_points) << what;
+        EXPECT_EQ(got.metrics->expanded, want.stats.expanded) << what;
+      }
+    }
+  }
+  EXPECT_GT(found, 20);  // the comparison compared paths, not only failures
+}
+
+// The fused planner's use: the map changes in place between re-plans and is bound
+// again; the fields computed for the old map must not be served.
+TEST(PlanPipeline, ABoundAgainMapIsPlannedAfresh) {
+  Rng rng(99);
+  GridMap map = test::random_map(rng, 30, 30, 0.1, 0.25);
+  const Cell s = test::random_free_cell(rng, map), g = test::random_free_cell(rng, map);
+  SearchOptions o = default_options(PlannerKind::improved);
+  o.robot_radius_m = 0.3;
+  o.endpoints = EndpointPolicy::escape;
+  PlanPipeline pipeline;
+  DistanceField field = DistanceField::compute(map);
+  pipeline.bind(map, field);
+  PlanResult first;
+  pipeline.search(s, g, o, first);
+  // Obstacles appear along the first path (not on the endpoints).
+  for (std::size_t i = first.cells.size() / 3; i < first.cells.size() / 2; ++i) map.set_blocked(first.cells[i], true);
+  field = DistanceField::compute(map);
+  pipeline.bind(map, field);
+  PlanResult second;
+  pipeline.search(s, g, o, second);
+  MapFields fresh = MapFields::compute(map, o);
+  expect_same_plan(second, Planner(map, o, &fresh).plan(s, g), "after the change");
+}
+
+TEST(PlanPipeline, AnEndpointTooCloseIsAResultWithThePlannersMessage) {
+  GridMap map(20, 10, 0.25);
+  for (int y = 0; y < 10; ++y) map.set_blocked({5, y}, y != 5);
+  const DistanceField field = DistanceField::compute(map);
+  SearchOptions o = default_options(PlannerKind::traditional);
+  o.robot_radius_m = 0.5;
+  o.endpoints = EndpointPolicy::reject;
+  const Cell s{4, 5}, g{15, 5};  // the start next to the wall
+  std::string thrown;
+  try {
+    MapFields f = MapFields::compute(map, o);
+    (void)Planner(map, o, &f).plan(s, g);
+  } catch (const InvalidInput& e) {
+    thrown = e.what();
+  }
+  ASSERT_FALSE(thrown.empty());
+  PlanPipeline pipeline;
+  pipeline.bind(map, field);
+  PlanResult r;
+  r.path = {Vec2{1.0, 1.0}};  // stale content is cleared
+  pipeline.search(s, g, o, r);
+  EXPECT_FALSE(r.found);
+  EXPECT_EQ(r.status, PlanStatus::endpoint_rejected);
+  EXPECT_EQ(r.message, thrown);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_EQ(to_string(r.status), "endpoint_rejected");
+}
+
+}  // namespace
+}  // namespace chargenav
