@@ -96,7 +96,7 @@ Planner::Planner(const GridMap& map, const SearchOptions& opt, const MapFields* 
   } else {
     impl_->fields = fields;
   }
-  detail::check_fields(map, impl_->fields, opt);
+  detail::check_fields(map, impl_->fields, opt, impl_->row->needs_fields);
   detail::check_fields_belong(map, impl_->fields);
   impl_->clearance = detail::clearance_for(map, impl_->fields, opt, impl_->own_clearance);
   if (impl_->clearance != nullptr)

@@ -237,9 +237,7 @@ std::vector<PlannerRow> make_builtin_rows() {
   jps.defaults = [](bool) { return base_options(PlannerKind::jps, CornerRule::need_both, Heuristic::octile); };
   jps.validate = validate_jps;
   // NB: the configuration space may block an endpoint the map leaves free (JPS's own message).
-  jps.check = [](const PlannerQuery& q) {
-    if (q.grid != q.map) detail::jps_check_endpoints(*q.grid, q.start, q.goal);
-  };
+  jps.check = [](const PlannerQuery& q) { detail::jps_check_endpoints(*q.grid, q.start, q.goal); };
   jps.run = run_jps;
   return rows;
 }

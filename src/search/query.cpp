@@ -149,8 +149,8 @@ double move_length_sum(const GridMap& map, const std::vector<Cell>& cells) noexc
   return sum;
 }
 
-void check_fields(const GridMap& map, const MapFields* fields, const SearchOptions& opt) {
-  if (!needs_obstacle_fields(opt)) return;
+void check_fields(const GridMap& map, const MapFields* fields, const SearchOptions& opt, bool needs) {
+  if (!needs) return;
   if (fields == nullptr || !fields->has_obstacle_fields())
     throw InvalidInput("the improved planner needs MapFields with Ob and E (MapFields::compute with planner = improved)");
   if (fields->padded_size != map.padded_size() || fields->improved_terms.size() != map.padded_size() ||
@@ -194,7 +194,7 @@ void plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, C
   const GridMap& map = *q.map;
   check_endpoint(map, start, "start");
   check_endpoint(map, goal, "goal");
-  check_fields(map, q.fields, opt);
+  check_fields(map, q.fields, opt, q.row->needs_fields);
   double start_clearance = std::numeric_limits<double>::infinity(), goal_clearance = start_clearance;
   if (opt.robot_radius_m > 0.0) {
     std::string problem = endpoint_clearance_problem(q, opt, start, "start", start_clearance);
@@ -211,7 +211,7 @@ void plan_checked(const QueryContext& q, const SearchOptions& opt, Cell start, C
   }
   const CornerRule corner = effective_corner_rule(opt);
   const PlannerQuery pq{q.map, q.search_grid, q.fields, &opt, start, goal, corner, &ws};
-  if (q.row->check) q.row->check(pq);
+  if (q.row->check && q.search_grid != q.map) q.row->check(pq);
   reset_result(r, start_clearance, goal_clearance);
   const PlannerOutput out = q.row->run(pq, r.cells);
   finish_result(q, opt, corner, start, goal, out, r);

@@ -31,8 +31,9 @@ struct QueryContext {
   bool endpoint_errors_as_results = false;  ///< QueryInputs::endpoint_errors_as_results
 };
 
-/// Throws InvalidInput unless `fields` hold what `opt`'s planner reads, for this map's size.
-void check_fields(const GridMap& map, const MapFields* fields, const SearchOptions& opt);
+/// Throws InvalidInput unless `fields` hold what `opt`'s planner reads (Ob and E when
+/// `needs`, its row's needs_fields), for this map's size.
+void check_fields(const GridMap& map, const MapFields* fields, const SearchOptions& opt, bool needs);
 /// Refuses fields recorded for another map (MapFields::map_fingerprint), once per
 /// Planner or one-shot query (O(W*H)).
 void check_fields_belong(const GridMap& map, const MapFields* fields);

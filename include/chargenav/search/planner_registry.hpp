@@ -70,8 +70,9 @@ struct PlannerRow {
   /// Checks what the declared options cannot say alone (e.g. JPS's one move rule);
   /// throws InvalidInput in the one message form (option_error). May be null.
   std::function<void(const SearchOptions&)> validate;
-  /// Checks the endpoints on `q.grid` before the result is reset (a throw leaves a
-  /// caller's result as it was). May be null.
+  /// Checks the endpoints on `q.grid` when it is a configuration space (robot_radius_m
+  /// > 0: it may block an endpoint the map leaves free), before the result is reset (a
+  /// throw leaves a caller's result as it was). May be null.
   std::function<void(const PlannerQuery& q)> check;
   /// One query: writes the path into `cells` when found.
   std::function<PlannerOutput(const PlannerQuery& q, std::vector<Cell>& cells)> run;
