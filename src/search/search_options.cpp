@@ -6,6 +6,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/options.hpp"
 #include "chargenav/search/planner.hpp"
+#include "chargenav/search/planner_registry.hpp"
 
 namespace chargenav {
 
@@ -91,64 +92,9 @@ ProgressReading parse_progress_reading(std::string_view name) {
 
 // --------------------------------------------------------------- defaults ---
 
-SearchOptions default_options(PlannerKind kind) {
-  SearchOptions o = paper_options(kind);
-  if (kind != PlannerKind::improved) return o;
-  // The physical-units reading of Eq. 3-8 (docs/search.md): every quantity in
-  // metres or as a share of area, so the planner behaves the same at any cell size.
-  // 1. Octile H: admissible for the length, so only w1 in [1, 1.2] (Eq. 5) inflates it.
-  o.heuristic = Heuristic::octile;
-  ImprovedOptions& im = o.improved;
-  // 2. Ob: the 1/(1+d)-weighted obstacle share of the 1.5 m disc, the edge (and the
-  //    unknown cells, blocked by default) counted, in [0, 1].
-  im.ob.scaling = ObScaling::area_fraction;
-  im.ob.truncation_radius_m = kPhysicalRadiusM;
-  im.ob.outside_is_obstacle = true;
-  // 3. Ob along G: it shapes the path (a cost per metre), not only the expansion order.
-  im.ob_placement = ObPlacement::cost;
-  im.ob_scale = kPhysicalObScale;
-  // 4. E over the same disc (one FFT pass computes both).
-  im.density_radius_m = kPhysicalRadiusM;
-  return o;
-}
-
-SearchOptions paper_options(PlannerKind kind) {
-  SearchOptions o;
-  o.planner = kind;
-  o.connectivity = Connectivity::eight;
-  switch (kind) {
-    case PlannerKind::traditional:
-      // SPEC Eq. 1-2; corner rule allow: the paper's traditional paths graze
-      // obstacle corners (SPEC "Reading on corners", Fig. 4a).
-      o.corner_rule = CornerRule::allow;
-      o.heuristic = Heuristic::manhattan;
-      break;
-    case PlannerKind::improved:
-      // SPEC Eq. 3-8 as printed. need_both: the paper's improved paths never graze a
-      // corner and keep >= 0.5 m (half a cell) from every obstacle (Table 1, Fig. 5a);
-      // a path of cell centres under need_both keeps exactly that (docs/search.md).
-      // Manhattan: Eq. 4's H is Eq. 2's. ImprovedOptions{}: Ob over all cells, in F.
-      o.corner_rule = CornerRule::need_both;
-      o.heuristic = Heuristic::manhattan;
-      break;
-    case PlannerKind::dijkstra:
-      o.corner_rule = CornerRule::allow;
-      o.heuristic = Heuristic::zero;
-      break;
-    case PlannerKind::reference8:
-      // Same base as traditional (Manhattan, allow), so that the guideline term
-      // is the only difference; the paper's reference [8] paths also collide.
-      o.corner_rule = CornerRule::allow;
-      o.heuristic = Heuristic::manhattan;
-      break;
-    case PlannerKind::jps:
-      // Jump Point Search exists for this rule only (search/jps.hpp).
-      o.corner_rule = CornerRule::need_both;
-      o.heuristic = Heuristic::octile;
-      break;
-  }
-  return o;
-}
+// NB: each planner's defaults are its registry row's (planner_rows.cpp).
+SearchOptions default_options(PlannerKind kind) { return PlannerRegistry::builtin(kind).defaults(false); }
+SearchOptions paper_options(PlannerKind kind) { return PlannerRegistry::builtin(kind).defaults(true); }
 
 SearchOptions movingai_options() {
   SearchOptions o = default_options(PlannerKind::traditional);
@@ -158,6 +104,57 @@ SearchOptions movingai_options() {
 }
 
 // ------------------------------------------------------- declared options ---
+
+namespace {
+
+/// The improved planner's options (SPEC Eq. 3-8), in the order of the docs' tables.
+void declare_improved_options(OptionSet<SearchOptions>& d) {
+  const OptionBounds nonneg = OptionBounds::non_negative();
+  d.real("improved.w_base1", [](auto& o) -> auto& { return o.improved.w_base1; }, nonneg, "w_base1 (Eq. 5)");
+  d.real("improved.w_base2", [](auto& o) -> auto& { return o.improved.w_base2; }, nonneg, "w_base2 (Eq. 5)");
+  d.real("improved.delta_w", [](auto& o) -> auto& { return o.improved.delta_w; }, nonneg, "delta w (Eq. 5)");
+  d.real("improved.w1_min", [](auto& o) -> auto& { return o.improved.w1_min; }, nonneg, "lower bound of w1");
+  d.real("improved.w1_max", [](auto& o) -> auto& { return o.improved.w1_max; }, nonneg, "upper bound of w1");
+  d.real("improved.w2_min", [](auto& o) -> auto& { return o.improved.w2_min; }, nonneg, "lower bound of w2");
+  d.real("improved.w2_max", [](auto& o) -> auto& { return o.improved.w2_max; }, nonneg, "upper bound of w2");
+  d.real("improved.density_radius_m", [](auto& o) -> auto& { return o.improved.density_radius_m; },
+         OptionBounds::positive(), "radius r (m) of the obstacle density E (Eq. 7)");
+  d.real("improved.ob_radius_m", [](auto& o) -> auto& { return o.improved.ob.truncation_radius_m; },
+         nonneg.or_infinity(), "Ob (Eq. 3) counts the obstacle cells within this radius (m); 0 or inf: all");
+  d.choice("improved.ob_scaling", [](auto& o) -> auto& { return o.improved.ob.scaling; },
+           std::vector<std::pair<std::string, ObScaling>>{{"per_cell", ObScaling::per_cell},
+                                                          {"area_fraction", ObScaling::area_fraction}},
+           "Ob per obstacle cell (literal Eq. 3) or as the weighted share of the disc's area");
+  d.flag("improved.ob_outside_is_obstacle", [](auto& o) -> auto& { return o.improved.ob.outside_is_obstacle; },
+         "the cells beyond the map edge count as obstacles in Ob and E");
+  d.choice("improved.ob_placement", [](auto& o) -> auto& { return o.improved.ob_placement; },
+           choice_names({ObPlacement::heuristic, ObPlacement::cost}),
+           "Ob in the heuristic (literal Eq. 4) or accumulated as a cost along G");
+  d.real("improved.ob_scale", [](auto& o) -> auto& { return o.improved.ob_scale; }, nonneg,
+         "lambda: Ob enters as lambda Ob");
+  d.choice("improved.progress", [](auto& o) -> auto& { return o.improved.progress; },
+           choice_names({ProgressReading::remaining_ratio, ProgressReading::one_minus_remaining}),
+           "the progress P of Eq. 8: d(n,goal)/d(start,goal) or 1 minus it");
+}
+
+/// A planner or a reading selected: the options start from that planner's defaults.
+void select_planner_defaults(SearchOptions& o, const std::vector<OptionAssignment>& sel) {
+  PlannerKind kind = o.planner;
+  bool paper = false;
+  for (const auto& [name, v] : sel) {
+    if (name == "planner") kind = parse_planner_kind(std::get<std::string>(v));
+    if (name == "reading") paper = std::get<std::string>(v) == "paper";
+  }
+  const SearchOptions keep = o;
+  o = paper ? paper_options(kind) : default_options(kind);
+  o.robot_radius_m = keep.robot_radius_m;
+  o.endpoints = keep.endpoints;
+  o.max_expansions = keep.max_expansions;
+  o.timeout_s = keep.timeout_s;
+  o.measure_time = keep.measure_time;
+}
+
+}  // namespace
 
 const OptionSet<SearchOptions>& search_option_set() {
   static const OptionSet<SearchOptions> set = [] {
@@ -186,31 +183,7 @@ const OptionSet<SearchOptions>& search_option_set() {
            "multiplier w on H (traditional, dijkstra, reference8)");
     d.real("guideline_weight", [](auto& o) -> auto& { return o.reference8.guideline_weight; }, nonneg,
            "reference8: weight k of the distance to the guideline");
-    d.real("improved.w_base1", [](auto& o) -> auto& { return o.improved.w_base1; }, nonneg, "w_base1 (Eq. 5)");
-    d.real("improved.w_base2", [](auto& o) -> auto& { return o.improved.w_base2; }, nonneg, "w_base2 (Eq. 5)");
-    d.real("improved.delta_w", [](auto& o) -> auto& { return o.improved.delta_w; }, nonneg, "delta w (Eq. 5)");
-    d.real("improved.w1_min", [](auto& o) -> auto& { return o.improved.w1_min; }, nonneg, "lower bound of w1");
-    d.real("improved.w1_max", [](auto& o) -> auto& { return o.improved.w1_max; }, nonneg, "upper bound of w1");
-    d.real("improved.w2_min", [](auto& o) -> auto& { return o.improved.w2_min; }, nonneg, "lower bound of w2");
-    d.real("improved.w2_max", [](auto& o) -> auto& { return o.improved.w2_max; }, nonneg, "upper bound of w2");
-    d.real("improved.density_radius_m", [](auto& o) -> auto& { return o.improved.density_radius_m; },
-           OptionBounds::positive(), "radius r (m) of the obstacle density E (Eq. 7)");
-    d.real("improved.ob_radius_m", [](auto& o) -> auto& { return o.improved.ob.truncation_radius_m; },
-           nonneg.or_infinity(), "Ob (Eq. 3) counts the obstacle cells within this radius (m); 0 or inf: all");
-    d.choice("improved.ob_scaling", [](auto& o) -> auto& { return o.improved.ob.scaling; },
-             std::vector<std::pair<std::string, ObScaling>>{{"per_cell", ObScaling::per_cell},
-                                                            {"area_fraction", ObScaling::area_fraction}},
-             "Ob per obstacle cell (literal Eq. 3) or as the weighted share of the disc's area");
-    d.flag("improved.ob_outside_is_obstacle", [](auto& o) -> auto& { return o.improved.ob.outside_is_obstacle; },
-           "the cells beyond the map edge count as obstacles in Ob and E");
-    d.choice("improved.ob_placement", [](auto& o) -> auto& { return o.improved.ob_placement; },
-             choice_names({ObPlacement::heuristic, ObPlacement::cost}),
-             "Ob in the heuristic (literal Eq. 4) or accumulated as a cost along G");
-    d.real("improved.ob_scale", [](auto& o) -> auto& { return o.improved.ob_scale; }, nonneg,
-           "lambda: Ob enters as lambda Ob");
-    d.choice("improved.progress", [](auto& o) -> auto& { return o.improved.progress; },
-             choice_names({ProgressReading::remaining_ratio, ProgressReading::one_minus_remaining}),
-             "the progress P of Eq. 8: d(n,goal)/d(start,goal) or 1 minus it");
+    declare_improved_options(d);
     d.real("robot_radius_m", [](auto& o) -> auto& { return o.robot_radius_m; }, nonneg,
            "plan for a disc of this radius (m): the path keeps it from obstacles, unknown cells and the map edge")
         .only(kOptionCli | kOptionJson);
@@ -225,21 +198,7 @@ const OptionSet<SearchOptions>& search_option_set() {
     // NB: a planner or a reading starts from that planner's defaults (default_options:
     // physical units; paper_options: the literal Eq. 3-8); the other options apply on
     // top. The robot's radius, the endpoint policy and the cut-offs are kept.
-    d.on_select([](SearchOptions& o, const std::vector<OptionAssignment>& sel) {
-      PlannerKind kind = o.planner;
-      bool paper = false;
-      for (const auto& [name, v] : sel) {
-        if (name == "planner") kind = parse_planner_kind(std::get<std::string>(v));
-        if (name == "reading") paper = std::get<std::string>(v) == "paper";
-      }
-      const SearchOptions keep = o;
-      o = paper ? paper_options(kind) : default_options(kind);
-      o.robot_radius_m = keep.robot_radius_m;
-      o.endpoints = keep.endpoints;
-      o.max_expansions = keep.max_expansions;
-      o.timeout_s = keep.timeout_s;
-      o.measure_time = keep.measure_time;
-    });
+    d.on_select(select_planner_defaults);
     return d;
   }();
   return set;
@@ -259,14 +218,8 @@ void validate(const SearchOptions& opt) {
   for (std::size_t i = 0; i < gl.size(); ++i)
     if (!std::isfinite(gl[i].x) || !std::isfinite(gl[i].y))
       option_error("search.reference8.guideline[" + std::to_string(i) + "]", "a finite point", "a non-finite one");
-  if (opt.planner == PlannerKind::jps) {
-    if (opt.connectivity != Connectivity::eight) option_error("search.connectivity", "8 for planner jps", "4");
-    if (effective_corner_rule(opt) != CornerRule::need_both)
-      option_error("search.corner_rule", "need_both for planner jps (no corner cutting)",
-                   std::string(to_string(opt.corner_rule)));
-    if (opt.heuristic != Heuristic::octile)
-      option_error("search.heuristic", "octile for planner jps", std::string(to_string(opt.heuristic)));
-  }
+  // 3. What the planner's row checks (e.g. JPS's one move rule).
+  if (const PlannerRow& row = planner_row(opt); row.validate) row.validate(opt);
 }
 
 }  // namespace chargenav
