@@ -7,6 +7,8 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "chargenav/core/format.hpp"  // fmt, fmt_g: the one number formatter
@@ -138,6 +140,18 @@ nlohmann::json metrics_json(const PathMetrics& m);
 nlohmann::json metric_settings_json(const MetricPolicy& p, const GridMap& map);
 /// A finite double, or null for +-inf/NaN (JSON has no infinity).
 nlohmann::json num(double v);
+/// A result as a JSON object, from its one field list (core/result_fields.hpp).
+template <class T>
+nlohmann::json fields_json(const T& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for_each_field(r, [&](std::string_view name, const auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<V, OrNull>) j[std::string(name)] = num(v.value);
+    else if constexpr (std::is_same_v<V, std::string_view>) j[std::string(name)] = std::string(v);
+    else j[std::string(name)] = v;
+  });
+  return j;
+}
 
 // Subcommand registration: each returns the action to run when chosen.
 Action add_plan_command(CLI::App& app);

@@ -144,45 +144,9 @@ MetricPolicy metric_policy(const GridMap& map, double robot_radius, std::optiona
   return p;
 }
 
-py::dict metrics_dict(const PathMetrics& m) {
-  py::dict d;
-  d["length_m"] = m.length_m;
-  d["turning_points"] = m.turning_points;
-  d["max_curvature"] = num(m.max_curvature);
-  d["smoothness"] = num(m.smoothness);
-  d["max_tangent_jump_rad"] = m.max_tangent_jump_rad;
-  d["min_clearance_m"] = num(m.min_clearance_m);
-  d["mean_clearance_m"] = num(m.mean_clearance_m);
-  d["min_clearance_vertices_m"] = num(m.min_clearance_vertices_m);
-  d["collision_rate"] = m.collision_rate;
-  d["segment_collision_rate"] = m.segment_collision_rate;
-  d["collision_length_share"] = m.collisions.collision_length_share;
-  d["corner_touches"] = m.corner_touches;
-  d["obstacle_cells_touched"] = m.obstacle_cells_touched;
-  d["collision_free"] = m.collision_free;
-  d["robot_radius_m"] = m.robot_radius_m;
-  return d;
-}
+py::dict metrics_dict(const PathMetrics& m) { return fields_dict(m); }
 
-py::dict smooth_dict(const SmoothResult& r) {
-  py::dict d;
-  d["status"] = std::string(to_string(r.status));
-  d["message"] = r.message;
-  d["input_length_m"] = r.input_length_m;
-  d["length_m"] = r.length_m;
-  d["kappa_max"] = r.kappa_max;
-  d["min_turning_radius_m"] = r.kappa_max > 0.0 ? 1.0 / r.kappa_max : 0.0;
-  d["fine_grid"] = r.fine_grid;
-  d["max_curvature"] = r.max_curvature;
-  d["max_tangent_jump_rad"] = r.max_tangent_jump_rad;
-  d["min_clearance_m"] = num(r.min_clearance_m);
-  d["min_centre_distance_m"] = num(r.min_centre_distance_m);
-  d["robot_radius_m"] = r.robot_radius_m;
-  d["curves"] = r.curve_count;
-  d["max_order"] = r.max_order;
-  d["time_s"] = r.time_s;
-  return d;
-}
+py::dict smooth_dict(const SmoothResult& r) { return fields_dict(r); }
 
 py::dict options_dict(const SearchOptions& o) {
   // NB: the keys of `chargenav plan --json`'s options (the declared names, nested at the dots).

@@ -5,6 +5,8 @@
 /// and docs/smoothing.md document them.
 #include <optional>
 #include <string>
+#include <string_view>
+#include <type_traits>
 
 #include "chargenav/metrics/metric_policy.hpp"
 #include "chargenav/metrics/path_metrics.hpp"
@@ -48,6 +50,20 @@ MetricPolicy metric_policy(const GridMap& map, double robot_radius, std::optiona
                            double sample_step);
 
 /// The keys of `chargenav plan --json` for a PathMetrics (None for infinities).
+py::object num(double v);  ///< None for a non-finite value
+/// A result as a dict, from its one field list (core/result_fields.hpp): non-finite
+/// OrNull values are None.
+template <class T>
+py::dict fields_dict(const T& r) {
+  py::dict d;
+  for_each_field(r, [&](std::string_view name, const auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<V, OrNull>) d[py::str(std::string(name))] = num(v.value);
+    else if constexpr (std::is_same_v<V, std::string_view>) d[py::str(std::string(name))] = std::string(v);
+    else d[py::str(std::string(name))] = v;
+  });
+  return d;
+}
 py::dict metrics_dict(const PathMetrics& m);
 py::dict smooth_dict(const SmoothResult& r);
 py::dict options_dict(const SearchOptions& o);

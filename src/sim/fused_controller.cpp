@@ -255,7 +255,7 @@ bool FusedController::start_(double t, const Pose2& pose, const Perception& p, O
 
 GlobalPlan FusedController::plan_from_(Vec2 from) {
   const Vec2 goal = goal_.pose.position();
-  if (rec_blocks_.empty()) return plan_global(map_.grid(), map_.update_field(), from, goal, robot_, opt_);
+  if (rec_blocks_.empty()) return plan_global(pipeline_, map_.grid(), map_.update_field(), from, goal, robot_, opt_);
   // NB: the blocks go into a copy; the known map (and the truth) never see them. The
   // robot's and the goal's surroundings stay as known, so the plan can leave and end.
   GridMap g = map_.grid();
@@ -265,8 +265,8 @@ GlobalPlan FusedController::plan_from_(Vec2 from) {
     if (distance(cc, from) > keep && distance(cc, goal) > keep) g.set_blocked(c, true);
   }
   const DistanceField field = DistanceField::compute(g);
-  GlobalPlan gp = plan_global(g, field, from, goal, robot_, opt_);
-  if (!gp.found) gp = plan_global(map_.grid(), map_.update_field(), from, goal, robot_, opt_);
+  GlobalPlan gp = plan_global(pipeline_, g, field, from, goal, robot_, opt_);
+  if (!gp.found) gp = plan_global(pipeline_, map_.grid(), map_.update_field(), from, goal, robot_, opt_);
   return gp;
 }
 

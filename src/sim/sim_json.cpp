@@ -1,5 +1,6 @@
 #include "sim_json.hpp"
 
+#include <type_traits>
 #include <cmath>
 #include <string>
 
@@ -201,51 +202,14 @@ json scenario_json(const Scenario& sc) {
 }
 
 json episode_result_json(const EpisodeResult& r) {
-  json j;
-  j["success"] = r.success;
-  j["outcome"] = std::string(to_string(r.outcome));
-  j["message"] = r.message;
-  j["preset"] = std::string(to_string(r.preset));
-  j["seed"] = r.seed;
-  j["collisions"] = r.collisions;
-  j["collisions_active"] = r.collisions_active;
-  j["collisions_passive"] = r.collisions_passive;
-  j["travel_length_m"] = r.travel_length_m;
-  j["travel_time_s"] = r.travel_time_s;
-  j["min_clearance_m"] = num(r.min_clearance_m);
-  j["min_static_clearance_m"] = num(r.min_static_clearance_m);
-  j["min_moving_clearance_m"] = num(r.min_moving_clearance_m);
-  j["replans"] = r.replans;
-  j["replans_blocked"] = r.replans_blocked;
-  j["replans_no_admissible"] = r.replans_no_admissible;
-  j["replans_no_progress"] = r.replans_no_progress;
-  j["replans_recovery"] = r.replans_recovery;
-  j["replan_failures"] = r.replan_failures;
-  j["recoveries"] = r.recoveries;
-  j["recovery_clear"] = r.recovery_clear;
-  j["recovery_back_up"] = r.recovery_back_up;
-  j["recovery_rotate"] = r.recovery_rotate;
-  j["recovery_replan"] = r.recovery_replan;
-  j["recovery_gave_up"] = r.recovery_gave_up;
-  j["cycles"] = r.cycles;
-  j["cycle_time_mean_s"] = r.cycle_time_mean_s;
-  j["cycle_time_max_s"] = r.cycle_time_max_s;
-  j["dwa_time_mean_s"] = r.dwa_time_mean_s;
-  j["initial_plan_time_s"] = r.initial_plan_time_s;
-  j["global_path_length_m"] = r.global_path_length_m;
-  j["key_points"] = r.key_points;
-  j["no_admissible_cycles"] = r.no_admissible_cycles;
-  j["revealed_cells"] = r.revealed_cells;
-  j["track_velocity_rmse_mps"] = r.track_velocity_rmse_mps;
-  j["track_velocity_samples"] = r.track_velocity_samples;
-  j["final_goal_distance_m"] = r.final_goal_distance_m;
-  j["final_heading_error_rad"] = r.final_heading_error_rad;
-  j["goal_heading_checked"] = r.goal_heading_checked;
-  j["approach_cycles"] = r.approach_cycles;
-  j["rotate_cycles"] = r.rotate_cycles;
-  j["mean_speed_mps"] = r.mean_speed_mps;
-  j["wall_time_s"] = r.wall_time_s;
-  j["realtime_factor"] = r.wall_time_s > 0.0 ? json(r.travel_time_s / r.wall_time_s) : json(nullptr);
+  // NB: the one field list (sim/episode.hpp, core/result_fields.hpp).
+  json j = json::object();
+  for_each_field(r, [&](std::string_view name, const auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, OrNull>) j[std::string(name)] = v.finite() ? json(v.value) : json(nullptr);
+    else if constexpr (std::is_same_v<T, std::string_view>) j[std::string(name)] = std::string(v);
+    else j[std::string(name)] = v;
+  });
   return j;
 }
 

@@ -102,10 +102,13 @@ TEST(Robustness, ConditionsAreBuiltFromTheRealisticLevel) {
       EXPECT_EQ(std::find(fields.begin(), fields.end(), f), fields.end()) << f << " is not realistic's";
     EXPECT_EQ(c.realism.lidar.beams, realistic.lidar.beams);  // the lidar block as a whole
     EXPECT_FALSE(c.realism.recovery);
+    EXPECT_FALSE(c.realism.compensate_latency);
     alone.insert(fields.begin(), fields.end());
   }
-  // Together with the recovery (a remedy, not an imperfection) they are the whole level.
+  // Together with the remedies (recovery, latency compensation: not imperfections) they
+  // are the whole level.
   alone.insert("recovery");
+  alone.insert("compensate_latency");
   const std::vector<std::string> whole = realism_field_differences(ideal, realistic);
   EXPECT_EQ(alone, std::set<std::string>(whole.begin(), whole.end()));
 }

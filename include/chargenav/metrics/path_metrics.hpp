@@ -20,6 +20,7 @@
 #include <span>
 
 #include "chargenav/core/geometry.hpp"
+#include "chargenav/core/result_fields.hpp"
 #include "chargenav/grid/clearance.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/grid_map.hpp"
@@ -114,6 +115,27 @@ struct PathMetrics {
   double search_time_s = 0.0;
   std::uint64_t expanded = 0;
 };
+
+/// The reported fields of `m` (core/result_fields.hpp): the CLI's `plan --json`
+/// `metrics`, Python's `metrics` dict.
+template <class V>
+void for_each_field(const PathMetrics& m, V&& v) {
+  v("length_m", m.length_m);
+  v("turning_points", m.turning_points);
+  v("max_curvature", OrNull{m.max_curvature});
+  v("smoothness", OrNull{m.smoothness});
+  v("max_tangent_jump_rad", m.max_tangent_jump_rad);
+  v("min_clearance_m", OrNull{m.min_clearance_m});
+  v("mean_clearance_m", OrNull{m.mean_clearance_m});
+  v("min_clearance_vertices_m", OrNull{m.min_clearance_vertices_m});
+  v("collision_rate", m.collision_rate);
+  v("segment_collision_rate", m.segment_collision_rate);
+  v("collision_length_share", m.collisions.collision_length_share);
+  v("corner_touches", m.corner_touches);
+  v("obstacle_cells_touched", m.obstacle_cells_touched);
+  v("collision_free", m.collision_free);
+  v("robot_radius_m", m.robot_radius_m);
+}
 
 /// Every metric of `path` on `map`. `field` must be DistanceField::compute(map).
 /// Throws InvalidInput for a non-finite vertex, invalid options, or a field that

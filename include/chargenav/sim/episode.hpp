@@ -20,6 +20,7 @@
 /// EpisodeTrace, recorded through the controller's observer and turned into JSON by
 /// episode_trace_json() (schema: docs/simulation.md, "Trace schema").
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -27,6 +28,7 @@
 #include <string_view>
 #include <vector>
 
+#include "chargenav/core/result_fields.hpp"
 #include "chargenav/local/critics.hpp"
 #include "chargenav/local/dwa.hpp"
 #include "chargenav/sim/fused_controller.hpp"
@@ -109,6 +111,56 @@ struct EpisodeResult {
   double mean_speed_mps = 0.0;           ///< travel_length / travel_time
   double wall_time_s = 0.0;              ///< wall time of the whole episode
 };
+
+/// The reported fields of `r` (core/result_fields.hpp): `simulate --json`'s runs, a
+/// trace's `result`, Python's `result` dict.
+template <class V>
+void for_each_field(const EpisodeResult& r, V&& v) {
+  v("success", r.success);
+  v("outcome", to_string(r.outcome));
+  v("message", std::string_view(r.message));
+  v("preset", to_string(r.preset));
+  v("seed", r.seed);
+  v("collisions", r.collisions);
+  v("collisions_active", r.collisions_active);
+  v("collisions_passive", r.collisions_passive);
+  v("travel_length_m", r.travel_length_m);
+  v("travel_time_s", r.travel_time_s);
+  v("min_clearance_m", OrNull{r.min_clearance_m});
+  v("min_static_clearance_m", OrNull{r.min_static_clearance_m});
+  v("min_moving_clearance_m", OrNull{r.min_moving_clearance_m});
+  v("replans", r.replans);
+  v("replans_blocked", r.replans_blocked);
+  v("replans_no_admissible", r.replans_no_admissible);
+  v("replans_no_progress", r.replans_no_progress);
+  v("replans_recovery", r.replans_recovery);
+  v("replan_failures", r.replan_failures);
+  v("recoveries", r.recoveries);
+  v("recovery_clear", r.recovery_clear);
+  v("recovery_back_up", r.recovery_back_up);
+  v("recovery_rotate", r.recovery_rotate);
+  v("recovery_replan", r.recovery_replan);
+  v("recovery_gave_up", r.recovery_gave_up);
+  v("cycles", r.cycles);
+  v("cycle_time_mean_s", r.cycle_time_mean_s);
+  v("cycle_time_max_s", r.cycle_time_max_s);
+  v("dwa_time_mean_s", r.dwa_time_mean_s);
+  v("initial_plan_time_s", r.initial_plan_time_s);
+  v("global_path_length_m", r.global_path_length_m);
+  v("key_points", r.key_points);
+  v("no_admissible_cycles", r.no_admissible_cycles);
+  v("revealed_cells", r.revealed_cells);
+  v("track_velocity_rmse_mps", r.track_velocity_rmse_mps);
+  v("track_velocity_samples", r.track_velocity_samples);
+  v("final_goal_distance_m", r.final_goal_distance_m);
+  v("final_heading_error_rad", r.final_heading_error_rad);
+  v("goal_heading_checked", r.goal_heading_checked);
+  v("approach_cycles", r.approach_cycles);
+  v("rotate_cycles", r.rotate_cycles);
+  v("mean_speed_mps", r.mean_speed_mps);
+  v("wall_time_s", r.wall_time_s);
+  v("realtime_factor", OrNull{r.wall_time_s > 0.0 ? r.travel_time_s / r.wall_time_s : std::nan("")});
+}
 
 /// One global plan of a trace (the initial one, then every re-plan, found or not).
 struct TracePlan {

@@ -45,6 +45,7 @@
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/perception/clustering.hpp"
 #include "chargenav/perception/scan.hpp"
+#include "chargenav/pipeline/plan_pipeline.hpp"
 #include "chargenav/sim/fusion.hpp"
 #include "chargenav/sim/obstacle_tracking.hpp"
 #include "chargenav/sim/recovery.hpp"
@@ -269,6 +270,9 @@ class FusedController {
   double reach_m_ = 0.0;
   FusedControllerObserver* observer_ = nullptr;
 
+  /// The global planner's workspace and configuration-space storage, kept across
+  /// re-plans (plan_global(PlanPipeline&, ...)).
+  PlanPipeline pipeline_;
   GlobalPlan plan_;
   GlobalPath path_;
   std::size_t key_ = 0;

@@ -46,6 +46,7 @@
 
 #include "chargenav/core/geometry.hpp"
 #include "chargenav/core/options.hpp"
+#include "chargenav/core/result_fields.hpp"
 #include "chargenav/grid/clearance.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/grid_map.hpp"
@@ -298,6 +299,27 @@ struct SmoothResult {
   int max_order = 0;                ///< highest Bezier order in the result
   double time_s = 0.0;              ///< wall time of the whole call
 };
+
+/// The reported fields of `r` (core/result_fields.hpp): the CLI's `plan --json`
+/// `smoothing`, Python's `smooth` dict.
+template <class V>
+void for_each_field(const SmoothResult& r, V&& v) {
+  v("status", to_string(r.status));
+  v("message", std::string_view(r.message));
+  v("input_length_m", r.input_length_m);
+  v("length_m", r.length_m);
+  v("kappa_max", r.kappa_max);
+  v("min_turning_radius_m", r.kappa_max > 0.0 ? 1.0 / r.kappa_max : 0.0);
+  v("fine_grid", r.fine_grid);
+  v("max_curvature", r.max_curvature);
+  v("max_tangent_jump_rad", r.max_tangent_jump_rad);
+  v("min_clearance_m", OrNull{r.min_clearance_m});
+  v("min_centre_distance_m", OrNull{r.min_centre_distance_m});
+  v("robot_radius_m", r.robot_radius_m);
+  v("curves", r.curve_count);
+  v("max_order", r.max_order);
+  v("time_s", r.time_s);
+}
 
 /// Smooths `grid_path` (world points, e.g. PlanResult::path). `field` must be
 /// DistanceField::compute(map). Throws InvalidInput for invalid options, an empty
