@@ -1,13 +1,19 @@
 #pragma once
 /// The DWA's critics (SPEC section 3; docs/dwa.md, "Critics").
 ///
-/// Each critic is a small value type with
-///   double score(const Trajectory&, const CriticContext&) const
-/// returning its *raw* score, higher = better (Fox et al.'s convention). The planner
-/// normalises raw scores over the sample set and weights them; a critic can be tested
-/// alone with a hand-made CriticContext. NB: the planner calls them through a fixed
-/// struct (DwaCritics), so there is no virtual call per sample.
+/// A critic scores every candidate of a cycle; its *raw* score is higher = better
+/// (Fox et al.'s convention). The planner normalises raw scores over the admissible
+/// samples and adds them, each times its critic's weight. Two kinds:
+///   - the built-in critics (head, dist, vel, goal, align): small value types that own
+///     their options and weight and meet the BuiltinCritic concept; the planner runs
+///     them as one statically dispatched set (DwaCritics), no virtual call per sample;
+///   - user critics (local/user_critic.hpp), written outside the library: one
+///     type-erased call per critic per cycle, scoring a CriticBatch (every rollout pose
+///     of every candidate).
+/// A critic can be tested alone with a hand-made CriticContext.
 #include <array>
+#include <concepts>
+#include <cstddef>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -72,6 +78,32 @@ struct CriticContext {
   StartCache start_cache{};  ///< optional; see StartCache
 };
 
+/// Which poses of a rollout a critic reads. The planner's batch path keeps only each
+/// rollout's end pose unless a critic of the cycle reads the whole rollout (then every
+/// pose of every candidate is stored for it, CriticBatch).
+enum class RolloutUse {
+  end_pose,  ///< only the last pose (and the twist)
+  whole,     ///< every pose
+};
+
+/// A batch view of one cycle's candidates: the twist and every rollout pose of each.
+/// NB: views the planner's buffers; valid during the scoring call only.
+struct CriticBatch {
+  std::span<const Twist2> twists{};  ///< candidate i's twist
+  std::span<const Pose2> poses{};    ///< [i * poses_per_rollout + k], k = 0 (the start) .. horizon / dt
+  int poses_per_rollout = 0;
+  double dt = 0.0;  ///< rollout step (s)
+
+  std::size_t size() const noexcept { return twists.size(); }
+  /// Candidate i's rollout poses.
+  std::span<const Pose2> rollout(std::size_t i) const noexcept {
+    const auto n = static_cast<std::size_t>(poses_per_rollout);
+    return poses.subspan(i * n, n);
+  }
+  /// Candidate i as a Trajectory (what a built-in critic's score() takes).
+  Trajectory trajectory(std::size_t i) const noexcept { return {twists[i], dt, rollout(i)}; }
+};
+
 /// Fills `cache` (and its storage) for trajectories starting at `start` under `c`.
 /// NB: `c.footprint`, `c.moving` and `c.static_clearance` must be final.
 void fill_start_cache(const CriticContext& c, const Pose2& start, std::vector<double>& static_storage,
@@ -94,7 +126,11 @@ enum class HeadingReference {
 /// point is on the target. (Fox et al. use 180 deg - angle; the sum normalisation
 /// makes the two identical.)
 struct HeadingCritic {
+  static constexpr CriticId kId = CriticId::head;
+  static constexpr RolloutUse kReads = RolloutUse::end_pose;
   HeadingReference reference = HeadingReference::velocity_direction;
+  /// alpha (alpha0 of alpha(d): the planner scales it per cycle, DynamicHeadingOptions).
+  double weight = 0.05;
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
   /// The same with cos/sin of the end heading given (the planner's samples share a
   /// few end headings: one per turn rate).
@@ -129,6 +165,12 @@ struct ClearanceHint {
 /// dist = min(cap, max(0, min_clearance)): the trajectory's clearance to obstacles as
 /// seen now (traditional) or as predicted along the horizon (predict_moving).
 struct ClearanceCritic {
+  static constexpr CriticId kId = CriticId::dist;
+  /// NB: the planner evaluates the clearance on whole rollouts before the scoring step
+  /// (evaluate(), or the batch's local/clearance_batch.hpp) and takes the dist score
+  /// from that evaluation, so the scoring step needs no more than the end pose.
+  static constexpr RolloutUse kReads = RolloutUse::end_pose;
+  double weight = 0.2;  ///< beta
   ClearanceEval evaluate(const Trajectory& t, const CriticContext& c) const noexcept;
   /// The same evaluation seeded with `hint` (then overwritten with this trajectory's
   /// argmin): first_unsafe, safe_time and a min_clearance below the cap are identical
@@ -147,7 +189,10 @@ enum class VelocityMeasure {
 };
 
 struct VelocityCritic {
+  static constexpr CriticId kId = CriticId::vel;
+  static constexpr RolloutUse kReads = RolloutUse::end_pose;
   VelocityMeasure measure = VelocityMeasure::translational_speed;
+  double weight = 0.1;  ///< gamma
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
 };
 
@@ -160,8 +205,11 @@ struct VelocityCritic {
 /// progress along the path minus a penalty for leaving it. Metres; can be negative
 /// (the planner's sum normalisation shifts it by its minimum, docs/dwa.md). 0 without a path.
 struct GuidanceCritic {
+  static constexpr CriticId kId = CriticId::goal;
+  static constexpr RolloutUse kReads = RolloutUse::end_pose;
   double progress_weight = 1.0;
   double deviation_weight = 1.0;
+  double weight = 0.0;  ///< delta
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
   /// The same score, projecting with c.path_blocks (when filled) from the segment
   /// `hint` (then set to this end point's nearest: the next, neighbouring trajectory's seed).
@@ -187,22 +235,62 @@ struct GuidanceCritic {
 /// the body across). cap_m when there is no path or no static map; the planner does not
 /// call it for a single centred disc (every heading is the same).
 struct PassageAlignCritic {
+  static constexpr CriticId kId = CriticId::align;
+  static constexpr RolloutUse kReads = RolloutUse::end_pose;
   double lookahead_m = 1.0;
   double step_m = 0.1;
   double cap_m = 0.1;
+  double weight = 0.0;  ///< epsilon
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
 };
 
 /// Whether a critic's raw score can be negative (then the sum normalisation shifts it).
 constexpr bool critic_is_signed(CriticId id) noexcept { return id == CriticId::goal; }
 
-/// The fixed critic set the planner runs (static dispatch).
+/// What the planner requires of a built-in critic: its id (the index of its raw and
+/// normalised scores in DwaCandidate, and its name), which poses it reads, its weight,
+/// and a raw score per trajectory.
+template <class C>
+concept BuiltinCritic = requires(const C& c, const Trajectory& t, const CriticContext& cc) {
+  { C::kId } -> std::convertible_to<CriticId>;
+  { C::kReads } -> std::convertible_to<RolloutUse>;
+  { c.weight } -> std::convertible_to<double>;
+  { c.score(t, cc) } -> std::convertible_to<double>;
+};
+
+/// The built-in critic set the planner runs (static dispatch). Traditional and improved
+/// are two configurations of it (DwaPlanner fills it from DwaOptions: weights, options;
+/// goal and align weigh 0 in the traditional set).
 struct DwaCritics {
   HeadingCritic head{};
   ClearanceCritic dist{};
   VelocityCritic vel{};
   GuidanceCritic goal{};
   PassageAlignCritic align{};
+
+  /// Calls f(critic) for each built-in critic, in CriticId order.
+  template <class F>
+  void for_each(F&& f) const {
+    f(head);
+    f(dist);
+    f(vel);
+    f(goal);
+    f(align);
+  }
+  /// The weights, indexed by CriticId.
+  std::array<double, kCriticCount> weights() const {
+    std::array<double, kCriticCount> w{};
+    for_each([&](const auto& c) { w[static_cast<int>(c.kId)] = c.weight; });
+    return w;
+  }
+  /// Whether some built-in critic reads whole rollouts (then the batch stores them).
+  static constexpr bool reads_whole_rollout() noexcept {
+    return HeadingCritic::kReads == RolloutUse::whole || ClearanceCritic::kReads == RolloutUse::whole ||
+           VelocityCritic::kReads == RolloutUse::whole || GuidanceCritic::kReads == RolloutUse::whole ||
+           PassageAlignCritic::kReads == RolloutUse::whole;
+  }
 };
+static_assert(BuiltinCritic<HeadingCritic> && BuiltinCritic<ClearanceCritic> && BuiltinCritic<VelocityCritic> &&
+              BuiltinCritic<GuidanceCritic> && BuiltinCritic<PassageAlignCritic>);
 
 }  // namespace chargenav

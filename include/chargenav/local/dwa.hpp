@@ -2,7 +2,8 @@
 /// The Dynamic Window Approach, traditional and improved (SPEC section 3; paper
 /// section 3; docs/dwa.md). Shaped like Nav2's DWB without the framework: a
 /// trajectory generator (local/trajectory.hpp), a rollout into preallocated buffers,
-/// the admissible set, and a fixed set of weighted critics (local/critics.hpp).
+/// the admissible set, a set of weighted built-in critics (local/critics.hpp) and
+/// any user critics (local/user_critic.hpp, DwaPlanner::add_critic).
 ///
 /// One cycle, DwaPlanner::plan():
 ///   1. sample the dynamic window (Vs ∩ Vd, wheel-speed limit) -> twists;
@@ -13,7 +14,8 @@
 ///        traditional  G   = alpha head + beta dist + gamma vel
 ///        improved     G_N = alpha(d) head + beta dist + gamma vel + delta goal
 ///                           (+ epsilon align: the footprint's fit in the passage ahead)
-///      (+ constant-velocity prediction of moving obstacles in dist/admissibility);
+///      (+ constant-velocity prediction of moving obstacles in dist/admissibility)
+///      (+ each user critic's weight times its normalised score);
 ///   5. the admissible sample with the highest G (ties: lowest index); none -> stop
 ///      (with stand_still.only_when_blocked, not a standing one while the way is free).
 #include <array>
@@ -28,6 +30,7 @@
 #include "chargenav/local/global_path.hpp"
 #include "chargenav/local/obstacles.hpp"
 #include "chargenav/local/trajectory.hpp"
+#include "chargenav/local/user_critic.hpp"
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/robot/robot_model.hpp"
 
@@ -276,6 +279,11 @@ struct DwaResult {
   /// different candidates may not run concurrently on one result.
   Trajectory trajectory(int i) const;
 
+  /// The user critics' scores (DwaPlanner::add_critic), [u * samples + i] for critic u
+  /// and sample i (the escape manoeuvre, when there is one, has none); empty without.
+  std::span<const double> user_raw{};
+  std::span<const double> user_normalised{};
+
  private:
   friend class DwaPlanner;
   DwaPlanner* source_ = nullptr;  ///< the planner whose buffers this result views
@@ -310,7 +318,40 @@ class DwaPlanner {
   /// The CriticContext plan() scores with (exposed for tests, tools and drawing).
   CriticContext critic_context(const DwaContext& ctx, double& path_s0);
 
+  /// Adds a user critic to the set plan() scores with (after the built-in ones).
+  /// Throws InvalidInput for an empty name or a weight that is negative or not finite.
+  void add_critic(UserCritic critic);
+  std::span<const UserCritic> user_critics() const noexcept { return user_critics_; }
+
  private:
+  /// What one cycle's scoring depends on beyond the CriticContext (plan(), check()).
+  struct Cycle {
+    bool unsafe_now = false;  ///< the current pose is already unsafe (every sample inadmissible)
+    bool use_goal = false;    ///< guidance enabled and a path given
+    bool use_align = false;   ///< align active and a path given
+    double alpha = 0.0;       ///< the heading weight, alpha(d) when dynamic
+    std::array<double, kCriticCount> weight{};  ///< the built-in critics' weights this cycle
+  };
+  /// The cycle's flags and weights (calls start_unsafe()).
+  Cycle cycle(const DwaContext& ctx, const CriticContext& cc) const;
+  /// plan()'s jobs, in order: sample the window into samples_; evaluate every sample
+  /// (rollout, clearance, admissibility, built-in raw scores; true when by the batch);
+  /// the user critics' raw scores; normalise, weight and select (the chosen index or
+  /// -1); the fallback when nothing is admissible (brake, or escape()).
+  void sample(const DwaContext& ctx);
+  bool evaluate_samples(const DwaContext& ctx, const CriticContext& cc, const Cycle& cy);
+  void score_user_critics(const CriticContext& cc);
+  int normalise_and_select(const Cycle& cy);
+  void fallback(const DwaContext& ctx, const CriticContext& cc, bool unsafe_now, DwaResult& res);
+  /// The escape manoeuvre (EscapeOptions): the best target, appended as the last
+  /// candidate and commanded, when there is one.
+  void escape(const DwaContext& ctx, const CriticContext& cc, DwaResult& res);
+  /// The escape's target grid over Vs (the constructor's, fixed per planner).
+  void make_escape_targets();
+  /// Whether this planner's critics need every rollout pose stored (a user critic, or
+  /// a built-in one reading whole rollouts).
+  bool whole_rollouts() const noexcept { return DwaCritics::reads_whole_rollout() || !user_critics_.empty(); }
+
   /// True when the current pose is already unsafe (then every sample is inadmissible).
   bool start_unsafe(const DwaContext& ctx, const CriticContext& cc) const;
   /// plan()'s sines and cosines of one turn rate (Euler rollouts from one pose):
@@ -326,19 +367,25 @@ class DwaPlanner {
   /// argmin) the clearance is seeded (ClearanceCritic::evaluate with a hint); with a
   /// TurnTrig the Euler rollout and the heading critic take its sines and cosines.
   void evaluate(DwaCandidate& cand, const Twist2& tw, std::span<Pose2> buf, const DwaContext& ctx,
-                const CriticContext& cc, bool start_unsafe, bool use_goal, bool use_align,
-                ClearanceHint* hint = nullptr, TurnTrig* trig = nullptr, int* path_hint = nullptr) const;
+                const CriticContext& cc, const Cycle& cy, ClearanceHint* hint = nullptr, TurnTrig* trig = nullptr,
+                int* path_hint = nullptr) const;
   /// Fills `cand` from a rolled-out trajectory and its clearance: stop time,
   /// admissibility (NB: it can stop on its own curve before the first unsafe pose) and
-  /// raw scores. evaluate() and the batch share it. NB: it reads only the end pose of
-  /// `tr` (the batch passes that one alone): a critic that needs more must change that.
+  /// raw scores. evaluate() and the batch share it. NB: the batch passes the end pose
+  /// alone unless whole_rollouts() (the built-in critics' kReads say what they need).
   void score(DwaCandidate& cand, const Trajectory& tr, const ClearanceEval& ce, const CriticContext& cc,
-             bool start_unsafe, bool use_goal, bool use_align, const TurnTrig* trig, int* path_hint) const;
-  /// plan()'s step 3 with the batch: per turn-rate group, the Euler rollouts, then
-  /// the moving and the static obstacles' clearance of the group
-  /// (local/clearance_batch.hpp), then each sample's scores.
-  void evaluate_batch(const DwaContext& ctx, const CriticContext& cc, bool start_unsafe, bool use_goal,
-                      bool use_align);
+             const Cycle& cy, const TurnTrig* trig, int* path_hint) const;
+  /// plan()'s evaluation with the batch (src/local/dwa_batch.cpp): per turn-rate group,
+  /// the Euler rollouts, then the moving and the static obstacles' clearance of the
+  /// group (local/clearance_batch.hpp), then each sample's scores.
+  void evaluate_batch(const DwaContext& ctx, const CriticContext& cc, const Cycle& cy);
+  /// evaluate_batch's steps: the samples grouped by turn rate (batch_.members); one
+  /// group's rollout rows (batch_.x/y/theta, its largest heading step returned); and
+  /// each member's scores from the group's clearance (poses_ filled when whole_rollouts()).
+  void group_by_turn_rate();
+  double roll_group(const DwaContext& ctx, std::span<const int> members, TurnTrig& trig, bool single);
+  void score_group(const CriticContext& cc, const Cycle& cy, std::span<const int> members, TurnTrig& trig,
+                   int& path_hint);
   /// The TurnTrig of `wz` in turn_trig_ (added when new).
   TurnTrig& turn_trig(double wz);
   /// The command when nothing is admissible: braking by stop_mode.
@@ -349,6 +396,8 @@ class DwaPlanner {
   RobotModel robot_;
   DwaOptions options_;
   DwaCritics critics_;
+  std::vector<UserCritic> user_critics_;
+  std::vector<double> user_raw_, user_normalised_;  ///< [u * samples + i]
   std::vector<Circle> footprint_;
   int steps_ = 0;  ///< rollout steps per trajectory
   bool align_active_ = false;  ///< align enabled, holonomic, footprint not one centred disc
