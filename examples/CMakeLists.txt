@@ -29,6 +29,10 @@ target_link_libraries(plan_ros_map PRIVATE chargenav::search chargenav::smooth)
 add_executable(dwa_step dwa_step.cpp)
 target_link_libraries(dwa_step PRIVATE chargenav::local)
 
+# A user's DWA critic (lateral speed) added to the improved set: local only.
+add_executable(custom_critic custom_critic.cpp)
+target_link_libraries(custom_critic PRIVATE chargenav::local)
+
 # A FusedController driven by a minimal robot loop (no simulator): sim.
 add_executable(fused_loop fused_loop.cpp)
 target_link_libraries(fused_loop PRIVATE chargenav::sim)
@@ -38,4 +42,5 @@ if(CHARGENAV_SHARED_DATA)
   add_test(NAME plan_ros_map COMMAND plan_ros_map ${CHARGENAV_SHARED_DATA}/ros/depot.yaml 2 2 28 13 0.35)
 endif()
 add_test(NAME dwa_step COMMAND dwa_step)
+add_test(NAME custom_critic COMMAND custom_critic)
 add_test(NAME fused_loop COMMAND fused_loop)
