@@ -14,12 +14,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <span>
 #include <string_view>
 #include <vector>
 
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/local/dwa.hpp"
+#include "chargenav/local/user_critic.hpp"
 
 using namespace chargenav;
 
@@ -84,10 +86,20 @@ DwaContext context_of(const Scene& s) {
   return ctx;
 }
 
-void run(benchmark::State& state, const DwaOptions& opt) {
+/// A user critic (local/user_critic.hpp) penalising lateral speed, as in
+/// examples/custom_critic.cpp: what a user critic costs (the batch then stores every
+/// rollout pose, and the critic is called once per cycle).
+struct LateralSpeedCritic {
+  void score(const CriticBatch& b, const CriticContext&, std::span<double> raw) const {
+    for (std::size_t i = 0; i < b.size(); ++i) raw[i] = -std::abs(b.twists[i].vy);
+  }
+};
+
+void run(benchmark::State& state, const DwaOptions& opt, bool user_critic = false) {
   const double res = state.range(0) == 0 ? 0.1 : 0.5;
   const Scene s = make_scene(res, state.range(1) != 0);
   DwaPlanner dwa(default_mecanum_robot(), opt);
+  if (user_critic) dwa.add_critic(UserCritic({"lateral_speed", 0.05, true}, LateralSpeedCritic{}));
   const DwaContext ctx = context_of(s);
   std::size_t samples = 0;
   int admissible = 0, chosen = -1;
@@ -115,11 +127,13 @@ void run(benchmark::State& state, const DwaOptions& opt) {
 
 void BM_DwaTraditional(benchmark::State& state) { run(state, traditional_dwa()); }
 void BM_DwaImproved(benchmark::State& state) { run(state, improved_dwa()); }
+void BM_DwaImprovedUserCritic(benchmark::State& state) { run(state, improved_dwa(), true); }
 
 }  // namespace
 
 BENCHMARK(BM_DwaTraditional)->ArgNames({"cell", "near"})->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DwaImproved)->ArgNames({"cell", "near"})->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DwaImprovedUserCritic)->ArgNames({"cell", "near"})->Args({0, 1})->Unit(benchmark::kMicrosecond);
 
 /// `bench_dwa --cycles N traditional|improved CELL NEAR` (CELL, NEAR: 0 or 1 as the
 /// benchmark arguments): N plan() calls of that scene and nothing else, for counting
