@@ -291,7 +291,8 @@ struct DwaResult {
 
 /// A DWA controller instance: options, robot and reusable buffers.
 /// NB: after the first plan() (warm-up) a cycle allocates nothing unless the number of
-/// moving obstacles grows.
+/// moving obstacles grows (or user critics are added: their normalisation's few
+/// accumulators are allocated each cycle, besides what the critics themselves do).
 class DwaPlanner {
  public:
   /// Validates both; throws InvalidInput.
