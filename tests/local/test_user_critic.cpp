@@ -127,20 +127,24 @@ TEST(UserCritic, SeesEveryRolloutPoseOfEveryCandidateOncePerCycle) {
     DwaOptions o = improved_dwa();
     o.rollout.integrator = integrator;
     DwaPlanner p(default_mecanum_robot(), o);
+    DwaPlanner plain(default_mecanum_robot(), o);  // keeps no rollouts on the batch path
     Recorder rec;
     const auto log = rec.log;
     p.add_critic(UserCritic({"recorder", 1.0, false}, rec));
     for (int cycle = 1; cycle <= 3; ++cycle) {
       const DwaResult r = p.plan(ctx);
+      const DwaResult q = plain.plan(ctx);
       EXPECT_EQ(log->prepares, cycle);
       EXPECT_EQ(log->scores, cycle);
       ASSERT_EQ(log->per_rollout, r.poses_per_trajectory);
       ASSERT_EQ(log->twists.size(), r.candidates.size() - (r.escape >= 0 ? 1 : 0));
       ASSERT_EQ(log->poses.size(), log->twists.size() * static_cast<std::size_t>(log->per_rollout));
       // Each candidate's rollout, pose for pose, is the one the planner judged (and
-      // draws): DwaResult::trajectory(); its poses differ along a moving rollout.
+      // draws): DwaResult::trajectory() of a planner without user critics, which on the
+      // batch path rolls the candidate out again; its poses differ along a moving rollout.
+      ASSERT_EQ(q.candidates.size(), r.candidates.size());
       for (std::size_t i = 0; i < log->twists.size(); i += 97) {
-        const Trajectory t = r.trajectory(static_cast<int>(i));
+        const Trajectory t = q.trajectory(static_cast<int>(i));
         EXPECT_EQ(log->twists[i], t.twist);
         ASSERT_EQ(t.poses.size(), static_cast<std::size_t>(log->per_rollout));
         for (std::size_t k = 0; k < t.poses.size(); ++k) {
