@@ -24,14 +24,19 @@ MetricOptions MetricPolicy::collision_options(const GridMap& map) const {
   return o;
 }
 
-PathMetrics MetricPolicy::measure(const GridMap& map, const DistanceField& field, std::span<const Vec2> path) const {
-  PathMetrics m = measure_path(map, field, path, clearance_options());
-  const CollisionStats c = collision_stats(map, field, path, collision_options(map));
+PathMetrics measure_path(const GridMap& map, const DistanceField& field, std::span<const Vec2> path,
+                         const MetricOptions& clearance, const MetricOptions& collision) {
+  PathMetrics m = measure_path(map, field, path, clearance);
+  const CollisionStats c = collision_stats(map, field, path, collision);
   m.collisions = c;
   m.collision_rate = c.collision_rate;
   m.segment_collision_rate = c.segment_collision_rate;
   m.collision_free = c.colliding_samples == 0 && c.colliding_segments == 0;
   return m;
+}
+
+PathMetrics MetricPolicy::measure(const GridMap& map, const DistanceField& field, std::span<const Vec2> path) const {
+  return measure_path(map, field, path, clearance_options(), collision_options(map));
 }
 
 }  // namespace chargenav

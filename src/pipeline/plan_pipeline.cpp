@@ -161,14 +161,7 @@ SmoothResult PlanPipeline::smooth(std::span<const Vec2> path, const SmoothOption
 }
 
 PathMetrics PlanPipeline::measure(std::span<const Vec2> path, const MeasureStep& step) const {
-  // NB: MetricPolicy::measure's composition, for any pair of options.
-  PathMetrics m = measure_path(map(), clearance(), path, step.clearance);
-  const CollisionStats c = collision_stats(map(), clearance(), path, step.collision);
-  m.collisions = c;
-  m.collision_rate = c.collision_rate;
-  m.segment_collision_rate = c.segment_collision_rate;
-  m.collision_free = c.colliding_samples == 0 && c.colliding_segments == 0;
-  return m;
+  return measure_path(map(), clearance(), path, step.clearance, step.collision);
 }
 
 }  // namespace chargenav

@@ -18,6 +18,12 @@
 
 namespace chargenav {
 
+/// measure_path() with `clearance`, its collision figures replaced by collision_stats()
+/// with `collision` (MetricPolicy::measure for any pair of options). NB: corner touches
+/// stay those of the clearance measure: they are a property of the path line.
+PathMetrics measure_path(const GridMap& map, const DistanceField& field, std::span<const Vec2> path,
+                         const MetricOptions& clearance, const MetricOptions& collision);
+
 struct MetricPolicy {
   /// The disc (m) the clearance metrics are measured for: the radius the path was
   /// planned for (SearchOptions::robot_radius_m), so a path is judged for its robot.
