@@ -93,8 +93,8 @@ endif()
 # One static library per module (see docs/architecture.md); the dependency
 # graph below is the architecture: nothing points back up.
 #   core <- grid <- search, metrics <- smooth ; search, smooth, metrics <- pipeline (plan -> smooth -> measure)
-#   core <- robot <- local (also grid)  <- sim (also perception, search, smooth, metrics, pipeline)
-#   grid <- perception (scans, ray casting, clustering, tracking; knows no local or sim)
+#   core <- robot <- local (also grid)  <- fusion (also perception, search, smooth, metrics, pipeline) <- sim
+#   grid <- perception (scans, ray casting, clustering, tracking; knows no local, fusion or sim)
 #   render (grid) ; experiments (search, smooth, metrics, sim, render)
 # Each is installed and exported as chargenav::<module>; PRIVATE_BUILD lists
 # header-only dependencies of its sources only (not exported).
@@ -146,7 +146,8 @@ chargenav_module(pipeline DEPS search smooth metrics EXTERNAL Threads::Threads)
 chargenav_module(robot   DEPS core)
 chargenav_module(local   DEPS robot grid)
 chargenav_module(perception DEPS grid PRIVATE_BUILD Eigen3::Eigen)
-chargenav_module(sim     DEPS local perception search smooth metrics pipeline EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
+chargenav_module(fusion  DEPS local perception search smooth metrics pipeline)
+chargenav_module(sim     DEPS fusion local perception search smooth metrics pipeline EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(render  DEPS grid EXTERNAL PkgConfig::CAIRO PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(experiments DEPS search smooth metrics pipeline sim render EXTERNAL Threads::Threads
                  PRIVATE_BUILD nlohmann_json::nlohmann_json)

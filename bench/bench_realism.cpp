@@ -35,11 +35,11 @@
 
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/fused_controller.hpp"
+#include "chargenav/fusion/fused_controller.hpp"
 #include "chargenav/sim/lidar.hpp"
 #include "chargenav/sim/realism.hpp"
 #include "chargenav/sim/scenario.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "chargenav/sim/world.hpp"
 
 namespace {
@@ -88,7 +88,7 @@ HandEpisode drive(const Scenario& sc, const FusionOptions& opt_in, std::uint64_t
   World world(sc.truth(), sc.moving, seed, wo);
   FusedController ctl(sc.robot, opt, sc.known,
                       ControllerGoal{sc.goal, sc.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
-                      dwa_map_factor(sc.known, eo.dwa_map));
+                      ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
   RobotRealism real(eo.realism, seed);
   SimulatedLidar lidar(eo.realism.lidar, seed * 0x9E3779B97F4A7C15ull + 0x54);
   LaserScan scan;

@@ -29,9 +29,13 @@ target_link_libraries(plan_ros_map PRIVATE chargenav::search chargenav::smooth)
 add_executable(dwa_step dwa_step.cpp)
 target_link_libraries(dwa_step PRIVATE chargenav::local)
 
-# A FusedController driven by a minimal robot loop (no simulator): sim.
+# A FusedController driven by a minimal robot loop (no simulator): fusion.
 add_executable(fused_loop fused_loop.cpp)
-target_link_libraries(fused_loop PRIVATE chargenav::sim)
+target_link_libraries(fused_loop PRIVATE chargenav::fusion)
+
+# A user's global planner driving a FusedController, against the built-in one: fusion.
+add_executable(custom_planner custom_planner.cpp)
+target_link_libraries(custom_planner PRIVATE chargenav::fusion)
 
 enable_testing()
 if(CHARGENAV_SHARED_DATA)
@@ -39,3 +43,4 @@ if(CHARGENAV_SHARED_DATA)
 endif()
 add_test(NAME dwa_step COMMAND dwa_step)
 add_test(NAME fused_loop COMMAND fused_loop)
+add_test(NAME custom_planner COMMAND custom_planner)

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "chargenav/robot/motion.hpp"
-#include "chargenav/sim/fused_controller.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/fused_controller.hpp"
+#include "chargenav/fusion/sensing.hpp"
 
 int main() {
   try {
@@ -28,7 +28,7 @@ int main() {
     ControllerGoal goal;
     goal.pose = Pose2{11.0, 1.5, 0.0};
     goal.tolerance_m = 0.2;
-    FusedController ctl(robot, opt, known, goal);
+    FusedController ctl(robot, opt, known, goal, {.control_period_s = T});
 
     // The robot's sensor: the unseen cells within range, once.
     auto perceive = [&](const Pose2& at) {

@@ -7,7 +7,7 @@
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/local/dwa.hpp"
 #include "chargenav/robot/robot_model.hpp"
-#include "chargenav/sim/fusion.hpp"
+#include "chargenav/fusion/fusion.hpp"
 #include "common.hpp"
 
 namespace chargenav::python {

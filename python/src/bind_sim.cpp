@@ -10,7 +10,7 @@
 #include "chargenav/render/viewer.hpp"
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/fused_controller.hpp"
+#include "chargenav/fusion/fused_controller.hpp"
 #include "chargenav/sim/scenario.hpp"
 #include "common.hpp"
 #include "options.hpp"
@@ -340,7 +340,8 @@ preset) builds the one run_episode() drives. Not thread-safe: one per thread.
                      double period, double tol, bool heading, double heading_tol, int dwa_factor) {
            auto p = std::make_unique<PyFused>();
            p->ctl = std::make_unique<FusedController>(robot, fusion_preset(parse_preset(preset), period), known.grid,
-                                                      goal_of(goal, tol, heading, heading_tol), dwa_factor);
+                                                      goal_of(goal, tol, heading, heading_tol),
+                                                      ControllerSetup{.control_period_s = period, .dwa_factor = dwa_factor});
            return p;
          }),
          py::arg("robot"), py::arg("known_map"), py::arg("goal"), py::arg("preset") = "improved",
@@ -352,12 +353,11 @@ preset) builds the one run_episode() drives. Not thread-safe: one per thread.
       [](const Scenario& s, py::object preset) {
         FusionOptions opt = s.options(preset_or(preset, s.preset));
         const EpisodeOptions& eo = s.episode;
-        opt.dwa.control_period_s = eo.control_period_s;
         auto p = std::make_unique<PyFused>();
         p->ctl = std::make_unique<FusedController>(
             s.robot, opt, s.known,
             ControllerGoal{s.goal, s.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
-            dwa_map_factor(s.known, eo.dwa_map));
+            ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
         return p;
       },
       py::arg("scenario"), py::arg("preset") = py::none(),

@@ -14,7 +14,7 @@
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/sim/lidar.hpp"
 #include "chargenav/sim/realism.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "chargenav/sim/world.hpp"
 #include "trace_recorder.hpp"
 
@@ -194,9 +194,9 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   const auto wall0 = Clock::now();
   sc.validate(/*check_start_footprint=*/false);  // checked below against the World's own field
   const EpisodeOptions& eo = sc.episode;
+  // NB: the control period is the episode's, given to the controller once (ControllerSetup),
+  // which copies it into its DWA's options and validates them.
   FusionOptions opt = opt_in;
-  opt.dwa.control_period_s = eo.control_period_s;  // NB: the DWA's window is the episode's period
-  opt.validate();
   topt.validate();
   if (trace != nullptr && eo.max_cycle_count() > static_cast<double>(topt.max_steps))
     throw InvalidInput("trace: time_limit_s / control_period_s = " + std::to_string(std::llround(eo.max_cycle_count())) +
@@ -211,17 +211,17 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   World world(sc.truth(), sc.moving, seed, wo);
   if (world.static_distance(place_footprint(robot.footprint, sc.start)) <= eo.contact_tolerance_m)
     throw InvalidInput("scenario: the robot's footprint at the start touches an obstacle or the map edge");
-  const int dwa_factor = dwa_map_factor(sc.known, eo.dwa_map);
   UnknownObstacleSensor sensor(sc.known, world.grid());
   FusedController ctl(robot, opt, sc.known,
                       ControllerGoal{sc.goal, sc.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
-                      dwa_factor);
+                      ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
+  const int dwa_factor = ctl.known_map().dwa_factor();
   std::optional<detail::TraceRecorder> rec;
   if (trace != nullptr) {
     *trace = EpisodeTrace{};
     trace->options = topt;
     trace->scenario = sc;
-    trace->fusion = opt;
+    trace->fusion = ctl.options();
     trace->seed = seed;
     trace->moving_spec.assign(world.moving_spec().begin(), world.moving_spec().end());
     trace->inflation_radius_m = ctl.inflation_radius_m();
@@ -248,7 +248,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
 
   // 0. Look around, then plan. NB: with the lidar, what the robot learns of its world
   // comes from its scans only (through its estimated pose), and the controller tracks
-  // the moving obstacles itself (sim/obstacle_tracking.hpp).
+  // the moving obstacles itself (fusion/obstacle_tracking.hpp).
   const bool lidar_mode = eo.realism.perception == PerceptionMode::lidar;
   std::optional<SimulatedLidar> lidar;
   LaserScan scan;

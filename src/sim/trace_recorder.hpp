@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/fused_controller.hpp"
+#include "chargenav/fusion/fused_controller.hpp"
 
 namespace chargenav::detail {
 

@@ -14,7 +14,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/grid/clearance.hpp"
 #include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "sim/sim_json.hpp"
 #include "sim_test_util.hpp"
 

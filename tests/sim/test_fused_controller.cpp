@@ -15,8 +15,8 @@
 #include "chargenav/core/random.hpp"
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/fused_controller.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/fused_controller.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "sim_test_util.hpp"
 
 namespace chargenav {
@@ -60,7 +60,7 @@ void replay_by_hand(const Scenario& sc, const FusionOptions& opt_in, const Episo
   opt.dwa.control_period_s = eo.control_period_s;
   FusedController ctl(sc.robot, opt, sc.known,
                       ControllerGoal{sc.goal, sc.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
-                      dwa_map_factor(sc.known, eo.dwa_map));
+                      ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
   CountingObserver counter;
   ctl.set_observer(&counter);
   std::vector<Cell> pending(sc.unknown_cells.begin(), sc.unknown_cells.end());
@@ -166,7 +166,7 @@ TEST(FusedController, AnObserverDoesNotChangeTheCommands) {
   opt.dwa.control_period_s = sc.episode.control_period_s;
   const ControllerGoal goal{sc.goal, false, sc.episode.goal_tolerance_m, sc.episode.goal_heading_tolerance_rad};
   auto drive = [&](FusedControllerObserver* obs) {
-    FusedController ctl(sc.robot, opt, sc.truth(), goal);  // the whole map known: no sensing
+    FusedController ctl(sc.robot, opt, sc.truth(), goal, ControllerSetup{.control_period_s = opt.dwa.control_period_s, .dwa_factor = 1});  // the whole map known: no sensing
     ctl.set_observer(obs);
     EXPECT_TRUE(ctl.start(0.0, sc.start));
     std::vector<Twist2> out;
@@ -234,7 +234,8 @@ TEST(FusedController, RefusesBadUseWithClearErrors) {
   const Scenario sc = room_with_heading();
   FusionOptions opt = sc.improved;
   const ControllerGoal goal{sc.goal, true, 0.3, 0.2};
-  FusedController ctl(sc.robot, opt, sc.known, goal);
+  const ControllerSetup setup{.control_period_s = opt.dwa.control_period_s, .dwa_factor = 1};
+  FusedController ctl(sc.robot, opt, sc.known, goal, setup);
   EXPECT_THROW((void)ctl.step(0.0, sc.start, Twist2{}), std::logic_error);  // no plan yet
   const Cell off[] = {Cell{48, 3}};
   try {
@@ -246,16 +247,16 @@ TEST(FusedController, RefusesBadUseWithClearErrors) {
   // A walled-in goal: start() finds no path and says so; step() still refuses.
   GridMap closed = sc.known;
   for (int y = 0; y < closed.height(); ++y) closed.set_blocked(Cell{36, y}, true);
-  FusedController shut(sc.robot, opt, closed, goal);
+  FusedController shut(sc.robot, opt, closed, goal, setup);
   EXPECT_FALSE(shut.start(0.0, sc.start));
   EXPECT_FALSE(shut.plan().message.empty());
   EXPECT_THROW((void)shut.step(0.0, sc.start, Twist2{}), std::logic_error);
   ControllerGoal bad = goal;
   bad.tolerance_m = 0.0;
-  EXPECT_THROW(FusedController(sc.robot, opt, sc.known, bad), InvalidInput);
+  EXPECT_THROW(FusedController(sc.robot, opt, sc.known, bad, setup), InvalidInput);
   bad = goal;
   bad.pose.x = std::nan("");
-  EXPECT_THROW(FusedController(sc.robot, opt, sc.known, bad), InvalidInput);
+  EXPECT_THROW(FusedController(sc.robot, opt, sc.known, bad, setup), InvalidInput);
 }
 
 }  // namespace

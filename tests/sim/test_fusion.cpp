@@ -8,7 +8,7 @@
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/clearance.hpp"
-#include "chargenav/sim/fusion.hpp"
+#include "chargenav/fusion/fusion.hpp"
 #include "sim_test_util.hpp"
 
 namespace chargenav {

@@ -12,7 +12,7 @@
 #include "chargenav/core/random.hpp"
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/fused_controller.hpp"
+#include "chargenav/fusion/fused_controller.hpp"
 #include "chargenav/sim/realism.hpp"
 #include "chargenav/sim/world.hpp"
 #include "sim_test_util.hpp"
@@ -144,7 +144,7 @@ TEST(Realism, AUserLoopFeedingDetectionsReachesTheGoal) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     World world(sc.truth(), sc.moving, seed, eo.world);
     FusedController ctl(sc.robot, opt, sc.known, ControllerGoal{sc.goal, false, eo.goal_tolerance_m},
-                        dwa_map_factor(sc.known, eo.dwa_map));
+                        ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
     Rng noise(seed + 100);
     std::vector<Detection> dets;
     auto detect = [&](Vec2 from, double t) {

@@ -1,4 +1,4 @@
-// Recovery behaviours (sim/recovery.hpp, docs/simulation.md "Recovery"): the sequence on
+// Recovery behaviours (fusion/recovery.hpp, docs/simulation.md "Recovery"): the sequence on
 // a doorway an unknown obstacle makes too narrow, the give-up when no way exists, the
 // zero-command trigger on a hand-made stall, the options' validation, and no recovery
 // where nothing goes wrong.
@@ -9,7 +9,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/recovery.hpp"
+#include "chargenav/fusion/recovery.hpp"
 #include "sim/sim_json.hpp"
 
 namespace chargenav {

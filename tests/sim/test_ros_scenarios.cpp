@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "sim_test_util.hpp"
 
 namespace chargenav {

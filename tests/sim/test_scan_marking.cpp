@@ -16,7 +16,7 @@
 #include "chargenav/core/random.hpp"
 #include "chargenav/sim/lidar.hpp"
 #include "sim_test_util.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "chargenav/sim/world.hpp"
 
 namespace chargenav {

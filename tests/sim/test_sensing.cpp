@@ -11,7 +11,7 @@
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/random.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "sim_test_util.hpp"
 
 namespace chargenav {

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "chargenav/sim/lidar.hpp"
-#include "chargenav/sim/obstacle_tracking.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/obstacle_tracking.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "chargenav/sim/world.hpp"
 #include "sim_test_util.hpp"
 

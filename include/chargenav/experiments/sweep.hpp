@@ -26,7 +26,7 @@
 #include "chargenav/metrics/path_metrics.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/sim/episode.hpp"
-#include "chargenav/sim/fusion.hpp"
+#include "chargenav/fusion/fusion.hpp"
 #include "chargenav/sim/scenario.hpp"
 #include "chargenav/smooth/smoother.hpp"
 

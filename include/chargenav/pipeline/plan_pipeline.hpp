@@ -1,7 +1,7 @@
 #pragma once
 /// The one plan -> smooth -> measure pipeline (docs/search.md, "The plan pipeline"):
 /// what `chargenav plan`, Python's Planner, the sweeps, the planner comparison and the
-/// fused planner's global plan (sim/fusion.hpp plan_global) all run.
+/// fused planner's global plan (fusion/fusion.hpp plan_global) all run.
 ///
 /// A PlanPipeline is bound to one map and its clearance field and keeps, across
 /// queries and re-bindings, its search workspace, the configuration space's storage

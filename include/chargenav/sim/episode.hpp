@@ -31,8 +31,8 @@
 #include "chargenav/core/result_fields.hpp"
 #include "chargenav/local/critics.hpp"
 #include "chargenav/local/dwa.hpp"
-#include "chargenav/sim/fused_controller.hpp"
-#include "chargenav/sim/fusion.hpp"
+#include "chargenav/fusion/fused_controller.hpp"
+#include "chargenav/fusion/fusion.hpp"
 #include "chargenav/sim/scenario.hpp"
 
 namespace chargenav {

@@ -14,7 +14,7 @@
 
 #include "chargenav/grid/facility.hpp"
 #include "chargenav/robot/robot_model.hpp"
-#include "chargenav/sim/fusion.hpp"
+#include "chargenav/fusion/fusion.hpp"
 
 namespace chargenav {
 

@@ -14,9 +14,9 @@
 #include "chargenav/core/geometry.hpp"
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/robot/robot_model.hpp"
-#include "chargenav/sim/fusion.hpp"
+#include "chargenav/fusion/fusion.hpp"
 #include "chargenav/sim/realism.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "chargenav/sim/world.hpp"
 
 namespace chargenav {

@@ -8,7 +8,7 @@
 /// key points, the progress along it, the re-plan triggers' state and the final
 /// approach's state. The caller owns time, the pose estimate and the actuators:
 ///
-///   FusedController ctl(robot, options, known_map, goal);
+///   FusedController ctl(robot, options, known_map, goal, {.control_period_s = 0.1});
 ///   if (!ctl.start(0.0, pose, perception)) ...;          // initial plan
 ///   for (;;) {                                            // every control period
 ///     if (ctl.goal_reached(pose)) break;
@@ -32,6 +32,7 @@
 /// and every step with the DWA's full result (traces, logging, visualisation). Without
 /// one, step() runs an instantiation with no observer calls at all.
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -46,10 +47,11 @@
 #include "chargenav/perception/clustering.hpp"
 #include "chargenav/perception/scan.hpp"
 #include "chargenav/pipeline/plan_pipeline.hpp"
-#include "chargenav/sim/fusion.hpp"
-#include "chargenav/sim/obstacle_tracking.hpp"
-#include "chargenav/sim/recovery.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/fusion.hpp"
+#include "chargenav/fusion/global_planner.hpp"
+#include "chargenav/fusion/obstacle_tracking.hpp"
+#include "chargenav/fusion/recovery.hpp"
+#include "chargenav/fusion/sensing.hpp"
 
 namespace chargenav {
 
@@ -86,6 +88,20 @@ struct ControllerGoal {
   void validate() const;
 };
 
+/// What a FusedController needs besides the robot, the options, the map and the goal,
+/// stated once here (run_episode() passes the episode's; a robot passes its loop's).
+struct ControllerSetup {
+  /// Required: the period (s) the caller runs step() at. The controller copies it into
+  /// its DWA's options (the dynamic window and the hold of a command); NaN = missing.
+  double control_period_s = std::numeric_limits<double>::quiet_NaN();
+  /// How many times finer the DWA's copy of the known map is; 0 (the default) derives
+  /// it as dwa_map_factor(known, dwa_map) (20 on paper_moving's 1 m map), 1 = the map itself.
+  int dwa_factor = 0;
+  DwaMapOptions dwa_map{};
+  /// Throws InvalidInput naming the field (a missing or non-positive period, a negative factor).
+  void validate() const;
+};
+
 /// What the robot perceived since the last call.
 struct Perception {
   /// Map cells newly observed to be obstacles (any order). Cells already blocked in the
@@ -97,7 +113,7 @@ struct Perception {
   std::span<const MovingObstacle> moving{};
   /// A lidar scan taken at the pose given to step() (the estimate; its stamp is the
   /// scan's time): its returns mark and clear the known map and its unexplained
-  /// returns are clustered and tracked (sim/obstacle_tracking.hpp). Null: none this cycle.
+  /// returns are clustered and tracked (fusion/obstacle_tracking.hpp). Null: none this cycle.
   const LaserScan* scan = nullptr;
   /// Detections made elsewhere (cluster centroids, positions only) at time
   /// `detections_stamp`, tracked like a scan's.
@@ -164,13 +180,14 @@ class FusedControllerObserver {
 /// The fused planner's per-cycle controller (see the file comment).
 class FusedController {
  public:
-  /// `options.dwa.control_period_s` is the control period the caller runs step() at.
-  /// `known`: the map the robot knows at the start; its DWA copy is `dwa_factor` times
-  /// finer (dwa_map_factor(), 1 = the map itself) and its fields are updated as
-  /// obstacles are perceived (KnownMap). Validates the options and the goal; throws
-  /// InvalidInput.
+  /// `setup.control_period_s` is the control period the caller runs step() at (it
+  /// replaces options.dwa.control_period_s). `known`: the map the robot knows at the
+  /// start; its DWA copy is ControllerSetup::dwa_factor times finer (by default derived
+  /// from the map, dwa_map_factor()) and its fields are updated as obstacles are
+  /// perceived (KnownMap). Validates the setup, the options and the goal; throws
+  /// InvalidInput naming the field (e.g. "setup.control_period_s" when it is missing).
   FusedController(const RobotModel& robot, const FusionOptions& options, GridMap known, const ControllerGoal& goal,
-                  int dwa_factor = 1);
+                  const ControllerSetup& setup);
   FusedController(const FusedController&) = delete;
   FusedController& operator=(const FusedController&) = delete;
 
@@ -189,6 +206,16 @@ class FusedController {
   double heading_error(const Pose2& pose) const noexcept;
   /// A new goal; call start() before the next step().
   void set_goal(const ControllerGoal& goal);
+
+  /// Plans with `planner` from now on (start(), the re-plan triggers, the recovery's
+  /// replan); nullptr: the built-in PipelineGlobalPlanner again. It must outlive its use.
+  void set_global_planner(GlobalPlanner* planner) noexcept { planner_ = planner != nullptr ? planner : &builtin_; }
+  /// Tracks `plan`, made elsewhere, from time `t` on, as start() does with its own plan:
+  /// resets the key point, the progress and the re-plan and recovery state. A later
+  /// re-plan trigger plans with the controller's GlobalPlanner. Throws InvalidInput
+  /// when the plan is not found or has fewer than 2 points or no key points
+  /// (make_global_plan() makes one from a polyline).
+  void set_plan(double t, GlobalPlan plan);
 
   /// Attaches (or, with nullptr, detaches) an observer; it must outlive its use.
   void set_observer(FusedControllerObserver* observer) noexcept { observer_ = observer; }
@@ -221,6 +248,8 @@ class FusedController {
  private:
   template <class Observer>
   bool start_(double t, const Pose2& pose, const Perception& p, Observer& obs);
+  /// The tracking, re-plan and recovery state of a new plan_ (start_(), set_plan()).
+  void reset_tracking_(double t);
   /// `sensed`: the pose the perception was taken at; `pose`, `twist`: the state the
   /// command will meet (predict_ahead_).
   template <class Observer>
@@ -270,9 +299,10 @@ class FusedController {
   double reach_m_ = 0.0;
   FusedControllerObserver* observer_ = nullptr;
 
-  /// The global planner's workspace and configuration-space storage, kept across
-  /// re-plans (plan_global(PlanPipeline&, ...)).
-  PlanPipeline pipeline_;
+  /// The built-in global planner (its PlanPipeline: workspace and configuration-space
+  /// storage kept across re-plans) and the one in use (set_global_planner()).
+  PipelineGlobalPlanner builtin_;
+  GlobalPlanner* planner_ = &builtin_;
   GlobalPlan plan_;
   GlobalPath path_;
   std::size_t key_ = 0;

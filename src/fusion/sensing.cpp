@@ -1,4 +1,4 @@
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 
 #include <algorithm>
 #include <cmath>

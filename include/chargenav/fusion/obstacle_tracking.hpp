@@ -21,7 +21,7 @@
 #include "chargenav/perception/clustering.hpp"
 #include "chargenav/perception/scan.hpp"
 #include "chargenav/perception/tracker.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 
 namespace chargenav {
 

@@ -1,4 +1,4 @@
-#include "chargenav/sim/fusion.hpp"
+#include "chargenav/fusion/fusion.hpp"
 
 #include <algorithm>
 #include <chrono>

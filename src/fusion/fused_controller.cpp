@@ -1,4 +1,4 @@
-#include "chargenav/sim/fused_controller.hpp"
+#include "chargenav/fusion/fused_controller.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -91,16 +91,44 @@ void ControllerGoal::validate() const {
   require_positive(heading_tolerance_rad, "goal.heading_tolerance_rad");
 }
 
+void ControllerSetup::validate() const {
+  if (std::isnan(control_period_s))
+    throw InvalidInput("setup.control_period_s is missing: give the period (s) step() is called at");
+  require_positive(control_period_s, "setup.control_period_s");
+  if (dwa_factor < 0)
+    throw InvalidInput("setup.dwa_factor = " + std::to_string(dwa_factor) +
+                       ": expected 0 (derived from the map, dwa_map_factor()) or a factor >= 1");
+}
+
+namespace {
+
+/// The options with the setup's control period (validated first: the members below are
+/// built from them).
+FusionOptions with_period(const FusionOptions& options, const ControllerSetup& setup) {
+  setup.validate();
+  FusionOptions o = options;
+  o.dwa.control_period_s = setup.control_period_s;
+  o.validate();
+  return o;
+}
+
+/// The known map with its DWA copy setup.dwa_factor times finer (0: dwa_map_factor()).
+KnownMap known_map_of(GridMap known, const ControllerSetup& setup) {
+  const int k = setup.dwa_factor > 0 ? setup.dwa_factor : dwa_map_factor(known, setup.dwa_map);
+  return KnownMap(std::move(known), k);
+}
+
+}  // namespace
+
 FusedController::FusedController(const RobotModel& robot, const FusionOptions& options, GridMap known,
-                                 const ControllerGoal& goal, int dwa_factor)
+                                 const ControllerGoal& goal, const ControllerSetup& setup)
     : robot_(robot),
-      opt_(options),
+      opt_(with_period(options, setup)),
       goal_(goal),
-      map_(std::move(known), dwa_factor),
-      dwa_(robot, options.dwa),
-      rec_monitor_(options.recovery),
-      tracking_(options.tracking) {
-  opt_.validate();
+      map_(known_map_of(std::move(known), setup)),
+      dwa_(robot, opt_.dwa),
+      rec_monitor_(opt_.recovery),
+      tracking_(opt_.tracking) {
   goal_.validate();
   inflation_m_ = inflation_radius(robot_, opt_.inflation);
   reach_m_ = opt_.reach_radius_m > 0.0
@@ -235,6 +263,23 @@ bool FusedController::start_(double t, const Pose2& pose, const Perception& p, O
   rec_blocks_.clear();
   plan_ = plan_from_(pose.position());
   obs.on_plan(t, PlanReason::initial, plan_);
+  reset_tracking_(t);
+  return plan_.found;
+}
+
+void FusedController::set_plan(double t, GlobalPlan plan) {
+  if (!plan.found) throw InvalidInput("set_plan: the plan is not found" + (plan.message.empty() ? std::string() : " (" + plan.message + ")"));
+  if (plan.path.size() < 2 || plan.key_points.empty())
+    throw InvalidInput("set_plan: the plan has " + std::to_string(plan.path.size()) + " path point(s) and " +
+                       std::to_string(plan.key_points.size()) +
+                       " key point(s); expected >= 2 and >= 1 (make_global_plan() makes them)");
+  rec_blocks_.clear();
+  plan_ = std::move(plan);
+  if (observer_ != nullptr) observer_->on_plan(t, PlanReason::initial, plan_);
+  reset_tracking_(t);
+}
+
+void FusedController::reset_tracking_(double t) {
   path_ = GlobalPath(plan_.path);
   key_ = 0;
   path_s_ = best_s_ = 0.0;
@@ -250,12 +295,11 @@ bool FusedController::start_(double t, const Pose2& pose, const Perception& p, O
   rec_gave_up_ = false;
   rec_message_.clear();
   rec_last_ = RecoveryEvent{};
-  return plan_.found;
 }
 
 GlobalPlan FusedController::plan_from_(Vec2 from) {
   const Vec2 goal = goal_.pose.position();
-  if (rec_blocks_.empty()) return plan_global(pipeline_, map_.grid(), map_.update_field(), from, goal, robot_, opt_);
+  if (rec_blocks_.empty()) return planner_->plan({map_.grid(), map_.update_field(), from, goal, robot_, opt_});
   // NB: the blocks go into a copy; the known map (and the truth) never see them. The
   // robot's and the goal's surroundings stay as known, so the plan can leave and end.
   GridMap g = map_.grid();
@@ -265,8 +309,8 @@ GlobalPlan FusedController::plan_from_(Vec2 from) {
     if (distance(cc, from) > keep && distance(cc, goal) > keep) g.set_blocked(c, true);
   }
   const DistanceField field = DistanceField::compute(g);
-  GlobalPlan gp = plan_global(pipeline_, g, field, from, goal, robot_, opt_);
-  if (!gp.found) gp = plan_global(pipeline_, map_.grid(), map_.update_field(), from, goal, robot_, opt_);
+  GlobalPlan gp = planner_->plan({g, field, from, goal, robot_, opt_});
+  if (!gp.found) gp = planner_->plan({map_.grid(), map_.update_field(), from, goal, robot_, opt_});
   return gp;
 }
 

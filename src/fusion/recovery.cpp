@@ -1,4 +1,4 @@
-#include "chargenav/sim/recovery.hpp"
+#include "chargenav/fusion/recovery.hpp"
 
 #include <algorithm>
 #include <cmath>

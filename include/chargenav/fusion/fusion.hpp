@@ -23,8 +23,8 @@
 #include "chargenav/pipeline/plan_pipeline.hpp"
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/search/planner.hpp"
-#include "chargenav/sim/obstacle_tracking.hpp"
-#include "chargenav/sim/recovery.hpp"
+#include "chargenav/fusion/obstacle_tracking.hpp"
+#include "chargenav/fusion/recovery.hpp"
 #include "chargenav/smooth/smoother.hpp"
 
 namespace chargenav {
@@ -121,7 +121,7 @@ struct FusionOptions {
   /// The final approach and the rotation to the goal heading (docs/simulation.md,
   /// "Final approach"); the same for both presets.
   GoalApproachOptions approach{};
-  /// From scans or detections to tracked, growing obstacles (sim/obstacle_tracking.hpp);
+  /// From scans or detections to tracked, growing obstacles (fusion/obstacle_tracking.hpp);
   /// used only when the perception gives scans or detections.
   ObstacleTrackingOptions tracking{};
   /// With Perception::odom_pose, the controller drives on the odometry pose corrected

@@ -1,4 +1,4 @@
-#include "chargenav/sim/obstacle_tracking.hpp"
+#include "chargenav/fusion/obstacle_tracking.hpp"
 
 #include <algorithm>
 #include <cmath>
