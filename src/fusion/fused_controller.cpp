@@ -83,14 +83,6 @@ std::string_view to_string(ControlMode m) noexcept {
   return "?";
 }
 
-void ControllerGoal::validate() const {
-  require_finite(pose.x, "goal.pose.x");
-  require_finite(pose.y, "goal.pose.y");
-  require_finite(pose.theta, "goal.pose.theta");
-  require_positive(tolerance_m, "goal.tolerance_m");
-  require_positive(heading_tolerance_rad, "goal.heading_tolerance_rad");
-}
-
 void ControllerSetup::validate() const {
   if (std::isnan(control_period_s))
     throw InvalidInput("setup.control_period_s is missing: give the period (s) step() is called at");
@@ -125,6 +117,7 @@ FusedController::FusedController(const RobotModel& robot, const FusionOptions& o
     : robot_(robot),
       opt_(with_period(options, setup)),
       goal_(goal),
+      goal_check_(goal),
       map_(known_map_of(std::move(known), setup)),
       dwa_(robot, opt_.dwa),
       rec_monitor_(opt_.recovery),
@@ -136,18 +129,8 @@ FusedController::FusedController(const RobotModel& robot, const FusionOptions& o
                  : std::max(2.0 * map_.grid().resolution(), bounding_radius(covering_circles(robot_.footprint)));
 }
 
-double FusedController::heading_error(const Pose2& p) const noexcept {
-  return std::abs(wrap_angle(p.theta - goal_.pose.theta));
-}
-
-bool FusedController::goal_reached(const Pose2& p) const noexcept {
-  // NB: the position within tolerance and, if the goal has a heading, the heading too.
-  return distance(p.position(), goal_.pose.position()) <= goal_.tolerance_m &&
-         (!goal_.heading || heading_error(p) <= goal_.heading_tolerance_rad);
-}
-
 void FusedController::set_goal(const ControllerGoal& goal) {
-  goal.validate();
+  goal_check_ = GoalChecker(goal);  // validates
   goal_ = goal;
   plan_ = GlobalPlan{};
   path_ = GlobalPath{};
@@ -282,8 +265,9 @@ void FusedController::set_plan(double t, GlobalPlan plan) {
 void FusedController::reset_tracking_(double t) {
   path_ = GlobalPath(plan_.path);
   key_ = 0;
-  path_s_ = best_s_ = 0.0;
-  t_best_s_ = t;
+  path_s_ = 0.0;
+  progress_ = ProgressChecker(opt_.replan.progress_min_m, opt_.replan.no_progress_s);
+  progress_.reset(t, 0.0);
   no_adm_streak_ = 0;
   last_replan_ = -std::numeric_limits<double>::infinity();
   rotating_ = false;
@@ -324,9 +308,9 @@ void FusedController::adopt_plan_(double t, PlanReason why, GlobalPlan np, Contr
     path_ = GlobalPath(plan_.path);
     key_ = 0;
     path_s_ = 0.0;
-    best_s_ = 0.0;
+    progress_.reset(t, 0.0);
   }
-  t_best_s_ = t;
+  progress_.restart(t);
   no_adm_streak_ = 0;
 }
 
@@ -583,7 +567,7 @@ ControlStep FusedController::step_(double t, const Pose2& sensed, const Pose2& p
   } else if (may && rp.no_admissible_cycles > 0 && no_adm_streak_ >= rp.no_admissible_cycles) {
     replan = true;
     why = PlanReason::no_admissible;
-  } else if (may && rp.no_progress_s > 0.0 && t - t_best_s_ >= rp.no_progress_s) {
+  } else if (may && progress_.stalled(t)) {
     replan = true;
     why = PlanReason::no_progress;
   }
@@ -597,10 +581,8 @@ ControlStep FusedController::step_(double t, const Pose2& sensed, const Pose2& p
   const PathProjection pr = path_.project(pose.position(), path_s_ - 1.0, path_s_ + std::max(2.0, 3.0 * reach_m_));
   path_s_ = pr.s;
   bool progressed = false;
-  if (path_s_ > best_s_ + rp.progress_min_m) {
-    rec_progress_ += path_s_ - best_s_;
-    best_s_ = path_s_;
-    t_best_s_ = t;
+  if (const double best = progress_.best(); progress_.update(t, path_s_)) {
+    rec_progress_ += path_s_ - best;
     progressed = true;
   }
   if (rec_progress_ >= opt_.recovery.reset_progress_m && rec_action_ == RecoveryAction::none) {

@@ -53,7 +53,9 @@ struct EpisodeState {
   Twist2 twist{};  ///< the wheels' twist (the measured one; the body moves by RobotRealism::body of it)
   double t = 0.0;
   bool in_contact = false;
-  double best_goal = 0.0, t_best_goal = 0.0;  ///< the stuck check's best distance to the goal, and when
+  /// The stuck check: minus the distance to the goal must grow by stuck_min_progress_m
+  /// within stuck_time_s.
+  ProgressChecker stuck;
   std::vector<MovingObstacle> prev_moving;    ///< the moving obstacles before a physics step
 };
 
@@ -93,10 +95,7 @@ bool end_checks(const Scenario& sc, const FusedController& ctl, EpisodeState& st
     end_with(res, Outcome::timeout, "time limit reached");
     return true;
   }
-  if (dgoal < st.best_goal - eo.stuck_min_progress_m) {
-    st.best_goal = dgoal;
-    st.t_best_goal = st.t;
-  } else if (st.t - st.t_best_goal >= eo.stuck_time_s) {
+  if (!st.stuck.update(st.t, -dgoal) && st.stuck.stalled(st.t)) {
     end_with(res, Outcome::stuck, "no progress toward the goal for " + std::to_string(eo.stuck_time_s) + " s");
     return true;
   }
@@ -274,7 +273,8 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     done = true;
   }
   res.initial_plan_time_s = ctl.plan().plan_time_s;
-  st.best_goal = distance(st.pose.position(), goal);
+  st.stuck = ProgressChecker(eo.stuck_min_progress_m, eo.stuck_time_s);
+  st.stuck.reset(st.t, -distance(st.pose.position(), goal));
 
   while (!done && !end_checks(sc, ctl, st, res)) {  // 1. End checks.
     // 2. Sense; 3-5. the controller: re-plan, key point, final approach or DWA.
@@ -326,7 +326,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
       end_with(res, Outcome::stuck, ctl.recovery_message());
       break;
     }
-    if (step.recovery_ran != 0) st.t_best_goal = st.t;
+    if (step.recovery_ran != 0) st.stuck.restart(st.t);
     // 6. Physics.
     done = physics_period(sc, world, ctl, real.delay(step.command), real, st, res, rec ? &*rec : nullptr);
   }

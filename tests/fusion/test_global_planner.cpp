@@ -168,3 +168,44 @@ TEST(ControllerSetup, ThePeriodIsTheSetupsAndTheDwaFactorIsDerived) {
 
 }  // namespace
 }  // namespace chargenav
+
+namespace chargenav {
+namespace {
+
+TEST(Checkers, GoalCheckerIsPositionAndHeadingWithinTolerance) {
+  ControllerGoal g;
+  g.pose = Pose2{2.0, 1.0, 0.5};
+  g.tolerance_m = 0.3;
+  g.heading_tolerance_rad = 0.1;
+  const GoalChecker pos(g);
+  EXPECT_TRUE(pos.reached(Pose2{2.2, 1.0, 3.0}));  // heading not a condition
+  EXPECT_FALSE(pos.reached(Pose2{2.31, 1.0, 0.5}));
+  g.heading = true;
+  const GoalChecker head(g);
+  EXPECT_FALSE(head.reached(Pose2{2.2, 1.0, 3.0}));
+  EXPECT_TRUE(head.reached(Pose2{2.2, 1.0, 0.45}));
+  EXPECT_NEAR(head.heading_error(Pose2{0.0, 0.0, 0.5 + 2.0 * 3.14159265358979323846 - 0.05}), 0.05, 1e-9);
+  g.tolerance_m = 0.0;
+  EXPECT_THROW(GoalChecker{g}, InvalidInput);
+  // The controller answers with its checker.
+  FusedController ctl(default_mecanum_robot(), fusion_preset(Preset::improved, 0.1), room(), room_goal(),
+                      {.control_period_s = 0.1});
+  for (const Pose2& p : {Pose2{11.1, 1.5, 2.0}, Pose2{10.0, 1.5, 0.0}})
+    EXPECT_EQ(ctl.goal_reached(p), GoalChecker(room_goal()).reached(p));
+}
+
+TEST(Checkers, ProgressCheckerStallsWithoutProgressForItsTime) {
+  ProgressChecker pc(0.2, 8.0);
+  pc.reset(0.0, 0.0);
+  EXPECT_FALSE(pc.update(1.0, 0.2));  // not more than 0.2
+  EXPECT_TRUE(pc.update(2.0, 0.25));
+  EXPECT_EQ(pc.best_time(), 2.0);
+  EXPECT_FALSE(pc.stalled(9.9));
+  EXPECT_TRUE(pc.stalled(10.0));
+  pc.restart(10.0);
+  EXPECT_FALSE(pc.stalled(17.9));
+  EXPECT_FALSE(ProgressChecker(0.2, 0.0).stalled(1e9));  // 0 = off
+}
+
+}  // namespace
+}  // namespace chargenav

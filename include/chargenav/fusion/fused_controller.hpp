@@ -47,6 +47,7 @@
 #include "chargenav/perception/clustering.hpp"
 #include "chargenav/perception/scan.hpp"
 #include "chargenav/pipeline/plan_pipeline.hpp"
+#include "chargenav/fusion/checkers.hpp"
 #include "chargenav/fusion/fusion.hpp"
 #include "chargenav/fusion/global_planner.hpp"
 #include "chargenav/fusion/obstacle_tracking.hpp"
@@ -75,18 +76,6 @@ enum class ControlMode {
 };
 /// "dwa", "approach", "rotate", "recovery".
 std::string_view to_string(ControlMode m) noexcept;
-
-/// The goal of a FusedController and when it counts as reached.
-struct ControllerGoal {
-  Pose2 pose{};
-  /// The heading is a goal condition (within heading_tolerance_rad); otherwise only the
-  /// position is (Scenario::goal_heading).
-  bool heading = false;
-  double tolerance_m = 0.3;  ///< EpisodeOptions::goal_tolerance_m
-  double heading_tolerance_rad = 10.0 * 3.14159265358979323846 / 180.0;
-  /// Throws InvalidInput naming the field (non-finite pose, non-positive tolerance).
-  void validate() const;
-};
 
 /// What a FusedController needs besides the robot, the options, the map and the goal,
 /// stated once here (run_episode() passes the episode's; a robot passes its loop's).
@@ -200,10 +189,15 @@ class FusedController {
   /// otherwise. Does not check the goal: call goal_reached() first.
   ControlStep step(double t, const Pose2& pose, const Twist2& twist, const Perception& perception = {});
 
-  /// The position (and, when ControllerGoal::heading, the heading) is within tolerance.
-  bool goal_reached(const Pose2& pose) const noexcept;
+  /// The position (and, when ControllerGoal::heading, the heading) is within tolerance
+  /// (goal_checker()).
+  bool goal_reached(const Pose2& pose) const noexcept { return goal_check_.reached(pose); }
   /// |wrap(pose.theta - goal.theta)|.
-  double heading_error(const Pose2& pose) const noexcept;
+  double heading_error(const Pose2& pose) const noexcept { return goal_check_.heading_error(pose); }
+  const GoalChecker& goal_checker() const noexcept { return goal_check_; }
+  /// The progress along the path (arc length; ReplanOptions::progress_min_m and
+  /// no_progress_s: the no_progress re-plan trigger).
+  const ProgressChecker& progress_checker() const noexcept { return progress_; }
   /// A new goal; call start() before the next step().
   void set_goal(const ControllerGoal& goal);
 
@@ -293,6 +287,7 @@ class FusedController {
   RobotModel robot_;
   FusionOptions opt_;
   ControllerGoal goal_;
+  GoalChecker goal_check_;
   KnownMap map_;
   DwaPlanner dwa_;
   double inflation_m_ = 0.0;
@@ -306,7 +301,8 @@ class FusedController {
   GlobalPlan plan_;
   GlobalPath path_;
   std::size_t key_ = 0;
-  double path_s_ = 0.0, best_s_ = 0.0, t_best_s_ = 0.0;
+  double path_s_ = 0.0;
+  ProgressChecker progress_;
   int no_adm_streak_ = 0;
   double last_replan_ = 0.0;
   bool rotating_ = false;
