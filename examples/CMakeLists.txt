@@ -37,6 +37,13 @@ target_link_libraries(fused_loop PRIVATE chargenav::fusion)
 add_executable(custom_planner custom_planner.cpp)
 target_link_libraries(custom_planner PRIVATE chargenav::fusion)
 
+# docs/embedding.md's snippet fed by a simulated world, on 50 paper_moving seeds beside
+# run_episode(): fusion and sim (the world, the scenario file).
+add_executable(embedding_loop embedding_loop.cpp)
+target_link_libraries(embedding_loop PRIVATE chargenav::sim)
+target_compile_definitions(embedding_loop PRIVATE
+  CHARGENAV_EXAMPLE_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/../data/scenarios/paper_moving.yaml")
+
 enable_testing()
 if(CHARGENAV_SHARED_DATA)
   add_test(NAME plan_ros_map COMMAND plan_ros_map ${CHARGENAV_SHARED_DATA}/ros/depot.yaml 2 2 28 13 0.35)
@@ -44,3 +51,4 @@ endif()
 add_test(NAME dwa_step COMMAND dwa_step)
 add_test(NAME fused_loop COMMAND fused_loop)
 add_test(NAME custom_planner COMMAND custom_planner)
+add_test(NAME embedding_loop COMMAND embedding_loop)
