@@ -103,7 +103,8 @@ endif()
 if(CHARGENAV_PYTHON3)
   add_test(NAME style.size_limits
            COMMAND ${CHARGENAV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/size_limits.py
-                   ${PROJECT_SOURCE_DIR}/src/search ${PROJECT_SOURCE_DIR}/src/pipeline)
+                   ${PROJECT_SOURCE_DIR}/src/search ${PROJECT_SOURCE_DIR}/src/pipeline
+                   ${PROJECT_SOURCE_DIR}/src/fusion)
   add_test(NAME style.size_limits_self_test
            COMMAND ${CHARGENAV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/size_limits.py --self-test)
   set_tests_properties(style.size_limits style.size_limits_self_test PROPERTIES LABELS style)

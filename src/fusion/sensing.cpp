@@ -243,38 +243,9 @@ void KnownMap::unblock_(Cell c) {
       for (int k = 0; k < factor_; ++k) fine_.set_blocked(Cell{c.x * factor_ + k, c.y * factor_ + j}, false);
 }
 
-ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, const ScanMarkingOptions& opt,
-                                     std::span<const std::uint8_t> no_mark) {
-  opt.validate();
-  if (!no_mark.empty() && no_mark.size() != scan.size())
-    throw InvalidInput("known map: integrate_scan: no_mark has " + std::to_string(no_mark.size()) +
-                       " entries for a scan of " + std::to_string(scan.size()) + " beams");
-  marked_.clear();
-  cleared_.clear();
-  to_mark_.clear();
-  if (marks_.size() != grid_.padded_size()) {
-    marks_.assign(grid_.padded_size(), 0);
-    mark_t_.assign(grid_.padded_size(), 0.0);
-    pending_.assign(grid_.padded_size(), 0);
-  }
+void KnownMap::clear_along_beams_(const LaserScan& scan, const Pose2& pose, double trace_max) {
   const Vec2 from = pose.position();
-  const double mark_max = std::min(opt.mark_max_m, scan.range_max);
-  const double trace_max = std::min(opt.raytrace_max_m, scan.range_max);
   auto idx = [&](Cell c) { return static_cast<std::size_t>(grid_.index(c)); };
-  // 1. The cells this scan marks (flagged in pending_, so clearing skips them).
-  for (std::size_t i = 0; i < scan.size(); ++i) {
-    if (!scan.valid(i) || scan.ranges[i] > mark_max || (!no_mark.empty() && no_mark[i] != 0)) continue;
-    const double a = pose.theta + scan.angle(i);
-    const double r = scan.ranges[i];
-    // NB: the same expression as scan_points(): the return's world point.
-    const Vec2 p{pose.x + r * std::cos(a), pose.y + r * std::sin(a)};
-    const Cell c = grid_.world_to_cell(p);
-    if (!grid_.in_bounds(c) || static_[idx(c)] || pending_[idx(c)]) continue;
-    if (near_static_(p, opt.static_tolerance_m)) continue;
-    pending_[idx(c)] = 1;
-    to_mark_.push_back(c);
-  }
-  // 2. Clearing along every beam that saw something or nothing within range.
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const double r = scan.ranges[i];
     double len = 0.0;
@@ -302,6 +273,40 @@ ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, c
       cleared_.push_back(c);
     }
   }
+}
+
+ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, const ScanMarkingOptions& opt,
+                                     std::span<const std::uint8_t> no_mark) {
+  opt.validate();
+  if (!no_mark.empty() && no_mark.size() != scan.size())
+    throw InvalidInput("known map: integrate_scan: no_mark has " + std::to_string(no_mark.size()) +
+                       " entries for a scan of " + std::to_string(scan.size()) + " beams");
+  marked_.clear();
+  cleared_.clear();
+  to_mark_.clear();
+  if (marks_.size() != grid_.padded_size()) {
+    marks_.assign(grid_.padded_size(), 0);
+    mark_t_.assign(grid_.padded_size(), 0.0);
+    pending_.assign(grid_.padded_size(), 0);
+  }
+  const double mark_max = std::min(opt.mark_max_m, scan.range_max);
+  const double trace_max = std::min(opt.raytrace_max_m, scan.range_max);
+  auto idx = [&](Cell c) { return static_cast<std::size_t>(grid_.index(c)); };
+  // 1. The cells this scan marks (flagged in pending_, so clearing skips them).
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (!scan.valid(i) || scan.ranges[i] > mark_max || (!no_mark.empty() && no_mark[i] != 0)) continue;
+    const double a = pose.theta + scan.angle(i);
+    const double r = scan.ranges[i];
+    // NB: the same expression as scan_points(): the return's world point.
+    const Vec2 p{pose.x + r * std::cos(a), pose.y + r * std::sin(a)};
+    const Cell c = grid_.world_to_cell(p);
+    if (!grid_.in_bounds(c) || static_[idx(c)] || pending_[idx(c)]) continue;
+    if (near_static_(p, opt.static_tolerance_m)) continue;
+    pending_[idx(c)] = 1;
+    to_mark_.push_back(c);
+  }
+  // 2. Clearing along every beam that saw something or nothing within range.
+  clear_along_beams_(scan, pose, trace_max);
   // 3. Marking.
   for (const Cell& c : to_mark_) {
     const std::size_t j = idx(c);

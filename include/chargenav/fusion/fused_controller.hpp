@@ -33,6 +33,7 @@
 /// one, step() runs an instantiation with no observer calls at all.
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -279,6 +280,19 @@ class FusedController {
                      ControlStep& out);
   /// One cycle of rec_action_; false when it is done (no command).
   bool run_action_(double t, const Pose2& pose, const Twist2& twist, const Perception& p, DwaResult& dr);
+  /// The re-plan trigger that fires at t, if any (ReplanOptions; `revealed`: this
+  /// step's new obstacle cells).
+  std::optional<PlanReason> replan_trigger_(double t, std::span<const Cell> revealed) const;
+  /// The pose's projection on the path, the progress (true: this step made some; the
+  /// recovery's attempt count) and the key point.
+  bool track_progress_(double t, const Pose2& pose);
+  /// The final approach: true when it gives the command (in `dr`, out.mode rotate or
+  /// approach); false: the DWA decides.
+  bool final_approach_(const DwaContext& ctx, const Pose2& pose, const Twist2& twist, ControlStep& out,
+                       DwaResult& dr);
+  /// back_up: the body direction whose segment ends with the most clearance (rec_dir_,
+  /// e.where); false when none is safe and admissible.
+  bool choose_back_up_(const DwaContext& ctx, const Pose2& pose, const Twist2& twist, RecoveryEvent& e);
   /// The heading toward the path ahead (the rotate action's target).
   double path_heading_(const Pose2& pose) const;
   /// The footprint discs' clearance at `pose` on the DWA's map (m; the comparison of back_up).

@@ -236,6 +236,9 @@ class KnownMap {
   void unblock_(Cell c);
   /// `cells` of the planning grid as the dwa_factor^2 cells of the fine copy each.
   void expand_(std::span<const Cell> cells, std::vector<Cell>& out) const;
+  /// integrate_scan's clearing: the marks along every beam that saw something (up to
+  /// its return) or nothing within range, `trace_max` at most; the pending cells kept.
+  void clear_along_beams_(const LaserScan& scan, const Pose2& pose, double trace_max);
   std::vector<std::uint8_t> static_;  ///< padded occupancy of the map given to the constructor
   std::vector<double> mark_t_;        ///< padded: the stamp of the scan that marked the cell
   std::vector<std::uint8_t> marks_;   ///< padded: 1 = marked by a scan (empty until the first)
