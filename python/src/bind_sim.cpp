@@ -330,11 +330,13 @@ y); events (replans, collisions); plans (every global plan: raw, path, key_point
 
   py::class_<PyFused> fc(m, "FusedController", R"doc(
 FusedController(robot, known_map, goal, preset='improved', control_period_s=0.1, *,
-                tolerance_m=0.3, heading=False, heading_tolerance_rad=10 deg, dwa_factor=1)
+                tolerance_m=0.3, heading=False, heading_tolerance_rad=10 deg, dwa_factor=0)
 
 The fused planner as a controller your robot loop calls (docs/embedding.md): start() plans,
 step() gives the command of one control period. FusedController.from_scenario(scenario,
-preset) builds the one run_episode() drives. Not thread-safe: one per thread.
+preset) builds the one run_episode() drives. dwa_factor: how many times finer the DWA's
+copy of the map is; 0 derives it from the map as run_episode() does (dwa_map_factor()).
+Not thread-safe: one per thread.
 )doc");
   fc.def(py::init([](const RobotModel& robot, const LoadedMap& known, py::object goal, const std::string& preset,
                      double period, double tol, bool heading, double heading_tol, int dwa_factor) {
@@ -347,7 +349,7 @@ preset) builds the one run_episode() drives. Not thread-safe: one per thread.
          py::arg("robot"), py::arg("known_map"), py::arg("goal"), py::arg("preset") = "improved",
          py::arg("control_period_s") = 0.1, py::kw_only(), py::arg("tolerance_m") = ControllerGoal{}.tolerance_m,
          py::arg("heading") = false, py::arg("heading_tolerance_rad") = ControllerGoal{}.heading_tolerance_rad,
-         py::arg("dwa_factor") = 1);
+         py::arg("dwa_factor") = 0);
   fc.def_static(
       "from_scenario",
       [](const Scenario& s, py::object preset) {
