@@ -33,9 +33,20 @@ target_link_libraries(dwa_step PRIVATE chargenav::local)
 add_executable(custom_critic custom_critic.cpp)
 target_link_libraries(custom_critic PRIVATE chargenav::local)
 
-# A FusedController driven by a minimal robot loop (no simulator): sim.
+# A FusedController driven by a minimal robot loop (no simulator): fusion.
 add_executable(fused_loop fused_loop.cpp)
-target_link_libraries(fused_loop PRIVATE chargenav::sim)
+target_link_libraries(fused_loop PRIVATE chargenav::fusion)
+
+# A user's global planner driving a FusedController, against the built-in one: fusion.
+add_executable(custom_planner custom_planner.cpp)
+target_link_libraries(custom_planner PRIVATE chargenav::fusion)
+
+# docs/embedding.md's snippet fed by a simulated world, on 50 paper_moving seeds beside
+# run_episode(): fusion and sim (the world, the scenario file).
+add_executable(embedding_loop embedding_loop.cpp)
+target_link_libraries(embedding_loop PRIVATE chargenav::sim)
+target_compile_definitions(embedding_loop PRIVATE
+  CHARGENAV_EXAMPLE_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/../data/scenarios/paper_moving.yaml")
 
 enable_testing()
 if(CHARGENAV_SHARED_DATA)
@@ -44,3 +55,5 @@ endif()
 add_test(NAME dwa_step COMMAND dwa_step)
 add_test(NAME custom_critic COMMAND custom_critic)
 add_test(NAME fused_loop COMMAND fused_loop)
+add_test(NAME custom_planner COMMAND custom_planner)
+add_test(NAME embedding_loop COMMAND embedding_loop)

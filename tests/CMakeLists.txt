@@ -44,6 +44,11 @@ endif()
 chargenav_module_tests(robot robot)
 chargenav_module_tests(local local)
 chargenav_module_tests(perception perception)
+chargenav_module_tests(fusion fusion)
+if(TARGET test_fusion)
+  # test_global_planner.cpp loads a shipped scenario (sim) to check the controller's derived setup.
+  target_link_libraries(test_fusion PRIVATE chargenav::sim)
+endif()
 chargenav_module_tests(sim sim)
 chargenav_module_tests(render render)
 chargenav_module_tests(experiments experiments)
@@ -98,7 +103,8 @@ endif()
 if(CHARGENAV_PYTHON3)
   add_test(NAME style.size_limits
            COMMAND ${CHARGENAV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/size_limits.py
-                   ${PROJECT_SOURCE_DIR}/src/search ${PROJECT_SOURCE_DIR}/src/pipeline ${PROJECT_SOURCE_DIR}/src/local)
+                   ${PROJECT_SOURCE_DIR}/src/search ${PROJECT_SOURCE_DIR}/src/pipeline
+                   ${PROJECT_SOURCE_DIR}/src/local ${PROJECT_SOURCE_DIR}/src/fusion)
   add_test(NAME style.size_limits_self_test
            COMMAND ${CHARGENAV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/size_limits.py --self-test)
   set_tests_properties(style.size_limits style.size_limits_self_test PROPERTIES LABELS style)

@@ -14,7 +14,7 @@
 #include "chargenav/robot/motion.hpp"
 #include "chargenav/sim/lidar.hpp"
 #include "chargenav/sim/realism.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "chargenav/sim/world.hpp"
 #include "trace_recorder.hpp"
 
@@ -53,7 +53,9 @@ struct EpisodeState {
   Twist2 twist{};  ///< the wheels' twist (the measured one; the body moves by RobotRealism::body of it)
   double t = 0.0;
   bool in_contact = false;
-  double best_goal = 0.0, t_best_goal = 0.0;  ///< the stuck check's best distance to the goal, and when
+  /// The stuck check: minus the distance to the goal must grow by stuck_min_progress_m
+  /// within stuck_time_s.
+  ProgressChecker stuck;
   std::vector<MovingObstacle> prev_moving;    ///< the moving obstacles before a physics step
 };
 
@@ -93,10 +95,7 @@ bool end_checks(const Scenario& sc, const FusedController& ctl, EpisodeState& st
     end_with(res, Outcome::timeout, "time limit reached");
     return true;
   }
-  if (dgoal < st.best_goal - eo.stuck_min_progress_m) {
-    st.best_goal = dgoal;
-    st.t_best_goal = st.t;
-  } else if (st.t - st.t_best_goal >= eo.stuck_time_s) {
+  if (!st.stuck.update(st.t, -dgoal) && st.stuck.stalled(st.t)) {
     end_with(res, Outcome::stuck, "no progress toward the goal for " + std::to_string(eo.stuck_time_s) + " s");
     return true;
   }
@@ -194,9 +193,9 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   const auto wall0 = Clock::now();
   sc.validate(/*check_start_footprint=*/false);  // checked below against the World's own field
   const EpisodeOptions& eo = sc.episode;
+  // NB: the control period is the episode's, given to the controller once (ControllerSetup),
+  // which copies it into its DWA's options and validates them.
   FusionOptions opt = opt_in;
-  opt.dwa.control_period_s = eo.control_period_s;  // NB: the DWA's window is the episode's period
-  opt.validate();
   topt.validate();
   if (trace != nullptr && eo.max_cycle_count() > static_cast<double>(topt.max_steps))
     throw InvalidInput("trace: time_limit_s / control_period_s = " + std::to_string(std::llround(eo.max_cycle_count())) +
@@ -211,17 +210,17 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   World world(sc.truth(), sc.moving, seed, wo);
   if (world.static_distance(place_footprint(robot.footprint, sc.start)) <= eo.contact_tolerance_m)
     throw InvalidInput("scenario: the robot's footprint at the start touches an obstacle or the map edge");
-  const int dwa_factor = dwa_map_factor(sc.known, eo.dwa_map);
   UnknownObstacleSensor sensor(sc.known, world.grid());
   FusedController ctl(robot, opt, sc.known,
                       ControllerGoal{sc.goal, sc.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
-                      dwa_factor);
+                      ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
+  const int dwa_factor = ctl.known_map().dwa_factor();
   std::optional<detail::TraceRecorder> rec;
   if (trace != nullptr) {
     *trace = EpisodeTrace{};
     trace->options = topt;
     trace->scenario = sc;
-    trace->fusion = opt;
+    trace->fusion = ctl.options();
     trace->seed = seed;
     trace->moving_spec.assign(world.moving_spec().begin(), world.moving_spec().end());
     trace->inflation_radius_m = ctl.inflation_radius_m();
@@ -248,7 +247,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
 
   // 0. Look around, then plan. NB: with the lidar, what the robot learns of its world
   // comes from its scans only (through its estimated pose), and the controller tracks
-  // the moving obstacles itself (sim/obstacle_tracking.hpp).
+  // the moving obstacles itself (fusion/obstacle_tracking.hpp).
   const bool lidar_mode = eo.realism.perception == PerceptionMode::lidar;
   std::optional<SimulatedLidar> lidar;
   LaserScan scan;
@@ -274,7 +273,8 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     done = true;
   }
   res.initial_plan_time_s = ctl.plan().plan_time_s;
-  st.best_goal = distance(st.pose.position(), goal);
+  st.stuck = ProgressChecker(eo.stuck_min_progress_m, eo.stuck_time_s);
+  st.stuck.reset(st.t, -distance(st.pose.position(), goal));
 
   while (!done && !end_checks(sc, ctl, st, res)) {  // 1. End checks.
     // 2. Sense; 3-5. the controller: re-plan, key point, final approach or DWA.
@@ -326,7 +326,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
       end_with(res, Outcome::stuck, ctl.recovery_message());
       break;
     }
-    if (step.recovery_ran != 0) st.t_best_goal = st.t;
+    if (step.recovery_ran != 0) st.stuck.restart(st.t);
     // 6. Physics.
     done = physics_period(sc, world, ctl, real.delay(step.command), real, st, res, rec ? &*rec : nullptr);
   }

@@ -8,7 +8,7 @@
 /// key points, the progress along it, the re-plan triggers' state and the final
 /// approach's state. The caller owns time, the pose estimate and the actuators:
 ///
-///   FusedController ctl(robot, options, known_map, goal);
+///   FusedController ctl(robot, options, known_map, goal, {.control_period_s = 0.1});
 ///   if (!ctl.start(0.0, pose, perception)) ...;          // initial plan
 ///   for (;;) {                                            // every control period
 ///     if (ctl.goal_reached(pose)) break;
@@ -32,6 +32,8 @@
 /// and every step with the DWA's full result (traces, logging, visualisation). Without
 /// one, step() runs an instantiation with no observer calls at all.
 #include <cstddef>
+#include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -46,10 +48,12 @@
 #include "chargenav/perception/clustering.hpp"
 #include "chargenav/perception/scan.hpp"
 #include "chargenav/pipeline/plan_pipeline.hpp"
-#include "chargenav/sim/fusion.hpp"
-#include "chargenav/sim/obstacle_tracking.hpp"
-#include "chargenav/sim/recovery.hpp"
-#include "chargenav/sim/sensing.hpp"
+#include "chargenav/fusion/checkers.hpp"
+#include "chargenav/fusion/fusion.hpp"
+#include "chargenav/fusion/global_planner.hpp"
+#include "chargenav/fusion/obstacle_tracking.hpp"
+#include "chargenav/fusion/recovery.hpp"
+#include "chargenav/fusion/sensing.hpp"
 
 namespace chargenav {
 
@@ -74,15 +78,17 @@ enum class ControlMode {
 /// "dwa", "approach", "rotate", "recovery".
 std::string_view to_string(ControlMode m) noexcept;
 
-/// The goal of a FusedController and when it counts as reached.
-struct ControllerGoal {
-  Pose2 pose{};
-  /// The heading is a goal condition (within heading_tolerance_rad); otherwise only the
-  /// position is (Scenario::goal_heading).
-  bool heading = false;
-  double tolerance_m = 0.3;  ///< EpisodeOptions::goal_tolerance_m
-  double heading_tolerance_rad = 10.0 * 3.14159265358979323846 / 180.0;
-  /// Throws InvalidInput naming the field (non-finite pose, non-positive tolerance).
+/// What a FusedController needs besides the robot, the options, the map and the goal,
+/// stated once here (run_episode() passes the episode's; a robot passes its loop's).
+struct ControllerSetup {
+  /// Required: the period (s) the caller runs step() at. The controller copies it into
+  /// its DWA's options (the dynamic window and the hold of a command); NaN = missing.
+  double control_period_s = std::numeric_limits<double>::quiet_NaN();
+  /// How many times finer the DWA's copy of the known map is; 0 (the default) derives
+  /// it as dwa_map_factor(known, dwa_map) (20 on paper_moving's 1 m map), 1 = the map itself.
+  int dwa_factor = 0;
+  DwaMapOptions dwa_map{};
+  /// Throws InvalidInput naming the field (a missing or non-positive period, a negative factor).
   void validate() const;
 };
 
@@ -97,7 +103,7 @@ struct Perception {
   std::span<const MovingObstacle> moving{};
   /// A lidar scan taken at the pose given to step() (the estimate; its stamp is the
   /// scan's time): its returns mark and clear the known map and its unexplained
-  /// returns are clustered and tracked (sim/obstacle_tracking.hpp). Null: none this cycle.
+  /// returns are clustered and tracked (fusion/obstacle_tracking.hpp). Null: none this cycle.
   const LaserScan* scan = nullptr;
   /// Detections made elsewhere (cluster centroids, positions only) at time
   /// `detections_stamp`, tracked like a scan's.
@@ -164,13 +170,14 @@ class FusedControllerObserver {
 /// The fused planner's per-cycle controller (see the file comment).
 class FusedController {
  public:
-  /// `options.dwa.control_period_s` is the control period the caller runs step() at.
-  /// `known`: the map the robot knows at the start; its DWA copy is `dwa_factor` times
-  /// finer (dwa_map_factor(), 1 = the map itself) and its fields are updated as
-  /// obstacles are perceived (KnownMap). Validates the options and the goal; throws
-  /// InvalidInput.
+  /// `setup.control_period_s` is the control period the caller runs step() at (it
+  /// replaces options.dwa.control_period_s). `known`: the map the robot knows at the
+  /// start; its DWA copy is ControllerSetup::dwa_factor times finer (by default derived
+  /// from the map, dwa_map_factor()) and its fields are updated as obstacles are
+  /// perceived (KnownMap). Validates the setup, the options and the goal; throws
+  /// InvalidInput naming the field (e.g. "setup.control_period_s" when it is missing).
   FusedController(const RobotModel& robot, const FusionOptions& options, GridMap known, const ControllerGoal& goal,
-                  int dwa_factor = 1);
+                  const ControllerSetup& setup);
   FusedController(const FusedController&) = delete;
   FusedController& operator=(const FusedController&) = delete;
 
@@ -183,12 +190,27 @@ class FusedController {
   /// otherwise. Does not check the goal: call goal_reached() first.
   ControlStep step(double t, const Pose2& pose, const Twist2& twist, const Perception& perception = {});
 
-  /// The position (and, when ControllerGoal::heading, the heading) is within tolerance.
-  bool goal_reached(const Pose2& pose) const noexcept;
+  /// The position (and, when ControllerGoal::heading, the heading) is within tolerance
+  /// (goal_checker()).
+  bool goal_reached(const Pose2& pose) const noexcept { return goal_check_.reached(pose); }
   /// |wrap(pose.theta - goal.theta)|.
-  double heading_error(const Pose2& pose) const noexcept;
+  double heading_error(const Pose2& pose) const noexcept { return goal_check_.heading_error(pose); }
+  const GoalChecker& goal_checker() const noexcept { return goal_check_; }
+  /// The progress along the path (arc length; ReplanOptions::progress_min_m and
+  /// no_progress_s: the no_progress re-plan trigger).
+  const ProgressChecker& progress_checker() const noexcept { return progress_; }
   /// A new goal; call start() before the next step().
   void set_goal(const ControllerGoal& goal);
+
+  /// Plans with `planner` from now on (start(), the re-plan triggers, the recovery's
+  /// replan); nullptr: the built-in PipelineGlobalPlanner again. It must outlive its use.
+  void set_global_planner(GlobalPlanner* planner) noexcept { planner_ = planner != nullptr ? planner : &builtin_; }
+  /// Tracks `plan`, made elsewhere, from time `t` on, as start() does with its own plan:
+  /// resets the key point, the progress and the re-plan and recovery state. A later
+  /// re-plan trigger plans with the controller's GlobalPlanner. Throws InvalidInput
+  /// when the plan is not found or has fewer than 2 points or no key points
+  /// (make_global_plan() makes one from a polyline).
+  void set_plan(double t, GlobalPlan plan);
 
   /// Attaches (or, with nullptr, detaches) an observer; it must outlive its use.
   void set_observer(FusedControllerObserver* observer) noexcept { observer_ = observer; }
@@ -221,6 +243,8 @@ class FusedController {
  private:
   template <class Observer>
   bool start_(double t, const Pose2& pose, const Perception& p, Observer& obs);
+  /// The tracking, re-plan and recovery state of a new plan_ (start_(), set_plan()).
+  void reset_tracking_(double t);
   /// `sensed`: the pose the perception was taken at; `pose`, `twist`: the state the
   /// command will meet (predict_ahead_).
   template <class Observer>
@@ -256,6 +280,19 @@ class FusedController {
                      ControlStep& out);
   /// One cycle of rec_action_; false when it is done (no command).
   bool run_action_(double t, const Pose2& pose, const Twist2& twist, const Perception& p, DwaResult& dr);
+  /// The re-plan trigger that fires at t, if any (ReplanOptions; `revealed`: this
+  /// step's new obstacle cells).
+  std::optional<PlanReason> replan_trigger_(double t, std::span<const Cell> revealed) const;
+  /// The pose's projection on the path, the progress (true: this step made some; the
+  /// recovery's attempt count) and the key point.
+  bool track_progress_(double t, const Pose2& pose);
+  /// The final approach: true when it gives the command (in `dr`, out.mode rotate or
+  /// approach); false: the DWA decides.
+  bool final_approach_(const DwaContext& ctx, const Pose2& pose, const Twist2& twist, ControlStep& out,
+                       DwaResult& dr);
+  /// back_up: the body direction whose segment ends with the most clearance (rec_dir_,
+  /// e.where); false when none is safe and admissible.
+  bool choose_back_up_(const DwaContext& ctx, const Pose2& pose, const Twist2& twist, RecoveryEvent& e);
   /// The heading toward the path ahead (the rotate action's target).
   double path_heading_(const Pose2& pose) const;
   /// The footprint discs' clearance at `pose` on the DWA's map (m; the comparison of back_up).
@@ -264,19 +301,22 @@ class FusedController {
   RobotModel robot_;
   FusionOptions opt_;
   ControllerGoal goal_;
+  GoalChecker goal_check_;
   KnownMap map_;
   DwaPlanner dwa_;
   double inflation_m_ = 0.0;
   double reach_m_ = 0.0;
   FusedControllerObserver* observer_ = nullptr;
 
-  /// The global planner's workspace and configuration-space storage, kept across
-  /// re-plans (plan_global(PlanPipeline&, ...)).
-  PlanPipeline pipeline_;
+  /// The built-in global planner (its PlanPipeline: workspace and configuration-space
+  /// storage kept across re-plans) and the one in use (set_global_planner()).
+  PipelineGlobalPlanner builtin_;
+  GlobalPlanner* planner_ = &builtin_;
   GlobalPlan plan_;
   GlobalPath path_;
   std::size_t key_ = 0;
-  double path_s_ = 0.0, best_s_ = 0.0, t_best_s_ = 0.0;
+  double path_s_ = 0.0;
+  ProgressChecker progress_;
   int no_adm_streak_ = 0;
   double last_replan_ = 0.0;
   bool rotating_ = false;
