@@ -205,35 +205,15 @@ bool KnownMap::static_obstacle(Cell c) const noexcept {
 
 bool KnownMap::explains(Vec2 p, double tol, double now, double min_mark_age_s) const noexcept {
   if (!grid_.in_bounds(grid_.world_to_cell(p))) return true;
-  const Cell lo = grid_.world_to_cell(p - Vec2{tol, tol}), hi = grid_.world_to_cell(p + Vec2{tol, tol});
-  const int x0 = std::max(lo.x, 0), y0 = std::max(lo.y, 0);
-  const int x1 = std::min(hi.x, grid_.width() - 1), y1 = std::min(hi.y, grid_.height() - 1);
-  const double r = grid_.resolution();
   const bool any_marks = !marks_.empty();
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      const Cell c{x, y};
-      if (!grid_.blocked(c)) continue;
-      const std::size_t j = static_cast<std::size_t>(grid_.index(c));
-      if (any_marks && marks_[j] && now - mark_t_[j] < min_mark_age_s) continue;  // too young
-      const Vec2 a{grid_.origin().x + x * r, grid_.origin().y + y * r};
-      if (point_box_distance(p, a, a + Vec2{r, r}) <= tol) return true;
-    }
-  return false;
+  return any_cell_within_(p, tol, [&](Cell c, std::size_t j) {
+    // NB: a mark younger than min_mark_age_s may be something moving: it does not count.
+    return grid_.blocked(c) && !(any_marks && marks_[j] && now - mark_t_[j] < min_mark_age_s);
+  });
 }
 
 bool KnownMap::near_static_(Vec2 p, double tol) const noexcept {
-  const Cell lo = grid_.world_to_cell(p - Vec2{tol, tol}), hi = grid_.world_to_cell(p + Vec2{tol, tol});
-  const int x0 = std::max(lo.x, 0), y0 = std::max(lo.y, 0);
-  const int x1 = std::min(hi.x, grid_.width() - 1), y1 = std::min(hi.y, grid_.height() - 1);
-  const double r = grid_.resolution();
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      if (!static_[static_cast<std::size_t>(grid_.index(Cell{x, y}))]) continue;
-      const Vec2 a{grid_.origin().x + x * r, grid_.origin().y + y * r};
-      if (point_box_distance(p, a, a + Vec2{r, r}) <= tol) return true;
-    }
-  return false;
+  return any_cell_within_(p, tol, [&](Cell, std::size_t j) { return static_[j] != 0; });
 }
 
 void KnownMap::unblock_(Cell c) {

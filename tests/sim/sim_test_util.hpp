@@ -34,6 +34,19 @@ inline Scenario load_shipped(const std::string& rel) {
 }
 
 /// Blocks every cell of `m` whose centre lies in the box [lo, hi].
+/// An obstacle that moves straight at `speed` from `at` along `heading` (bouncing off
+/// walls); speed 0 stands.
+inline MovingObstacleSpec bouncing(ObstacleShape shape, double size, Vec2 at, double heading, double speed) {
+  MovingObstacleSpec s;
+  s.shape = shape;
+  s.size = size;
+  s.motion = MotionKind::bounce;
+  s.speed_min = s.speed_max = speed;
+  s.position = at;
+  s.heading_rad = heading;
+  return s;
+}
+
 inline void block_rect(GridMap& m, Vec2 lo, Vec2 hi) {
   for (int y = 0; y < m.height(); ++y)
     for (int x = 0; x < m.width(); ++x) {

@@ -26,14 +26,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 using test::block_rect;
 
 MovingObstacleSpec car(Vec2 at, double heading, double speed, double half = 0.4) {
-  MovingObstacleSpec s;
+  MovingObstacleSpec s = test::bouncing(ObstacleShape::square, half, at, heading, speed);
   s.name = "car";
-  s.shape = ObstacleShape::square;
-  s.size = half;
-  s.motion = MotionKind::bounce;
-  s.speed_min = s.speed_max = speed;
-  s.position = at;
-  s.heading_rad = heading;
   return s;
 }
 

@@ -32,14 +32,7 @@ GridMap room() {
 }
 
 MovingObstacleSpec disc(Vec2 at, double radius, double speed, double heading) {
-  MovingObstacleSpec s;
-  s.shape = ObstacleShape::circle;
-  s.size = radius;
-  s.motion = MotionKind::bounce;
-  s.speed_min = s.speed_max = speed;
-  s.position = at;
-  s.heading_rad = heading;
-  return s;
+  return test::bouncing(ObstacleShape::circle, radius, at, heading, speed);
 }
 
 LidarOptions exact_lidar() {
@@ -133,14 +126,22 @@ TEST(MarkExplanation, AStandingBoxIsMarkedAndNotGivenToTheDwaTwice) {
   const Pose2 robot{5.0, 2.0, std::numbers::pi / 2};
   ObstacleTracking tracking;
   LaserScan s;
+  int confirmed_scans = 0;  // scans with a confirmed track of the box
   for (int k = 0; k < 30; ++k) {
-    lidar.scan(w, robot, 0.1 * k, s);
+    const double t = 0.1 * k;
+    lidar.scan(w, robot, t, s);
     tracking.process(s, robot, km);
     (void)km.integrate_scan(s, robot, ObstacleTrackingOptions{}.marking, tracking.no_mark());
+    bool tracked = false;
+    for (const Track& tr : tracking.tracker().tracks())
+      tracked = tracked || (tr.confirmed && distance(tr.position, Vec2{5.0, 5.0}) < 0.5);
+    if (!tracked) continue;
+    ++confirmed_scans;
+    for (const MovingObstacle& o : tracking.obstacles(t))
+      EXPECT_GT(distance(o.position, Vec2{5.0, 5.0}), 0.5) << "the box is also a DWA obstacle at t = " << t;
   }
+  EXPECT_GT(confirmed_scans, 0) << "the box was never tracked: the check above saw nothing";
   EXPECT_TRUE(km.scan_marked(m.world_to_cell({5.0, 4.76}))) << "the box's face is in the map";
-  for (const MovingObstacle& o : tracking.obstacles(3.0))
-    EXPECT_GT(distance(o.position, Vec2{5.0, 5.0}), 0.5) << "the box is also a DWA obstacle";
 }
 
 }  // namespace

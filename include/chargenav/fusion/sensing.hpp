@@ -11,6 +11,7 @@
 ///
 /// NB: only *missing* obstacles are discovered (cells blocked in truth, free in the
 /// known map). A cell the known map wrongly marks blocked stays blocked.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "chargenav/core/geometry.hpp"
+#include "chargenav/grid/clearance.hpp"
 #include "chargenav/grid/fields.hpp"
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/local/obstacles.hpp"
@@ -232,6 +234,23 @@ class KnownMap {
   // --- integrate_scan() ---
   /// Returns within opt.static_tolerance_m of a static obstacle square.
   bool near_static_(Vec2 p, double tol) const noexcept;
+  /// True when some in-map cell c (padded index j) with counts(c, j) has a point of
+  /// its square within `tol` of `p`.
+  template <class Counts>
+  bool any_cell_within_(Vec2 p, double tol, Counts&& counts) const noexcept {
+    const Cell lo = grid_.world_to_cell(p - Vec2{tol, tol}), hi = grid_.world_to_cell(p + Vec2{tol, tol});
+    const int x0 = std::max(lo.x, 0), y0 = std::max(lo.y, 0);
+    const int x1 = std::min(hi.x, grid_.width() - 1), y1 = std::min(hi.y, grid_.height() - 1);
+    const double r = grid_.resolution();
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const Cell c{x, y};
+        if (!counts(c, static_cast<std::size_t>(grid_.index(c)))) continue;
+        const Vec2 a{grid_.origin().x + x * r, grid_.origin().y + y * r};
+        if (point_box_distance(p, a, a + Vec2{r, r}) <= tol) return true;
+      }
+    return false;
+  }
   /// Unblocks `c` in both grids.
   void unblock_(Cell c);
   /// `cells` of the planning grid as the dwa_factor^2 cells of the fine copy each.
