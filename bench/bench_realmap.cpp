@@ -12,6 +12,13 @@
 //   (the distance field runs on a second thread); BM_FieldsOneCore: the same on one core.
 // - BM_SearchSmooth: one query with the fields computed once, target <= 50 ms.
 // - BM_Episode: the facility scenario, improved preset; realtime_x target >= 50.
+// - BM_Replan: a re-plan after a sensed obstacle, as FusedController does it (issue 24:
+//   <= 60 ms including smoothing): a 1 x 1 m pallet appears on the path 10 m ahead of the
+//   robot; the timed work is KnownMap::add_obstacles (the field updated locally) and
+//   plan_global through the controller's kept PlanPipeline (fallback ladder,
+//   configuration space, improved A*, Bezier smoothing, key points); /smooth:0 the
+//   same without the smoothing, to show its share. Counters: sense_ms (add_obstacles
+//   and the field), plan_ms (plan_global), search_ms (the A* of the ladder).
 // No number here is asserted anywhere.
 #include <benchmark/benchmark.h>
 
@@ -19,7 +26,10 @@
 #include <cstdlib>
 #include <string>
 
+#include "chargenav/fusion/fusion.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "chargenav/grid/map_io.hpp"
+#include "chargenav/pipeline/plan_pipeline.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/sim/episode.hpp"
 #include "chargenav/sim/scenario.hpp"
@@ -144,6 +154,68 @@ void BM_Episode(benchmark::State& state) {
   state.counters["success"] = ok ? 1.0 : 0.0;
 }
 
+void BM_Replan(benchmark::State& state) {
+  const Scenario sc = scenario();
+  FusionOptions opt = sc.options(Preset::improved);
+  opt.smoothing = state.range(0) != 0;  // /1: as the controller plans; /0: its share without smoothing
+  // The field exact below 2 m, as the lidar pipeline keeps it (field_exact_below_m).
+  const KnownMap base(sc.known, 1, 2.0);
+  PlanPipeline pipeline;
+  const GlobalPlan first = plan_global(pipeline, base.grid(), base.field(), sc.start.position(), sc.goal.position(),
+                                       sc.robot, opt);
+  if (!first.found) {
+    state.SkipWithError("no initial plan");
+    return;
+  }
+  // The robot 10 m along the first plan, the pallet 10 m further on.
+  auto along = [&](double s) {
+    for (std::size_t i = 1; i < first.path.size(); ++i) {
+      const double d = distance(first.path[i - 1], first.path[i]);
+      if (s <= d) return first.path[i - 1] + (first.path[i] - first.path[i - 1]) * (s / d);
+      s -= d;
+    }
+    return first.path.back();
+  };
+  const Vec2 robot = along(10.0), pallet = along(20.0);
+  std::vector<Cell> cells;
+  const GridMap& g = base.grid();
+  const Cell lo = g.world_to_cell(pallet - Vec2{0.5, 0.5}), hi = g.world_to_cell(pallet + Vec2{0.5, 0.5});
+  for (int y = lo.y; y <= hi.y; ++y)
+    for (int x = lo.x; x <= hi.x; ++x) cells.push_back(Cell{x, y});
+  double length = 0.0, radius = 0.0, search_s = 0.0, add_s = 0.0, plan_s = 0.0;
+  int n = 0;
+  bool found = true;
+  for (auto _ : state) {
+    state.PauseTiming();
+    KnownMap map = base;  // NB: a fresh copy each time (not timed): the pallet is new
+    // The pipeline as the controller left it: Ob and E of the map before the pallet.
+    pipeline.bind(base.grid(), base.field());
+    benchmark::DoNotOptimize(pipeline.fields_for(opt.search));
+    state.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    map.add_obstacles(cells);
+    const DistanceField& field = map.update_field();
+    add_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const GlobalPlan gp = plan_global(pipeline, map.grid(), field, robot, sc.goal.position(), sc.robot, opt);
+    plan_s += gp.plan_time_s;
+    found = found && gp.found;
+    search_s += gp.stats.search_time_s;
+    ++n;
+    length = gp.length_m;
+    radius = gp.inflation_m;
+    benchmark::DoNotOptimize(gp);
+  }
+  state.counters["found"] = found ? 1.0 : 0.0;
+  state.counters["length_m"] = length;
+  state.counters["first_length_m"] = first.length_m;
+  state.counters["inflation_m"] = radius;
+  state.counters["pallet_cells"] = static_cast<double>(cells.size());
+  state.counters["search_ms"] = 1e3 * search_s / std::max(n, 1);
+  state.counters["sense_ms"] = 1e3 * add_s / std::max(n, 1);
+  state.counters["plan_ms"] = 1e3 * plan_s / std::max(n, 1);
+}
+
+BENCHMARK(BM_Replan)->ArgName("smooth")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(10);
 BENCHMARK(BM_PlanProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_LoadFieldsSearchSmooth)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_Fields)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);

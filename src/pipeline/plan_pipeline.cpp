@@ -1,6 +1,9 @@
 /// The plan -> smooth -> measure pipeline (pipeline/plan_pipeline.hpp).
 #include "chargenav/pipeline/plan_pipeline.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <deque>
 #include <exception>
 #include <thread>
@@ -22,6 +25,22 @@ bool fields_match(const MapFields& f, const SearchOptions& opt) {
          a.scaling == im.ob.scaling && a.outside_is_obstacle == im.ob.outside_is_obstacle;
 }
 
+/// The size, resolution and origin of `map` mixed into one word (not its cells).
+std::uint64_t map_geometry(const GridMap& map) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto mix = [&](double v) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, &v, sizeof w);
+    h = (h ^ w) * 0x100000001b3ULL;
+  };
+  mix(map.width());
+  mix(map.height());
+  mix(map.resolution());
+  mix(map.origin().x);
+  mix(map.origin().y);
+  return h;
+}
+
 }  // namespace
 
 MeasureStep MeasureStep::of(const MetricPolicy& policy, const GridMap& map) {
@@ -34,6 +53,12 @@ struct PlanPipeline::Impl {
   DistanceField own_clearance;            ///< bind_and_prepare()'s
   std::vector<const MapFields*> shared;   ///< share_fields()
   std::deque<MapFields> owned;            ///< computed for the bound map (a deque: pointers stay valid)
+  /// The occupancy (padded) and geometry of the map `owned` was computed for, so a map
+  /// changed in place and bound again updates them instead of recomputing (bind()).
+  std::vector<std::uint8_t> owned_occupancy;
+  std::uint64_t owned_geometry = 0;
+  std::vector<Cell> added;  ///< bind()'s scratch
+  std::size_t updates = 0;  ///< obstacle_field_updates()
   SearchWorkspace own_ws;
   SearchWorkspace* ws = nullptr;
   GridMap cspace;  ///< the configuration space of cspace_radius for the bound map
@@ -61,8 +86,39 @@ void PlanPipeline::bind(const GridMap& map, const DistanceField& clearance) {
   impl_->map = &map;
   impl_->clearance = &clearance;
   impl_->shared.clear();
-  impl_->owned.clear();
   impl_->cspace_radius = -1.0;
+  keep_or_drop_owned_(map);
+}
+
+std::size_t PlanPipeline::obstacle_field_updates() const noexcept { return impl_->updates; }
+
+void PlanPipeline::keep_or_drop_owned_(const GridMap& map) {
+  Impl& m = *impl_;
+  if (m.owned.empty()) return;
+  // The same geometry: the cells that became obstacles since, when that is all that
+  // changed and they are few (a sensed obstacle), update the fields locally.
+  bool keep = m.owned_geometry == map_geometry(map) && m.owned_occupancy.size() == map.padded_size();
+  if (keep) {
+    m.added.clear();
+    const std::uint8_t* occ = map.occupancy();
+    const std::size_t limit = map.cell_count() / 100;  // NB: past 1 % a full compute is about as cheap
+    const int stride = map.stride();
+    for (std::size_t i = 0; i < m.owned_occupancy.size() && keep; ++i) {
+      if (occ[i] == m.owned_occupancy[i]) continue;
+      if (occ[i] == 0 || m.added.size() >= limit) {
+        keep = false;  // a freed cell (Ob's update only adds) or too many
+        break;
+      }
+      const int idx = static_cast<int>(i);
+      m.added.push_back(Cell{idx % stride - 1, idx / stride - 1});
+    }
+    if (keep && !m.added.empty()) {
+      for (MapFields& f : m.owned) f.update(map, m.added);
+      std::copy(occ, occ + map.padded_size(), m.owned_occupancy.begin());
+      ++m.updates;
+    }
+  }
+  if (!keep) m.owned.clear();
 }
 
 void PlanPipeline::bind_and_prepare(const GridMap& map, const SearchOptions& opt) {
@@ -111,6 +167,11 @@ const MapFields* PlanPipeline::fields_for(const SearchOptions& opt) {
     if (fields_match(*f, opt)) return f;
   for (const MapFields& f : impl_->owned)
     if (fields_match(f, opt)) return &f;
+  if (impl_->owned.empty()) {
+    const GridMap& g = map();
+    impl_->owned_occupancy.assign(g.occupancy(), g.occupancy() + g.padded_size());
+    impl_->owned_geometry = map_geometry(g);
+  }
   return &impl_->owned.emplace_back(MapFields::compute_for_search(map(), opt));
 }
 

@@ -2,9 +2,11 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <string>
 #include <thread>
 #include <utility>
 
+#include "chargenav/core/error.hpp"
 #include "chargenav/core/memory.hpp"
 #include "chargenav/search/planner.hpp"
 
@@ -52,6 +54,42 @@ void fold_improved_terms(const GridMap& map, const SearchOptions& opt, MapFields
 }
 
 }  // namespace
+
+void MapFields::update(const GridMap& map, std::span<const Cell> new_obstacles) {
+  if (!has_obstacle_fields() || padded_size != map.padded_size())
+    throw InvalidInput("MapFields::update: fields without Ob and E, or of another map size (padded size " +
+                       std::to_string(padded_size) + ", the map's is " + std::to_string(map.padded_size()) + ")");
+  if (new_obstacles.empty()) return;
+  influence.update(map, new_obstacles);
+  density.update(map, new_obstacles);
+  // The box whose terms changed: the new cells' bounding box grown by both radii.
+  const double t = influence_options.truncation_radius_m;
+  const bool local = t > 0.0 && std::isfinite(t);
+  int x0 = 0, y0 = 0, x1 = map.width() - 1, y1 = map.height() - 1;
+  if (local) {
+    const int reach = static_cast<int>(std::ceil(std::max(t, density.radius_m()) / map.resolution())) + 1;
+    x0 = x1 = new_obstacles.front().x;
+    y0 = y1 = new_obstacles.front().y;
+    for (const Cell& c : new_obstacles) {
+      x0 = std::min(x0, c.x);
+      x1 = std::max(x1, c.x);
+      y0 = std::min(y0, c.y);
+      y1 = std::max(y1, c.y);
+    }
+    x0 = std::max(0, x0 - reach);
+    y0 = std::max(0, y0 - reach);
+    x1 = std::min(map.width() - 1, x1 + reach);
+    y1 = std::min(map.height() - 1, y1 + reach);
+  }
+  // NB: the same expressions as fold_improved_terms (exp(-E^2) of E = count * scale).
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const int i = map.index({x, y});
+      const double e = static_cast<double>(density.count_at_index(i)) * density.scale();
+      improved_terms[static_cast<std::size_t>(i)] = {std::exp(-e * e), ob_scale * influence.at_index(i)};
+    }
+  map_fingerprint = map.fingerprint();
+}
 
 MapFields MapFields::compute_for_search(const GridMap& map, const SearchOptions& opt) {
   validate(opt);

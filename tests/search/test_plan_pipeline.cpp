@@ -5,6 +5,8 @@
 // result carrying the message a Planner throws.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -134,6 +136,106 @@ TEST(PlanPipeline, AnEndpointTooCloseIsAResultWithThePlannersMessage) {
   EXPECT_EQ(r.message, thrown);
   EXPECT_TRUE(r.path.empty());
   EXPECT_EQ(to_string(r.status), "endpoint_rejected");
+}
+
+
+/// Ob, E and the improved terms of `got` against `want` (computed from scratch): E
+/// exactly, Ob within the area_fraction FFT's documented 1e-6 (both sides) .
+void expect_same_obstacle_fields(const MapFields& got, const MapFields& want, const std::string& what) {
+  ASSERT_EQ(got.improved_terms.size(), want.improved_terms.size()) << what;
+  EXPECT_EQ(got.density.counts(), want.density.counts()) << what;
+  EXPECT_EQ(got.map_fingerprint, want.map_fingerprint) << what;
+  double worst_ob = 0.0;
+  int exp_diff = 0;
+  for (std::size_t i = 0; i < want.improved_terms.size(); ++i) {
+    worst_ob = std::max(worst_ob, std::abs(got.influence.values()[i] - want.influence.values()[i]));
+    worst_ob = std::max(worst_ob, std::abs(got.improved_terms[i].ob - want.improved_terms[i].ob) / want.ob_scale);
+    exp_diff += got.improved_terms[i].exp_neg_e2 != want.improved_terms[i].exp_neg_e2;
+  }
+  EXPECT_LE(worst_ob, 2e-6) << what;
+  EXPECT_EQ(exp_diff, 0) << what;
+}
+
+TEST(MapFields, UpdateAfterNewObstaclesEqualsComputeOnTheChangedMap) {
+  Rng rng(5150);
+  for (int trial = 0; trial < 12; ++trial) {
+    // 0.15 m cells: the physical reading's 1.5 m radii reach 10 cells.
+    GridMap map = test::random_map(rng, 50 + trial, 40, 0.12, 0.15);
+    const SearchOptions o = trial % 4 == 3 ? paper_options(PlannerKind::improved) : default_options(PlannerKind::improved);
+    MapFields f = MapFields::compute_for_search(map, o);
+    // A few scattered cells and a block, as a sensed pallet and lidar marks.
+    std::vector<Cell> added;
+    const int scattered = 1 + trial * 3;
+    for (int k = 0; k < scattered; ++k) {
+      const Cell c = test::random_free_cell(rng, map);
+      map.set_blocked(c, true);
+      added.push_back(c);
+    }
+    const Cell b = test::random_free_cell(rng, map);
+    for (int y = b.y; y < std::min(b.y + 3, map.height()); ++y)
+      for (int x = b.x; x < std::min(b.x + 4, map.width()); ++x)
+        if (!map.blocked({x, y})) {
+          map.set_blocked({x, y}, true);
+          added.push_back({x, y});
+        }
+    f.update(map, added);
+    expect_same_obstacle_fields(f, MapFields::compute_for_search(map, o), "trial " + std::to_string(trial));
+  }
+}
+
+TEST(PlanPipeline, AMapThatGainedObstaclesKeepsItsFieldsAndPlansAsAFreshPipeline) {
+  Rng rng(777);
+  int kept = 0, found = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    GridMap map = test::random_map(rng, 60, 40, 0.04, 0.15);
+    DistanceField field = DistanceField::compute(map);
+    SearchOptions o = default_options(PlannerKind::improved);
+    o.robot_radius_m = 0.2;
+    o.endpoints = EndpointPolicy::escape;
+    const Cell s = test::random_free_cell(rng, map), g = test::random_free_cell(rng, map);
+    PlanPipeline pipeline;
+    pipeline.bind(map, field);
+    PlanResult before;
+    pipeline.search(s, g, o, before);
+    // The map changes in place: obstacles appear on the path (or anywhere), or, on odd
+    // trials, one obstacle cell is also freed (a cleared mark: the fields are dropped).
+    for (int k = 0; k < 6; ++k) {
+      Cell c = test::random_free_cell(rng, map);
+      if (before.found && before.cells.size() > 4) c = before.cells[before.cells.size() / 2 + k % 3];
+      if (c == s || c == g || map.blocked(c)) continue;
+      map.set_blocked(c, true);
+    }
+    bool freed = false;
+    if (trial % 2 == 1)
+      for (int y = 0; y < map.height() && !freed; ++y)
+        for (int x = 0; x < map.width() && !freed; ++x)
+          if (map.blocked({x, y})) {
+            map.set_blocked({x, y}, false);
+            freed = true;
+          }
+    field = DistanceField::compute(map);
+    const std::size_t updates = pipeline.obstacle_field_updates();
+    pipeline.bind(map, field);
+    EXPECT_EQ(pipeline.obstacle_field_updates(), updates + (freed ? 0u : 1u)) << "trial " << trial;
+    kept += pipeline.obstacle_field_updates() > updates;
+    PlanResult got;
+    pipeline.search(s, g, o, got);
+    PlanPipeline fresh;
+    fresh.bind(map, field);
+    PlanResult want;
+    fresh.search(s, g, o, want);
+    ASSERT_EQ(got.found, want.found) << "trial " << trial;
+    if (!want.found) continue;
+    ++found;
+    // NB: Ob updated locally differs from the FFT's by <= 2e-6, so equal-cost ties may
+    // break the other way: the costs agree, the paths need not.
+    EXPECT_NEAR(got.cost, want.cost, 1e-6 * want.cost) << "trial " << trial;
+    if (freed) expect_same_plan(got, want, "trial " + std::to_string(trial));
+    MapFields direct = MapFields::compute_for_search(map, o);
+    expect_same_obstacle_fields(*pipeline.fields_for(o), direct, "trial " + std::to_string(trial));
+  }
+  EXPECT_GE(kept, 3);
+  EXPECT_GE(found, 4);
 }
 
 }  // namespace

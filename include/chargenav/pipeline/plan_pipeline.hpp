@@ -76,10 +76,15 @@ class PlanPipeline {
 
   /// Plans on `map` with its DistanceField `clearance` (both borrowed: they must
   /// outlive the queries; a map changed in place is bound again). The obstacle fields
-  /// computed for the previous binding are dropped and computed again when next
-  /// needed; shared ones are dropped. The workspace and the configuration space's
+  /// computed for the previous binding are kept and updated locally when the map has
+  /// the same size and origin and only gained obstacle cells since, fewer than 1 % of
+  /// its cells (a re-plan after a sensed obstacle: MapFields::update); otherwise they
+  /// are dropped and computed again when next needed. Shared ones are dropped. The workspace and the configuration space's
   /// storage are kept.
   void bind(const GridMap& map, const DistanceField& clearance);
+  /// How many bind()s kept the obstacle fields and updated them in place (tests,
+  /// diagnostics: a re-plan after a sensed obstacle should count one).
+  std::size_t obstacle_field_updates() const noexcept;
   /// Binds `map` and computes what `opt` reads: the clearance (owned) and, when the
   /// planner needs them, Ob and E, while another thread reserves the workspace for
   /// the map's size (on a large map both cost about as much as the EDT).
@@ -109,6 +114,10 @@ class PlanPipeline {
   PathMetrics measure(std::span<const Vec2> path, const MeasureStep& step) const;
 
  private:
+  /// bind()'s: keeps the owned Ob and E (updated by MapFields::update) when `map` has
+  /// their map's geometry and differs from it only by a few new obstacle cells;
+  /// otherwise drops them (computed again when next needed).
+  void keep_or_drop_owned_(const GridMap& map);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

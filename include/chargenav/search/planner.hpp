@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -300,6 +301,16 @@ struct MapFields {
   /// Only what the planner reads (no clearance); what Planner does with fields = null.
   static MapFields compute_for_search(const GridMap& map, const SearchOptions& opt);
   bool has_obstacle_fields() const noexcept { return !improved_terms.empty(); }
+  /// Local update of Ob, E and the improved terms after `new_obstacles` became obstacle
+  /// cells of `map` (the map after the change; every listed cell free before): Ob and E
+  /// by their own update()s, the improved terms refolded in the box the two radii reach
+  /// around the new cells, the fingerprint taken again. Equal to compute_for_search() on
+  /// the changed map within Ob's documented tolerance (E and so exp(-E^2) exactly): a
+  /// re-plan after a sensed obstacle costs the new cells' discs, not the map's FFT
+  /// (issue 24; bench_realmap BM_Replan). The clearance is not touched (the caller's
+  /// KnownMap keeps its own). Throws InvalidInput as ObstacleInfluence::update, or when
+  /// the fields have no obstacle fields.
+  void update(const GridMap& map, std::span<const Cell> new_obstacles);
 };
 
 class SearchWorkspace;  // search/workspace.hpp
