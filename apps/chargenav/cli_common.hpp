@@ -153,6 +153,23 @@ nlohmann::json fields_json(const T& r) {
   return j;
 }
 
+/// The rows {name, value} of `r`'s field list (for_each_field), for the text tables:
+/// the same fields under the same names as fields_json. Reals with 6 significant
+/// digits, flags yes/no, a non-finite OrNull as "-".
+template <class T>
+void add_field_rows(Table& t, const T& r) {
+  for_each_field(r, [&](std::string_view name, const auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    std::string text;
+    if constexpr (std::is_same_v<V, OrNull>) text = v.finite() ? fmt_g(v.value, 6) : "-";
+    else if constexpr (std::is_same_v<V, std::string_view>) text = std::string(v);
+    else if constexpr (std::is_same_v<V, bool>) text = v ? "yes" : "no";
+    else if constexpr (std::is_floating_point_v<V>) text = fmt_g(v, 6);
+    else text = std::to_string(v);
+    t.row({std::string(name), text});
+  });
+}
+
 // Subcommand registration: each returns the action to run when chosen.
 Action add_plan_command(CLI::App& app);
 Action add_compare_command(CLI::App& app);

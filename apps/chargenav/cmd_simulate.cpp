@@ -113,30 +113,7 @@ int run_simulate(const SimulateArgs& a) {
     if (rs.size() == 1) {
       const EpisodeResult& r = rs.front();
       Table t({"metric", "value"});
-      t.row({"outcome", std::string(to_string(r.outcome)) + " (" + r.message + ")"});
-      t.row({"success", r.success ? "yes" : "no"});
-      t.row({"collisions", std::to_string(r.collisions)});
-      t.row({"travel_length_m", fmt(r.travel_length_m)});
-      t.row({"travel_time_s", fmt(r.travel_time_s, 2)});
-      t.row({"min_clearance_m", fmt(r.min_clearance_m)});
-      t.row({"min_static_clearance_m", fmt(r.min_static_clearance_m)});
-      t.row({"min_moving_clearance_m", fmt(r.min_moving_clearance_m)});
-      t.row({"replans", std::to_string(r.replans)});
-      t.row({"global_path_length_m", fmt(r.global_path_length_m)});
-      t.row({"key_points", std::to_string(r.key_points)});
-      t.row({"no_admissible_cycles", std::to_string(r.no_admissible_cycles)});
-      t.row({"revealed_cells", std::to_string(r.revealed_cells)});
-      t.row({"final_goal_distance_m", fmt(r.final_goal_distance_m)});
-      t.row({"final_heading_error_deg", fmt(r.final_heading_error_rad * 180.0 / 3.14159265358979323846, 2) +
-                                            (r.goal_heading_checked ? " (checked)" : " (not a goal condition)")});
-      t.row({"approach_cycles", std::to_string(r.approach_cycles) + " straight, " + std::to_string(r.rotate_cycles) +
-                                    " rotating"});
-      t.row({"cycles", std::to_string(r.cycles)});
-      t.row({"cycle_time_mean_ms", fmt(1e3 * r.cycle_time_mean_s)});
-      t.row({"cycle_time_max_ms", fmt(1e3 * r.cycle_time_max_s)});
-      t.row({"initial_plan_time_ms", fmt(1e3 * r.initial_plan_time_s)});
-      t.row({"wall_time_s", fmt(r.wall_time_s)});
-      t.row({"realtime_factor", fmt(r.wall_time_s > 0 ? r.travel_time_s / r.wall_time_s : 0.0, 1)});
+      add_field_rows(t, r);  // NB: every field of the JSON, under its name (for_each_field)
       std::cout << t.str();
     } else {
       Table t({"seed", "outcome", "collisions", "length_m", "time_s", "min_clearance_m", "replans"});

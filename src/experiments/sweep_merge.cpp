@@ -9,6 +9,8 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <system_error>
 #include <tuple>
 #include <vector>
@@ -149,65 +151,43 @@ std::vector<CsvRecord> read_rows(const std::string& dir, const std::string& name
 
 std::string first_line(const std::string& csv) { return csv.substr(0, csv.find('\n') + 1); }
 
-SweepMapRow map_row(RowReader& r) {
-  SweepMapRow m;
-  m.size = r.whole<int>();
-  m.density = r.real();
-  m.map_index = r.whole<int>();
-  m.map_seed = r.whole<std::uint64_t>();
-  m.attempts = r.whole<int>();
-  m.obstacle_ratio = r.real();
-  m.start.x = r.whole<int>();
-  m.start.y = r.whole<int>();
-  m.goal.x = r.whole<int>();
-  m.goal.y = r.whole<int>();
-  m.optimal_length_m = r.real();
-  m.planner = r.text();
-  m.found = r.flag();
-  m.length_m = r.real();
-  m.length_ratio = r.real();
-  m.search_time_s = r.real();
-  m.expanded = r.whole<std::uint64_t>();
-  m.min_clearance_m = r.real();
-  m.collision_rate = r.real();
-  m.collision_free = r.flag();
-  m.turning_points = r.whole<int>();
-  m.max_curvature = r.real();
-  m.smoothed = r.flag();
-  m.smooth_status = r.text();
-  m.smooth_time_s = r.real();
-  m.message = r.text();
-  return m;
+/// One cell into a row's field (visit_fields: the writer's list, read back in order).
+void read_cell(RowReader& r, std::string& v) { v = r.text(); }
+void read_cell(RowReader& r, double& v) { v = r.real(); }
+void read_cell(RowReader& r, bool& v) { v = r.flag(); }
+template <class D>
+void read_cell(RowReader& r, WallClock<D> v) {
+  v.value = r.real();
 }
-
-SweepEpisodeRow episode_row(RowReader& r) {
-  SweepEpisodeRow e;
-  e.scenario = r.text();
+template <class I>
+  requires std::is_integral_v<I>
+void read_cell(RowReader& r, I& v) {
+  v = r.whole<I>();
+}
+void read_cell(RowReader& r, Preset& v) {
   const std::string preset = r.text();
   try {
-    e.preset = parse_preset(preset);
+    v = parse_preset(preset);
   } catch (const InvalidInput&) {
     r.bad(preset, "a preset (traditional or improved)");
   }
-  e.episode = r.whole<int>();
-  e.seed = r.whole<std::uint64_t>();
+}
+void read_cell(RowReader& r, Outcome& v) {
   const std::string outcome = r.text();
-  bool known = false;
-  for (Outcome o : {Outcome::goal, Outcome::collision, Outcome::timeout, Outcome::stuck, Outcome::no_path}) {
+  for (Outcome o : {Outcome::goal, Outcome::collision, Outcome::timeout, Outcome::stuck, Outcome::no_path})
     if (to_string(o) == outcome) {
-      e.outcome = o;
-      known = true;
+      v = o;
+      return;
     }
-  }
-  if (!known) r.bad(outcome, "an outcome (goal, collision, timeout, stuck or no_path)");
-  e.success = r.flag();
-  e.collisions = r.whole<int>();
-  e.travel_length_m = r.real();
-  e.travel_time_s = r.real();
-  e.min_clearance_m = r.real();
-  e.replans = r.whole<int>();
-  e.wall_time_s = r.real();
-  return e;
+  r.bad(outcome, "an outcome (goal, collision, timeout, stuck or no_path)");
+}
+
+/// A row read from its record, field by field in the writer's order.
+template <class Row>
+Row read_row(RowReader& r) {
+  Row row;
+  visit_fields(row, [&](std::string_view, auto&& field) { read_cell(r, field); });
+  return row;
 }
 
 std::string newest_log_hint(const std::string& dir) {
@@ -322,7 +302,7 @@ SweepMerge merge_sweep_shards(const std::vector<std::string>& dirs) {
     for (const detail::CsvRecord& rec :
          detail::read_rows(dirs[i], "sweep_maps.csv", detail::first_line(sweep_maps_csv(empty)), path, header)) {
       detail::RowReader rr(path, header, rec);
-      SweepMapRow row = detail::map_row(rr);
+      SweepMapRow row = detail::read_row<SweepMapRow>(rr);
       const auto si = std::find(cfg.sizes.begin(), cfg.sizes.end(), row.size) - cfg.sizes.begin();
       const auto di = std::find(cfg.densities.begin(), cfg.densities.end(), row.density) - cfg.densities.begin();
       const auto it = map_task.find({static_cast<std::size_t>(si) * cfg.densities.size() + di, row.map_index});
@@ -336,7 +316,7 @@ SweepMerge merge_sweep_shards(const std::vector<std::string>& dirs) {
                                                           detail::first_line(sweep_episodes_csv(empty)), path,
                                                           header)) {
       detail::RowReader rr(path, header, rec);
-      SweepEpisodeRow row = detail::episode_row(rr);
+      SweepEpisodeRow row = detail::read_row<SweepEpisodeRow>(rr);
       const auto it = episode_task.find({row.scenario, row.episode, row.preset});
       if (it == episode_task.end() || owner[it->second] != static_cast<int>(i) || results[it->second].episode) {
         throw ParseError(path, rec.line, "this row's episode is not one of the shard's tasks, or is there twice");

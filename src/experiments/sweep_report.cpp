@@ -64,6 +64,39 @@ class Csv {
   std::ostringstream out_;
 };
 
+/// One cell of a row's field (visit_fields): numbers as the shortest exact text,
+/// wall-clock figures with 6 digits, flags 0/1, enums by name.
+std::string csv_cell(const std::string& v) { return v; }
+std::string csv_cell(double v) { return csv_num(v); }
+std::string csv_cell(bool v) { return v ? "1" : "0"; }
+std::string csv_cell(Preset v) { return std::string(to_string(v)); }
+std::string csv_cell(Outcome v) { return std::string(to_string(v)); }
+template <class D>
+std::string csv_cell(const WallClock<D>& v) {
+  return csv_num(v.value, 6);
+}
+template <class I>
+  requires std::is_integral_v<I>
+std::string csv_cell(I v) {
+  return std::to_string(v);
+}
+
+/// The CSV of `rows`: the header and each row from the row type's field list.
+template <class Row>
+std::string rows_csv(const std::vector<Row>& rows) {
+  std::vector<std::string> header;
+  const Row empty{};
+  visit_fields(empty, [&](std::string_view name, const auto&) { header.emplace_back(name); });
+  Csv csv(header);
+  std::vector<std::string> cells;
+  for (const Row& row : rows) {
+    cells.clear();
+    visit_fields(row, [&](std::string_view, const auto& v) { cells.push_back(csv_cell(v)); });
+    csv.row(cells);
+  }
+  return csv.str();
+}
+
 void add_ci_header(std::vector<std::string>& h, const std::string& m) {
   for (const char* s : {"_n", "_mean", "_sd", "_lo", "_hi"}) h.push_back(m + s);
 }
@@ -145,24 +178,7 @@ const MeanCi* metric_ci(const SweepSummaryRow& s, SweepMetric m) {
 }  // namespace
 }  // namespace detail
 
-std::string sweep_maps_csv(const SweepResult& r) {
-  using detail::csv_num;
-  detail::Csv csv({"size", "density", "map_index", "map_seed", "attempts", "obstacle_ratio", "start_x", "start_y",
-                   "goal_x", "goal_y", "optimal_length_m", "planner", "found", "length_m", "length_ratio",
-                   "search_time_s", "expanded", "min_clearance_m", "collision_rate", "collision_free",
-                   "turning_points", "max_curvature", "smoothed", "smooth_status", "smooth_time_s", "message"});
-  for (const auto& m : r.maps) {
-    csv.row({std::to_string(m.size), detail::csv_num(m.density), std::to_string(m.map_index),
-             std::to_string(m.map_seed), std::to_string(m.attempts), csv_num(m.obstacle_ratio),
-             std::to_string(m.start.x), std::to_string(m.start.y), std::to_string(m.goal.x),
-             std::to_string(m.goal.y), csv_num(m.optimal_length_m), m.planner, m.found ? "1" : "0",
-             csv_num(m.length_m), csv_num(m.length_ratio), csv_num(m.search_time_s, 6), std::to_string(m.expanded),
-             csv_num(m.min_clearance_m), csv_num(m.collision_rate), m.collision_free ? "1" : "0",
-             std::to_string(m.turning_points), csv_num(m.max_curvature), m.smoothed ? "1" : "0", m.smooth_status,
-             csv_num(m.smooth_time_s, 6), m.message});
-  }
-  return csv.str();
-}
+std::string sweep_maps_csv(const SweepResult& r) { return detail::rows_csv(r.maps); }
 
 std::string sweep_summary_csv(const SweepResult& r) {
   std::vector<std::string> h = {"size", "density", "planner", "maps", "maps_skipped", "found"};
@@ -211,18 +227,7 @@ std::string sweep_paired_csv(const SweepResult& r) {
   return csv.str();
 }
 
-std::string sweep_episodes_csv(const SweepResult& r) {
-  using detail::csv_num;
-  detail::Csv csv({"scenario", "preset", "episode", "seed", "outcome", "success", "collisions", "travel_length_m",
-                   "travel_time_s", "min_clearance_m", "replans", "wall_time_s"});
-  for (const auto& e : r.episodes) {
-    csv.row({e.scenario, std::string(to_string(e.preset)), std::to_string(e.episode), std::to_string(e.seed),
-             std::string(to_string(e.outcome)), e.success ? "1" : "0", std::to_string(e.collisions),
-             csv_num(e.travel_length_m), csv_num(e.travel_time_s), csv_num(e.min_clearance_m),
-             std::to_string(e.replans), csv_num(e.wall_time_s, 6)});
-  }
-  return csv.str();
-}
+std::string sweep_episodes_csv(const SweepResult& r) { return detail::rows_csv(r.episodes); }
 
 std::string sweep_episode_summary_csv(const SweepResult& r) {
   std::vector<std::string> h = {"scenario", "preset", "n", "successes"};

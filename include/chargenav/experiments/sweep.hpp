@@ -18,6 +18,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -164,6 +165,53 @@ struct SweepMapRow {
   double smooth_time_s = 0.0;     ///< wall clock
 };
 
+/// A wall-clock figure of a row (it varies run to run): the CSV writes it with 6
+/// significant digits instead of the shortest exact text.
+template <class D>
+struct WallClock {
+  D& value;
+};
+template <class D>
+WallClock<D> wall_clock(D& v) noexcept {
+  return {v};
+}
+
+/// The fields of a SweepMapRow in the order and under the names of sweep_maps.csv's
+/// columns (docs/sweep.md), as `v(name, member)`: the one list the CSV writer
+/// (sweep_maps_csv) and the shard merge's reader (merge_sweep_shards) both walk, so a
+/// column added here is written and read back under one name. `Row` is SweepMapRow or
+/// const SweepMapRow.
+template <class Row, class V>
+  requires std::is_same_v<std::remove_const_t<Row>, SweepMapRow>
+void visit_fields(Row& m, V&& v) {
+  v("size", m.size);
+  v("density", m.density);
+  v("map_index", m.map_index);
+  v("map_seed", m.map_seed);
+  v("attempts", m.attempts);
+  v("obstacle_ratio", m.obstacle_ratio);
+  v("start_x", m.start.x);
+  v("start_y", m.start.y);
+  v("goal_x", m.goal.x);
+  v("goal_y", m.goal.y);
+  v("optimal_length_m", m.optimal_length_m);
+  v("planner", m.planner);
+  v("found", m.found);
+  v("length_m", m.length_m);
+  v("length_ratio", m.length_ratio);
+  v("search_time_s", wall_clock(m.search_time_s));
+  v("expanded", m.expanded);
+  v("min_clearance_m", m.min_clearance_m);
+  v("collision_rate", m.collision_rate);
+  v("collision_free", m.collision_free);
+  v("turning_points", m.turning_points);
+  v("max_curvature", m.max_curvature);
+  v("smoothed", m.smoothed);
+  v("smooth_status", m.smooth_status);
+  v("smooth_time_s", wall_clock(m.smooth_time_s));
+  v("message", m.message);
+}
+
 /// One (size, density, planner) cell. Means are over the maps where the planner
 /// found a path (and, for min_clearance_m, the finite values).
 struct SweepSummaryRow {
@@ -208,6 +256,25 @@ struct SweepEpisodeRow {
   int replans = 0;
   double wall_time_s = 0.0;  ///< wall clock
 };
+
+/// The fields of a SweepEpisodeRow as sweep_episodes.csv's columns (see the
+/// SweepMapRow overload).
+template <class Row, class V>
+  requires std::is_same_v<std::remove_const_t<Row>, SweepEpisodeRow>
+void visit_fields(Row& e, V&& v) {
+  v("scenario", e.scenario);
+  v("preset", e.preset);
+  v("episode", e.episode);
+  v("seed", e.seed);
+  v("outcome", e.outcome);
+  v("success", e.success);
+  v("collisions", e.collisions);
+  v("travel_length_m", e.travel_length_m);
+  v("travel_time_s", e.travel_time_s);
+  v("min_clearance_m", e.min_clearance_m);
+  v("replans", e.replans);
+  v("wall_time_s", wall_clock(e.wall_time_s));
+}
 
 /// One (scenario, preset).
 struct SweepEpisodeSummaryRow {
