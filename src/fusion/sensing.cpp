@@ -71,40 +71,6 @@ GridMap upsample_map(const GridMap& map, int k) {
   return out;
 }
 
-namespace {
-void check_same_geometry(const GridMap& known, const GridMap& truth) {
-  if (known.width() != truth.width() || known.height() != truth.height() ||
-      known.resolution() != truth.resolution() || !(known.origin() == truth.origin()))
-    throw InvalidInput("known map: size, resolution and origin must match the true map");
-}
-}  // namespace
-
-UnknownObstacleSensor::UnknownObstacleSensor(const GridMap& known, const GridMap& truth)
-    : geometry_(known.width(), known.height(), known.resolution(), known.origin()) {
-  check_same_geometry(known, truth);
-  for (int y = 0; y < known.height(); ++y)
-    for (int x = 0; x < known.width(); ++x)
-      if (truth.blocked(Cell{x, y}) && known.is_free(Cell{x, y})) pending_.push_back(Cell{x, y});
-}
-
-std::span<const Cell> UnknownObstacleSensor::sense(Vec2 from, double range) {
-  seen_.clear();
-  std::size_t keep = 0;
-  for (std::size_t i = 0; i < pending_.size(); ++i) {
-    const Cell c = pending_[i];
-    if (cell_in_range(geometry_, c, from, range)) seen_.push_back(c);
-    else pending_[keep++] = c;
-  }
-  pending_.resize(keep);
-  return seen_;
-}
-
-KnownMap::KnownMap(GridMap known, const GridMap& truth, int dwa_factor, double exact_below_m)
-    : KnownMap(std::move(known), dwa_factor, exact_below_m) {
-  check_same_geometry(grid_, truth);
-  sensor_.emplace(grid_, truth);
-}
-
 KnownMap::KnownMap(GridMap known, int dwa_factor, double exact_below_m)
     : grid_(std::move(known)), exact_below_m_(exact_below_m), factor_(dwa_factor) {
   if (factor_ < 1 || factor_ > 1000) throw InvalidInput("known map: dwa_factor must be 1..1000");
@@ -129,7 +95,7 @@ void KnownMap::refresh_(DistanceField& f, const GridMap& g, std::span<const Cell
 
 const DistanceField& KnownMap::field() const {
   if (!stale_.empty())
-    throw std::logic_error("known map: the planning field is stale (sense() revealed " + std::to_string(stale_.size()) +
+    throw std::logic_error("known map: the planning field is stale (add_obstacles() added " + std::to_string(stale_.size()) +
                            " cells since the last update_field()); call update_field() first");
   return field_;
 }
@@ -163,14 +129,6 @@ void KnownMap::refresh_revealed_() {
     refresh_(field_, grid_, revealed_);
   }
   ++version_;
-}
-
-std::span<const Cell> KnownMap::sense(Vec2 from, double range) {
-  if (!sensor_) {
-    revealed_.clear();
-    return revealed_;
-  }
-  return add_obstacles(sensor_->sense(from, range));
 }
 
 std::span<const Cell> KnownMap::add_obstacles(std::span<const Cell> cells) {
@@ -301,7 +259,7 @@ ScanChanges KnownMap::integrate_scan(const LaserScan& scan, const Pose2& pose, c
     marked_.push_back(c);
   }
   // 4. The fields: the freed cells first (update_freed sees the new marks in its box),
-  // then the new obstacles (and, with dwa_factor > 1, what sense() left stale).
+  // then the new obstacles (and, with dwa_factor > 1, what add_obstacles() left stale).
   if (factor_ > 1) {
     expand_(cleared_, fine_freed_);
     expand_(marked_, fine_revealed_);

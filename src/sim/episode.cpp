@@ -1,4 +1,5 @@
 #include "chargenav/sim/episode.hpp"
+#include "chargenav/sim/unknown_obstacles.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -8,9 +8,22 @@
 #include "chargenav/core/random.hpp"
 #include "chargenav/grid/grid_map.hpp"
 #include "chargenav/robot/robot_model.hpp"
+#include "chargenav/fusion/sensing.hpp"
 #include "chargenav/sim/scenario.hpp"
+#include "chargenav/sim/unknown_obstacles.hpp"
 
 namespace chargenav::test {
+
+/// A KnownMap fed by the simulator's ideal sensor, as run_episode feeds the
+/// controller's: sense() hands what the sensor reveals to add_obstacles().
+struct SensedMap : KnownMap {
+  UnknownObstacleSensor sensor;
+  SensedMap(const GridMap& known, const GridMap& truth, int dwa_factor = 1, double exact_below_m = 5.0)
+      : KnownMap(known, dwa_factor, exact_below_m), sensor(known, truth) {}
+  std::span<const Cell> sense(Vec2 from, double range) { return add_obstacles(sensor.sense(from, range)); }
+  std::size_t pending() const noexcept { return sensor.pending(); }
+};
+
 
 inline std::string scenario_dir() { return std::string(CHARGENAV_SOURCE_DIR) + "/data/scenarios"; }
 

@@ -1,7 +1,7 @@
 // The FusedController outside the simulator: a hand-written loop (its own sensing of
 // the unknown cells, its own physics, the moving obstacles the episode saw) drives the
 // same controller as run_episode() and must get exactly the episode's commands; the
-// known map's add_obstacles() against its sense(); the controller's errors.
+// known map's add_obstacles() independent of order and repeats; the controller's errors.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -192,9 +192,9 @@ TEST(FusedController, AnObserverDoesNotChangeTheCommands) {
   EXPECT_EQ(counter.plans, 1);
 }
 
-TEST(FusedController, AddObstaclesMatchesSensingTheTruth) {
-  // 200 seeded random maps: a KnownMap fed the cells by add_obstacles() (in a shuffled
-  // order, with repeats) equals one that senses them from the truth, fields included.
+TEST(FusedController, AddObstaclesDoesNotDependOnOrderOrRepeats) {
+  // 200 seeded random maps: a KnownMap fed the cells the ideal sensor reveals in a
+  // shuffled order, with repeats, equals one fed them as revealed, fields included.
   Rng rng(11);
   for (int m = 0; m < 200; ++m) {
     const int w = 8 + static_cast<int>(rng.uniform_int(0, 20)), hgt = 8 + static_cast<int>(rng.uniform_int(0, 20));
@@ -204,16 +204,21 @@ TEST(FusedController, AddObstaclesMatchesSensingTheTruth) {
       for (int x = 0; x < w; ++x)
         if (rng.bernoulli(0.5)) known.set_blocked(Cell{x, y}, false);
     const int k = m % 3 + 1;
-    KnownMap a(known, truth, k), b(known, k);
+    KnownMap a(known, k), b(known, k);
     UnknownObstacleSensor sensor(known, truth);
+    std::size_t unknown = 0;
+    for (int y = 0; y < hgt; ++y)
+      for (int x = 0; x < w; ++x) unknown += truth.blocked(Cell{x, y}) && known.is_free(Cell{x, y});
+    ASSERT_EQ(sensor.pending(), unknown) << "map " << m;
+    std::size_t revealed = 0;
     for (int s = 0; s < 4; ++s) {
       const Vec2 at{rng.uniform(0.0, w * 0.5), rng.uniform(0.0, hgt * 0.5)};
       const double range = rng.uniform(0.5, 4.0);
-      const auto ra = a.sense(at, range);
-      const std::vector<Cell> got(ra.begin(), ra.end());
       std::vector<Cell> cells;
       for (const Cell& c : sensor.sense(at, range)) cells.push_back(c);
-      ASSERT_EQ(got, cells) << "map " << m;
+      revealed += cells.size();
+      const auto ra = a.add_obstacles(cells);
+      ASSERT_EQ(std::vector<Cell>(ra.begin(), ra.end()), cells) << "map " << m;  // all were free
       std::vector<Cell> fed = cells;
       if (!fed.empty()) fed.push_back(fed.front());  // a repeat is skipped
       for (std::size_t i = fed.size(); i > 1; --i) std::swap(fed[i - 1], fed[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(i) - 1))]);
@@ -225,8 +230,7 @@ TEST(FusedController, AddObstaclesMatchesSensingTheTruth) {
       ASSERT_EQ(a.dwa_field().values(), b.dwa_field().values()) << "map " << m;
       if (s % 2 == 1) ASSERT_EQ(a.update_field().values(), b.update_field().values()) << "map " << m;
     }
-    EXPECT_EQ(a.pending(), sensor.pending());
-    EXPECT_EQ(b.pending(), 0u);
+    EXPECT_EQ(sensor.pending(), unknown - revealed) << "map " << m;
   }
 }
 

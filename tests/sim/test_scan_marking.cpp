@@ -232,7 +232,7 @@ TEST(ScanMarking, GridsAndFieldsMatchAFromScratchBuildAfterRandomScans) {
       block_rect(truth, p, p + Vec2{0.6, 0.2});
     }
     const double cap = trial % 2 ? 1.0 : kInf;
-    KnownMap km(known, truth, factor, cap);
+    test::SensedMap km(known, truth, factor, cap);
     std::vector<MovingObstacleSpec> specs;
     for (int k = 0; k < 4; ++k) {
       MovingObstacleSpec sp;

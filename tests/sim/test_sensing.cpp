@@ -39,7 +39,7 @@ TEST(Sensing, RevealsExactlyTheUnknownCellsWithinRange) {
       truth.set_blocked(c, true);
       unknown.insert({c.x, c.y});
     }
-    KnownMap km(known, truth, m % 3 + 1);
+    test::SensedMap km(known, truth, m % 3 + 1);
     EXPECT_EQ(km.pending(), unknown.size());
     std::set<std::pair<int, int>> seen;
     for (int step = 0; step < 25; ++step) {
@@ -138,7 +138,7 @@ TEST(Sensing, KnownMapOnLargeMapsStaysWithinTheLimit) {
     for (int x = 10; x < 20; ++x) truth.set_blocked(Cell{x, 10}, true);
     const int k = dwa_map_factor(known, DwaMapOptions{});
     ASSERT_EQ(k, 1);
-    KnownMap km(known, truth, k);
+    test::SensedMap km(known, truth, k);
     EXPECT_EQ(&km.dwa_grid(), &km.grid());
     EXPECT_EQ(km.pending(), 10u);
     const auto rev = km.sense(Vec2{0.75, 0.75}, 0.5);
@@ -152,7 +152,7 @@ TEST(Sensing, KnownMapOnLargeMapsStaysWithinTheLimit) {
     known.set_blocked(Cell{1000, 8}, true);
     const int k = dwa_map_factor(known, DwaMapOptions{});
     ASSERT_GT(k, 1);
-    KnownMap km(known, known, k);
+    test::SensedMap km(known, known, k);
     EXPECT_EQ(km.dwa_grid().width(), 2000 * k);
     EXPECT_LE(km.dwa_grid().padded_size(), DwaMapOptions{}.max_cells);
     EXPECT_TRUE(km.dwa_grid().blocked_world(Vec2{1000.5, 8.5}));
@@ -162,7 +162,7 @@ TEST(Sensing, KnownMapOnLargeMapsStaysWithinTheLimit) {
 
 // Issue 9: KnownMap::field() was const but recomputed the planning field lazily through
 // mutable members, so two threads reading one const KnownMap raced (both writing the
-// field). Now the state is explicit: sense() marks the planning field stale,
+// field). Now the state is explicit: add_obstacles() marks the planning field stale,
 // update_field() (non-const) brings it up to date, and the const API only reads: on a
 // stale map field() refuses (and changes nothing) instead of computing.
 TEST(Sensing, KnownMapConstApiNeverMutates) {
@@ -173,7 +173,7 @@ TEST(Sensing, KnownMapConstApiNeverMutates) {
   GridMap truth = known;
   for (int x = 5; x < 25; ++x)
     if (known.is_free(Cell{x, 10})) truth.set_blocked(Cell{x, 10}, true);
-  KnownMap km(known, truth, /*dwa_factor=*/4);
+  test::SensedMap km(known, truth, /*dwa_factor=*/4);
   ASSERT_TRUE(km.field_current());
   ASSERT_FALSE(km.sense(Vec2{15.5, 10.5}, 6.0).empty());
   // The DWA's copy is current at once; the planning field is stale until update_field().
@@ -208,7 +208,7 @@ TEST(Sensing, KnownMapConstApiNeverMutates) {
   for (std::size_t i = 0; i < ref.values().size(); ++i)
     if (ref.values()[i] < 5.0) ASSERT_EQ(updated.values()[i], ref.values()[i]) << i;
   // dwa_factor 1: the planning field is the DWA's and always current.
-  KnownMap one(known, truth, 1);
+  test::SensedMap one(known, truth, 1);
   ASSERT_FALSE(one.sense(Vec2{15.5, 10.5}, 6.0).empty());
   EXPECT_TRUE(one.field_current());
   EXPECT_NO_THROW((void)static_cast<const KnownMap&>(one).field());
@@ -263,8 +263,8 @@ TEST(Sensing, MovingObstaclesOnlyWithinRange) {
 }
 
 TEST(Sensing, MismatchedMapsAreRejected) {
-  EXPECT_THROW(KnownMap(GridMap(10, 10, 1.0), GridMap(10, 11, 1.0)), InvalidInput);
-  EXPECT_THROW(KnownMap(GridMap(10, 10, 1.0), GridMap(10, 10, 0.5)), InvalidInput);
+  EXPECT_THROW(UnknownObstacleSensor(GridMap(10, 10, 1.0), GridMap(10, 11, 1.0)), InvalidInput);
+  EXPECT_THROW(UnknownObstacleSensor(GridMap(10, 10, 1.0), GridMap(10, 10, 0.5)), InvalidInput);
   EXPECT_THROW(SensorOptions{-1.0}.validate(), InvalidInput);
 }
 

@@ -15,7 +15,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -95,24 +94,6 @@ struct ScanChanges {
   bool empty() const noexcept { return marked.empty() && cleared.empty(); }
 };
 
-/// The simulated sensor's static part: the unknown obstacle cells (blocked in the true
-/// map, free in the known one) the robot has not seen yet.
-class UnknownObstacleSensor {
- public:
-  /// `known` and `truth` must have the same size, resolution and origin (InvalidInput).
-  UnknownObstacleSensor(const GridMap& known, const GridMap& truth);
-  /// Removes and returns every pending cell within range of `from` (cell_in_range), in
-  /// row-major order; valid until the next call. O(pending cells).
-  std::span<const Cell> sense(Vec2 from, double range);
-  /// Unknown obstacle cells not seen yet.
-  std::size_t pending() const noexcept { return pending_.size(); }
-
- private:
-  GridMap geometry_;  ///< an empty grid of the map's size, resolution and origin (cell_in_range)
-  std::vector<Cell> pending_;
-  std::vector<Cell> seen_;
-};
-
 /// The robot's static map: the map it planned on plus what it has sensed since.
 ///
 /// It is kept at two resolutions: the planning grid (the map's own cells, which the
@@ -122,19 +103,17 @@ class UnknownObstacleSensor {
 /// finer copy it loses only res / (k sqrt 2). The obstacles themselves are identical.
 class KnownMap {
  public:
-  /// `known` and `truth` must have the same size, resolution and origin (InvalidInput).
-  /// The cells blocked in `truth` and free in `known` are the pending unknown obstacles.
   /// `exact_below_m`: sensing updates the fields locally (DistanceField::update) when
   /// that is cheaper than recomputing them; every value below this distance (m) is then
   /// exact, values at or above it may be stale but stay >= it (the DWA caps its
   /// clearance at 1.5 m, the planner reads radii below 1 m). +infinity: always exact.
-  KnownMap(GridMap known, const GridMap& truth, int dwa_factor = 1, double exact_below_m = 5.0);
-  /// A map without a true world behind it (a robot's): obstacles enter it through
-  /// add_obstacles() only; sense() reveals nothing.
+  /// NB: the map knows no true world (a robot's map): obstacles enter it through
+  /// add_obstacles() (the simulator's ideal sensor, sim/unknown_obstacles.hpp, or a
+  /// user's own) and integrate_scan() only.
   explicit KnownMap(GridMap known, int dwa_factor = 1, double exact_below_m = 5.0);
 
   const GridMap& grid() const noexcept { return grid_; }
-  /// The planning grid's field. NB: with dwa_factor > 1, sense() leaves it stale (only
+  /// The planning grid's field. NB: with dwa_factor > 1, add_obstacles() leaves it stale (only
   /// the global planner reads it, a few times per episode): bring it up to date with
   /// update_field(). A const KnownMap never changes, so any number of threads may read
   /// one at once (field() does not compute anything); field() throws std::logic_error
@@ -142,27 +121,21 @@ class KnownMap {
   const DistanceField& field() const;
   /// True when field() is up to date with grid() (always with dwa_factor == 1).
   bool field_current() const noexcept { return stale_.empty(); }
-  /// Brings the planning field up to date with the cells sense() revealed (locally, or
+  /// Brings the planning field up to date with the cells add_obstacles() added (locally, or
   /// by a recompute when that is cheaper) and returns it. Not thread-safe (it writes).
   const DistanceField& update_field();
   /// The finer copy for the DWA (the planning grid itself when dwa_factor == 1).
   const GridMap& dwa_grid() const noexcept { return factor_ == 1 ? grid_ : fine_; }
-  /// Always current (recomputed by every sense() that reveals something).
+  /// Always current (updated by every change).
   const DistanceField& dwa_field() const noexcept { return factor_ == 1 ? field_ : fine_field_; }
   int dwa_factor() const noexcept { return factor_; }
-  /// Unknown obstacle cells not seen yet.
-  std::size_t pending() const noexcept { return sensor_ ? sensor_->pending() : 0; }
   /// Incremented every time the map changes.
   std::uint64_t version() const noexcept { return version_; }
 
-  /// Reveals every pending cell within range of `from`, marks it blocked and, when
-  /// anything was revealed, updates the fields (locally around the new cells, or by a
-  /// full recompute when that is cheaper). Returns the newly revealed cells
-  /// (valid until the next call). O(pending cells) when nothing is revealed.
-  std::span<const Cell> sense(Vec2 from, double range);
   /// Marks every cell of `cells` that is free blocked (cells already blocked are
   /// skipped; a cell off the map throws InvalidInput naming it) and, when anything
-  /// changed, updates the fields as sense() does. Returns the cells that were free, in
+  /// changed, updates the fields (locally around the new cells, or by a full recompute
+  /// when that is cheaper). Returns the cells that were free, in
   /// the order given (valid until the next call; `cells` must not be such a span).
   std::span<const Cell> add_obstacles(std::span<const Cell> cells);
 
@@ -176,12 +149,12 @@ class KnownMap {
   ///   the return's cell, or up to min(range_max, opt.raytrace_max_m) for a beam with
   ///   no return (+infinity; NaN, a dropped beam, and returns below range_min clear
   ///   nothing), are freed when an earlier integrate_scan() marked them. NB: cells of
-  ///   the static map and cells from sense() / add_obstacles() are never cleared
+  ///   the static map and cells from add_obstacles() are never cleared
   ///   (they are the static layer); all clearing happens before marking, so a cell
   ///   one beam crosses and another hits stays blocked (Nav2's order).
   /// Both grids (planning and DWA copy) change together; both fields are brought up
   /// to date (DistanceField::update_freed and update: exact below exact_below_m), the
-  /// planning field included (with dwa_factor > 1 also for what sense() left stale:
+  /// planning field included (with dwa_factor > 1 also for what add_obstacles() left stale:
   /// field_current() is true afterwards). version() counts one change when anything
   /// changed. `no_mark` is empty or has one entry per beam (else InvalidInput); opt
   /// is validated. No allocation once the scratch has grown (O(cells crossed)).
@@ -206,7 +179,7 @@ class KnownMap {
   bool static_obstacle(Cell c) const noexcept;
   /// True when an obstacle the map is sure of lies within `tol` of `p` (any point of a
   /// blocked cell's square), or `p` is off the map: a cell of the static map, one from
-  /// sense() / add_obstacles(), or a scan's mark at least `min_mark_age_s` old at time
+  /// add_obstacles(), or a scan's mark at least `min_mark_age_s` old at time
   /// `now` (marked by a scan stamped <= now - min_mark_age_s and not cleared since).
   /// NB: a younger mark may be something moving that no track explains yet; it does not
   /// explain the returns near it (ObstacleTrackingOptions::explain_mark_age_s).
@@ -228,7 +201,6 @@ class KnownMap {
   int factor_ = 1;
   GridMap fine_;
   DistanceField fine_field_;
-  std::optional<UnknownObstacleSensor> sensor_;  ///< the pending unknown cells (truth constructor)
   std::vector<Cell> revealed_;
   std::uint64_t version_ = 0;
   // --- integrate_scan() ---
