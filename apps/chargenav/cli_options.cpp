@@ -113,6 +113,7 @@ SearchOptions PlannerArgs::options_for(PlannerKind kind) const {
   std::vector<OptionAssignment> given = {{"planner", std::string(to_string(kind))}, {"reading", reading}};
   for (OptionAssignment& a : flags.given()) given.push_back(std::move(a));
   SearchOptions o;
+  search_option_set().apply_preset(o, given);
   search_option_set().apply(o, given);
   o.robot_radius_m = planning_radius();
   return o;
@@ -128,7 +129,7 @@ void SmoothArgs::add(CLI::App& app, bool with_mode_flag) {
   }
   auto* g = app.add_option_group("smoothing options", "Bezier smoother (docs/smoothing.md)");
   flags.add(g, smooth_option_set(), "smooth-", {}, {}, [this](const std::string& name, const OptionValue& v) {
-    smooth_option_set().find(name)->set(opt, v);
+    smooth_option_set().apply(opt, {{name, v}});
   });
 }
 
@@ -166,7 +167,7 @@ std::string describe_options(const SearchOptions& o) {
       shown.emplace_back(n);
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const auto* f = set.find(shown[i]);
-    s += (i ? ", " : "") + f->leaf() + " " + format_option_value(f->get(o), true);
+    s += (i ? ", " : "") + f->leaf() + " " + format_option_value(set.value(o, f->name), true);
   }
   return s + ")";
 }

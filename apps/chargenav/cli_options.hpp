@@ -39,13 +39,15 @@ class DeclaredFlags {
   void add(CLI::App* group, const OptionSet<T>& set, const std::string& prefix,
            const std::vector<std::string>& only = {}, const std::vector<std::string>& skip = {},
            OnValue on_value = {}) {
-    for (const OptionField<T>& f : set.fields()) {
+    const std::vector<std::optional<OptionValue>> defaults = set.values(set.reference());
+    for (std::size_t i = 0; i < defaults.size(); ++i) {
+      const OptionSpec& f = set.fields()[i];
       if (!f.on(kOptionCli)) continue;
       bool listed = only.empty(), skipped = false;
       for (const std::string& s : only) listed = listed || s == f.name;
       for (const std::string& s : skip) skipped = skipped || s == f.name;
       if (!listed || skipped) continue;
-      add_one(group, f, prefix, f.get ? format_option_value(f.get(set.reference()), true) : std::string("-"), on_value);
+      add_one(group, f, prefix, defaults[i] ? format_option_value(*defaults[i], true) : std::string("-"), on_value);
     }
   }
   /// The values given (declaration order), parsed and checked.

@@ -59,7 +59,7 @@ std::optional<OptionValue> keyword_value(const OptionSpec& f, Kwargs& kw, const 
 template <class T>
 void declared_keywords(const OptionSet<T>& set, unsigned surface, Kwargs& kw, const std::vector<std::string>& skip,
                        std::vector<OptionAssignment>& out) {
-  for (const OptionField<T>& f : set.fields()) {
+  for (const OptionSpec& f : set.fields()) {
     if (!f.on(surface) || std::find(skip.begin(), skip.end(), f.name) != skip.end()) continue;
     if (auto v = keyword_value(f, kw, f.leaf())) out.emplace_back(f.name, std::move(*v));
   }
@@ -79,6 +79,7 @@ SearchOptions search_options(PlannerKind kind, const std::string& reading, doubl
   std::vector<OptionAssignment> given = {{"planner", std::string(to_string(kind))}, {"reading", reading}};
   declared_keywords(search_option_set(), kOptionCli, kw, {"planner", "reading", "robot_radius_m"}, given);
   SearchOptions o;
+  search_option_set().apply_preset(o, given);
   search_option_set().apply(o, given);
   o.robot_radius_m = robot_radius;
   if (kw.has("guideline")) o.reference8.guideline = to_points(kw.raw("guideline"), "guideline");
@@ -94,13 +95,14 @@ RealismOptions realism_options(const RealismOptions& base, py::handle level, Kwa
     if (!py::isinstance<py::str>(level)) throw py::type_error("realism: expected a level name (str) or None");
     given.emplace_back("level", level.cast<std::string>());
   }
-  for (const OptionField<RealismOptions>& f : realism_option_set().fields()) {
+  for (const OptionSpec& f : realism_option_set().fields()) {
     if (f.name == "level") continue;
     std::string key = f.name;
     std::replace(key.begin(), key.end(), '.', '_');
     if (auto v = keyword_value(f, kw, key)) given.emplace_back(f.name, std::move(*v));
   }
   RealismOptions o = base;
+  realism_option_set().apply_preset(o, given, "realism");
   realism_option_set().apply(o, given, "realism");
   o.validate();
   return o;
@@ -151,18 +153,20 @@ py::dict smooth_dict(const SmoothResult& r) { return fields_dict(r); }
 py::dict options_dict(const SearchOptions& o) {
   // NB: the keys of `chargenav plan --json`'s options (the declared names, nested at the dots).
   py::dict d;
-  for (const OptionField<SearchOptions>& f : search_option_set().fields()) {
-    if (!f.on(kOptionJson) || !f.get) continue;
+  const std::vector<std::optional<OptionValue>> values = search_option_set().values(o);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const OptionSpec& f = search_option_set().fields()[i];
+    if (!f.on(kOptionJson) || !values[i]) continue;
     const std::string& n = f.name;
     const std::size_t dot = n.find('.');
     if (dot == std::string::npos) {
-      d[py::str(n)] = option_py(f.get(o));
+      d[py::str(n)] = option_py(*values[i]);
       continue;
     }
     const py::str head(n.substr(0, dot));
     if (!d.contains(head)) d[head] = py::dict();
     py::dict sub = d[head].cast<py::dict>();
-    sub[py::str(n.substr(dot + 1))] = option_py(f.get(o));
+    sub[py::str(n.substr(dot + 1))] = option_py(*values[i]);
   }
   d["effective_corner_rule"] = std::string(to_string(effective_corner_rule(o)));
   return d;

@@ -26,7 +26,7 @@ std::vector<EpisodeVariant> dwa_ablation_variants(const Scenario& sc) {
   b.options.dwa.guidance.enabled = false;
   v.push_back(b);
   EpisodeVariant c{"no prediction", imp};
-  c.options.dwa.predict_moving_obstacles = false;
+  c.options.dwa.predict_moving = false;
   v.push_back(c);
   return v;
 }

@@ -13,75 +13,98 @@ namespace chargenav {
 
 namespace {
 
+namespace {
+
+template <class O>
+void visit_key_point(OptionVisitor& v, O& o) {
+  // NB: flat names (included without a prefix): the override block's key_* keys.
+  v.real(CHARGENAV_MEMBER(o, turn_deg), OptionBounds::open_closed(0.0, 180.0),
+         "a vertex where the path has turned more than this (deg) since the last key point is one",
+         {.what = "an angle in (0, 180] deg", .name = "key_turn_deg"});
+  v.real(CHARGENAV_MEMBER(o, spacing_m), OptionBounds::non_negative(),
+         "... and one every this much arc length (m; 0 = never)", {.name = "key_spacing_m"});
+}
+
+}  // namespace
+
 const OptionSet<KeyPointOptions>& key_point_option_set() {
-  static const OptionSet<KeyPointOptions> set = [] {
-    OptionSet<KeyPointOptions> d;
-    d.real("key_turn_deg", [](auto& o) -> auto& { return o.turn_deg; }, OptionBounds::open_closed(0.0, 180.0),
-           "a vertex where the path has turned more than this (deg) since the last key point is one")
-        .what("an angle in (0, 180] deg");
-    d.real("key_spacing_m", [](auto& o) -> auto& { return o.spacing_m; }, OptionBounds::non_negative(),
-           "... and one every this much arc length (m; 0 = never)");
-    return d;
-  }();
+  static const OptionSet<KeyPointOptions> set(KeyPointOptions{}, visit_key_point<KeyPointOptions>,
+                                              visit_key_point<const KeyPointOptions>);
   return set;
 }
+
+namespace {
+
+template <class O>
+void visit_inflation(OptionVisitor& v, O& o) {
+  // NB: flat names (included without a prefix): the override block's inflation_* keys.
+  v.real(CHARGENAV_MEMBER(o, radius_m), OptionBounds::any(),
+         "the global path's inflation radius (m); < 0: the footprint discs' radius + inflation_margin_m",
+         {.what = "a finite number (m; < 0 = automatic)", .name = "inflation_radius_m"});
+  v.real(CHARGENAV_MEMBER(o, margin_m), OptionBounds::non_negative(), "added to the automatic radius (m)",
+         {.name = "inflation_margin_m"});
+  v.flag(CHARGENAV_MEMBER(o, fallback), "nothing found: try half the radius, then none",
+         {.name = "inflation_fallback"});
+  v.flag(CHARGENAV_MEMBER(o, carve_endpoints),
+         "a start or goal closer than the radius is planned out of (EndpointPolicy::escape)");
+}
+
+}  // namespace
 
 const OptionSet<InflationOptions>& inflation_option_set() {
-  static const OptionSet<InflationOptions> set = [] {
-    OptionSet<InflationOptions> d;
-    d.real("inflation_radius_m", [](auto& o) -> auto& { return o.radius_m; }, OptionBounds::any(),
-           "the global path's inflation radius (m); < 0: the footprint discs' radius + inflation_margin_m")
-        .what("a finite number (m; < 0 = automatic)");
-    d.real("inflation_margin_m", [](auto& o) -> auto& { return o.margin_m; }, OptionBounds::non_negative(),
-           "added to the automatic radius (m)");
-    d.flag("inflation_fallback", [](auto& o) -> auto& { return o.fallback; },
-           "nothing found: try half the radius, then none");
-    d.flag("carve_endpoints", [](auto& o) -> auto& { return o.carve_endpoints; },
-           "a start or goal closer than the radius is planned out of (EndpointPolicy::escape)");
-    return d;
-  }();
+  static const OptionSet<InflationOptions> set(InflationOptions{}, visit_inflation<InflationOptions>,
+                                               visit_inflation<const InflationOptions>);
   return set;
 }
 
+namespace {
+
+template <class O>
+void visit_replan(OptionVisitor& v, O& o) {
+  const OptionBounds nonneg = OptionBounds::non_negative();
+  v.flag(CHARGENAV_MEMBER(o, on_blocked), "re-plan when a sensed obstacle blocks the remaining global path");
+  v.integer(CHARGENAV_MEMBER(o, no_admissible_cycles), 0, 1000000,
+            "re-plan after this many cycles without an admissible DWA sample (0 = off)");
+  v.real(CHARGENAV_MEMBER(o, no_progress_s), nonneg,
+         "re-plan after this long (s) without progress_min_m of progress along the path (0 = off)");
+  v.real(CHARGENAV_MEMBER(o, progress_min_m), nonneg, "progress (m) that counts for no_progress_s");
+  v.real(CHARGENAV_MEMBER(o, min_interval_s), nonneg,
+         "at most one re-plan per this interval (s) for the two last triggers");
+}
+
+}  // namespace
+
 const OptionSet<ReplanOptions>& replan_option_set() {
-  static const OptionSet<ReplanOptions> set = [] {
-    const OptionBounds nonneg = OptionBounds::non_negative();
-    OptionSet<ReplanOptions> d;
-    d.flag("on_blocked", [](auto& o) -> auto& { return o.on_blocked; },
-           "re-plan when a sensed obstacle blocks the remaining global path");
-    d.integer("no_admissible_cycles", [](auto& o) -> auto& { return o.no_admissible_cycles; }, 0, 1000000,
-              "re-plan after this many cycles without an admissible DWA sample (0 = off)");
-    d.real("no_progress_s", [](auto& o) -> auto& { return o.no_progress_s; }, nonneg,
-           "re-plan after this long (s) without progress_min_m of progress along the path (0 = off)");
-    d.real("progress_min_m", [](auto& o) -> auto& { return o.progress_min_m; }, nonneg,
-           "progress (m) that counts for no_progress_s");
-    d.real("min_interval_s", [](auto& o) -> auto& { return o.min_interval_s; }, nonneg,
-           "at most one re-plan per this interval (s) for the two last triggers");
-    return d;
-  }();
+  static const OptionSet<ReplanOptions> set(ReplanOptions{}, visit_replan<ReplanOptions>,
+                                            visit_replan<const ReplanOptions>);
   return set;
 }
 
 /// FusionOptions' own keys (the override block's `fusion:`).
+namespace {
+
+template <class O>
+void visit_fusion_own(OptionVisitor& v, O& o) {
+  v.include(key_point_option_set(), CHARGENAV_MEMBER(o, key_points), {.flat = true});
+  v.real(CHARGENAV_MEMBER(o, reach_radius_m), OptionBounds::non_negative(),
+         "advance to the next key point within this distance (m; 0 = automatic)");
+  v.include(inflation_option_set(), CHARGENAV_MEMBER(o, inflation), {.flat = true});
+  v.include(replan_option_set(), CHARGENAV_MEMBER(o, replan));
+  v.include(goal_approach_option_set(), CHARGENAV_MEMBER(o, approach));
+  v.include(recovery_option_set(), CHARGENAV_MEMBER(o, recovery));
+  v.include(tracking_option_set(), CHARGENAV_MEMBER(o, tracking));
+  v.real(CHARGENAV_MEMBER(o, pose_smoothing_s), OptionBounds::non_negative(),
+         "time constant (s) of the map <- odom correction filter when the odometry pose is given (0 = off)");
+  v.integer(CHARGENAV_MEMBER(o, command_latency_cycles), 0, 100,
+            "control periods a command takes to reach the motors: the controller plans from its pose and twist "
+            "predicted that far through the commands in flight (0 = off)");
+}
+
+}  // namespace
+
 const OptionSet<FusionOptions>& fusion_own_option_set() {
-  static const OptionSet<FusionOptions> set = [] {
-    OptionSet<FusionOptions> d(fusion_preset(Preset::improved));
-    d.include("", key_point_option_set(), [](FusionOptions& f) -> KeyPointOptions& { return f.key_points; });
-    d.real("reach_radius_m", [](auto& o) -> auto& { return o.reach_radius_m; }, OptionBounds::non_negative(),
-           "advance to the next key point within this distance (m; 0 = automatic)");
-    d.include("", inflation_option_set(), [](FusionOptions& f) -> InflationOptions& { return f.inflation; });
-    d.include("replan", replan_option_set(), [](FusionOptions& f) -> ReplanOptions& { return f.replan; });
-    d.include("approach", goal_approach_option_set(),
-              [](FusionOptions& f) -> GoalApproachOptions& { return f.approach; });
-    d.include("recovery", recovery_option_set(), [](FusionOptions& f) -> RecoveryOptions& { return f.recovery; });
-    d.include("tracking", tracking_option_set(), [](FusionOptions& f) -> ObstacleTrackingOptions& { return f.tracking; });
-    d.real("pose_smoothing_s", [](auto& o) -> auto& { return o.pose_smoothing_s; }, OptionBounds::non_negative(),
-           "time constant (s) of the map <- odom correction filter when the odometry pose is given (0 = off)");
-    d.integer("command_latency_cycles", [](auto& o) -> auto& { return o.command_latency_cycles; }, 0, 100,
-              "control periods a command takes to reach the motors: the controller plans from its pose and twist "
-              "predicted that far through the commands in flight (0 = off)");
-    return d;
-  }();
+  static const OptionSet<FusionOptions> set(fusion_preset(Preset::improved), visit_fusion_own<FusionOptions>,
+                                            visit_fusion_own<const FusionOptions>);
   return set;
 }
 
@@ -91,20 +114,27 @@ void KeyPointOptions::validate() const { key_point_option_set().validate(*this, 
 void InflationOptions::validate() const { inflation_option_set().validate(*this, "fusion"); }
 void ReplanOptions::validate() const { replan_option_set().validate(*this, "fusion.replan"); }
 
+namespace {
+
+template <class O>
+void visit_fusion(OptionVisitor& v, O& o) {
+  v.choice(CHARGENAV_MEMBER(o, preset), choice_names({Preset::traditional, Preset::improved}),
+           "the preset these options started from", {.surfaces = kOptionJson});
+  // NB: the override block's groups: global (search), smoothing (the flag smoothing.enabled
+  // and smooth's options), and fusion (FusionOptions' own fields).
+  v.include(search_option_set(), CHARGENAV_MEMBER(o, search), {.name = "global"});
+  v.flag(CHARGENAV_MEMBER(o, smoothing), "smooth the global path (segmented Bezier, docs/smoothing.md)",
+         {.name = "smoothing.enabled"});
+  v.include(smooth_option_set(), CHARGENAV_MEMBER(o, smooth), {.name = "smoothing"});
+  v.include(dwa_option_set(), CHARGENAV_MEMBER(o, dwa));
+  v.include(fusion_own_option_set(), o, "", {.name = "fusion"});
+}
+
+}  // namespace
+
 const OptionSet<FusionOptions>& fusion_option_set() {
-  static const OptionSet<FusionOptions> set = [] {
-    OptionSet<FusionOptions> d(fusion_preset(Preset::improved));
-    d.choice("preset", [](auto& o) -> auto& { return o.preset; },
-             choice_names({Preset::traditional, Preset::improved}), "the preset these options started from")
-        .only(kOptionJson);
-    d.include("global", search_option_set(), [](FusionOptions& f) -> SearchOptions& { return f.search; });
-    d.flag("smoothing.enabled", [](auto& o) -> auto& { return o.smoothing; },
-           "smooth the global path (segmented Bezier, docs/smoothing.md)");
-    d.include("smoothing", smooth_option_set(), [](FusionOptions& f) -> SmoothOptions& { return f.smooth; });
-    d.include("dwa", dwa_option_set(), [](FusionOptions& f) -> DwaOptions& { return f.dwa; });
-    d.include("fusion", fusion_own_option_set(), [](FusionOptions& f) -> FusionOptions& { return f; });
-    return d;
-  }();
+  static const OptionSet<FusionOptions> set(fusion_preset(Preset::improved), visit_fusion<FusionOptions>,
+                                            visit_fusion<const FusionOptions>);
   return set;
 }
 

@@ -7,62 +7,61 @@
 
 namespace chargenav {
 
+namespace {
+
+template <class O>
+void visit_tracking(OptionVisitor& v, O& o) {
+  const OptionBounds nonneg = OptionBounds::non_negative(), pos = OptionBounds::positive();
+  v.real(CHARGENAV_MEMBER(o, tracker.measurement_sigma_m), pos, "standard deviation of a detection's position (m)");
+  v.real(CHARGENAV_MEMBER(o, tracker.accel_sigma), nonneg,
+         "white-acceleration spectral density's square root (m/s^2): how fast tracked things change speed");
+  v.real(CHARGENAV_MEMBER(o, tracker.initial_velocity_sigma), pos, "a new track's velocity standard deviation (m/s)");
+  v.real(CHARGENAV_MEMBER(o, tracker.gate_chi2), pos,
+         "association gate on the squared Mahalanobis distance (9.21: 99 % in 2 dof)");
+  v.real(CHARGENAV_MEMBER(o, tracker.gate_distance_m), pos, "association gate in metres");
+  v.integer(CHARGENAV_MEMBER(o, tracker.confirm_hits), 1, 1000000, "a track is confirmed after this many detections");
+  v.integer(CHARGENAV_MEMBER(o, tracker.max_misses), 1, 1000000,
+            "a confirmed track is dropped after this many updates without a detection");
+  v.integer(CHARGENAV_MEMBER(o, tracker.tentative_max_misses), 1, 1000000,
+            "a tentative track is dropped after this many updates without a detection (<= max_misses)");
+  v.real(CHARGENAV_MEMBER(o, cluster.max_gap_m), pos,
+         "consecutive returns farther apart than this (m) start a new cluster");
+  v.integer(CHARGENAV_MEMBER(o, cluster.min_points), 1, 1000000000, "smaller clusters are dropped");
+  v.real(CHARGENAV_MEMBER(o, cluster.max_radius_m), pos, "larger clusters (walls, not objects) are dropped (m)");
+  v.real(CHARGENAV_MEMBER(o, uncertainty.k_sigma), nonneg,
+         "standard deviations a tracked obstacle claims (docs/dwa.md, Uncertain obstacles)");
+  v.real(CHARGENAV_MEMBER(o, uncertainty.trust_velocity_sigma_mps), nonneg,
+         "a track with a larger velocity sigma (m/s) is predicted standing");
+  v.real(CHARGENAV_MEMBER(o, uncertainty.untrusted_growth_mps), nonneg,
+         "growth cap of a track predicted standing (m/s)");
+  v.real(CHARGENAV_MEMBER(o, uncertainty.max_growth_mps), nonneg, "growth cap of every track (m/s)");
+  v.real(CHARGENAV_MEMBER(o, uncertainty.min_size_m), nonneg, "smallest radius of a tracked obstacle (m)");
+  v.real(CHARGENAV_MEMBER(o, uncertainty.size_margin_m), nonneg,
+         "added to the cluster radius (m): a lidar sees one side of a shape");
+  v.real(CHARGENAV_MEMBER(o, uncertainty.moving_speed_mps), nonneg,
+         "a confirmed track faster than this (m/s) counts as moving (its returns are not marked)");
+  v.real(CHARGENAV_MEMBER(o, explained_tolerance_m), nonneg,
+         "a return this close (m) to a known obstacle cell is explained by the map");
+  v.real(CHARGENAV_MEMBER(o, explain_mark_age_s), nonneg.or_infinity(),
+         "a scan's mark explains the returns near it once it is this old (s; 0: at once)");
+  v.real(CHARGENAV_MEMBER(o, association_margin_m), nonneg,
+         "a return within a track's radius plus this (m) belongs to it");
+  v.real(CHARGENAV_MEMBER(o, field_exact_below_m), pos,
+         "with scans the known map's fields are exact below this distance (m)");
+  v.real(CHARGENAV_MEMBER(o, marking.static_tolerance_m), nonneg,
+         "returns this close (m) to the starting map's obstacles are not marked");
+  v.real(CHARGENAV_MEMBER(o, marking.mark_max_m), pos.or_infinity(),
+         "returns farther than this (m) are not marked (inf: the scan's range_max)");
+  v.real(CHARGENAV_MEMBER(o, marking.raytrace_max_m), pos.or_infinity(),
+         "beams clear at most this far (m; inf: the scan's range_max)");
+}
+
+}  // namespace
+
 const OptionSet<ObstacleTrackingOptions>& tracking_option_set() {
-  static const OptionSet<ObstacleTrackingOptions> set = [] {
-    const OptionBounds nonneg = OptionBounds::non_negative(), pos = OptionBounds::positive();
-    OptionSet<ObstacleTrackingOptions> d;
-    d.real("tracker.measurement_sigma_m", [](auto& o) -> auto& { return o.tracker.measurement_sigma_m; }, pos,
-           "standard deviation of a detection's position (m)");
-    d.real("tracker.accel_sigma", [](auto& o) -> auto& { return o.tracker.accel_sigma; }, nonneg,
-           "white-acceleration spectral density's square root (m/s^2): how fast tracked things change speed");
-    d.real("tracker.initial_velocity_sigma", [](auto& o) -> auto& { return o.tracker.initial_velocity_sigma; }, pos,
-           "a new track's velocity standard deviation (m/s)");
-    d.real("tracker.gate_chi2", [](auto& o) -> auto& { return o.tracker.gate_chi2; }, pos,
-           "association gate on the squared Mahalanobis distance (9.21: 99 % in 2 dof)");
-    d.real("tracker.gate_distance_m", [](auto& o) -> auto& { return o.tracker.gate_distance_m; }, pos,
-           "association gate in metres");
-    d.integer("tracker.confirm_hits", [](auto& o) -> auto& { return o.tracker.confirm_hits; }, 1, 1000000,
-              "a track is confirmed after this many detections");
-    d.integer("tracker.max_misses", [](auto& o) -> auto& { return o.tracker.max_misses; }, 1, 1000000,
-              "a confirmed track is dropped after this many updates without a detection");
-    d.integer("tracker.tentative_max_misses", [](auto& o) -> auto& { return o.tracker.tentative_max_misses; }, 1,
-              1000000, "a tentative track is dropped after this many updates without a detection (<= max_misses)");
-    d.real("cluster.max_gap_m", [](auto& o) -> auto& { return o.cluster.max_gap_m; }, pos,
-           "consecutive returns farther apart than this (m) start a new cluster");
-    d.integer("cluster.min_points", [](auto& o) -> auto& { return o.cluster.min_points; }, 1, 1000000000,
-              "smaller clusters are dropped");
-    d.real("cluster.max_radius_m", [](auto& o) -> auto& { return o.cluster.max_radius_m; }, pos,
-           "larger clusters (walls, not objects) are dropped (m)");
-    d.real("uncertainty.k_sigma", [](auto& o) -> auto& { return o.uncertainty.k_sigma; }, nonneg,
-           "standard deviations a tracked obstacle claims (docs/dwa.md, Uncertain obstacles)");
-    d.real("uncertainty.trust_velocity_sigma_mps", [](auto& o) -> auto& { return o.uncertainty.trust_velocity_sigma_mps; },
-           nonneg, "a track with a larger velocity sigma (m/s) is predicted standing");
-    d.real("uncertainty.untrusted_growth_mps", [](auto& o) -> auto& { return o.uncertainty.untrusted_growth_mps; },
-           nonneg, "growth cap of a track predicted standing (m/s)");
-    d.real("uncertainty.max_growth_mps", [](auto& o) -> auto& { return o.uncertainty.max_growth_mps; }, nonneg,
-           "growth cap of every track (m/s)");
-    d.real("uncertainty.min_size_m", [](auto& o) -> auto& { return o.uncertainty.min_size_m; }, nonneg,
-           "smallest radius of a tracked obstacle (m)");
-    d.real("uncertainty.size_margin_m", [](auto& o) -> auto& { return o.uncertainty.size_margin_m; }, nonneg,
-           "added to the cluster radius (m): a lidar sees one side of a shape");
-    d.real("uncertainty.moving_speed_mps", [](auto& o) -> auto& { return o.uncertainty.moving_speed_mps; }, nonneg,
-           "a confirmed track faster than this (m/s) counts as moving (its returns are not marked)");
-    d.real("explained_tolerance_m", [](auto& o) -> auto& { return o.explained_tolerance_m; }, nonneg,
-           "a return this close (m) to a known obstacle cell is explained by the map");
-    d.real("explain_mark_age_s", [](auto& o) -> auto& { return o.explain_mark_age_s; }, nonneg.or_infinity(),
-           "a scan's mark explains the returns near it once it is this old (s; 0: at once)");
-    d.real("association_margin_m", [](auto& o) -> auto& { return o.association_margin_m; }, nonneg,
-           "a return within a track's radius plus this (m) belongs to it");
-    d.real("field_exact_below_m", [](auto& o) -> auto& { return o.field_exact_below_m; }, pos,
-           "with scans the known map's fields are exact below this distance (m)");
-    d.real("marking.static_tolerance_m", [](auto& o) -> auto& { return o.marking.static_tolerance_m; }, nonneg,
-           "returns this close (m) to the starting map's obstacles are not marked");
-    d.real("marking.mark_max_m", [](auto& o) -> auto& { return o.marking.mark_max_m; }, pos.or_infinity(),
-           "returns farther than this (m) are not marked (inf: the scan's range_max)");
-    d.real("marking.raytrace_max_m", [](auto& o) -> auto& { return o.marking.raytrace_max_m; }, pos.or_infinity(),
-           "beams clear at most this far (m; inf: the scan's range_max)");
-    return d;
-  }();
+  static const OptionSet<ObstacleTrackingOptions> set(ObstacleTrackingOptions{},
+                                                      visit_tracking<ObstacleTrackingOptions>,
+                                                      visit_tracking<const ObstacleTrackingOptions>);
   return set;
 }
 

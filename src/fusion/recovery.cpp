@@ -29,44 +29,42 @@ std::string_view to_string(RecoveryAction a) noexcept {
   return "?";
 }
 
+namespace {
+
+template <class O>
+void visit_recovery(OptionVisitor& v, O& o) {
+  const OptionBounds nonneg = OptionBounds::non_negative();
+  const OptionBounds pos = OptionBounds::positive();
+  v.flag(CHARGENAV_MEMBER(o, enabled),
+         "run the recovery behaviours when the robot gets stuck (docs/simulation.md, Recovery)");
+  v.real(CHARGENAV_MEMBER(o, no_progress_s), nonneg,
+         "recover after this long (s) without progress along the path (0 = off)");
+  v.integer(CHARGENAV_MEMBER(o, no_admissible_cycles), 0, 1000000,
+            "recover after this many cycles without an admissible DWA sample (0 = off)");
+  v.real(CHARGENAV_MEMBER(o, zero_command_s), nonneg,
+         "recover after the DWA commanded ~zero velocity with status ok for this long (s; 0 = off)");
+  v.real(CHARGENAV_MEMBER(o, zero_speed_mps), nonneg, "a commanded speed below this (m/s) counts as zero");
+  v.real(CHARGENAV_MEMBER(o, zero_turn_rps), nonneg, "a commanded turn rate below this (rad/s) counts as zero");
+  v.real(CHARGENAV_MEMBER(o, clear_radius_m), nonneg,
+         "clear: forget remembered obstacles within this radius (m; 0 = skip)");
+  v.real(CHARGENAV_MEMBER(o, back_up_m), nonneg, "back_up: length of the straight segment (m; 0 = skip)");
+  v.real(CHARGENAV_MEMBER(o, back_up_speed_mps), pos, "back_up: its speed (m/s)");
+  v.real(CHARGENAV_MEMBER(o, rotate_tolerance_deg), OptionBounds::open_closed(0.0, 180.0),
+         "rotate: done within this heading error of the path (deg)", {.what = "an angle in (0, 180] deg"});
+  v.real(CHARGENAV_MEMBER(o, action_timeout_s), pos, "back_up and rotate end after this long (s)");
+  v.real(CHARGENAV_MEMBER(o, block_radius_m), nonneg,
+         "replan: radius (m) blocked around the narrowest point ahead in the planner's copy of the map");
+  v.real(CHARGENAV_MEMBER(o, block_ahead_m), nonneg, "replan: how far along the path (m) that point is looked for");
+  v.integer(CHARGENAV_MEMBER(o, max_attempts), 1, 1000, "full sequences before giving up (outcome stuck)");
+  v.real(CHARGENAV_MEMBER(o, reset_progress_m), nonneg,
+         "progress along the paths (m) after which the attempts count from 0 again");
+}
+
+}  // namespace
+
 const OptionSet<RecoveryOptions>& recovery_option_set() {
-  static const OptionSet<RecoveryOptions> set = [] {
-    const OptionBounds nonneg = OptionBounds::non_negative();
-    const OptionBounds pos = OptionBounds::positive();
-    OptionSet<RecoveryOptions> d;
-    d.flag("enabled", [](auto& o) -> auto& { return o.enabled; },
-           "run the recovery behaviours when the robot gets stuck (docs/simulation.md, Recovery)");
-    d.real("no_progress_s", [](auto& o) -> auto& { return o.no_progress_s; }, nonneg,
-           "recover after this long (s) without progress along the path (0 = off)");
-    d.integer("no_admissible_cycles", [](auto& o) -> auto& { return o.no_admissible_cycles; }, 0, 1000000,
-              "recover after this many cycles without an admissible DWA sample (0 = off)");
-    d.real("zero_command_s", [](auto& o) -> auto& { return o.zero_command_s; }, nonneg,
-           "recover after the DWA commanded ~zero velocity with status ok for this long (s; 0 = off)");
-    d.real("zero_speed_mps", [](auto& o) -> auto& { return o.zero_speed_mps; }, nonneg,
-           "a commanded speed below this (m/s) counts as zero");
-    d.real("zero_turn_rps", [](auto& o) -> auto& { return o.zero_turn_rps; }, nonneg,
-           "a commanded turn rate below this (rad/s) counts as zero");
-    d.real("clear_radius_m", [](auto& o) -> auto& { return o.clear_radius_m; }, nonneg,
-           "clear: forget remembered obstacles within this radius (m; 0 = skip)");
-    d.real("back_up_m", [](auto& o) -> auto& { return o.back_up_m; }, nonneg,
-           "back_up: length of the straight segment (m; 0 = skip)");
-    d.real("back_up_speed_mps", [](auto& o) -> auto& { return o.back_up_speed_mps; }, pos,
-           "back_up: its speed (m/s)");
-    d.real("rotate_tolerance_deg", [](auto& o) -> auto& { return o.rotate_tolerance_deg; },
-           OptionBounds::open_closed(0.0, 180.0), "rotate: done within this heading error of the path (deg)")
-        .what("an angle in (0, 180] deg");
-    d.real("action_timeout_s", [](auto& o) -> auto& { return o.action_timeout_s; }, pos,
-           "back_up and rotate end after this long (s)");
-    d.real("block_radius_m", [](auto& o) -> auto& { return o.block_radius_m; }, nonneg,
-           "replan: radius (m) blocked around the narrowest point ahead in the planner's copy of the map");
-    d.real("block_ahead_m", [](auto& o) -> auto& { return o.block_ahead_m; }, nonneg,
-           "replan: how far along the path (m) that point is looked for");
-    d.integer("max_attempts", [](auto& o) -> auto& { return o.max_attempts; }, 1, 1000,
-              "full sequences before giving up (outcome stuck)");
-    d.real("reset_progress_m", [](auto& o) -> auto& { return o.reset_progress_m; }, nonneg,
-           "progress along the paths (m) after which the attempts count from 0 again");
-    return d;
-  }();
+  static const OptionSet<RecoveryOptions> set(RecoveryOptions{}, visit_recovery<RecoveryOptions>,
+                                              visit_recovery<const RecoveryOptions>);
   return set;
 }
 

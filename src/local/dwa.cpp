@@ -68,7 +68,7 @@ DwaOptions improved_dwa() {
   o.weights.delta = 0.2;
   o.dynamic_heading.enabled = true;
   o.guidance.enabled = true;
-  o.predict_moving_obstacles = true;
+  o.predict_moving = true;
   // NB: when nothing is admissible, the sample that keeps the most clearance instead of
   // the brake (a Mecanum base strafes or backs away from what keeps coming; issue 9).
   o.escape.enabled = true;
@@ -112,7 +112,7 @@ DwaPlanner::DwaPlanner(RobotModel robot, DwaOptions options)
   align_active_ = options_.align.enabled && robot_.holonomic() &&
                   !(footprint_.size() == 1 && footprint_[0].center == Vec2{});
   steps_ = rollout_steps(options_.rollout);
-  const auto max_samples = static_cast<std::size_t>(max_sample_count(robot_, options_.sampling));
+  const auto max_samples = static_cast<std::size_t>(max_sample_count(robot_, options_.samples));
   // NB: + 1 for the escape manoeuvre, appended after the samples.
   samples_.reserve(max_samples);
   turn_trig_.reserve(max_samples);
@@ -128,7 +128,7 @@ CriticContext DwaPlanner::critic_context(const DwaContext& ctx, double& path_s0)
   c.static_clearance = StaticClearance(ctx.obstacles.map, ctx.obstacles.field, so.outside_map_blocked,
                                        so.static_bound);
   c.footprint = footprint_;
-  c.predict_moving = options_.predict_moving_obstacles;
+  c.predict_moving = options_.predict_moving;
   c.clearance_cap_m = so.clearance_cap_m;
   c.safety_margin_m = so.safety_margin_m;
   c.sweep_margin = so.sweep_margin;
@@ -225,7 +225,7 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
 
 void DwaPlanner::sample(const DwaContext& ctx) {
   const DynamicWindow window = dynamic_window(robot_, ctx.velocity, options_.control_period_s);
-  generate_samples(robot_, window, options_.sampling, ctx.velocity, options_.control_period_s, samples_);
+  generate_samples(robot_, window, options_.samples, ctx.velocity, options_.control_period_s, samples_);
 }
 
 bool DwaPlanner::evaluate_samples(const DwaContext& ctx, const CriticContext& cc, const Cycle& cy) {
@@ -255,7 +255,7 @@ bool DwaPlanner::evaluate_samples(const DwaContext& ctx, const CriticContext& cc
     if (!batch)
       evaluate(cand, tw, std::span<Pose2>(poses_.data() + i * n_pose, n_pose), ctx, cc, cy, &hint,
                euler ? &turn_trig(tw.wz) : nullptr, &path_hint);
-    cand.brake_sample = options_.sampling.include_brake_sample && i + 1 == samples_.size() && tw == brake;
+    cand.brake_sample = options_.samples.include_brake_sample && i + 1 == samples_.size() && tw == brake;
   }
   return batch;
 }

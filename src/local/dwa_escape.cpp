@@ -11,14 +11,14 @@ void DwaPlanner::make_escape_targets() {
   const VelocityLimits& v = robot_.velocity;
   auto axis = [](double lo, double hi, int n, int i) { return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1); };
   const EscapeOptions& e = options_.escape;
-  const int ny = robot_.holonomic() ? e.vy_targets : 1;
+  const int ny = robot_.holonomic() ? e.targets.vy : 1;
   escape_targets_.push_back(Twist2{});
-  for (int i = 0; i < e.vx_targets; ++i)
+  for (int i = 0; i < e.targets.vx; ++i)
     for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < e.wz_targets; ++k) {
-        const Twist2 t{axis(v.vx_min, v.vx_max, e.vx_targets, i),
-                       robot_.holonomic() ? axis(-v.vy_max, v.vy_max, e.vy_targets, j) : 0.0,
-                       axis(-v.wz_max, v.wz_max, e.wz_targets, k)};
+      for (int k = 0; k < e.targets.wz; ++k) {
+        const Twist2 t{axis(v.vx_min, v.vx_max, e.targets.vx, i),
+                       robot_.holonomic() ? axis(-v.vy_max, v.vy_max, e.targets.vy, j) : 0.0,
+                       axis(-v.wz_max, v.wz_max, e.targets.wz, k)};
         if (robot_.feasible(t) && !(t == Twist2{})) escape_targets_.push_back(t);
       }
   escape_poses_.resize(static_cast<std::size_t>(steps_ + 1));

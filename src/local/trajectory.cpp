@@ -44,9 +44,9 @@ void check_count(int n, const char* field) { require_count(n, 1, 1000, std::stri
 }  // namespace
 
 void SamplingOptions::validate() const {
-  check_count(vx_samples, "vx");
-  check_count(vy_samples, "vy");
-  check_count(wz_samples, "wz");
+  check_count(vx, "vx");
+  check_count(vy, "vy");
+  check_count(wz, "wz");
 }
 
 DynamicWindow dynamic_window(const RobotModel& robot, const Twist2& current, double control_period_s) noexcept {
@@ -62,16 +62,16 @@ DynamicWindow dynamic_window(const RobotModel& robot, const Twist2& current, dou
 }
 
 int max_sample_count(const RobotModel& robot, const SamplingOptions& opt) noexcept {
-  const int ny = robot.holonomic() ? opt.vy_samples : 1;
-  return opt.vx_samples * ny * opt.wz_samples + (opt.include_brake_sample ? 1 : 0);
+  const int ny = robot.holonomic() ? opt.vy : 1;
+  return opt.vx * ny * opt.wz + (opt.include_brake_sample ? 1 : 0);
 }
 
 void generate_samples(const RobotModel& robot, const DynamicWindow& window, const SamplingOptions& opt,
                       const Twist2& current, double control_period_s, std::vector<Twist2>& out) {
   out.clear();
-  const int nx = opt.vx_samples;
-  const int ny = robot.holonomic() ? opt.vy_samples : 1;
-  const int nw = opt.wz_samples;
+  const int nx = opt.vx;
+  const int ny = robot.holonomic() ? opt.vy : 1;
+  const int nw = opt.wz;
   const int zx = zero_index(window.vx, nx, opt.snap_zero);
   const int zy = robot.holonomic() ? zero_index(window.vy, ny, opt.snap_zero) : 0;
   const int zw = zero_index(window.wz, nw, opt.snap_zero);

@@ -108,36 +108,42 @@ SearchOptions movingai_options() {
 namespace {
 
 /// The improved planner's options (SPEC Eq. 3-8), in the order of the docs' tables.
-void declare_improved_options(OptionSet<SearchOptions>& d) {
+template <class O>
+void visit_improved(OptionVisitor& v, O& o) {
   const OptionBounds nonneg = OptionBounds::non_negative();
-  d.real("improved.w_base1", [](auto& o) -> auto& { return o.improved.w_base1; }, nonneg, "w_base1 (Eq. 5)");
-  d.real("improved.w_base2", [](auto& o) -> auto& { return o.improved.w_base2; }, nonneg, "w_base2 (Eq. 5)");
-  d.real("improved.delta_w", [](auto& o) -> auto& { return o.improved.delta_w; }, nonneg, "delta w (Eq. 5)");
-  d.real("improved.w1_min", [](auto& o) -> auto& { return o.improved.w1_min; }, nonneg, "lower bound of w1");
-  d.real("improved.w1_max", [](auto& o) -> auto& { return o.improved.w1_max; }, nonneg, "upper bound of w1");
-  d.real("improved.w2_min", [](auto& o) -> auto& { return o.improved.w2_min; }, nonneg, "lower bound of w2");
-  d.real("improved.w2_max", [](auto& o) -> auto& { return o.improved.w2_max; }, nonneg, "upper bound of w2");
-  d.real("improved.density_radius_m", [](auto& o) -> auto& { return o.improved.density_radius_m; },
-         OptionBounds::positive(), "radius r (m) of the obstacle density E (Eq. 7)");
-  d.real("improved.ob_radius_m", [](auto& o) -> auto& { return o.improved.ob.truncation_radius_m; },
-         nonneg.or_infinity(), "Ob (Eq. 3) counts the obstacle cells within this radius (m); 0 or inf: all");
-  d.choice("improved.ob_scaling", [](auto& o) -> auto& { return o.improved.ob.scaling; },
+  v.real(CHARGENAV_MEMBER(o, improved.w_base1), nonneg, "w_base1 (Eq. 5)");
+  v.real(CHARGENAV_MEMBER(o, improved.w_base2), nonneg, "w_base2 (Eq. 5)");
+  v.real(CHARGENAV_MEMBER(o, improved.delta_w), nonneg, "delta w (Eq. 5)");
+  v.real(CHARGENAV_MEMBER(o, improved.w1_min), nonneg, "lower bound of w1");
+  v.real(CHARGENAV_MEMBER(o, improved.w1_max), nonneg, "upper bound of w1");
+  v.real(CHARGENAV_MEMBER(o, improved.w2_min), nonneg, "lower bound of w2");
+  v.real(CHARGENAV_MEMBER(o, improved.w2_max), nonneg, "upper bound of w2");
+  v.real(CHARGENAV_MEMBER(o, improved.density_radius_m), OptionBounds::positive(),
+         "radius r (m) of the obstacle density E (Eq. 7)");
+  // NB: Ob's three options keep their flat names (improved.ob_*, as in docs/search.md and
+  // every scenario) over the ObOptions group the fields and the density take as one.
+  v.real(CHARGENAV_MEMBER(o, improved.ob.truncation_radius_m), nonneg.or_infinity(),
+         "Ob (Eq. 3) counts the obstacle cells within this radius (m); 0 or inf: all",
+         {.name = "improved.ob_radius_m"});
+  v.choice(CHARGENAV_MEMBER(o, improved.ob.scaling),
            std::vector<std::pair<std::string, ObScaling>>{{"per_cell", ObScaling::per_cell},
                                                           {"area_fraction", ObScaling::area_fraction}},
-           "Ob per obstacle cell (literal Eq. 3) or as the weighted share of the disc's area");
-  d.flag("improved.ob_outside_is_obstacle", [](auto& o) -> auto& { return o.improved.ob.outside_is_obstacle; },
-         "the cells beyond the map edge count as obstacles in Ob and E");
-  d.choice("improved.ob_placement", [](auto& o) -> auto& { return o.improved.ob_placement; },
-           choice_names({ObPlacement::heuristic, ObPlacement::cost}),
+           "Ob per obstacle cell (literal Eq. 3) or as the weighted share of the disc's area",
+           {.name = "improved.ob_scaling"});
+  v.flag(CHARGENAV_MEMBER(o, improved.ob.outside_is_obstacle),
+         "the cells beyond the map edge count as obstacles in Ob and E", {.name = "improved.ob_outside_is_obstacle"});
+  v.choice(CHARGENAV_MEMBER(o, improved.ob_placement), choice_names({ObPlacement::heuristic, ObPlacement::cost}),
            "Ob in the heuristic (literal Eq. 4) or accumulated as a cost along G");
-  d.real("improved.ob_scale", [](auto& o) -> auto& { return o.improved.ob_scale; }, nonneg,
-         "lambda: Ob enters as lambda Ob");
-  d.choice("improved.progress", [](auto& o) -> auto& { return o.improved.progress; },
+  v.real(CHARGENAV_MEMBER(o, improved.ob_scale), nonneg, "lambda: Ob enters as lambda Ob");
+  v.choice(CHARGENAV_MEMBER(o, improved.progress),
            choice_names({ProgressReading::remaining_ratio, ProgressReading::one_minus_remaining}),
            "the progress P of Eq. 8: d(n,goal)/d(start,goal) or 1 minus it");
 }
 
-/// A planner or a reading selected: the options start from that planner's defaults.
+/// The preset (OptionSet::apply_preset): a planner or a reading selected, the options
+/// start from that planner's defaults (default_options: physical units; paper_options:
+/// the literal Eq. 3-8); the other options apply on top (OptionSet::apply). The
+/// robot's radius, the endpoint policy and the cut-offs are kept.
 void select_planner_defaults(SearchOptions& o, const std::vector<OptionAssignment>& sel) {
   PlannerKind kind = o.planner;
   bool paper = false;
@@ -156,51 +162,49 @@ void select_planner_defaults(SearchOptions& o, const std::vector<OptionAssignmen
 
 }  // namespace
 
+namespace {
+
+template <class O>
+void visit_search(OptionVisitor& v, O& o) {
+  constexpr long long kMax = std::numeric_limits<long long>::max();
+  const OptionBounds nonneg = OptionBounds::non_negative();
+  v.choice(CHARGENAV_MEMBER(o, planner),
+           choice_names({PlannerKind::traditional, PlannerKind::improved, PlannerKind::dijkstra,
+                         PlannerKind::reference8, PlannerKind::jps}),
+           "the grid planner; every option below starts from its defaults (docs/search.md)", {.selects = true});
+  v.selector("reading", {"physical", "paper"},
+             "improved: the physical-units reading of Eq. 3-8 (default) or the paper's literal one; chooses the "
+             "defaults like planner",
+             {.surfaces = kOptionYaml | kOptionCli});
+  v.choice(CHARGENAV_MEMBER(o, heuristic),
+           choice_names(
+               {Heuristic::manhattan, Heuristic::octile, Heuristic::euclidean, Heuristic::chebyshev, Heuristic::zero}),
+           "H(n) to the goal");
+  v.choice(CHARGENAV_MEMBER(o, connectivity), choice_names({Connectivity::four, Connectivity::eight}),
+           "4 or 8 neighbours");
+  v.choice(CHARGENAV_MEMBER(o, corner_rule),
+           choice_names({CornerRule::allow, CornerRule::need_both, CornerRule::need_one}),
+           "when a diagonal move may pass next to obstacles");
+  v.real(CHARGENAV_MEMBER(o, heuristic_weight), nonneg, "multiplier w on H (traditional, dijkstra, reference8)");
+  // NB: a top-level name (the CLI flag --guideline-weight) over reference8's own group.
+  v.real(CHARGENAV_MEMBER(o, reference8.guideline_weight), nonneg,
+         "reference8: weight k of the distance to the guideline", {.name = "guideline_weight"});
+  visit_improved(v, o);
+  v.real(CHARGENAV_MEMBER(o, robot_radius_m), nonneg,
+         "plan for a disc of this radius (m): the path keeps it from obstacles, unknown cells and the map edge",
+         {.surfaces = kOptionCli | kOptionJson});
+  v.choice(CHARGENAV_MEMBER(o, endpoints), choice_names({EndpointPolicy::reject, EndpointPolicy::escape}),
+           "a start or goal closer than the radius: reject (error) or escape (plan out of it)",
+           {.surfaces = kOptionCli | kOptionJson});
+  v.integer(CHARGENAV_MEMBER(o, max_expansions), 0, kMax, "stop the search after this many expansions (0 = no limit)");
+  v.real(CHARGENAV_MEMBER(o, timeout_s), nonneg, "stop the search after this many seconds (0 = no limit)");
+}
+
+}  // namespace
+
 const OptionSet<SearchOptions>& search_option_set() {
-  static const OptionSet<SearchOptions> set = [] {
-    constexpr long long kMax = std::numeric_limits<long long>::max();
-    const OptionBounds nonneg = OptionBounds::non_negative();
-    OptionSet<SearchOptions> d(default_options(PlannerKind::improved));
-    d.choice("planner", [](auto& o) -> auto& { return o.planner; },
-             choice_names({PlannerKind::traditional, PlannerKind::improved, PlannerKind::dijkstra,
-                           PlannerKind::reference8, PlannerKind::jps}),
-             "the grid planner; every option below starts from its defaults (docs/search.md)")
-        .selects();
-    d.selector("reading", {"physical", "paper"},
-               "improved: the physical-units reading of Eq. 3-8 (default) or the paper's literal one; "
-               "chooses the defaults like planner")
-        .only(kOptionYaml | kOptionCli);
-    d.choice("heuristic", [](auto& o) -> auto& { return o.heuristic; },
-             choice_names({Heuristic::manhattan, Heuristic::octile, Heuristic::euclidean, Heuristic::chebyshev,
-                           Heuristic::zero}),
-             "H(n) to the goal");
-    d.choice("connectivity", [](auto& o) -> auto& { return o.connectivity; },
-             choice_names({Connectivity::four, Connectivity::eight}), "4 or 8 neighbours");
-    d.choice("corner_rule", [](auto& o) -> auto& { return o.corner_rule; },
-             choice_names({CornerRule::allow, CornerRule::need_both, CornerRule::need_one}),
-             "when a diagonal move may pass next to obstacles");
-    d.real("heuristic_weight", [](auto& o) -> auto& { return o.heuristic_weight; }, nonneg,
-           "multiplier w on H (traditional, dijkstra, reference8)");
-    d.real("guideline_weight", [](auto& o) -> auto& { return o.reference8.guideline_weight; }, nonneg,
-           "reference8: weight k of the distance to the guideline");
-    declare_improved_options(d);
-    d.real("robot_radius_m", [](auto& o) -> auto& { return o.robot_radius_m; }, nonneg,
-           "plan for a disc of this radius (m): the path keeps it from obstacles, unknown cells and the map edge")
-        .only(kOptionCli | kOptionJson);
-    d.choice("endpoints", [](auto& o) -> auto& { return o.endpoints; },
-             choice_names({EndpointPolicy::reject, EndpointPolicy::escape}),
-             "a start or goal closer than the radius: reject (error) or escape (plan out of it)")
-        .only(kOptionCli | kOptionJson);
-    d.integer("max_expansions", [](auto& o) -> auto& { return o.max_expansions; }, 0, kMax,
-              "stop the search after this many expansions (0 = no limit)");
-    d.real("timeout_s", [](auto& o) -> auto& { return o.timeout_s; }, nonneg,
-           "stop the search after this many seconds (0 = no limit)");
-    // NB: a planner or a reading starts from that planner's defaults (default_options:
-    // physical units; paper_options: the literal Eq. 3-8); the other options apply on
-    // top. The robot's radius, the endpoint policy and the cut-offs are kept.
-    d.on_select(select_planner_defaults);
-    return d;
-  }();
+  static const OptionSet<SearchOptions> set(default_options(PlannerKind::improved), visit_search<SearchOptions>,
+                                            visit_search<const SearchOptions>, select_planner_defaults);
   return set;
 }
 

@@ -50,21 +50,23 @@ inline OptionValue option_value_from_json(const OptionSpec& s, const nlohmann::j
 template <class T>
 nlohmann::json options_to_json(const OptionSet<T>& set, const T& o) {
   nlohmann::json j = nlohmann::json::object();
-  for (const OptionField<T>& f : set.fields()) {
-    if (!f.on(kOptionJson) || !f.get) continue;
+  const std::vector<std::optional<OptionValue>> values = set.values(o);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const OptionSpec& f = set.fields()[i];
+    if (!f.on(kOptionJson) || !values[i]) continue;
     nlohmann::json* at = &j;
     for (const std::string& part : detail::split_option_path(f.name)) at = &(*at)[part];
-    *at = detail::option_value_json(f.get(o));
+    *at = detail::option_value_json(*values[i]);
   }
   return j;
 }
 
-/// Applies the declared options present in `j` to `o` (selectors first, each value
-/// checked); throws InvalidInput naming the field.
+/// Applies the declared options present in `j` to `o` (the selectors' preset first,
+/// then the other fields; each value checked); throws InvalidInput naming the field.
 template <class T>
 void options_from_json(const OptionSet<T>& set, const nlohmann::json& j, T& o, const std::string& prefix = {}) {
   std::vector<OptionAssignment> given;
-  for (const OptionField<T>& f : set.fields()) {
+  for (const OptionSpec& f : set.fields()) {
     if (!f.on(kOptionJson)) continue;
     const nlohmann::json* at = &j;
     for (const std::string& part : detail::split_option_path(f.name)) {
@@ -76,6 +78,7 @@ void options_from_json(const OptionSet<T>& set, const nlohmann::json& j, T& o, c
     }
     if (at != nullptr) given.emplace_back(f.name, detail::option_value_from_json(f, *at, join_option_path(prefix, f.name)));
   }
+  set.apply_preset(o, given, prefix);
   set.apply(o, given, prefix);
 }
 

@@ -62,65 +62,68 @@ RealismOptions realism_level(RealismLevel level) {
   return o;
 }
 
+namespace {
+
+template <class O>
+void visit_realism(OptionVisitor& v, O& o) {
+  const OptionBounds nonneg = OptionBounds::non_negative();
+  v.choice(
+      CHARGENAV_MEMBER(o, level), choice_names({RealismLevel::ideal, RealismLevel::realistic, RealismLevel::harsh}),
+      "ideal (the paper's world), realistic or harsh; every realism option below starts from it", {.selects = true});
+  v.choice(CHARGENAV_MEMBER(o, perception), choice_names({PerceptionMode::ideal, PerceptionMode::lidar}),
+           "ideal: sensed by radius, exact obstacle velocities; lidar: returns, marking and tracking");
+  v.real(CHARGENAV_MEMBER(o, pose_noise_m), nonneg,
+         "white noise of the pose estimate per cycle, x and y (m, standard deviation)");
+  // NB: angles written in deg over members in rad, and the slip group over flat members.
+  v.real(CHARGENAV_MEMBER(o, pose_noise_rad), nonneg,
+         "white noise of the estimated heading per cycle (deg, standard deviation)",
+         {.scale_num = 180.0, .scale_den = 3.14159265358979323846, .name = "pose_noise_deg"});
+  v.real(CHARGENAV_MEMBER(o, drift_m_per_m), nonneg,
+         "odometry drift: random walk of x and y (m per square root of a metre driven)");
+  v.real(CHARGENAV_MEMBER(o, drift_rad_per_m), nonneg,
+         "odometry drift of the heading (deg per square root of a metre driven)",
+         {.scale_num = 180.0, .scale_den = 3.14159265358979323846, .name = "drift_deg_per_m"});
+  v.integer(CHARGENAV_MEMBER(o, latency_cycles), 0, 100,
+            "control periods between computing a command and the motors receiving it");
+  v.real(CHARGENAV_MEMBER(o, slip_scale_vx), OptionBounds::closed(0.0, 2.0),
+         "body vx = this x the wheels' vx (Mecanum slip)", {.name = "slip.scale_vx"});
+  v.real(CHARGENAV_MEMBER(o, slip_scale_vy), OptionBounds::closed(0.0, 2.0), "body vy = this x the wheels' vy",
+         {.name = "slip.scale_vy"});
+  v.real(CHARGENAV_MEMBER(o, slip_scale_wz), OptionBounds::closed(0.0, 2.0), "body wz = this x the wheels' wz",
+         {.name = "slip.scale_wz"});
+  v.real(CHARGENAV_MEMBER(o, slip_noise_mps), nonneg,
+         "noise of the body's vx and vy per period (m/s, standard deviation)", {.name = "slip.noise_mps"});
+  v.real(CHARGENAV_MEMBER(o, slip_noise_radps), nonneg, "noise of the body's wz per period (rad/s, standard deviation)",
+         {.name = "slip.noise_radps"});
+  v.flag(CHARGENAV_MEMBER(o, social_pedestrians), "pedestrians move by the social force model and react to the robot");
+  v.flag(CHARGENAV_MEMBER(o, recovery), "turn the recovery behaviours on for both presets (fusion.recovery.enabled)");
+  v.flag(CHARGENAV_MEMBER(o, compensate_latency),
+         "tell both presets the latency (fusion.command_latency_cycles = latency_cycles)");
+  v.integer(CHARGENAV_MEMBER(o, lidar.beams), 1, 100000, "lidar beams per scan");
+  v.real(CHARGENAV_MEMBER(o, lidar.fov_rad), OptionBounds::open_closed(0.0, 360.0),
+         "lidar field of view (deg), centred on the robot's heading",
+         {.scale_num = 180.0, .scale_den = 3.14159265358979323846, .name = "lidar.fov_deg"});
+  v.real(CHARGENAV_MEMBER(o, lidar.range_min_m), nonneg, "returns closer than this are invalid (m)");
+  v.real(CHARGENAV_MEMBER(o, lidar.range_max_m), OptionBounds::positive(),
+         "lidar range (m); nothing within it is +inf");
+  v.real(CHARGENAV_MEMBER(o, lidar.rate_hz), OptionBounds::positive(),
+         "scans per second (at most one per control cycle)");
+  v.real(CHARGENAV_MEMBER(o, lidar.range_noise_m), nonneg, "Gaussian range noise (m, standard deviation)");
+  v.real(CHARGENAV_MEMBER(o, lidar.dropout), OptionBounds::closed(0.0, 1.0),
+         "probability that a beam returns nothing (NaN)");
+}
+
+/// The preset (OptionSet::apply_preset): a level selected, every field starts from it.
+void select_realism_level(RealismOptions& o, const std::vector<OptionAssignment>& given) {
+  for (const auto& [n, v] : given)
+    if (n == "level") o = realism_level(parse_realism_level(std::get<std::string>(v)));
+}
+
+}  // namespace
+
 const OptionSet<RealismOptions>& realism_option_set() {
-  static const OptionSet<RealismOptions> set = [] {
-    const OptionBounds nonneg = OptionBounds::non_negative();
-    OptionSet<RealismOptions> d;
-    d.choice("level", [](auto& o) -> auto& { return o.level; },
-             choice_names({RealismLevel::ideal, RealismLevel::realistic, RealismLevel::harsh}),
-             "ideal (the paper's world), realistic or harsh; every realism option below starts from it")
-        .selects();
-    d.choice("perception", [](auto& o) -> auto& { return o.perception; },
-             choice_names({PerceptionMode::ideal, PerceptionMode::lidar}),
-             "ideal: sensed by radius, exact obstacle velocities; lidar: returns, marking and tracking");
-    d.real("pose_noise_m", [](auto& o) -> auto& { return o.pose_noise_m; }, nonneg,
-           "white noise of the pose estimate per cycle, x and y (m, standard deviation)");
-    d.real("pose_noise_deg", [](auto& o) -> auto& { return o.pose_noise_rad; }, nonneg,
-           "white noise of the estimated heading per cycle (deg, standard deviation)")
-        .scaled(180.0, 3.14159265358979323846);
-    d.real("drift_m_per_m", [](auto& o) -> auto& { return o.drift_m_per_m; }, nonneg,
-           "odometry drift: random walk of x and y (m per square root of a metre driven)");
-    d.real("drift_deg_per_m", [](auto& o) -> auto& { return o.drift_rad_per_m; }, nonneg,
-           "odometry drift of the heading (deg per square root of a metre driven)")
-        .scaled(180.0, 3.14159265358979323846);
-    d.integer("latency_cycles", [](auto& o) -> auto& { return o.latency_cycles; }, 0, 100,
-              "control periods between computing a command and the motors receiving it");
-    d.real("slip.scale_vx", [](auto& o) -> auto& { return o.slip_scale_vx; }, OptionBounds::closed(0.0, 2.0),
-           "body vx = this x the wheels' vx (Mecanum slip)");
-    d.real("slip.scale_vy", [](auto& o) -> auto& { return o.slip_scale_vy; }, OptionBounds::closed(0.0, 2.0),
-           "body vy = this x the wheels' vy");
-    d.real("slip.scale_wz", [](auto& o) -> auto& { return o.slip_scale_wz; }, OptionBounds::closed(0.0, 2.0),
-           "body wz = this x the wheels' wz");
-    d.real("slip.noise_mps", [](auto& o) -> auto& { return o.slip_noise_mps; }, nonneg,
-           "noise of the body's vx and vy per period (m/s, standard deviation)");
-    d.real("slip.noise_radps", [](auto& o) -> auto& { return o.slip_noise_radps; }, nonneg,
-           "noise of the body's wz per period (rad/s, standard deviation)");
-    d.flag("social_pedestrians", [](auto& o) -> auto& { return o.social_pedestrians; },
-           "pedestrians move by the social force model and react to the robot");
-    d.flag("recovery", [](auto& o) -> auto& { return o.recovery; },
-           "turn the recovery behaviours on for both presets (fusion.recovery.enabled)");
-    d.flag("compensate_latency", [](auto& o) -> auto& { return o.compensate_latency; },
-           "tell both presets the latency (fusion.command_latency_cycles = latency_cycles)");
-    d.integer("lidar.beams", [](auto& o) -> auto& { return o.lidar.beams; }, 1, 100000, "lidar beams per scan");
-    d.real("lidar.fov_deg", [](auto& o) -> auto& { return o.lidar.fov_rad; }, OptionBounds::open_closed(0.0, 360.0),
-           "lidar field of view (deg), centred on the robot's heading")
-        .scaled(180.0, 3.14159265358979323846);
-    d.real("lidar.range_min_m", [](auto& o) -> auto& { return o.lidar.range_min_m; }, nonneg,
-           "returns closer than this are invalid (m)");
-    d.real("lidar.range_max_m", [](auto& o) -> auto& { return o.lidar.range_max_m; }, OptionBounds::positive(),
-           "lidar range (m); nothing within it is +inf");
-    d.real("lidar.rate_hz", [](auto& o) -> auto& { return o.lidar.rate_hz; }, OptionBounds::positive(),
-           "scans per second (at most one per control cycle)");
-    d.real("lidar.range_noise_m", [](auto& o) -> auto& { return o.lidar.range_noise_m; }, nonneg,
-           "Gaussian range noise (m, standard deviation)");
-    d.real("lidar.dropout", [](auto& o) -> auto& { return o.lidar.dropout; }, OptionBounds::closed(0.0, 1.0),
-           "probability that a beam returns nothing (NaN)");
-    d.on_select([](RealismOptions& o, const std::vector<OptionAssignment>& given) {
-      for (const auto& [n, v] : given)
-        if (n == "level") o = realism_level(parse_realism_level(std::get<std::string>(v)));
-    });
-    return d;
-  }();
+  static const OptionSet<RealismOptions> set(RealismOptions{}, visit_realism<RealismOptions>,
+                                             visit_realism<const RealismOptions>, select_realism_level);
   return set;
 }
 

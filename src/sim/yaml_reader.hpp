@@ -47,15 +47,17 @@ class YamlReader {
                                          const std::vector<const OptionSpec*>& specs,
                                          const std::vector<std::string>& extra = {}) const;
 
-  /// Reads the declared options of `set` under `n` into `o` (selectors first).
+  /// Reads the declared options of `set` under `n` into `o`: the selectors' preset
+  /// first (OptionSet::apply_preset), then every other given field on top (apply).
   template <class T>
   void read(const YAML::Node& n, const std::string& path, const OptionSet<T>& set, T& o,
             const std::vector<std::string>& extra = {}) const {
     std::vector<const OptionSpec*> specs;
-    for (const OptionField<T>& f : set.fields())
+    for (const OptionSpec& f : set.fields())
       if (f.on(kOptionYaml)) specs.push_back(&f);
     const std::vector<OptionAssignment> given = declared(n, path, specs, extra);
     try {
+      set.apply_preset(o, given, path);
       set.apply(o, given, path);
     } catch (const InvalidInput& e) {
       fail(n, path, e.what());

@@ -43,13 +43,13 @@ void expect_refused(const std::string& extra, std::initializer_list<std::string>
 
 TEST(CliScenarioLimits, TenToTheNineDwaSamples) {
   expect_refused("overrides:\n  common:\n    dwa: {samples: {vx: 1000, vy: 1000, wz: 1000}}\n",
-                 {"bad.yaml:9:", "field 'overrides.common.dwa'", "1000 x 1000 x 1000 samples",
-                  "limit of 100000 samples (dwa.limits.max_samples)"});
+                 {"bad.yaml:9:", "field 'overrides.common.dwa'", "dwa.samples: expected at most limits.max_samples (100000)",
+                  "got 1000 x 1000 x 1000 + 1 = 1000000001"});
 }
 
 TEST(CliScenarioLimits, RolloutPoseBuffer) {
   expect_refused("overrides:\n  improved:\n    dwa: {horizon_s: 1000, dt_s: 0.1}\n",
-                 {"bad.yaml:9:", "20012001 rollout poses", "(dwa.limits.max_rollout_poses)"});
+                 {"bad.yaml:9:", "expected at most limits.max_rollout_poses (16777216) rollout poses", "= 20012001"});
 }
 
 TEST(CliScenarioLimits, TenToTheMinusNineSecondControlPeriod) {
@@ -58,10 +58,10 @@ TEST(CliScenarioLimits, TenToTheMinusNineSecondControlPeriod) {
 }
 
 TEST(CliScenarioLimits, TimeLimitGivingTooManyCycles) {
-  expect_refused("time_limit_s: 1e9\n", {"bad.yaml:7:", "field 'time_limit_s'", "1e+10 control cycles",
-                                          "limit of 1000000 cycles (limits.max_cycles)"});
+  expect_refused("time_limit_s: 1e9\n", {"bad.yaml:7:", "field 'time_limit_s'",
+                                          "expected at most limits.max_cycles (1000000) control cycles", "= 1e+10"});
   expect_refused("physics_substeps: 1000\ntime_limit_s: 3000\n",
-                 {"bad.yaml:7:", "field 'physics_substeps'", "(limits.max_physics_steps)"});
+                 {"bad.yaml:7:", "field 'physics_substeps'", "expected at most limits.max_physics_steps"});
 }
 
 TEST(CliScenarioLimits, TraceOfAnEpisodeTooLongToRecord) {

@@ -64,9 +64,9 @@ std::string nest(const std::string& name, const std::string& value) {
 /// Every declared field of a and b equal (scaled reals: within 1e-12 relative).
 template <class T>
 void expect_same(const OptionSet<T>& set, const T& a, const T& b, const std::string& what) {
-  for (const OptionField<T>& f : set.fields()) {
-    if (!f.get) continue;
-    const OptionValue va = f.get(a), vb = f.get(b);
+  for (const OptionSpec& f : set.fields()) {
+    if (!f.has_member) continue;
+    const OptionValue va = set.value(a, f.name), vb = set.value(b, f.name);
     if (f.kind == OptionKind::real && f.scale != 1.0)
       EXPECT_NEAR(std::get<double>(va), std::get<double>(vb), 1e-12 * std::abs(std::get<double>(va)))
           << what << ": " << f.name;
@@ -144,9 +144,10 @@ TEST_F(OptionAgreement, ScenarioOptionsAgreeInYamlSetAndJson) {
   const Scenario base = load(kRobot);
   int checked = 0;
   // 1. The override block (fusion_option_set): overrides.improved.<name>.
-  for (const OptionField<FusionOptions>& f : fusion_option_set().fields()) {
+  for (const OptionSpec& f : fusion_option_set().fields()) {
     if (!f.on(kOptionYaml)) continue;
-    const OptionValue def = f.get ? f.get(base.improved) : OptionValue(f.choices.front());
+    const OptionValue def =
+        f.has_member ? fusion_option_set().value(base.improved, f.name) : OptionValue(f.choices.front());
     const std::string v = text_of(other_value(f, def));
     SCOPED_TRACE(f.name + " = " + v);
     const Scenario a = load(std::string(kRobot) + "overrides:\n  improved:\n    " + nest(f.name, v) + "\n");
@@ -155,12 +156,13 @@ TEST_F(OptionAgreement, ScenarioOptionsAgreeInYamlSetAndJson) {
     options_from_json(fusion_option_set(), options_to_json(fusion_option_set(), a.improved), c);
     expect_same(fusion_option_set(), a.improved, b.improved, "yaml vs --set");
     expect_same(fusion_option_set(), a.improved, c, "yaml vs json");
-    if (f.get) EXPECT_NE(text_of(f.get(a.improved)), text_of(def)) << "the value did not arrive";
+    if (f.has_member)
+      EXPECT_NE(text_of(fusion_option_set().value(a.improved, f.name)), text_of(def)) << "the value did not arrive";
     ++checked;
   }
   // 2. The episode (top-level keys).
-  for (const OptionField<EpisodeOptions>& f : episode_option_set().fields()) {
-    const std::string v = text_of(other_value(f, f.get(base.episode)));
+  for (const OptionSpec& f : episode_option_set().fields()) {
+    const std::string v = text_of(other_value(f, episode_option_set().value(base.episode, f.name)));
     SCOPED_TRACE(f.name + " = " + v);
     const Scenario a = load(std::string(kRobot) + nest(f.name, v) + "\n");
     const Scenario b = load(kRobot, {f.name + "=" + v});
@@ -168,13 +170,15 @@ TEST_F(OptionAgreement, ScenarioOptionsAgreeInYamlSetAndJson) {
     options_from_json(episode_option_set(), options_to_json(episode_option_set(), a.episode), c);
     expect_same(episode_option_set(), a.episode, b.episode, "yaml vs --set");
     expect_same(episode_option_set(), a.episode, c, "yaml vs json");
-    EXPECT_NE(text_of(f.get(a.episode)), text_of(f.get(base.episode))) << "the value did not arrive";
+    EXPECT_NE(text_of(episode_option_set().value(a.episode, f.name)),
+              text_of(episode_option_set().value(base.episode, f.name)))
+        << "the value did not arrive";
     ++checked;
   }
   // 3. The robot.
-  for (const OptionField<RobotModel>& f : robot_option_set().fields()) {
+  for (const OptionSpec& f : robot_option_set().fields()) {
     const RobotModel ref = f.name.rfind("diff.", 0) == 0 ? default_diff_drive_robot() : base.robot;
-    const std::string v = text_of(other_value(f, f.get(ref)));
+    const std::string v = text_of(other_value(f, robot_option_set().value(ref, f.name)));
     SCOPED_TRACE(f.name + " = " + v);
     const auto pairs = robot_pairs(f.name, v);
     const Scenario a = load("robot: " + flow(pairs) + "\n");
@@ -185,7 +189,8 @@ TEST_F(OptionAgreement, ScenarioOptionsAgreeInYamlSetAndJson) {
     options_from_json(robot_option_set(), options_to_json(robot_option_set(), a.robot), c);
     expect_same(robot_option_set(), a.robot, b.robot, "yaml vs --set");
     expect_same(robot_option_set(), a.robot, c, "yaml vs json");
-    EXPECT_NE(text_of(f.get(a.robot)), text_of(f.get(ref))) << "the value did not arrive";
+    EXPECT_NE(text_of(robot_option_set().value(a.robot, f.name)), text_of(robot_option_set().value(ref, f.name)))
+        << "the value did not arrive";
     ++checked;
   }
   EXPECT_GT(checked, 100);
@@ -206,9 +211,10 @@ struct Parsed {
 TEST_F(OptionAgreement, PlannerAndSmoothingFlagsAgreeWithYamlAndJson) {
   const Scenario base = load(kRobot);
   // 1. SearchOptions: --flag vs overrides.improved.global.<name> vs JSON.
-  for (const OptionField<SearchOptions>& f : search_option_set().fields()) {
+  for (const OptionSpec& f : search_option_set().fields()) {
     if (!f.on(kOptionCli)) continue;
-    const OptionValue def = f.get ? f.get(base.improved.search) : OptionValue(f.choices.front());
+    const OptionValue def =
+        f.has_member ? search_option_set().value(base.improved.search, f.name) : OptionValue(f.choices.front());
     const std::string v = text_of(other_value(f, def));
     SCOPED_TRACE(f.name + " = " + v);
     Parsed p(f.cli_flag("") + " " + v);
@@ -220,12 +226,13 @@ TEST_F(OptionAgreement, PlannerAndSmoothingFlagsAgreeWithYamlAndJson) {
       const Scenario a = load(std::string(kRobot) + "overrides:\n  improved:\n    global: {" + nest(f.name, v) + "}\n");
       expect_same(search_option_set(), cli, a.improved.search, "cli vs yaml");
     }
-    if (f.get && f.name != "planner") EXPECT_NE(text_of(f.get(cli)), text_of(def)) << "the value did not arrive";
+    if (f.has_member && f.name != "planner")
+      EXPECT_NE(text_of(search_option_set().value(cli, f.name)), text_of(def)) << "the value did not arrive";
   }
   // 2. SmoothOptions: --smooth-<name> vs overrides.improved.smoothing.<name> vs JSON.
-  for (const OptionField<SmoothOptions>& f : smooth_option_set().fields()) {
+  for (const OptionSpec& f : smooth_option_set().fields()) {
     if (!f.on(kOptionCli)) continue;
-    const std::string v = text_of(other_value(f, f.get(SmoothOptions{})));
+    const std::string v = text_of(other_value(f, smooth_option_set().value(SmoothOptions{}, f.name)));
     SCOPED_TRACE(f.name + " = " + v);
     Parsed p(f.cli_flag("smooth-") + " " + v);
     // NB: the options the CLI smooths with (a turning radius given alone holds on fine
@@ -238,7 +245,9 @@ TEST_F(OptionAgreement, PlannerAndSmoothingFlagsAgreeWithYamlAndJson) {
       const Scenario a = load(std::string(kRobot) + "overrides:\n  improved:\n    smoothing: {" + nest(f.name, v) + "}\n");
       expect_same(smooth_option_set(), cli, a.improved.smooth, "cli vs yaml");
     }
-    EXPECT_NE(text_of(f.get(cli)), text_of(f.get(SmoothOptions{}))) << "the value did not arrive";
+    EXPECT_NE(text_of(smooth_option_set().value(cli, f.name)),
+              text_of(smooth_option_set().value(SmoothOptions{}, f.name)))
+        << "the value did not arrive";
   }
 }
 
@@ -264,7 +273,7 @@ TEST(OptionNames, EveryFlagAndJsonKeyIsTheDeclaredName) {
   auto check_json = [](const auto& set, const auto& value) {
     const nlohmann::json j = options_to_json(set, value);
     for (const auto& f : set.fields())
-      if (f.on(kOptionJson) && f.get) EXPECT_TRUE(json_has(j, f.name)) << f.name;
+      if (f.on(kOptionJson) && f.has_member) EXPECT_TRUE(json_has(j, f.name)) << f.name;
   };
   check_json(fusion_option_set(), fusion_preset(Preset::improved));
   check_json(episode_option_set(), EpisodeOptions{});

@@ -1,8 +1,9 @@
 // The option facility (core/options.hpp): parsing, checking, the one message format,
-// selectors applied first, included sets, scaled members and the docs table.
+// presets applied before overrides, included sets, scaled members and the docs table.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <string>
 
@@ -27,35 +28,53 @@ struct Demo {
   int resets = 0;
 };
 
+template <class O>
+void visit_inner(OptionVisitor& v, O& o) {
+  v.integer(CHARGENAV_MEMBER(o, count), 1, 10, "how many");
+}
+
 const OptionSet<Inner>& inner_set() {
-  static const OptionSet<Inner> s = [] {
-    OptionSet<Inner> d;
-    d.integer("count", [](auto& o) -> auto& { return o.count; }, 1, 10, "how many");
-    return d;
-  }();
+  static const OptionSet<Inner> s(Inner{}, visit_inner<Inner>, visit_inner<const Inner>);
   return s;
 }
 
+template <class O>
+void visit_demo(OptionVisitor& v, O& o) {
+  v.choice(CHARGENAV_MEMBER(o, mode), choice_names({Mode::fast, Mode::careful}), "the mode", {.selects = true});
+  v.real(CHARGENAV_MEMBER(o, radius_m), OptionBounds::positive(), "a radius");
+  v.real(CHARGENAV_MEMBER(o, angle_rad), OptionBounds::open_closed(0.0, 180.0), "an angle",
+         {.what = "an angle in (0, 180] deg", .scale_num = 180.0, .scale_den = std::numbers::pi, .name = "angle_deg"});
+  v.flag(CHARGENAV_MEMBER(o, on), "a switch");
+  v.include(inner_set(), CHARGENAV_MEMBER(o, inner));
+}
+
+void demo_preset(Demo& o, const std::vector<OptionAssignment>& sel) {
+  const int r = o.resets + 1;
+  o = Demo{};
+  o.resets = r;
+  for (const auto& [n, v] : sel)
+    if (n == "mode" && std::get<std::string>(v) == "careful") o.mode = Mode::careful, o.radius_m = 2.0;
+}
+
 const OptionSet<Demo>& demo_set() {
-  static const OptionSet<Demo> s = [] {
-    OptionSet<Demo> d;
-    d.choice("mode", [](auto& o) -> auto& { return o.mode; }, choice_names({Mode::fast, Mode::careful}), "the mode")
-        .selects();
-    d.real("radius_m", [](auto& o) -> auto& { return o.radius_m; }, OptionBounds::positive(), "a radius");
-    d.real("angle_deg", [](auto& o) -> auto& { return o.angle_rad; }, OptionBounds::open_closed(0.0, 180.0), "an angle")
-        .what("an angle in (0, 180] deg")
-        .scaled(180.0, std::numbers::pi);
-    d.flag("on", [](auto& o) -> auto& { return o.on; }, "a switch");
-    d.include("inner", inner_set(), [](Demo& o) -> Inner& { return o.inner; });
-    d.on_select([](Demo& o, const std::vector<OptionAssignment>& sel) {
-      const int r = o.resets + 1;
-      o = Demo{};
-      o.resets = r;
-      for (const auto& [n, v] : sel)
-        if (n == "mode" && std::get<std::string>(v) == "careful") o.mode = Mode::careful, o.radius_m = 2.0;
-    });
-    return d;
-  }();
+  static const OptionSet<Demo> s(Demo{}, visit_demo<Demo>, visit_demo<const Demo>, demo_preset);
+  return s;
+}
+
+/// A set that includes Demo under a prefix: Demo's preset applies to its part.
+struct Outer {
+  Demo part;
+  double gain = 1.0;
+};
+
+template <class O>
+void visit_outer(OptionVisitor& v, O& o) {
+  v.real(CHARGENAV_MEMBER(o, gain), OptionBounds::non_negative(), "a gain");
+  v.include(demo_set(), CHARGENAV_MEMBER(o, part));
+}
+
+const OptionSet<Outer>& outer_set() {
+  static const OptionSet<Outer> s(Outer{}, visit_outer<Outer>, visit_outer<const Outer>);
   return s;
 }
 
@@ -104,24 +123,65 @@ TEST(Options, ChecksBoundsWithOneMessageFormat) {
   EXPECT_EQ(message([&] { s.validate(d, "demo"); }), "demo.inner.count: expected an integer in 1..10, got 0");
 }
 
-TEST(Options, SelectorsApplyFirstAndIncludedSetsAndScalesWork) {
+TEST(Options, PresetThenOverridesAndIncludedSetsAndScalesWork) {
   const OptionSet<Demo>& s = demo_set();
   Demo d;
-  // NB: given after the radius, the selector still applies first (it resets the radius).
-  s.apply(d, {{"radius_m", 0.75}, {"mode", std::string("careful")}, {"inner.count", 5LL}, {"angle_deg", 90.0}});
+  const std::vector<OptionAssignment> given = {
+      {"radius_m", 0.75}, {"mode", std::string("careful")}, {"inner.count", 5LL}, {"angle_deg", 90.0}};
+  // Step 1: the preset (the selector resets everything, the radius to careful's 2).
+  s.apply_preset(d, given);
   EXPECT_EQ(d.resets, 1);
   EXPECT_EQ(d.mode, Mode::careful);
+  EXPECT_EQ(d.radius_m, 2.0);
+  EXPECT_EQ(d.inner.count, 3);
+  // Step 2: the overrides on top (the selector itself is not set again).
+  s.apply(d, given);
+  EXPECT_EQ(d.resets, 1);
   EXPECT_EQ(d.radius_m, 0.75);
   EXPECT_EQ(d.inner.count, 5);
   EXPECT_NEAR(d.angle_rad, std::numbers::pi / 2.0, 1e-15);
-  EXPECT_NEAR(std::get<double>(s.find("angle_deg")->get(d)), 90.0, 1e-12);
+  EXPECT_NEAR(std::get<double>(s.value(d, "angle_deg")), 90.0, 1e-12);
   Demo e;
+  s.apply_preset(e, {{"on", false}});
   s.apply(e, {{"on", false}});
   EXPECT_EQ(e.resets, 0);  // no selector given: no reset
   EXPECT_FALSE(e.on);
   EXPECT_EQ(message([&] { s.apply(e, {{"radius_m", 0.0}}, "demo"); }), "demo.radius_m: expected a positive number, got 0");
+  EXPECT_EQ(message([&] { s.apply_preset(e, {{"radius", 1.0}}, "demo"); }),
+            "demo.radius: expected a declared option, got an unknown name");
   EXPECT_EQ(s.find("inner.count")->cli_flag("x-"), "--x-count");
   EXPECT_EQ(s.find("radius_m")->cli_flag(""), "--radius-m");
+}
+
+TEST(Options, AnIncludedSetsPresetAppliesToItsPart) {
+  const OptionSet<Outer>& s = outer_set();
+  Outer o;
+  const std::vector<OptionAssignment> given = {{"gain", 3.0}, {"part.mode", std::string("careful")}, {"part.on", false}};
+  s.apply_preset(o, given);
+  EXPECT_EQ(o.part.resets, 1);
+  EXPECT_EQ(o.part.radius_m, 2.0);
+  EXPECT_TRUE(o.part.on);
+  EXPECT_EQ(o.gain, 1.0);
+  s.apply(o, given);
+  EXPECT_FALSE(o.part.on);
+  EXPECT_EQ(o.gain, 3.0);
+  // The names and member paths of the included fields carry the prefix.
+  EXPECT_EQ(s.find("part.inner.count")->path, "part.inner.count");
+  EXPECT_EQ(s.find("part.angle_deg")->path, "part.angle_rad");
+}
+
+TEST(Options, ReadingAndValidatingGoThroughTheVisitor) {
+  const OptionSet<Demo>& s = demo_set();
+  Demo d;
+  d.radius_m = 0.5;
+  d.mode = Mode::careful;
+  const auto values = s.values(d);
+  ASSERT_EQ(values.size(), s.fields().size());
+  EXPECT_EQ(std::get<std::string>(*values[0]), "careful");
+  EXPECT_EQ(std::get<double>(*values[1]), 0.5);
+  EXPECT_EQ(std::get<long long>(*values[4]), 3);
+  d.radius_m = -1.0;
+  EXPECT_EQ(message([&] { s.validate(d, "demo"); }), "demo.radius_m: expected a positive number, got -1");
 }
 
 TEST(Options, DocsTableHasEveryFieldWithItsDefault) {

@@ -78,7 +78,7 @@ TEST(Reproduction, PaperOptionsAreWhatTheCliPassesWithoutFlags) {
   for (std::size_t i = 0; i < o.comparison.planners.size(); ++i) {
     const std::string kind(to_string(kComparedPlanners[i]));
     SearchOptions flags;
-    search_option_set().apply(flags, {{"planner", kind}, {"reading", std::string("paper")}});
+    search_option_set().apply_preset(flags, {{"planner", kind}, {"reading", std::string("paper")}});
     EXPECT_EQ(search_options_json(o.comparison.planners[i]), search_options_json(flags)) << kind;
   }
   EXPECT_EQ(o.comparison.smooth.min_turning_radius_m, SmoothOptions{}.min_turning_radius_m);
@@ -124,9 +124,11 @@ TEST(SearchOptionsJson, ReadsBackThroughTheDeclarationsToTheSameOptions) {
   SearchOptions back;
   options_from_json(search_option_set(), j, back);
   int compared = 0;
-  for (const OptionField<SearchOptions>& f : search_option_set().fields()) {
-    if (!f.on(kOptionJson) || !f.get) continue;
-    EXPECT_EQ(format_option_value(f.get(back), true), format_option_value(f.get(o), true)) << f.name;
+  for (const OptionSpec& f : search_option_set().fields()) {
+    if (!f.on(kOptionJson) || !f.has_member) continue;
+    EXPECT_EQ(format_option_value(search_option_set().value(back, f.name), true),
+              format_option_value(search_option_set().value(o, f.name), true))
+        << f.name;
     ++compared;
   }
   EXPECT_GE(compared, 10);

@@ -56,8 +56,8 @@ TEST(DwaOptions, PresetsAndValidation) {
   const DwaOptions i = improved_dwa();
   EXPECT_NO_THROW(t.validate());
   EXPECT_NO_THROW(i.validate());
-  EXPECT_FALSE(t.dynamic_heading.enabled || t.guidance.enabled || t.predict_moving_obstacles);
-  EXPECT_TRUE(i.dynamic_heading.enabled && i.guidance.enabled && i.predict_moving_obstacles);
+  EXPECT_FALSE(t.dynamic_heading.enabled || t.guidance.enabled || t.predict_moving);
+  EXPECT_TRUE(i.dynamic_heading.enabled && i.guidance.enabled && i.predict_moving);
   EXPECT_EQ(t.weights.delta, 0.0);
   EXPECT_GT(i.weights.delta, 0.0);
   DwaOptions bad = t;
@@ -89,26 +89,27 @@ TEST(DwaOptions, RefusesBuffersPastTheLimitsBeforeAllocating) {
     return "";
   };
   DwaOptions o = improved_dwa();
-  o.sampling.vx_samples = o.sampling.vy_samples = o.sampling.wz_samples = 1000;
+  o.samples.vx = o.samples.vy = o.samples.wz = 1000;
   std::string m = message(o);
-  EXPECT_NE(m.find("dwa.sampling: 1000 x 1000 x 1000 samples"), std::string::npos) << m;
-  EXPECT_NE(m.find("limit of 100000 samples (dwa.limits.max_samples)"), std::string::npos) << m;
+  EXPECT_EQ(m, "dwa.samples: expected at most limits.max_samples (100000) samples (vx x vy x wz + the brake sample), "
+               "got 1000 x 1000 x 1000 + 1 = 1000000001");
   o = improved_dwa();
   o.rollout.horizon_s = 1000.0;  // 10000 steps: 2001 x 10001 poses
   m = message(o);
-  EXPECT_NE(m.find("dwa.rollout: 2001 samples x 10001 poses"), std::string::npos) << m;
-  EXPECT_NE(m.find("(dwa.limits.max_rollout_poses)"), std::string::npos) << m;
+  EXPECT_EQ(m, "dwa.horizon_s: expected at most limits.max_rollout_poses (16777216) rollout poses (samples x "
+               "(horizon_s / dt_s + 1)), got 2001 x 10001 = 20012001 (458 MiB)");
   // Raised, the same options are accepted.
   o.limits.max_rollout_poses = 25000000;
   EXPECT_EQ(message(o), "");
   o = improved_dwa();
-  o.sampling.vx_samples = 200;
-  o.sampling.wz_samples = 200;  // 200 x 5 x 200 + 1 = 200001
-  EXPECT_NE(message(o).find("dwa.limits.max_samples"), std::string::npos);
+  o.samples.vx = 200;
+  o.samples.wz = 200;  // 200 x 5 x 200 + 1 = 200001
+  EXPECT_EQ(message(o), "dwa.samples: expected at most limits.max_samples (100000) samples (vx x vy x wz + the brake "
+                        "sample), got 200 x 5 x 200 + 1 = 200001");
   o.limits.max_samples = 200001;
   EXPECT_EQ(message(o), "");
   o.limits.max_samples = 0;
-  EXPECT_NE(message(o).find("dwa.limits.max_samples"), std::string::npos);
+  EXPECT_EQ(message(o), "dwa.limits.max_samples: expected an integer >= 1, got 0");
 }
 
 TEST(DwaOptions, DynamicHeadingWeightGrowsAsTheTargetGetsCloser) {
@@ -298,9 +299,9 @@ TEST(Dwa, NeverPicksACollidingTrajectoryWhileASafeOneIsAmongTheSamples) {
       robot.footprint.width_m = 0.45;
     }
     DwaOptions opt = improved ? improved_dwa() : traditional_dwa();
-    opt.sampling.vx_samples = 9;  // keep the brute force cheap
-    opt.sampling.vy_samples = 3;
-    opt.sampling.wz_samples = 9;
+    opt.samples.vx = 9;  // keep the brute force cheap
+    opt.samples.vy = 3;
+    opt.samples.wz = 9;
     if (trial % 3 == 0) opt.safety.safety_margin_m = 0.05;
     DwaPlanner dwa(robot, opt);
     const std::vector<Circle> discs = covering_circles(robot.footprint);
@@ -339,7 +340,7 @@ TEST(Dwa, NeverPicksACollidingTrajectoryWhileASafeOneIsAmongTheSamples) {
     std::vector<Vec2> at;
     auto exact_at = [&](const Pose2& p, double t) {
       at.clear();
-      for (const MovingObstacle& o : moving) at.push_back(opt.predict_moving_obstacles ? o.position_at(t) : o.position);
+      for (const MovingObstacle& o : moving) at.push_back(opt.predict_moving ? o.position_at(t) : o.position);
       return exact_footprint_clearance(&m, boxes, true, discs, p, moving, at);
     };
     const double dt = res.dt;
@@ -419,7 +420,7 @@ TEST(Dwa, PredictionAvoidsACrossingObstacleThatTraditionalWalksInto) {
   }
   // Ablation: prediction is the improvement that matters here.
   DwaOptions no_predict = improved_dwa();
-  no_predict.predict_moving_obstacles = false;
+  no_predict.predict_moving = false;
   DwaPlanner ablated(default_mecanum_robot(), no_predict);
   const MovingObstacle crossing{{5.0, 4.0 - 4.4}, {0.0, 1.0}, ObstacleShape::circle, 0.3};
   const LoopResult a = run_loop(ablated, open, {1.0, 4.0, 0.0}, {10.0, 4.0}, nullptr, {crossing}, 400, 0.5);
@@ -486,9 +487,9 @@ GridMap gap_map() {
 
 DwaOptions parking_options() {
   DwaOptions o = improved_dwa();
-  o.sampling.vx_samples = 7;
-  o.sampling.vy_samples = 5;
-  o.sampling.wz_samples = 7;
+  o.samples.vx = 7;
+  o.samples.vy = 5;
+  o.samples.wz = 7;
   return o;
 }
 

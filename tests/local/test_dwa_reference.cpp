@@ -54,7 +54,7 @@ RefResult reference_plan(DwaPlanner& dwa, const DwaContext& ctx) {
   const std::span<const MovingObstacle> all = ctx.obstacles.moving;
   const std::span<const Circle> fp = dwa.footprint_circles();
   const bool single = fp.size() == 1 && fp[0].center == Vec2{};
-  const bool predict = opt.predict_moving_obstacles;
+  const bool predict = opt.predict_moving;
   const bool sweep = opt.safety.sweep_margin;
   const double margin = opt.safety.safety_margin_m, cap = opt.safety.clearance_cap_m;
   const double dt = opt.rollout.dt_s;
@@ -106,7 +106,7 @@ RefResult reference_plan(DwaPlanner& dwa, const DwaContext& ctx) {
   const bool unsafe_now = clearance(std::span<const Pose2>(&here, 1), Twist2{}).second == 0;
   const DynamicWindow w = dynamic_window(robot, ctx.velocity, opt.control_period_s);
   std::vector<Twist2> samples;
-  generate_samples(robot, w, opt.sampling, ctx.velocity, opt.control_period_s, samples);
+  generate_samples(robot, w, opt.samples, ctx.velocity, opt.control_period_s, samples);
   const bool use_goal = opt.guidance.enabled && cc.path != nullptr;
   const bool use_align = opt.align.enabled && robot.holonomic() && !single && cc.path != nullptr;
   const HeadingCritic head{opt.heading_reference};
@@ -202,11 +202,11 @@ void compare_trial(Rng& rng, int trial, bool stress, Tally& tally) {
   if (stress) {
     opt.safety.safety_margin_m = rng.uniform(0.0, 0.15);
     opt.safety.sweep_margin = rng.bernoulli(0.7);
-    opt.predict_moving_obstacles = rng.bernoulli(0.5);
+    opt.predict_moving = rng.bernoulli(0.5);
     if (rng.bernoulli(0.5)) {
-      opt.sampling.vx_samples = static_cast<int>(rng.uniform_int(1, 12));
-      opt.sampling.vy_samples = static_cast<int>(rng.uniform_int(1, 6));
-      opt.sampling.wz_samples = static_cast<int>(rng.uniform_int(1, 12));
+      opt.samples.vx = static_cast<int>(rng.uniform_int(1, 12));
+      opt.samples.vy = static_cast<int>(rng.uniform_int(1, 6));
+      opt.samples.wz = static_cast<int>(rng.uniform_int(1, 12));
     }
   }
   DwaPlanner dwa(robot, opt);

@@ -107,9 +107,9 @@ TEST(GoalApproach, CheckMatchesPlanAdmissibility) {
   const DistanceField f = DistanceField::compute(m);
   RobotModel robot = mecanum_rect();
   DwaOptions o = improved_dwa();
-  o.sampling.vx_samples = 7;
-  o.sampling.vy_samples = 3;
-  o.sampling.wz_samples = 5;
+  o.samples.vx = 7;
+  o.samples.vy = 3;
+  o.samples.wz = 5;
   DwaPlanner dwa(robot, o);
   DwaContext ctx;
   ctx.pose = Pose2{2.2, 2.0, 0.0};

@@ -66,9 +66,9 @@ TEST(DynamicWindow, WindowIsVsIntersectVdAndZeroIsRepresentable) {
   EXPECT_NEAR(w.wz.hi, -1.25, 1e-12);
   std::vector<Twist2> out;
   SamplingOptions opt;
-  opt.vx_samples = 4;  // even counts have no centre value: snap_zero supplies 0
-  opt.vy_samples = 4;
-  opt.wz_samples = 4;
+  opt.vx = 4;  // even counts have no centre value: snap_zero supplies 0
+  opt.vy = 4;
+  opt.wz = 4;
   const Twist2 still{};
   generate_samples(m, dynamic_window(m, still, 0.1), opt, still, 0.1, out);
   EXPECT_NE(std::find(out.begin(), out.end(), Twist2{}), out.end());
@@ -92,13 +92,13 @@ TEST(DynamicWindow, DiffDriveNeverStrafes) {
   std::vector<Twist2> out;
   SamplingOptions opt;
   generate_samples(m, w, opt, {0.5, 0.0, 0.0}, 0.1, out);
-  EXPECT_EQ(static_cast<int>(out.size()), opt.vx_samples * opt.wz_samples);  // no vy axis (+brake dup)
+  EXPECT_EQ(static_cast<int>(out.size()), opt.vx * opt.wz);  // no vy axis (+brake dup)
   for (const Twist2& s : out) EXPECT_EQ(s.vy, 0.0);
 }
 
 TEST(DynamicWindow, SamplingOptionsValidate) {
   SamplingOptions opt;
   EXPECT_NO_THROW(opt.validate());
-  opt.wz_samples = 0;
+  opt.wz = 0;
   EXPECT_THROW(opt.validate(), InvalidInput);
 }

@@ -171,7 +171,7 @@ TEST(Fusion, PresetsAndValidation) {
   EXPECT_FALSE(t.dwa.guidance.enabled);
   EXPECT_EQ(i.search.planner, PlannerKind::improved);
   EXPECT_TRUE(i.smoothing);
-  EXPECT_TRUE(i.dwa.guidance.enabled && i.dwa.dynamic_heading.enabled && i.dwa.predict_moving_obstacles);
+  EXPECT_TRUE(i.dwa.guidance.enabled && i.dwa.dynamic_heading.enabled && i.dwa.predict_moving);
   EXPECT_EQ(t.dwa.control_period_s, 0.2);
   FusionOptions bad = i;
   bad.key_points.turn_deg = 0.0;

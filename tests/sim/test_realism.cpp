@@ -52,7 +52,9 @@ TEST(Realism, LevelsSetEveryFieldAndLaterSettingsOverrideThem) {
   EXPECT_EQ(real.lidar.beams, 360);
   // Through the declarations, in any order: the level first, then the fields.
   RealismOptions o;
-  realism_option_set().apply(o, {{"pose_noise_m", 0.01}, {"level", std::string("harsh")}});
+  const std::vector<OptionAssignment> given = {{"pose_noise_m", 0.01}, {"level", std::string("harsh")}};
+  realism_option_set().apply_preset(o, given);
+  realism_option_set().apply(o, given);
   EXPECT_EQ(o.level, RealismLevel::harsh);
   EXPECT_EQ(o.latency_cycles, 2);
   EXPECT_DOUBLE_EQ(o.pose_noise_m, 0.01);

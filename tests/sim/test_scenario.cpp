@@ -194,20 +194,20 @@ TEST_F(BadScenario, GoalHeadingAndTheNewFields) {
 TEST_F(BadScenario, SizeLimitsAreRefusedBeforeAllocation) {
   // 10^9 DWA samples (a 24 GB pose buffer) and an absurd rollout.
   expect_error(base() + "overrides:\n  common:\n    dwa: {samples: {vx: 1000, vy: 1000, wz: 1000}}\n", 9,
-               "field 'overrides.common.dwa': dwa.sampling: 1000 x 1000 x 1000 samples (vx_samples x vy_samples x "
-               "wz_samples) is more than the limit of 100000 samples (dwa.limits.max_samples)");
+               "field 'overrides.common.dwa': dwa.samples: expected at most limits.max_samples (100000) samples (vx x "
+               "vy x wz + the brake sample), got 1000 x 1000 x 1000 + 1 = 1000000001");
   expect_error(base() + "overrides:\n  improved:\n    dwa: {horizon_s: 1000, dt_s: 0.1}\n", 9,
-               "2001 samples x 10001 poses (horizon_s / dt_s + 1) = 20012001 rollout poses (458 MiB) is more than the "
-               "limit of 16777216 poses (dwa.limits.max_rollout_poses)");
+               "field 'overrides.improved.dwa': dwa.horizon_s: expected at most limits.max_rollout_poses (16777216) "
+               "rollout poses (samples x (horizon_s / dt_s + 1)), got 2001 x 10001 = 20012001 (458 MiB)");
   // A 10^-9 s control period; a time limit giving 10^10 cycles; too many physics steps.
   expect_error(base() + "control_period_s: 1e-9\n", 7,
                "field 'control_period_s': expected a period in [0.0001, 10] s (the limit: 0.0001 s), got 1e-09");
   expect_error(base() + "time_limit_s: 1e9\n", 7,
-               "field 'time_limit_s': 1e+09 s / control_period_s 0.1 s = 1e+10 control cycles is more than the limit "
-               "of 1000000 cycles (limits.max_cycles)");
+               "field 'time_limit_s': expected at most limits.max_cycles (1000000) control cycles (time_limit_s / "
+               "control_period_s), got 1e+09 s / 0.1 s = 1e+10");
   expect_error(base() + "physics_substeps: 1000\ntime_limit_s: 3000\n", 7,
-               "field 'physics_substeps': 30000 cycles x 1000 physics_substeps = 3e+07 physics steps is more than the "
-               "limit of 20000000 steps (limits.max_physics_steps)");
+               "field 'physics_substeps': expected at most limits.max_physics_steps (20000000) physics steps (control "
+               "cycles x physics_substeps), got 30000 x 1000 = 3e+07");
   expect_error(base() + "limits: {max_cycles: 0}\n", 7, "field 'limits.max_cycles': expected an integer >= 1, got 0");
   // Raised where more is really needed.
   std::ofstream(dir_ / "long.yaml") << base() + "time_limit_s: 1e6\nlimits: {max_cycles: 20000000, max_physics_steps: 100000000}\n"
@@ -217,7 +217,7 @@ TEST_F(BadScenario, SizeLimitsAreRefusedBeforeAllocation) {
   EXPECT_EQ(sc.episode.limits.max_cycles, 20000000);
   EXPECT_EQ(sc.episode.max_cycle_count(), 1e7);
   EXPECT_EQ(sc.improved.dwa.limits.max_samples, 300000);
-  EXPECT_EQ(sc.traditional.dwa.sampling.vx_samples, 200);
+  EXPECT_EQ(sc.traditional.dwa.samples.vx, 200);
   // The library refuses the same (the exception names the field and the limit).
   EpisodeOptions eo;
   eo.control_period_s = 1e-9;

@@ -1,24 +1,25 @@
 #pragma once
 /// Declared options (issue 11, modelled on OMPL's declareParam and Nav2's declared
-/// parameters): each option struct describes each of its fields once, in an
-/// OptionSet: the name (one spelling: the YAML key path, the JSON key path, and the
-/// CLI flag as the same name with dashes), the member, the type, the constraint (a
-/// range or the choice names), a one-line doc, and the default (read from a reference
-/// value of the struct). The YAML reader (scenarios), the JSON writer (`plan --json`,
-/// traces), the CLI flags with their --help text, the docs tables (docs/cli.md,
-/// docs/scenarios.md) and the per-field part of validate() are made from it.
+/// parameters; issue 24: one visitor per struct). Each option struct's fields are
+/// described once, by one visit function (OptionVisitor): the name (one spelling: the
+/// YAML key path, the JSON key path, and the CLI flag as the same name with dashes;
+/// the member path, CHARGENAV_MEMBER), the type, the constraint (a range or the choice
+/// names), a one-line doc; the defaults are read from a reference value of the struct.
+/// The OptionSet built from it is what the YAML reader (scenarios), the JSON writer
+/// (`plan --json`, traces), the CLI flags with their --help text, the docs tables
+/// (docs/cli.md, docs/scenarios.md), Python's keywords and the per-field part of
+/// validate() go through.
 ///
-/// NB: for I/O and validation only: no hot loop goes through it (the getters and
-/// setters are std::functions over plain members).
+/// NB: for I/O and validation only: no hot loop goes through it.
 ///
 /// Validation messages have one format everywhere (OptionSpec::check, option_error):
 ///     <field>: expected <what>, got <value>
 /// e.g. "dwa.weights.alpha: expected a non-negative number, got -1"; the YAML reader
 /// puts "FILE:LINE: field '<path>': " in front instead.
-#include <functional>
 #include <initializer_list>
 #include <type_traits>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -65,6 +66,10 @@ struct OptionBounds {
 /// The description of one option (everything but its member).
 struct OptionSpec {
   std::string name;  ///< dotted path inside its set ("improved.w1_min")
+  /// The C++ member path it reaches ("improved.w1_min"; empty for a selector without a
+  /// member). Equal to the name but for the exceptions OptionMore::name gives.
+  std::string path;
+  bool has_member = true;  ///< false: a selector that only chooses the defaults
   OptionKind kind = OptionKind::real;
   std::string doc;   ///< one line
   OptionBounds bounds{};
@@ -72,7 +77,7 @@ struct OptionSpec {
   std::string what;  ///< wording of the constraint when the generated one is not enough
   unsigned surfaces = kOptionEverywhere;
   /// Chooses the defaults the other fields start from (e.g. SearchOptions' planner):
-  /// applied first, through OptionSet::select.
+  /// applied first, by OptionSet::apply_preset.
   bool selector = false;
   /// Real options: the value in files = the member times this (e.g. deg for rad).
   double scale = 1.0;
@@ -128,172 +133,263 @@ std::vector<std::pair<std::string, E>> choice_names(std::initializer_list<E> val
   return out;
 }
 
-/// One field of an OptionSet: its spec and its member's getter and setter.
-template <class T>
-struct OptionField : OptionSpec {
-  std::function<OptionValue(const T&)> get;         ///< null for a selector without a member
-  std::function<void(T&, const OptionValue&)> set;  ///< null for selectors
+/// Extras of one declaration (OptionVisitor's last argument; all optional).
+struct OptionMore {
+  std::string_view what{};                ///< OptionSpec::what
+  unsigned surfaces = kOptionEverywhere;  ///< OptionSpec::surfaces
+  bool selects = false;                   ///< OptionSpec::selector (applied by OptionSet::apply_preset)
+  /// Real options: files show member * scale_num / scale_den (deg for a member in rad:
+  /// 180, pi); the member is set to value * scale_den / scale_num.
+  double scale_num = 1.0, scale_den = 1.0;
+  /// The declared name when it is not the member path. NB: each use is an exception
+  /// with its reason beside it; tests/cli/test_option_names.cpp lists them all.
+  std::string_view name{};
+  /// include: the sub-struct's names without a prefix (its member path still has one).
+  bool flat = false;
 };
+
+/// The member and its path as one visitor argument: CHARGENAV_MEMBER(o, weights.alpha)
+/// is `o.weights.alpha, "weights.alpha"`, so a declared name is its member path by
+/// construction (unless OptionMore::name says otherwise).
+#define CHARGENAV_MEMBER(o, path) (o).path, #path
 
 /// A given value for a field, by name (what the readers collect before applying).
 using OptionAssignment = std::pair<std::string, OptionValue>;
 
-/// The declared options of T. Build once (a function-local static), then read.
+template <class T>
+class OptionSet;
+
+/// Walks the declared fields of one object: the one description of an options struct
+/// is a function `template <class O> void visit(OptionVisitor& v, O& o)` (O the struct or
+/// its const) calling real/integer/flag/choice/selector/include once per field, in the
+/// order of the docs tables. OptionSet runs it to describe the fields (on its
+/// reference), read an object's values, and set the given ones; nothing else reaches
+/// the members. NB: for I/O and validation only; no hot loop goes through it.
+class OptionVisitor {
+ public:
+  enum class Mode {
+    describe,  ///< record every field's spec and value (a const object)
+    read,      ///< record every field's value (a const object)
+    write,     ///< set the fields named in `given` (selectors excepted)
+    preset,    ///< apply the included sets' presets for the selectors in `given`
+  };
+  explicit OptionVisitor(Mode mode, const std::vector<OptionAssignment>* given = nullptr)
+      : mode_(mode), given_(given) {}
+
+  /// A double member within `b`.
+  template <class M>
+  void real(M& member, std::string_view path, OptionBounds b, std::string_view doc, const OptionMore& more = {}) {
+    OptionSpec s = spec(path, OptionKind::real, doc, more);
+    s.bounds = b;
+    s.scale = more.scale_num / more.scale_den;
+    if (recording()) return record(std::move(s), static_cast<double>(member) * more.scale_num / more.scale_den);
+    if constexpr (!std::is_const_v<M>)
+      if (const OptionValue* v = given(s)) member = std::get<double>(*v) * more.scale_den / more.scale_num;
+  }
+  /// An integer member (int, long long, uint64, size_t) within lo..hi.
+  template <class M>
+  void integer(M& member, std::string_view path, long long lo, long long hi, std::string_view doc,
+               const OptionMore& more = {}) {
+    OptionSpec s = spec(path, OptionKind::integer, doc, more);
+    s.bounds = OptionBounds::closed(static_cast<double>(lo), static_cast<double>(hi));
+    if (recording()) return record(std::move(s), static_cast<long long>(member));
+    if constexpr (!std::is_const_v<M>)
+      if (const OptionValue* v = given(s)) member = static_cast<M>(std::get<long long>(*v));
+  }
+  /// A bool member.
+  template <class M>
+  void flag(M& member, std::string_view path, std::string_view doc, const OptionMore& more = {}) {
+    OptionSpec s = spec(path, OptionKind::boolean, doc, more);
+    if (recording()) return record(std::move(s), static_cast<bool>(member));
+    if constexpr (!std::is_const_v<M>)
+      if (const OptionValue* v = given(s)) member = std::get<bool>(*v);
+  }
+  /// An enum member and its names (one spelling each).
+  template <class M, class E>
+  void choice(M& member, std::string_view path, const std::vector<std::pair<std::string, E>>& names,
+              std::string_view doc, const OptionMore& more = {}) {
+    static_assert(std::is_same_v<std::remove_const_t<M>, E>, "the names are of the member's enum");
+    OptionSpec s = spec(path, OptionKind::choice, doc, more);
+    for (const auto& [n, e] : names) s.choices.push_back(n);
+    if (recording()) {
+      std::string name = "?";
+      for (const auto& [n, e] : names)
+        if (e == member) name = n;
+      return record(std::move(s), std::move(name));
+    }
+    if constexpr (!std::is_const_v<M>)
+      if (const OptionValue* v = given(s))
+        for (const auto& [n, e] : names)
+          if (n == std::get<std::string>(*v)) member = e;
+  }
+  /// A choice that selects the defaults without a member (SearchOptions' `reading`):
+  /// only OptionSet::apply_preset reads it.
+  void selector(std::string_view name, std::vector<std::string> names, std::string_view doc,
+                const OptionMore& more = {}) {
+    OptionSpec s = spec(name, OptionKind::choice, doc, more);
+    s.path.clear();
+    s.has_member = false;
+    s.selector = true;
+    s.choices = std::move(names);
+    if (recording()) record(std::move(s), std::nullopt);
+  }
+  /// Every field of `sub` (declared by `set`) under `path` (or more.name), e.g.
+  /// include(dwa_option_set(), CHARGENAV_MEMBER(o, dwa)).
+  template <class S>
+  void include(const OptionSet<std::remove_const_t<S>>& set, S& sub, std::string_view path,
+               const OptionMore& more = {});
+
+  const std::vector<OptionSpec>& specs() const noexcept { return specs_; }
+  const std::vector<std::optional<OptionValue>>& values() const noexcept { return values_; }
+
+ private:
+  bool recording() const noexcept { return mode_ == Mode::describe || mode_ == Mode::read; }
+  OptionSpec spec(std::string_view path, OptionKind kind, std::string_view doc, const OptionMore& more) const {
+    OptionSpec s;
+    s.name = join_option_path(prefix_, more.name.empty() ? path : more.name);
+    s.path = join_option_path(path_prefix_, path);
+    s.kind = kind;
+    s.what = std::string(more.what);
+    s.surfaces = more.surfaces;
+    s.selector = more.selects;
+    if (mode_ == Mode::describe) s.doc = std::string(doc);
+    return s;
+  }
+  void record(OptionSpec s, std::optional<OptionValue> v) {
+    if (mode_ == Mode::describe) specs_.push_back(std::move(s));
+    values_.push_back(std::move(v));
+  }
+  /// The value given for `s` (write mode; selectors are apply_preset's), else null.
+  const OptionValue* given(const OptionSpec& s) const {
+    if (mode_ != Mode::write || s.selector) return nullptr;
+    for (const auto& [n, v] : *given_)
+      if (n == s.name) return &v;
+    return nullptr;
+  }
+
+  Mode mode_;
+  const std::vector<OptionAssignment>* given_;
+  std::string prefix_, path_prefix_;
+  std::vector<OptionSpec> specs_;
+  std::vector<std::optional<OptionValue>> values_;
+};
+
+/// The declared options of T: its visit function, a reference value (the documented
+/// defaults) and, for a set with selectors, its preset (the defaults a selection starts
+/// from). Build once (a function-local static), then read. Readers apply given values
+/// in two visible steps: apply_preset() (the selectors: SearchOptions' planner and
+/// reading, RobotModel's kind), then apply() (every other field on top).
 template <class T>
 class OptionSet {
  public:
-  /// Resets `o` from the selectors given (name, value pairs; may be empty).
-  using SelectFn = std::function<void(T&, const std::vector<OptionAssignment>&)>;
+  using Visit = void (*)(OptionVisitor&, T&);
+  using VisitConst = void (*)(OptionVisitor&, const T&);
+  /// Resets `o` from the selectors given (name, value pairs of this set's own selectors).
+  using Preset = void (*)(T&, const std::vector<OptionAssignment>&);
 
-  /// `reference`: where the documented defaults are read from.
-  explicit OptionSet(T reference = T{}) : reference_(std::move(reference)) {}
-
-  /// A double member; `member` is a captureless `[](auto& o) -> auto& { return o.x; }`.
-  template <class F>
-  OptionSet& real(std::string name, F member, OptionBounds b, std::string doc) {
-    OptionField<T> f = base(std::move(name), OptionKind::real, std::move(doc));
-    f.bounds = b;
-    f.get = [member](const T& o) -> OptionValue { return static_cast<double>(member(const_cast<T&>(o))); };
-    f.set = [member](T& o, const OptionValue& v) { member(o) = std::get<double>(v); };
-    fields_.push_back(std::move(f));
-    return *this;
-  }
-  /// An integer member (int, long long, uint64, size_t) within [lo, hi].
-  template <class F>
-  OptionSet& integer(std::string name, F member, long long lo, long long hi, std::string doc) {
-    OptionField<T> f = base(std::move(name), OptionKind::integer, std::move(doc));
-    f.bounds = OptionBounds::closed(static_cast<double>(lo), static_cast<double>(hi));
-    f.get = [member](const T& o) -> OptionValue { return static_cast<long long>(member(const_cast<T&>(o))); };
-    f.set = [member](T& o, const OptionValue& v) {
-      auto& m = member(o);
-      m = static_cast<std::remove_reference_t<decltype(m)>>(std::get<long long>(v));
-    };
-    fields_.push_back(std::move(f));
-    return *this;
-  }
-  /// A bool member.
-  template <class F>
-  OptionSet& flag(std::string name, F member, std::string doc) {
-    OptionField<T> f = base(std::move(name), OptionKind::boolean, std::move(doc));
-    f.get = [member](const T& o) -> OptionValue { return static_cast<bool>(member(const_cast<T&>(o))); };
-    f.set = [member](T& o, const OptionValue& v) { member(o) = std::get<bool>(v); };
-    fields_.push_back(std::move(f));
-    return *this;
-  }
-  /// An enum member and its names (one spelling each).
-  template <class E, class F>
-  OptionSet& choice(std::string name, F member, std::vector<std::pair<std::string, E>> names, std::string doc) {
-    OptionField<T> f = base(std::move(name), OptionKind::choice, std::move(doc));
-    for (const auto& [n, e] : names) f.choices.push_back(n);
-    f.get = [member, names](const T& o) -> OptionValue {
-      const E e = member(const_cast<T&>(o));
-      for (const auto& [n, x] : names)
-        if (x == e) return n;
-      return std::string("?");
-    };
-    f.set = [member, names](T& o, const OptionValue& v) {
-      for (const auto& [n, x] : names)
-        if (n == std::get<std::string>(v)) member(o) = x;
-    };
-    fields_.push_back(std::move(f));
-    return *this;
-  }
-  /// A choice that selects the defaults (SearchOptions' `reading`): no member.
-  OptionSet& selector(std::string name, std::vector<std::string> names, std::string doc) {
-    OptionField<T> f = base(std::move(name), OptionKind::choice, std::move(doc));
-    f.choices = std::move(names);
-    f.selector = true;
-    fields_.push_back(std::move(f));
-    return *this;
-  }
-  /// Every field of `sub` under `prefix` ("dwa"), reached through `part` (o -> o.dwa).
-  template <class U, class P>
-  OptionSet& include(const std::string& prefix, const OptionSet<U>& sub, P part) {
-    for (const OptionField<U>& s : sub.fields()) {
-      OptionField<T> f;
-      static_cast<OptionSpec&>(f) = s;
-      f.name = join_option_path(prefix, s.name);
-      if (s.get) f.get = [part, g = s.get](const T& o) { return g(part(const_cast<T&>(o))); };
-      if (s.set) f.set = [part, st = s.set](T& o, const OptionValue& v) { st(part(o), v); };
-      fields_.push_back(std::move(f));
-    }
-    if (sub.select_fn()) sub_selects_.push_back({prefix, [part, fn = sub.select_fn()](T& o, const std::vector<OptionAssignment>& a) {
-                                                    fn(part(o), a);
-                                                  }});
-    return *this;
+  OptionSet(T reference, Visit visit, VisitConst visit_const, Preset preset = nullptr)
+      : reference_(std::move(reference)), visit_(visit), visit_const_(visit_const), preset_(preset) {
+    OptionVisitor v(OptionVisitor::Mode::describe);
+    visit_const_(v, reference_);
+    fields_ = v.specs();
   }
 
-  // Modifiers of the field added last.
-  OptionSet& what(std::string w) { fields_.back().what = std::move(w); return *this; }
-  OptionSet& only(unsigned surfaces) { fields_.back().surfaces = surfaces; return *this; }
-  OptionSet& selects() { fields_.back().selector = true; return *this; }
-  /// Files show member * num / den (a real option kept in rad, written in deg:
-  /// scaled(180, pi)); the member is set to value * den / num.
-  OptionSet& scaled(double num, double den) {
-    OptionField<T>& f = fields_.back();
-    f.scale = num / den;
-    auto g = f.get;
-    auto st = f.set;
-    f.get = [g, num, den](const T& o) -> OptionValue { return std::get<double>(g(o)) * num / den; };
-    f.set = [st, num, den](T& o, const OptionValue& v) { st(o, std::get<double>(v) * den / num); };
-    return *this;
-  }
-  OptionSet& on_select(SelectFn fn) { select_ = std::move(fn); return *this; }
-
-  const std::vector<OptionField<T>>& fields() const noexcept { return fields_; }
+  const std::vector<OptionSpec>& fields() const noexcept { return fields_; }
   const T& reference() const noexcept { return reference_; }
-  const SelectFn& select_fn() const noexcept { return select_; }
-  const OptionField<T>* find(std::string_view name) const noexcept {
+  const OptionSpec* find(std::string_view name) const noexcept {
     for (const auto& f : fields_)
       if (f.name == name) return &f;
     return nullptr;
   }
-
-  /// Applies `given`: the selectors first (the set's own, then each included set's
-  /// with its prefix stripped), then every other field in order. Each value is checked
-  /// (OptionSpec::check, field named `prefix`.name); throws InvalidInput.
-  void apply(T& o, const std::vector<OptionAssignment>& given, std::string_view prefix = {}) const {
-    std::vector<OptionAssignment> own;
-    for (const auto& [n, v] : given) {
-      const OptionField<T>* f = find(n);
-      if (f == nullptr) option_error(join_option_path(prefix, n), "a declared option", "an unknown name");
-      f->check(v, join_option_path(prefix, n));
-      if (f->selector && n.find('.') == std::string::npos) own.emplace_back(n, v);
-    }
-    if (!own.empty() && select_) select_(o, own);
-    for (const auto& [pre, fn] : sub_selects_) {
-      std::vector<OptionAssignment> sel;
-      for (const auto& [n, v] : given)
-        if (n.size() > pre.size() && n.compare(0, pre.size(), pre) == 0 && n[pre.size()] == '.' && find(n)->selector)
-          sel.emplace_back(n.substr(pre.size() + 1), v);
-      if (!sel.empty()) fn(o, sel);
-    }
-    for (const auto& [n, v] : given) {
-      const OptionField<T>* f = find(n);
-      if (!f->selector && f->set) f->set(o, v);
-    }
+  /// `o`'s value of each field, in the order of fields() (none for a selector without a member).
+  std::vector<std::optional<OptionValue>> values(const T& o) const {
+    OptionVisitor v(OptionVisitor::Mode::read);
+    visit_const_(v, o);
+    return v.values();
+  }
+  /// `o`'s value of the field `name` (a declared field with a member).
+  OptionValue value(const T& o, std::string_view name) const {
+    const std::vector<std::optional<OptionValue>> all = values(o);
+    for (std::size_t i = 0; i < fields_.size(); ++i)
+      if (fields_[i].name == name && all[i]) return *all[i];
+    option_error(name, "a declared option with a member", "an unknown name");
   }
 
+  /// Step 1 of applying `given`: each value checked (OptionSpec::check, field named
+  /// `prefix`.name), then the selectors among them reset `o` to the defaults they choose:
+  /// this set's own preset first, then each included set's (with its prefix stripped).
+  void apply_preset(T& o, const std::vector<OptionAssignment>& given, std::string_view prefix = {}) const {
+    check_given(given, prefix);
+    std::vector<OptionAssignment> own, all;
+    for (const auto& a : given)
+      if (find(a.first)->selector) (a.first.find('.') == std::string::npos ? own : all).push_back(a);
+    if (!own.empty() && preset_ != nullptr) preset_(o, own);
+    if (all.empty()) return;
+    OptionVisitor v(OptionVisitor::Mode::preset, &all);
+    visit_(v, o);
+  }
+  /// Step 2: each value checked, then every field but the selectors set to its value.
+  void apply(T& o, const std::vector<OptionAssignment>& given, std::string_view prefix = {}) const {
+    check_given(given, prefix);
+    OptionVisitor v(OptionVisitor::Mode::write, &given);
+    visit_(v, o);
+  }
   /// Checks every field of `o` against its constraint ("<prefix>.<name>: expected ...").
   void validate(const T& o, std::string_view prefix) const {
-    for (const auto& f : fields_)
-      if (f.get) f.check(f.get(o), join_option_path(prefix, f.name));
+    const std::vector<std::optional<OptionValue>> all = values(o);
+    for (std::size_t i = 0; i < fields_.size(); ++i)
+      if (all[i]) fields_[i].check(*all[i], join_option_path(prefix, fields_[i].name));
   }
 
+  Visit visit_fn() const noexcept { return visit_; }
+  VisitConst visit_const_fn() const noexcept { return visit_const_; }
+  Preset preset_fn() const noexcept { return preset_; }
+
  private:
-  OptionField<T> base(std::string name, OptionKind kind, std::string doc) const {
-    OptionField<T> f;
-    f.name = std::move(name);
-    f.kind = kind;
-    f.doc = std::move(doc);
-    return f;
+  void check_given(const std::vector<OptionAssignment>& given, std::string_view prefix) const {
+    for (const auto& [n, v] : given) {
+      const OptionSpec* f = find(n);
+      if (f == nullptr) option_error(join_option_path(prefix, n), "a declared option", "an unknown name");
+      f->check(v, join_option_path(prefix, n));
+    }
   }
 
   T reference_;
-  std::vector<OptionField<T>> fields_;
-  SelectFn select_;
-  std::vector<std::pair<std::string, SelectFn>> sub_selects_;
+  Visit visit_;
+  VisitConst visit_const_;
+  Preset preset_;
+  std::vector<OptionSpec> fields_;
 };
+
+template <class S>
+void OptionVisitor::include(const OptionSet<std::remove_const_t<S>>& set, S& sub, std::string_view path,
+                            const OptionMore& more) {
+  const std::string name = more.flat ? std::string() : more.name.empty() ? std::string(path) : std::string(more.name);
+  if constexpr (!std::is_const_v<S>) {
+    // NB: the included set's preset, for its selectors under this prefix (a set included
+    // without a prefix has none to select).
+    if (mode_ == Mode::preset && !name.empty() && set.preset_fn() != nullptr) {
+      const std::string pre = join_option_path(prefix_, name) + ".";
+      std::vector<OptionAssignment> sel;
+      for (const auto& [n, v] : *given_)
+        if (n.size() > pre.size() && n.compare(0, pre.size(), pre) == 0 && n.find('.', pre.size()) == std::string::npos)
+          sel.emplace_back(n.substr(pre.size()), v);
+      if (!sel.empty()) set.preset_fn()(sub, sel);
+    }
+  }
+  const std::string keep = prefix_, keep_path = path_prefix_;
+  prefix_ = join_option_path(prefix_, name);
+  path_prefix_ = join_option_path(path_prefix_, path);
+  if constexpr (std::is_const_v<S>) {
+    // NB: the const visit (describe, read) of the sub-struct, through the set's own
+    // visit function for const objects.
+    set.visit_const_fn()(*this, sub);
+  } else {
+    set.visit_fn()(*this, sub);
+  }
+  prefix_ = keep;
+  path_prefix_ = keep_path;
+}
 
 /// One row of a docs table (options_markdown).
 struct OptionDocRow {
@@ -316,13 +412,16 @@ std::string options_markdown(const OptionSet<T>& set, unsigned surface, const st
   std::vector<std::string> headers;
   for (const auto& r : refs) headers.push_back(r.first);
   std::vector<OptionDocRow> rows;
-  for (const OptionField<T>& f : set.fields()) {
+  std::vector<std::vector<std::optional<OptionValue>>> values;
+  for (const auto& r : refs) values.push_back(set.values(r.second));
+  for (std::size_t i = 0; i < set.fields().size(); ++i) {
+    const OptionSpec& f = set.fields()[i];
     if (!f.on(surface)) continue;
     OptionDocRow row;
     row.name = surface == kOptionCli ? f.cli_flag(cli_prefix) : join_option_path(name_prefix, f.name);
     row.accepts = f.expectation();
     row.doc = f.doc;
-    for (const auto& r : refs) row.defaults.push_back(f.get ? format_option_value(f.get(r.second), true) : f.choices.front());
+    for (const auto& v : values) row.defaults.push_back(v[i] ? format_option_value(*v[i], true) : f.choices.front());
     rows.push_back(std::move(row));
   }
   return option_rows_markdown(rows, headers);

@@ -128,7 +128,7 @@ struct StandStillOptions {
 /// are each driven to at the acceleration limits (the twist moves toward v* by a_i dt
 /// per axis every rollout step, accelerate_toward, then holds it; exact arcs), and
 /// judged over rollout poses 1..steps against the static bound and the moving
-/// obstacles (predicted when predict_moving_obstacles): first by how long the
+/// obstacles (predicted when predict_moving): first by how long the
 /// manoeuvre stays safe (its time to the first unsafe pose, by the DWA's conservative
 /// clearance), then by its smallest clearance. The command is the manoeuvre's first
 /// step, which lies in the dynamic window. A Mecanum base thus strafes out of the way
@@ -137,11 +137,14 @@ struct StandStillOptions {
 struct EscapeOptions {
   bool enabled = false;
   int steps = 20;  ///< rollout poses (after the start) a manoeuvre is judged over (capped at the horizon)
-  int vx_targets = 7;  ///< target values per axis, evenly spaced over Vs including both ends
-  int vy_targets = 7;  ///< holonomic robots only
-  /// Three: -wz_max, 0, wz_max. Finer turning targets made it worse: turning swings a
-  /// rectangle's corners, which the covering discs the clearance is judged on only bound.
-  int wz_targets = 3;
+  /// Target values per axis, evenly spaced over Vs including both ends.
+  struct Targets {
+    int vx = 7;
+    int vy = 7;  ///< holonomic robots only
+    /// Three: -wz_max, 0, wz_max. Finer turning targets made it worse: turning swings a
+    /// rectangle's corners, which the covering discs the clearance is judged on only bound.
+    int wz = 3;
+  } targets;
   /// Rank manoeuvres by how long they stay clear of the *static* obstacles first, then
   /// by how long they stay safe of everything, then by their smallest clearance. A
   /// static contact is certain; a predicted moving obstacle (a track grown by its
@@ -154,7 +157,7 @@ struct EscapeOptions {
 /// buffers): a scenario asking for 10^9 samples is refused with the field and the limit
 /// named instead of failing with bad_alloc. Raise them when more is really needed.
 struct DwaLimits {
-  /// vx_samples * vy_samples * wz_samples (+ the brake sample); vy counts for every robot.
+  /// samples.vx * samples.vy * samples.wz (+ the brake sample); vy counts for every robot.
   /// Default 100000 (the presets use 2001; a candidate is about 130 bytes).
   long long max_samples = 100000;
   /// samples * (horizon_s / dt_s + 1): the rollout pose buffer (24 bytes a pose).
@@ -179,7 +182,7 @@ enum class StopMode {
 struct DwaOptions {
   /// T of the dynamic window [v - a T, v + a T]: the time until the next command (s).
   double control_period_s = 0.1;
-  SamplingOptions sampling{};
+  SamplingOptions samples{};
   RolloutOptions rollout{};
   SafetyOptions safety{};
   DwaWeights weights{};
@@ -194,7 +197,7 @@ struct DwaOptions {
   EscapeOptions escape{};                       ///< when nothing is admissible (brake)
   /// Improvement 3: moving obstacles at position + velocity * t along the rollout
   /// (off: at their current positions, the traditional "as seen now").
-  bool predict_moving_obstacles = false;
+  bool predict_moving = false;
   DwaLimits limits{};  ///< buffer sizes validate() accepts
 
   /// Throws InvalidInput naming the first bad field (and, for sizes, the limit).

@@ -34,7 +34,7 @@ struct MovingObstacle {
   /// grown by growth_mps * t (its Minkowski sum with a disc of that radius), so a tracked
   /// obstacle whose velocity is uncertain claims the region it may reach. 0 for an
   /// obstacle known exactly (the ideal sensor). Read only where obstacles are predicted
-  /// (DwaOptions::predict_moving_obstacles).
+  /// (DwaOptions::predict_moving).
   double growth_mps = 0.0;
 
   /// Position after `t` seconds at constant velocity.

@@ -37,9 +37,9 @@ DynamicWindow dynamic_window(const RobotModel& robot, const Twist2& current, dou
 
 /// Options of the sample grid over the window.
 struct SamplingOptions {
-  int vx_samples = 20;  ///< values per axis, evenly spaced including both ends (Nav2 DWB defaults)
-  int vy_samples = 5;   ///< holonomic robots only; a differential drive always uses vy = 0
-  int wz_samples = 20;
+  int vx = 20;  ///< values per axis, evenly spaced including both ends (Nav2 DWB defaults)
+  int vy = 5;   ///< holonomic robots only; a differential drive always uses vy = 0
+  int wz = 20;
   /// Replace the axis value nearest to 0 by exactly 0 when 0 lies inside the window,
   /// so "no strafing" / "no turning" / "stop" are always representable.
   bool snap_zero = true;
