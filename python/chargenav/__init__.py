@@ -100,9 +100,11 @@ class Mecanum(RobotModel):
     fields changed: r = 0.076 m, lx = 0.30 m, ly = 0.25 m, w_max = 15 rad/s,
     vx in [-0.5, 1.0] m/s, |vy| <= 0.6 m/s, |wz| <= 1.5 rad/s, a = (1, 1, 2), a 0.45 m disc.
 
-    Keywords: wheel_radius_m, half_length_m, half_width_m, vx_min, vx_max, vy_max, wz_max,
-    ax, ay, awz, wheel_speed_max, footprint_radius_m or footprint=(length, width),
-    covering_circles. ValueError for an invalid robot (the library's message).
+    Keywords: the declared robot options (docs/scenarios.md, robot.*) with '_' for '.'
+    (velocity_vx_max, accel_ax, footprint_radius_m, mecanum_wheel_radius_m, ...), or the
+    shorter wheel_radius_m, half_length_m, half_width_m, vx_min, vx_max, vy_max, wz_max,
+    ax, ay, awz, covering_circles; footprint=(length, width) for a rectangle. TypeError
+    for any other keyword, ValueError for an invalid robot (the library's message).
     """
 
     def __init__(self, **fields: _Any) -> None:

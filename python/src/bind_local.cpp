@@ -9,68 +9,71 @@
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/fusion/fusion.hpp"
 #include "common.hpp"
+#include "options.hpp"
 
 namespace chargenav::python {
 
 namespace {
 
-/// The kind's default robot with the keyword options on top (validated).
+/// The kind's default robot with the keyword options on top (validated): the declared
+/// RobotModel names with '_' for '.' (velocity_vx_max, footprint_radius_m,
+/// mecanum_wheel_radius_m, ...), the shorter spellings of before (vx_max, ax,
+/// wheel_radius_m and half_length_m / half_track_m of the kind's own wheels, ...) and
+/// footprint=(L, W) for a rectangle.
 RobotModel make_robot(const std::string& kind, const py::kwargs& kwargs) {
   if (kind != "mecanum" && kind != "differential")
     throw InvalidInput("kind: expected 'mecanum' or 'differential', got '" + kind + "'");
-  RobotModel r = kind == "mecanum" ? default_mecanum_robot() : default_diff_drive_robot();
   Kwargs kw(kwargs, kind == "mecanum" ? "Mecanum" : "DiffDrive");
-  if (kind == "mecanum") {
-    kw.get("wheel_radius_m", r.mecanum.wheel_radius_m);
-    kw.get("half_length_m", r.mecanum.half_length_m);
-    kw.get("half_width_m", r.mecanum.half_width_m);
-  } else {
-    kw.get("wheel_radius_m", r.diff.wheel_radius_m);
-    kw.get("half_track_m", r.diff.half_track_m);
-  }
-  kw.get("vx_min", r.velocity.vx_min);
-  kw.get("vx_max", r.velocity.vx_max);
-  kw.get("vy_max", r.velocity.vy_max);
-  kw.get("wz_max", r.velocity.wz_max);
-  kw.get("ax", r.accel.ax);
-  kw.get("ay", r.accel.ay);
-  kw.get("awz", r.accel.awz);
-  kw.get("wheel_speed_max", r.wheel_speed_max);
-  kw.get("footprint_radius_m", r.footprint.radius_m);
+  KeywordAliases aliases = {{"vx_min", "velocity.vx_min"}, {"vx_max", "velocity.vx_max"},
+                            {"vy_max", "velocity.vy_max"}, {"wz_max", "velocity.wz_max"},
+                            {"ax", "accel.ax"},           {"ay", "accel.ay"},
+                            {"awz", "accel.awz"},         {"covering_circles", "footprint.covering_circles"}};
+  if (kind == "mecanum")
+    aliases.insert(aliases.end(), {{"wheel_radius_m", "mecanum.wheel_radius_m"},
+                                   {"half_length_m", "mecanum.half_length_m"},
+                                   {"half_width_m", "mecanum.half_width_m"}});
+  else
+    aliases.insert(aliases.end(), {{"wheel_radius_m", "diff.wheel_radius_m"}, {"half_track_m", "diff.half_track_m"}});
+  std::vector<OptionAssignment> given = {{"kind", kind}};
+  for (OptionAssignment& a : keyword_options(robot_option_set().fields(), kOptionYaml, kw, aliases, {"kind"}))
+    given.push_back(std::move(a));
   if (kw.has("footprint")) {
     const Vec2 lw = to_vec2(kw.raw("footprint"), "footprint");
-    r.footprint.shape = FootprintShape::rectangle;
-    r.footprint.length_m = lw.x;
-    r.footprint.width_m = lw.y;
+    given.insert(given.end(), {{"footprint.shape", std::string("rectangle")},
+                               {"footprint.length_m", lw.x},
+                               {"footprint.width_m", lw.y}});
   }
-  kw.get("covering_circles", r.footprint.covering_circles);
   kw.finish();
+  RobotModel r;
+  robot_option_set().apply_preset(r, given, "robot");
+  robot_option_set().apply(r, given, "robot");
   r.validate();
   return r;
 }
 
+/// The preset's DWA options with the keyword options on top (validated): the declared
+/// DwaOptions names with '_' for '.' (weights_alpha, samples_vx, horizon_s,
+/// dynamic_heading_gain, escape_targets_wz, ...) and the shorter spellings of before.
 DwaOptions make_dwa_options(const std::string& preset, double period, const py::kwargs& kwargs) {
   DwaOptions o = parse_preset(preset) == Preset::improved ? improved_dwa() : traditional_dwa();
   o.control_period_s = period;
   Kwargs kw(kwargs, "DwaPlanner");
-  kw.get("alpha", o.weights.alpha);
-  kw.get("beta", o.weights.beta);
-  kw.get("gamma", o.weights.gamma);
-  kw.get("delta", o.weights.delta);
-  kw.get("epsilon", o.weights.epsilon);
-  kw.get("horizon_s", o.rollout.horizon_s);
-  kw.get("dt_s", o.rollout.dt_s);
-  kw.get("vx_samples", o.samples.vx);
-  kw.get("vy_samples", o.samples.vy);
-  kw.get("wz_samples", o.samples.wz);
-  kw.get("clearance_cap_m", o.safety.clearance_cap_m);
-  kw.get("safety_margin_m", o.safety.safety_margin_m);
-  kw.get("outside_map_blocked", o.safety.outside_map_blocked);
-  kw.get("dynamic_heading", o.dynamic_heading.enabled);
-  kw.get("guidance", o.guidance.enabled);
-  kw.get("escape", o.escape.enabled);
-  kw.get("predict_moving_obstacles", o.predict_moving);
+  const KeywordAliases aliases = {{"alpha", "weights.alpha"},
+                                  {"beta", "weights.beta"},
+                                  {"gamma", "weights.gamma"},
+                                  {"delta", "weights.delta"},
+                                  {"epsilon", "weights.epsilon"},
+                                  {"vx_samples", "samples.vx"},
+                                  {"vy_samples", "samples.vy"},
+                                  {"wz_samples", "samples.wz"},
+                                  {"dynamic_heading", "dynamic_heading.enabled"},
+                                  {"guidance", "guidance.enabled"},
+                                  {"escape", "escape.enabled"},
+                                  {"predict_moving_obstacles", "predict_moving"}};
+  const std::vector<OptionAssignment> given = keyword_options(dwa_option_set().fields(), kOptionYaml, kw, aliases);
   kw.finish();
+  dwa_option_set().apply_preset(o, given, "dwa");
+  dwa_option_set().apply(o, given, "dwa");
   o.validate();
   return o;
 }
@@ -253,9 +256,12 @@ DwaPlanner(robot, preset='improved', control_period_s=0.1, **options)
 
 The Dynamic Window Approach (docs/dwa.md): preset 'traditional' (G = alpha head + beta
 dist + gamma vel) or 'improved' (alpha(d), global guidance, moving-obstacle prediction).
-Options: alpha, beta, gamma, delta, epsilon, horizon_s, dt_s, vx_samples, vy_samples,
-wz_samples, clearance_cap_m, safety_margin_m, outside_map_blocked, dynamic_heading,
-guidance, escape, predict_moving_obstacles (the preset's values when omitted).
+Options: the declared DWA options (docs/scenarios.md, dwa.*) with '_' for '.'
+(weights_alpha, samples_vx, horizon_s, clearance_cap_m, guidance_enabled,
+dynamic_heading_gain, escape_targets_wz, predict_moving, normalisation, ...), or the
+shorter alpha, beta, gamma, delta, epsilon, vx_samples, vy_samples, wz_samples,
+dynamic_heading, guidance, escape, predict_moving_obstacles (the preset's values when
+omitted); any other keyword is a TypeError.
 Not thread-safe: one DwaPlanner per thread.
 )doc");
   dwa.def(py::init([](const RobotModel& robot, const std::string& preset, double period, py::kwargs kw) {

@@ -65,6 +65,11 @@ void declared_keywords(const OptionSet<T>& set, unsigned surface, Kwargs& kw, co
   }
 }
 
+std::string underscored(std::string name) {
+  std::replace(name.begin(), name.end(), '.', '_');
+  return name;
+}
+
 py::object option_py(const OptionValue& v) {
   if (const double* d = std::get_if<double>(&v)) return std::isfinite(*d) ? py::object(py::float_(*d)) : py::object(py::str(format_option_number(*d)));
   if (const long long* i = std::get_if<long long>(&v)) return py::int_(*i);
@@ -73,6 +78,27 @@ py::object option_py(const OptionValue& v) {
 }
 
 }  // namespace
+
+std::vector<OptionAssignment> keyword_options(const std::vector<OptionSpec>& fields, unsigned surface, Kwargs& kw,
+                                              const KeywordAliases& aliases, const std::vector<std::string>& skip) {
+  std::vector<OptionAssignment> out;
+  for (const OptionSpec& f : fields) {
+    if (!f.on(surface) || std::find(skip.begin(), skip.end(), f.name) != skip.end()) continue;
+    std::vector<std::string> keys = {underscored(f.name)};
+    for (const auto& [key, name] : aliases)
+      if (name == f.name) keys.push_back(key);
+    std::string from;
+    for (const std::string& key : keys) {
+      std::optional<OptionValue> v = keyword_value(f, kw, key);
+      if (!v) continue;
+      if (!from.empty())
+        throw InvalidInput("keywords '" + from + "' and '" + key + "': expected one of them, got both (" + f.name + ")");
+      from = key;
+      out.emplace_back(f.name, std::move(*v));
+    }
+  }
+  return out;
+}
 
 SearchOptions search_options(PlannerKind kind, const std::string& reading, double robot_radius, Kwargs& kw) {
   // NB: the declared options (search_option_set): the planner's defaults first, then the keywords.
@@ -95,12 +121,8 @@ RealismOptions realism_options(const RealismOptions& base, py::handle level, Kwa
     if (!py::isinstance<py::str>(level)) throw py::type_error("realism: expected a level name (str) or None");
     given.emplace_back("level", level.cast<std::string>());
   }
-  for (const OptionSpec& f : realism_option_set().fields()) {
-    if (f.name == "level") continue;
-    std::string key = f.name;
-    std::replace(key.begin(), key.end(), '.', '_');
-    if (auto v = keyword_value(f, kw, key)) given.emplace_back(f.name, std::move(*v));
-  }
+  for (OptionAssignment& a : keyword_options(realism_option_set().fields(), kOptionYaml, kw, {}, {"level"}))
+    given.push_back(std::move(a));
   RealismOptions o = base;
   realism_option_set().apply_preset(o, given, "realism");
   realism_option_set().apply(o, given, "realism");

@@ -35,6 +35,20 @@ SmoothOptions smooth_options(py::handle dict);
 /// R and the map edge counts as an obstacle (as `chargenav plan --smooth bezier`).
 SmoothOptions smooth_for_radius(SmoothOptions o, double robot_radius);
 
+/// Older keyword spellings of declared names (keyword -> declared name), e.g.
+/// {"alpha", "weights.alpha"}.
+using KeywordAliases = std::vector<std::pair<std::string, std::string>>;
+
+/// The keywords of the declared `fields` on `surface` (but `skip`): each field's keyword
+/// is its declared name with '_' for '.' (weights.alpha -> weights_alpha,
+/// samples.vx -> samples_vx), or one of its `aliases`; a field given under two
+/// spellings is a ValueError naming both. Returns (declared name, value) pairs for
+/// OptionSet::apply_preset/apply, which check the values; the caller's Kwargs::finish()
+/// refuses every other keyword.
+std::vector<OptionAssignment> keyword_options(const std::vector<OptionSpec>& fields, unsigned surface, Kwargs& kw,
+                                              const KeywordAliases& aliases = {},
+                                              const std::vector<std::string>& skip = {});
+
 /// The realism options of an episode (docs/python.md, "Realism"): `base` (the scenario's),
 /// or realism_level(level) when `level` is given (a str: ideal, realistic, harsh), with
 /// the keywords named as the declared realism.* options with '_' for '.' (pose_noise_m,

@@ -77,6 +77,41 @@ def test_dwa_step_with_hand_made_context():
         cn.DwaPlanner(cn.Mecanum(), vx_samples=0)
 
 
+def test_dwa_and_robot_keywords_are_the_declared_names():
+    """Issue 24: a keyword is a declared name with '_' for '.', the older spellings kept."""
+    m = dwa_room()
+    field = cn.distance_field(m)
+    args = (m, (2.0, 3.0, 0.0), (0.3, 0.0, 0.0), (8.0, 3.0))
+    base = cn.DwaPlanner(cn.Mecanum(), "improved").step(*args, field=field)
+    new = cn.DwaPlanner(cn.Mecanum(), "improved", samples_vx=7, weights_alpha=0.4).step(*args, field=field)
+    old = cn.DwaPlanner(cn.Mecanum(), "improved", vx_samples=7, alpha=0.4).step(*args, field=field)
+    assert len(new.total) == len(old.total) != len(base.total)
+    assert new.command == old.command and np.array_equal(new.total, old.total)
+    # Names the hand-written keywords never had reach the planner too.
+    only_goal = cn.DwaPlanner(cn.Mecanum(), "improved", normalisation="none",
+                              escape_targets_wz=5).step(*args, field=field)
+    assert only_goal.status == "ok"
+    with pytest.raises(ValueError, match=r"dwa\.samples\.vx: expected an integer in 1\.\.1000, got 0"):
+        cn.DwaPlanner(cn.Mecanum(), samples_vx=0)
+    with pytest.raises(ValueError, match="dwa.normalisation: expected one of sum, min_max, none"):
+        cn.DwaPlanner(cn.Mecanum(), normalisation="max")
+    with pytest.raises(ValueError, match="both"):
+        cn.DwaPlanner(cn.Mecanum(), alpha=0.1, weights_alpha=0.2)
+    with pytest.raises(TypeError, match="'weights_alfa'"):
+        cn.DwaPlanner(cn.Mecanum(), weights_alfa=0.1)
+    # The robot: declared names, the older spellings, the kind's own wheels.
+    a, b = cn.Mecanum(velocity_vx_max=0.8, accel_ax=0.5), cn.Mecanum(vx_max=0.8, ax=0.5)
+    assert repr(a) == repr(b) and repr(a) != repr(cn.Mecanum())
+    turn = (0.3, 0.0, 0.5)
+    d = cn.DiffDrive(half_track_m=0.3).inverse(turn)
+    assert np.array_equal(d, cn.DiffDrive(diff_half_track_m=0.3).inverse(turn))
+    assert not np.array_equal(d, cn.DiffDrive().inverse(turn))
+    with pytest.raises(ValueError, match="robot.velocity.vy_max: expected a non-negative number, got -1"):
+        cn.Mecanum(velocity_vy_max=-1.0)
+    with pytest.raises(TypeError, match="'vx_maximum'"):
+        cn.Mecanum(vx_maximum=1.0)
+
+
 def test_scenario_load_and_errors(tmp_path):
     sc = cn.Scenario.load(str(SCEN))
     assert sc.name == "paper_moving" and sc.moving_count == 4 and sc.seed == 3
