@@ -310,8 +310,8 @@ the rollouts `poses` (K, P, 3). The GIL is released while it plans.
   dwa.def("__repr__", [](const PyDwa& self) {
     const DwaOptions& o = self.dwa.options();
     return "DwaPlanner(" + std::string(o.guidance.enabled ? "improved" : "traditional") + ", alpha " +
-           fmt(o.weights.alpha) + ", beta " + fmt(o.weights.beta) + ", gamma " + fmt(o.weights.gamma) + ", delta " +
-           fmt(o.weights.delta) + ", horizon " + fmt(o.rollout.horizon_s) + " s)";
+           fmt(o.critics.head.weight) + ", beta " + fmt(o.critics.dist.weight) + ", gamma " + fmt(o.critics.vel.weight) + ", delta " +
+           fmt(o.critics.goal.weight) + ", horizon " + fmt(o.rollout.horizon_s) + " s)";
   });
 }
 

@@ -13,15 +13,23 @@ inline double len(Vec2 v) noexcept { return std::sqrt(v.x * v.x + v.y * v.y); }
 inline double len(double x, double y) noexcept { return std::sqrt(x * x + y * y); }
 }  // namespace
 
-std::string_view critic_name(CriticId id) noexcept {
-  switch (id) {
-    case CriticId::head: return "head";
-    case CriticId::dist: return "dist";
-    case CriticId::vel: return "vel";
-    case CriticId::goal: return "goal";
-    case CriticId::align: return "align";
-  }
-  return "?";
+namespace {
+
+/// The built-in critics' own declared options, under DwaOptions' `critics.` (the five of
+/// issue 11 are declared with DwaOptions, src/local/local_options.cpp, under their older
+/// names). A new built-in critic declares its weight and options here, e.g.
+///   v.real(CHARGENAV_MEMBER(c, lateral.weight), OptionBounds::non_negative(), "weight of lateral");
+template <class O>
+void visit_critics(OptionVisitor& v, O& c) {
+  (void)v;
+  (void)c;
+}
+
+}  // namespace
+
+const OptionSet<DwaCritics>& critic_option_set() {
+  static const OptionSet<DwaCritics> set(DwaCritics{}, visit_critics<DwaCritics>, visit_critics<const DwaCritics>);
+  return set;
 }
 
 double HeadingCritic::score(const Trajectory& t, const CriticContext& c) const noexcept {

@@ -1,6 +1,7 @@
 #include "chargenav/local/dwa.hpp"
 
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -59,13 +60,17 @@ double max_window_speed(const DynamicWindow& w) noexcept {
 
 DwaOptions traditional_dwa() {
   DwaOptions o;
-  o.weights = DwaWeights{0.05, 0.2, 0.1, 0.0};
+  o.critics.head.weight = 0.05;  // alpha
+  o.critics.dist.weight = 0.2;   // beta
+  o.critics.vel.weight = 0.1;    // gamma
+  o.critics.goal.weight = 0.0;   // delta
+  o.critics.align.weight = 0.0;  // epsilon
   return o;
 }
 
 DwaOptions improved_dwa() {
   DwaOptions o = traditional_dwa();
-  o.weights.delta = 0.2;
+  o.critics.goal.weight = 0.2;  // delta
   o.dynamic_heading.enabled = true;
   o.guidance.enabled = true;
   o.predict_moving = true;
@@ -93,19 +98,8 @@ DwaPlanner::DwaPlanner(RobotModel robot, DwaOptions options)
     : robot_(std::move(robot)), options_(std::move(options)) {
   robot_.validate();
   options_.validate();
-  // The built-in critic set: each critic's weight and options from DwaOptions.
-  critics_.head.weight = options_.weights.alpha;
-  critics_.dist.weight = options_.weights.beta;
-  critics_.vel.weight = options_.weights.gamma;
-  critics_.goal.weight = options_.weights.delta;
-  critics_.align.weight = options_.weights.epsilon;
-  critics_.head.reference = options_.heading_reference;
-  critics_.vel.measure = options_.velocity_measure;
-  critics_.goal.progress_weight = options_.guidance.progress_weight;
-  critics_.goal.deviation_weight = options_.guidance.deviation_weight;
-  critics_.align.lookahead_m = options_.align.lookahead_m;
-  critics_.align.step_m = options_.align.step_m;
-  critics_.align.cap_m = options_.align.cap_m;
+  // The built-in critic set, each critic with its weight and options.
+  critics_ = options_.critics;
   footprint_ = covering_circles(robot_.footprint);
   // NB: alignment means something only for a base that can choose its heading
   // independently of its motion and a footprint whose extent depends on the heading.
@@ -384,7 +378,7 @@ DwaResult DwaPlanner::check(const DwaContext& ctx, const Twist2& twist) {
   // NB: a sampled twist is feasible by construction; a given one must be checked.
   cand.admissible = cand.admissible && robot_.feasible(twist);
   cand.normalised = cand.raw;
-  res.heading_weight = options_.weights.alpha;
+  res.heading_weight = options_.critics.head.weight;
   if (cand.admissible) {
     res.status = DwaStatus::ok;
     res.chosen = 0;
@@ -465,13 +459,26 @@ void DwaPlanner::score(DwaCandidate& cand, const Trajectory& tr, const Clearance
   cand.stop_time = stopping_time_on_rollout(robot_, tr.twist, options_.control_period_s);
   // NB: admissible = it can stop (on its own curve) before the first unsafe pose.
   cand.admissible = !cy.unsafe_now && ce.safe_time >= 0.0 && cand.stop_time <= ce.safe_time + 1e-12;
-  cand.raw[static_cast<int>(CriticId::head)] =
-      trig != nullptr ? critics_.head.score(tr, cc, trig->cos_end, trig->sin_end) : critics_.head.score(tr, cc);
-  cand.raw[static_cast<int>(CriticId::dist)] = std::clamp(ce.min_clearance, 0.0, cc.clearance_cap_m);
-  cand.raw[static_cast<int>(CriticId::vel)] = critics_.vel.score(tr, cc);
-  cand.raw[static_cast<int>(CriticId::goal)] =
-      !cy.use_goal ? 0.0 : path_hint != nullptr ? critics_.goal.score(tr, cc, *path_hint) : critics_.goal.score(tr, cc);
-  cand.raw[static_cast<int>(CriticId::align)] = cy.use_align ? critics_.align.score(tr, cc) : 0.0;
+  // Each built-in critic's raw score (DwaCritics::for_each, statically dispatched): its
+  // score(), but for the fast paths of four: head with the cycle's end-heading trig,
+  // dist from the clearance evaluated above, goal (with guidance) from the segment hint,
+  // align only when active. A new built-in critic takes the plain branch.
+  critics_.for_each([&](const auto& c) {
+    using C = std::remove_cvref_t<decltype(c)>;
+    double raw = 0.0;
+    if constexpr (std::is_same_v<C, HeadingCritic>) {
+      raw = trig != nullptr ? c.score(tr, cc, trig->cos_end, trig->sin_end) : c.score(tr, cc);
+    } else if constexpr (std::is_same_v<C, ClearanceCritic>) {
+      raw = std::clamp(ce.min_clearance, 0.0, cc.clearance_cap_m);
+    } else if constexpr (std::is_same_v<C, GuidanceCritic>) {
+      raw = !cy.use_goal ? 0.0 : path_hint != nullptr ? c.score(tr, cc, *path_hint) : c.score(tr, cc);
+    } else if constexpr (std::is_same_v<C, PassageAlignCritic>) {
+      raw = cy.use_align ? c.score(tr, cc) : 0.0;
+    } else {
+      raw = c.score(tr, cc);
+    }
+    cand.raw[static_cast<int>(C::kId)] = raw;
+  });
 }
 
 Twist2 DwaPlanner::stop_command(const DwaContext& ctx) const {

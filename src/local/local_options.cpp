@@ -20,7 +20,10 @@ using Names = std::vector<std::pair<std::string, E>>;
 // and the safety options' (horizon_s, dt_s, integrator; clearance_cap_m, ...): their
 // file names are flat (the DWA's well-known parameters, spelled so in every scenario
 // file since issue 11), while C++ keeps them in RolloutOptions and SafetyOptions, the
-// groups rollout() and the clearance check take as one argument.
+// groups rollout() and the clearance check take as one argument; and but for the five
+// critics' weights and options, kept under their names of issue 11 (weights.alpha,
+// guidance.progress_weight, align.cap_m, heading_reference, ...) over the critics that
+// own them (DwaOptions::critics, local/critics.hpp).
 
 /// The period, the built-in critics' weights, the rollout and the sampling.
 template <class O>
@@ -29,11 +32,14 @@ void visit_weights_and_rollout(OptionVisitor& v, O& o) {
   const OptionBounds pos = OptionBounds::positive();
   v.real(CHARGENAV_MEMBER(o, control_period_s), pos,
          "T of the dynamic window (s); set from the episode's control_period_s", {.surfaces = kOptionJson});
-  v.real(CHARGENAV_MEMBER(o, weights.alpha), nonneg, "weight of head (alpha0 when dynamic_heading is on)");
-  v.real(CHARGENAV_MEMBER(o, weights.beta), nonneg, "weight of dist");
-  v.real(CHARGENAV_MEMBER(o, weights.gamma), nonneg, "weight of vel");
-  v.real(CHARGENAV_MEMBER(o, weights.delta), nonneg, "weight of goal (the global guidance; with guidance.enabled)");
-  v.real(CHARGENAV_MEMBER(o, weights.epsilon), nonneg, "weight of align (the passage alignment; with align.enabled)");
+  v.real(CHARGENAV_MEMBER(o, critics.head.weight), nonneg, "weight of head (alpha0 when dynamic_heading is on)",
+         {.name = "weights.alpha"});
+  v.real(CHARGENAV_MEMBER(o, critics.dist.weight), nonneg, "weight of dist", {.name = "weights.beta"});
+  v.real(CHARGENAV_MEMBER(o, critics.vel.weight), nonneg, "weight of vel", {.name = "weights.gamma"});
+  v.real(CHARGENAV_MEMBER(o, critics.goal.weight), nonneg,
+         "weight of goal (the global guidance; with guidance.enabled)", {.name = "weights.delta"});
+  v.real(CHARGENAV_MEMBER(o, critics.align.weight), nonneg,
+         "weight of align (the passage alignment; with align.enabled)", {.name = "weights.epsilon"});
   v.real(CHARGENAV_MEMBER(o, rollout.horizon_s), pos, "simulated time per candidate (s), a multiple of dt_s",
          {.name = "horizon_s"});
   v.real(CHARGENAV_MEMBER(o, rollout.dt_s), pos, "rollout step (s)", {.name = "dt_s"});
@@ -78,8 +84,10 @@ void visit_heading_and_guidance(OptionVisitor& v, O& o) {
                                     {"local_target", HeadingDistanceTo::local_target}},
            "what d of alpha(d) is measured to");
   v.flag(CHARGENAV_MEMBER(o, guidance.enabled), "improvement 2: the global guidance term (weight weights.delta)");
-  v.real(CHARGENAV_MEMBER(o, guidance.progress_weight), nonneg, "per metre of progress along the path");
-  v.real(CHARGENAV_MEMBER(o, guidance.deviation_weight), nonneg, "per metre of distance from the path");
+  v.real(CHARGENAV_MEMBER(o, critics.goal.progress_weight), nonneg, "per metre of progress along the path",
+         {.name = "guidance.progress_weight"});
+  v.real(CHARGENAV_MEMBER(o, critics.goal.deviation_weight), nonneg, "per metre of distance from the path",
+         {.name = "guidance.deviation_weight"});
   v.real(CHARGENAV_MEMBER(o, guidance.lookback_m), nonneg,
          "trajectory ends are projected from this far behind the pose's projection (m)");
   v.real(CHARGENAV_MEMBER(o, guidance.lookahead_margin_m), nonneg,
@@ -95,9 +103,11 @@ void visit_passages_and_escape(OptionVisitor& v, O& o) {
   const OptionBounds pos = OptionBounds::positive();
   v.flag(CHARGENAV_MEMBER(o, align.enabled),
          "passage alignment of a holonomic non-round base (weight weights.epsilon)");
-  v.real(CHARGENAV_MEMBER(o, align.lookahead_m), nonneg, "how far along the path past the trajectory's end (m)");
-  v.real(CHARGENAV_MEMBER(o, align.step_m), pos, "path sample spacing (m)");
-  v.real(CHARGENAV_MEMBER(o, align.cap_m), pos, "clearance (m) above which a heading counts as fitting");
+  v.real(CHARGENAV_MEMBER(o, critics.align.lookahead_m), nonneg,
+         "how far along the path past the trajectory's end (m)", {.name = "align.lookahead_m"});
+  v.real(CHARGENAV_MEMBER(o, critics.align.step_m), pos, "path sample spacing (m)", {.name = "align.step_m"});
+  v.real(CHARGENAV_MEMBER(o, critics.align.cap_m), pos, "clearance (m) above which a heading counts as fitting",
+         {.name = "align.cap_m"});
   v.flag(CHARGENAV_MEMBER(o, stand_still.only_when_blocked),
          "the zero twist is not chosen while a progressing sample is admissible");
   v.real(CHARGENAV_MEMBER(o, stand_still.min_progress_m), nonneg,
@@ -123,14 +133,14 @@ void visit_limits_and_choices(OptionVisitor& v, O& o) {
            Names<Normalisation>{{"sum", Normalisation::sum}, {"min_max", Normalisation::min_max},
                                 {"none", Normalisation::none}},
            "sigma, per critic over the admissible samples");
-  v.choice(CHARGENAV_MEMBER(o, heading_reference),
+  v.choice(CHARGENAV_MEMBER(o, critics.head.reference),
            Names<HeadingReference>{{"velocity_direction", HeadingReference::velocity_direction},
                                    {"body_heading", HeadingReference::body_heading}},
-           "what the heading critic measures");
-  v.choice(CHARGENAV_MEMBER(o, velocity_measure),
+           "what the heading critic measures", {.name = "heading_reference"});
+  v.choice(CHARGENAV_MEMBER(o, critics.vel.measure),
            Names<VelocityMeasure>{{"translational_speed", VelocityMeasure::translational_speed},
                                   {"forward_speed", VelocityMeasure::forward_speed}},
-           "what the vel critic measures");
+           "what the vel critic measures", {.name = "velocity_measure"});
   v.choice(CHARGENAV_MEMBER(o, stop_mode),
            Names<StopMode>{{"proportional", StopMode::proportional}, {"per_axis", StopMode::per_axis}},
            "the brake when nothing is admissible");
@@ -144,6 +154,8 @@ void visit_dwa(OptionVisitor& v, O& o) {
   visit_heading_and_guidance(v, o);
   visit_passages_and_escape(v, o);
   visit_limits_and_choices(v, o);
+  // NB: a new built-in critic's own options (critics.<name>.*, src/local/critics.cpp).
+  v.include(critic_option_set(), CHARGENAV_MEMBER(o, critics));
 }
 
 }  // namespace
@@ -188,8 +200,8 @@ void DwaOptions::validate() const {
                                       ") rollout poses (samples x (horizon_s / dt_s + 1))",
                  std::to_string(n) + " x " + std::to_string(steps + 1) + " = " + std::to_string(poses) + " (" +
                      std::to_string(poses * static_cast<long long>(sizeof(Pose2)) >> 20) + " MiB)");
-  require_option(align.lookahead_m / align.step_m <= 1000.0, "dwa.align.lookahead_m",
-                 "at most 1000 steps of align.step_m", align.lookahead_m);
+  require_option(critics.align.lookahead_m / critics.align.step_m <= 1000.0, "dwa.align.lookahead_m",
+                 "at most 1000 steps of align.step_m", critics.align.lookahead_m);
 }
 
 namespace {

@@ -58,13 +58,13 @@ TEST(DwaOptions, PresetsAndValidation) {
   EXPECT_NO_THROW(i.validate());
   EXPECT_FALSE(t.dynamic_heading.enabled || t.guidance.enabled || t.predict_moving);
   EXPECT_TRUE(i.dynamic_heading.enabled && i.guidance.enabled && i.predict_moving);
-  EXPECT_EQ(t.weights.delta, 0.0);
-  EXPECT_GT(i.weights.delta, 0.0);
+  EXPECT_EQ(t.critics.goal.weight, 0.0);
+  EXPECT_GT(i.critics.goal.weight, 0.0);
   DwaOptions bad = t;
   bad.rollout.horizon_s = 2.05;  // not a multiple of dt = 0.1
   EXPECT_THROW(bad.validate(), InvalidInput);
   bad = t;
-  bad.weights.beta = -1.0;
+  bad.critics.dist.weight = -1.0;
   try {
     bad.validate();
     FAIL();
@@ -110,6 +110,32 @@ TEST(DwaOptions, RefusesBuffersPastTheLimitsBeforeAllocating) {
   EXPECT_EQ(message(o), "");
   o.limits.max_samples = 0;
   EXPECT_EQ(message(o), "dwa.limits.max_samples: expected an integer >= 1, got 0");
+}
+
+// Issue 24: the built-in critic set is one list (DwaCritics): ids, names, signs, the
+// planner's copy of the options' critics and the scoring all follow from it.
+TEST(DwaCritics, OneListGivesIdsNamesSignsAndTheScoring) {
+  std::vector<std::string> names;
+  int next = 0;
+  DwaCritics set;
+  set.for_each([&](const auto& c) {
+    EXPECT_EQ(static_cast<int>(c.kId), next++);
+    EXPECT_EQ(critic_name(c.kId), c.kName);
+    EXPECT_EQ(critic_is_signed(c.kId), c.kSigned);
+    names.emplace_back(c.kName);
+  });
+  EXPECT_EQ(next, kCriticCount);
+  EXPECT_EQ(names, (std::vector<std::string>{"head", "dist", "vel", "goal", "align"}));
+  EXPECT_EQ(critic_name(static_cast<CriticId>(kCriticCount)), "?");
+  set.for_each([](auto& c) { c.weight = 0.5; });
+  for (const double w : set.weights()) EXPECT_EQ(w, 0.5);
+  // The declared weights and options are the critics' own members (DwaOptions::critics).
+  DwaOptions o = traditional_dwa();
+  dwa_option_set().apply(o, {{"weights.alpha", 0.3}, {"velocity_measure", std::string("forward_speed")}});
+  EXPECT_EQ(o.critics.head.weight, 0.3);
+  EXPECT_EQ(o.critics.vel.measure, VelocityMeasure::forward_speed);
+  EXPECT_EQ(std::get<double>(dwa_option_set().value(o, "weights.alpha")), 0.3);
+  EXPECT_TRUE(critic_option_set().fields().empty());  // no critic beyond the five yet
 }
 
 TEST(DwaOptions, DynamicHeadingWeightGrowsAsTheTargetGetsCloser) {
@@ -170,8 +196,8 @@ TEST(Dwa, ScoresAreNormalisedOverTheAdmissibleSetAndBuffersAreReused) {
     // The chosen trajectory starts at the pose, and the total is the weighted sum.
     const DwaCandidate& best = r.candidates[static_cast<std::size_t>(r.chosen)];
     EXPECT_EQ(r.trajectory(r.chosen).poses.front().x, 1.0);
-    const double g = r.heading_weight * best.normalised[0] + o.weights.beta * best.normalised[1] +
-                     o.weights.gamma * best.normalised[2] + o.weights.delta * best.normalised[3];
+    const double g = r.heading_weight * best.normalised[0] + o.critics.dist.weight * best.normalised[1] +
+                     o.critics.vel.weight * best.normalised[2] + o.critics.goal.weight * best.normalised[3];
     EXPECT_NEAR(best.total, g, 1e-12);
     EXPECT_EQ(r.command, best.twist);
     // A second cycle reuses the same buffers (no per-cycle allocation of trajectories).
@@ -504,7 +530,7 @@ TEST(Dwa, PassageAlignTurnsTheBodyIntoLineBeforeTheGap) {
   const GlobalPath path(densify({{0.5, 2.0}, {4.5, 2.0}}, 0.05));
   DwaOptions o = parking_options();
   o.align.enabled = true;
-  o.weights.epsilon = 0.2;
+  o.critics.align.weight = 0.2;
   o.stand_still.only_when_blocked = true;  // (else it may stand in front of the gap)
   DwaPlanner with(parking_robot(), o);
   DwaContext ctx = context({1.45, 2.0, 0.5585}, {}, {2.6, 2.0}, &m, &f);
@@ -516,9 +542,9 @@ TEST(Dwa, PassageAlignTurnsTheBodyIntoLineBeforeTheGap) {
   EXPECT_LT(best.twist.wz, 0.0);  // turning toward heading 0
   EXPECT_GT(best.raw[static_cast<int>(CriticId::align)], 0.0);
   // The weight is used; the total is the weighted sum with epsilon.
-  const double g = r.heading_weight * best.normalised[0] + o.weights.beta * best.normalised[1] +
-                   o.weights.gamma * best.normalised[2] + o.weights.delta * best.normalised[3] +
-                   o.weights.epsilon * best.normalised[4];
+  const double g = r.heading_weight * best.normalised[0] + o.critics.dist.weight * best.normalised[1] +
+                   o.critics.vel.weight * best.normalised[2] + o.critics.goal.weight * best.normalised[3] +
+                   o.critics.align.weight * best.normalised[4];
   EXPECT_NEAR(best.total, g, 1e-12);
   // Closed loop on the same context (immediate actuation): with align the body is in
   // line (|theta| < 10 deg) by the time its centre reaches the gap; then it passes.

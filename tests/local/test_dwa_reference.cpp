@@ -109,10 +109,10 @@ RefResult reference_plan(DwaPlanner& dwa, const DwaContext& ctx) {
   generate_samples(robot, w, opt.samples, ctx.velocity, opt.control_period_s, samples);
   const bool use_goal = opt.guidance.enabled && cc.path != nullptr;
   const bool use_align = opt.align.enabled && robot.holonomic() && !single && cc.path != nullptr;
-  const HeadingCritic head{opt.heading_reference};
-  const VelocityCritic vel{opt.velocity_measure};
-  const GuidanceCritic goal{opt.guidance.progress_weight, opt.guidance.deviation_weight};
-  const PassageAlignCritic align{opt.align.lookahead_m, opt.align.step_m, opt.align.cap_m};
+  const HeadingCritic head{opt.critics.head.reference};
+  const VelocityCritic vel{opt.critics.vel.measure};
+  const GuidanceCritic goal{opt.critics.goal.progress_weight, opt.critics.goal.deviation_weight};
+  const PassageAlignCritic align{opt.critics.align.lookahead_m, opt.critics.align.step_m, opt.critics.align.cap_m};
 
   RefResult res;
   std::vector<Pose2> poses(static_cast<std::size_t>(steps + 1));
@@ -154,10 +154,10 @@ RefResult reference_plan(DwaPlanner& dwa, const DwaContext& ctx) {
   }
   const Vec2 g = ctx.goal.value_or(ctx.local_target);
   const Vec2 ref = opt.dynamic_heading.distance_to == HeadingDistanceTo::goal ? g : ctx.local_target;
-  const double alpha = heading_weight(opt.weights.alpha, opt.dynamic_heading, distance(ctx.pose.position(), ref));
-  const std::array<double, kCriticCount> weight{alpha, opt.weights.beta, opt.weights.gamma,
-                                                use_goal ? opt.weights.delta : 0.0,
-                                                use_align ? opt.weights.epsilon : 0.0};
+  const double alpha = heading_weight(opt.critics.head.weight, opt.dynamic_heading, distance(ctx.pose.position(), ref));
+  const std::array<double, kCriticCount> weight{alpha, opt.critics.dist.weight, opt.critics.vel.weight,
+                                                use_goal ? opt.critics.goal.weight : 0.0,
+                                                use_align ? opt.critics.align.weight : 0.0};
   double best = -1e300;
   for (std::size_t i = 0; i < res.candidates.size(); ++i) {
     RefCandidate& c = res.candidates[i];

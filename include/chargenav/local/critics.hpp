@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "chargenav/core/geometry.hpp"
+#include "chargenav/core/options.hpp"
 #include "chargenav/local/global_path.hpp"
 #include "chargenav/local/obstacles.hpp"
 #include "chargenav/local/trajectory.hpp"
@@ -26,9 +27,9 @@
 
 namespace chargenav {
 
+/// The index of a built-in critic's raw and normalised scores (DwaCandidate), in
+/// DwaCritics' order.
 enum class CriticId : int { head = 0, dist = 1, vel = 2, goal = 3, align = 4 };
-inline constexpr int kCriticCount = 5;
-std::string_view critic_name(CriticId id) noexcept;
 
 /// Clearances at the start pose, which every candidate of a cycle shares: filled once
 /// per cycle by the planner (DwaPlanner::plan), so that each rollout's pose 0 costs
@@ -127,6 +128,8 @@ enum class HeadingReference {
 /// makes the two identical.)
 struct HeadingCritic {
   static constexpr CriticId kId = CriticId::head;
+  static constexpr std::string_view kName = "head";
+  static constexpr bool kSigned = false;
   static constexpr RolloutUse kReads = RolloutUse::end_pose;
   HeadingReference reference = HeadingReference::velocity_direction;
   /// alpha (alpha0 of alpha(d): the planner scales it per cycle, DynamicHeadingOptions).
@@ -166,6 +169,8 @@ struct ClearanceHint {
 /// seen now (traditional) or as predicted along the horizon (predict_moving).
 struct ClearanceCritic {
   static constexpr CriticId kId = CriticId::dist;
+  static constexpr std::string_view kName = "dist";
+  static constexpr bool kSigned = false;
   /// NB: the planner evaluates the clearance on whole rollouts before the scoring step
   /// (evaluate(), or the batch's local/clearance_batch.hpp) and takes the dist score
   /// from that evaluation, so the scoring step needs no more than the end pose.
@@ -190,6 +195,8 @@ enum class VelocityMeasure {
 
 struct VelocityCritic {
   static constexpr CriticId kId = CriticId::vel;
+  static constexpr std::string_view kName = "vel";
+  static constexpr bool kSigned = false;
   static constexpr RolloutUse kReads = RolloutUse::end_pose;
   VelocityMeasure measure = VelocityMeasure::translational_speed;
   double weight = 0.1;  ///< gamma
@@ -206,6 +213,8 @@ struct VelocityCritic {
 /// (the planner's sum normalisation shifts it by its minimum, docs/dwa.md). 0 without a path.
 struct GuidanceCritic {
   static constexpr CriticId kId = CriticId::goal;
+  static constexpr std::string_view kName = "goal";
+  static constexpr bool kSigned = true;  ///< progress minus deviation: can be negative
   static constexpr RolloutUse kReads = RolloutUse::end_pose;
   double progress_weight = 1.0;
   double deviation_weight = 1.0;
@@ -236,6 +245,8 @@ struct GuidanceCritic {
 /// call it for a single centred disc (every heading is the same).
 struct PassageAlignCritic {
   static constexpr CriticId kId = CriticId::align;
+  static constexpr std::string_view kName = "align";
+  static constexpr bool kSigned = false;
   static constexpr RolloutUse kReads = RolloutUse::end_pose;
   double lookahead_m = 1.0;
   double step_m = 0.1;
@@ -244,23 +255,43 @@ struct PassageAlignCritic {
   double score(const Trajectory& t, const CriticContext& c) const noexcept;
 };
 
-/// Whether a critic's raw score can be negative (then the sum normalisation shifts it).
-constexpr bool critic_is_signed(CriticId id) noexcept { return id == CriticId::goal; }
-
 /// What the planner requires of a built-in critic: its id (the index of its raw and
-/// normalised scores in DwaCandidate, and its name), which poses it reads, its weight,
-/// and a raw score per trajectory.
+/// normalised scores in DwaCandidate), its name (traces, JSON, Python), whether its raw
+/// score can be negative (then the sum normalisation shifts it), which poses it reads,
+/// its weight, and a raw score per trajectory.
 template <class C>
 concept BuiltinCritic = requires(const C& c, const Trajectory& t, const CriticContext& cc) {
   { C::kId } -> std::convertible_to<CriticId>;
+  { C::kName } -> std::convertible_to<std::string_view>;
+  { C::kSigned } -> std::convertible_to<bool>;
   { C::kReads } -> std::convertible_to<RolloutUse>;
   { c.weight } -> std::convertible_to<double>;
   { c.score(t, cc) } -> std::convertible_to<double>;
 };
 
-/// The built-in critic set the planner runs (static dispatch). Traditional and improved
-/// are two configurations of it (DwaPlanner fills it from DwaOptions: weights, options;
-/// goal and align weigh 0 in the traditional set).
+/// The built-in critic types, in CriticId order, and what the planner needs of them as
+/// a whole (compile time).
+template <BuiltinCritic... C>
+struct CriticList {
+  static constexpr int size = sizeof...(C);
+  static constexpr std::array<std::string_view, sizeof...(C)> names{C::kName...};
+  static constexpr std::array<bool, sizeof...(C)> is_signed{C::kSigned...};
+  static constexpr bool reads_whole_rollout = ((C::kReads == RolloutUse::whole) || ...);
+  /// Each critic's kId is its place in the list.
+  static constexpr bool ids_in_order() noexcept {
+    int i = 0;
+    return ((static_cast<int>(C::kId) == i++) && ...);
+  }
+};
+
+/// The built-in critic set the planner runs (static dispatch), one configured value of
+/// each critic (its weight and options: DwaOptions::critics). Traditional and improved
+/// are two configurations of it (goal and align weigh 0 in the traditional set).
+///
+/// Adding a built-in critic touches this file and src/local/critics.cpp only
+/// (docs/architecture.md, "Adding a critic to the DWA"): its struct and CriticId above,
+/// a member here, in each() and in List; its score() and its declared options
+/// (visit_critics) in critics.cpp.
 struct DwaCritics {
   HeadingCritic head{};
   ClearanceCritic dist{};
@@ -268,29 +299,57 @@ struct DwaCritics {
   GuidanceCritic goal{};
   PassageAlignCritic align{};
 
+  using List = CriticList<HeadingCritic, ClearanceCritic, VelocityCritic, GuidanceCritic, PassageAlignCritic>;
+
   /// Calls f(critic) for each built-in critic, in CriticId order.
   template <class F>
   void for_each(F&& f) const {
-    f(head);
-    f(dist);
-    f(vel);
-    f(goal);
-    f(align);
+    each(*this, f);
+  }
+  template <class F>
+  void for_each(F&& f) {
+    each(*this, f);
   }
   /// The weights, indexed by CriticId.
-  std::array<double, kCriticCount> weights() const {
-    std::array<double, kCriticCount> w{};
+  std::array<double, List::size> weights() const {
+    std::array<double, List::size> w{};
     for_each([&](const auto& c) { w[static_cast<int>(c.kId)] = c.weight; });
     return w;
   }
   /// Whether some built-in critic reads whole rollouts (then the batch stores them).
-  static constexpr bool reads_whole_rollout() noexcept {
-    return HeadingCritic::kReads == RolloutUse::whole || ClearanceCritic::kReads == RolloutUse::whole ||
-           VelocityCritic::kReads == RolloutUse::whole || GuidanceCritic::kReads == RolloutUse::whole ||
-           PassageAlignCritic::kReads == RolloutUse::whole;
+  static constexpr bool reads_whole_rollout() noexcept { return List::reads_whole_rollout; }
+
+ private:
+  /// The one list of the members (const or not).
+  template <class Self, class F>
+  static void each(Self& self, F& f) {
+    f(self.head);
+    f(self.dist);
+    f(self.vel);
+    f(self.goal);
+    f(self.align);
   }
 };
-static_assert(BuiltinCritic<HeadingCritic> && BuiltinCritic<ClearanceCritic> && BuiltinCritic<VelocityCritic> &&
-              BuiltinCritic<GuidanceCritic> && BuiltinCritic<PassageAlignCritic>);
+static_assert(DwaCritics::List::ids_in_order(), "a built-in critic's kId is its place in DwaCritics::List");
+
+/// The number of built-in critics (the columns of DwaCandidate::raw and normalised).
+inline constexpr int kCriticCount = DwaCritics::List::size;
+/// A built-in critic's name ("head", "dist", ...), from its kName.
+constexpr std::string_view critic_name(CriticId id) noexcept {
+  const auto i = static_cast<std::size_t>(id);
+  return i < DwaCritics::List::names.size() ? DwaCritics::List::names[i] : std::string_view("?");
+}
+/// Whether a critic's raw score can be negative (then the sum normalisation shifts it).
+constexpr bool critic_is_signed(CriticId id) noexcept {
+  const auto i = static_cast<std::size_t>(id);
+  return i < DwaCritics::List::is_signed.size() && DwaCritics::List::is_signed[i];
+}
+
+/// The critics' own declared options (core/options.hpp), under DwaOptions' `critics.`:
+/// the place of a new built-in critic's weight and options (`critics.<name>.weight`,
+/// ...), declared in src/local/critics.cpp's visit_critics. NB: the five of issue 11
+/// keep their older names (weights.alpha, heading_reference, guidance.progress_weight,
+/// ...), declared with DwaOptions (src/local/local_options.cpp) in the docs' order.
+const OptionSet<DwaCritics>& critic_option_set();
 
 }  // namespace chargenav

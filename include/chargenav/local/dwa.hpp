@@ -51,18 +51,6 @@ struct SafetyOptions {
   StaticBound static_bound = StaticBound::half_diagonal;
 };
 
-/// The weights of SPEC's G and G_N. With the sum normalisation only their ratios matter.
-/// Defaults (alpha, beta, gamma) = (0.05, 0.2, 0.1) are those of the widely used MATLAB
-/// DWA (A. Sakai's "evalParam"), the paper gives none; delta is the project's choice
-/// (docs/dwa.md, "Presets").
-struct DwaWeights {
-  double alpha = 0.05;  ///< head (alpha0 when the dynamic heading weight is on)
-  double beta = 0.2;    ///< dist
-  double gamma = 0.1;   ///< vel
-  double delta = 0.0;   ///< goal (global guidance); used only when guidance.enabled
-  double epsilon = 0.0; ///< align (passage alignment); used only when align.enabled
-};
-
 /// What "the distance d to the target" of alpha(d) is measured to.
 enum class HeadingDistanceTo {
   goal,          ///< the final goal (DwaContext::goal, else the local target) (default)
@@ -78,11 +66,10 @@ struct DynamicHeadingOptions {
   HeadingDistanceTo distance_to = HeadingDistanceTo::goal;
 };
 
-/// Improvement 2: the global guidance term (GuidanceCritic), weighted by DwaWeights::delta.
+/// Improvement 2: the global guidance term (GuidanceCritic, DwaOptions::critics.goal:
+/// its weight delta and its progress and deviation weights).
 struct GuidanceOptions {
   bool enabled = false;
-  double progress_weight = 1.0;   ///< per metre of progress along the path
-  double deviation_weight = 1.0;  ///< per metre of distance from the path
   /// Trajectory ends are projected onto [s0 - lookback_m, s0 + reach + lookahead_margin_m],
   /// reach = the fastest sample's translation over the horizon.
   double lookback_m = 0.5;
@@ -92,18 +79,14 @@ struct GuidanceOptions {
   double hint_window_m = 2.0;
 };
 
-/// The passage-alignment term (PassageAlignCritic, weight DwaWeights::epsilon): turns a
+/// The passage-alignment term (PassageAlignCritic, DwaOptions::critics.align: its weight
+/// epsilon, lookahead, step and cap): turns a
 /// holonomic base with a non-round footprint into line with a narrow passage on the
 /// global path ahead before it gets there. Used only when enabled, with a path, for a
 /// holonomic robot (a differential drive's heading is its direction of travel, which
 /// head and guidance already steer) whose footprint is not one centred disc.
 struct PassageAlignOptions {
   bool enabled = false;
-  double lookahead_m = 1.0;  ///< how far along the path past the trajectory's end (m)
-  double step_m = 0.1;       ///< path sample spacing (m)
-  /// Clearance above which a heading counts as fitting (m): where every heading leaves
-  /// this much, the term is constant and chooses nothing.
-  double cap_m = 0.1;
 };
 
 /// When standing still may win. With the sum normalisation the dist critic rewards the
@@ -185,9 +168,12 @@ struct DwaOptions {
   SamplingOptions samples{};
   RolloutOptions rollout{};
   SafetyOptions safety{};
-  DwaWeights weights{};
-  HeadingReference heading_reference = HeadingReference::velocity_direction;
-  VelocityMeasure velocity_measure = VelocityMeasure::translational_speed;
+  /// The built-in critics, each with its weight and options (local/critics.hpp). The
+  /// weights of SPEC's G and G_N (with the sum normalisation only their ratios matter):
+  /// (alpha, beta, gamma) = (0.05, 0.2, 0.1) by default, those of the widely used MATLAB
+  /// DWA (A. Sakai's "evalParam"), the paper gives none; delta (goal) and epsilon
+  /// (align) are 0 unless guidance / align are on (docs/dwa.md, "Presets").
+  DwaCritics critics{};
   Normalisation normalisation = Normalisation::sum;
   StopMode stop_mode = StopMode::proportional;  ///< the command when nothing is admissible
   DynamicHeadingOptions dynamic_heading{};      ///< improvement 1 (off)
