@@ -148,8 +148,8 @@ struct OptionMore {
   bool flat = false;
 };
 
-/// The member and its path as one visitor argument: CHARGENAV_MEMBER(o, weights.alpha)
-/// is `o.weights.alpha, "weights.alpha"`, so a declared name is its member path by
+/// The member and its path as one visitor argument: CHARGENAV_MEMBER(o, samples.vx)
+/// is `o.samples.vx, "samples.vx"`, so a declared name is its member path by
 /// construction (unless OptionMore::name says otherwise).
 #define CHARGENAV_MEMBER(o, path) (o).path, #path
 
