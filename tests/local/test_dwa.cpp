@@ -56,15 +56,15 @@ TEST(DwaOptions, PresetsAndValidation) {
   const DwaOptions i = improved_dwa();
   EXPECT_NO_THROW(t.validate());
   EXPECT_NO_THROW(i.validate());
-  EXPECT_FALSE(t.dynamic_heading.enabled || t.guidance.enabled || t.predict_moving_obstacles);
-  EXPECT_TRUE(i.dynamic_heading.enabled && i.guidance.enabled && i.predict_moving_obstacles);
-  EXPECT_EQ(t.weights.delta, 0.0);
-  EXPECT_GT(i.weights.delta, 0.0);
+  EXPECT_FALSE(t.dynamic_heading.enabled || t.guidance.enabled || t.predict_moving);
+  EXPECT_TRUE(i.dynamic_heading.enabled && i.guidance.enabled && i.predict_moving);
+  EXPECT_EQ(t.critics.goal.weight, 0.0);
+  EXPECT_GT(i.critics.goal.weight, 0.0);
   DwaOptions bad = t;
   bad.rollout.horizon_s = 2.05;  // not a multiple of dt = 0.1
   EXPECT_THROW(bad.validate(), InvalidInput);
   bad = t;
-  bad.weights.beta = -1.0;
+  bad.critics.dist.weight = -1.0;
   try {
     bad.validate();
     FAIL();
@@ -89,26 +89,53 @@ TEST(DwaOptions, RefusesBuffersPastTheLimitsBeforeAllocating) {
     return "";
   };
   DwaOptions o = improved_dwa();
-  o.sampling.vx_samples = o.sampling.vy_samples = o.sampling.wz_samples = 1000;
+  o.samples.vx = o.samples.vy = o.samples.wz = 1000;
   std::string m = message(o);
-  EXPECT_NE(m.find("dwa.sampling: 1000 x 1000 x 1000 samples"), std::string::npos) << m;
-  EXPECT_NE(m.find("limit of 100000 samples (dwa.limits.max_samples)"), std::string::npos) << m;
+  EXPECT_EQ(m, "dwa.samples: expected at most limits.max_samples (100000) samples (vx x vy x wz + the brake sample), "
+               "got 1000 x 1000 x 1000 + 1 = 1000000001");
   o = improved_dwa();
   o.rollout.horizon_s = 1000.0;  // 10000 steps: 2001 x 10001 poses
   m = message(o);
-  EXPECT_NE(m.find("dwa.rollout: 2001 samples x 10001 poses"), std::string::npos) << m;
-  EXPECT_NE(m.find("(dwa.limits.max_rollout_poses)"), std::string::npos) << m;
+  EXPECT_EQ(m, "dwa.horizon_s: expected at most limits.max_rollout_poses (16777216) rollout poses (samples x "
+               "(horizon_s / dt_s + 1)), got 2001 x 10001 = 20012001 (458 MiB)");
   // Raised, the same options are accepted.
   o.limits.max_rollout_poses = 25000000;
   EXPECT_EQ(message(o), "");
   o = improved_dwa();
-  o.sampling.vx_samples = 200;
-  o.sampling.wz_samples = 200;  // 200 x 5 x 200 + 1 = 200001
-  EXPECT_NE(message(o).find("dwa.limits.max_samples"), std::string::npos);
+  o.samples.vx = 200;
+  o.samples.wz = 200;  // 200 x 5 x 200 + 1 = 200001
+  EXPECT_EQ(message(o), "dwa.samples: expected at most limits.max_samples (100000) samples (vx x vy x wz + the brake "
+                        "sample), got 200 x 5 x 200 + 1 = 200001");
   o.limits.max_samples = 200001;
   EXPECT_EQ(message(o), "");
   o.limits.max_samples = 0;
-  EXPECT_NE(message(o).find("dwa.limits.max_samples"), std::string::npos);
+  EXPECT_EQ(message(o), "dwa.limits.max_samples: expected an integer >= 1, got 0");
+}
+
+// Issue 24: the built-in critic set is one list (DwaCritics): ids, names, signs, the
+// planner's copy of the options' critics and the scoring all follow from it.
+TEST(DwaCritics, OneListGivesIdsNamesSignsAndTheScoring) {
+  std::vector<std::string> names;
+  int next = 0;
+  DwaCritics set;
+  set.for_each([&](const auto& c) {
+    EXPECT_EQ(static_cast<int>(c.kId), next++);
+    EXPECT_EQ(critic_name(c.kId), c.kName);
+    EXPECT_EQ(critic_is_signed(c.kId), c.kSigned);
+    names.emplace_back(c.kName);
+  });
+  EXPECT_EQ(next, kCriticCount);
+  EXPECT_EQ(names, (std::vector<std::string>{"head", "dist", "vel", "goal", "align"}));
+  EXPECT_EQ(critic_name(static_cast<CriticId>(kCriticCount)), "?");
+  set.for_each([](auto& c) { c.weight = 0.5; });
+  for (const double w : set.weights()) EXPECT_EQ(w, 0.5);
+  // The declared weights and options are the critics' own members (DwaOptions::critics).
+  DwaOptions o = traditional_dwa();
+  dwa_option_set().apply(o, {{"weights.alpha", 0.3}, {"velocity_measure", std::string("forward_speed")}});
+  EXPECT_EQ(o.critics.head.weight, 0.3);
+  EXPECT_EQ(o.critics.vel.measure, VelocityMeasure::forward_speed);
+  EXPECT_EQ(std::get<double>(dwa_option_set().value(o, "weights.alpha")), 0.3);
+  EXPECT_TRUE(critic_option_set().fields().empty());  // no critic beyond the five yet
 }
 
 TEST(DwaOptions, DynamicHeadingWeightGrowsAsTheTargetGetsCloser) {
@@ -169,8 +196,8 @@ TEST(Dwa, ScoresAreNormalisedOverTheAdmissibleSetAndBuffersAreReused) {
     // The chosen trajectory starts at the pose, and the total is the weighted sum.
     const DwaCandidate& best = r.candidates[static_cast<std::size_t>(r.chosen)];
     EXPECT_EQ(r.trajectory(r.chosen).poses.front().x, 1.0);
-    const double g = r.heading_weight * best.normalised[0] + o.weights.beta * best.normalised[1] +
-                     o.weights.gamma * best.normalised[2] + o.weights.delta * best.normalised[3];
+    const double g = r.heading_weight * best.normalised[0] + o.critics.dist.weight * best.normalised[1] +
+                     o.critics.vel.weight * best.normalised[2] + o.critics.goal.weight * best.normalised[3];
     EXPECT_NEAR(best.total, g, 1e-12);
     EXPECT_EQ(r.command, best.twist);
     // A second cycle reuses the same buffers (no per-cycle allocation of trajectories).
@@ -298,9 +325,9 @@ TEST(Dwa, NeverPicksACollidingTrajectoryWhileASafeOneIsAmongTheSamples) {
       robot.footprint.width_m = 0.45;
     }
     DwaOptions opt = improved ? improved_dwa() : traditional_dwa();
-    opt.sampling.vx_samples = 9;  // keep the brute force cheap
-    opt.sampling.vy_samples = 3;
-    opt.sampling.wz_samples = 9;
+    opt.samples.vx = 9;  // keep the brute force cheap
+    opt.samples.vy = 3;
+    opt.samples.wz = 9;
     if (trial % 3 == 0) opt.safety.safety_margin_m = 0.05;
     DwaPlanner dwa(robot, opt);
     const std::vector<Circle> discs = covering_circles(robot.footprint);
@@ -339,7 +366,7 @@ TEST(Dwa, NeverPicksACollidingTrajectoryWhileASafeOneIsAmongTheSamples) {
     std::vector<Vec2> at;
     auto exact_at = [&](const Pose2& p, double t) {
       at.clear();
-      for (const MovingObstacle& o : moving) at.push_back(opt.predict_moving_obstacles ? o.position_at(t) : o.position);
+      for (const MovingObstacle& o : moving) at.push_back(opt.predict_moving ? o.position_at(t) : o.position);
       return exact_footprint_clearance(&m, boxes, true, discs, p, moving, at);
     };
     const double dt = res.dt;
@@ -419,7 +446,7 @@ TEST(Dwa, PredictionAvoidsACrossingObstacleThatTraditionalWalksInto) {
   }
   // Ablation: prediction is the improvement that matters here.
   DwaOptions no_predict = improved_dwa();
-  no_predict.predict_moving_obstacles = false;
+  no_predict.predict_moving = false;
   DwaPlanner ablated(default_mecanum_robot(), no_predict);
   const MovingObstacle crossing{{5.0, 4.0 - 4.4}, {0.0, 1.0}, ObstacleShape::circle, 0.3};
   const LoopResult a = run_loop(ablated, open, {1.0, 4.0, 0.0}, {10.0, 4.0}, nullptr, {crossing}, 400, 0.5);
@@ -486,9 +513,9 @@ GridMap gap_map() {
 
 DwaOptions parking_options() {
   DwaOptions o = improved_dwa();
-  o.sampling.vx_samples = 7;
-  o.sampling.vy_samples = 5;
-  o.sampling.wz_samples = 7;
+  o.samples.vx = 7;
+  o.samples.vy = 5;
+  o.samples.wz = 7;
   return o;
 }
 
@@ -503,7 +530,7 @@ TEST(Dwa, PassageAlignTurnsTheBodyIntoLineBeforeTheGap) {
   const GlobalPath path(densify({{0.5, 2.0}, {4.5, 2.0}}, 0.05));
   DwaOptions o = parking_options();
   o.align.enabled = true;
-  o.weights.epsilon = 0.2;
+  o.critics.align.weight = 0.2;
   o.stand_still.only_when_blocked = true;  // (else it may stand in front of the gap)
   DwaPlanner with(parking_robot(), o);
   DwaContext ctx = context({1.45, 2.0, 0.5585}, {}, {2.6, 2.0}, &m, &f);
@@ -515,9 +542,9 @@ TEST(Dwa, PassageAlignTurnsTheBodyIntoLineBeforeTheGap) {
   EXPECT_LT(best.twist.wz, 0.0);  // turning toward heading 0
   EXPECT_GT(best.raw[static_cast<int>(CriticId::align)], 0.0);
   // The weight is used; the total is the weighted sum with epsilon.
-  const double g = r.heading_weight * best.normalised[0] + o.weights.beta * best.normalised[1] +
-                   o.weights.gamma * best.normalised[2] + o.weights.delta * best.normalised[3] +
-                   o.weights.epsilon * best.normalised[4];
+  const double g = r.heading_weight * best.normalised[0] + o.critics.dist.weight * best.normalised[1] +
+                   o.critics.vel.weight * best.normalised[2] + o.critics.goal.weight * best.normalised[3] +
+                   o.critics.align.weight * best.normalised[4];
   EXPECT_NEAR(best.total, g, 1e-12);
   // Closed loop on the same context (immediate actuation): with align the body is in
   // line (|theta| < 10 deg) by the time its centre reaches the gap; then it passes.

@@ -51,18 +51,6 @@ struct SafetyOptions {
   StaticBound static_bound = StaticBound::half_diagonal;
 };
 
-/// The weights of SPEC's G and G_N. With the sum normalisation only their ratios matter.
-/// Defaults (alpha, beta, gamma) = (0.05, 0.2, 0.1) are those of the widely used MATLAB
-/// DWA (A. Sakai's "evalParam"), the paper gives none; delta is the project's choice
-/// (docs/dwa.md, "Presets").
-struct DwaWeights {
-  double alpha = 0.05;  ///< head (alpha0 when the dynamic heading weight is on)
-  double beta = 0.2;    ///< dist
-  double gamma = 0.1;   ///< vel
-  double delta = 0.0;   ///< goal (global guidance); used only when guidance.enabled
-  double epsilon = 0.0; ///< align (passage alignment); used only when align.enabled
-};
-
 /// What "the distance d to the target" of alpha(d) is measured to.
 enum class HeadingDistanceTo {
   goal,          ///< the final goal (DwaContext::goal, else the local target) (default)
@@ -78,11 +66,10 @@ struct DynamicHeadingOptions {
   HeadingDistanceTo distance_to = HeadingDistanceTo::goal;
 };
 
-/// Improvement 2: the global guidance term (GuidanceCritic), weighted by DwaWeights::delta.
+/// Improvement 2: the global guidance term (GuidanceCritic, DwaOptions::critics.goal:
+/// its weight delta and its progress and deviation weights).
 struct GuidanceOptions {
   bool enabled = false;
-  double progress_weight = 1.0;   ///< per metre of progress along the path
-  double deviation_weight = 1.0;  ///< per metre of distance from the path
   /// Trajectory ends are projected onto [s0 - lookback_m, s0 + reach + lookahead_margin_m],
   /// reach = the fastest sample's translation over the horizon.
   double lookback_m = 0.5;
@@ -92,18 +79,14 @@ struct GuidanceOptions {
   double hint_window_m = 2.0;
 };
 
-/// The passage-alignment term (PassageAlignCritic, weight DwaWeights::epsilon): turns a
+/// The passage-alignment term (PassageAlignCritic, DwaOptions::critics.align: its weight
+/// epsilon, lookahead, step and cap): turns a
 /// holonomic base with a non-round footprint into line with a narrow passage on the
 /// global path ahead before it gets there. Used only when enabled, with a path, for a
 /// holonomic robot (a differential drive's heading is its direction of travel, which
 /// head and guidance already steer) whose footprint is not one centred disc.
 struct PassageAlignOptions {
   bool enabled = false;
-  double lookahead_m = 1.0;  ///< how far along the path past the trajectory's end (m)
-  double step_m = 0.1;       ///< path sample spacing (m)
-  /// Clearance above which a heading counts as fitting (m): where every heading leaves
-  /// this much, the term is constant and chooses nothing.
-  double cap_m = 0.1;
 };
 
 /// When standing still may win. With the sum normalisation the dist critic rewards the
@@ -128,7 +111,7 @@ struct StandStillOptions {
 /// are each driven to at the acceleration limits (the twist moves toward v* by a_i dt
 /// per axis every rollout step, accelerate_toward, then holds it; exact arcs), and
 /// judged over rollout poses 1..steps against the static bound and the moving
-/// obstacles (predicted when predict_moving_obstacles): first by how long the
+/// obstacles (predicted when predict_moving): first by how long the
 /// manoeuvre stays safe (its time to the first unsafe pose, by the DWA's conservative
 /// clearance), then by its smallest clearance. The command is the manoeuvre's first
 /// step, which lies in the dynamic window. A Mecanum base thus strafes out of the way
@@ -137,11 +120,14 @@ struct StandStillOptions {
 struct EscapeOptions {
   bool enabled = false;
   int steps = 20;  ///< rollout poses (after the start) a manoeuvre is judged over (capped at the horizon)
-  int vx_targets = 7;  ///< target values per axis, evenly spaced over Vs including both ends
-  int vy_targets = 7;  ///< holonomic robots only
-  /// Three: -wz_max, 0, wz_max. Finer turning targets made it worse: turning swings a
-  /// rectangle's corners, which the covering discs the clearance is judged on only bound.
-  int wz_targets = 3;
+  /// Target values per axis, evenly spaced over Vs including both ends.
+  struct Targets {
+    int vx = 7;
+    int vy = 7;  ///< holonomic robots only
+    /// Three: -wz_max, 0, wz_max. Finer turning targets made it worse: turning swings a
+    /// rectangle's corners, which the covering discs the clearance is judged on only bound.
+    int wz = 3;
+  } targets;
   /// Rank manoeuvres by how long they stay clear of the *static* obstacles first, then
   /// by how long they stay safe of everything, then by their smallest clearance. A
   /// static contact is certain; a predicted moving obstacle (a track grown by its
@@ -154,7 +140,7 @@ struct EscapeOptions {
 /// buffers): a scenario asking for 10^9 samples is refused with the field and the limit
 /// named instead of failing with bad_alloc. Raise them when more is really needed.
 struct DwaLimits {
-  /// vx_samples * vy_samples * wz_samples (+ the brake sample); vy counts for every robot.
+  /// samples.vx * samples.vy * samples.wz (+ the brake sample); vy counts for every robot.
   /// Default 100000 (the presets use 2001; a candidate is about 130 bytes).
   long long max_samples = 100000;
   /// samples * (horizon_s / dt_s + 1): the rollout pose buffer (24 bytes a pose).
@@ -179,12 +165,15 @@ enum class StopMode {
 struct DwaOptions {
   /// T of the dynamic window [v - a T, v + a T]: the time until the next command (s).
   double control_period_s = 0.1;
-  SamplingOptions sampling{};
+  SamplingOptions samples{};
   RolloutOptions rollout{};
   SafetyOptions safety{};
-  DwaWeights weights{};
-  HeadingReference heading_reference = HeadingReference::velocity_direction;
-  VelocityMeasure velocity_measure = VelocityMeasure::translational_speed;
+  /// The built-in critics, each with its weight and options (local/critics.hpp). The
+  /// weights of SPEC's G and G_N (with the sum normalisation only their ratios matter):
+  /// (alpha, beta, gamma) = (0.05, 0.2, 0.1) by default, those of the widely used MATLAB
+  /// DWA (A. Sakai's "evalParam"), the paper gives none; delta (goal) and epsilon
+  /// (align) are 0 unless guidance / align are on (docs/dwa.md, "Presets").
+  DwaCritics critics{};
   Normalisation normalisation = Normalisation::sum;
   StopMode stop_mode = StopMode::proportional;  ///< the command when nothing is admissible
   DynamicHeadingOptions dynamic_heading{};      ///< improvement 1 (off)
@@ -194,7 +183,7 @@ struct DwaOptions {
   EscapeOptions escape{};                       ///< when nothing is admissible (brake)
   /// Improvement 3: moving obstacles at position + velocity * t along the rollout
   /// (off: at their current positions, the traditional "as seen now").
-  bool predict_moving_obstacles = false;
+  bool predict_moving = false;
   DwaLimits limits{};  ///< buffer sizes validate() accepts
 
   /// Throws InvalidInput naming the first bad field (and, for sizes, the limit).
