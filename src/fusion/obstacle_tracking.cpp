@@ -1,3 +1,4 @@
+#include "core/option_member.hpp"
 #include "chargenav/fusion/obstacle_tracking.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+#include "core/option_member.hpp"
 #include "chargenav/fusion/recovery.hpp"
 
 #include <algorithm>

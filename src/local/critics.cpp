@@ -1,3 +1,4 @@
+#include "core/option_member.hpp"
 #include "chargenav/local/critics.hpp"
 
 #include <algorithm>

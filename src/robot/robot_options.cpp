@@ -2,6 +2,7 @@
 #include <limits>
 #include <string>
 
+#include "core/option_member.hpp"
 #include "chargenav/core/options.hpp"
 #include "chargenav/robot/robot_model.hpp"
 

@@ -3,6 +3,7 @@
 #include <limits>
 #include <string>
 
+#include "core/option_member.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/options.hpp"
 #include "chargenav/search/planner.hpp"

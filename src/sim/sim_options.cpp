@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "core/option_member.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/options.hpp"
 #include "chargenav/fusion/fusion.hpp"

@@ -1,6 +1,7 @@
 /// SmoothOptions: the declared options and validate_smooth_options().
 #include <string>
 
+#include "core/option_member.hpp"
 #include "chargenav/core/options.hpp"
 #include "chargenav/smooth/smoother.hpp"
 

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "core/option_member.hpp"
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/options.hpp"
 

@@ -148,11 +148,6 @@ struct OptionMore {
   bool flat = false;
 };
 
-/// The member and its path as one visitor argument: CHARGENAV_MEMBER(o, samples.vx)
-/// is `o.samples.vx, "samples.vx"`, so a declared name is its member path by
-/// construction (unless OptionMore::name says otherwise).
-#define CHARGENAV_MEMBER(o, path) (o).path, #path
-
 /// A given value for a field, by name (what the readers collect before applying).
 using OptionAssignment = std::pair<std::string, OptionValue>;
 
