@@ -95,6 +95,7 @@ endif()
 #   core <- grid <- search, metrics <- smooth ; search, smooth, metrics <- pipeline (plan -> smooth -> measure)
 #   core <- robot <- local (also grid)  <- fusion (also perception, search, smooth, metrics, pipeline) <- sim
 #   grid <- perception (scans, ray casting, clustering, tracking; knows no local, fusion or sim)
+#   fusion <- bridge (a robot adapter's middleware-free half: messages, goals, the Navigator; no sim)
 #   render (grid) ; experiments (search, smooth, metrics, sim, render)
 # Each is installed and exported as chargenav::<module>; PRIVATE_BUILD lists
 # header-only dependencies of its sources only (not exported).
@@ -147,6 +148,8 @@ chargenav_module(robot   DEPS core)
 chargenav_module(local   DEPS robot grid)
 chargenav_module(perception DEPS grid PRIVATE_BUILD Eigen3::Eigen)
 chargenav_module(fusion  DEPS local perception search smooth metrics pipeline)
+# The middleware-free half of a robot adapter (ROS 1 node: ros1/, docs/ros.md).
+chargenav_module(bridge  DEPS fusion grid robot perception)
 chargenav_module(sim     DEPS fusion local perception search smooth metrics pipeline EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(render  DEPS grid EXTERNAL PkgConfig::CAIRO PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(experiments DEPS search smooth metrics pipeline sim render EXTERNAL Threads::Threads

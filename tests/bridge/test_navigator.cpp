@@ -1,0 +1,164 @@
+// The navigation node's logic without ROS (bridge/navigator.hpp): its parameters go
+// through the declared options, goals are checked, preempted, cancelled, a new map is
+// taken on the next plan, and a Navigator fed by the simulator's lidar reaches the goal.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "chargenav/bridge/navigator.hpp"
+#include "chargenav/core/error.hpp"
+#include "chargenav/robot/motion.hpp"
+#include "chargenav/sim/lidar.hpp"
+#include "chargenav/sim/realism.hpp"
+#include "chargenav/sim/scenario.hpp"
+#include "chargenav/sim/world.hpp"
+
+using namespace chargenav;
+
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+/// A 10 x 6 m room of 0.1 m cells with a wall from x = 4 to 5 m, y = 0 to 4 m.
+GridMap room() {
+  GridMap g(100, 60, 0.1);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 40; x < 50; ++x) g.set_blocked({x, y});
+  return g;
+}
+
+NavigatorOptions disc_robot() {
+  NavigatorOptions o;
+  apply_navigator_settings(o, {{"robot_radius_m", "0.25"}, {"goal_tolerance_m", "0.2"}});
+  return o;
+}
+
+}  // namespace
+
+TEST(NavigatorOptions, SettingsGoThroughTheDeclaredOptions) {
+  NavigatorOptions o;
+  apply_navigator_settings(o, {{"dwa.weights.alpha", "0.7"},
+                               {"preset", "traditional"},  // a selector: applied first, whatever the order
+                               {"robot.footprint.radius_m", "0.3"},
+                               {"goal_heading_tolerance_deg", "90"},
+                               {"fusion.replan.no_progress_s", "4"},
+                               {"control_period_s", "0.05"}});
+  EXPECT_EQ(o.preset, Preset::traditional);
+  EXPECT_DOUBLE_EQ(o.fusion.dwa.weights.alpha, 0.7);
+  EXPECT_EQ(o.fusion.search.planner, fusion_preset(Preset::traditional).search.planner);
+  EXPECT_DOUBLE_EQ(o.robot.footprint.radius_m, 0.3);
+  EXPECT_NEAR(o.goal_heading_tolerance_rad, std::acos(0.0), 1e-12);
+  EXPECT_DOUBLE_EQ(o.fusion.replan.no_progress_s, 4.0);
+  EXPECT_DOUBLE_EQ(o.effective_fusion().dwa.control_period_s, 0.05);
+  o.validate();
+}
+
+TEST(NavigatorOptions, UnknownNamesAndBadValuesNameTheParameter) {
+  NavigatorOptions o;
+  const std::string unknown = error_of([&] { apply_navigator_settings(o, {{"dwa.weights.alpah", "1"}}); });
+  EXPECT_NE(unknown.find("dwa.weights.alpah"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown name"), std::string::npos) << unknown;
+  const std::string bad = error_of([&] { apply_navigator_settings(o, {{"goal_tolerance_m", "-1"}}); });
+  EXPECT_NE(bad.find("goal_tolerance_m"), std::string::npos) << bad;
+  const std::string text = error_of([&] { apply_navigator_settings(o, {{"robot.footprint.radius_m", "big"}}); });
+  EXPECT_NE(text.find("robot.footprint.radius_m"), std::string::npos) << text;
+  // The JSON-only `preset` of the fusion set is not a second name for the node's.
+  EXPECT_TRUE(error_of([&] { apply_navigator_settings(o, {{"preset", "improved"}}); }).empty());
+}
+
+TEST(Navigator, GoalsOffTheMapInAnObstacleOrWithoutAMapAreAbortedSayingWhy) {
+  Navigator nav(disc_robot());
+  EXPECT_EQ(nav.begin_goal(0.0, Pose2{1, 1, 0}, Pose2{0.5, 0.5, 0}), GoalState::aborted);
+  EXPECT_NE(nav.goal_message().find("no map"), std::string::npos) << nav.goal_message();
+  nav.set_map(room());
+  EXPECT_EQ(nav.begin_goal(0.0, Pose2{30, 2, 0}, Pose2{1, 1, 0}), GoalState::aborted);
+  EXPECT_NE(nav.goal_message().find("outside"), std::string::npos) << nav.goal_message();
+  EXPECT_EQ(nav.begin_goal(0.0, Pose2{4.5, 2, 0}, Pose2{1, 1, 0}), GoalState::aborted);
+  EXPECT_NE(nav.goal_message().find("occupied"), std::string::npos) << nav.goal_message();
+  EXPECT_NE(nav.status_line().find("ABORTED"), std::string::npos) << nav.status_line();
+  EXPECT_EQ(nav.cycle(0.1, Pose2{1, 1, 0}, Twist2{}).command, Twist2{});
+  EXPECT_EQ(nav.begin_goal(0.0, Pose2{8, 1, 0}, Pose2{1, 1, 0}), GoalState::active);
+}
+
+TEST(Navigator, ANewGoalPreemptsAndACancelStopsAtOnce) {
+  Navigator nav(disc_robot());
+  nav.set_map(room());
+  ASSERT_EQ(nav.begin_goal(0.0, Pose2{8, 1, 0}, Pose2{1, 1, 0}), GoalState::active);
+  NavigatorCycle c = nav.cycle(0.1, Pose2{1, 1, 0}, Twist2{});
+  EXPECT_TRUE(c.active);
+  bool preempted = false;
+  ASSERT_EQ(nav.begin_goal(0.2, Pose2{2, 5, 0}, Pose2{1, 1, 0}, nullptr, &preempted), GoalState::active);
+  EXPECT_TRUE(preempted);
+  EXPECT_EQ(nav.goal_count(), 2);
+  c = nav.cycle(0.3, Pose2{1, 1, 0}, Twist2{0.2, 0, 0});
+  EXPECT_TRUE(c.active);
+  EXPECT_TRUE(nav.cancel());
+  EXPECT_EQ(nav.goal_state(), GoalState::preempted);
+  c = nav.cycle(0.4, Pose2{1, 1, 0}, Twist2{0.3, 0, 0});
+  EXPECT_FALSE(c.active);
+  EXPECT_EQ(c.command, Twist2{});
+  EXPECT_FALSE(nav.cancel());
+}
+
+TEST(Navigator, AChangedMapIsTakenOnTheNextPlan) {
+  Navigator nav(disc_robot());
+  nav.set_map(GridMap(100, 60, 0.1));  // empty: the plan goes straight
+  ASSERT_EQ(nav.begin_goal(0.0, Pose2{8, 1, 0}, Pose2{1, 1, 0}), GoalState::active);
+  const GridMap wall = room();
+  auto crosses = [&](const GlobalPlan& p) {
+    for (const Vec2& v : p.path)
+      if (wall.blocked_world(v)) return true;
+    return false;
+  };
+  EXPECT_TRUE(crosses(nav.controller()->plan()));
+  nav.set_map(wall);
+  const NavigatorCycle c = nav.cycle(0.1, Pose2{1, 1, 0}, Twist2{});
+  EXPECT_TRUE(c.replanned);
+  EXPECT_EQ(nav.plans(), 2);  // the first map's, then the new one's
+  EXPECT_FALSE(crosses(nav.controller()->plan()));
+  EXPECT_TRUE(nav.controller()->known_map().grid().blocked_world(Vec2{4.5, 1.0}));
+}
+
+TEST(Navigator, FedByTheSimulatorsLidarItReachesTheGoal) {
+  // paper_moving's map and robot without its moving obstacles, the realistic lidar, a
+  // hand-written loop like the ROS nodes' (the robot executes each command for a period).
+  Scenario sc = load_scenario(std::string(CHARGENAV_SOURCE_DIR) + "/data/scenarios/paper_moving.yaml");
+  sc.moving.clear();
+  NavigatorOptions o;
+  o.robot = sc.robot;
+  o.fusion = sc.improved;
+  o.goal_tolerance_m = sc.episode.goal_tolerance_m;
+  Navigator nav(o);
+  nav.set_map(sc.known);
+  World world(sc.truth(), {}, 1);
+  SimulatedLidar lidar(realism_level(RealismLevel::realistic).lidar, 7);
+  LaserScan scan;
+  Pose2 pose = sc.start;
+  Twist2 twist{};
+  lidar.scan(world, pose, 0.0, scan);
+  ASSERT_EQ(nav.begin_goal(0.0, sc.goal, pose, &scan), GoalState::active) << nav.goal_message();
+  const double T = o.control_period_s;
+  int cycles = 0;
+  for (double t = T; t < sc.episode.time_limit_s && !nav.controller()->goal_reached(pose) && nav.goal_active(); t += T) {
+    const bool fresh = lidar.due(t);
+    if (fresh) lidar.scan(world, pose, t, scan);
+    const NavigatorCycle c = nav.cycle(t, pose, twist, fresh ? &scan : nullptr);
+    twist = accelerate_toward(sc.robot, twist, c.command, T);
+    pose = integrate_twist(pose, twist, T);
+    ++cycles;
+  }
+  const NavigatorCycle last = nav.cycle(sc.episode.time_limit_s, pose, twist);
+  EXPECT_TRUE(last.ended);
+  EXPECT_EQ(nav.goal_state(), GoalState::succeeded) << nav.status_line();
+  EXPECT_LE(distance(pose.position(), sc.goal.position()), sc.episode.goal_tolerance_m);
+  EXPECT_NE(nav.status_line().find("SUCCEEDED"), std::string::npos);
+  EXPECT_GT(cycles, 50);
+}
