@@ -187,6 +187,24 @@ if(CHARGENAV_BUILD_CLI)
   add_subdirectory(apps)
 endif()
 
+# The ROS 1 nodes (ros1/, docs/ros.md): on by default when Debian's ROS 1 packages are
+# found through pkg-config (scripts/setup.sh installs them), and chargenav is the
+# top-level project, without sanitizers or fuzzing (their runtimes are not in ROS's libraries).
+set(CHARGENAV_ROS1_MODULES roscpp actionlib rosconsole roscpp_serialization rostime tf2_ros std_msgs nav_msgs
+    sensor_msgs geometry_msgs move_base_msgs visualization_msgs rosgraph_msgs tf2_msgs actionlib_msgs)
+set(chargenav_ros1_default OFF)
+if(PROJECT_IS_TOP_LEVEL AND NOT CHARGENAV_SANITIZE AND NOT CHARGENAV_FUZZ)
+  pkg_check_modules(CHARGENAV_ROS1 QUIET IMPORTED_TARGET ${CHARGENAV_ROS1_MODULES})
+  set(chargenav_ros1_default ${CHARGENAV_ROS1_FOUND})
+endif()
+option(CHARGENAV_BUILD_ROS1 "Build the ROS 1 navigation and simulator nodes (ros1/, docs/ros.md)" ${chargenav_ros1_default})
+if(CHARGENAV_BUILD_ROS1)
+  if(NOT TARGET PkgConfig::CHARGENAV_ROS1)
+    pkg_check_modules(CHARGENAV_ROS1 REQUIRED IMPORTED_TARGET ${CHARGENAV_ROS1_MODULES})
+  endif()
+  add_subdirectory(ros1)
+endif()
+
 if(CHARGENAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
