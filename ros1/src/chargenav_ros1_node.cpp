@@ -274,9 +274,10 @@ class NavNode {
     for (const Disc& k : nav_.key_points())
       a.markers.push_back(
           sphere_marker(frames_.map, now, "key_points", k.id, k.x, k.y, k.diameter, k.highlight ? 1.0f : 0.2f, 0.6f, 1.0f));
-    const std::string& track_frame = nav_.tracks_in_odom() ? frames_.odom : frames_.map;
+    // NB: the tracks live in the odom frame anchored to the map at the goal's start
+    // (bridge Navigator::cycle): the map frame, to within the localisation's correction since.
     for (const Disc& d : nav_.tracks())
-      a.markers.push_back(sphere_marker(track_frame, now, "tracks", d.id, d.x, d.y, d.diameter, 1.0f, 0.3f, 0.1f));
+      a.markers.push_back(sphere_marker(frames_.map, now, "tracks", d.id, d.x, d.y, d.diameter, 1.0f, 0.3f, 0.1f));
     marker_pub_.publish(a);
   }
 

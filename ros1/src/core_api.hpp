@@ -85,9 +85,8 @@ class NodeCore {
   int goal_count() const;
   std::vector<Pose> plan_poses() const;
   std::vector<Disc> key_points() const;
-  /// Confirmed tracks (in the odom frame when tracks_in_odom()).
+  /// Confirmed tracks (the map frame, to within the localisation's correction since the goal began).
   std::vector<Disc> tracks() const;
-  bool tracks_in_odom() const;
 
  private:
   struct Impl;

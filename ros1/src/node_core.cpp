@@ -161,6 +161,4 @@ std::vector<Disc> NodeCore::tracks() const {
   return out;
 }
 
-bool NodeCore::tracks_in_odom() const { return impl_->nav.tracks_in_odom(); }
-
 }  // namespace chargenav::ros1

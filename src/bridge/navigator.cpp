@@ -181,6 +181,7 @@ GoalState Navigator::begin_goal(double t, const Pose2& goal, const Pose2& pose, 
 }
 
 void Navigator::build_controller_() {
+  odom_anchor_.reset();
   ctl_ = std::make_unique<FusedController>(
       robot_, fusion_, map_->grid,
       ControllerGoal{goal_pose_, opt_.goal_heading, opt_.goal_tolerance_m, opt_.goal_heading_tolerance_rad},
@@ -197,7 +198,12 @@ void Navigator::abort_(double t, std::string why) {
 bool Navigator::plan_(double t, const Pose2& pose, const LaserScan* scan, const Pose2* odom_pose) {
   Perception p;
   p.scan = scan;
-  p.odom_pose = odom_pose;
+  Pose2 odom{};
+  if (odom_pose != nullptr) {
+    odom_anchor_ = compose(pose, inverse(*odom_pose));
+    odom = compose(*odom_anchor_, *odom_pose);  // = pose
+    p.odom_pose = &odom;
+  }
   const bool found = ctl_->start(t, pose, p);
   ++plans_;
   if (!found) abort_(t, "no path to the goal: " + ctl_->plan().message);
@@ -249,8 +255,13 @@ NavigatorCycle Navigator::cycle(double t, const Pose2& pose, const Twist2& twist
   }
   Perception p;
   p.scan = scan;
-  p.odom_pose = odom_pose;
-  if (odom_pose != nullptr) tracks_in_odom_ = true;
+  Pose2 odom{};
+  if (odom_pose != nullptr) {
+    if (!odom_anchor_) odom_anchor_ = compose(pose, inverse(*odom_pose));
+    odom = compose(*odom_anchor_, *odom_pose);
+    p.odom_pose = &odom;
+    tracks_in_odom_ = true;
+  }
   const ControlStep s = ctl_->step(t, pose, twist, p);
   if (s.replanned) {
     ++plans_;

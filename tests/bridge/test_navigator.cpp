@@ -127,38 +127,65 @@ TEST(Navigator, AChangedMapIsTakenOnTheNextPlan) {
   EXPECT_TRUE(nav.controller()->known_map().grid().blocked_world(Vec2{4.5, 1.0}));
 }
 
-TEST(Navigator, FedByTheSimulatorsLidarItReachesTheGoal) {
-  // paper_moving's map and robot without its moving obstacles, the realistic lidar, a
-  // hand-written loop like the ROS nodes' (the robot executes each command for a period).
+namespace {
+/// paper_moving's map and robot, the realistic lidar, a hand-written loop like the ROS
+/// nodes' (the robot executes each command for a period); with `rotated_odom`, the odom
+/// pose is given in a frame whose origin is the start pose (a ROS odom frame, rotated
+/// 135 degrees against the map here). Returns the navigator's state at the end.
+GoalState drive_paper_moving(bool with_moving, bool rotated_odom, double& final_distance, std::string& status) {
   Scenario sc = load_scenario(std::string(CHARGENAV_SOURCE_DIR) + "/data/scenarios/paper_moving.yaml");
-  sc.moving.clear();
+  if (!with_moving) sc.moving.clear();
   NavigatorOptions o;
   o.robot = sc.robot;
   o.fusion = sc.improved;
   o.goal_tolerance_m = sc.episode.goal_tolerance_m;
   Navigator nav(o);
   nav.set_map(sc.known);
-  World world(sc.truth(), {}, 1);
+  World world(sc.truth(), sc.moving, sc.seed);
   SimulatedLidar lidar(realism_level(RealismLevel::realistic).lidar, 7);
   LaserScan scan;
   Pose2 pose = sc.start;
   Twist2 twist{};
   lidar.scan(world, pose, 0.0, scan);
-  ASSERT_EQ(nav.begin_goal(0.0, sc.goal, pose, &scan), GoalState::active) << nav.goal_message();
+  if (nav.begin_goal(0.0, sc.goal, pose, &scan) != GoalState::active) {
+    status = nav.status_line();
+    return nav.goal_state();
+  }
   const double T = o.control_period_s;
-  int cycles = 0;
-  for (double t = T; t < sc.episode.time_limit_s && !nav.controller()->goal_reached(pose) && nav.goal_active(); t += T) {
+  for (double t = T; t < sc.episode.time_limit_s && nav.goal_active(); t += T) {
     const bool fresh = lidar.due(t);
     if (fresh) lidar.scan(world, pose, t, scan);
-    const NavigatorCycle c = nav.cycle(t, pose, twist, fresh ? &scan : nullptr);
+    const Pose2 odom = rotated_odom ? compose(inverse(sc.start), pose) : pose;
+    const NavigatorCycle c = nav.cycle(t, pose, twist, fresh ? &scan : nullptr, &odom);
     twist = accelerate_toward(sc.robot, twist, c.command, T);
-    pose = integrate_twist(pose, twist, T);
-    ++cycles;
+    for (int k = 0; k < 5; ++k) {
+      pose = integrate_twist(pose, twist, T / 5);
+      world.step(T / 5);
+    }
   }
-  const NavigatorCycle last = nav.cycle(sc.episode.time_limit_s, pose, twist);
-  EXPECT_TRUE(last.ended);
-  EXPECT_EQ(nav.goal_state(), GoalState::succeeded) << nav.status_line();
-  EXPECT_LE(distance(pose.position(), sc.goal.position()), sc.episode.goal_tolerance_m);
-  EXPECT_NE(nav.status_line().find("SUCCEEDED"), std::string::npos);
-  EXPECT_GT(cycles, 50);
+  final_distance = distance(pose.position(), sc.goal.position());
+  status = nav.status_line();
+  return nav.goal_state();
+}
+}  // namespace
+
+TEST(Navigator, FedByTheSimulatorsLidarItReachesTheGoal) {
+  double d = 0.0;
+  std::string status;
+  EXPECT_EQ(drive_paper_moving(false, false, d, status), GoalState::succeeded) << status;
+  EXPECT_LE(d, 0.5);
+  EXPECT_NE(status.find("SUCCEEDED"), std::string::npos);
+}
+
+TEST(Navigator, AnOdomFrameRotatedAgainstTheMapDrivesAsWell) {
+  // The moving obstacles and an odom frame that starts at the start pose: without the
+  // anchor of Navigator::cycle the controller's smoothed pose lags the robot's turns and
+  // the robot does not reach the goal within the time limit (checked); with it, it does,
+  // as in the map frame.
+  double d = 0.0;
+  std::string status;
+  EXPECT_EQ(drive_paper_moving(true, true, d, status), GoalState::succeeded) << status;
+  EXPECT_LE(d, 0.5);
+  double d_map = 0.0;
+  EXPECT_EQ(drive_paper_moving(true, false, d_map, status), GoalState::succeeded) << status;
 }

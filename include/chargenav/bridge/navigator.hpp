@@ -113,6 +113,12 @@ class Navigator {
   bool cancel();
   /// One control cycle (see the file comment). `scan`: a scan new since the last cycle
   /// (null: none); `odom_pose`: the pose in the odom frame (null: the frames are one).
+  /// NB: a ROS odom frame starts wherever the robot was switched on, rotated against the
+  /// map, while the controller's smoothed correction (FusionOptions::pose_smoothing_s) is a
+  /// position and heading offset that assumes an odometry frame aligned with the map. So
+  /// the odom pose is first brought into the map frame through map <- odom as it was at the
+  /// goal's first cycle (an anchor, reset per goal and per new map): what remains is the
+  /// localisation's correction since then, small, as the controller expects.
   NavigatorCycle cycle(double t, const Pose2& pose, const Twist2& twist, const LaserScan* scan = nullptr,
                        const Pose2* odom_pose = nullptr);
 
@@ -129,7 +135,8 @@ class Navigator {
   const FusedController* controller() const noexcept { return ctl_.get(); }
   /// Plans made for the current goal.
   int plans() const noexcept { return plans_; }
-  /// The tracks of the controller live in the odom frame (an odom pose was given).
+  /// The controller's tracks live in the anchored odom frame (an odom pose was given):
+  /// the map frame to within the localisation's correction since the goal's first cycle.
   bool tracks_in_odom() const noexcept { return tracks_in_odom_; }
 
  private:
@@ -152,6 +159,8 @@ class Navigator {
   double goal_t0_ = 0.0, goal_t_end_ = 0.0;
   bool rebuild_ = false;  ///< a new map arrived during the active goal
   bool tracks_in_odom_ = false;
+  /// map <- odom at the goal's first cycle with an odom pose (see cycle()).
+  std::optional<Pose2> odom_anchor_;
   std::unique_ptr<FusedController> ctl_;
 };
 
