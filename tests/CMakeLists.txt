@@ -173,3 +173,28 @@ if(CHARGENAV_INSTALL AND NOT CHARGENAV_SANITIZE)
   set_tests_properties(install.cli PROPERTIES LABELS "install;package;slow" TIMEOUT 600
                        FIXTURES_REQUIRED chargenav_installed)
 endif()
+
+# The ROS 1 nodes against a real roscore (docs/ros.md; CTest label ros1): each script
+# starts `roscore -p PORT` on a free port of 127.0.0.1 with a private ROS_HOME and
+# ROS_LOG_DIR under build/ros1_tests, both nodes through ros1/launch/chargenav.launch on
+# simulated time (a rate factor above 1), a rospy/actionlib client, and kills every
+# process at the end. One at a time (RESOURCE_LOCK): the control loop runs on simulated
+# time, and two episodes sharing the cores would only slow each other's simulators.
+# Debian's rospy is for /usr/bin/python3 (not a pyenv or venv interpreter).
+if(TARGET chargenav_ros1_node)
+  find_program(CHARGENAV_ROS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  set(ros1_dir ${CMAKE_CURRENT_SOURCE_DIR}/ros1)
+  set(ros1_args ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  add_test(NAME ros1.episode_paper_moving
+           COMMAND ${CHARGENAV_ROS_PYTHON3} ${ros1_dir}/test_episode.py ${ros1_args}
+                   data/scenarios/paper_moving.yaml ros1/params/paper_moving.yaml 3 $<TARGET_FILE:chargenav_cli>)
+  add_test(NAME ros1.episode_tb3_sandbox
+           COMMAND ${CHARGENAV_ROS_PYTHON3} ${ros1_dir}/test_episode.py ${ros1_args}
+                   data/scenarios/ros/tb3_sandbox.yaml ros1/params/tb3_sandbox.yaml 3 $<TARGET_FILE:chargenav_cli>)
+  foreach(t preempt_cancel abort missing_transform map_change)
+    add_test(NAME ros1.${t} COMMAND ${CHARGENAV_ROS_PYTHON3} ${ros1_dir}/test_${t}.py ${ros1_args})
+  endforeach()
+  set_tests_properties(ros1.episode_paper_moving ros1.episode_tb3_sandbox ros1.preempt_cancel ros1.abort
+                       ros1.missing_transform ros1.map_change
+                       PROPERTIES LABELS ros1 TIMEOUT 180 RESOURCE_LOCK chargenav_ros1)
+endif()

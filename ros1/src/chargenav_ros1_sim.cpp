@@ -10,7 +10,7 @@
 /// realistic: occlusion, noise, dropout), the known map on /map (latched, unless
 /// ~publish_map is false) and the ground truth on separate topics:
 /// /ground_truth/odom (the true pose in the map frame) and /ground_truth/obstacles (the
-/// moving obstacles as a MarkerArray). It sets ~goal ([x, y, yaw] of the scenario's goal),
+/// moving obstacles as a MarkerArray). It sets ~goal and ~start ([x, y, yaw] of the scenario's),
 /// ~goal_tolerance_m and ~time_limit_s for clients. A contact with an obstacle is logged (ROS_WARN).
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
@@ -64,6 +64,8 @@ class SimNode {
     ros::NodeHandle pnh("~");
     const Pose g = sim_.goal();
     pnh.setParam("goal", std::vector<double>{g.x, g.y, g.yaw});
+    const Pose s0 = sim_.start();
+    pnh.setParam("start", std::vector<double>{s0.x, s0.y, s0.yaw});
     pnh.setParam("goal_tolerance_m", sim_.goal_tolerance_m());
     pnh.setParam("time_limit_s", sim_.time_limit_s());
     const Pose s = sim_.start();
