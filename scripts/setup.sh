@@ -15,6 +15,13 @@ PKGS=(
   chromium
   help2man lintian   # the Debian package: its man page and its check (lintian brings file and dpkg-dev, which CPack's dpkg-shlibdeps step runs; docs/install.md)
   python3-pip python3-setuptools python3-wheel python3-venv   # pip install --no-build-isolation . (docs/install.md)
+  # The ROS 1 nodes and their integration tests (ros1/, docs/ros.md; CTest label ros1):
+  # roscore, roscpp and the message packages found by pkg-config, rospy and actionlib for the tests.
+  ros-core libroscpp-dev libactionlib-dev libtf2-ros-dev libnav-msgs-dev libsensor-msgs-dev
+  libgeometry-msgs-dev libmove-base-msgs-dev libvisualization-msgs-dev python3-actionlib
+  python3-rosbag librosbag-dev
+  python3-rospy python3-roslaunch python3-nav-msgs python3-sensor-msgs python3-tf2-msgs
+  python3-visualization-msgs python3-rosgraph-msgs
 )
 missing=()
 for p in "${PKGS[@]}"; do
