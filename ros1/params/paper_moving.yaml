@@ -11,3 +11,7 @@ robot:
   accel: {ax: 1.0, ay: 1.0, awz: 2.0}
 dwa: {safety_margin_m: 0.05}
 global: {reading: paper}
+time_limit_s: 150     # the scenario's
+# The remedy of the realistic level (docs/simulation.md, "Realism"): the recovery behaviours.
+fusion:
+  recovery: {enabled: true}

@@ -18,5 +18,8 @@ dwa:
   weights: {epsilon: 0.2}
   stand_still: {only_when_blocked: true}
   escape: {enabled: true}
-fusion: {inflation_radius_m: 0.304}
 smoothing: {collinear_nodes: merge}
+time_limit_s: 90      # the scenario's
+fusion:
+  inflation_radius_m: 0.304
+  recovery: {enabled: true}

@@ -77,7 +77,10 @@ class NavNode {
     server_.registerGoalCallback([this] { on_action_goal_(); });
     server_.registerPreemptCallback([this] { on_action_preempt_(); });
     server_.start();
-    timer_ = nh.createTimer(ros::Duration(nav_.control_period_s()), &NavNode::on_timer_, this);
+    // NB: the control timer starts on the first scan, so that each cycle runs just after a
+    // scan when the lidar's rate is the control rate (the scan's pose is then at most the
+    // transport's delay old); without scans it starts after one second.
+    start_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { ensure_timer_(); }, true);
     ROS_INFO("chargenav: ready (preset %s, control period %.3f s); move_base action and /move_base_simple/goal",
              nav_.preset().c_str(), nav_.control_period_s());
   }
@@ -104,7 +107,12 @@ class NavNode {
 
   void on_odom_(const nav_msgs::Odometry::ConstPtr& m) { twist_ = twist_from_ros(*m); }
 
+  void ensure_timer_() {
+    if (!timer_.isValid()) timer_ = nh_.createTimer(ros::Duration(nav_.control_period_s()), &NavNode::on_timer_, this);
+  }
+
   void on_scan_(const sensor_msgs::LaserScan::ConstPtr& m) {
+    ensure_timer_();
     try {
       nav_.set_scan(from_ros(*m));
       fresh_scan_ = true;
@@ -188,19 +196,20 @@ class NavNode {
     if (!pending_goal_ && !(nav_.state() == State::active)) return;
     // NB: a scan is integrated through the pose it was taken at (tf at its stamp), so on
     // a cycle with a new scan the controller works from that pose, at most a period old;
-    // without one, from the latest pose.
-    Pose pose, odom;
+    // without one, from the latest pose. The goal is checked at the latest.
+    Pose pose, odom, scan_pose, scan_odom;
+    if (!lookup_pose_(ros::Time(0), pose, odom)) return;
     const double scan_stamp = nav_.scan_stamp();
-    bool scan = fresh_scan_ && tf_.canTransform(frames_.map, frames_.base, ros::Time(scan_stamp));
-    if (!lookup_pose_(scan ? ros::Time(scan_stamp) : ros::Time(0), pose, odom)) return;
+    const bool scan = fresh_scan_ && tf_.canTransform(frames_.map, frames_.base, ros::Time(scan_stamp)) &&
+                      lookup_pose_(ros::Time(scan_stamp), scan_pose, scan_odom);
     fresh_scan_ = false;
     const double t = ros::Time::now().toSec();
     if (pending_goal_) {
-      begin_goal_(t, *pending_goal_, pose, scan);
+      begin_goal_(t, *pending_goal_, scan ? scan_pose : pose, scan);
       pending_goal_.reset();
       return;
     }
-    const CycleOut c = nav_.cycle(t, pose, twist_, scan, odom);
+    const CycleOut c = nav_.cycle(t, pose, twist_, odom, scan, scan_pose, scan_odom);
     const geometry_msgs::Twist cmd = twist_to_ros(c.command);
     cmd_pub_.publish(cmd);
     if (scan) {
@@ -289,7 +298,7 @@ class NavNode {
   ActionServer server_;
   ros::Publisher cmd_pub_, plan_pub_, marker_pub_, status_pub_, cause_pub_, map_pub_;
   ros::Subscriber map_sub_, odom_sub_, scan_sub_, simple_goal_sub_;
-  ros::Timer timer_;
+  ros::Timer timer_, start_timer_;
   Vel twist_{};
   bool fresh_scan_ = false;
   std::optional<Pose> pending_goal_;

@@ -78,7 +78,9 @@ class NodeCore {
   double scan_stamp() const;
   State begin_goal(double t, const Pose& goal, const Pose& pose, bool use_scan, bool* preempted);
   bool cancel();
-  CycleOut cycle(double t, const Pose& pose, const Vel& twist, bool use_scan, const Pose& odom);
+  /// `pose`, `odom`: the latest; `scan_pose`, `scan_odom`: at the scan's stamp (used with use_scan).
+  CycleOut cycle(double t, const Pose& pose, const Vel& twist, const Pose& odom, bool use_scan, const Pose& scan_pose,
+                 const Pose& scan_odom);
   State state() const;
   std::string message() const;
   std::string status_line() const;

@@ -121,10 +121,12 @@ State NodeCore::begin_goal(double t, const Pose& goal, const Pose& pose, bool us
 
 bool NodeCore::cancel() { return impl_->nav.cancel(); }
 
-CycleOut NodeCore::cycle(double t, const Pose& pose, const Vel& twist, bool use_scan, const Pose& odom) {
+CycleOut NodeCore::cycle(double t, const Pose& pose, const Vel& twist, const Pose& odom, bool use_scan,
+                         const Pose& scan_pose, const Pose& scan_odom) {
   const LaserScan* scan = use_scan && impl_->has_scan ? &impl_->scan : nullptr;
-  const Pose2 o = to_c(odom);
-  const NavigatorCycle c = impl_->nav.cycle(t, to_c(pose), Twist2{twist.vx, twist.vy, twist.wz}, scan, &o);
+  const Pose2 o = to_c(odom), sp = to_c(scan_pose), so = to_c(scan_odom);
+  const NavigatorCycle c =
+      impl_->nav.cycle(t, to_c(pose), Twist2{twist.vx, twist.vy, twist.wz}, scan, &o, &sp, &so);
   const TwistMsg cmd = twist_to_command(c.command);
   return CycleOut{Vel{cmd.linear_x, cmd.linear_y, cmd.angular_z}, c.active, c.ended, c.replanned};
 }

@@ -34,6 +34,8 @@ const OptionSet<NavigatorOptions>& own_option_set() {
     d.real("goal_heading_tolerance_deg", [](auto& o) -> auto& { return o.goal_heading_tolerance_rad; },
            OptionBounds::open_closed(0.0, 180.0), "heading tolerance at the goal (deg), with goal_heading")
         .scaled(180.0, std::numbers::pi);
+    d.real("goal_stopped_speed_mps", [](auto& o) -> auto& { return o.goal_stopped_speed_mps; },
+           OptionBounds::non_negative(), "success also needs the measured linear speed at most this (m/s); 0: not");
     d.real("time_limit_s", [](auto& o) -> auto& { return o.time_limit_s; }, OptionBounds::non_negative(),
            "a goal not reached after this long (s) is aborted; 0: no limit");
     d.real("robot_radius_m", [](auto& o) -> auto& { return o.robot_radius_m; }, OptionBounds::non_negative(),
@@ -218,7 +220,7 @@ bool Navigator::cancel() {
 }
 
 NavigatorCycle Navigator::cycle(double t, const Pose2& pose, const Twist2& twist, const LaserScan* scan,
-                                const Pose2* odom_pose) {
+                                const Pose2* odom_pose, const Pose2* scan_pose, const Pose2* scan_odom_pose) {
   NavigatorCycle out;
   if (!goal_active()) return out;
   goal_t_end_ = t;
@@ -241,7 +243,8 @@ NavigatorCycle Navigator::cycle(double t, const Pose2& pose, const Twist2& twist
     if (!plan_(t, pose, scan, odom_pose)) return end(out);
     scan = nullptr;  // taken by the plan
   }
-  if (ctl_->goal_reached(pose)) {
+  const bool stopped = !(opt_.goal_stopped_speed_mps > 0.0) || std::hypot(twist.vx, twist.vy) <= opt_.goal_stopped_speed_mps;
+  if (ctl_->goal_reached(pose) && stopped) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "reached the goal (%.3f m from it)", distance(pose.position(), goal_pose_.position()));
     message_ = buf;
@@ -253,16 +256,19 @@ NavigatorCycle Navigator::cycle(double t, const Pose2& pose, const Twist2& twist
     abort_(t, "time limit of " + format_option_number(opt_.time_limit_s) + " s reached");
     return end(out);
   }
+  // NB: with a scan, the step works from the poses it was taken at.
+  const Pose2& at = scan != nullptr && scan_pose != nullptr ? *scan_pose : pose;
+  const Pose2* at_odom = scan != nullptr && scan_odom_pose != nullptr ? scan_odom_pose : odom_pose;
   Perception p;
   p.scan = scan;
   Pose2 odom{};
-  if (odom_pose != nullptr) {
-    if (!odom_anchor_) odom_anchor_ = compose(pose, inverse(*odom_pose));
-    odom = compose(*odom_anchor_, *odom_pose);
+  if (at_odom != nullptr) {
+    if (!odom_anchor_) odom_anchor_ = compose(at, inverse(*at_odom));
+    odom = compose(*odom_anchor_, *at_odom);
     p.odom_pose = &odom;
     tracks_in_odom_ = true;
   }
-  const ControlStep s = ctl_->step(t, pose, twist, p);
+  const ControlStep s = ctl_->step(t, at, twist, p);
   if (s.replanned) {
     ++plans_;
     out.replanned = true;

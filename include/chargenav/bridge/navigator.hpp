@@ -50,9 +50,13 @@ struct NavigatorOptions {
   double control_period_s = 0.1;
   /// Success: the pose within this distance of the goal (m) ...
   double goal_tolerance_m = 0.3;
-  /// ... and, with goal_heading, the heading within this (rad; the parameter is in deg).
+  /// ... and, with goal_heading, the heading within this (rad; the parameter is in deg) ...
   bool goal_heading = false;
   double goal_heading_tolerance_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  /// ... and the measured linear speed at most this (m/s), as Nav2's stopped goal
+  /// checker: a robot (unlike run_episode, which ends the episode there) has to brake,
+  /// and one declared arrived at speed stops beyond the tolerance. 0: no condition.
+  double goal_stopped_speed_mps = 0.1;
   /// A goal not reached after this long (s) is aborted; 0: no limit.
   double time_limit_s = 0.0;
   /// How /map's occupancy values become blocked and free cells.
@@ -69,7 +73,8 @@ struct NavigatorOptions {
 /// The declared options of NavigatorOptions (core/options.hpp): `preset`, every name of
 /// fusion_option_set() (the scenario's `overrides` names), `robot.*` (robot_option_set()),
 /// and control_period_s, goal_tolerance_m, goal_heading, goal_heading_tolerance_deg,
-/// time_limit_s, robot_radius_m, grid.occupied_thresh, grid.free_thresh, grid.unknown.
+/// goal_stopped_speed_mps, time_limit_s, robot_radius_m, grid.occupied_thresh,
+/// grid.free_thresh, grid.unknown.
 const OptionSet<NavigatorOptions>& navigator_option_set();
 
 /// Applies `NAME = text` settings to `o` through the declared options, as
@@ -112,7 +117,11 @@ class Navigator {
   /// Cancels the active goal (PREEMPTED); false when there was none.
   bool cancel();
   /// One control cycle (see the file comment). `scan`: a scan new since the last cycle
-  /// (null: none); `odom_pose`: the pose in the odom frame (null: the frames are one).
+  /// (null: none); `odom_pose`: the pose in the odom frame (null: the frames are one);
+  /// `scan_pose`, `scan_odom_pose`: the poses when the scan was taken, when they differ
+  /// from `pose` and `odom_pose` (a scan a few milliseconds old): the controller's step
+  /// then works from them (the scan is integrated through the pose it was taken at),
+  /// while the goal is checked at `pose`.
   /// NB: a ROS odom frame starts wherever the robot was switched on, rotated against the
   /// map, while the controller's smoothed correction (FusionOptions::pose_smoothing_s) is a
   /// position and heading offset that assumes an odometry frame aligned with the map. So
@@ -120,7 +129,8 @@ class Navigator {
   /// goal's first cycle (an anchor, reset per goal and per new map): what remains is the
   /// localisation's correction since then, small, as the controller expects.
   NavigatorCycle cycle(double t, const Pose2& pose, const Twist2& twist, const LaserScan* scan = nullptr,
-                       const Pose2* odom_pose = nullptr);
+                       const Pose2* odom_pose = nullptr, const Pose2* scan_pose = nullptr,
+                       const Pose2* scan_odom_pose = nullptr);
 
   GoalState goal_state() const noexcept { return goal_.state(); }
   bool goal_active() const noexcept { return goal_.state() == GoalState::active; }
