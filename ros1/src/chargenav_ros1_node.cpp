@@ -77,9 +77,9 @@ class NavNode {
     server_.registerGoalCallback([this] { on_action_goal_(); });
     server_.registerPreemptCallback([this] { on_action_preempt_(); });
     server_.start();
-    // NB: the control timer starts on the first scan, so that each cycle runs just after a
-    // scan when the lidar's rate is the control rate (the scan's pose is then at most the
-    // transport's delay old); without scans it starts after one second.
+    // NB: the control timer starts just after the first scan, so that each cycle runs
+    // just after a scan when the lidar's rate is the control rate (the scan's pose is then
+    // a fifth of a period old); without scans it starts after one second.
     start_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { ensure_timer_(); }, true);
     ROS_INFO("chargenav: ready (preset %s, control period %.3f s); move_base action and /move_base_simple/goal",
              nav_.preset().c_str(), nav_.control_period_s());
@@ -112,7 +112,11 @@ class NavNode {
   }
 
   void on_scan_(const sensor_msgs::LaserScan::ConstPtr& m) {
-    ensure_timer_();
+    // NB: a fifth of a period after the first scan, so that a tick never races the
+    // scan of its own instant (the clock and the scan arrive on two connections).
+    if (!timer_.isValid() && !phase_timer_.isValid())
+      phase_timer_ = nh_.createTimer(ros::Duration(0.2 * nav_.control_period_s()),
+                                     [this](const ros::TimerEvent&) { ensure_timer_(); }, true);
     try {
       nav_.set_scan(from_ros(*m));
       fresh_scan_ = true;
@@ -298,7 +302,7 @@ class NavNode {
   ActionServer server_;
   ros::Publisher cmd_pub_, plan_pub_, marker_pub_, status_pub_, cause_pub_, map_pub_;
   ros::Subscriber map_sub_, odom_sub_, scan_sub_, simple_goal_sub_;
-  ros::Timer timer_, start_timer_;
+  ros::Timer timer_, start_timer_, phase_timer_;
   Vel twist_{};
   bool fresh_scan_ = false;
   std::optional<Pose> pending_goal_;

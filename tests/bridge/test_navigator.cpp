@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <string>
 
 #include "chargenav/bridge/navigator.hpp"
@@ -188,4 +191,22 @@ TEST(Navigator, AnOdomFrameRotatedAgainstTheMapDrivesAsWell) {
   EXPECT_LE(d, 0.5);
   double d_map = 0.0;
   EXPECT_EQ(drive_paper_moving(true, false, d_map, status), GoalState::succeeded) << status;
+}
+
+TEST(NavigatorOptions, DocsRosMdListsEveryOwnParameterWithItsDefault) {
+  // docs/ros.md's table of the node's own parameters: one row per declared option, its
+  // default as the declaration gives it.
+  std::ifstream f(std::string(CHARGENAV_SOURCE_DIR) + "/docs/ros.md");
+  ASSERT_TRUE(f) << "docs/ros.md";
+  const std::string doc((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const OptionSet<NavigatorOptions>& set = navigator_option_set();
+  int rows = 0;
+  for (const auto& field : set.fields()) {
+    if (field.name == "preset") continue;  // a selector, described in the text
+    const std::string def = format_option_value(field.get(set.reference()), true);
+    const std::string row = "| `" + field.name + "` | " + field.expectation() + " | " + def + " |";
+    EXPECT_NE(doc.find(row), std::string::npos) << "docs/ros.md has no row " << row;
+    ++rows;
+  }
+  EXPECT_GE(rows, 10);
 }
