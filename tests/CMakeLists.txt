@@ -190,7 +190,8 @@ if(TARGET chargenav_ros1_node)
                    data/scenarios/paper_moving.yaml ros1/params/paper_moving.yaml 3 $<TARGET_FILE:chargenav_cli>)
   add_test(NAME ros1.episode_tb3_sandbox
            COMMAND ${CHARGENAV_ROS_PYTHON3} ${ros1_dir}/test_episode.py ${ros1_args}
-                   data/scenarios/ros/tb3_sandbox.yaml ros1/params/tb3_sandbox.yaml 3 $<TARGET_FILE:chargenav_cli>)
+                   data/scenarios/ros/tb3_sandbox.yaml ros1/params/tb3_sandbox.yaml 3 $<TARGET_FILE:chargenav_cli>
+                   data/third_party/ros/tb3_sandbox.yaml)  # the node's ~map: it publishes /map itself
   foreach(t preempt_cancel abort missing_transform map_change)
     add_test(NAME ros1.${t} COMMAND ${CHARGENAV_ROS_PYTHON3} ${ros1_dir}/test_${t}.py ${ros1_args})
   endforeach()

@@ -49,7 +49,7 @@ class SimNode {
     scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 5);
     truth_pub_ = nh.advertise<nav_msgs::Odometry>("ground_truth/odom", 10);
     obstacles_pub_ = nh.advertise<visualization_msgs::MarkerArray>("ground_truth/obstacles", 2);
-    map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+    if (p.publish_map) map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
     cmd_sub_ = nh.subscribe("cmd_vel", 10, &SimNode::on_cmd_, this);
     if (p.publish_map) map_pub_.publish(to_ros(sim_.known_map(), "map", stamp_()));
     if (p.publish_map_odom) {

@@ -1,7 +1,9 @@
 """A MoveBaseGoal sent through actionlib ends SUCCEEDED within the scenario's time limit;
 the bag holds /cmd_vel and /plan and turns into a trace the viewer accepts; the robot's
 final pose in the simulator is within the goal tolerance; the scan -> /cmd_vel latency is
-measured (printed, not asserted). Arguments: SOURCE BUILD SCENARIO PARAMS RATE_FACTOR CLI."""
+measured (printed, not asserted). Arguments: SOURCE BUILD SCENARIO PARAMS RATE_FACTOR CLI
+[MAP]: with MAP, the simulator publishes no /map and the navigation node loads MAP (~map)
+and publishes it itself."""
 import math
 import os
 import statistics
@@ -15,9 +17,11 @@ import ros1_harness as h  # noqa: E402
 
 def run(source_dir, build_dir):
     scenario, params, rate, cli = sys.argv[3], sys.argv[4], float(sys.argv[5]), sys.argv[6]
+    map_file = os.path.join(source_dir, sys.argv[7]) if len(sys.argv) > 7 else None
     name = os.path.splitext(os.path.basename(scenario))[0]
     bag = os.path.join(build_dir, "ros1_tests", "episode_" + name, "episode.bag")
-    with h.Ros("episode_" + name, source_dir, build_dir, scenario, params, rate_factor=rate, bag=bag) as r:
+    extra = dict(sim_map=False, map=map_file) if map_file else {}
+    with h.Ros("episode_" + name, source_dir, build_dir, scenario, params, rate_factor=rate, bag=bag, **extra) as r:
         import rospy
         from geometry_msgs.msg import TwistStamped
         from nav_msgs.msg import Odometry
@@ -27,6 +31,12 @@ def run(source_dir, build_dir):
         scans = h.Latest("/scan", LaserScan)
         causes = h.Latest("/chargenav/cmd_cause", TwistStamped)
         c = h.client(r)
+        if map_file:
+            import rosgraph
+
+            pubs, _, _ = rosgraph.Master("/chargenav_test").getSystemState()
+            map_pubs = [n for t, n in pubs if t == "/map"]
+            assert map_pubs and map_pubs[0] == ["/chargenav"], "/map publishers: %s (expected the node, from ~map)" % map_pubs
         r.wait_for("the recorder to subscribe /plan and /cmd_vel",
                    lambda: h.subscribed("/plan", "/chargenav_record") and h.subscribed("/cmd_vel", "/chargenav_record"), 30)
         gx, gy, yaw = r.wait_for("the simulator's ~goal", lambda: rospy.get_param("/chargenav_sim/goal", None), 30)
