@@ -95,6 +95,7 @@ endif()
 #   core <- grid <- search, metrics <- smooth ; search, smooth, metrics <- pipeline (plan -> smooth -> measure)
 #   core <- robot <- local (also grid)  <- fusion (also perception, search, smooth, metrics, pipeline) <- sim
 #   grid <- perception (scans, ray casting, clustering, tracking; knows no local, fusion or sim)
+#   fusion <- bridge (a robot adapter's middleware-free half: messages, goals, the Navigator; no sim)
 #   render (grid) ; experiments (search, smooth, metrics, sim, render)
 # Each is installed and exported as chargenav::<module>; PRIVATE_BUILD lists
 # header-only dependencies of its sources only (not exported).
@@ -147,6 +148,8 @@ chargenav_module(robot   DEPS core)
 chargenav_module(local   DEPS robot grid)
 chargenav_module(perception DEPS grid PRIVATE_BUILD Eigen3::Eigen)
 chargenav_module(fusion  DEPS local perception search smooth metrics pipeline)
+# The middleware-free half of a robot adapter (ROS 1 node: ros1/, docs/ros.md).
+chargenav_module(bridge  DEPS fusion grid robot perception)
 chargenav_module(sim     DEPS fusion local perception search smooth metrics pipeline EXTERNAL yaml-cpp PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(render  DEPS grid EXTERNAL PkgConfig::CAIRO PRIVATE_BUILD nlohmann_json::nlohmann_json)
 chargenav_module(experiments DEPS search smooth metrics pipeline sim render EXTERNAL Threads::Threads
@@ -182,6 +185,24 @@ endif()
 
 if(CHARGENAV_BUILD_CLI)
   add_subdirectory(apps)
+endif()
+
+# The ROS 1 nodes (ros1/, docs/ros.md): on by default when Debian's ROS 1 packages are
+# found through pkg-config (scripts/setup.sh installs them), and chargenav is the
+# top-level project, without sanitizers or fuzzing (their runtimes are not in ROS's libraries).
+set(CHARGENAV_ROS1_MODULES roscpp actionlib rosconsole roscpp_serialization rostime tf2_ros std_msgs nav_msgs
+    sensor_msgs geometry_msgs move_base_msgs visualization_msgs rosgraph_msgs tf2_msgs actionlib_msgs)
+set(chargenav_ros1_default OFF)
+if(PROJECT_IS_TOP_LEVEL AND NOT CHARGENAV_SANITIZE AND NOT CHARGENAV_FUZZ)
+  pkg_check_modules(CHARGENAV_ROS1 QUIET IMPORTED_TARGET ${CHARGENAV_ROS1_MODULES})
+  set(chargenav_ros1_default ${CHARGENAV_ROS1_FOUND})
+endif()
+option(CHARGENAV_BUILD_ROS1 "Build the ROS 1 navigation and simulator nodes (ros1/, docs/ros.md)" ${chargenav_ros1_default})
+if(CHARGENAV_BUILD_ROS1)
+  if(NOT TARGET PkgConfig::CHARGENAV_ROS1)
+    pkg_check_modules(CHARGENAV_ROS1 REQUIRED IMPORTED_TARGET ${CHARGENAV_ROS1_MODULES})
+  endif()
+  add_subdirectory(ros1)
 endif()
 
 if(CHARGENAV_BUILD_TESTS)
