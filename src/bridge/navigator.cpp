@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string_view>
 
+#include "core/option_member.hpp"
 #include "chargenav/core/error.hpp"
 
 namespace chargenav {
@@ -12,42 +13,48 @@ namespace chargenav {
 namespace {
 
 /// The node's own options (the rest are fusion_option_set()'s and robot_option_set()'s).
+template <class O>
+void visit_navigator(OptionVisitor& v, O& o) {
+  v.choice(CHARGENAV_MEMBER(o, preset), choice_names({Preset::traditional, Preset::improved}),
+           "the preset the fusion options start from (fusion_preset); set before the others", {.selects = true});
+  v.real(CHARGENAV_MEMBER(o, control_period_s), OptionBounds::closed(1e-3, 10.0),
+         "period of the control loop (s): the node's timer and the controller's");
+  v.real(CHARGENAV_MEMBER(o, goal_tolerance_m), OptionBounds::positive(),
+         "success: the robot's centre within this distance of the goal (m)");
+  v.flag(CHARGENAV_MEMBER(o, goal_heading),
+         "the goal's orientation is a goal condition (within goal_heading_tolerance_deg)");
+  // NB: the member in rad, the parameter in deg (as the scenarios' goal_heading_tolerance_deg).
+  v.real(CHARGENAV_MEMBER(o, goal_heading_tolerance_rad), OptionBounds::open_closed(0.0, 180.0),
+         "heading tolerance at the goal (deg), with goal_heading",
+         {.scale_num = 180.0, .scale_den = std::numbers::pi, .name = "goal_heading_tolerance_deg"});
+  v.real(CHARGENAV_MEMBER(o, goal_stopped_speed_mps), OptionBounds::non_negative(),
+         "success also needs the measured linear speed at most this (m/s); 0: not");
+  v.real(CHARGENAV_MEMBER(o, time_limit_s), OptionBounds::non_negative(),
+         "a goal not reached after this long (s) is aborted; 0: no limit");
+  v.real(CHARGENAV_MEMBER(o, robot_radius_m), OptionBounds::non_negative(),
+         "> 0: the robot is a disc of this radius (m), instead of robot.footprint");
+  v.real(CHARGENAV_MEMBER(o, grid.occupied_thresh), OptionBounds::closed(0.0, 1.0),
+         "an occupancy above this (value / 100) is an obstacle (map_server's 0.65)");
+  v.real(CHARGENAV_MEMBER(o, grid.free_thresh), OptionBounds::closed(0.0, 1.0),
+         "an occupancy below this is free (map_server's 0.196); in between, and -1, is unknown");
+  v.choice(CHARGENAV_MEMBER(o, grid.unknown),
+           std::vector<std::pair<std::string, UnknownCells>>{{"blocked", UnknownCells::blocked},
+                                                             {"free", UnknownCells::free}},
+           "how unknown cells are planned: blocked or free");
+}
+
+/// The preset selector: the fusion options start from the chosen preset.
+void navigator_preset(NavigatorOptions& o, const std::vector<OptionAssignment>& given) {
+  for (const auto& [n, v] : given)
+    if (n == "preset") {
+      o.preset = parse_preset(std::get<std::string>(v));
+      o.fusion = fusion_preset(o.preset, o.control_period_s);
+    }
+}
+
 const OptionSet<NavigatorOptions>& own_option_set() {
-  static const OptionSet<NavigatorOptions> set = [] {
-    OptionSet<NavigatorOptions> d{NavigatorOptions{}};
-    d.choice("preset", [](auto& o) -> auto& { return o.preset; }, choice_names({Preset::traditional, Preset::improved}),
-             "the preset the fusion options start from (fusion_preset); set before the others")
-        .selects();
-    d.on_select([](NavigatorOptions& o, const std::vector<OptionAssignment>& given) {
-      for (const auto& [n, v] : given)
-        if (n == "preset") {
-          o.preset = parse_preset(std::get<std::string>(v));
-          o.fusion = fusion_preset(o.preset, o.control_period_s);
-        }
-    });
-    d.real("control_period_s", [](auto& o) -> auto& { return o.control_period_s; }, OptionBounds::closed(1e-3, 10.0),
-           "period of the control loop (s): the node's timer and the controller's");
-    d.real("goal_tolerance_m", [](auto& o) -> auto& { return o.goal_tolerance_m; }, OptionBounds::positive(),
-           "success: the robot's centre within this distance of the goal (m)");
-    d.flag("goal_heading", [](auto& o) -> auto& { return o.goal_heading; },
-           "the goal's orientation is a goal condition (within goal_heading_tolerance_deg)");
-    d.real("goal_heading_tolerance_deg", [](auto& o) -> auto& { return o.goal_heading_tolerance_rad; },
-           OptionBounds::open_closed(0.0, 180.0), "heading tolerance at the goal (deg), with goal_heading")
-        .scaled(180.0, std::numbers::pi);
-    d.real("goal_stopped_speed_mps", [](auto& o) -> auto& { return o.goal_stopped_speed_mps; },
-           OptionBounds::non_negative(), "success also needs the measured linear speed at most this (m/s); 0: not");
-    d.real("time_limit_s", [](auto& o) -> auto& { return o.time_limit_s; }, OptionBounds::non_negative(),
-           "a goal not reached after this long (s) is aborted; 0: no limit");
-    d.real("robot_radius_m", [](auto& o) -> auto& { return o.robot_radius_m; }, OptionBounds::non_negative(),
-           "> 0: the robot is a disc of this radius (m), instead of robot.footprint");
-    d.real("grid.occupied_thresh", [](auto& o) -> auto& { return o.grid.occupied_thresh; },
-           OptionBounds::closed(0.0, 1.0), "an occupancy above this (value / 100) is an obstacle (map_server's 0.65)");
-    d.real("grid.free_thresh", [](auto& o) -> auto& { return o.grid.free_thresh; }, OptionBounds::closed(0.0, 1.0),
-           "an occupancy below this is free (map_server's 0.196); in between, and -1, is unknown");
-    d.choice("grid.unknown", [](auto& o) -> auto& { return o.grid.unknown; },
-             std::vector<std::pair<std::string, UnknownCells>>{{"blocked", UnknownCells::blocked}, {"free", UnknownCells::free}}, "how unknown cells are planned: blocked or free");
-    return d;
-  }();
+  static const OptionSet<NavigatorOptions> set(NavigatorOptions{}, visit_navigator<NavigatorOptions>,
+                                               visit_navigator<const NavigatorOptions>, navigator_preset);
   return set;
 }
 
@@ -107,7 +114,11 @@ void apply_navigator_settings(NavigatorOptions& o, const std::vector<std::pair<s
                    "an unknown name");
     given[which].emplace_back(which == 1 ? name.substr(6) : name, spec->parse(text, name));
   }
-  // NB: the preset (own) first: it resets the fusion options the others then change.
+  // NB: the presets first (the node's preset resets the fusion options, a robot kind
+  // the robot), in plain sight, then every other value on top.
+  own_option_set().apply_preset(o, given[0]);
+  robot_option_set().apply_preset(o.robot, given[1], "robot");
+  fusion_option_set().apply_preset(o.fusion, given[2]);
   own_option_set().apply(o, given[0]);
   robot_option_set().apply(o.robot, given[1], "robot");
   fusion_option_set().apply(o.fusion, given[2]);

@@ -55,7 +55,7 @@ TEST(NavigatorOptions, SettingsGoThroughTheDeclaredOptions) {
                                {"fusion.replan.no_progress_s", "4"},
                                {"control_period_s", "0.05"}});
   EXPECT_EQ(o.preset, Preset::traditional);
-  EXPECT_DOUBLE_EQ(o.fusion.dwa.weights.alpha, 0.7);
+  EXPECT_DOUBLE_EQ(o.fusion.dwa.critics.head.weight, 0.7);
   EXPECT_EQ(o.fusion.search.planner, fusion_preset(Preset::traditional).search.planner);
   EXPECT_DOUBLE_EQ(o.robot.footprint.radius_m, 0.3);
   EXPECT_NEAR(o.goal_heading_tolerance_rad, std::acos(0.0), 1e-12);
@@ -203,7 +203,7 @@ TEST(NavigatorOptions, DocsRosMdListsEveryOwnParameterWithItsDefault) {
   int rows = 0;
   for (const auto& field : set.fields()) {
     if (field.name == "preset") continue;  // a selector, described in the text
-    const std::string def = format_option_value(field.get(set.reference()), true);
+    const std::string def = format_option_value(set.value(set.reference(), field.name), true);
     const std::string row = "| `" + field.name + "` | " + field.expectation() + " | " + def + " |";
     EXPECT_NE(doc.find(row), std::string::npos) << "docs/ros.md has no row " << row;
     ++rows;
