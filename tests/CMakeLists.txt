@@ -178,8 +178,9 @@ endif()
 # starts `roscore -p PORT` on a free port of 127.0.0.1 with a private ROS_HOME and
 # ROS_LOG_DIR under build/ros1_tests, both nodes through ros1/launch/chargenav.launch on
 # simulated time (a rate factor above 1), a rospy/actionlib client, and kills every
-# process at the end. One at a time (RESOURCE_LOCK): the control loop runs on simulated
-# time, and two episodes sharing the cores would only slow each other's simulators.
+# process at the end. Alone (RUN_SERIAL): the nodes run at a rate factor of real time,
+# and beside another test on CI's two cores paper_moving's episode failed once in a
+# full ctest -j2 (the node's cycles fell behind simulated time); alone it passed every time.
 # Debian's rospy is for /usr/bin/python3 (not a pyenv or venv interpreter).
 if(TARGET chargenav_ros1_node)
   find_program(CHARGENAV_ROS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -197,5 +198,5 @@ if(TARGET chargenav_ros1_node)
   endforeach()
   set_tests_properties(ros1.episode_paper_moving ros1.episode_tb3_sandbox ros1.preempt_cancel ros1.abort
                        ros1.missing_transform ros1.map_change
-                       PROPERTIES LABELS ros1 TIMEOUT 180 RESOURCE_LOCK chargenav_ros1)
+                       PROPERTIES LABELS ros1 TIMEOUT 180 RUN_SERIAL TRUE)
 endif()
