@@ -44,9 +44,14 @@ set(deb_text "")
 set(entry "")
 set(entry_date "")
 # Headings "## 0.12.0 (2026-12-24): title", then "- " items (folded lines are joined).
+# NB: two releases on one day (0.12.0 and 0.13.0) must still have increasing dates
+# (lintian: latest-changelog-entry-without-new-date): the time of day is the release's
+# minor version in minutes (0.13.0 on 2026-12-24 is 00:13), so they sort by version.
 macro(chargenav_flush_entry)
   if(entry)
-    execute_process(COMMAND date -u -R -d "${entry_date} 00:00:00"
+    math(EXPR entry_hour "${entry_minor} / 60 % 24")
+    math(EXPR entry_minute "${entry_minor} % 60")
+    execute_process(COMMAND date -u -R -d "${entry_date} ${entry_hour}:${entry_minute}:00"
                     OUTPUT_VARIABLE rfc_date OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE date_rc)
     if(NOT date_rc EQUAL 0)
       message(FATAL_ERROR "CHANGELOG.md: the release date '${entry_date}' is not a date (YYYY-MM-DD)")
@@ -58,11 +63,13 @@ set(in_item OFF)
 foreach(line IN LISTS changelog_lines)
   if(line MATCHES "^## ([0-9]+[.][0-9]+[.][0-9]+) [(]([0-9-]+)[)]")
     chargenav_flush_entry()
-    set(entry "chargenav (${CMAKE_MATCH_1}) unstable; urgency=medium\n\n")
+    set(entry_version ${CMAKE_MATCH_1})
     set(entry_date ${CMAKE_MATCH_2})
+    set(entry "chargenav (${entry_version}) unstable; urgency=medium\n\n")
+    string(REGEX REPLACE "^[0-9]+[.]([0-9]+)[.].*" "\\1" entry_minor "${entry_version}")
     set(in_item OFF)
     if(NOT DEFINED first_version)
-      set(first_version ${CMAKE_MATCH_1})
+      set(first_version ${entry_version})
     endif()
   elseif(entry AND line MATCHES "^- (.*)")
     string(APPEND entry "  * ${CMAKE_MATCH_1}\n")
