@@ -7,6 +7,8 @@ robot's pose (/ground_truth/odom when the bag has it, the simulator's truth; els
 through the map -> odom transform of /tf_static, or as it is), /cmd_vel (each step's
 command), /plan (every global plan), /move_base/goal and /move_base_simple/goal (the
 goal). One step per pose message, at most every --step seconds (default 0.1 s).
+With --params PARAMS.yaml (the navigation node's parameters) the robot's footprint
+(`robot.footprint`, or `robot_radius_m`) is drawn; without it the viewer draws a disc.
 Exit 1 with a message naming what is missing (no /map, no pose) or unreadable.
 Uses Debian's python3-rosbag; no roscore needed.
 """
@@ -29,6 +31,9 @@ def map_json(m):
         line = m.data[r * w:(r + 1) * w]
         rows.append("".join("#" if (v > 65 or v < 0) else "." for v in line))
     o = m.info.origin.position
+    # NB: the message's resolution is a float32 (0.05 reads 0.05000000074505806): the
+    # shortest decimal a float32 holds is the map file's own value.
+    res = float("%.7g" % res)
     return {"width": w, "height": h, "resolution": res, "origin": [o.x, o.y], "rows": rows}
 
 
@@ -70,6 +75,7 @@ def main():
     ap.add_argument("bag")
     ap.add_argument("trace")
     ap.add_argument("--step", type=float, default=0.1, help="seconds between steps (default 0.1)")
+    ap.add_argument("--params", help="the navigation node's parameter YAML: the robot's footprint")
     a = ap.parse_args()
     try:
         grid, plans, goal, steps, start, pose_topic = read_bag(a.bag, a.step)
@@ -91,6 +97,20 @@ def main():
     scenario = {"name": os.path.basename(a.bag), "start": start[:2]}
     if goal is not None:
         scenario["goal"] = [goal.x, goal.y]
+    if a.params:
+        try:
+            import yaml
+            with open(a.params) as f:
+                params = yaml.safe_load(f) or {}
+        except (OSError, yaml.YAMLError) as e:
+            print("%s: not a readable parameter file: %s" % (a.params, e), file=sys.stderr)
+            return 1
+        footprint = (params.get("robot") or {}).get("footprint")
+        if params.get("robot_radius_m", 0) > 0:
+            footprint = {"shape": "circle", "radius_m": params["robot_radius_m"]}
+        if isinstance(footprint, dict):
+            scenario["robot"] = {"footprint": {k: v for k, v in footprint.items()
+                                               if k in ("shape", "radius_m", "length_m", "width_m")}}
     trace = {"source": "rosbag " + os.path.basename(a.bag), "map": map_json(grid), "scenario": scenario,
              "global_paths": plans, "steps": steps,
              "final": {"t": steps[-1]["t"], "pose": steps[-1]["pose"], "twist": steps[-1]["twist"]}}
