@@ -79,8 +79,21 @@ def run(source_dir, build_dir):
     for t in ("/cmd_vel", "/plan"):
         assert topics.get(t, 0) > 0, "the bag holds no %s (topics: %s)" % (t, topics)
     trace = bag[:-4] + ".trace.json"
-    subprocess.run([sys.executable, os.path.join(source_dir, "ros1", "scripts", "chargenav_bag_to_trace.py"), bag, trace],
-                   check=True)
+    subprocess.run([sys.executable, os.path.join(source_dir, "ros1", "scripts", "chargenav_bag_to_trace.py"), bag, trace,
+                    "--params", os.path.join(source_dir, params)], check=True)
+    import json
+
+    with open(trace) as f:
+        t = json.load(f)
+    import yaml
+
+    with open(os.path.join(source_dir, params)) as f:
+        want = yaml.safe_load(f)["robot"]["footprint"]
+    fp = t["scenario"]["robot"]["footprint"]  # the params' footprint, drawn as the robot
+    for k in ("shape", "radius_m", "length_m", "width_m"):
+        assert fp.get(k) == want.get(k), (k, fp, want)
+    # The message's float32 resolution back as the map file's decimal.
+    assert t["map"]["resolution"] in (0.05, 0.1, 1.0), t["map"]["resolution"]
     html = bag[:-4] + ".html"
     out = subprocess.run([cli, "viewer", trace, html], capture_output=True, text=True)
     assert out.returncode == 0, "chargenav viewer refused the bag's trace: " + out.stderr
