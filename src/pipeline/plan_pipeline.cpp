@@ -1,9 +1,6 @@
 /// The plan -> smooth -> measure pipeline (pipeline/plan_pipeline.hpp).
 #include "chargenav/pipeline/plan_pipeline.hpp"
 
-#include <algorithm>
-#include <cstdint>
-#include <cstring>
 #include <deque>
 #include <exception>
 #include <thread>
@@ -25,20 +22,10 @@ bool fields_match(const MapFields& f, const SearchOptions& opt) {
          a.scaling == im.ob.scaling && a.outside_is_obstacle == im.ob.outside_is_obstacle;
 }
 
-/// The size, resolution and origin of `map` mixed into one word (not its cells).
-std::uint64_t map_geometry(const GridMap& map) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  const auto mix = [&](double v) {
-    std::uint64_t w = 0;
-    std::memcpy(&w, &v, sizeof w);
-    h = (h ^ w) * 0x100000001b3ULL;
-  };
-  mix(map.width());
-  mix(map.height());
-  mix(map.resolution());
-  mix(map.origin().x);
-  mix(map.origin().y);
-  return h;
+/// True when `a` and `b` have the same size, resolution and origin (not the same cells).
+bool same_geometry(const GridMap& a, const GridMap& b) {
+  return a.width() == b.width() && a.height() == b.height() && a.resolution() == b.resolution() &&
+         a.origin() == b.origin();
 }
 
 }  // namespace
@@ -53,10 +40,10 @@ struct PlanPipeline::Impl {
   DistanceField own_clearance;            ///< bind_and_prepare()'s
   std::vector<const MapFields*> shared;   ///< share_fields()
   std::deque<MapFields> owned;            ///< computed for the bound map (a deque: pointers stay valid)
-  /// The occupancy (padded) and geometry of the map `owned` was computed for, so a map
-  /// changed in place and bound again updates them instead of recomputing (bind()).
-  std::vector<std::uint8_t> owned_occupancy;
-  std::uint64_t owned_geometry = 0;
+  /// The map `owned` was computed for, as it was then (its cells and geometry; set by
+  /// own() when `owned` gets its first entry), so a map changed in place and bound again
+  /// updates them instead of recomputing (bind()).
+  GridMap owned_map;
   std::vector<Cell> added;  ///< bind()'s scratch
   std::size_t updates = 0;  ///< obstacle_field_updates()
   SearchWorkspace own_ws;
@@ -97,14 +84,15 @@ void PlanPipeline::keep_or_drop_owned_(const GridMap& map) {
   if (m.owned.empty()) return;
   // The same geometry: the cells that became obstacles since, when that is all that
   // changed and they are few (a sensed obstacle), update the fields locally.
-  bool keep = m.owned_geometry == map_geometry(map) && m.owned_occupancy.size() == map.padded_size();
+  bool keep = same_geometry(m.owned_map, map);
   if (keep) {
     m.added.clear();
     const std::uint8_t* occ = map.occupancy();
+    const std::uint8_t* was = m.owned_map.occupancy();
     const std::size_t limit = map.cell_count() / 100;  // NB: past 1 % a full compute is about as cheap
     const int stride = map.stride();
-    for (std::size_t i = 0; i < m.owned_occupancy.size() && keep; ++i) {
-      if (occ[i] == m.owned_occupancy[i]) continue;
+    for (std::size_t i = 0; i < map.padded_size(); ++i) {
+      if (occ[i] == was[i]) continue;
       if (occ[i] == 0 || m.added.size() >= limit) {
         keep = false;  // a freed cell (Ob's update only adds) or too many
         break;
@@ -114,7 +102,7 @@ void PlanPipeline::keep_or_drop_owned_(const GridMap& map) {
     }
     if (keep && !m.added.empty()) {
       for (MapFields& f : m.owned) f.update(map, m.added);
-      std::copy(occ, occ + map.padded_size(), m.owned_occupancy.begin());
+      for (const Cell& c : m.added) m.owned_map.set_blocked(c, true);
       ++m.updates;
     }
   }
@@ -147,7 +135,7 @@ void PlanPipeline::bind_and_prepare(const GridMap& map, const SearchOptions& opt
   impl_->own_clearance = std::move(fields.clearance);
   fields.clearance = DistanceField{};
   bind(map, impl_->own_clearance);
-  if (fields.has_obstacle_fields()) impl_->owned.push_back(std::move(fields));
+  if (fields.has_obstacle_fields()) own_(std::move(fields));
 }
 
 void PlanPipeline::share_fields(const MapFields& fields) { impl_->shared.push_back(&fields); }
@@ -167,12 +155,13 @@ const MapFields* PlanPipeline::fields_for(const SearchOptions& opt) {
     if (fields_match(*f, opt)) return f;
   for (const MapFields& f : impl_->owned)
     if (fields_match(f, opt)) return &f;
-  if (impl_->owned.empty()) {
-    const GridMap& g = map();
-    impl_->owned_occupancy.assign(g.occupancy(), g.occupancy() + g.padded_size());
-    impl_->owned_geometry = map_geometry(g);
-  }
-  return &impl_->owned.emplace_back(MapFields::compute_for_search(map(), opt));
+  return &own_(MapFields::compute_for_search(map(), opt));
+}
+
+const MapFields& PlanPipeline::own_(MapFields&& fields) {
+  // NB: the first owned entry records the map they all belong to (bind() diffs against it).
+  if (impl_->owned.empty()) impl_->owned_map = map();
+  return impl_->owned.emplace_back(std::move(fields));
 }
 
 void PlanPipeline::search(Cell start, Cell goal, const SearchOptions& opt, PlanResult& out) {

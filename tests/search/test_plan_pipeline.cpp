@@ -238,5 +238,26 @@ TEST(PlanPipeline, AMapThatGainedObstaclesKeepsItsFieldsAndPlansAsAFreshPipeline
   EXPECT_GE(found, 4);
 }
 
+// The fields bind_and_prepare() computes are kept like fields_for()'s: a re-bind after
+// new obstacles updates them against the map they were computed for (compared with an
+// earlier binding's cells they looked changed everywhere and were recomputed).
+TEST(PlanPipeline, FieldsFromBindAndPrepareAreUpdatedAgainstTheirOwnMap) {
+  Rng rng(4242);
+  const SearchOptions o = default_options(PlannerKind::improved);
+  GridMap first = test::random_map(rng, 50, 40, 0.05, 0.15);
+  GridMap map = test::random_map(rng, 50, 40, 0.05, 0.15);  // same geometry, other cells
+  PlanPipeline pipeline;
+  const DistanceField f1 = DistanceField::compute(first);
+  pipeline.bind(first, f1);
+  (void)pipeline.fields_for(o);
+  pipeline.bind_and_prepare(map, o);  // the first map's fields dropped, this map's computed
+  for (int k = 0; k < 5; ++k) map.set_blocked(test::random_free_cell(rng, map), true);
+  const DistanceField f2 = DistanceField::compute(map);
+  const std::size_t updates = pipeline.obstacle_field_updates();
+  pipeline.bind(map, f2);
+  EXPECT_EQ(pipeline.obstacle_field_updates(), updates + 1);
+  expect_same_obstacle_fields(*pipeline.fields_for(o), MapFields::compute_for_search(map, o), "bind_and_prepare");
+}
+
 }  // namespace
 }  // namespace chargenav

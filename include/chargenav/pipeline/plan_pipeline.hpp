@@ -118,6 +118,9 @@ class PlanPipeline {
   /// their map's geometry and differs from it only by a few new obstacle cells;
   /// otherwise drops them (computed again when next needed).
   void keep_or_drop_owned_(const GridMap& map);
+  /// Adds `fields` (computed for the bound map) to the owned ones; the first records
+  /// the map they belong to.
+  const MapFields& own_(MapFields&& fields);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
