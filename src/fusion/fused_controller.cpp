@@ -178,14 +178,14 @@ bool FusedController::start(double t, const Pose2& pose_in, const Perception& pe
   // NB: the robot stands at the start: nothing is in flight.
   in_flight_.assign(static_cast<std::size_t>(opt_.command_latency_cycles), Twist2{});
   in_flight_next_ = 0;
-  const Pose2 pose = smooth_pose_(t, pose_in, perception);
+  const Pose2 pose = localise_(smooth_pose_(t, pose_in, perception), perception);
   if (observer_ != nullptr) return start_(t, pose, perception, *observer_);
   NoObserver none;
   return start_(t, pose, perception, none);
 }
 
 ControlStep FusedController::step(double t, const Pose2& pose_in, const Twist2& twist, const Perception& perception) {
-  const Pose2 pose = smooth_pose_(t, pose_in, perception);
+  const Pose2 pose = localise_(smooth_pose_(t, pose_in, perception), perception);
   // NB: the scan is integrated through the pose it was taken at; everything else (the
   // path, the DWA, the recovery) works on the state the next command will meet.
   const State ahead = predict_ahead_(pose, twist);
@@ -196,6 +196,7 @@ ControlStep FusedController::step(double t, const Pose2& pose_in, const Twist2& 
     NoObserver none;
     out = step_(t, pose, ahead.pose, ahead.twist, perception, none);
   }
+  out.pose = pose;
   if (!in_flight_.empty()) {
     in_flight_[in_flight_next_] = out.command;
     in_flight_next_ = (in_flight_next_ + 1) % in_flight_.size();

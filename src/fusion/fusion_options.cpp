@@ -85,6 +85,33 @@ const OptionSet<ReplanOptions>& replan_option_set() {
 namespace {
 
 template <class O>
+void visit_localisation(OptionVisitor& v, O& o) {
+  const OptionBounds pos = OptionBounds::positive();
+  v.flag(CHARGENAV_MEMBER(o, enabled), "match each scan to the static map and drive on the corrected pose");
+  v.real(CHARGENAV_MEMBER(o, inlier_m), pos, "returns farther than this from the static map (m) take no part");
+  v.real(CHARGENAV_MEMBER(o, huber_m), pos, "Huber threshold on a return's distance to the map (m)");
+  v.real(CHARGENAV_MEMBER(o, sigma_range_m), pos, "standard deviation of a return's distance to the map (m)");
+  v.real(CHARGENAV_MEMBER(o, prior_sigma_m), pos, "standard deviation of the given pose's position (m): the prior");
+  v.real(CHARGENAV_MEMBER(o, prior_sigma_rad), pos, "standard deviation of the given pose's heading (rad): the prior");
+  v.integer(CHARGENAV_MEMBER(o, iterations), 1, 100, "Gauss-Newton iterations per scan");
+  v.integer(CHARGENAV_MEMBER(o, min_inliers), 3, 100000, "fewer returns on the map than this: no correction");
+  v.integer(CHARGENAV_MEMBER(o, beam_stride), 1, 100000, "every N-th beam is matched");
+  v.real(CHARGENAV_MEMBER(o, max_correction_m), pos, "a match moving the pose farther than this (m) is refused");
+  v.real(CHARGENAV_MEMBER(o, max_correction_rad), pos, "a match turning the pose more than this (rad) is refused");
+  v.real(CHARGENAV_MEMBER(o, gain), OptionBounds::open_closed(0.0, 1.0), "fraction of each match's correction taken");
+}
+
+}  // namespace
+
+const OptionSet<ScanMatchOptions>& localisation_option_set() {
+  static const OptionSet<ScanMatchOptions> set(ScanMatchOptions{}, visit_localisation<ScanMatchOptions>,
+                                               visit_localisation<const ScanMatchOptions>);
+  return set;
+}
+
+namespace {
+
+template <class O>
 void visit_fusion_own(OptionVisitor& v, O& o) {
   v.include(key_point_option_set(), CHARGENAV_MEMBER(o, key_points), {.flat = true});
   v.real(CHARGENAV_MEMBER(o, reach_radius_m), OptionBounds::non_negative(),
@@ -94,6 +121,7 @@ void visit_fusion_own(OptionVisitor& v, O& o) {
   v.include(goal_approach_option_set(), CHARGENAV_MEMBER(o, approach));
   v.include(recovery_option_set(), CHARGENAV_MEMBER(o, recovery));
   v.include(tracking_option_set(), CHARGENAV_MEMBER(o, tracking));
+  v.include(localisation_option_set(), CHARGENAV_MEMBER(o, localisation));
   v.real(CHARGENAV_MEMBER(o, pose_smoothing_s), OptionBounds::non_negative(),
          "time constant (s) of the map <- odom correction filter when the odometry pose is given (0 = off)");
   v.integer(CHARGENAV_MEMBER(o, command_latency_cycles), 0, 100,

@@ -241,7 +241,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   res.min_static_clearance_m = res.min_moving_clearance_m = eo.world.clearance_cap_m;
   EpisodeState st;
   st.pose = sc.start;
-  double cycle_sum = 0.0, dwa_sum = 0.0, vel_err2 = 0.0;
+  double cycle_sum = 0.0, dwa_sum = 0.0, vel_err2 = 0.0, pose_err2 = 0.0;
   std::vector<MovingObstacle> seen;
   std::vector<int> seen_idx;
   bool done = false;
@@ -313,6 +313,9 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
       res.revealed_cells += step.new_obstacle_cells;
       track_velocity_error(ctl, truth_moving, vel_err2, res.track_velocity_samples);
     }
+    const double pose_err = distance(step.pose.position(), st.pose.position());
+    pose_err2 += pose_err * pose_err;
+    res.pose_error_max_m = std::max(res.pose_error_max_m, pose_err);
     const double ct = seconds(c0, Clock::now());
     count_step(res, step);
     cycle_sum += ct;
@@ -333,6 +336,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   }
 
   res.success = res.outcome == Outcome::goal && res.collisions == 0;
+  if (res.cycles > 0) res.pose_error_rms_m = std::sqrt(pose_err2 / res.cycles);
   if (res.track_velocity_samples > 0) res.track_velocity_rmse_mps = std::sqrt(vel_err2 / res.track_velocity_samples);
   res.travel_time_s = st.t;
   res.min_clearance_m = std::min(res.min_static_clearance_m, res.min_moving_clearance_m);

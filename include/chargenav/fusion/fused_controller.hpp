@@ -52,6 +52,7 @@
 #include "chargenav/fusion/fusion.hpp"
 #include "chargenav/fusion/global_planner.hpp"
 #include "chargenav/fusion/obstacle_tracking.hpp"
+#include "chargenav/perception/scan_matcher.hpp"
 #include "chargenav/fusion/recovery.hpp"
 #include "chargenav/fusion/sensing.hpp"
 
@@ -120,6 +121,9 @@ struct Perception {
 /// The result of one control step.
 struct ControlStep {
   Twist2 command{};  ///< body twist to apply for the next control period
+  /// The pose the step worked with: the given one after the odometry smoothing
+  /// (FusionOptions::pose_smoothing_s) and the scan matching (FusionOptions::localisation).
+  Pose2 pose{};
   ControlMode mode = ControlMode::dwa;
   DwaStatus dwa_status = DwaStatus::ok;  ///< of the command (ok: admissible)
   /// This step re-planned the global path (reason: replan_reason); replan_found: the
@@ -226,6 +230,12 @@ class FusedController {
   /// The key-point reach radius in use (FusionOptions::reach_radius_m, or the automatic one).
   double reach_radius_m() const noexcept { return reach_m_; }
   std::size_t key_index() const noexcept { return key_; }
+  /// The scan matching's correction of the given pose (FusionOptions::localisation):
+  /// offsets at the robot (m, m, rad), zero before the first match.
+  const Pose2& localisation_correction() const noexcept { return loc_; }
+  /// Scans matched (a correction taken) and scans seen, since construction.
+  long long localisation_matches() const noexcept { return loc_matches_; }
+  long long localisation_scans() const noexcept { return loc_scans_; }
 
   /// Recovery sequences begun since start() or the last reset of the count.
   int recovery_attempts() const noexcept { return rec_attempts_; }
@@ -355,6 +365,14 @@ class FusedController {
   /// and FusionOptions::pose_smoothing_s > 0, the odometry pose through the smoothed
   /// correction (a robot's map -> odom transform).
   Pose2 smooth_pose_(double t, const Pose2& pose, const Perception& p);
+  /// Scan matching (FusionOptions::localisation, src/fusion/localisation.cpp): the
+  /// correction loc_ (position and heading offsets at the robot, like corr_) learnt from
+  /// the scans is applied to `pose`; a scan then refines it by `gain` of its match.
+  Pose2 localise_(const Pose2& pose, const Perception& p);
+  ScanMatcher matcher_;  ///< built from the static map at the first scan
+  Pose2 loc_{};
+  long long loc_matches_ = 0, loc_scans_ = 0;
+  std::vector<ExclusionDisc> loc_exclude_;
   std::vector<Cell> perceived_;  ///< perceive_()'s cells: the perception's new ones and the scan's marks
   /// This step's moving obstacles for the DWA (moving_(), set once per step).
   std::span<const MovingObstacle> step_moving_{};

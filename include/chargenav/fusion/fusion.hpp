@@ -24,6 +24,7 @@
 #include "chargenav/robot/robot_model.hpp"
 #include "chargenav/search/planner.hpp"
 #include "chargenav/fusion/obstacle_tracking.hpp"
+#include "chargenav/perception/scan_matcher.hpp"
 #include "chargenav/fusion/recovery.hpp"
 #include "chargenav/smooth/smoother.hpp"
 
@@ -130,6 +131,14 @@ struct FusionOptions {
   /// localisation's white noise averages out, the odometry's slow drift is followed.
   /// 0: the given pose as it is. Without odom_pose it is not used.
   double pose_smoothing_s = 1.0;
+  /// Scan matching against the static map (perception/scan_matcher.hpp, docs/perception.md
+  /// "Scan matching"): with scans, the pose is corrected by matching each scan to the map
+  /// the controller was given, before the scan marks the map or the DWA runs, so that the
+  /// known walls and the robot's own returns agree (a drifting estimate otherwise puts a
+  /// wall's returns beside the wall, and the DWA sees the gap narrower by the error and the
+  /// robot nearer to the map's walls than it believes). On by default; without scans it
+  /// is not used (the ideal world and the paper's results are unchanged).
+  ScanMatchOptions localisation{};
   /// Control periods between computing a command and the motors receiving it, as
   /// measured on the robot (0: commands act at once, the paper's assumption). With N > 0
   /// the controller predicts its pose and twist N periods ahead through the N commands

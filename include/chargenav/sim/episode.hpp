@@ -97,6 +97,11 @@ struct EpisodeResult {
   /// such (track, cycle) pair; 0 when there were none (track_velocity_samples).
   double track_velocity_rmse_mps = 0.0;
   int track_velocity_samples = 0;
+  /// The distance (m) between the pose the controller worked with (ControlStep::pose:
+  /// the estimate after smoothing and scan matching) and the true pose, RMS and largest
+  /// over the cycles: what the localisation leaves of the pose error (0 in the ideal world).
+  double pose_error_rms_m = 0.0;
+  double pose_error_max_m = 0.0;
   double final_goal_distance_m = 0.0;
   double final_heading_error_rad = 0.0;  ///< |wrap(theta - goal.theta)| at the end
   bool goal_heading_checked = false;     ///< the heading was a goal condition (Scenario::goal_heading)
@@ -152,6 +157,8 @@ void for_each_field(const EpisodeResult& r, V&& v) {
   v("revealed_cells", r.revealed_cells);
   v("track_velocity_rmse_mps", r.track_velocity_rmse_mps);
   v("track_velocity_samples", r.track_velocity_samples);
+  v("pose_error_rms_m", r.pose_error_rms_m);
+  v("pose_error_max_m", r.pose_error_max_m);
   v("final_goal_distance_m", r.final_goal_distance_m);
   v("final_heading_error_rad", r.final_heading_error_rad);
   v("goal_heading_checked", r.goal_heading_checked);
