@@ -85,16 +85,16 @@ HandEpisode drive(const Scenario& sc, const FusionOptions& opt_in, std::uint64_t
   if (eo.realism.recovery) opt.recovery.enabled = true;
   WorldOptions wo = eo.world;
   wo.social_pedestrians = wo.social_pedestrians || eo.realism.social_pedestrians;
-  World world(sc.truth(), sc.moving, seed, wo);
-  FusedController ctl(sc.robot, opt, sc.known,
-                      ControllerGoal{sc.goal, sc.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
+  World world(sc.truth(), sc.world->moving, seed, wo);
+  FusedController ctl(sc.robot, opt, sc.world->known,
+                      ControllerGoal{sc.task.goal, sc.task.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
                       ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
   RobotRealism real(eo.realism, seed);
   SimulatedLidar lidar(eo.realism.lidar, seed * 0x9E3779B97F4A7C15ull + 0x54);
   LaserScan scan;
   HandEpisode out;
 
-  Pose2 pose = sc.start;
+  Pose2 pose = sc.task.start;
   Twist2 twist{};
   double t = 0.0;
   lidar.scan(world, pose, 0.0, scan);
@@ -106,7 +106,7 @@ HandEpisode drive(const Scenario& sc, const FusionOptions& opt_in, std::uint64_t
     out.outcome = Outcome::no_path;
     return out;
   }
-  double best_goal = distance(pose.position(), sc.goal.position()), t_best = 0.0;
+  double best_goal = distance(pose.position(), sc.task.goal.position()), t_best = 0.0;
   const double T = eo.control_period_s, h = T / eo.physics_substeps;
   for (;;) {
     // 1. End checks (as run_episode's).
@@ -118,7 +118,7 @@ HandEpisode drive(const Scenario& sc, const FusionOptions& opt_in, std::uint64_t
       out.outcome = Outcome::timeout;
       break;
     }
-    const double dgoal = distance(pose.position(), sc.goal.position());
+    const double dgoal = distance(pose.position(), sc.task.goal.position());
     if (dgoal < best_goal - eo.stuck_min_progress_m) {
       best_goal = dgoal;
       t_best = t;
@@ -184,7 +184,7 @@ HandEpisode drive(const Scenario& sc, const FusionOptions& opt_in, std::uint64_t
 
 void BM_Cycle(benchmark::State& state, const std::string& rel, double target_ms) {
   const Scenario sc = load_realistic(rel);
-  const FusionOptions opt = sc.options(sc.preset);
+  const FusionOptions opt = sc.variant(sc.default_variant).options;
   const EpisodeResult ref = run_episode(sc, opt, sc.seed);
   std::vector<double> cycle, scan, step;
   HandEpisode last;
@@ -212,7 +212,7 @@ void BM_Cycle(benchmark::State& state, const std::string& rel, double target_ms)
 
 void BM_RosEpisode(benchmark::State& state, const std::string& rel) {
   const Scenario sc = load_realistic(rel);
-  const FusionOptions opt = sc.options(sc.preset);
+  const FusionOptions opt = sc.variant(sc.default_variant).options;
   double sim = 0.0, wall = 0.0, cpu = 0.0, cycle = 0.0;
   int n = 0;
   EpisodeResult r;

@@ -64,8 +64,8 @@ SmoothOptions smooth_options() {
 void BM_PlanProcess(benchmark::State& state) {
   const Scenario sc = scenario();
   const std::string cmd = std::string("'") + CHARGENAV_BINARY_DIR + "/chargenav' plan '" + kDir +
-                          "facility.yaml' --start " + std::to_string(sc.start.x) + "," + std::to_string(sc.start.y) +
-                          " --goal " + std::to_string(sc.goal.x) + "," + std::to_string(sc.goal.y) +
+                          "facility.yaml' --start " + std::to_string(sc.task.start.x) + "," + std::to_string(sc.task.start.y) +
+                          " --goal " + std::to_string(sc.task.goal.x) + "," + std::to_string(sc.task.goal.y) +
                           " --robot-radius-m " + std::to_string(kRadius) + " --smooth bezier --json > /dev/null";
   for (auto _ : state) {
     if (std::system(cmd.c_str()) != 0) {
@@ -82,7 +82,7 @@ void BM_LoadFieldsSearchSmooth(benchmark::State& state) {
     const LoadedMap m = load_map(kDir + "facility.yaml");
     const MapFields f = MapFields::compute(m.grid, options());
     Planner p(m.grid, options(), &f);
-    const PlanResult r = p.plan_world(sc.start.position(), sc.goal.position());
+    const PlanResult r = p.plan_world(sc.task.start.position(), sc.task.goal.position());
     const SmoothResult s = smooth_segmented_bezier(m.grid, f.clearance, r.path, smooth_options());
     length = s.length_m;
     benchmark::DoNotOptimize(s);
@@ -117,7 +117,7 @@ void BM_SearchSmooth(benchmark::State& state) {
   double length = 0.0, grid_len = 0.0, exp = 0.0, search = 0.0, smooth = 0.0;
   int n = 0;
   for (auto _ : state) {
-    const PlanResult r = p.plan_world(sc.start.position(), sc.goal.position());
+    const PlanResult r = p.plan_world(sc.task.start.position(), sc.task.goal.position());
     const SmoothResult s = smooth_segmented_bezier(m.grid, f.clearance, r.path, smooth_options());
     length = s.length_m;
     grid_len = r.length_m;
@@ -159,9 +159,9 @@ void BM_Replan(benchmark::State& state) {
   FusionOptions opt = sc.options(Preset::improved);
   opt.smoothing = state.range(0) != 0;  // /1: as the controller plans; /0: its share without smoothing
   // The field exact below 2 m, as the lidar pipeline keeps it (field_exact_below_m).
-  const KnownMap base(sc.known, 1, 2.0);
+  const KnownMap base(sc.world->known, 1, 2.0);
   PlanPipeline pipeline;
-  const GlobalPlan first = plan_global(pipeline, base.grid(), base.field(), sc.start.position(), sc.goal.position(),
+  const GlobalPlan first = plan_global(pipeline, base.grid(), base.field(), sc.task.start.position(), sc.task.goal.position(),
                                        sc.robot, opt);
   if (!first.found) {
     state.SkipWithError("no initial plan");
@@ -196,7 +196,7 @@ void BM_Replan(benchmark::State& state) {
     map.add_obstacles(cells);
     const DistanceField& field = map.update_field();
     add_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const GlobalPlan gp = plan_global(pipeline, map.grid(), field, robot, sc.goal.position(), sc.robot, opt);
+    const GlobalPlan gp = plan_global(pipeline, map.grid(), field, robot, sc.task.goal.position(), sc.robot, opt);
     plan_s += gp.plan_time_s;
     found = found && gp.found;
     search_s += gp.stats.search_time_s;

@@ -39,29 +39,30 @@ const char* name(End e) {
 
 /// One episode of the snippet's loop on `sc` with the world's seed `seed`.
 End snippet_episode(const Scenario& sc, std::uint64_t seed) {
-  World world(sc.truth(), sc.moving, seed);
+  const WorldSpec& w = *sc.world;  // what exists (the task: sc.task)
+  World world(w.truth(), w.moving, seed);
   const double T = 0.1;  // the robot's control period (s)
 
   // --- the snippet (docs/embedding.md) ---
   const RobotModel robot = sc.robot;                         // or your own
   FusionOptions opt = sc.options(Preset::improved);          // or fusion_preset(Preset::improved)
   ControllerGoal goal;
-  goal.pose = sc.goal;
+  goal.pose = sc.task.goal;
   goal.tolerance_m = sc.episode.goal_tolerance_m;
-  FusedController ctl(robot, opt, sc.known, goal, {.control_period_s = T});  // the map you know now
+  FusedController ctl(robot, opt, w.known, goal, {.control_period_s = T});  // the map you know now
   // ---
 
-  std::vector<Cell> unseen(sc.unknown_cells.begin(), sc.unknown_cells.end());
+  std::vector<Cell> unseen(w.unknown_cells.begin(), w.unknown_cells.end());
   std::vector<MovingObstacle> seen;
   const double range = sc.episode.sensor.range_m;
   auto perceive = [&](const Pose2& at) {  // the robot's sensor: what lies within range
     std::vector<Cell> cells, rest;
-    for (const Cell& c : unseen) (cell_in_range(sc.known, c, at.position(), range) ? cells : rest).push_back(c);
+    for (const Cell& c : unseen) (cell_in_range(w.known, c, at.position(), range) ? cells : rest).push_back(c);
     unseen = rest;
     sense_moving(world.moving(), at.position(), range, seen);
     return cells;
   };
-  Pose2 pose = sc.start;
+  Pose2 pose = sc.task.start;
   Twist2 twist{};
   double t = 0.0;
   std::vector<Cell> cells = perceive(pose);

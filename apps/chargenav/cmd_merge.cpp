@@ -43,8 +43,8 @@ SweepIdentity identity(const SweepConfig& cfg, const std::vector<std::string>& s
   for (const std::string& f : scenario_files) id.inputs.push_back({"scenario " + f, file_bytes(f)});
   for (const Scenario& sc : cfg.scenarios) {
     std::error_code ec;
-    if (!sc.map_source.empty() && fs::is_regular_file(sc.map_source, ec)) {
-      id.inputs.push_back({"map " + sc.map_source, file_bytes(sc.map_source)});
+    if (const std::string& map = sc.world->map_source; !map.empty() && fs::is_regular_file(map, ec)) {
+      id.inputs.push_back({"map " + map, file_bytes(map)});
     }
   }
   return id;

@@ -1,8 +1,9 @@
-/// `chargenav simulate SCENARIO [--preset traditional|improved] [--seed N] [--trace FILE]
+/// `chargenav simulate SCENARIO [--preset VARIANT] [--seed N] [--trace FILE]
 ///                     [--json] [--compare [--markdown]] [--runs N]`
 ///
 /// Runs closed-loop episodes of the fused planner (docs/simulation.md) and prints their
-/// metrics; --compare runs both presets and prints a table shaped like the paper's
+/// metrics (VARIANT: traditional, improved or one of the scenario's own variants,
+/// docs/scenarios.md); --compare runs both presets and prints a table shaped like the paper's
 /// Table 5 (path length, time) with the other metrics beside it.
 #include <CLI/CLI.hpp>
 
@@ -44,12 +45,12 @@ struct SimulateArgs {
   bool markdown = false;
 };
 
-/// FILE.json -> FILE.<preset>.json (for --compare --trace).
-std::string trace_path_for(const std::string& path, Preset p) {
+/// FILE.json -> FILE.<variant>.json (for --compare --trace).
+std::string trace_path_for(const std::string& path, const std::string& variant) {
   std::filesystem::path f(path);
   const std::string ext = f.has_extension() ? f.extension().string() : ".json";
   f.replace_extension();
-  return f.string() + "." + std::string(to_string(p)) + ext;
+  return f.string() + "." + variant + ext;
 }
 
 nlohmann::json result_json(const Scenario& sc, const EpisodeResult& r) {
@@ -59,22 +60,23 @@ nlohmann::json result_json(const Scenario& sc, const EpisodeResult& r) {
   return j;
 }
 
-std::vector<EpisodeResult> run_preset(const SimulateArgs& a, const Scenario& sc, Preset p, std::uint64_t seed0) {
+std::vector<EpisodeResult> run_variant(const SimulateArgs& a, const Scenario& sc, const FusionVariant& v,
+                                       std::uint64_t seed0) {
   std::vector<EpisodeResult> out;
   const TraceOptions topt{a.trace_candidates, TraceOptions{}.pose_stride, TraceOptions{}.decimals};
   for (int k = 0; k < a.runs; ++k) {
     EpisodeTrace trace;
     const bool want = a.trace || a.viewer || a.figure;
-    out.push_back(run_episode(sc, sc.options(p), seed0 + static_cast<std::uint64_t>(k), want ? &trace : nullptr, topt));
+    out.push_back(run_episode(sc, v, seed0 + static_cast<std::uint64_t>(k), want ? &trace : nullptr, topt));
     if (a.trace || a.viewer) {
       const std::string j = episode_trace_json(trace);  // the JSON only at the edge, written once
-      if (a.trace) write_file_atomic(a.compare ? trace_path_for(*a.trace, p) : *a.trace, j + "\n");
-      if (a.viewer) write_viewer(j, a.compare ? trace_path_for(*a.viewer, p) : *a.viewer);
+      if (a.trace) write_file_atomic(a.compare ? trace_path_for(*a.trace, v.name) : *a.trace, j + "\n");
+      if (a.viewer) write_viewer(j, a.compare ? trace_path_for(*a.viewer, v.name) : *a.viewer);
     }
     if (a.figure) {
       const GridMap truth = sc.truth();
-      render_figure(episode_figure(trace, truth, sc.name + ": " + std::string(to_string(p)) + " A* & DWA"),
-                    a.compare ? trace_path_for(*a.figure, p) : *a.figure);
+      render_figure(episode_figure(trace, truth, sc.name + ": " + v.name + " A* & DWA"),
+                    a.compare ? trace_path_for(*a.figure, v.name) : *a.figure);
     }
   }
   return out;
@@ -93,8 +95,8 @@ int run_simulate(const SimulateArgs& a) {
   const std::uint64_t seed0 = a.seed.value_or(sc.seed);
 
   if (!a.compare) {
-    const Preset p = a.preset ? parse_preset(*a.preset) : sc.preset;
-    const std::vector<EpisodeResult> rs = run_preset(a, sc, p, seed0);
+    const FusionVariant& v = sc.variant(a.preset ? *a.preset : sc.default_variant);  // unknown: InvalidInput
+    const std::vector<EpisodeResult> rs = run_variant(a, sc, v, seed0);
     bool all_ok = true;
     for (const EpisodeResult& r : rs) all_ok = all_ok && r.success;
     if (a.json) {
@@ -108,7 +110,7 @@ int run_simulate(const SimulateArgs& a) {
       return all_ok ? kExitOk : kExitNoPath;
     }
     std::cout << "scenario: " << sc.name << " (" << sc.source << ")\n"
-              << "preset:   " << to_string(p) << "   seed: " << seed0
+              << "preset:   " << v.name << "   seed: " << seed0
               << (rs.size() > 1 ? " .. " + std::to_string(seed0 + rs.size() - 1) : std::string()) << "\n";
     if (rs.size() == 1) {
       const EpisodeResult& r = rs.front();
@@ -131,8 +133,8 @@ int run_simulate(const SimulateArgs& a) {
 
   // --compare: both presets, same seeds.
   if (a.preset) throw InvalidInput("--compare runs both presets: drop --preset");
-  const std::vector<EpisodeResult> tr = run_preset(a, sc, Preset::traditional, seed0);
-  const std::vector<EpisodeResult> im = run_preset(a, sc, Preset::improved, seed0);
+  const std::vector<EpisodeResult> tr = run_variant(a, sc, sc.variant("traditional"), seed0);
+  const std::vector<EpisodeResult> im = run_variant(a, sc, sc.variant("improved"), seed0);
   const EpisodeRunsSummary st = summarize_runs(tr), si = summarize_runs(im);
   if (a.json) {
     auto arr = [&](const std::vector<EpisodeResult>& v) {
@@ -184,8 +186,9 @@ Action add_simulate_command(CLI::App& app) {
   auto a = std::make_shared<SimulateArgs>();
   CLI::App* sub = app.add_subcommand("simulate", "Run the fused planner in closed loop on a scenario (docs/simulation.md)");
   sub->add_option("scenario", a->scenario, "Scenario YAML file (docs/scenarios.md)")->required();
-  sub->add_option("--preset", a->preset, "traditional | improved (default: the scenario's)")
-      ->check(CLI::IsMember({"traditional", "improved"}));
+  sub->add_option("--preset", a->preset,
+                  "traditional | improved | a variant of the scenario's own (docs/scenarios.md, variants; "
+                  "default: the scenario's preset)");
   sub->add_option("--seed", a->seed, "Seed of the moving obstacles (default: the scenario's)");
   sub->add_option("--runs", a->runs, "Run this many seeds, seed .. seed+N-1")->capture_default_str();
   sub->add_option("--trace", a->trace, "Write the episode's trace (JSON, docs/simulation.md) to FILE; with "

@@ -44,3 +44,10 @@ overrides:
     # The paper's own improved A* (the literal Eq. 3-8), as Table 5 used it; without
     # this line the preset plans with the physical-units reading (docs/search.md).
     global: {reading: paper}
+# A variant of the file's own (docs/scenarios.md, "Variants"): `simulate --preset
+# improved_no_prediction` runs the improved preset (with the overrides above) without
+# the DWA's moving-obstacle prediction, the "no prediction" row of the DWA ablation.
+variants:
+  improved_no_prediction:
+    base: improved
+    dwa: {predict_moving: false}

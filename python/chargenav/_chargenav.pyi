@@ -161,6 +161,7 @@ class Scenario:
     goal_heading: bool
     seed: int
     preset: str
+    variants: List[str]
     realism: str
     control_period_s: float
     time_limit_s: float

@@ -19,8 +19,10 @@ namespace chargenav::python {
 
 namespace {
 
-Preset preset_or(py::handle p, Preset fallback) {
-  return p.is_none() ? fallback : parse_preset(p.cast<std::string>());
+/// The scenario's variant `p` names (None: its default); ValueError (InvalidInput)
+/// naming an unknown one and listing the known ones.
+const FusionVariant& variant_or_default(const Scenario& s, py::handle p) {
+  return s.variant(p.is_none() ? s.default_variant : p.cast<std::string>());
 }
 
 /// rows x cols doubles filled by f(row, col).
@@ -220,9 +222,10 @@ void bind_sim(py::module_& m) {
       py::arg("step") = 0, py::arg("speed") = 1.0, py::arg("autoplay") = false,
       "Internal: chargenav.write_viewer with a trace file path or the trace's JSON text.");
   py::class_<Scenario> sc(m, "Scenario", R"doc(
-A simulation scenario (docs/scenarios.md): the known map, the unknown obstacle cells, the
-moving obstacles, the robot, start and goal, the episode options and both presets'
-options. Scenario.load(path) reads a YAML file.
+A simulation scenario (docs/scenarios.md): its world (the known map, the unknown obstacle
+cells, the moving obstacles), its task (start and goal), the robot, the episode options
+and its fusion variants ('traditional', 'improved' and the file's own; `variants`).
+Scenario.load(path) reads a YAML file.
 )doc");
   sc.def_static(
       "load",
@@ -247,35 +250,45 @@ options. Scenario.load(path) reads a YAML file.
   sc.def_property_readonly("name", [](const Scenario& s) { return s.name; });
   sc.def_property_readonly("description", [](const Scenario& s) { return s.description; });
   sc.def_property_readonly("source", [](const Scenario& s) { return s.source; });
-  sc.def_property_readonly("map_source", [](const Scenario& s) { return s.map_source; });
-  sc.def_property_readonly("known", [](const Scenario& s) { return as_loaded(s.known, s.map_source); },
+  sc.def_property_readonly("map_source", [](const Scenario& s) { return s.world->map_source; });
+  sc.def_property_readonly("known", [](const Scenario& s) { return as_loaded(s.world->known, s.world->map_source); },
                            "The map the robot knows at the start (a copy, as a GridMap).");
-  sc.def("truth", [](const Scenario& s) { return as_loaded(s.truth(), s.map_source); },
+  sc.def("truth", [](const Scenario& s) { return as_loaded(s.truth(), s.world->map_source); },
          "The true static map: known plus the unknown cells.");
-  sc.def_property_readonly("unknown_cells", [](const Scenario& s) { return cells_array(s.unknown_cells); });
-  sc.def_property_readonly("moving_count", [](const Scenario& s) { return s.moving.size(); },
+  sc.def_property_readonly("unknown_cells", [](const Scenario& s) { return cells_array(s.world->unknown_cells); });
+  sc.def_property_readonly("moving_count", [](const Scenario& s) { return s.world->moving.size(); },
                            "Moving obstacle specs (a train counts once).");
   sc.def_property_readonly("robot", [](const Scenario& s) { return s.robot; });
-  sc.def_property_readonly("start", [](const Scenario& s) { return pose_tuple(s.start); });
-  sc.def_property_readonly("goal", [](const Scenario& s) { return pose_tuple(s.goal); });
-  sc.def_property_readonly("goal_heading", [](const Scenario& s) { return s.goal_heading; });
+  sc.def_property_readonly("start", [](const Scenario& s) { return pose_tuple(s.task.start); });
+  sc.def_property_readonly("goal", [](const Scenario& s) { return pose_tuple(s.task.goal); });
+  sc.def_property_readonly("goal_heading", [](const Scenario& s) { return s.task.goal_heading; });
   sc.def_property_readonly("seed", [](const Scenario& s) { return s.seed; });
-  sc.def_property_readonly("preset", [](const Scenario& s) { return std::string(to_string(s.preset)); });
+  sc.def_property_readonly("preset", [](const Scenario& s) { return s.default_variant; },
+                           "The name of the variant run when none is given.");
+  sc.def_property_readonly(
+      "variants",
+      [](const Scenario& s) {
+        std::vector<std::string> names;
+        for (const FusionVariant& v : s.variants) names.push_back(v.name);
+        return names;
+      },
+      "The names of the scenario's fusion variants, in order: 'traditional', 'improved', then the file's own.");
   sc.def_property_readonly("control_period_s", [](const Scenario& s) { return s.episode.control_period_s; });
   sc.def_property_readonly("time_limit_s", [](const Scenario& s) { return s.episode.time_limit_s; });
   sc.def_property_readonly("sensor_range_m", [](const Scenario& s) { return s.episode.sensor.range_m; });
   sc.def_property_readonly("goal_tolerance_m", [](const Scenario& s) { return s.episode.goal_tolerance_m; });
   sc.def("__repr__", [](const Scenario& s) {
-    return "Scenario('" + s.name + "', " + std::to_string(s.known.width()) + "x" + std::to_string(s.known.height()) +
-           " cells, " + std::to_string(s.unknown_cells.size()) + " unknown cells, " + std::to_string(s.moving.size()) +
-           " moving, preset " + std::string(to_string(s.preset)) + ", seed " + std::to_string(s.seed) + ")";
+    const WorldSpec& w = *s.world;
+    return "Scenario('" + s.name + "', " + std::to_string(w.known.width()) + "x" + std::to_string(w.known.height()) +
+           " cells, " + std::to_string(w.unknown_cells.size()) + " unknown cells, " + std::to_string(w.moving.size()) +
+           " moving, preset " + s.default_variant + ", seed " + std::to_string(s.seed) + ")";
   });
 
   m.def(
       "run_episode",
       [](const Scenario& s, py::object preset, std::optional<std::uint64_t> seed, bool trace, int max_candidates,
          int pose_stride, py::object realism, py::kwargs kwargs) {
-        const Preset p = preset_or(preset, s.preset);
+        const FusionVariant& v = variant_or_default(s, preset);
         EpisodeTrace tr;
         TraceOptions topt;
         topt.max_candidates = max_candidates;
@@ -283,7 +296,7 @@ options. Scenario.load(path) reads a YAML file.
         Kwargs kw(kwargs, "run_episode");
         const RealismOptions ro = realism_options(s.episode.realism, realism, kw);
         kw.finish();
-        // NB: a copy only when the realism changes (the scenario holds the maps).
+        // NB: a copy only when the realism changes (cheap: the copy shares the world).
         std::optional<Scenario> with;
         if (!realism.is_none() || !kwargs.empty()) {
           with.emplace(s);
@@ -293,13 +306,13 @@ options. Scenario.load(path) reads a YAML file.
         EpisodeResult r;
         {
           py::gil_scoped_release nogil;
-          r = run_episode(run, run.options(p), seed.value_or(run.seed), trace ? &tr : nullptr, topt);
+          r = run_episode(run, v, seed.value_or(run.seed), trace ? &tr : nullptr, topt);
         }
         py::dict d;
         d["outcome"] = std::string(to_string(r.outcome));
         d["success"] = r.success;
         d["message"] = r.message;
-        d["preset"] = std::string(to_string(p));
+        d["preset"] = v.name;
         d["seed"] = r.seed;
         d["realism"] = std::string(to_string(ro.level));
         d["result"] = from_json(episode_result_json_text(r));
@@ -312,8 +325,10 @@ options. Scenario.load(path) reads a YAML file.
       R"doc(
 run_episode(scenario, preset=None, seed=None, *, trace=True, realism=None, **realism_options) -> Record
 
-One closed-loop episode (docs/simulation.md) with the preset's options ('traditional' or
-'improved'; None: the scenario's) and seed (None: the scenario's). The GIL is released.
+One closed-loop episode (docs/simulation.md) with the options of the scenario's variant
+`preset` ('traditional', 'improved' or one of the file's own, Scenario.variants; None: the
+scenario's; ValueError listing the variants for an unknown one) and seed (None: the
+scenario's). The GIL is released.
 realism: 'ideal', 'realistic' or 'harsh' (docs/simulation.md, "Realism"; None: the
 scenario's realism); it resets every realism option to the level's, as `simulate --realism`.
 realism_options: the declared realism.* options with '_' for '.' (pose_noise_m,
@@ -353,17 +368,17 @@ Not thread-safe: one per thread.
   fc.def_static(
       "from_scenario",
       [](const Scenario& s, py::object preset) {
-        FusionOptions opt = s.options(preset_or(preset, s.preset));
+        const FusionOptions& opt = variant_or_default(s, preset).options;
         const EpisodeOptions& eo = s.episode;
         auto p = std::make_unique<PyFused>();
         p->ctl = std::make_unique<FusedController>(
-            s.robot, opt, s.known,
-            ControllerGoal{s.goal, s.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
+            s.robot, opt, s.world->known,
+            ControllerGoal{s.task.goal, s.task.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
             ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
         return p;
       },
       py::arg("scenario"), py::arg("preset") = py::none(),
-      "The controller run_episode() builds for this scenario and preset (its options, goal and DWA map factor).");
+      "The controller run_episode() builds for this scenario and variant (its options, goal and DWA map factor).");
   fc.def(
       "start",
       [](PyFused& self, double t, py::object pose, py::object obstacle_cells) {

@@ -14,9 +14,9 @@ namespace chargenav::ros1 {
 struct SimCore::Impl {
   Impl(const std::string& path, long long seed_in, const std::string& realism)
       : sc(load_scenario(path)), seed(seed_in >= 0 ? static_cast<std::uint64_t>(seed_in) : sc.seed),
-        world(sc.truth(), sc.moving, seed, sc.episode.world),
+        world(sc.truth(), sc.world->moving, seed, sc.episode.world),
         lidar(realism_level(parse_realism_level(realism)).lidar, seed * 0x9E3779B97F4A7C15ull + 0x54),
-        pose(sc.start), h(sc.episode.control_period_s / sc.episode.physics_substeps) {}
+        pose(sc.task.start), h(sc.episode.control_period_s / sc.episode.physics_substeps) {}
   Scenario sc;
   std::uint64_t seed;
   World world;
@@ -36,14 +36,14 @@ SimCore::~SimCore() = default;
 std::string SimCore::name() const { return impl_->sc.name; }
 std::uint64_t SimCore::seed() const { return impl_->seed; }
 double SimCore::step_s() const { return impl_->h; }
-Pose SimCore::start() const { return Pose{impl_->sc.start.x, impl_->sc.start.y, impl_->sc.start.theta}; }
+Pose SimCore::start() const { return Pose{impl_->sc.task.start.x, impl_->sc.task.start.y, impl_->sc.task.start.theta}; }
 
-Pose SimCore::goal() const { return Pose{impl_->sc.goal.x, impl_->sc.goal.y, impl_->sc.goal.theta}; }
+Pose SimCore::goal() const { return Pose{impl_->sc.task.goal.x, impl_->sc.task.goal.y, impl_->sc.task.goal.theta}; }
 double SimCore::goal_tolerance_m() const { return impl_->sc.episode.goal_tolerance_m; }
 double SimCore::time_limit_s() const { return impl_->sc.episode.time_limit_s; }
 
 GridData SimCore::known_map() const {
-  const OccupancyGridMsg m = grid_to_message(impl_->sc.known);
+  const OccupancyGridMsg m = grid_to_message(impl_->sc.world->known);
   return GridData{m.width, m.height, m.resolution, Pose{m.origin.x, m.origin.y, m.origin.theta}, m.data};
 }
 

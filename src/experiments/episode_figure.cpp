@@ -11,8 +11,9 @@ Figure episode_figure(const EpisodeTrace& tr, const GridMap& map, const std::str
   //    obstacles the robot had to discover.
   f.opt.obstacle_label = "obstacle (in the map)";
   std::vector<Cell> unknown;
-  for (const Cell& c : tr.scenario.unknown_cells)
-    if (map.in_bounds(c)) unknown.push_back(c);
+  if (tr.world)
+    for (const Cell& c : tr.world->unknown_cells)
+      if (map.in_bounds(c)) unknown.push_back(c);
   if (!unknown.empty()) f.cells.push_back({std::move(unknown), colors::unknown_grey, "unknown obstacle (not in the map)"});
   // 2. Every global plan, dashed.
   for (std::size_t i = 0; i < tr.plans.size(); ++i) {
@@ -48,8 +49,8 @@ Figure episode_figure(const EpisodeTrace& tr, const GridMap& map, const std::str
     FigureSquare sq{tracks[k].points.back(), 0.6, colors::moving_yellow, colors::orange, 1.0, ""};
     sq.disc = true;
     sq.label = "moving obstacle";
-    if (k < tr.moving_spec.size()) {
-      const MovingObstacleSpec& spec = tr.scenario.moving.at(static_cast<std::size_t>(tr.moving_spec[k]));
+    if (tr.world && k < tr.moving_spec.size()) {
+      const MovingObstacleSpec& spec = tr.world->moving.at(static_cast<std::size_t>(tr.moving_spec[k]));
       sq.side_m = 2.0 * spec.size;
       sq.disc = spec.shape == ObstacleShape::circle;
       sq.label = spec.kind == MovingKind::pedestrian ? "walker" : "moving obstacle";

@@ -84,12 +84,12 @@ SimResults run_sim_experiments(const ReportContext& ctx, Progress& progress) {
     // 2 with --quick).
     std::vector<EpisodeVariant> variants = std::string(name) == "moving"
                                                ? dwa_ablation_variants(sc)
-                                               : std::vector<EpisodeVariant>{{"traditional", sc.traditional},
-                                                                             {"improved", sc.improved}};
+                                               : std::vector<EpisodeVariant>{sc.variant("traditional"),
+                                                                             sc.variant("improved")};
     if (std::string(name) == "moving") {
       // Not a DWA addition: the improved preset tracking the raw grid path (where its
       // clearance goes, see the report's Table 5 section).
-      EpisodeVariant raw{"no smoothing", sc.improved};
+      EpisodeVariant raw{"no smoothing", sc.options(Preset::improved)};
       raw.options.smoothing = false;
       variants.push_back(raw);
     }

@@ -87,7 +87,7 @@ void end_with(EpisodeResult& res, Outcome o, std::string msg) {
 /// Step 1, the end checks: goal reached, time limit, stuck. True when the episode ends.
 bool end_checks(const Scenario& sc, const FusedController& ctl, EpisodeState& st, EpisodeResult& res) {
   const EpisodeOptions& eo = sc.episode;
-  const double dgoal = distance(st.pose.position(), sc.goal.position());
+  const double dgoal = distance(st.pose.position(), sc.task.goal.position());
   if (ctl.goal_reached(st.pose)) {
     end_with(res, Outcome::goal, "reached the goal");
     return true;
@@ -185,18 +185,25 @@ void TraceOptions::validate() const {
   require_count(static_cast<long long>(max_steps), 1, std::numeric_limits<long long>::max(), "trace.max_steps");
 }
 
-EpisodeResult run_episode(const Scenario& sc, Preset preset) {
-  return run_episode(sc, sc.options(preset), sc.seed);
+EpisodeResult run_episode(const Scenario& sc, Preset preset) { return run_episode(sc, to_string(preset)); }
+
+EpisodeResult run_episode(const Scenario& sc, std::string_view variant) {
+  return run_episode(sc, sc.variant(variant), sc.seed);
 }
 
-EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::uint64_t seed, EpisodeTrace* trace,
+EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt, std::uint64_t seed, EpisodeTrace* trace,
+                          const TraceOptions& topt) {
+  return run_episode(sc, FusionVariant{std::string(to_string(opt.preset)), opt}, seed, trace, topt);
+}
+
+EpisodeResult run_episode(const Scenario& sc, const FusionVariant& variant, std::uint64_t seed, EpisodeTrace* trace,
                           const TraceOptions& topt) {
   const auto wall0 = Clock::now();
   sc.validate(/*check_start_footprint=*/false);  // checked below against the World's own field
   const EpisodeOptions& eo = sc.episode;
   // NB: the control period is the episode's, given to the controller once (ControllerSetup),
   // which copies it into its DWA's options and validates them.
-  FusionOptions opt = opt_in;
+  FusionOptions opt = variant.options;
   topt.validate();
   if (trace != nullptr && eo.max_cycle_count() > static_cast<double>(topt.max_steps))
     throw InvalidInput("trace: time_limit_s / control_period_s = " + std::to_string(std::llround(eo.max_cycle_count())) +
@@ -208,19 +215,30 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
   if (eo.realism.recovery) opt.recovery.enabled = true;
   if (eo.realism.compensate_latency && opt.command_latency_cycles == 0)
     opt.command_latency_cycles = eo.realism.latency_cycles;
-  World world(sc.truth(), sc.moving, seed, wo);
-  if (world.static_distance(place_footprint(robot.footprint, sc.start)) <= eo.contact_tolerance_m)
+  const WorldSpec& ws = *sc.world;
+  const Task& task = sc.task;
+  World world(ws.truth(), ws.moving, seed, wo);
+  if (world.static_distance(place_footprint(robot.footprint, task.start)) <= eo.contact_tolerance_m)
     throw InvalidInput("scenario: the robot's footprint at the start touches an obstacle or the map edge");
-  UnknownObstacleSensor sensor(sc.known, world.grid());
-  FusedController ctl(robot, opt, sc.known,
-                      ControllerGoal{sc.goal, sc.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
+  UnknownObstacleSensor sensor(ws.known, world.grid());
+  FusedController ctl(robot, opt, ws.known,
+                      ControllerGoal{task.goal, task.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
                       ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
   const int dwa_factor = ctl.known_map().dwa_factor();
   std::optional<detail::TraceRecorder> rec;
   if (trace != nullptr) {
     *trace = EpisodeTrace{};
     trace->options = topt;
-    trace->scenario = sc;
+    trace->scenario_name = sc.name;
+    trace->scenario_description = sc.description;
+    trace->scenario_source = sc.source;
+    trace->scenario_seed = sc.seed;
+    trace->scenario_default_variant = sc.default_variant;
+    trace->world = sc.world;  // NB: shared, not copied
+    trace->task = task;
+    trace->robot = robot;
+    trace->episode = eo;
+    trace->variant = variant.name;
     trace->fusion = ctl.options();
     trace->seed = seed;
     trace->moving_spec.assign(world.moving_spec().begin(), world.moving_spec().end());
@@ -231,16 +249,16 @@ EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt_in, std::
     ctl.set_observer(&*rec);
   }
   const double range = eo.sensor.range_m;
-  const Vec2 goal = sc.goal.position();
+  const Vec2 goal = task.goal.position();
   RobotRealism real(eo.realism, seed);
 
   EpisodeResult res;
-  res.preset = opt.preset;
+  res.variant = variant.name;
   res.seed = seed;
-  res.goal_heading_checked = sc.goal_heading;
+  res.goal_heading_checked = task.goal_heading;
   res.min_static_clearance_m = res.min_moving_clearance_m = eo.world.clearance_cap_m;
   EpisodeState st;
-  st.pose = sc.start;
+  st.pose = task.start;
   double cycle_sum = 0.0, dwa_sum = 0.0, vel_err2 = 0.0;
   std::vector<MovingObstacle> seen;
   std::vector<int> seen_idx;

@@ -276,7 +276,7 @@ FacilityScenarioFiles write_facility_scenario(const std::string& dir, const Faci
   // The scenario without obstacles first, read back for the robot and the planner
   // options the simulation will use; the trolley goes on the route they plan.
   const Scenario bare = parse_scenario(facility_scenario_yaml(fac, FacilityTraffic{}), out.scenario_path, dir);
-  out.traffic = make_facility_traffic(fac, bare.robot, bare.options(bare.preset), traffic);
+  out.traffic = make_facility_traffic(fac, bare.robot, bare.variant(bare.default_variant).options, traffic);
   write_file_atomic(out.scenario_path, facility_scenario_yaml(fac, out.traffic));
   return out;
 }

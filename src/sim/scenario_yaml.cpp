@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -45,8 +46,9 @@ void checked(const Reader& rd, const YAML::Node& n, const std::string& field, F&
 
 /// An override block (global, smoothing, dwa, fusion): the declared reader, then each
 /// section's library validation at that section's line, then the whole.
-void read_override(const Reader& rd, const YAML::Node& n, const std::string& p, FusionOptions& f) {
-  rd.read(n, p, fusion_option_set(), f);
+void read_override(const Reader& rd, const YAML::Node& n, const std::string& p, FusionOptions& f,
+                   const std::vector<std::string>& extra = {}) {
+  rd.read(n, p, fusion_option_set(), f, extra);
   // NB: a turning radius the file (or --set) gives holds on fine grids too, unless it
   //     gives the fine-grid one as well (keep_given_turning_radius; docs/cli.md).
   if (const YAML::Node sm = n["smoothing"]; sm && sm.IsMap())
@@ -57,6 +59,67 @@ void read_override(const Reader& rd, const YAML::Node& n, const std::string& p, 
   if (n["smoothing"]) checked(rd, n["smoothing"], q + "smoothing", [&] { validate_smooth_options(f.smooth); });
   if (n["dwa"]) checked(rd, n["dwa"], q + "dwa", [&] { f.dwa.validate(); });
   checked(rd, n, p, [&] { f.validate(); });
+}
+
+/// The names of the variants so far, in order.
+std::vector<std::string> variant_names(const Scenario& sc) {
+  std::vector<std::string> names;
+  for (const FusionVariant& v : sc.variants) names.push_back(v.name);
+  return names;
+}
+
+/// The file's `variants` block: NAME: {base: a variant before it, <the keys of an
+/// override block>}, each the base's options (overrides applied) with its keys on top.
+void read_own_variants(const Reader& rd, const YAML::Node& vs, Scenario& sc) {
+  if (!vs.IsMap())
+    rd.fail(vs, "variants", "expected a mapping NAME: {base: traditional | improved | a variant above it, "
+                            "<the keys of overrides.improved>}");
+  for (auto it = vs.begin(); it != vs.end(); ++it) {
+    const std::string name = rd.string(it->first, "variants");
+    const std::string q = "variants." + name;
+    const bool plain = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+    if (!plain) rd.fail(it->first, q, "a variant's name is letters, digits, '_' and '-'");
+    const std::vector<std::string> names = variant_names(sc);
+    if (std::find(names.begin(), names.end(), name) != names.end())
+      rd.fail(it->first, q,
+              name == "traditional" || name == "improved"
+                  ? "'" + name + "' is a preset: change its options under overrides." + name + ", or give this variant another name"
+                  : "a second variant called '" + name + "'");
+    const YAML::Node n = it->second;
+    if (!n.IsMap() || !n["base"]) {
+      std::string known;
+      for (const std::string& k : names) known += (known.empty() ? "" : ", ") + k;
+      rd.fail(n, q + ".base", "required: the variant it starts from (" + known + ")");
+    }
+    const std::string base = rd.choice(n["base"], q + ".base", names);
+    FusionVariant v{name, sc.variant(base).options};
+    read_override(rd, n, q, v.options, {"base"});
+    sc.variants.push_back(std::move(v));
+  }
+}
+
+/// Section 4 of a scenario: the presets with the overrides (common first, then the
+/// preset's own), the file's own variants, then the default one (`preset`).
+void read_variants(const Reader& rd, const YAML::Node& root, Scenario& sc) {
+  const double T = sc.episode.control_period_s;
+  sc.variants = preset_variants(T);
+  FusionOptions& traditional = sc.variant("traditional").options;
+  FusionOptions& improved = sc.variant("improved").options;
+  if (const YAML::Node ov = root["overrides"]) {
+    rd.keys(ov, "overrides", {"common", "traditional", "improved"});
+    if (ov["common"]) {
+      read_override(rd, ov["common"], "overrides.common", traditional);
+      read_override(rd, ov["common"], "overrides.common", improved);
+    }
+    if (ov["traditional"]) read_override(rd, ov["traditional"], "overrides.traditional", traditional);
+    if (ov["improved"]) read_override(rd, ov["improved"], "overrides.improved", improved);
+  }
+  // NB: the references above die here (the list grows).
+  if (const YAML::Node vs = root["variants"]) read_own_variants(rd, vs, sc);
+  for (FusionVariant& v : sc.variants) v.options.dwa.control_period_s = T;
+  if (root["preset"]) sc.default_variant = rd.choice(root["preset"], "preset", variant_names(sc));
 }
 
 /// The robot: `kind` is required; a footprint's shape decides which sizes it takes.
@@ -204,9 +267,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
   for (const std::string& setting : opt.settings) apply_setting(root, setting, name);
   // NB: the root's keys: the episode's declared options (episode_option_set) and these.
   Scenario sc;
+  WorldSpec world;  // NB: built here, then shared read-only (sc.set_world) before the final checks
+  Task& task = sc.task;
   rd.read(root, "", episode_option_set(), sc.episode,
           {"name", "description", "map", "map_options", "barn_path", "start", "goal", "robot", "preset", "overrides",
-           "seed", "unknown_obstacles", "moving_obstacles"});
+           "variants", "seed", "unknown_obstacles", "moving_obstacles"});
   sc.source = name;
   sc.name = root["name"] ? rd.string(root["name"], "name") : fs::path(name).stem().string();
   if (root["description"]) sc.description = rd.string(root["description"], "description");
@@ -228,17 +293,17 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
         pad[i] = static_cast<int>(rd.integer(pc[i], "map_options.pad_cells[" + std::to_string(i) + "]", 0, 10000));
     }
   }
-  sc.map_source = resolve_path(rd, root["map"], "map", base_dir, opt);
+  world.map_source = resolve_path(rd, root["map"], "map", base_dir, opt);
   LoadedMap lm;
   try {
-    lm = load_map(sc.map_source, mlo);
+    lm = load_map(world.map_source, mlo);
   } catch (const ParseError& e) {
     rd.fail(root["map"], "map", std::string("cannot load the map: ") + e.what());
   } catch (const InvalidInput& e) {
     rd.fail(root["map"], "map", std::string("cannot load the map: ") + e.what());
   }
   const GridMap loaded = lm.grid;
-  sc.known = pad_map(loaded, pad[0], pad[1], pad[2], pad[3]);
+  world.known = pad_map(loaded, pad[0], pad[1], pad[2], pad[3]);
   // Cells in the scenario file refer to the map as loaded (before padding).
   auto cell_to_padded = [&](Cell c) { return Cell{c.x + pad[0], c.y + pad[2]}; };
   auto loaded_cell_ok = [&](Cell c) { return loaded.in_bounds(c); };
@@ -281,7 +346,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
       }
       if (n["theta_deg"]) {
         p.theta = wrap_angle(rd.number(n["theta_deg"], std::string(field) + ".theta_deg") * std::numbers::pi / 180.0);
-        if (std::string(field) == "goal") sc.goal_heading = true;
+        if (std::string(field) == "goal") task.goal_heading = true;
       }
     }
     if (!have_xy && !cell) cell = from_barn ? from_barn : from_map;
@@ -289,14 +354,14 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
       if (!cell)
         throw ParseError(name, n ? Reader::line_of(n) : 0,
                          std::string("field '") + field + "': required (x/y or cell), and neither barn_path nor the map gives one");
-      const Vec2 c = sc.known.cell_center(cell_to_padded(*cell));
+      const Vec2 c = world.known.cell_center(cell_to_padded(*cell));
       p.x = c.x;
       p.y = c.y;
     }
     return p;
   };
-  sc.start = read_pose("start", barn_start, lm.start);
-  sc.goal = read_pose("goal", barn_goal, lm.goal);
+  task.start = read_pose("start", barn_start, lm.start);
+  task.goal = read_pose("goal", barn_goal, lm.goal);
 
   // 3. Robot and episode settings.
   sc.robot = read_robot(rd, root["robot"]);
@@ -315,21 +380,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
   }
   if (root["seed"]) sc.seed = static_cast<std::uint64_t>(rd.integer(root["seed"], "seed", 0, std::numeric_limits<long long>::max()));
 
-  // 4. Presets and overrides (common first, then the preset's own).
-  if (root["preset"]) sc.preset = parse_preset(rd.choice(root["preset"], "preset", {"traditional", "improved"}));
-  sc.traditional = fusion_preset(Preset::traditional, eo.control_period_s);
-  sc.improved = fusion_preset(Preset::improved, eo.control_period_s);
-  if (const YAML::Node ov = root["overrides"]) {
-    rd.keys(ov, "overrides", {"common", "traditional", "improved"});
-    if (ov["common"]) {
-      read_override(rd, ov["common"], "overrides.common", sc.traditional);
-      read_override(rd, ov["common"], "overrides.common", sc.improved);
-    }
-    if (ov["traditional"]) read_override(rd, ov["traditional"], "overrides.traditional", sc.traditional);
-    if (ov["improved"]) read_override(rd, ov["improved"], "overrides.improved", sc.improved);
-  }
-  sc.traditional.dwa.control_period_s = eo.control_period_s;
-  sc.improved.dwa.control_period_s = eo.control_period_s;
+  // 4. The variants: the presets with the overrides, the file's own, the default one.
+  read_variants(rd, root, sc);
 
   // 5. Unknown obstacles.
   if (const YAML::Node uo = root["unknown_obstacles"]) {
@@ -354,7 +406,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
         const auto v = rd.numbers(e["box"], q + ".box", 4);
         const Vec2 lo{std::min(v[0], v[2]), std::min(v[1], v[3])}, hi{std::max(v[0], v[2]), std::max(v[1], v[3])};
         if (!(hi.x > lo.x && hi.y > lo.y)) rd.fail(e["box"], q + ".box", "the box has no area");
-        const GridMap& g = sc.known;
+        const GridMap& g = world.known;
         const double res = g.resolution();
         bool any = false;
         for (int y = 0; y < g.height(); ++y)
@@ -373,7 +425,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
       const std::string label = q + (e["name"] ? " '" + rd.string(e["name"], q + ".name") + "'" : std::string());
       if (e["box"]) {
         const auto v = rd.numbers(e["box"], q + ".box", 4);
-        const GridMap& g = sc.known;
+        const GridMap& g = world.known;
         const Vec2 edge_lo = g.origin(), edge_hi{g.origin().x + g.width() * g.resolution(), g.origin().y + g.height() * g.resolution()};
         if (std::min(v[0], v[2]) < edge_lo.x - 1e-9 || std::max(v[0], v[2]) > edge_hi.x + 1e-9 ||
             std::min(v[1], v[3]) < edge_lo.y - 1e-9 || std::max(v[1], v[3]) > edge_hi.y + 1e-9)
@@ -384,12 +436,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
       }
       std::size_t fresh = 0;
       for (const Cell& c : cells) {
-        if (sc.known.blocked(c)) continue;  // already a known obstacle
+        if (world.known.blocked(c)) continue;  // already a known obstacle
         ++fresh;
-        if (added.insert({c.x, c.y}).second) sc.unknown_cells.push_back(c);
+        if (added.insert({c.x, c.y}).second) world.unknown_cells.push_back(c);
       }
       if (fresh == 0) {
-        const Vec2 lo = sc.known.cell_center(cells.front()), hi = sc.known.cell_center(cells.back());
+        const Vec2 lo = world.known.cell_center(cells.front()), hi = world.known.cell_center(cells.back());
         rd.fail(e, q, label + " (cells (" + std::to_string(cells.front().x) + ", " + std::to_string(cells.front().y) + ") to (" +
                           std::to_string(cells.back().x) + ", " + std::to_string(cells.back().y) + "), centres (" + fmt(lo.x) +
                           ", " + fmt(lo.y) + ") to (" + fmt(hi.x) + ", " + fmt(hi.y) +
@@ -457,7 +509,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
       // naming the obstacle, the point and the line.
       if (s.motion != MotionKind::bounce) {
         if (!route_field) {
-          truth = sc.truth();
+          truth = world.truth();
           route_field = DistanceField::compute(truth);
         }
         const GridMap& t = truth;
@@ -483,18 +535,19 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name, c
         }
       }
       // A bounce obstacle must start clear of the true static obstacles.
-      if (s.motion == MotionKind::bounce) checked(rd, e, q, [&] { const World w(sc.truth(), {s}, sc.seed, eo.world); });
-      sc.moving.push_back(std::move(s));
+      if (s.motion == MotionKind::bounce) checked(rd, e, q, [&] { const World w(world.truth(), {s}, sc.seed, eo.world); });
+      world.moving.push_back(std::move(s));
     }
   }
 
   // 7. Start and goal free in the true world, at their lines; then the whole
   //    scenario (footprint clear, ...).
+  sc.set_world(std::move(world));
   {
     const GridMap t = sc.truth();
     std::set<std::pair<int, int>> unknown_set;
-    for (const Cell& c : sc.unknown_cells) unknown_set.insert({c.x, c.y});
-    for (const auto& [pose, field] : {std::pair{&sc.start, "start"}, std::pair{&sc.goal, "goal"}}) {
+    for (const Cell& c : sc.world->unknown_cells) unknown_set.insert({c.x, c.y});
+    for (const auto& [pose, field] : {std::pair{&task.start, "start"}, std::pair{&task.goal, "goal"}}) {
       const Vec2 p = pose->position();
       const Cell c = t.world_to_cell(p);
       const YAML::Node at = root[field] ? root[field] : (root["barn_path"] ? root["barn_path"] : root["map"]);

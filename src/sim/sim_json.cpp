@@ -5,6 +5,7 @@
 #include <string>
 
 #include "chargenav/core/atomic_file.hpp"
+#include "chargenav/core/error.hpp"
 #include "chargenav/local/critics.hpp"
 #include "chargenav/robot/kinematics.hpp"
 #include "option_json.hpp"
@@ -162,43 +163,65 @@ json step_json(const TraceStep& st, const Rounder& r) {
 
 json fusion_options_json(const FusionOptions& o) { return options_to_json(fusion_option_set(), o); }
 
-json scenario_json(const Scenario& sc) {
-  json j;
-  j["name"] = sc.name;
-  j["description"] = sc.description;
-  j["source"] = sc.source;
-  j["map_source"] = sc.map_source;
-  j["start"] = {sc.start.x, sc.start.y, sc.start.theta};
-  j["goal"] = {sc.goal.x, sc.goal.y, sc.goal.theta};
-  j["robot"] = options_to_json(robot_option_set(), sc.robot);
-  j["episode"] = options_to_json(episode_option_set(), sc.episode);
-  j["goal_heading"] = sc.goal_heading;
-  j["seed"] = sc.seed;
-  j["preset"] = std::string(to_string(sc.preset));
-  json mv = json::array();
-  for (const MovingObstacleSpec& m : sc.moving) {
-    json o = {{"name", m.name},
-              {"shape", m.shape == ObstacleShape::circle ? "circle" : "square"},
-              {"size", m.size},
-              {"motion", std::string(to_string(m.motion))},
-              {"kind", std::string(to_string(m.kind))},
-              {"speed", {m.speed_min, m.speed_max}}};
-    if (m.motion == MotionKind::bounce) {
-      o["position"] = {m.position.x, m.position.y};
-      o["heading_rad"] = m.heading_rad ? json(*m.heading_rad) : json("random");
-    } else {
-      json w = json::array();
-      for (const Vec2& p : m.waypoints) w.push_back({p.x, p.y});
-      o["waypoints"] = w;
-      o["phase"] = m.phase ? json(*m.phase) : json("random");
-      o["train"] = {{"count", m.train_count}, {"spacing_m", m.train_spacing_m}};
-    }
-    mv.push_back(o);
+namespace {
+
+/// What the `scenario` block of a trace is written from: a Scenario's parts, or those an
+/// EpisodeTrace kept.
+struct ScenarioParts {
+  const std::string &name, &description, &source;
+  const WorldSpec& world;
+  const Task& task;
+  const RobotModel& robot;
+  const EpisodeOptions& episode;
+  std::uint64_t seed;
+  const std::string& default_variant;
+};
+
+json moving_spec_json(const MovingObstacleSpec& m) {
+  json o = {{"name", m.name},
+            {"shape", m.shape == ObstacleShape::circle ? "circle" : "square"},
+            {"size", m.size},
+            {"motion", std::string(to_string(m.motion))},
+            {"kind", std::string(to_string(m.kind))},
+            {"speed", {m.speed_min, m.speed_max}}};
+  if (m.motion == MotionKind::bounce) {
+    o["position"] = {m.position.x, m.position.y};
+    o["heading_rad"] = m.heading_rad ? json(*m.heading_rad) : json("random");
+  } else {
+    json w = json::array();
+    for (const Vec2& p : m.waypoints) w.push_back({p.x, p.y});
+    o["waypoints"] = w;
+    o["phase"] = m.phase ? json(*m.phase) : json("random");
+    o["train"] = {{"count", m.train_count}, {"spacing_m", m.train_spacing_m}};
   }
+  return o;
+}
+
+json scenario_parts_json(const ScenarioParts& p) {
+  json j;
+  j["name"] = p.name;
+  j["description"] = p.description;
+  j["source"] = p.source;
+  j["map_source"] = p.world.map_source;
+  j["start"] = {p.task.start.x, p.task.start.y, p.task.start.theta};
+  j["goal"] = {p.task.goal.x, p.task.goal.y, p.task.goal.theta};
+  j["robot"] = options_to_json(robot_option_set(), p.robot);
+  j["episode"] = options_to_json(episode_option_set(), p.episode);
+  j["goal_heading"] = p.task.goal_heading;
+  j["seed"] = p.seed;
+  j["preset"] = p.default_variant;
+  json mv = json::array();
+  for (const MovingObstacleSpec& m : p.world.moving) mv.push_back(moving_spec_json(m));
   j["moving_obstacles"] = mv;
-  j["unknown_cell_count"] = sc.unknown_cells.size();
-  j["options"] = {{"traditional", fusion_options_json(sc.traditional)}, {"improved", fusion_options_json(sc.improved)}};
+  j["unknown_cell_count"] = p.world.unknown_cells.size();
   return j;
+}
+
+}  // namespace
+
+json scenario_json(const Scenario& sc) {
+  return scenario_parts_json(
+      {sc.name, sc.description, sc.source, *sc.world, sc.task, sc.robot, sc.episode, sc.seed, sc.default_variant});
 }
 
 json episode_result_json(const EpisodeResult& r) {
@@ -215,12 +238,14 @@ json episode_result_json(const EpisodeResult& r) {
 
 json trace_json(const EpisodeTrace& tr) {
   const Rounder rd{std::pow(10.0, tr.options.decimals)};
-  const Scenario& sc = tr.scenario;
-  const EpisodeOptions& eo = sc.episode;
+  if (!tr.world) throw InvalidInput("trace: no world (EpisodeTrace::world is null: not filled by run_episode)");
+  const WorldSpec& world = *tr.world;
+  const EpisodeOptions& eo = tr.episode;
   json j = json::object();
   j["schema"] = "chargenav-trace/1";
-  j["scenario"] = scenario_json(sc);
-  j["preset"] = std::string(to_string(tr.fusion.preset));
+  j["scenario"] = scenario_parts_json({tr.scenario_name, tr.scenario_description, tr.scenario_source, world, tr.task,
+                                       tr.robot, eo, tr.scenario_seed, tr.scenario_default_variant});
+  j["preset"] = tr.variant;
   j["seed"] = tr.seed;
   j["options"] = fusion_options_json(tr.fusion);
   j["trace_options"] = {{"max_candidates", tr.options.max_candidates},
@@ -229,13 +254,13 @@ json trace_json(const EpisodeTrace& tr) {
   json critic_names = json::array();
   for (int k = 0; k < kCriticCount; ++k) critic_names.push_back(std::string(critic_name(static_cast<CriticId>(k))));
   j["critics"] = std::move(critic_names);
-  j["map"] = map_json(sc.known);
+  j["map"] = map_json(world.known);
   json uc = json::array();
-  for (const Cell& c : sc.unknown_cells) uc.push_back(json::array({c.x, c.y}));
+  for (const Cell& c : world.unknown_cells) uc.push_back(json::array({c.x, c.y}));
   j["unknown_cells"] = uc;
   json mo = json::array();
   for (const int spec : tr.moving_spec) {
-    const MovingObstacleSpec& sp = sc.moving[static_cast<std::size_t>(spec)];
+    const MovingObstacleSpec& sp = world.moving[static_cast<std::size_t>(spec)];
     mo.push_back({{"name", sp.name},
                   {"spec", spec},
                   {"shape", sp.shape == ObstacleShape::circle ? "circle" : "square"},
@@ -248,7 +273,7 @@ json trace_json(const EpisodeTrace& tr) {
   j["reach_radius_m"] = tr.reach_radius_m;
   j["dwa_map_factor"] = tr.dwa_map_factor;
   j["goal_tolerance_m"] = eo.goal_tolerance_m;
-  j["goal_heading"] = sc.goal_heading;
+  j["goal_heading"] = tr.task.goal_heading;
   j["goal_heading_tolerance_rad"] = eo.goal_heading_tolerance_rad;
   json plans = json::array(), events = json::array(), steps = json::array();
   for (const TracePlan& p : tr.plans) plans.push_back(plan_json(p, rd));

@@ -12,7 +12,8 @@
 
 namespace chargenav {
 
-/// The scenario as JSON (map excluded; options of both presets included), for traces.
+/// The scenario as JSON, the `scenario` block of its traces (map and variants excluded:
+/// a trace's `map` and `options` hold the map and the one variant run).
 nlohmann::json scenario_json(const Scenario& sc);
 /// The options of a preset as JSON (for traces and --json output): the declared names
 /// of fusion_option_set() (option_json.hpp), the scenario files' spelling.

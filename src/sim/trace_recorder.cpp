@@ -60,7 +60,7 @@ void TraceRecorder::on_plan(double t, PlanReason reason, const GlobalPlan& plan)
 
 void TraceRecorder::on_step(double t, const Pose2& pose, const Twist2& twist, const ControlStep& step,
                             const DwaResult& dr) {
-  const RobotModel& robot = trace_.scenario.robot;
+  const RobotModel& robot = trace_.robot;
   TraceStep s;
   s.t = t;
   s.pose = truth_.value_or(pose);
@@ -82,7 +82,7 @@ void TraceRecorder::on_step(double t, const Pose2& pose, const Twist2& twist, co
   s.dwa_status = step.dwa_status;
   s.mode = step.mode;
   s.recovery_action = step.recovery_action;
-  s.heading_error = std::abs(wrap_angle(pose.theta - trace_.scenario.goal.theta));
+  s.heading_error = std::abs(wrap_angle(pose.theta - trace_.task.goal.theta));
   s.heading_weight = step.heading_weight;
   s.moving.assign(moving_.begin(), moving_.end());
   s.seen.assign(seen_.begin(), seen_.end());

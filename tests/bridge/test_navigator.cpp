@@ -137,20 +137,24 @@ namespace {
 /// 135 degrees against the map here). Returns the navigator's state at the end.
 GoalState drive_paper_moving(bool with_moving, bool rotated_odom, double& final_distance, std::string& status) {
   Scenario sc = load_scenario(std::string(CHARGENAV_SOURCE_DIR) + "/data/scenarios/paper_moving.yaml");
-  if (!with_moving) sc.moving.clear();
+  if (!with_moving) {
+    WorldSpec still = *sc.world;
+    still.moving.clear();
+    sc.set_world(std::move(still));
+  }
   NavigatorOptions o;
   o.robot = sc.robot;
-  o.fusion = sc.improved;
+  o.fusion = sc.options(Preset::improved);
   o.goal_tolerance_m = sc.episode.goal_tolerance_m;
   Navigator nav(o);
-  nav.set_map(sc.known);
-  World world(sc.truth(), sc.moving, sc.seed);
+  nav.set_map(sc.world->known);
+  World world(sc.truth(), sc.world->moving, sc.seed);
   SimulatedLidar lidar(realism_level(RealismLevel::realistic).lidar, 7);
   LaserScan scan;
-  Pose2 pose = sc.start;
+  Pose2 pose = sc.task.start;
   Twist2 twist{};
   lidar.scan(world, pose, 0.0, scan);
-  if (nav.begin_goal(0.0, sc.goal, pose, &scan) != GoalState::active) {
+  if (nav.begin_goal(0.0, sc.task.goal, pose, &scan) != GoalState::active) {
     status = nav.status_line();
     return nav.goal_state();
   }
@@ -158,7 +162,7 @@ GoalState drive_paper_moving(bool with_moving, bool rotated_odom, double& final_
   for (double t = T; t < sc.episode.time_limit_s && nav.goal_active(); t += T) {
     const bool fresh = lidar.due(t);
     if (fresh) lidar.scan(world, pose, t, scan);
-    const Pose2 odom = rotated_odom ? compose(inverse(sc.start), pose) : pose;
+    const Pose2 odom = rotated_odom ? compose(inverse(sc.task.start), pose) : pose;
     const NavigatorCycle c = nav.cycle(t, pose, twist, fresh ? &scan : nullptr, &odom);
     twist = accelerate_toward(sc.robot, twist, c.command, T);
     for (int k = 0; k < 5; ++k) {
@@ -166,7 +170,7 @@ GoalState drive_paper_moving(bool with_moving, bool rotated_odom, double& final_
       world.step(T / 5);
     }
   }
-  final_distance = distance(pose.position(), sc.goal.position());
+  final_distance = distance(pose.position(), sc.task.goal.position());
   status = nav.status_line();
   return nav.goal_state();
 }

@@ -40,14 +40,14 @@ TEST(CliFacility, WritesAMapAndAScenarioThatLoad) {
   // The scenario: the facility's start and goal (with the goal heading), the trolley,
   // the moving obstacles and the Mecanum robot.
   const chargenav::Scenario sc = chargenav::load_scenario((out / "facility_scenario.yaml").string());
-  EXPECT_EQ(sc.known, fac.grid);
-  EXPECT_NEAR(sc.start.x, fac.start.x, 1e-3);
-  EXPECT_NEAR(sc.start.y, fac.start.y, 1e-3);
-  EXPECT_NEAR(sc.goal.x, fac.goal.x, 1e-3);
-  EXPECT_NEAR(sc.goal.y, fac.goal.y, 1e-3);
-  EXPECT_NEAR(std::cos(sc.goal.theta), std::cos(fac.goal.theta), 1e-6);
-  EXPECT_FALSE(sc.unknown_cells.empty());
-  EXPECT_EQ(sc.moving.size(), 6u);
+  EXPECT_EQ(sc.world->known, fac.grid);
+  EXPECT_NEAR(sc.task.start.x, fac.start.x, 1e-3);
+  EXPECT_NEAR(sc.task.start.y, fac.start.y, 1e-3);
+  EXPECT_NEAR(sc.task.goal.x, fac.goal.x, 1e-3);
+  EXPECT_NEAR(sc.task.goal.y, fac.goal.y, 1e-3);
+  EXPECT_NEAR(std::cos(sc.task.goal.theta), std::cos(fac.goal.theta), 1e-6);
+  EXPECT_FALSE(sc.world->unknown_cells.empty());
+  EXPECT_EQ(sc.world->moving.size(), 6u);
   EXPECT_NO_THROW(sc.validate());
 }
 
@@ -89,13 +89,13 @@ TEST(CliFacility, ShippedFilesAreUpToDate) {
         << shipped << ": regenerate it";
     // The shipped trolley stands in an aisle, clear of every static obstacle.
     const chargenav::Scenario sc = chargenav::load_scenario((shipped / "facility_scenario.yaml").string());
-    ASSERT_FALSE(sc.unknown_cells.empty());
+    ASSERT_FALSE(sc.world->unknown_cells.empty());
     const chargenav::Facility fac = [&] {
       chargenav::FacilityOptions o;
       o.resolution_m = std::stod(res);
       return chargenav::generate_parking_facility(o);
     }();
-    const chargenav::Vec2 t = sc.known.cell_center(sc.unknown_cells[sc.unknown_cells.size() / 2]);
+    const chargenav::Vec2 t = sc.world->known.cell_center(sc.world->unknown_cells[sc.world->unknown_cells.size() / 2]);
     bool in_aisle = false;
     for (const auto& a : fac.aisles) in_aisle = in_aisle || a.area.contains(t);
     EXPECT_TRUE(in_aisle) << res;

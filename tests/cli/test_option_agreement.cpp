@@ -147,17 +147,17 @@ TEST_F(OptionAgreement, ScenarioOptionsAgreeInYamlSetAndJson) {
   for (const OptionSpec& f : fusion_option_set().fields()) {
     if (!f.on(kOptionYaml)) continue;
     const OptionValue def =
-        f.has_member ? fusion_option_set().value(base.improved, f.name) : OptionValue(f.choices.front());
+        f.has_member ? fusion_option_set().value(base.options(Preset::improved), f.name) : OptionValue(f.choices.front());
     const std::string v = text_of(other_value(f, def));
     SCOPED_TRACE(f.name + " = " + v);
     const Scenario a = load(std::string(kRobot) + "overrides:\n  improved:\n    " + nest(f.name, v) + "\n");
     const Scenario b = load(kRobot, {"overrides.improved." + f.name + "=" + v});
     FusionOptions c = fusion_preset(Preset::improved);
-    options_from_json(fusion_option_set(), options_to_json(fusion_option_set(), a.improved), c);
-    expect_same(fusion_option_set(), a.improved, b.improved, "yaml vs --set");
-    expect_same(fusion_option_set(), a.improved, c, "yaml vs json");
+    options_from_json(fusion_option_set(), options_to_json(fusion_option_set(), a.options(Preset::improved)), c);
+    expect_same(fusion_option_set(), a.options(Preset::improved), b.options(Preset::improved), "yaml vs --set");
+    expect_same(fusion_option_set(), a.options(Preset::improved), c, "yaml vs json");
     if (f.has_member)
-      EXPECT_NE(text_of(fusion_option_set().value(a.improved, f.name)), text_of(def)) << "the value did not arrive";
+      EXPECT_NE(text_of(fusion_option_set().value(a.options(Preset::improved), f.name)), text_of(def)) << "the value did not arrive";
     ++checked;
   }
   // 2. The episode (top-level keys).
@@ -214,7 +214,7 @@ TEST_F(OptionAgreement, PlannerAndSmoothingFlagsAgreeWithYamlAndJson) {
   for (const OptionSpec& f : search_option_set().fields()) {
     if (!f.on(kOptionCli)) continue;
     const OptionValue def =
-        f.has_member ? search_option_set().value(base.improved.search, f.name) : OptionValue(f.choices.front());
+        f.has_member ? search_option_set().value(base.options(Preset::improved).search, f.name) : OptionValue(f.choices.front());
     const std::string v = text_of(other_value(f, def));
     SCOPED_TRACE(f.name + " = " + v);
     Parsed p(f.cli_flag("") + " " + v);
@@ -224,7 +224,7 @@ TEST_F(OptionAgreement, PlannerAndSmoothingFlagsAgreeWithYamlAndJson) {
     expect_same(search_option_set(), cli, js, "cli vs json");
     if (f.on(kOptionYaml)) {
       const Scenario a = load(std::string(kRobot) + "overrides:\n  improved:\n    global: {" + nest(f.name, v) + "}\n");
-      expect_same(search_option_set(), cli, a.improved.search, "cli vs yaml");
+      expect_same(search_option_set(), cli, a.options(Preset::improved).search, "cli vs yaml");
     }
     if (f.has_member && f.name != "planner")
       EXPECT_NE(text_of(search_option_set().value(cli, f.name)), text_of(def)) << "the value did not arrive";
@@ -243,7 +243,7 @@ TEST_F(OptionAgreement, PlannerAndSmoothingFlagsAgreeWithYamlAndJson) {
     expect_same(smooth_option_set(), cli, js, "cli vs json");
     if (f.on(kOptionYaml)) {
       const Scenario a = load(std::string(kRobot) + "overrides:\n  improved:\n    smoothing: {" + nest(f.name, v) + "}\n");
-      expect_same(smooth_option_set(), cli, a.improved.smooth, "cli vs yaml");
+      expect_same(smooth_option_set(), cli, a.options(Preset::improved).smooth, "cli vs yaml");
     }
     EXPECT_NE(text_of(smooth_option_set().value(cli, f.name)),
               text_of(smooth_option_set().value(SmoothOptions{}, f.name)))

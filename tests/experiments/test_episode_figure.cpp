@@ -135,10 +135,12 @@ int diff(std::uint32_t p, Rgb c) {
 
 /// paper_moving with its second obstacle a walker (a circle pedestrian of radius 0.45 m).
 void with_walker(Scenario& sc) {
-  ASSERT_GE(sc.moving.size(), 2u);
-  sc.moving[1].shape = ObstacleShape::circle;
-  sc.moving[1].kind = MovingKind::pedestrian;
-  sc.moving[1].size = 0.45;
+  WorldSpec w = *sc.world;
+  ASSERT_GE(w.moving.size(), 2u);
+  w.moving[1].shape = ObstacleShape::circle;
+  w.moving[1].kind = MovingKind::pedestrian;
+  w.moving[1].size = 0.45;
+  sc.set_world(std::move(w));
 }
 
 }  // namespace
@@ -156,7 +158,7 @@ TEST(EpisodeFigure, MovingObstaclesAtTheirTrueSizeAndShapeInThePixels) {
   int discs = 0;
   for (std::size_t k = 0; k < f.moving.size(); ++k) {
     SCOPED_TRACE("moving obstacle " + std::to_string(k));
-    const MovingObstacleSpec& spec = e.sc.moving.at(static_cast<std::size_t>(e.trace.moving_spec.at(k)));
+    const MovingObstacleSpec& spec = e.sc.world->moving.at(static_cast<std::size_t>(e.trace.moving_spec.at(k)));
     const Vec2 c = f.moving[k].center;
     const double r = spec.size;  // radius or half side (m)
     const double px = img.L.px_per_m;
@@ -207,16 +209,16 @@ TEST(EpisodeFigure, UnknownCellsGreyKnownBlackAndALegendEntryForEveryLayer) {
       return false;
     };
     int grey = 0, black = 0;
-    for (const Cell& c : e.sc.unknown_cells) {
+    for (const Cell& c : e.sc.world->unknown_cells) {
       if (covered(e.truth.cell_center(c))) continue;
       EXPECT_LE(diff(img.at(e.truth.cell_center(c)), colors::unknown_grey), 3) << "unknown cell " << c.x << "," << c.y;
       ++grey;
     }
-    EXPECT_EQ(grey > 0, !e.sc.unknown_cells.empty());
-    for (int y = 0; y < e.sc.known.height(); ++y)
-      for (int x = 0; x < e.sc.known.width(); ++x) {
+    EXPECT_EQ(grey > 0, !e.sc.world->unknown_cells.empty());
+    for (int y = 0; y < e.sc.world->known.height(); ++y)
+      for (int x = 0; x < e.sc.world->known.width(); ++x) {
         const Vec2 w = e.truth.cell_center({x, y});
-        if (!e.sc.known.blocked({x, y}) || covered(w)) continue;
+        if (!e.sc.world->known.blocked({x, y}) || covered(w)) continue;
         const Vec2 p = img.L.to_pixel(w);
         if (p.x < img.L.plot_x || p.y < img.L.plot_y || p.x >= img.L.plot_x + img.L.plot_w ||
             p.y >= img.L.plot_y + img.L.plot_h)

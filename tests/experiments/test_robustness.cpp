@@ -30,7 +30,9 @@ Scenario room_with_walker() {
   walker.speed_min = 0.3;
   walker.speed_max = 0.6;
   walker.phase.reset();  // drawn from the seed
-  sc.moving = {walker};
+  WorldSpec w = *sc.world;
+  w.moving = {walker};
+  sc.set_world(std::move(w));
   return sc;
 }
 

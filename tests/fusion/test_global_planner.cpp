@@ -156,12 +156,12 @@ TEST(ControllerSetup, ThePeriodIsTheSetupsAndTheDwaFactorIsDerived) {
   const EpisodeOptions& eo = sc.episode;
   FusionOptions opt = fusion_preset(Preset::improved, 0.1);
   opt.dwa.control_period_s = 0.5;  // replaced by the setup's
-  FusedController ctl(sc.robot, opt, sc.known, ControllerGoal{sc.goal, false, eo.goal_tolerance_m},
+  FusedController ctl(sc.robot, opt, sc.world->known, ControllerGoal{sc.task.goal, false, eo.goal_tolerance_m},
                       {.control_period_s = eo.control_period_s});
   EXPECT_EQ(ctl.options().dwa.control_period_s, eo.control_period_s);
-  EXPECT_EQ(ctl.known_map().dwa_factor(), dwa_map_factor(sc.known, eo.dwa_map));
+  EXPECT_EQ(ctl.known_map().dwa_factor(), dwa_map_factor(sc.world->known, eo.dwa_map));
   EXPECT_GT(ctl.known_map().dwa_factor(), 1);
-  FusedController one(sc.robot, opt, sc.known, ControllerGoal{sc.goal, false, eo.goal_tolerance_m},
+  FusedController one(sc.robot, opt, sc.world->known, ControllerGoal{sc.task.goal, false, eo.goal_tolerance_m},
                       {.control_period_s = eo.control_period_s, .dwa_factor = 1});
   EXPECT_EQ(one.known_map().dwa_factor(), 1);
 }

@@ -126,7 +126,8 @@ def test_scenario_load_and_errors(tmp_path):
     assert "time_limit_s" in str(e.value) and e.value.line > 0
 
 
-@pytest.mark.parametrize("preset,seed", [("improved", 3), ("traditional", 3), ("improved", 5)])
+@pytest.mark.parametrize("preset,seed", [("improved", 3), ("traditional", 3), ("improved", 5),
+                                         ("improved_no_prediction", 4)])
 def test_episode_equals_cli(preset, seed, tmp_path):
     trace_file = tmp_path / "trace.json"
     j = run_cli("simulate", SCEN, "--preset", preset, "--seed", seed, "--json", "--trace", trace_file)
@@ -144,6 +145,21 @@ def test_episode_equals_cli(preset, seed, tmp_path):
     assert e.obstacles.positions.shape == (len(steps), 4, 2)
     assert [ev["type"] for ev in e.events] == [ev["type"] for ev in t["events"]]
     assert len(e.plans) == len(t["global_paths"]) and e.plans[0].found
+
+
+def test_scenario_variants_by_name():
+    """The preset keyword takes any of the scenario's variants (docs/scenarios.md,
+    "Variants"); an unknown one is a ValueError listing them."""
+    sc = cn.Scenario.load(str(SCEN))
+    assert sc.variants == ["traditional", "improved", "improved_no_prediction"] and sc.preset == "improved"
+    e = cn.run_episode(sc, "improved_no_prediction", 4, trace=False)
+    assert e.preset == "improved_no_prediction" and e.result["preset"] == "improved_no_prediction"
+    with pytest.raises(ValueError, match="unknown variant 'fastest': the scenario has traditional, improved, "
+                                         "improved_no_prediction"):
+        cn.run_episode(sc, "fastest", trace=False)
+    with pytest.raises(ValueError, match="unknown variant"):
+        cn.FusedController.from_scenario(sc, "fastest")
+    assert "FusedController(improved" in repr(cn.FusedController.from_scenario(sc, "improved_no_prediction"))
 
 
 def test_fused_controller_replays_the_episode():

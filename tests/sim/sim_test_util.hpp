@@ -83,13 +83,15 @@ inline GridMap random_map(Rng& rng, int width, int height, double res, double p,
 inline Scenario small_room(double time_limit_s = 60.0) {
   Scenario sc;
   sc.name = "small_room";
-  sc.known = GridMap(48, 32, 0.25);
-  for (int y = 8; y < 24; ++y) sc.known.set_blocked(Cell{24, y}, true);
+  WorldSpec w;
+  w.known = GridMap(48, 32, 0.25);
+  for (int y = 8; y < 24; ++y) w.known.set_blocked(Cell{24, y}, true);
+  sc.set_world(std::move(w));
   sc.robot = default_mecanum_robot();
   sc.robot.footprint.shape = FootprintShape::circle;
   sc.robot.footprint.radius_m = 0.3;
-  sc.start = Pose2{1.5, 4.0, 0.0};
-  sc.goal = Pose2{10.5, 4.0, 0.0};
+  sc.task.start = Pose2{1.5, 4.0, 0.0};
+  sc.task.goal = Pose2{10.5, 4.0, 0.0};
   sc.episode.time_limit_s = time_limit_s;
   return sc;
 }

@@ -55,9 +55,9 @@ TEST(Episode, ReachesTheGoalInAnOpenRoom) {
 TEST(Episode, SameSeedGivesTheIdenticalEpisode) {
   const Scenario sc = test::load_shipped("paper_moving.yaml");
   json t1, t2, t3;
-  const EpisodeResult a = run_episode(sc, sc.improved, 5, &t1);
-  const EpisodeResult b = run_episode(sc, sc.improved, 5, &t2);
-  const EpisodeResult c = run_episode(sc, sc.improved, 6, &t3);
+  const EpisodeResult a = run_episode(sc, sc.options(Preset::improved), 5, &t1);
+  const EpisodeResult b = run_episode(sc, sc.options(Preset::improved), 5, &t2);
+  const EpisodeResult c = run_episode(sc, sc.options(Preset::improved), 6, &t3);
   EXPECT_EQ(a.travel_length_m, b.travel_length_m);
   EXPECT_EQ(a.travel_time_s, b.travel_time_s);
   EXPECT_EQ(a.min_clearance_m, b.min_clearance_m);
@@ -76,12 +76,12 @@ TEST(Episode, SameSeedGivesTheIdenticalEpisode) {
 
 TEST(Episode, MovingObstaclesImprovedHasNoCollisionOver50Seeds) {
   const Scenario sc = test::load_shipped("paper_moving.yaml");
-  for (const MovingObstacleSpec& m : sc.moving) ASSERT_LT(m.speed_max, sc.robot.velocity.vx_max);
+  for (const MovingObstacleSpec& m : sc.world->moving) ASSERT_LT(m.speed_max, sc.robot.velocity.vx_max);
   constexpr int n = 50;
   std::vector<EpisodeResult> imp(n), trad(n);
   parallel_seeds(1, n, [&](std::uint64_t seed, int i) {
-    imp[static_cast<std::size_t>(i)] = run_episode(sc, sc.improved, seed);
-    trad[static_cast<std::size_t>(i)] = run_episode(sc, sc.traditional, seed);
+    imp[static_cast<std::size_t>(i)] = run_episode(sc, sc.options(Preset::improved), seed);
+    trad[static_cast<std::size_t>(i)] = run_episode(sc, sc.options(Preset::traditional), seed);
   });
   int ic = 0, tc = 0, ig = 0, tg = 0;
   for (int i = 0; i < n; ++i) {
@@ -102,13 +102,13 @@ TEST(Episode, MovingObstaclesImprovedHasNoCollisionOver50Seeds) {
 TEST(Episode, UnknownObstaclesAreSensedAndForceAReplan) {
   const Scenario sc = test::load_shipped("paper_unknown.yaml");
   json trace;
-  const EpisodeResult r = run_episode(sc, sc.improved, sc.seed, &trace);
+  const EpisodeResult r = run_episode(sc, sc.options(Preset::improved), sc.seed, &trace);
   EXPECT_TRUE(r.success) << r.message;
   EXPECT_GE(r.replans_blocked, 1);
   EXPECT_GT(r.revealed_cells, 0);
   // Every cell revealed at a step was within sensor range of the robot at that step,
   // and only unknown cells are ever revealed.
-  const GridMap& m = sc.known;
+  const GridMap& m = sc.world->known;
   for (const json& s : trace["steps"]) {
     if (!s.contains("revealed")) continue;
     const Vec2 p{s["pose"][0].get<double>(), s["pose"][1].get<double>()};
@@ -153,7 +153,7 @@ TEST(Episode, ReportedClearanceIsTheMinimumOverTheTrajectory) {
   // distance at every traced pose (it also covers the sub-steps in between).
   const Scenario sc = test::load_shipped("paper_unknown.yaml");
   json trace;
-  const EpisodeResult r = run_episode(sc, sc.improved, 1, &trace);
+  const EpisodeResult r = run_episode(sc, sc.options(Preset::improved), 1, &trace);
   const GridMap truth = sc.truth();
   const double res = truth.resolution();
   const Vec2 o = truth.origin();
@@ -187,16 +187,18 @@ TEST(Episode, OutcomesCollisionTimeoutNoPath) {
   ram.waypoints = {{5.0, 4.0}, {0.6, 4.0}};
   ram.speed_min = ram.speed_max = 3.0;
   ram.phase = 0.0;
-  sc.moving = {ram};
-  sc.start = Pose2{1.2, 4.0, 0.0};
-  const EpisodeResult stop = run_episode(sc, sc.improved, 1);
+  WorldSpec rammed = *sc.world;
+  rammed.moving = {ram};
+  sc.set_world(std::move(rammed));
+  sc.task.start = Pose2{1.2, 4.0, 0.0};
+  const EpisodeResult stop = run_episode(sc, sc.options(Preset::improved), 1);
   EXPECT_EQ(stop.outcome, Outcome::collision);
   EXPECT_EQ(stop.collisions, 1);
   EXPECT_FALSE(stop.success);
   EXPECT_EQ(stop.min_clearance_m, 0.0);
   sc.episode.on_collision = CollisionPolicy::count;
   sc.episode.time_limit_s = 10.0;
-  const EpisodeResult count = run_episode(sc, sc.improved, 1);
+  const EpisodeResult count = run_episode(sc, sc.options(Preset::improved), 1);
   EXPECT_GE(count.collisions, 1);
   EXPECT_GT(count.travel_time_s, stop.travel_time_s);
   EXPECT_FALSE(count.success);
@@ -204,14 +206,16 @@ TEST(Episode, OutcomesCollisionTimeoutNoPath) {
   // Timeout.
   Scenario slow = small_room();
   slow.episode.time_limit_s = 2.0;
-  const EpisodeResult to = run_episode(slow, slow.improved, 1);
+  const EpisodeResult to = run_episode(slow, slow.options(Preset::improved), 1);
   EXPECT_EQ(to.outcome, Outcome::timeout);
   EXPECT_NEAR(to.travel_time_s, 2.0, 1e-6);
 
   // No path: the goal walled in.
   Scenario closed = small_room();
-  for (int y = 0; y < 32; ++y) closed.known.set_blocked(Cell{36, y}, true);
-  const EpisodeResult np = run_episode(closed, closed.improved, 1);
+  WorldSpec walled = *closed.world;
+  for (int y = 0; y < 32; ++y) walled.known.set_blocked(Cell{36, y}, true);
+  closed.set_world(std::move(walled));
+  const EpisodeResult np = run_episode(closed, closed.options(Preset::improved), 1);
   EXPECT_EQ(np.outcome, Outcome::no_path);
   EXPECT_EQ(np.cycles, 0);
 }
@@ -221,10 +225,10 @@ TEST(Episode, TraceHoldsEveryStepAndIsWrittenAtomically) {
   json t;
   TraceOptions to;
   to.max_candidates = 7;
-  const EpisodeResult r = run_episode(sc, sc.improved, 2, &t, to);
+  const EpisodeResult r = run_episode(sc, sc.options(Preset::improved), 2, &t, to);
   EXPECT_EQ(t["schema"], "chargenav-trace/1");
   ASSERT_EQ(static_cast<int>(t["steps"].size()), r.cycles);
-  EXPECT_EQ(t["map"]["rows"].size(), static_cast<std::size_t>(sc.known.height()));
+  EXPECT_EQ(t["map"]["rows"].size(), static_cast<std::size_t>(sc.world->known.height()));
   EXPECT_GE(t["global_paths"].size(), 1u);
   EXPECT_EQ(t["moving_obstacles"].size(), 4u);
   for (const char* k : {"scenario", "options", "result", "events", "final", "critics"}) EXPECT_TRUE(t.contains(k)) << k;
@@ -255,7 +259,7 @@ TEST(Episode, TheTypedTraceAndItsJsonAgree) {
   // each number the typed value rounded to the trace's decimals.
   const Scenario sc = test::load_shipped("paper_unknown.yaml");
   EpisodeTrace tr;
-  const EpisodeResult r = run_episode(sc, sc.improved, 3, &tr);
+  const EpisodeResult r = run_episode(sc, sc.options(Preset::improved), 3, &tr);
   const json j = json::parse(episode_trace_json(tr));
   EXPECT_EQ(j, trace_json(tr));
   ASSERT_EQ(j["steps"].size(), tr.steps.size());

@@ -54,23 +54,23 @@ TEST(FacilityScenario, TheYamlReadsBackWithTheFacilityAndItsTraffic) {
   EXPECT_TRUE(fs::exists(dir.path / "facility.yaml"));
   EXPECT_TRUE(fs::exists(dir.path / "facility.pgm"));
   const Scenario sc = load_scenario(files.scenario_path);
-  EXPECT_EQ(sc.known.width(), fac.grid.width());
-  EXPECT_NEAR(sc.start.x, fac.start.x, 1e-3);
-  EXPECT_NEAR(sc.goal.y, fac.goal.y, 1e-3);
+  EXPECT_EQ(sc.world->known.width(), fac.grid.width());
+  EXPECT_NEAR(sc.task.start.x, fac.start.x, 1e-3);
+  EXPECT_NEAR(sc.task.goal.y, fac.goal.y, 1e-3);
   // The trolley is an unknown obstacle: in the true map, not in the known one.
   const FacilityTraffic& tr = files.traffic;
   ASSERT_TRUE(tr.has_trolley);
-  const Cell c = sc.known.world_to_cell(tr.trolley.center());
-  EXPECT_FALSE(sc.known.blocked(c));
+  const Cell c = sc.world->known.world_to_cell(tr.trolley.center());
+  EXPECT_FALSE(sc.world->known.blocked(c));
   EXPECT_TRUE(sc.truth().blocked(c));
   // One spec per car (a train of three squares), then per pedestrian (as many as
   // free bays face each other across an aisle away from the start, trolley and goal).
   ASSERT_GE(tr.moving.size(), 2u);
   ASSERT_LE(tr.moving.size(), 3u);
-  ASSERT_EQ(sc.moving.size(), tr.moving.size());
-  EXPECT_EQ(sc.moving[0].name, "car1");
-  EXPECT_EQ(sc.moving[1].name, "car2");
-  if (sc.moving.size() == 3) EXPECT_EQ(sc.moving[2].name, "pedestrian1");
+  ASSERT_EQ(sc.world->moving.size(), tr.moving.size());
+  EXPECT_EQ(sc.world->moving[0].name, "car1");
+  EXPECT_EQ(sc.world->moving[1].name, "car2");
+  if (sc.world->moving.size() == 3) EXPECT_EQ(sc.world->moving[2].name, "pedestrian1");
   EXPECT_GT(tr.route_length_m, 10.0);
 }
 
@@ -79,7 +79,7 @@ TEST(FacilityScenario, TheTrolleyStandsOnTheRouteClearOfTheStartGoalAndWalls) {
   const Facility fac = generate_parking_facility(small_facility(2));
   (void)write_facility_scenario(dir.path.string(), fac, {});  // the map file the scenario names
   const Scenario bare = parse_scenario(facility_scenario_yaml(fac, FacilityTraffic{}), "bare", dir.path.string());
-  const FusionOptions fo = bare.options(bare.preset);
+  const FusionOptions fo = bare.variant(bare.default_variant).options;
   const DistanceField df = DistanceField::compute(fac.grid);
   const GlobalPlan route = plan_global(fac.grid, df, fac.start.position(), fac.goal.position(), bare.robot, fo);
   ASSERT_TRUE(route.found);

@@ -39,13 +39,13 @@ struct CountingObserver : FusedControllerObserver {
 Scenario room_with_heading() {
   Scenario sc;
   sc.name = "room_with_heading";
-  sc.known = GridMap(48, 32, 0.25);
-  for (int y = 8; y < 24; ++y) sc.known.set_blocked(Cell{24, y}, true);
-  for (int x = 30; x < 34; ++x) sc.unknown_cells.push_back(Cell{x, 16});
+  WorldSpec w;
+  w.known = GridMap(48, 32, 0.25);
+  for (int y = 8; y < 24; ++y) w.known.set_blocked(Cell{24, y}, true);
+  for (int x = 30; x < 34; ++x) w.unknown_cells.push_back(Cell{x, 16});
+  sc.set_world(std::move(w));
   sc.robot = default_mecanum_robot();
-  sc.start = Pose2{1.5, 4.0, 0.0};
-  sc.goal = Pose2{10.5, 6.0, 1.2};
-  sc.goal_heading = true;
+  sc.task = Task{Pose2{1.5, 4.0, 0.0}, Pose2{10.5, 6.0, 1.2}, /*goal_heading=*/true};
   sc.episode.time_limit_s = 60.0;
   return sc;
 }
@@ -58,21 +58,21 @@ void replay_by_hand(const Scenario& sc, const FusionOptions& opt_in, const Episo
   const EpisodeOptions& eo = sc.episode;
   FusionOptions opt = opt_in;
   opt.dwa.control_period_s = eo.control_period_s;
-  FusedController ctl(sc.robot, opt, sc.known,
-                      ControllerGoal{sc.goal, sc.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
+  FusedController ctl(sc.robot, opt, sc.world->known,
+                      ControllerGoal{sc.task.goal, sc.task.goal_heading, eo.goal_tolerance_m, eo.goal_heading_tolerance_rad},
                       ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
   CountingObserver counter;
   ctl.set_observer(&counter);
-  std::vector<Cell> pending(sc.unknown_cells.begin(), sc.unknown_cells.end());
+  std::vector<Cell> pending(sc.world->unknown_cells.begin(), sc.world->unknown_cells.end());
   auto sense = [&](Vec2 at) {
     std::vector<Cell> seen, keep;
-    for (const Cell& c : pending) (cell_in_range(sc.known, c, at, eo.sensor.range_m) ? seen : keep).push_back(c);
+    for (const Cell& c : pending) (cell_in_range(sc.world->known, c, at, eo.sensor.range_m) ? seen : keep).push_back(c);
     pending = keep;
     // The episode's sensor reports cells in row-major order; the controller must not care.
     std::sort(seen.begin(), seen.end(), [](Cell a, Cell b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
     return seen;
   };
-  Pose2 pose = sc.start;
+  Pose2 pose = sc.task.start;
   Twist2 twist{};
   double t = 0.0;
   const std::vector<Cell> first = sense(pose.position());
@@ -162,15 +162,15 @@ TEST(FusedController, AHandWrittenLoopGetsTheEpisodesCommandsInTheFinalApproach)
 
 TEST(FusedController, AnObserverDoesNotChangeTheCommands) {
   const Scenario sc = test::load_shipped("paper_unknown.yaml");
-  FusionOptions opt = sc.improved;
+  FusionOptions opt = sc.options(Preset::improved);
   opt.dwa.control_period_s = sc.episode.control_period_s;
-  const ControllerGoal goal{sc.goal, false, sc.episode.goal_tolerance_m, sc.episode.goal_heading_tolerance_rad};
+  const ControllerGoal goal{sc.task.goal, false, sc.episode.goal_tolerance_m, sc.episode.goal_heading_tolerance_rad};
   auto drive = [&](FusedControllerObserver* obs) {
     FusedController ctl(sc.robot, opt, sc.truth(), goal, ControllerSetup{.control_period_s = opt.dwa.control_period_s, .dwa_factor = 1});  // the whole map known: no sensing
     ctl.set_observer(obs);
-    EXPECT_TRUE(ctl.start(0.0, sc.start));
+    EXPECT_TRUE(ctl.start(0.0, sc.task.start));
     std::vector<Twist2> out;
-    Pose2 pose = sc.start;
+    Pose2 pose = sc.task.start;
     Twist2 twist{};
     for (int i = 0; i < 60 && !ctl.goal_reached(pose); ++i) {
       const ControlStep s = ctl.step(0.1 * i, pose, twist);
@@ -236,31 +236,31 @@ TEST(FusedController, AddObstaclesDoesNotDependOnOrderOrRepeats) {
 
 TEST(FusedController, RefusesBadUseWithClearErrors) {
   const Scenario sc = room_with_heading();
-  FusionOptions opt = sc.improved;
-  const ControllerGoal goal{sc.goal, true, 0.3, 0.2};
+  FusionOptions opt = sc.options(Preset::improved);
+  const ControllerGoal goal{sc.task.goal, true, 0.3, 0.2};
   const ControllerSetup setup{.control_period_s = opt.dwa.control_period_s, .dwa_factor = 1};
-  FusedController ctl(sc.robot, opt, sc.known, goal, setup);
-  EXPECT_THROW((void)ctl.step(0.0, sc.start, Twist2{}), std::logic_error);  // no plan yet
+  FusedController ctl(sc.robot, opt, sc.world->known, goal, setup);
+  EXPECT_THROW((void)ctl.step(0.0, sc.task.start, Twist2{}), std::logic_error);  // no plan yet
   const Cell off[] = {Cell{48, 3}};
   try {
-    (void)ctl.start(0.0, sc.start, Perception{off, {}});
+    (void)ctl.start(0.0, sc.task.start, Perception{off, {}});
     ADD_FAILURE() << "an obstacle cell off the map was accepted";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("(48, 3)"), std::string::npos) << e.what();
   }
   // A walled-in goal: start() finds no path and says so; step() still refuses.
-  GridMap closed = sc.known;
+  GridMap closed = sc.world->known;
   for (int y = 0; y < closed.height(); ++y) closed.set_blocked(Cell{36, y}, true);
   FusedController shut(sc.robot, opt, closed, goal, setup);
-  EXPECT_FALSE(shut.start(0.0, sc.start));
+  EXPECT_FALSE(shut.start(0.0, sc.task.start));
   EXPECT_FALSE(shut.plan().message.empty());
-  EXPECT_THROW((void)shut.step(0.0, sc.start, Twist2{}), std::logic_error);
+  EXPECT_THROW((void)shut.step(0.0, sc.task.start, Twist2{}), std::logic_error);
   ControllerGoal bad = goal;
   bad.tolerance_m = 0.0;
-  EXPECT_THROW(FusedController(sc.robot, opt, sc.known, bad, setup), InvalidInput);
+  EXPECT_THROW(FusedController(sc.robot, opt, sc.world->known, bad, setup), InvalidInput);
   bad = goal;
   bad.pose.x = std::nan("");
-  EXPECT_THROW(FusedController(sc.robot, opt, sc.known, bad, setup), InvalidInput);
+  EXPECT_THROW(FusedController(sc.robot, opt, sc.world->known, bad, setup), InvalidInput);
 }
 
 }  // namespace

@@ -144,8 +144,8 @@ TEST(Realism, AUserLoopFeedingDetectionsReachesTheGoal) {
   double err2 = 0.0;
   long long n_err = 0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    World world(sc.truth(), sc.moving, seed, eo.world);
-    FusedController ctl(sc.robot, opt, sc.known, ControllerGoal{sc.goal, false, eo.goal_tolerance_m},
+    World world(sc.truth(), sc.world->moving, seed, eo.world);
+    FusedController ctl(sc.robot, opt, sc.world->known, ControllerGoal{sc.task.goal, false, eo.goal_tolerance_m},
                         ControllerSetup{.control_period_s = eo.control_period_s, .dwa_map = eo.dwa_map});
     Rng noise(seed + 100);
     std::vector<Detection> dets;
@@ -156,7 +156,7 @@ TEST(Realism, AUserLoopFeedingDetectionsReachesTheGoal) {
           dets.push_back(Detection{o.position + Vec2{noise.normal(0.0, 0.05), noise.normal(0.0, 0.05)},
                                    o.size, 5, t});
     };
-    Pose2 pose = sc.start;
+    Pose2 pose = sc.task.start;
     Twist2 twist{};
     double t = 0.0;
     // NB: the unknown static cells are given as the ideal sensor would; this test is about the moving ones.

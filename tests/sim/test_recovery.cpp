@@ -25,23 +25,25 @@ using json = nlohmann::json;
 Scenario doorway(bool closed_detour) {
   Scenario sc;
   sc.name = closed_detour ? "doorway_no_way" : "doorway_blocked";
-  sc.known = GridMap(100, 60, 0.1);
+  WorldSpec w;
+  w.known = GridMap(100, 60, 0.1);
   for (int y = 0; y < 60; ++y) {
     const bool direct = y >= 24 && y < 36;
     const bool detour = !closed_detour && y >= 46 && y < 58;
     if (!direct && !detour)
-      for (int x = 49; x < 51; ++x) sc.known.set_blocked(Cell{x, y}, true);
+      for (int x = 49; x < 51; ++x) w.known.set_blocked(Cell{x, y}, true);
   }
   for (int y = 24; y < 32; ++y)
-    for (int x = 49; x < 51; ++x) sc.unknown_cells.push_back(Cell{x, y});
+    for (int x = 49; x < 51; ++x) w.unknown_cells.push_back(Cell{x, y});
+  sc.set_world(std::move(w));
   sc.robot = default_mecanum_robot();
   sc.robot.footprint.shape = FootprintShape::circle;
   sc.robot.footprint.radius_m = 0.25;
-  sc.start = Pose2{1.5, 3.0, 0.0};
-  sc.goal = Pose2{8.5, 3.0, 0.0};
+  sc.task.start = Pose2{1.5, 3.0, 0.0};
+  sc.task.goal = Pose2{8.5, 3.0, 0.0};
   sc.episode.time_limit_s = 150.0;
   sc.episode.stuck_time_s = 60.0;
-  for (FusionOptions* f : {&sc.traditional, &sc.improved}) {
+  for (FusionOptions* f : {&sc.options(Preset::traditional), &sc.options(Preset::improved)}) {
     f->inflation.radius_m = 0.15;
     f->recovery.enabled = true;
   }
@@ -59,7 +61,7 @@ std::vector<RecoveryEvent> recovery_events(const EpisodeTrace& tr) {
 TEST(Recovery, ABlockedDoorwayIsLeftThroughTheActionsInOrderAndTheOtherDoorway) {
   const Scenario sc = doorway(false);
   EpisodeTrace tr;
-  const EpisodeResult r = run_episode(sc, sc.improved, 1, &tr);
+  const EpisodeResult r = run_episode(sc, sc.options(Preset::improved), 1, &tr);
   EXPECT_EQ(r.outcome, Outcome::goal) << r.message;
   EXPECT_EQ(r.collisions, 0);
   ASSERT_GE(r.recoveries, 1);
@@ -114,7 +116,7 @@ TEST(Recovery, ABlockedDoorwayIsLeftThroughTheActionsInOrderAndTheOtherDoorway) 
   EXPECT_EQ(j["result"]["recovery_gave_up"], false);
 
   // Without recovery the same episode ends stuck in front of the doorway.
-  FusionOptions off = sc.improved;
+  FusionOptions off = sc.options(Preset::improved);
   off.recovery.enabled = false;
   const EpisodeResult r0 = run_episode(sc, off, 1);
   EXPECT_NE(r0.outcome, Outcome::goal) << r0.message;
@@ -123,9 +125,9 @@ TEST(Recovery, ABlockedDoorwayIsLeftThroughTheActionsInOrderAndTheOtherDoorway) 
 
 TEST(Recovery, GivesUpAfterMaxAttemptsWhenNoWayExists) {
   Scenario sc = doorway(true);
-  sc.improved.recovery.max_attempts = 2;
+  sc.options(Preset::improved).recovery.max_attempts = 2;
   EpisodeTrace tr;
-  const EpisodeResult r = run_episode(sc, sc.improved, 1, &tr);
+  const EpisodeResult r = run_episode(sc, sc.options(Preset::improved), 1, &tr);
   EXPECT_EQ(r.outcome, Outcome::stuck);
   EXPECT_TRUE(r.recovery_gave_up);
   EXPECT_EQ(r.recoveries, 2);
@@ -220,14 +222,16 @@ TEST(Recovery, OptionsValidationNamesTheField) {
 TEST(Recovery, NothingGoesWrongNoRecoveryAndTheSameEpisode) {
   // The doorway scenario without the unknown obstacle: the robot drives through.
   Scenario sc = doorway(false);
-  sc.unknown_cells.clear();
+  WorldSpec open_door = *sc.world;
+  open_door.unknown_cells.clear();
+  sc.set_world(std::move(open_door));
   EpisodeTrace tr;
-  const EpisodeResult on = run_episode(sc, sc.improved, 1, &tr);
+  const EpisodeResult on = run_episode(sc, sc.options(Preset::improved), 1, &tr);
   EXPECT_EQ(on.outcome, Outcome::goal) << on.message;
   EXPECT_EQ(on.recoveries, 0);
   EXPECT_TRUE(recovery_events(tr).empty());
   for (const TraceStep& s : tr.steps) EXPECT_NE(s.mode, ControlMode::recovery);
-  FusionOptions off = sc.improved;
+  FusionOptions off = sc.options(Preset::improved);
   off.recovery.enabled = false;
   const EpisodeResult r0 = run_episode(sc, off, 1);
   EXPECT_EQ(r0.travel_time_s, on.travel_time_s);

@@ -68,13 +68,13 @@ TEST_P(RosScenario, ImprovedReachesTheGoalPoseWithoutContactOn20Seeds) {
   const Scenario sc = test::load_shipped("ros/" + name + ".yaml");
   // The scenario is what the task asks for: a 0.05 m ROS map read natively by the DWA,
   // the parking robot, moving obstacles, one unknown obstacle, a goal heading.
-  EXPECT_NEAR(sc.known.resolution(), 0.05, 1e-12);
-  EXPECT_EQ(dwa_map_factor(sc.known, sc.episode.dwa_map), 1);
+  EXPECT_NEAR(sc.world->known.resolution(), 0.05, 1e-12);
+  EXPECT_EQ(dwa_map_factor(sc.world->known, sc.episode.dwa_map), 1);
   EXPECT_EQ(sc.robot.kind, DriveKind::mecanum);
-  EXPECT_GE(sc.moving.size(), 2u);
-  EXPECT_LE(sc.moving.size(), 4u);
-  EXPECT_FALSE(sc.unknown_cells.empty());
-  EXPECT_TRUE(sc.goal_heading);
+  EXPECT_GE(sc.world->moving.size(), 2u);
+  EXPECT_LE(sc.world->moving.size(), 4u);
+  EXPECT_FALSE(sc.world->unknown_cells.empty());
+  EXPECT_TRUE(sc.task.goal_heading);
   constexpr int n = 20;
   std::vector<EpisodeResult> imp, trad;
   const Tally ti = run_seeds(sc, Preset::improved, n, imp);

@@ -36,31 +36,31 @@ TEST(Scenario, EveryShippedScenarioLoads) {
     Scenario sc;
     ASSERT_NO_THROW(sc = test::load_shipped(f));
     EXPECT_NO_THROW(sc.validate());
-    EXPECT_FALSE(sc.known.empty());
+    EXPECT_FALSE(sc.world->known.empty());
   }
   const Scenario pm = test::load_shipped("paper_moving.yaml");
-  EXPECT_EQ(pm.known.width(), 22);  // the 20 x 20 grid padded by one free cell
-  EXPECT_EQ(pm.known.origin(), (Vec2{-1.0, -1.0}));
-  EXPECT_EQ(pm.moving.size(), 4u);
-  EXPECT_EQ(pm.start.position(), (Vec2{17.5, 18.5}));
-  EXPECT_EQ(pm.goal.position(), (Vec2{2.5, 0.5}));
-  for (const MovingObstacleSpec& m : pm.moving) EXPECT_LT(m.speed_max, pm.robot.velocity.vx_max);
+  EXPECT_EQ(pm.world->known.width(), 22);  // the 20 x 20 grid padded by one free cell
+  EXPECT_EQ(pm.world->known.origin(), (Vec2{-1.0, -1.0}));
+  EXPECT_EQ(pm.world->moving.size(), 4u);
+  EXPECT_EQ(pm.task.start.position(), (Vec2{17.5, 18.5}));
+  EXPECT_EQ(pm.task.goal.position(), (Vec2{2.5, 0.5}));
+  for (const MovingObstacleSpec& m : pm.world->moving) EXPECT_LT(m.speed_max, pm.robot.velocity.vx_max);
   const Scenario pu = test::load_shipped("paper_unknown.yaml");
-  EXPECT_EQ(pu.unknown_cells.size(), 7u);
+  EXPECT_EQ(pu.world->unknown_cells.size(), 7u);
   const Scenario pk = test::load_shipped("parking_garage.yaml");
   EXPECT_EQ(pk.robot.kind, DriveKind::mecanum);
-  EXPECT_NEAR(pk.known.resolution(), 0.2, 1e-12);
-  EXPECT_EQ(pk.moving.size(), 4u);
-  EXPECT_FALSE(pk.unknown_cells.empty());
+  EXPECT_NEAR(pk.world->known.resolution(), 0.2, 1e-12);
+  EXPECT_EQ(pk.world->moving.size(), 4u);
+  EXPECT_FALSE(pk.world->unknown_cells.empty());
   // BARN: padded by 4 free columns each side, start/goal from the path file.
   const Scenario b0 = test::load_shipped("barn/barn_000.yaml");
-  EXPECT_EQ(b0.known.width(), 38);
-  EXPECT_EQ(b0.known.height(), 30);
+  EXPECT_EQ(b0.world->known.width(), 38);
+  EXPECT_EQ(b0.world->known.height(), 30);
   EXPECT_EQ(b0.robot.kind, DriveKind::differential);
-  EXPECT_NEAR(b0.start.x, 0.075, 1e-12);           // column 0 of the BARN grid
-  EXPECT_NEAR(b0.start.y, (29 - 26 + 0.5) * 0.15, 1e-12);  // path row 26 (top-down)
-  EXPECT_NEAR(b0.goal.x, 29.5 * 0.15, 1e-12);
-  EXPECT_NEAR(b0.goal.y, (29 - 18 + 0.5) * 0.15, 1e-12);
+  EXPECT_NEAR(b0.task.start.x, 0.075, 1e-12);           // column 0 of the BARN grid
+  EXPECT_NEAR(b0.task.start.y, (29 - 26 + 0.5) * 0.15, 1e-12);  // path row 26 (top-down)
+  EXPECT_NEAR(b0.task.goal.x, 29.5 * 0.15, 1e-12);
+  EXPECT_NEAR(b0.task.goal.y, (29 - 18 + 0.5) * 0.15, 1e-12);
 }
 
 /// Unsets an environment variable for the scope and restores it after.
@@ -99,7 +99,7 @@ TEST(Scenario, ShippedScenariosReadOnlyTheRepository) {
     Scenario sc;
     ASSERT_NO_THROW(sc = load_scenario(e.path().string()));
     ++scenarios;
-    const fs::path map = fs::weakly_canonical(fs::path(sc.map_source));
+    const fs::path map = fs::weakly_canonical(fs::path(sc.world->map_source));
     const auto [r, m] = std::mismatch(root.begin(), root.end(), map.begin(), map.end());
     EXPECT_TRUE(r == root.end()) << "the map " << map << " lies outside the repository " << root;
     const auto [t, m2] = std::mismatch(third_party.begin(), third_party.end(), map.begin(), map.end());
@@ -157,7 +157,7 @@ TEST_F(BadScenario, ValidBaseLoads) {
   std::ofstream(dir_ / "ok.yaml") << base();
   const Scenario sc = load_scenario((dir_ / "ok.yaml").string());
   EXPECT_EQ(sc.name, "ok");
-  EXPECT_EQ(sc.known.width(), 10);
+  EXPECT_EQ(sc.world->known.width(), 10);
   EXPECT_EQ(sc.robot.footprint.radius_m, 0.3);
 }
 
@@ -165,23 +165,23 @@ TEST_F(BadScenario, GoalHeadingAndTheNewFields) {
   // Without goal.theta_deg the heading is not a goal condition.
   std::ofstream(dir_ / "ok.yaml") << base();
   const Scenario a = load_scenario((dir_ / "ok.yaml").string());
-  EXPECT_FALSE(a.goal_heading);
+  EXPECT_FALSE(a.task.goal_heading);
   EXPECT_NEAR(a.episode.goal_heading_tolerance_rad, 10.0 * std::numbers::pi / 180.0, 1e-15);
   EXPECT_EQ(a.episode.dwa_map.resolution_m, 0.05);
-  EXPECT_TRUE(a.improved.approach.enabled);
+  EXPECT_TRUE(a.options(Preset::improved).approach.enabled);
   // With it, it is; the tolerance, the DWA map and the approach options are read.
   std::string t = base();
   t.replace(t.find("goal: {x: 9.5, y: 4.5}"), 22, "goal: {x: 9.5, y: 4.5, theta_deg: 90}");
   std::ofstream(dir_ / "h.yaml") << t + "goal_heading_tolerance_deg: 4\ndwa_map_native_below_m: 0.2\ndwa_map_max_cells: 1000\n"
                                         "overrides:\n  common:\n    fusion: {approach: {distance_m: 0.5, settle_share: 0.25}}\n";
   const Scenario b = load_scenario((dir_ / "h.yaml").string());
-  EXPECT_TRUE(b.goal_heading);
-  EXPECT_NEAR(b.goal.theta, std::numbers::pi / 2, 1e-15);
+  EXPECT_TRUE(b.task.goal_heading);
+  EXPECT_NEAR(b.task.goal.theta, std::numbers::pi / 2, 1e-15);
   EXPECT_NEAR(b.episode.goal_heading_tolerance_rad, 4.0 * std::numbers::pi / 180.0, 1e-15);
   EXPECT_EQ(b.episode.dwa_map.native_below_m, 0.2);
   EXPECT_EQ(b.episode.dwa_map.max_cells, 1000u);
-  EXPECT_EQ(b.traditional.approach.distance_m, 0.5);
-  EXPECT_EQ(b.improved.approach.settle_share, 0.25);
+  EXPECT_EQ(b.options(Preset::traditional).approach.distance_m, 0.5);
+  EXPECT_EQ(b.options(Preset::improved).approach.settle_share, 0.25);
   expect_error(base() + "goal_heading_tolerance_deg: 0\n", 7, "field 'goal_heading_tolerance_deg': expected an angle in (0, 180] deg");
   expect_error(base() + "overrides:\n  common:\n    fusion: {approach: {settle_share: 2}}\n", 9,
                "field 'overrides.common.fusion.approach.settle_share': expected a share in (0, 1]");
@@ -216,8 +216,8 @@ TEST_F(BadScenario, SizeLimitsAreRefusedBeforeAllocation) {
   const Scenario sc = load_scenario((dir_ / "long.yaml").string());
   EXPECT_EQ(sc.episode.limits.max_cycles, 20000000);
   EXPECT_EQ(sc.episode.max_cycle_count(), 1e7);
-  EXPECT_EQ(sc.improved.dwa.limits.max_samples, 300000);
-  EXPECT_EQ(sc.traditional.dwa.samples.vx, 200);
+  EXPECT_EQ(sc.options(Preset::improved).dwa.limits.max_samples, 300000);
+  EXPECT_EQ(sc.options(Preset::traditional).dwa.samples.vx, 200);
   // The library refuses the same (the exception names the field and the limit).
   EpisodeOptions eo;
   eo.control_period_s = 1e-9;
@@ -282,18 +282,18 @@ TEST_F(BadScenario, PlannerReadingAndSmootherModes) {
   // Default: the physical-units improved planner; `reading: paper` gives the literal one.
   std::ofstream(dir_ / "ok.yaml") << base();
   const Scenario a = load_scenario((dir_ / "ok.yaml").string());
-  EXPECT_EQ(a.improved.search.improved.ob.scaling, ObScaling::area_fraction);
-  EXPECT_EQ(a.improved.search.improved.ob_placement, ObPlacement::cost);
+  EXPECT_EQ(a.options(Preset::improved).search.improved.ob.scaling, ObScaling::area_fraction);
+  EXPECT_EQ(a.options(Preset::improved).search.improved.ob_placement, ObPlacement::cost);
   std::ofstream(dir_ / "p.yaml") << base() +
                                         "overrides:\n  improved:\n    global: {reading: paper, improved: {ob_scale: 2}}\n"
                                         "    smoothing: {collinear_nodes: simplify}\n";
   const Scenario b = load_scenario((dir_ / "p.yaml").string());
   const SearchOptions lit = paper_options(PlannerKind::improved);
-  EXPECT_EQ(b.improved.search.improved.ob.scaling, lit.improved.ob.scaling);
-  EXPECT_EQ(b.improved.search.improved.ob_placement, lit.improved.ob_placement);
-  EXPECT_EQ(b.improved.search.heuristic, lit.heuristic);
-  EXPECT_EQ(b.improved.search.improved.ob_scale, 2.0);
-  EXPECT_EQ(b.improved.smooth.collinear_nodes, CollinearNodes::simplify);
+  EXPECT_EQ(b.options(Preset::improved).search.improved.ob.scaling, lit.improved.ob.scaling);
+  EXPECT_EQ(b.options(Preset::improved).search.improved.ob_placement, lit.improved.ob_placement);
+  EXPECT_EQ(b.options(Preset::improved).search.heuristic, lit.heuristic);
+  EXPECT_EQ(b.options(Preset::improved).search.improved.ob_scale, 2.0);
+  EXPECT_EQ(b.options(Preset::improved).smooth.collinear_nodes, CollinearNodes::simplify);
   expect_error(base() + "overrides:\n  improved:\n    global: {reading: literal}\n", 9,
                "field 'overrides.improved.global.reading': expected one of physical, paper");
   expect_error(base() + "overrides:\n  improved:\n    smoothing: {collinear_nodes: all}\n", 9,
@@ -342,29 +342,29 @@ TEST_F(BadScenario, ObstaclesInsideWallsOrOffTheMapAreNamed) {
   std::ofstream(dir_ / "ok.yaml") << base() + "unknown_obstacles:\n  - {cells: [3, 1, 4, 1]}\n" + walker +
                                          "      - [1.5, 0.5]\n      - [8.5, 0.5]\n      - [8.5, 3.5]\n";
   const Scenario ok = load_scenario((dir_ / "ok.yaml").string());
-  ASSERT_EQ(ok.unknown_cells.size(), 1u);
-  EXPECT_EQ(ok.unknown_cells[0], (Cell{3, 1}));
-  EXPECT_EQ(ok.moving.size(), 1u);
+  ASSERT_EQ(ok.world->unknown_cells.size(), 1u);
+  EXPECT_EQ(ok.world->unknown_cells[0], (Cell{3, 1}));
+  EXPECT_EQ(ok.world->moving.size(), 1u);
 }
 
 // Issue 23: a turning radius the scenario gives is not replaced by the fine-grid default.
 TEST_F(BadScenario, AGivenTurningRadiusHoldsOnFineGrids) {
   std::ofstream(dir_ / "r.yaml") << base() + "overrides:\n  common:\n    smoothing: {min_turning_radius_m: 2.0}\n";
   const Scenario a = load_scenario((dir_ / "r.yaml").string());
-  for (const FusionOptions* f : {&a.traditional, &a.improved}) {
+  for (const FusionOptions* f : {&a.options(Preset::traditional), &a.options(Preset::improved)}) {
     EXPECT_EQ(effective_min_turning_radius(f->smooth, 0.05), 2.0);
     EXPECT_EQ(effective_min_turning_radius(f->smooth, 1.0), 2.0);
   }
   std::ofstream(dir_ / "b.yaml") << base() + "overrides:\n  common:\n    smoothing: {min_turning_radius_m: 2.0, "
                                               "fine_grid_min_turning_radius_m: 0.3}\n";
   const Scenario b = load_scenario((dir_ / "b.yaml").string());
-  EXPECT_EQ(effective_min_turning_radius(b.improved.smooth, 0.05), 0.3);
-  EXPECT_EQ(effective_min_turning_radius(b.improved.smooth, 1.0), 2.0);
+  EXPECT_EQ(effective_min_turning_radius(b.options(Preset::improved).smooth, 0.05), 0.3);
+  EXPECT_EQ(effective_min_turning_radius(b.options(Preset::improved).smooth, 1.0), 2.0);
   // Neither given: the documented defaults (0.25 m on fine grids, 0.5 m otherwise).
   std::ofstream(dir_ / "c.yaml") << base();
   const Scenario c = load_scenario((dir_ / "c.yaml").string());
-  EXPECT_EQ(effective_min_turning_radius(c.improved.smooth, 0.05), 0.25);
-  EXPECT_EQ(effective_min_turning_radius(c.improved.smooth, 1.0), 0.5);
+  EXPECT_EQ(effective_min_turning_radius(c.options(Preset::improved).smooth, 0.05), 0.25);
+  EXPECT_EQ(effective_min_turning_radius(c.options(Preset::improved).smooth, 1.0), 0.5);
 }
 
 TEST(Scenario, EveryFileUnderDataScenariosLoads) {
@@ -406,7 +406,7 @@ TEST_F(BadScenario, SharedDataPlaceholder) {
   ScenarioLoadOptions o;
   o.shared_data_dir = sub.string();
   const Scenario sc = load_scenario((dir_ / "ph.yaml").string(), o);
-  EXPECT_EQ(sc.map_source, (sub / "m.txt").lexically_normal().string());
+  EXPECT_EQ(sc.world->map_source, (sub / "m.txt").lexically_normal().string());
 }
 
 // Without the option and the environment variable, ${CHARGENAV_SHARED_DATA} is
@@ -430,8 +430,8 @@ TEST_F(BadScenario, SharedDataFallsBackToTheNearestThirdPartyFolder) {
   const fs::path near_outer = put(dir_ / "a" / "other", "s.yaml");
   const fs::path lone = put(dir_ / "b" / "x", "s.yaml");
 
-  EXPECT_EQ(load_scenario(near_inner.string()).map_source, inner.string());
-  EXPECT_EQ(load_scenario(near_outer.string()).map_source, outer.string());
+  EXPECT_EQ(load_scenario(near_inner.string()).world->map_source, inner.string());
+  EXPECT_EQ(load_scenario(near_outer.string()).world->map_source, outer.string());
   // No data/third_party above dir_/b/x (temp_directory_path()'s ancestors have none).
   try {
     load_scenario(lone.string());
@@ -443,11 +443,11 @@ TEST_F(BadScenario, SharedDataFallsBackToTheNearestThirdPartyFolder) {
     EXPECT_NE(msg.find("data/third_party"), std::string::npos) << msg;
   }
   ::setenv("CHARGENAV_SHARED_DATA", old_layout.parent_path().c_str(), 1);
-  EXPECT_EQ(load_scenario(near_inner.string()).map_source, old_layout.string());
-  EXPECT_EQ(load_scenario(lone.string()).map_source, old_layout.string());
+  EXPECT_EQ(load_scenario(near_inner.string()).world->map_source, old_layout.string());
+  EXPECT_EQ(load_scenario(lone.string()).world->map_source, old_layout.string());
   ScenarioLoadOptions o;
   o.shared_data_dir = outer.parent_path().string();
-  EXPECT_EQ(load_scenario(lone.string(), o).map_source, outer.string());
+  EXPECT_EQ(load_scenario(lone.string(), o).world->map_source, outer.string());
 }
 
 }  // namespace

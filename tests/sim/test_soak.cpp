@@ -27,7 +27,7 @@ SoakFigures soak(const Scenario& sc, std::uint64_t first, int n) {
   std::atomic<int> next{0};
   auto work = [&] {
     for (int i; (i = next++) < n;)
-      rs[static_cast<std::size_t>(i)] = run_episode(sc, sc.improved, first + static_cast<std::uint64_t>(i));
+      rs[static_cast<std::size_t>(i)] = run_episode(sc, sc.options(Preset::improved), first + static_cast<std::uint64_t>(i));
   };
   std::thread a(work), b(work);
   a.join();

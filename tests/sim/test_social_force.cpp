@@ -590,10 +590,10 @@ TEST_F(SocialYaml, KindParses) {
       "  - {name: person, kind: pedestrian, shape: circle, size: 0.3, motion: ping_pong, speed: 0.5,\n"
       "     waypoints: [[0.5, 4.5], [9.5, 4.5]]}\n"
       "  - {name: truck, kind: vehicle, shape: circle, size: 0.3, motion: bounce, speed: 0.5, position: [8.5, 0.5]}\n"));
-  ASSERT_EQ(sc.moving.size(), 3u);
-  EXPECT_EQ(sc.moving[0].kind, MovingKind::vehicle);
-  EXPECT_EQ(sc.moving[1].kind, MovingKind::pedestrian);
-  EXPECT_EQ(sc.moving[2].kind, MovingKind::vehicle);
+  ASSERT_EQ(sc.world->moving.size(), 3u);
+  EXPECT_EQ(sc.world->moving[0].kind, MovingKind::vehicle);
+  EXPECT_EQ(sc.world->moving[1].kind, MovingKind::pedestrian);
+  EXPECT_EQ(sc.world->moving[2].kind, MovingKind::vehicle);
 }
 
 TEST_F(SocialYaml, KindErrorsNameFileAndLine) {
@@ -628,17 +628,17 @@ TEST(SocialScenarios, ShippedPedestriansAreMarkedAndWalkClearOfWalls) {
   for (const Case& c : cases) {
     const Scenario sc = test::load_shipped(c.file);
     std::vector<std::string> marked;
-    for (const MovingObstacleSpec& s : sc.moving)
+    for (const MovingObstacleSpec& s : sc.world->moving)
       if (s.kind == MovingKind::pedestrian) marked.push_back(s.name);
     EXPECT_EQ(marked, c.pedestrians) << c.file;
     WorldOptions o = sc.episode.world;
     o.social_pedestrians = true;
-    World w(sc.truth(), sc.moving, sc.seed, o);
-    const PlacedFootprint robot = place_footprint(sc.robot.footprint, sc.start);
+    World w(sc.truth(), sc.world->moving, sc.seed, o);
+    const PlacedFootprint robot = place_footprint(sc.robot.footprint, sc.task.start);
     for (int k = 0; k < 1200; ++k) {  // 60 s at 0.05 s
       w.step(0.05, &robot);
       for (std::size_t i = 0; i < w.moving().size(); ++i) {
-        const MovingObstacleSpec& s = sc.moving[static_cast<std::size_t>(w.moving_spec()[i])];
+        const MovingObstacleSpec& s = sc.world->moving[static_cast<std::size_t>(w.moving_spec()[i])];
         if (s.kind != MovingKind::pedestrian) continue;
         ASSERT_FALSE(w.shape_overlaps_static(w.moving()[i], w.moving()[i].position)) << c.file << " " << s.name;
       }

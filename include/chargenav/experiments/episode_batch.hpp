@@ -24,11 +24,9 @@ namespace chargenav {
 /// results independent of the thread count. InvalidInput for threads < 0.
 void parallel_for_index(std::size_t total, int threads, const std::function<void(std::size_t)>& job);
 
-/// One configuration: a label and the fused planner's options.
-struct EpisodeVariant {
-  std::string name;
-  FusionOptions options;
-};
+/// One configuration: a label and the fused planner's options (a scenario's variants
+/// are of the same type, sim/scenario.hpp).
+using EpisodeVariant = FusionVariant;
 
 /// The improved preset of `sc` with each of the improved DWA's three additions
 /// switched off in turn ("improved", "no dynamic heading", "no guidance",

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -61,7 +62,9 @@ struct EpisodeResult {
   Outcome outcome = Outcome::timeout;
   bool success = false;
   std::string message;          ///< human-readable reason of the outcome
-  Preset preset = Preset::improved;
+  /// The name of the fusion variant run (FusionVariant::name; JSON key `preset`):
+  /// "traditional", "improved" or one of the scenario's own.
+  std::string variant = "improved";
   std::uint64_t seed = 0;
   /// Contact events (a contact lasting several steps is one): collisions_active +
   /// collisions_passive (docs/simulation.md, "Collisions: active and passive").
@@ -99,7 +102,7 @@ struct EpisodeResult {
   int track_velocity_samples = 0;
   double final_goal_distance_m = 0.0;
   double final_heading_error_rad = 0.0;  ///< |wrap(theta - goal.theta)| at the end
-  bool goal_heading_checked = false;     ///< the heading was a goal condition (Scenario::goal_heading)
+  bool goal_heading_checked = false;     ///< the heading was a goal condition (Task::goal_heading)
   int approach_cycles = 0;  ///< cycles driven by the straight final approach (local/goal_approach.hpp)
   int rotate_cycles = 0;    ///< cycles rotating in place to the goal heading
   /// Recovery sequences begun (FusionOptions::recovery; docs/simulation.md, "Recovery"),
@@ -119,7 +122,7 @@ void for_each_field(const EpisodeResult& r, V&& v) {
   v("success", r.success);
   v("outcome", to_string(r.outcome));
   v("message", std::string_view(r.message));
-  v("preset", to_string(r.preset));
+  v("preset", std::string_view(r.variant));
   v("seed", r.seed);
   v("collisions", r.collisions);
   v("collisions_active", r.collisions_active);
@@ -228,13 +231,28 @@ struct TraceStep {
 
 /// A whole episode (docs/simulation.md, "Trace schema"): run_episode() fills it, and
 /// episode_trace_json() writes it. Values are exact; the JSON rounds them to
-/// options.decimals.
+/// options.decimals. It keeps what the run used, not the Scenario: the one variant run
+/// and the scenario's world by pointer (never a copy of its map).
 struct EpisodeTrace {
   TraceOptions options{};
-  Scenario scenario;        ///< the scenario run (its known map is the trace's map)
+  // --- the scenario run (the JSON's `scenario` block) ---
+  std::string scenario_name, scenario_description, scenario_source;
+  std::uint64_t scenario_seed = 1;       ///< Scenario::seed (the episode's is `seed`)
+  std::string scenario_default_variant;  ///< Scenario::default_variant
+  /// The world the episode ran in: the Scenario's own (Scenario::world), shared and not
+  /// copied. NB: a shared_ptr because a trace outlives the call and often the Scenario
+  /// (the CLI writes it afterwards, Python keeps it in a Record) and the world is an
+  /// immutable input shared read-only (docs/architecture.md), so sharing it is safe; its
+  /// known map is the trace's `map`.
+  std::shared_ptr<const WorldSpec> world;
+  Task task{};
+  RobotModel robot = default_mecanum_robot();
+  EpisodeOptions episode{};
+  // --- the run ---
+  std::string variant;      ///< the name of the variant run (the JSON's `preset`)
   FusionOptions fusion{};   ///< the options run (the DWA's control period is the episode's)
   std::uint64_t seed = 0;
-  std::vector<int> moving_spec;  ///< per moving obstacle: the index of its spec in scenario.moving
+  std::vector<int> moving_spec;  ///< per moving obstacle: the index of its spec in world->moving
   double inflation_radius_m = 0.0;
   double reach_radius_m = 0.0;
   int dwa_map_factor = 1;
@@ -247,12 +265,18 @@ struct EpisodeTrace {
   EpisodeResult result{};
 };
 
-/// Runs one episode of `sc` with the given preset options and seed (the seed draws
-/// the moving obstacles' randomised parameters). When `trace` is non-null it is filled
-/// with the whole episode. Throws InvalidInput for an invalid scenario or options.
+/// Runs one episode of `sc` with the given variant and seed (the seed draws the moving
+/// obstacles' randomised parameters). When `trace` is non-null it is filled with the
+/// whole episode. Throws InvalidInput for an invalid scenario or options.
+EpisodeResult run_episode(const Scenario& sc, const FusionVariant& variant, std::uint64_t seed,
+                          EpisodeTrace* trace = nullptr, const TraceOptions& trace_opt = {});
+/// The same with options of one's own, reported under the name of their preset
+/// (`to_string(opt.preset)`).
 EpisodeResult run_episode(const Scenario& sc, const FusionOptions& opt, std::uint64_t seed,
                           EpisodeTrace* trace = nullptr, const TraceOptions& trace_opt = {});
-/// Shortcut: the scenario's options of `preset` and its own seed.
+/// Shortcut: the scenario's variant `name` (Scenario::variant()) and its own seed.
+EpisodeResult run_episode(const Scenario& sc, std::string_view variant);
+/// Shortcut: the scenario's variant of `preset` and its own seed.
 EpisodeResult run_episode(const Scenario& sc, Preset preset);
 
 /// The trace as JSON text (one line; schema: docs/simulation.md, "Trace schema").

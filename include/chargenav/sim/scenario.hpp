@@ -1,11 +1,14 @@
 #pragma once
-/// Simulation scenarios: everything one closed-loop episode needs, and their YAML
+/// Simulation scenarios: everything one closed-loop episode needs (a WorldSpec, a Task
+/// in it, the robot, the episode options, a seed, named fusion variants), and their YAML
 /// files (the schema, field by field, is docs/scenarios.md).
 ///
-/// A Scenario is a plain value: tests build them in code, load_scenario() reads them
+/// A Scenario is a plain value (its world shared read-only between copies, so a copy is
+/// cheap): tests build them in code, load_scenario() reads them
 /// from YAML with every field checked (ParseError naming the file, the line and the
 /// field, and what was expected; unknown and duplicate fields are errors too).
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -68,7 +71,7 @@ struct EpisodeOptions {
   Actuation actuation = Actuation::immediate;
   double time_limit_s = 300.0;  ///< simulated seconds; outcome `timeout` after it
   double goal_tolerance_m = 0.3;  ///< success when the robot's centre is this close to the goal
-  /// ... and, when the scenario's goal has a heading (Scenario::goal_heading), its
+  /// ... and, when the scenario's goal has a heading (Task::goal_heading), its
   /// heading is this close to the goal's (rad; YAML goal_heading_tolerance_deg, 10 deg).
   double goal_heading_tolerance_rad = 10.0 * 3.14159265358979323846 / 180.0;
   CollisionPolicy on_collision = CollisionPolicy::stop;
@@ -98,35 +101,80 @@ struct EpisodeOptions {
 /// goal_heading_tolerance_deg is the rad member in degrees) and the JSON key `episode`.
 const OptionSet<EpisodeOptions>& episode_option_set();
 
-struct Scenario {
-  std::string name;
-  std::string description;
-  std::string source;      ///< the YAML file it was read from ("" when built in code)
-  std::string map_source;  ///< the map file
+/// What exists in a scenario: the map, the obstacles the robot does not know about and
+/// the moving obstacles (docs/simulation.md, "World"). Named WorldSpec because `World`
+/// (sim/world.hpp) is the running world an episode builds from it (its moving obstacles
+/// drawn from a seed, stepped in time).
+struct WorldSpec {
+  std::string map_source;  ///< the map file ("" when built in code)
   /// The map the robot knows (and plans on) at the start.
   GridMap known;
   /// Cells blocked in the true world but free in `known` (the unknown static obstacles).
   std::vector<Cell> unknown_cells;
   std::vector<MovingObstacleSpec> moving;
-  RobotModel robot = default_mecanum_robot();
+
+  /// The true static grid: `known` plus `unknown_cells`.
+  GridMap truth() const;
+  /// Throws InvalidInput for an empty map, an unknown cell off the map or a bad moving
+  /// obstacle spec.
+  void validate() const;
+};
+
+/// What to do in the world: drive from `start` to `goal`. The goal tolerances stay in
+/// EpisodeOptions (goal_tolerance_m, goal_heading_tolerance_rad): they are declared episode
+/// options (top-level YAML keys, `--set`, the JSON's `episode` block) and decide when the
+/// episode ends, like its other end conditions.
+struct Task {
   Pose2 start{};
   Pose2 goal{};
   /// The goal's heading is a goal condition (within goal_heading_tolerance_rad); set
   /// when the file gives goal.theta_deg. Otherwise only the position is, and the heading
   /// error is only reported.
   bool goal_heading = false;
+};
+
+/// One named configuration of the fused planner a scenario can run (`simulate --preset
+/// NAME`, Python's `preset=`): "traditional" and "improved" (the presets with the file's
+/// overrides), then those of the file's `variants` block (docs/scenarios.md).
+struct FusionVariant {
+  std::string name;
+  FusionOptions options;
+};
+
+/// "traditional" and "improved", fusion_preset() of each with the given control period.
+std::vector<FusionVariant> preset_variants(double control_period_s = 0.1);
+
+/// A closed-loop experiment: a world, a task in it, the robot, the episode's settings, a
+/// seed and the fusion variants to run it with.
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source;  ///< the YAML file it was read from ("" when built in code)
+  /// What exists. NB: shared, read-only, with the traces of its episodes (EpisodeTrace::
+  /// world), so a trace does not copy the map (a 0.05 m facility map is millions of
+  /// cells); copies of a Scenario share it too. To change it, build a WorldSpec (a copy
+  /// of `*world`, say) and set it with set_world().
+  std::shared_ptr<const WorldSpec> world = std::make_shared<const WorldSpec>();
+  Task task{};
+  RobotModel robot = default_mecanum_robot();
   EpisodeOptions episode{};
   std::uint64_t seed = 1;
-  Preset preset = Preset::improved;  ///< the scenario's default preset
-  /// The options of each preset with the scenario's overrides applied.
-  FusionOptions traditional = fusion_preset(Preset::traditional);
-  FusionOptions improved = fusion_preset(Preset::improved);
+  /// The named fusion options, in order: always "traditional" and "improved" first.
+  std::vector<FusionVariant> variants = preset_variants();
+  /// The variant run when none is named (YAML `preset`; default "improved").
+  std::string default_variant = "improved";
 
-  /// The true static grid: `known` plus `unknown_cells`.
-  GridMap truth() const;
-  const FusionOptions& options(Preset p) const noexcept { return p == Preset::traditional ? traditional : improved; }
-  FusionOptions& options(Preset p) noexcept { return p == Preset::traditional ? traditional : improved; }
-  /// Checks the whole scenario (options, robot, cells in the map, start and goal free
+  /// Replaces the world (shared with nobody yet).
+  void set_world(WorldSpec w) { world = std::make_shared<const WorldSpec>(std::move(w)); }
+  /// The true static grid: world->truth().
+  GridMap truth() const { return world->truth(); }
+  /// The variant called `name`; throws InvalidInput naming it and listing the known ones.
+  const FusionVariant& variant(std::string_view name) const;
+  FusionVariant& variant(std::string_view name);
+  /// Shortcut: the options of the variant of preset `p` ("traditional" or "improved").
+  const FusionOptions& options(Preset p) const { return variant(to_string(p)).options; }
+  FusionOptions& options(Preset p) { return variant(to_string(p)).options; }
+  /// Checks the whole scenario (world, options, variants, robot, start and goal free
   /// in the true world and, unless told not to, the footprint clear at the start,
   /// which costs one DistanceField of the true map); throws InvalidInput.
   void validate(bool check_start_footprint = true) const;
