@@ -35,6 +35,41 @@ bool meets_curvature_limit(const SmoothResult& r) {
   return r.status == SmoothStatus::ok || r.status == SmoothStatus::trivial;
 }
 
+/// The plan's figures beside its PathMetrics (the search's, the run's): the table's rows
+/// and the JSON's top-level keys, from this one list (core/result_fields.hpp).
+struct PlanFigures {
+  double cost = 0.0;
+  std::uint64_t expanded = 0, generated = 0;
+  double search_time_s = 0.0, fields_time_s = 0.0, load_time_s = 0.0;
+  double grid_min_cell_centre_distance_m = 0.0;  ///< +inf: the path touches no cell centre's neighbour
+};
+
+template <class V>
+void for_each_field(const PlanFigures& f, V&& v) {
+  v("cost", f.cost);
+  v("expanded", f.expanded);
+  v("generated", f.generated);
+  v("search_time_s", f.search_time_s);
+  v("fields_time_s", f.fields_time_s);
+  v("load_time_s", f.load_time_s);
+  v("grid_min_cell_centre_distance_m", OrNull{f.grid_min_cell_centre_distance_m});
+}
+
+/// The smoothing's fields (SmoothResult's list) and whether the curvature limit holds
+/// (the JSON's `smoothing`, the table's smoothing rows).
+struct SmoothingReport {
+  const SmoothResult& result;
+  bool meets_curvature_limit = true;
+  bool curvature_violation_accepted = false;
+};
+
+template <class V>
+void for_each_field(const SmoothingReport& s, V&& v) {
+  for_each_field(s.result, v);
+  v("meets_curvature_limit", s.meets_curvature_limit);
+  v("curvature_violation_accepted", s.curvature_violation_accepted);
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -108,6 +143,9 @@ int run_plan(const PlanArgs& a) {
   }
   const PathMetrics& m = *res.metrics;
   const std::optional<double>& rect_clearance = res.footprint_min_clearance_m;
+  const PlanFigures figures{r.cost,          r.stats.expanded, r.stats.generated,
+                            r.stats.search_time_s, fields_time_s, load_time_s,
+                            r.path_min_cell_centre_distance_m};
 
   if (a.figure) {
     Figure f;
@@ -150,21 +188,11 @@ int run_plan(const PlanArgs& a) {
     j["goal_cell"] = {goal.x, goal.y};
     j["path"] = path_json(path);
     j["grid_path"] = path_json(r.path);
-    if (sm) {
-      j["smoothing"] = smooth_json(*sm);
-      j["smoothing"]["meets_curvature_limit"] = !curvature_failed;
-      j["smoothing"]["curvature_violation_accepted"] = curvature_failed && a.accept_curvature_violation;
-    }
+    if (sm) j["smoothing"] = fields_json(SmoothingReport{*sm, !curvature_failed, curvature_failed && a.accept_curvature_violation});
     j["cells"] = nlohmann::json::array();
     for (const Cell& c : r.cells) j["cells"].push_back({c.x, c.y});
-    j["cost"] = r.cost;
-    j["expanded"] = r.stats.expanded;
-    j["generated"] = r.stats.generated;
-    j["search_time_s"] = r.stats.search_time_s;
-    j["fields_time_s"] = fields_time_s;
-    j["load_time_s"] = load_time_s;
+    j.update(fields_json(figures));
     j["robot_radius_m"] = opt.robot_radius_m;
-    j["grid_min_cell_centre_distance_m"] = num(r.path_min_cell_centre_distance_m);
     if (rect) {
       j["footprint"] = {{"length_m", rect->length_m}, {"width_m", rect->width_m}};
       j["footprint_min_clearance_m"] = num(*rect_clearance);
@@ -177,31 +205,18 @@ int run_plan(const PlanArgs& a) {
             << "robot:    " << describe_robot(opt.robot_radius_m, rect) << "\n"
             << "start:    cell (" << start.x << "," << start.y << ")  goal: cell (" << goal.x << "," << goal.y
             << ")\n";
-  if (sm) {
-    std::cout << "smoothing: bezier, status " << to_string(sm->status) << (sm->message.empty() ? "" : ": ")
-              << sm->message << " (grid path " << fmt(sm->input_length_m) << " m, kappa_max " << fmt(sm->kappa_max)
-              << " 1/m = minimum turning radius " << fmt(1.0 / sm->kappa_max) << " m"
-              << (sm->fine_grid ? " on this fine grid" : "") << ")\n";
-  }
+  // NB: the rows are the JSON's fields under its names (add_field_rows walks the same
+  // lists as fields_json): the metrics, the plan's figures, then the smoothing's.
   Table t({"metric", "value"});
-  t.row({"length_m", fmt(m.length_m)});
-  t.row({"cost", fmt(r.cost)});
-  t.row({"turning_points", std::to_string(m.turning_points)});
-  t.row({"max_curvature_1/m", fmt(m.max_curvature)});
-  t.row({"smoothness", fmt(m.smoothness)});
-  t.row({"max_tangent_jump_rad", fmt(m.max_tangent_jump_rad, 4)});
-  t.row({"robot_radius_m", fmt(opt.robot_radius_m)});
-  t.row({"min_clearance_m", fmt(m.min_clearance_m)});
-  t.row({"mean_clearance_m", fmt(m.mean_clearance_m)});
-  if (rect_clearance) t.row({"footprint_min_clearance_m", fmt(*rect_clearance)});
-  t.row({"collision_rate_%", fmt(100.0 * m.collision_rate, 2)});
-  t.row({"segment_collision_rate_%", fmt(100.0 * m.segment_collision_rate, 2)});
-  t.row({"corner_touches", std::to_string(m.corner_touches)});
-  t.row({"expanded", std::to_string(r.stats.expanded)});
-  t.row({"generated", std::to_string(r.stats.generated)});
-  t.row({"search_time_s", fmt(r.stats.search_time_s, 6)});
-  t.row({"fields_time_s", fmt(fields_time_s, 6)});
+  add_field_rows(t, m);
+  add_field_rows(t, figures);
+  if (rect_clearance) t.row({"footprint_min_clearance_m", fmt_g(*rect_clearance, 6)});
   std::cout << t.str();
+  if (sm) {
+    Table st({"smoothing (bezier)", "value"});
+    add_field_rows(st, SmoothingReport{*sm, !curvature_failed, curvature_failed && a.accept_curvature_violation});
+    std::cout << st.str();
+  }
   return exit_code;
 }
 }  // namespace

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <map>
+#include <sstream>
+#include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -134,4 +138,73 @@ TEST(CliHelp, EveryCommandHasHelp) {
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c << ": " << r.out;
   }
+}
+
+namespace {
+
+/// The rows `name value` of the text tables of `plan`, by table: the metric table, then
+/// the smoothing's (a header line, a dashed line, then rows until the next header).
+std::vector<std::map<std::string, std::string>> plan_tables(const std::string& out) {
+  std::vector<std::map<std::string, std::string>> tables;
+  std::istringstream in(out);
+  std::string line, prev;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.find_first_not_of('-') == std::string::npos) {
+      tables.emplace_back();  // the dashes under a header
+    } else if (!tables.empty() && !line.empty()) {
+      std::istringstream words(line);
+      std::string name, value, w;
+      words >> name;
+      while (words >> w) value = w;  // the last column
+      if (name == "smoothing") continue;  // the next table's header ("smoothing (bezier)  value")
+      tables.back()[name] = value;
+    }
+    prev = line;
+  }
+  return tables;
+}
+
+/// Every scalar of `j` (numbers, flags and, with `strings`, one-word strings) is a row of
+/// `table` with the same value (6 significant digits; times only exist: the two runs
+/// differ there). The top level's strings (map, status) and `found` are the header's.
+void expect_rows(const nlohmann::json& j, const std::map<std::string, std::string>& table, const std::string& what,
+                 bool strings) {
+  int n = 0;
+  for (const auto& [key, v] : j.items()) {
+    if (v.is_array() || v.is_object() || key == "found") continue;
+    if (v.is_string() && (!strings || v.get<std::string>().find(' ') != std::string::npos)) continue;
+    ++n;
+    const auto row = table.find(key);
+    ASSERT_NE(row, table.end()) << what << ": the table has no row " << key;
+    if (key.size() >= 6 && key.compare(key.size() - 6, 6, "time_s") == 0) continue;
+    if (v.is_null()) EXPECT_EQ(row->second, "-") << what << " " << key;
+    else if (v.is_boolean()) EXPECT_EQ(row->second, v.get<bool>() ? "yes" : "no") << what << " " << key;
+    else if (v.is_string()) EXPECT_EQ(row->second, v.get<std::string>()) << what << " " << key;
+    else {
+      const double x = v.get<double>();
+      EXPECT_NEAR(std::stod(row->second), x, 1e-5 * std::max(1.0, std::abs(x))) << what << " " << key;
+    }
+  }
+  EXPECT_GE(n, 10) << what;
+}
+
+}  // namespace
+
+TEST(CliPlan, TheTextTableHasEveryFieldOfTheJson) {
+  // The table is written from the JSON's field lists (PathMetrics, the plan's figures,
+  // SmoothResult): every metric of `plan --json` and every key of its `smoothing`
+  // appears as a row with the same value.
+  const std::string args = "plan " + kMap20 + " --planner improved --smooth bezier --footprint 0.6,0.5";
+  const auto text = run_cli(args);
+  const auto json = run_cli(args + " --json");
+  ASSERT_EQ(text.code, 0) << text.err;
+  ASSERT_EQ(json.code, 0) << json.err;
+  const auto j = nlohmann::json::parse(json.out);
+  const auto tables = plan_tables(text.out);
+  ASSERT_EQ(tables.size(), 2u) << text.out;
+  expect_rows(j, tables[0], "metrics", false);
+  expect_rows(j["smoothing"], tables[1], "smoothing", true);
+  for (const char* key : {"length_m", "min_clearance_vertices_m", "collision_free", "cost", "expanded",
+                          "footprint_min_clearance_m", "grid_min_cell_centre_distance_m"})
+    EXPECT_EQ(tables[0].count(key), 1u) << key;  // the list is not empty by accident
 }
