@@ -12,6 +12,7 @@
 #include "chargenav/local/goal_approach.hpp"
 #include "chargenav/robot/footprint.hpp"
 #include "chargenav/robot/motion.hpp"
+#include "fusion/replan_worker.hpp"
 
 namespace chargenav {
 
@@ -109,6 +110,7 @@ FusedController::FusedController(const RobotModel& robot, const FusionOptions& o
 
 void FusedController::set_goal(const ControllerGoal& goal) {
   goal_check_ = GoalChecker(goal);  // validates
+  drop_replan_();
   goal_ = goal;
   plan_ = GlobalPlan{};
   path_ = GlobalPath{};
@@ -234,6 +236,7 @@ void FusedController::set_plan(double t, GlobalPlan plan) {
     throw InvalidInput("set_plan: the plan has " + std::to_string(plan.path.size()) + " path point(s) and " +
                        std::to_string(plan.key_points.size()) +
                        " key point(s); expected >= 2 and >= 1 (make_global_plan() makes them)");
+  drop_replan_();
   rec_blocks_.clear();
   plan_ = std::move(plan);
   if (observer_ != nullptr) observer_->on_plan(t, PlanReason::initial, plan_);
@@ -260,20 +263,10 @@ void FusedController::reset_tracking_(double t) {
 }
 
 GlobalPlan FusedController::plan_from_(Vec2 from) {
-  const Vec2 goal = goal_.pose.position();
-  if (rec_blocks_.empty()) return planner_->plan({map_.grid(), map_.update_field(), from, goal, robot_, opt_});
-  // NB: the blocks go into a copy; the known map (and the truth) never see them. The
-  // robot's and the goal's surroundings stay as known, so the plan can leave and end.
-  GridMap g = map_.grid();
-  const double keep = inflation_m_ + g.resolution();
-  for (const Cell& c : rec_blocks_) {
-    const Vec2 cc = g.cell_center(c);
-    if (distance(cc, from) > keep && distance(cc, goal) > keep) g.set_blocked(c, true);
-  }
-  const DistanceField field = DistanceField::compute(g);
-  GlobalPlan gp = planner_->plan({g, field, from, goal, robot_, opt_});
-  if (!gp.found) gp = planner_->plan({map_.grid(), map_.update_field(), from, goal, robot_, opt_});
-  return gp;
+  drop_replan_();  // NB: the planner is this thread's again
+  const DistanceField& field = map_.update_field();
+  return detail::plan_with_blocks(*planner_, map_.grid(), field, rec_blocks_, from, goal_.pose.position(), robot_,
+                                  opt_, inflation_m_);
 }
 
 void FusedController::adopt_plan_(double t, PlanReason why, GlobalPlan np, ControlStep& out) {
@@ -483,6 +476,9 @@ ControlStep FusedController::step_(double t, const Pose2& sensed, const Pose2& p
   if (!plan_.found) throw std::logic_error("FusedController::step: no global plan (start() found no path)");
   ControlStep out;
 
+  // An off-cycle re-plan (ReplanMode) is adopted before anything else.
+  const bool adopted = worker_ != nullptr && adopt_replan_(t, pose, out);
+
   // Sensed obstacles into the known map.
   const std::span<const Cell> revealed = perceive_(p, sensed);
   step_moving_ = moving_(t, p);
@@ -500,11 +496,17 @@ ControlStep FusedController::step_(double t, const Pose2& sensed, const Pose2& p
     rec_time = std::chrono::duration<double>(Clock::now() - r0).count();
   }
 
-  // Re-plan triggers.
-  if (const std::optional<PlanReason> why = replan_trigger_(t, revealed); why && !recovering) {
-    GlobalPlan np = plan_from_(pose.position());
-    obs.on_plan(t, *why, np);
-    adopt_plan_(t, *why, std::move(np), out);
+  // Re-plan triggers (none while an off-cycle re-plan is pending).
+  const std::span<const Cell> cells = trigger_cells_(revealed, adopted);
+  const bool busy = worker_ != nullptr && worker_->pending();
+  if (const std::optional<PlanReason> why = busy ? std::nullopt : replan_trigger_(t, cells); why && !recovering) {
+    if (opt_.replan.mode == ReplanMode::sync) {
+      GlobalPlan np = plan_from_(pose.position());
+      obs.on_plan(t, *why, np);
+      adopt_plan_(t, *why, std::move(np), out);
+    } else {
+      request_replan_(t, *why, pose, out);
+    }
   }
 
   // Progress along the path and the key point.

@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <string_view>
 
 #include "core/option_member.hpp"
 #include "chargenav/core/error.hpp"
@@ -11,6 +12,15 @@
 #include "chargenav/fusion/fusion.hpp"
 
 namespace chargenav {
+
+std::string_view to_string(ReplanMode m) noexcept {
+  switch (m) {
+    case ReplanMode::sync: return "sync";
+    case ReplanMode::next_cycle: return "next_cycle";
+    case ReplanMode::background: return "background";
+  }
+  return "?";
+}
 
 namespace {
 
@@ -71,6 +81,10 @@ void visit_replan(OptionVisitor& v, O& o) {
   v.real(CHARGENAV_MEMBER(o, progress_min_m), nonneg, "progress (m) that counts for no_progress_s");
   v.real(CHARGENAV_MEMBER(o, min_interval_s), nonneg,
          "at most one re-plan per this interval (s) for the two last triggers");
+  v.choice(CHARGENAV_MEMBER(o, mode),
+           choice_names({ReplanMode::sync, ReplanMode::next_cycle, ReplanMode::background}),
+           "where a triggered re-plan runs: sync (inside the step), next_cycle (a worker thread, adopted by the "
+           "next step: deterministic), background (adopted when done: a robot's)");
 }
 
 }  // namespace

@@ -28,11 +28,24 @@
 /// blocked in the planner's copy of the map (ControlMode::recovery), and gives up after
 /// RecoveryOptions::max_attempts sequences (ControlStep::recovery_gave_up).
 ///
+/// Re-planning off the cycle (ReplanOptions::mode, fusion.hpp ReplanMode): with
+/// next_cycle or background a triggered re-plan runs on the controller's worker thread
+/// from a snapshot of the known map and the pose; the step returns a command on the
+/// current path at once (ControlStep::replan_started) and a later step adopts the new
+/// path (ControlStep::replanned): next_cycle the very next one (it waits for the plan),
+/// background the first one that finds it done. The plan starts where the robot was at
+/// the trigger; the adopting step finds the robot's projection on it as far along as the
+/// robot may have come. The first plan (start()) and the recovery's replan action stay
+/// inside the call; they (and set_plan(), set_goal(), set_global_planner()) first wait
+/// for a running re-plan and drop it. The thread is started by the first off-cycle
+/// re-plan (none in sync mode) and joined by the destructor.
+///
 /// Observing: set_observer() attaches a FusedControllerObserver that sees every plan
 /// and every step with the DWA's full result (traces, logging, visualisation). Without
 /// one, step() runs an instantiation with no observer calls at all.
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -56,6 +69,10 @@
 #include "chargenav/fusion/sensing.hpp"
 
 namespace chargenav {
+
+namespace detail {
+class ReplanWorker;  // fusion/replan_worker.hpp
+}
 
 /// Why a global plan was made.
 enum class PlanReason {
@@ -127,6 +144,9 @@ struct ControlStep {
   bool replanned = false;
   PlanReason replan_reason = PlanReason::initial;
   bool replan_found = false;
+  /// This step handed a re-plan (reason: replan_reason) to the worker thread
+  /// (ReplanMode::next_cycle, background); the step that adopts it says `replanned`.
+  bool replan_started = false;
   int new_obstacle_cells = 0;  ///< cells of the perception that entered the known map
   std::size_t key_index = 0;   ///< the key point tracked (index into plan().key_points)
   Vec2 target{};               ///< that key point
@@ -178,8 +198,12 @@ class FusedController {
   /// InvalidInput naming the field (e.g. "setup.control_period_s" when it is missing).
   FusedController(const RobotModel& robot, const FusionOptions& options, GridMap known, const ControllerGoal& goal,
                   const ControllerSetup& setup);
+  /// NB: neither copyable nor movable: planner_ may point at the member builtin_, which
+  /// the worker thread may be calling (hold a controller by std::unique_ptr to move it).
   FusedController(const FusedController&) = delete;
   FusedController& operator=(const FusedController&) = delete;
+  /// Joins the worker thread (after a running re-plan returns; its plan is dropped).
+  ~FusedController();
 
   /// Takes `perception` into the known map and plans from `pose` (PlanReason::initial);
   /// resets the key point, the progress and the re-plan state. Returns plan().found. May
@@ -204,7 +228,9 @@ class FusedController {
 
   /// Plans with `planner` from now on (start(), the re-plan triggers, the recovery's
   /// replan); nullptr: the built-in PipelineGlobalPlanner again. It must outlive its use.
-  void set_global_planner(GlobalPlanner* planner) noexcept { planner_ = planner != nullptr ? planner : &builtin_; }
+  /// Under next_cycle and background the worker thread calls it (one call at a time);
+  /// a running re-plan is waited for and dropped first.
+  void set_global_planner(GlobalPlanner* planner);
   /// Tracks `plan`, made elsewhere, from time `t` on, as start() does with its own plan:
   /// resets the key point, the progress and the re-plan and recovery state. A later
   /// re-plan trigger plans with the controller's GlobalPlanner. Throws InvalidInput
@@ -217,6 +243,8 @@ class FusedController {
 
   const GlobalPlan& plan() const noexcept { return plan_; }
   bool has_plan() const noexcept { return plan_.found; }
+  /// An off-cycle re-plan is running, or done and not yet adopted (ReplanMode).
+  bool replan_pending() const;
   const GlobalPath& path() const noexcept { return path_; }
   const KnownMap& known_map() const noexcept { return map_; }
   const ControllerGoal& goal() const noexcept { return goal_; }
@@ -267,6 +295,17 @@ class FusedController {
   GlobalPlan plan_from_(Vec2 from);
   /// A re-plan's result into the step and the controller's state (the path when found).
   void adopt_plan_(double t, PlanReason why, GlobalPlan np, ControlStep& out);
+  // Off-cycle re-plans (replan_worker.cpp).
+  /// Hands a snapshot of the known map, the recovery's blocks and `pose` to the worker.
+  void request_replan_(double t, PlanReason why, const Pose2& pose, ControlStep& out);
+  /// Adopts the worker's plan when the mode says so (next_cycle: waits for it); true
+  /// when adopted. `pose`: where the robot is now (the splice onto the new path).
+  bool adopt_replan_(double t, const Pose2& pose, ControlStep& out);
+  /// Waits for a running re-plan and drops it (before a plan made inside the call).
+  void drop_replan_();
+  /// The cells the re-plan triggers look at this step: `revealed`, and in the step that
+  /// adopts an off-cycle plan every cell sensed since its snapshot.
+  std::span<const Cell> trigger_cells_(std::span<const Cell> revealed, bool adopted);
   /// The DWA context of the current key point and path.
   DwaContext context_(const Pose2& pose, const Twist2& twist, const Perception& p) const;
   /// Runs the recovery actions of this step; true when one of them chose the command
@@ -363,6 +402,12 @@ class FusedController {
   /// The tracker and its last scan (observers, traces).
   const ObstacleTracking& tracking() const noexcept { return tracking_; }
   bool tracking_on() const noexcept { return tracking_on_; }
+
+ private:
+  std::vector<Cell> revealed_since_;  ///< cells sensed since the running re-plan's snapshot
+  /// The worker of off-cycle re-plans (null until the first one). NB: the last member,
+  /// and reset first by the destructor: its thread may call builtin_.
+  std::unique_ptr<detail::ReplanWorker> worker_;
 };
 
 }  // namespace chargenav

@@ -87,6 +87,25 @@ double inflation_radius(const RobotModel& robot, const InflationOptions& opt);
 GridMap inflate_map(const GridMap& known, const DistanceField& field, double radius_m,
                     std::span<const Vec2> keep = {}, double carve_radius_m = 0.0);
 
+/// Where a triggered re-plan runs (ReplanOptions::mode; docs/embedding.md, "Re-planning
+/// off the control cycle"). The first plan (FusedController::start()) and the
+/// recovery's replan action are always made inside the call, in every mode.
+enum class ReplanMode {
+  /// Inside the step that triggers it, which returns with the new path (the paper's
+  /// loop; a re-plan cycle on the 0.05 m facility takes ~50 ms instead of ~1 ms).
+  sync,
+  /// On the controller's worker thread from a snapshot of the known map and the pose at
+  /// the trigger: that step returns at once with a command on the current path, and the
+  /// next step adopts the new path first (waiting for it if it is not done). The same
+  /// inputs give the same results, so simulations may use it.
+  next_cycle,
+  /// As next_cycle, but adopted by the first step that finds it done (none waits): a
+  /// robot's mode; what the robot does depends on how long the plan took.
+  background,
+};
+/// "sync", "next_cycle", "background".
+std::string_view to_string(ReplanMode m) noexcept;
+
 /// When the fused planner re-plans its global path (from the current pose, on the
 /// current known map; moving obstacles are never put into the planning map).
 struct ReplanOptions {
@@ -101,6 +120,9 @@ struct ReplanOptions {
   double progress_min_m = 0.2;
   /// At most one re-plan per this interval (s) for the two last triggers.
   double min_interval_s = 2.0;
+  /// Where a triggered re-plan runs (ReplanMode). sync (the default): the paper's
+  /// reproduction and every test are unchanged; the ROS node uses background.
+  ReplanMode mode = ReplanMode::sync;
   void validate() const;
 };
 

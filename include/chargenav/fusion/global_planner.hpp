@@ -39,7 +39,9 @@ struct GlobalPlanRequest {
 };
 
 /// Plans on the known map (see the file comment). Called by the controller's thread,
-/// inside FusedController::start() and step().
+/// inside FusedController::start() and step(), or, for the re-plan triggers under
+/// ReplanMode::next_cycle and background, by the controller's worker thread (on a
+/// snapshot of the known map); never by two threads at once.
 class GlobalPlanner {
  public:
   virtual ~GlobalPlanner() = default;
