@@ -15,3 +15,4 @@ time_limit_s: 150     # the scenario's
 # The remedy of the realistic level (docs/simulation.md, "Realism"): the recovery behaviours.
 fusion:
   recovery: {enabled: true}
+  replan: {mode: background}  # the node's default, stated (docs/ros.md): a re-plan never holds up a cycle

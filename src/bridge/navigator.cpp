@@ -48,7 +48,7 @@ void navigator_preset(NavigatorOptions& o, const std::vector<OptionAssignment>& 
   for (const auto& [n, v] : given)
     if (n == "preset") {
       o.preset = parse_preset(std::get<std::string>(v));
-      o.fusion = fusion_preset(o.preset, o.control_period_s);
+      o.fusion = navigator_fusion_preset(o.preset, o.control_period_s);
     }
 }
 
@@ -80,6 +80,12 @@ const OptionSpec* find_setting(const std::string& name, int& which) {
 }  // namespace
 
 const OptionSet<NavigatorOptions>& navigator_option_set() { return own_option_set(); }
+
+FusionOptions navigator_fusion_preset(Preset p, double control_period_s) {
+  FusionOptions f = fusion_preset(p, control_period_s);
+  f.replan.mode = ReplanMode::background;
+  return f;
+}
 
 RobotModel NavigatorOptions::effective_robot() const {
   RobotModel r = robot;

@@ -61,6 +61,12 @@ TEST(NavigatorOptions, SettingsGoThroughTheDeclaredOptions) {
   EXPECT_NEAR(o.goal_heading_tolerance_rad, std::acos(0.0), 1e-12);
   EXPECT_DOUBLE_EQ(o.fusion.replan.no_progress_s, 4.0);
   EXPECT_DOUBLE_EQ(o.effective_fusion().dwa.control_period_s, 0.05);
+  // The node re-plans off the control cycle (navigator_fusion_preset), the preset's
+  // selection included; the parameter chooses another mode.
+  EXPECT_EQ(o.fusion.replan.mode, ReplanMode::background);
+  EXPECT_EQ(NavigatorOptions{}.fusion.replan.mode, ReplanMode::background);
+  apply_navigator_settings(o, {{"fusion.replan.mode", "next_cycle"}});
+  EXPECT_EQ(o.effective_fusion().replan.mode, ReplanMode::next_cycle);
   o.validate();
 }
 
@@ -209,4 +215,18 @@ TEST(NavigatorOptions, DocsRosMdListsEveryOwnParameterWithItsDefault) {
     ++rows;
   }
   EXPECT_GE(rows, 10);
+  // And every scenario option whose node default differs from the scenario's (the
+  // fusion options of navigator_fusion_preset()), with the node's default.
+  const OptionSet<FusionOptions>& fs = fusion_option_set();
+  const FusionOptions node = NavigatorOptions{}.fusion;
+  int differ = 0;
+  for (const auto& field : fs.fields()) {
+    if (!field.on(kOptionYaml) || !field.has_member) continue;
+    const std::string def = format_option_value(fs.value(node, field.name), true);
+    if (def == format_option_value(fs.value(fs.reference(), field.name), true)) continue;
+    const std::string row = "| `" + field.name + "` | " + field.expectation() + " | " + def + " |";
+    EXPECT_NE(doc.find(row), std::string::npos) << "docs/ros.md has no row " << row;
+    ++differ;
+  }
+  EXPECT_GE(differ, 1);  // fusion.replan.mode
 }

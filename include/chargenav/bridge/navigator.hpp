@@ -32,6 +32,12 @@
 
 namespace chargenav {
 
+/// The node's fusion options of a preset: fusion_preset(p, control_period_s) with
+/// `fusion.replan.mode` background (ReplanMode): a robot's control cycle never waits
+/// for a global plan (docs/ros.md; docs/performance.md, BM_ReplanCycle). The parameter
+/// `~fusion/replan/mode` sets another (next_cycle: reproducible from a bag).
+FusionOptions navigator_fusion_preset(Preset p, double control_period_s);
+
 /// The navigation node's options: its parameters, by the declared names of
 /// navigator_option_set() (the scenario files' names: `global.*`, `dwa.*`, `fusion.*`,
 /// `robot.*`, and the node's own below).
@@ -39,8 +45,8 @@ struct NavigatorOptions {
   /// The preset the fusion options start from (a selector: set first).
   Preset preset = Preset::improved;
   /// The fused planner's options (a scenario's `overrides` block: `global.*`, `smoothing.*`,
-  /// `dwa.*`, `fusion.*`).
-  FusionOptions fusion = fusion_preset(Preset::improved, 0.1);
+  /// `dwa.*`, `fusion.*`); the node's defaults (navigator_fusion_preset()).
+  FusionOptions fusion = navigator_fusion_preset(Preset::improved, 0.1);
   /// The robot (a scenario's `robot` block).
   RobotModel robot = default_mecanum_robot();
   /// > 0: the robot is a disc of this radius (m), a shortcut for robot.footprint.shape
