@@ -19,13 +19,20 @@
 //   configuration space, improved A*, Bezier smoothing, key points); /smooth:0 the
 //   same without the smoothing, to show its share. Counters: sense_ms (add_obstacles
 //   and the field), plan_ms (plan_global), search_ms (the A* of the ladder).
+// - BM_ReplanCycle/mode: the control cycle that triggers that re-plan, through a
+//   FusedController, under ReplanOptions::mode sync, next_cycle and background.
 // No number here is asserted anywhere.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <string>
+#include <thread>
+#include <vector>
 
+#include "chargenav/fusion/fused_controller.hpp"
 #include "chargenav/fusion/fusion.hpp"
 #include "chargenav/fusion/sensing.hpp"
 #include "chargenav/grid/map_io.hpp"
@@ -215,6 +222,90 @@ void BM_Replan(benchmark::State& state) {
   state.counters["plan_ms"] = 1e3 * plan_s / std::max(n, 1);
 }
 
+/// The median of `v` (sorted in place).
+double median(std::vector<double>& v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+/// BM_ReplanCycle/mode: the control cycle that triggers a re-plan, as a robot sees it: a
+/// FusedController on the facility (improved, as run_episode builds it) at the pose of
+/// BM_Replan, and one step() whose perception reveals BM_Replan's pallet on the path.
+/// mode 0 = sync (the step plans), 1 = next_cycle, 2 = background (ReplanOptions::mode:
+/// the step hands the plan to the worker thread and returns). The timed work is that one
+/// step (manual time); not timed: the controller, its start(), a plain step before, and
+/// the steps until the new path is adopted (background: one per control period, slept).
+/// Counters: trigger_ms (median of the triggering steps), plain_ms (median of a step
+/// without a re-plan), adopt_ms (median of the step that adopts: next_cycle waits there),
+/// adopted_after (steps after the trigger until adopted, mean), found.
+void BM_ReplanCycle(benchmark::State& state) {
+  const Scenario sc = scenario();
+  FusionOptions opt = sc.options(Preset::improved);
+  opt.replan.mode = static_cast<ReplanMode>(state.range(0));
+  const double T = sc.episode.control_period_s;
+  const ControllerGoal goal{sc.goal, false, sc.episode.goal_tolerance_m};
+  const GridMap& known = sc.known;
+  const GlobalPlan first = plan_global(known, DistanceField::compute(known), sc.start.position(),
+                                       sc.goal.position(), sc.robot, opt);
+  if (!first.found) {
+    state.SkipWithError("no initial plan");
+    return;
+  }
+  auto along = [&](double s) {  // the point at arc length s of the first plan, and its heading
+    for (std::size_t i = 1; i < first.path.size(); ++i) {
+      const Vec2 d = first.path[i] - first.path[i - 1];
+      if (s <= norm(d)) return Pose2{first.path[i - 1].x + d.x * s / norm(d), first.path[i - 1].y + d.y * s / norm(d),
+                                     std::atan2(d.y, d.x)};
+      s -= norm(d);
+    }
+    return Pose2{first.path.back().x, first.path.back().y, 0.0};
+  };
+  const Pose2 robot = along(10.0), pallet = along(20.0);
+  std::vector<Cell> cells;
+  const Cell lo = known.world_to_cell(pallet.position() - Vec2{0.5, 0.5});
+  const Cell hi = known.world_to_cell(pallet.position() + Vec2{0.5, 0.5});
+  for (int y = lo.y; y <= hi.y; ++y)
+    for (int x = lo.x; x <= hi.x; ++x) cells.push_back(Cell{x, y});
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> trigger, plain, adopt;
+  double after = 0.0;
+  bool found = true;
+  for (auto _ : state) {
+    FusedController ctl(sc.robot, opt, known, goal, {.control_period_s = T});
+    if (!ctl.start(0.0, robot)) {
+      state.SkipWithError("start found no plan");
+      return;
+    }
+    double t = T;
+    auto t0 = Clock::now();
+    (void)ctl.step(t, robot, Twist2{});
+    plain.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    t += T;
+    t0 = Clock::now();
+    ControlStep s = ctl.step(t, robot, Twist2{}, Perception{.obstacle_cells = cells});
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    state.SetIterationTime(dt);
+    trigger.push_back(dt);
+    int n = 0;
+    while (!s.replanned && n < 1000) {
+      if (opt.replan.mode == ReplanMode::background) std::this_thread::sleep_for(std::chrono::duration<double>(T));
+      t += T;
+      ++n;
+      t0 = Clock::now();
+      s = ctl.step(t, robot, Twist2{});
+      if (s.replanned) adopt.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    found = found && s.replan_found;
+    after += n;
+  }
+  state.counters["trigger_ms"] = 1e3 * median(trigger);
+  state.counters["plain_ms"] = 1e3 * median(plain);
+  state.counters["adopt_ms"] = 1e3 * median(adopt);
+  state.counters["adopted_after"] = after / static_cast<double>(std::max<std::size_t>(trigger.size(), 1));
+  state.counters["found"] = found ? 1.0 : 0.0;
+}
+
+BENCHMARK(BM_ReplanCycle)->ArgName("mode")->Arg(0)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(7);
 BENCHMARK(BM_Replan)->ArgName("smooth")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(10);
 BENCHMARK(BM_PlanProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_LoadFieldsSearchSmooth)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
