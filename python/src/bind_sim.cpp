@@ -183,6 +183,7 @@ py::object step_record(const ControlStep& s) {
   d["replanned"] = s.replanned;
   d["replan_reason"] = std::string(to_string(s.replan_reason));
   d["replan_found"] = s.replan_found;
+  d["replan_started"] = s.replan_started;  // fusion.replan.mode next_cycle / background
   d["new_obstacle_cells"] = s.new_obstacle_cells;
   d["key_index"] = s.key_index;
   d["target"] = py::make_tuple(s.target.x, s.target.y);
@@ -399,7 +400,9 @@ Not thread-safe: one per thread.
 One control cycle at time t (s, non-decreasing), the robot at `pose` (x, y, theta) with
 body twist `twist`; obstacle_cells: cells newly seen blocked; moving: the moving
 obstacles seen now. Returns a Record: command (vx, vy, wz), mode, dwa_status, replanned,
-replan_reason, replan_found, key_index, target, path_s, heading_weight, dwa_time_s.
+replan_reason, replan_found, replan_started (a re-plan handed to the worker thread under
+fusion.replan.mode next_cycle or background; a later step adopts it), key_index, target,
+path_s, heading_weight, dwa_time_s.
 RuntimeError before a successful start().
 )doc");
   fc.def(
