@@ -155,16 +155,19 @@ nlohmann::json fields_json(const T& r) {
 
 /// The rows {name, value} of `r`'s field list (for_each_field), for the text tables:
 /// the same fields under the same names as fields_json. Reals with 6 significant
-/// digits, flags yes/no, a non-finite OrNull as "-".
+/// digits, flags yes/no, a non-finite OrNull as "-". `fixed_time_s`: a real whose name
+/// ends in `time_s` (wall clock) with 6 decimals instead, so that the column's width does
+/// not change from run to run with the clock (`plan`'s tables).
 template <class T>
-void add_field_rows(Table& t, const T& r) {
+void add_field_rows(Table& t, const T& r, bool fixed_time_s = false) {
   for_each_field(r, [&](std::string_view name, const auto& v) {
     using V = std::decay_t<decltype(v)>;
     std::string text;
     if constexpr (std::is_same_v<V, OrNull>) text = v.finite() ? fmt_g(v.value, 6) : "-";
     else if constexpr (std::is_same_v<V, std::string_view>) text = std::string(v);
     else if constexpr (std::is_same_v<V, bool>) text = v ? "yes" : "no";
-    else if constexpr (std::is_floating_point_v<V>) text = fmt_g(v, 6);
+    else if constexpr (std::is_floating_point_v<V>)
+      text = fixed_time_s && name.ends_with("time_s") ? fmt(v, 6) : fmt_g(v, 6);
     else text = std::to_string(v);
     t.row({std::string(name), text});
   });

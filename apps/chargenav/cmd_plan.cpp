@@ -208,13 +208,13 @@ int run_plan(const PlanArgs& a) {
   // NB: the rows are the JSON's fields under its names (add_field_rows walks the same
   // lists as fields_json): the metrics, the plan's figures, then the smoothing's.
   Table t({"metric", "value"});
-  add_field_rows(t, m);
-  add_field_rows(t, figures);
+  add_field_rows(t, m, true);
+  add_field_rows(t, figures, true);
   if (rect_clearance) t.row({"footprint_min_clearance_m", fmt_g(*rect_clearance, 6)});
   std::cout << t.str();
   if (sm) {
     Table st({"smoothing (bezier)", "value"});
-    add_field_rows(st, SmoothingReport{*sm, !curvature_failed, curvature_failed && a.accept_curvature_violation});
+    add_field_rows(st, SmoothingReport{*sm, !curvature_failed, curvature_failed && a.accept_curvature_violation}, true);
     std::cout << st.str();
   }
   return exit_code;

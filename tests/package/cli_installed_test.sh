@@ -8,7 +8,7 @@
 #   2. built;
 #   3. run: its --version (the same version number), a `plan --smooth bezier` and a
 #      `plan --json` on a shipped map print what the in-tree CLI prints (the timings,
-#      *_time_s, left out: wall clock).
+#      *time_s, left out: wall clock).
 # Usage: cli_installed_test.sh SOURCE_DIR PREFIX WORK_DIR GENERATOR CXX IN_TREE_CLI [LAUNCHER]
 set -euo pipefail
 src=$1 prefix=$2 work=$3 generator=$4 cxx=$5 in_tree=$6 launcher=${7:-}
@@ -53,7 +53,7 @@ map=$src/data/maps/paper_20x20.txt
 "$cli" plan "$map" --planner improved --smooth bezier >"$work/plan.installed" || fail "'chargenav plan $map' failed"
 "$in_tree" plan "$map" --planner improved --smooth bezier >"$work/plan.tree"
 grep -q '^length_m ' "$work/plan.installed" || { cat "$work/plan.installed"; fail "the plan printed no length_m"; }
-if ! diff <(grep -v '_time_s' "$work/plan.tree") <(grep -v '_time_s' "$work/plan.installed"); then
+if ! diff <(grep -v 'time_s' "$work/plan.tree") <(grep -v 'time_s' "$work/plan.installed"); then
   fail "'plan $map' prints differently from the in-tree CLI (above: < in-tree, > installed)"
 fi
 # The JSON too (its "options" object is the library's search_options_json()).
