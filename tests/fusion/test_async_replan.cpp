@@ -107,7 +107,9 @@ struct Robot {
   Pose2 pose{1.0, 4.0, 0.0};
   Twist2 twist{};
   double t = 0.0;
+  Pose2 stepped{};  ///< the pose of the last step
   ControlStep step(FusedController& ctl, const Perception& p = {}) {
+    stepped = pose;
     const ControlStep s = ctl.step(t, pose, twist, p);
     twist = accelerate_toward(ctl.robot(), twist, s.command, 0.1);
     pose = integrate_twist(pose, twist, 0.1);
@@ -125,7 +127,8 @@ TEST(AsyncReplan, TheTriggeringStepReturnsBeforeThePlanIsDone) {
     Robot r;
     ASSERT_TRUE(ctl.start(0.0, r.pose));
     for (int i = 0; i < 5; ++i) r.step(ctl);
-    const std::vector<Cell> box = box_at(ctl.known_map().grid(), 6.0, 4.0);
+    const std::vector<Cell> box = box_at(ctl.known_map().grid(), 9.0, 4.0);
+    const Pose2 at_trigger = r.pose;
     const ControlStep s = r.step(ctl, Perception{.obstacle_cells = box});
     // The planner is blocked on the latch, and step() has returned.
     EXPECT_FALSE(planner.released());
@@ -136,8 +139,9 @@ TEST(AsyncReplan, TheTriggeringStepReturnsBeforeThePlanIsDone) {
     EXPECT_TRUE(ctl.plan().path.back().y == 4.0);  // still the old plan
     planner.wait_entered();
     if (mode == ReplanMode::background) {
-      // Steps go on on the old path while the plan runs.
-      for (int i = 0; i < 3; ++i) {
+      // Steps go on on the old path while the plan runs: the robot drives on, > 2 m,
+      // further than the path tracking's own search window reaches.
+      for (int i = 0; i < 35; ++i) {
         const ControlStep b = r.step(ctl);
         EXPECT_FALSE(b.replanned);
         EXPECT_FALSE(b.replan_started);
@@ -145,11 +149,18 @@ TEST(AsyncReplan, TheTriggeringStepReturnsBeforeThePlanIsDone) {
     }
     planner.release();
     bool adopted = false;
+    ControlStep a;
     for (int i = 0; i < 2000 && !adopted; ++i) {
-      adopted = r.step(ctl).replanned;
+      a = r.step(ctl);
+      adopted = a.replanned;
       if (!adopted) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    EXPECT_TRUE(adopted);
+    ASSERT_TRUE(adopted);
+    // The plan started where the robot was at the trigger; the adopting step tracks it
+    // from where the robot is now (its projection, the key point ahead of it).
+    EXPECT_LT(distance(ctl.path().point_at(a.path_s), r.stepped.position()), 0.3);
+    EXPECT_GE(ctl.plan().key_points[a.key_index].s, a.path_s - 1e-9);
+    if (mode == ReplanMode::background) EXPECT_GT(distance(at_trigger.position(), r.stepped.position()), 2.5);
     if (mode == ReplanMode::next_cycle) EXPECT_EQ(planner.log().size(), 2u);  // the start's, the re-plan's
     EXPECT_TRUE(planner.released_in_time());
     EXPECT_FALSE(ctl.replan_pending());
