@@ -243,10 +243,10 @@ void BM_ReplanCycle(benchmark::State& state) {
   FusionOptions opt = sc.options(Preset::improved);
   opt.replan.mode = static_cast<ReplanMode>(state.range(0));
   const double T = sc.episode.control_period_s;
-  const ControllerGoal goal{sc.goal, false, sc.episode.goal_tolerance_m};
-  const GridMap& known = sc.known;
-  const GlobalPlan first = plan_global(known, DistanceField::compute(known), sc.start.position(),
-                                       sc.goal.position(), sc.robot, opt);
+  const ControllerGoal goal{sc.task.goal, false, sc.episode.goal_tolerance_m};
+  const GridMap& known = sc.world->known;
+  const GlobalPlan first = plan_global(known, DistanceField::compute(known), sc.task.start.position(),
+                                       sc.task.goal.position(), sc.robot, opt);
   if (!first.found) {
     state.SkipWithError("no initial plan");
     return;
