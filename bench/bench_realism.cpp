@@ -21,6 +21,9 @@
 //   realtime_x would be on an idle core), cycle_ms (run_episode's mean cycle wall time),
 //   goal (1: reached it), target_met (realtime_x >= 50).
 //
+// - BM_ScanMatch/<scenario>: one scan matched against the static map (FusionOptions::
+//   localisation), microseconds; counters inliers, error_m.
+//
 // No number here is asserted anywhere; tests never time anything.
 #include <benchmark/benchmark.h>
 
@@ -41,6 +44,8 @@
 #include "chargenav/sim/scenario.hpp"
 #include "chargenav/fusion/sensing.hpp"
 #include "chargenav/sim/world.hpp"
+#include "chargenav/perception/ray_cast.hpp"
+#include "chargenav/perception/scan_matcher.hpp"
 
 namespace {
 
@@ -83,6 +88,8 @@ HandEpisode drive(const Scenario& sc, const FusionOptions& opt_in, std::uint64_t
   FusionOptions opt = opt_in;
   opt.dwa.control_period_s = eo.control_period_s;
   if (eo.realism.recovery) opt.recovery.enabled = true;
+  if (eo.realism.compensate_latency && opt.command_latency_cycles == 0)
+    opt.command_latency_cycles = eo.realism.latency_cycles;
   WorldOptions wo = eo.world;
   wo.social_pedestrians = wo.social_pedestrians || eo.realism.social_pedestrians;
   World world(sc.truth(), sc.world->moving, seed, wo);
@@ -236,6 +243,39 @@ void BM_RosEpisode(benchmark::State& state, const std::string& rel) {
   state.counters["target_met"] = x >= 50.0 ? 1.0 : 0.0;
   state.SetLabel(std::string(to_string(r.outcome)) + ", " + std::to_string(r.cycles) + " cycles");
 }
+
+/// One ScanMatcher::match() of a noiseless 360-beam, 8 m scan taken at the start of the
+/// scenario, from a guess 0.1 m and 0.02 rad off, on the static map at the DWA's
+/// resolution (what FusedController matches against). Counters: inliers, error_m (the
+/// matched pose's distance to the truth).
+void BM_ScanMatch(benchmark::State& state, const std::string& rel) {
+  const Scenario sc = load_realistic(rel);
+  const GridMap& known = sc.world->known;
+  const GridMap fine = upsample_map(known, dwa_map_factor(known, sc.episode.dwa_map));
+  const GridMap truth = upsample_map(sc.truth(), dwa_map_factor(known, sc.episode.dwa_map));
+  ScanMatcher sm(fine);
+  const Pose2 at = sc.task.start;
+  LaserScan scan;
+  scan.angle_min = -3.14159265358979;
+  scan.angle_increment = 2.0 * 3.14159265358979 / 360.0;
+  scan.range_max = 8.0;
+  for (int i = 0; i < 360; ++i) {
+    const double a = at.theta + scan.angle(static_cast<std::size_t>(i));
+    scan.ranges.push_back(cast_ray_grid(truth, at.position(), Vec2{std::cos(a), std::sin(a)}, 8.0));
+  }
+  const Pose2 guess{at.x + 0.08, at.y - 0.06, at.theta + 0.02};
+  const FusionOptions& opt = sc.variant(sc.default_variant).options;
+  ScanMatch m;
+  for (auto _ : state) {
+    m = sm.match(scan, guess, opt.localisation);
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["inliers"] = m.inliers;
+  state.counters["error_m"] = distance(m.pose.position(), at.position());
+}
+
+BENCHMARK_CAPTURE(BM_ScanMatch, parking_garage, std::string("parking_garage.yaml"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ScanMatch, facility_0_05, std::string("facility/res_0.05/facility_scenario.yaml"))->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_CAPTURE(BM_Cycle, parking_garage, std::string("parking_garage.yaml"), 1.0)
     ->Unit(benchmark::kMillisecond)
