@@ -9,6 +9,7 @@
 #include "chargenav/fusion/fused_controller.hpp"
 #include "chargenav/perception/ray_cast.hpp"
 #include "chargenav/robot/motion.hpp"
+#include "../perception/scan_test_util.hpp"
 
 namespace chargenav {
 namespace {
@@ -23,19 +24,7 @@ GridMap room() {
   return g;
 }
 
-LaserScan scan_at(const GridMap& world, const Pose2& pose, double stamp) {
-  LaserScan s;
-  s.stamp = stamp;
-  s.angle_min = -std::numbers::pi;
-  s.angle_increment = 2.0 * std::numbers::pi / 360.0;
-  s.range_min = 0.05;
-  s.range_max = 8.0;
-  for (int i = 0; i < 360; ++i) {
-    const double a = pose.theta + s.angle_min + i * s.angle_increment;
-    s.ranges.push_back(cast_ray_grid(world, pose.position(), Vec2{std::cos(a), std::sin(a)}, s.range_max));
-  }
-  return s;
-}
+LaserScan scan_at(const GridMap& world, const Pose2& pose, double stamp) { return test::grid_scan(world, pose, stamp); }
 
 /// Drives 40 cycles from (1.5, 1.5) toward (10, 6) with the estimate off the truth by
 /// `offset`, the scans taken at the true pose; returns the largest error of the pose

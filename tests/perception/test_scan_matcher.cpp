@@ -8,6 +8,7 @@
 #include "chargenav/core/random.hpp"
 #include "chargenav/perception/ray_cast.hpp"
 #include "chargenav/perception/scan_matcher.hpp"
+#include "scan_test_util.hpp"
 
 namespace chargenav {
 namespace {
@@ -26,20 +27,8 @@ GridMap room() {
   return m;
 }
 
-/// A 360-beam scan of `world` (edge blocked) from `pose`, 8 m range, with range noise.
 LaserScan scan_of(const GridMap& world, const Pose2& pose, Rng* noise = nullptr, double sigma = 0.0) {
-  LaserScan s;
-  s.angle_min = -std::numbers::pi;
-  s.angle_increment = 2.0 * std::numbers::pi / 360.0;
-  s.range_min = 0.05;
-  s.range_max = 8.0;
-  for (int i = 0; i < 360; ++i) {
-    const double a = pose.theta + s.angle_min + i * s.angle_increment;
-    double r = cast_ray_grid(world, pose.position(), Vec2{std::cos(a), std::sin(a)}, s.range_max);
-    if (noise != nullptr && std::isfinite(r)) r += noise->normal(0.0, sigma);
-    s.ranges.push_back(r);
-  }
-  return s;
+  return test::grid_scan(world, pose, 0.0, noise, sigma);
 }
 
 void expect_same(const Pose2& a, const Pose2& b) {

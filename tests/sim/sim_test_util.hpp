@@ -25,6 +25,17 @@ struct SensedMap : KnownMap {
 };
 
 
+/// The smallest valid scenario file (six lines, the map beside it as map.txt): the
+/// base the bad-scenario tests add their one bad line to.
+inline std::string minimal_scenario_yaml() {
+  return "map: map.txt\n"               // 1
+         "start: {x: 0.5, y: 0.5}\n"    // 2
+         "goal: {x: 9.5, y: 4.5}\n"     // 3
+         "robot:\n"                     // 4
+         "  kind: mecanum\n"            // 5
+         "  footprint: {shape: circle, radius_m: 0.3}\n";  // 6
+}
+
 inline std::string scenario_dir() { return std::string(CHARGENAV_SOURCE_DIR) + "/data/scenarios"; }
 
 /// The third-party benchmark data folder (CHARGENAV_SHARED_DATA, default the repository's

@@ -143,12 +143,7 @@ class BadScenario : public ::testing::Test {
   }
 
   static std::string base() {
-    return "map: map.txt\n"               // 1
-           "start: {x: 0.5, y: 0.5}\n"    // 2
-           "goal: {x: 9.5, y: 4.5}\n"     // 3
-           "robot:\n"                     // 4
-           "  kind: mecanum\n"            // 5
-           "  footprint: {shape: circle, radius_m: 0.3}\n";  // 6
+    return test::minimal_scenario_yaml();
   }
   fs::path dir_;
 };

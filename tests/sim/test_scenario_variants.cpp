@@ -46,12 +46,7 @@ class Variants : public ::testing::Test {
     }
   }
   static std::string base() {
-    return "map: map.txt\n"                                   // 1
-           "start: {x: 0.5, y: 0.5}\n"                        // 2
-           "goal: {x: 9.5, y: 4.5}\n"                         // 3
-           "robot:\n"                                         // 4
-           "  kind: mecanum\n"                                // 5
-           "  footprint: {shape: circle, radius_m: 0.3}\n"    // 6
+    return test::minimal_scenario_yaml() +                     // 1-6
            "overrides:\n"                                     // 7
            "  improved: {dwa: {safety_margin_m: 0.05}}\n";    // 8
   }
