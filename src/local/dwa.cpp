@@ -77,6 +77,10 @@ DwaOptions improved_dwa() {
   // NB: when nothing is admissible, the sample that keeps the most clearance instead of
   // the brake (a Mecanum base strafes or backs away from what keeps coming; issue 9).
   o.escape.enabled = true;
+  // NB: a static contact is certain, a predicted (tracked, grown) moving disc is not: the
+  // escape keeps clear of the walls first (0.14; under realistic, paper_moving 194 ->
+  // 200/200 and no active contact; the ideal results unchanged).
+  o.escape.static_first = true;
   return o;
 }
 
@@ -357,7 +361,7 @@ int DwaPlanner::normalise_and_select(const Cycle& cy) {
 void DwaPlanner::fallback(const DwaContext& ctx, const CriticContext& cc, bool unsafe_now, DwaResult& res) {
   res.status = unsafe_now ? DwaStatus::start_in_collision : DwaStatus::no_admissible;
   res.command = stop_command(ctx);
-  if (options_.escape.enabled) escape(ctx, cc, res);
+  if (options_.escape.enabled) escape(ctx, cc, unsafe_now, res);
 }
 
 DwaResult DwaPlanner::check(const DwaContext& ctx, const Twist2& twist) {

@@ -1,6 +1,7 @@
 /// DwaPlanner's fallback when nothing is admissible: the escape manoeuvre
 /// (EscapeOptions; docs/dwa.md, "Escape").
 #include <algorithm>
+#include <limits>
 
 #include "chargenav/local/dwa.hpp"
 
@@ -24,7 +25,16 @@ void DwaPlanner::make_escape_targets() {
   escape_poses_.resize(static_cast<std::size_t>(steps_ + 1));
 }
 
-void DwaPlanner::escape(const DwaContext& ctx, const CriticContext& cc, DwaResult& res) {
+int DwaPlanner::exit_index(const Trajectory& tr, const CriticContext& cc) const noexcept {
+  const int n = static_cast<int>(tr.poses.size());
+  for (int k = n; k >= 1; --k) {
+    const Trajectory one{tr.twist, tr.dt, tr.poses.subspan(static_cast<std::size_t>(k - 1), 1)};
+    if (critics_.dist.evaluate(one, cc).first_unsafe == 0) return k + 1;
+  }
+  return 1;
+}
+
+void DwaPlanner::escape(const DwaContext& ctx, const CriticContext& cc, bool unsafe_now, DwaResult& res) {
   // NB: each manoeuvre is judged on poses 1..m (pose 0, today's, is shared), with
   // the moving obstacles one step on as well: first the time to its first unsafe
   // pose, then its smallest clearance. The zero target comes first (ties: stop).
@@ -45,21 +55,32 @@ void DwaPlanner::escape(const DwaContext& ctx, const CriticContext& cc, DwaResul
   CriticContext statics = shifted;
   statics.moving = {};
   const bool static_first = options_.escape.static_first && !shifted.moving.empty();
-  int best_static = -1, best_safe = -1;
+  const bool exit_first = options_.escape.exit_first && unsafe_now;
+  // NB: every key is "larger is better": exit indices enter negated.
+  int best_static = std::numeric_limits<int>::min(), best_safe = std::numeric_limits<int>::min();
   double best_cl = -1e300;
+  ClearanceEval best_ev{};
   const Twist2* best_target = nullptr;
   for (const Twist2& target : escape_targets_) {
     manoeuvre(ctx.pose, ctx.velocity, target, buf);
     const Trajectory tr{target, dt, std::span<const Pose2>(buf.data() + 1, m)};
     const ClearanceEval ev = critics_.dist.evaluate(tr, shifted);
-    // NB: without moving obstacles the static ranking is the overall one.
-    const int st = static_first ? critics_.dist.evaluate(tr, statics).first_unsafe : 0;
-    if (st > best_static ||
-        (st == best_static && (ev.first_unsafe > best_safe ||
-                               (ev.first_unsafe == best_safe && ev.min_clearance > best_cl + 1e-12)))) {
+    int st = 0, safe = ev.first_unsafe;
+    double cl = ev.min_clearance;
+    if (exit_first) {
+      // Out of the unsafe region soonest, then farthest from everything at the end.
+      if (static_first) st = -exit_index(tr, statics);
+      safe = -exit_index(tr, shifted);
+      cl = critics_.dist.evaluate(Trajectory{target, dt, tr.poses.last(1)}, shifted).min_clearance;
+    } else if (static_first) {
+      // NB: without moving obstacles the static ranking is the overall one.
+      st = critics_.dist.evaluate(tr, statics).first_unsafe;
+    }
+    if (st > best_static || (st == best_static && (safe > best_safe || (safe == best_safe && cl > best_cl + 1e-12)))) {
       best_static = st;
-      best_safe = ev.first_unsafe;
-      best_cl = ev.min_clearance;
+      best_safe = safe;
+      best_cl = cl;
+      best_ev = ev;
       best_target = &target;
     }
   }
@@ -73,8 +94,8 @@ void DwaPlanner::escape(const DwaContext& ctx, const CriticContext& cc, DwaResul
   cand.twist = accelerate_toward(robot_, ctx.velocity, *best_target, options_.control_period_s);
   if (!robot_.holonomic()) cand.twist.vy = 0.0;
   cand.escape_manoeuvre = true;
-  cand.min_clearance = best_cl;
-  cand.safe_time = dt * (best_safe - 1);
+  cand.min_clearance = best_ev.min_clearance;
+  cand.safe_time = dt * (best_ev.first_unsafe - 1);
   res.escape = static_cast<int>(i);
   res.escape_target = *best_target;
   res.command = cand.twist;

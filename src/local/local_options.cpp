@@ -121,6 +121,8 @@ void visit_passages_and_escape(OptionVisitor& v, O& o) {
   v.flag(CHARGENAV_MEMBER(o, escape.static_first),
          "rank manoeuvres by their time clear of the static obstacles first, then of everything");
   v.integer(CHARGENAV_MEMBER(o, escape.targets.wz), 1, 100, "target values of wz");
+  v.flag(CHARGENAV_MEMBER(o, escape.exit_first),
+         "start already unsafe: rank manoeuvres by how soon they are safe for good, then by their end clearance");
 }
 
 /// The buffer limits, prediction and the critics' variants.

@@ -670,3 +670,39 @@ TEST(Dwa, EscapeMovesAwayWhenNothingIsAdmissible) {
   EXPECT_LT(hit, 0.0);
   EXPECT_GT(away, 0.0);
 }
+
+// escape.exit_first: standing with the covering discs 2 cm into a wall (the rectangle
+// itself 2 cm clear), every manoeuvre's first pose is unsafe, so the time to the first
+// unsafe pose cannot tell them apart. Ranked by how soon they are safe for good, the
+// robot moves off the wall and the DWA has admissible samples again within a few cycles.
+TEST(Dwa, EscapeExitFirstLeavesAWallItsDiscsOverlap) {
+  GridMap m(80, 60, 0.05);
+  fill_rect(m, 0.0, 4.0, 0.0, 0.5);  // the wall: y < 0.5
+  const DistanceField f = DistanceField::compute(m);
+  auto cycles_to_ok = [&](bool exit_first, Twist2* first_command) -> int {
+    DwaOptions o = parking_options();
+    EXPECT_TRUE(o.escape.enabled);
+    o.escape.exit_first = exit_first;
+    DwaPlanner dwa(parking_robot(), o);
+    Pose2 p{2.0, 0.5 + 0.25 + 0.02, 0.0};
+    Twist2 v{};
+    for (int i = 0; i < 30; ++i) {
+      const DwaResult d = dwa.plan(context(p, v, {3.5, p.y}, &m, &f));
+      if (i == 0) {
+        EXPECT_EQ(d.status, DwaStatus::start_in_collision);
+        *first_command = d.command;
+      }
+      if (d.status == DwaStatus::ok) return i;
+      v = accelerate_toward(dwa.robot(), v, d.command, 0.1);
+      p = integrate_twist(p, v, 0.1);
+    }
+    return 30;
+  };
+  Twist2 with_cmd, without_cmd;
+  const int with = cycles_to_ok(true, &with_cmd), without = cycles_to_ok(false, &without_cmd);
+  std::cout << "[ discs 2 cm into a wall ] cycles until admissible: exit_first " << with << ", without " << without
+            << "; first command vy " << with_cmd.vy << " / " << without_cmd.vy << "\n";
+  EXPECT_GT(with_cmd.vy, 0.0);  // off the wall (body +y is world +y at heading 0)
+  EXPECT_LE(with, 5);
+  EXPECT_LT(with, without);
+}

@@ -132,8 +132,19 @@ struct EscapeOptions {
   /// by how long they stay safe of everything, then by their smallest clearance. A
   /// static contact is certain; a predicted moving obstacle (a track grown by its
   /// uncertainty) is not: ranked together, a manoeuvre fled a tracked disc into a post
-  /// (map_circular under the lidar). false: one ranking over both (before 0.13).
+  /// (map_circular under the lidar). false (the default, and the traditional preset,
+  /// which does not escape): one ranking over both; improved_dwa() sets it (0.14).
   bool static_first = false;
+  /// When the start pose is already unsafe (DwaStatus::start_in_collision), rank
+  /// manoeuvres by how soon they leave the unsafe region for good (the first pose from
+  /// which every later one is safe: sooner is better; the static obstacles first with
+  /// static_first), then by the clearance of their last pose. The time to the first
+  /// unsafe pose, the ranking otherwise, is 0 for every manoeuvre then, and the smallest
+  /// clearance is that of the poses still overlapping: it hardly differs between them
+  /// (the static bound is read per cell), so the zero twist won the tie and the robot
+  /// stood, its covering discs a centimetre into a wall, until the recovery gave up.
+  /// false: the one ranking for both cases (before 0.14).
+  bool exit_first = false;
 };
 
 /// Size limits, checked by DwaOptions::validate() (so before DwaPlanner allocates its
@@ -335,7 +346,10 @@ class DwaPlanner {
   void fallback(const DwaContext& ctx, const CriticContext& cc, bool unsafe_now, DwaResult& res);
   /// The escape manoeuvre (EscapeOptions): the best target, appended as the last
   /// candidate and commanded, when there is one.
-  void escape(const DwaContext& ctx, const CriticContext& cc, DwaResult& res);
+  void escape(const DwaContext& ctx, const CriticContext& cc, bool unsafe_now, DwaResult& res);
+  /// The first of poses 1..n of `tr` from which every later pose is safe under `cc`
+  /// (n + 1: the last pose is unsafe), judged one pose at a time from the end.
+  int exit_index(const Trajectory& tr, const CriticContext& cc) const noexcept;
   /// The escape's target grid over Vs (the constructor's, fixed per planner).
   void make_escape_targets();
   /// Whether this planner's critics need every rollout pose stored (a user critic, or
