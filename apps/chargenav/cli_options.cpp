@@ -167,7 +167,7 @@ std::string describe_options(const SearchOptions& o) {
       shown.emplace_back(n);
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const auto* f = set.find(shown[i]);
-    s += (i ? ", " : "") + f->leaf() + " " + format_option_value(set.value(o, f->name), true);
+    s += (i ? ", " : "") + f->flag_leaf() + " " + format_option_value(set.value(o, f->name), true);
   }
   return s + ")";
 }

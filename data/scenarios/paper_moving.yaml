@@ -39,7 +39,7 @@ moving_obstacles:
      position: [17.5, 11.5], heading_deg: random}
 overrides:
   common:
-    dwa: {safety_margin_m: 0.05}
+    dwa: {safety: {safety_margin_m: 0.05}}
   improved:
     # The paper's own improved A* (the literal Eq. 3-8), as Table 5 used it; without
     # this line the preset plans with the physical-units reading (docs/search.md).

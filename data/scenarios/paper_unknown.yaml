@@ -34,7 +34,7 @@ unknown_obstacles:
   - {name: bar_west, cells: [3, 5, 5, 5]}        # the traditional route's leg x = 4.5
 overrides:
   common:
-    dwa: {safety_margin_m: 0.05}
+    dwa: {safety: {safety_margin_m: 0.05}}
   improved:
     # The paper's own improved A* (the literal Eq. 3-8), as Table 5 used it; without
     # this line the preset plans with the physical-units reading (docs/search.md).

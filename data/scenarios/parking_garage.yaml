@@ -20,7 +20,7 @@ robot:
 preset: improved
 sensor: {range_m: 5.0}
 control_period_s: 0.1
-dwa_map_resolution_m: 0.1   # the DWA reads the map split into 0.1 m cells
+dwa_map: {resolution_m: 0.1}   # the DWA reads the map split into 0.1 m cells
 time_limit_s: 150
 goal_tolerance_m: 0.2
 on_collision: stop

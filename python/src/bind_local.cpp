@@ -52,17 +52,18 @@ RobotModel make_robot(const std::string& kind, const py::kwargs& kwargs) {
 }
 
 /// The preset's DWA options with the keyword options on top (validated): the declared
-/// DwaOptions names with '_' for '.' (weights_alpha, samples_vx, horizon_s,
+/// DwaOptions names and their old names with '_' for '.'
+/// (critics_head_weight or weights_alpha, samples_vx, horizon_s,
 /// dynamic_heading_gain, escape_targets_wz, ...) and the shorter spellings of before.
 DwaOptions make_dwa_options(const std::string& preset, double period, const py::kwargs& kwargs) {
   DwaOptions o = parse_preset(preset) == Preset::improved ? improved_dwa() : traditional_dwa();
   o.control_period_s = period;
   Kwargs kw(kwargs, "DwaPlanner");
-  const KeywordAliases aliases = {{"alpha", "weights.alpha"},
-                                  {"beta", "weights.beta"},
-                                  {"gamma", "weights.gamma"},
-                                  {"delta", "weights.delta"},
-                                  {"epsilon", "weights.epsilon"},
+  const KeywordAliases aliases = {{"alpha", "critics.head.weight"},
+                                  {"beta", "critics.dist.weight"},
+                                  {"gamma", "critics.vel.weight"},
+                                  {"delta", "critics.goal.weight"},
+                                  {"epsilon", "critics.align.weight"},
                                   {"vx_samples", "samples.vx"},
                                   {"vy_samples", "samples.vy"},
                                   {"wz_samples", "samples.wz"},

@@ -61,7 +61,7 @@ void declared_keywords(const OptionSet<T>& set, unsigned surface, Kwargs& kw, co
                        std::vector<OptionAssignment>& out) {
   for (const OptionSpec& f : set.fields()) {
     if (!f.on(surface) || std::find(skip.begin(), skip.end(), f.name) != skip.end()) continue;
-    if (auto v = keyword_value(f, kw, f.leaf())) out.emplace_back(f.name, std::move(*v));
+    if (auto v = keyword_value(f, kw, f.flag_leaf())) out.emplace_back(f.name, std::move(*v));
   }
 }
 
@@ -85,8 +85,9 @@ std::vector<OptionAssignment> keyword_options(const std::vector<OptionSpec>& fie
   for (const OptionSpec& f : fields) {
     if (!f.on(surface) || std::find(skip.begin(), skip.end(), f.name) != skip.end()) continue;
     std::vector<std::string> keys = {underscored(f.name)};
+    if (!f.alias.empty()) keys.push_back(underscored(f.alias));
     for (const auto& [key, name] : aliases)
-      if (name == f.name) keys.push_back(key);
+      if (f.named(name)) keys.push_back(key);
     std::string from;
     for (const std::string& key : keys) {
       std::optional<OptionValue> v = keyword_value(f, kw, key);

@@ -9,7 +9,7 @@ robot:
   footprint: {shape: circle, radius_m: 0.25}
   velocity: {vx_min: -0.3, vx_max: 1.0, vy_max: 0.6, wz_max: 1.5}
   accel: {ax: 1.0, ay: 1.0, awz: 2.0}
-dwa: {safety_margin_m: 0.05}
+dwa: {safety: {safety_margin_m: 0.05}}
 global: {reading: paper}
 time_limit_s: 150     # the scenario's
 # The remedy of the realistic level (docs/simulation.md, "Realism"): the recovery behaviours.

@@ -15,11 +15,11 @@ robot:
 dwa:
   samples: {vx: 7, vy: 5, wz: 7}
   align: {enabled: true}
-  weights: {epsilon: 0.2}
+  critics: {align: {weight: 0.2}}
   stand_still: {only_when_blocked: true}
   escape: {enabled: true}
 smoothing: {collinear_nodes: merge}
 time_limit_s: 90      # the scenario's
 fusion:
-  inflation_radius_m: 0.304
+  inflation: {radius_m: 0.304}
   recovery: {enabled: true}

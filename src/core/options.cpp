@@ -115,8 +115,15 @@ std::string OptionSpec::leaf() const {
   return dot == std::string::npos ? name : name.substr(dot + 1);
 }
 
+std::string OptionSpec::flag_leaf() const {
+  const std::string& n = alias.empty() ? name : alias;
+  const std::size_t dot = n.rfind('.');
+  return dot == std::string::npos ? n : n.substr(dot + 1);
+}
+
 std::string OptionSpec::cli_flag(std::string_view prefix) const {
-  std::string s = "--" + std::string(prefix) + leaf();
+  // NB: the flags keep their spelling (flag_leaf) when a field's name became its member path.
+  std::string s = "--" + std::string(prefix) + flag_leaf();
   for (char& c : s)
     if (c == '_') c = '-';
   return s;
@@ -225,7 +232,8 @@ std::string option_rows_markdown(const std::vector<OptionDocRow>& rows, const st
   for (std::size_t i = 0; i < default_headers.size(); ++i) s += "---|";
   s += "---|\n";
   for (const OptionDocRow& r : rows) {
-    s += "| `" + r.name + "` | " + esc(r.accepts) + " |";
+    s += "| `" + r.name + "`" + (r.alias.empty() ? std::string() : " (also: `" + r.alias + "`)") + " | " + esc(r.accepts) +
+         " |";
     for (const std::string& d : r.defaults) s += " " + esc(d) + " |";
     s += " " + esc(r.doc) + " |\n";
   }

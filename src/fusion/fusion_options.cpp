@@ -28,12 +28,12 @@ namespace {
 
 template <class O>
 void visit_key_point(OptionVisitor& v, O& o) {
-  // NB: flat names (included without a prefix): the override block's key_* keys.
+  // NB: the old flat names (key_turn_deg, ...) are aliases (included with flat_alias).
   v.real(CHARGENAV_MEMBER(o, turn_deg), OptionBounds::open_closed(0.0, 180.0),
          "a vertex where the path has turned more than this (deg) since the last key point is one",
-         {.what = "an angle in (0, 180] deg", .name = "key_turn_deg"});
+         {.what = "an angle in (0, 180] deg", .alias = "key_turn_deg"});
   v.real(CHARGENAV_MEMBER(o, spacing_m), OptionBounds::non_negative(),
-         "... and one every this much arc length (m; 0 = never)", {.name = "key_spacing_m"});
+         "... and one every this much arc length (m; 0 = never)", {.alias = "key_spacing_m"});
 }
 
 }  // namespace
@@ -48,14 +48,14 @@ namespace {
 
 template <class O>
 void visit_inflation(OptionVisitor& v, O& o) {
-  // NB: flat names (included without a prefix): the override block's inflation_* keys.
+  // NB: the old flat names (inflation_radius_m, ...) are aliases (included with flat_alias).
   v.real(CHARGENAV_MEMBER(o, radius_m), OptionBounds::any(),
-         "the global path's inflation radius (m); < 0: the footprint discs' radius + inflation_margin_m",
-         {.what = "a finite number (m; < 0 = automatic)", .name = "inflation_radius_m"});
+         "the global path's inflation radius (m); < 0: the footprint discs' radius + inflation.margin_m",
+         {.what = "a finite number (m; < 0 = automatic)", .alias = "inflation_radius_m"});
   v.real(CHARGENAV_MEMBER(o, margin_m), OptionBounds::non_negative(), "added to the automatic radius (m)",
-         {.name = "inflation_margin_m"});
+         {.alias = "inflation_margin_m"});
   v.flag(CHARGENAV_MEMBER(o, fallback), "nothing found: try half the radius, then none",
-         {.name = "inflation_fallback"});
+         {.alias = "inflation_fallback"});
   v.flag(CHARGENAV_MEMBER(o, carve_endpoints),
          "a start or goal closer than the radius is planned out of (EndpointPolicy::escape)");
 }
@@ -127,10 +127,10 @@ namespace {
 
 template <class O>
 void visit_fusion_own(OptionVisitor& v, O& o) {
-  v.include(key_point_option_set(), CHARGENAV_MEMBER(o, key_points), {.flat = true});
+  v.include(key_point_option_set(), CHARGENAV_MEMBER(o, key_points), {.flat_alias = true});
   v.real(CHARGENAV_MEMBER(o, reach_radius_m), OptionBounds::non_negative(),
          "advance to the next key point within this distance (m; 0 = automatic)");
-  v.include(inflation_option_set(), CHARGENAV_MEMBER(o, inflation), {.flat = true});
+  v.include(inflation_option_set(), CHARGENAV_MEMBER(o, inflation), {.flat_alias = true});
   v.include(replan_option_set(), CHARGENAV_MEMBER(o, replan));
   v.include(goal_approach_option_set(), CHARGENAV_MEMBER(o, approach));
   v.include(recovery_option_set(), CHARGENAV_MEMBER(o, recovery));
@@ -164,7 +164,8 @@ void visit_fusion(OptionVisitor& v, O& o) {
   v.choice(CHARGENAV_MEMBER(o, preset), choice_names({Preset::traditional, Preset::improved}),
            "the preset these options started from", {.surfaces = kOptionJson});
   // NB: the override block's groups: global (search), smoothing (the flag smoothing.enabled
-  // and smooth's options), and fusion (FusionOptions' own fields).
+  // and smooth's options), and fusion (FusionOptions' own fields). The flag cannot be
+  // named by its member (`smoothing`): that is the group holding smooth's options.
   v.include(search_option_set(), CHARGENAV_MEMBER(o, search), {.name = "global"});
   v.flag(CHARGENAV_MEMBER(o, smoothing), "smooth the global path (segmented Bezier, docs/smoothing.md)",
          {.name = "smoothing.enabled"});

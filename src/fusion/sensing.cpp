@@ -34,9 +34,9 @@ void sense_moving(std::span<const MovingObstacle> truth, Vec2 from, double range
 }
 
 void DwaMapOptions::validate() const {
-  require_non_negative(resolution_m, "dwa_map_resolution_m");
-  require_non_negative(native_below_m, "dwa_map_native_below_m");
-  if (max_cells < 1) option_error("dwa_map_max_cells", "an integer >= 1", "0");
+  require_non_negative(resolution_m, "dwa_map.resolution_m");
+  require_non_negative(native_below_m, "dwa_map.native_below_m");
+  if (max_cells < 1) option_error("dwa_map.max_cells", "an integer >= 1", "0");
 }
 
 int dwa_map_factor(const GridMap& map, const DwaMapOptions& opt) {

@@ -17,14 +17,10 @@ namespace {
 template <class E>
 using Names = std::vector<std::pair<std::string, E>>;
 
-// NB: the declared names are the member paths (CHARGENAV_MEMBER) but for the rollout's
-// and the safety options' (horizon_s, dt_s, integrator; clearance_cap_m, ...): their
-// file names are flat (the DWA's well-known parameters, spelled so in every scenario
-// file since issue 11), while C++ keeps them in RolloutOptions and SafetyOptions, the
-// groups rollout() and the clearance check take as one argument; and but for the five
-// critics' weights and options, kept under their names of issue 11 (weights.alpha,
-// guidance.progress_weight, align.cap_m, heading_reference, ...) over the critics that
-// own them (DwaOptions::critics, local/critics.hpp).
+// NB: the declared names are the member paths (CHARGENAV_MEMBER). The rollout's and
+// safety options' flat names of issue 11 (horizon_s, dt_s, clearance_cap_m, ...) and the
+// critics' (weights.alpha, guidance.progress_weight, align.cap_m, heading_reference, ...)
+// are their aliases (OptionMore::alias, issue 24): old scenario files still read.
 
 /// The period, the built-in critics' weights, the rollout and the sampling.
 template <class O>
@@ -34,19 +30,19 @@ void visit_weights_and_rollout(OptionVisitor& v, O& o) {
   v.real(CHARGENAV_MEMBER(o, control_period_s), pos,
          "T of the dynamic window (s); set from the episode's control_period_s", {.surfaces = kOptionJson});
   v.real(CHARGENAV_MEMBER(o, critics.head.weight), nonneg, "weight of head (alpha0 when dynamic_heading is on)",
-         {.name = "weights.alpha"});
-  v.real(CHARGENAV_MEMBER(o, critics.dist.weight), nonneg, "weight of dist", {.name = "weights.beta"});
-  v.real(CHARGENAV_MEMBER(o, critics.vel.weight), nonneg, "weight of vel", {.name = "weights.gamma"});
+         {.alias = "weights.alpha"});
+  v.real(CHARGENAV_MEMBER(o, critics.dist.weight), nonneg, "weight of dist", {.alias = "weights.beta"});
+  v.real(CHARGENAV_MEMBER(o, critics.vel.weight), nonneg, "weight of vel", {.alias = "weights.gamma"});
   v.real(CHARGENAV_MEMBER(o, critics.goal.weight), nonneg,
-         "weight of goal (the global guidance; with guidance.enabled)", {.name = "weights.delta"});
+         "weight of goal (the global guidance; with guidance.enabled)", {.alias = "weights.delta"});
   v.real(CHARGENAV_MEMBER(o, critics.align.weight), nonneg,
-         "weight of align (the passage alignment; with align.enabled)", {.name = "weights.epsilon"});
-  v.real(CHARGENAV_MEMBER(o, rollout.horizon_s), pos, "simulated time per candidate (s), a multiple of dt_s",
-         {.name = "horizon_s"});
-  v.real(CHARGENAV_MEMBER(o, rollout.dt_s), pos, "rollout step (s)", {.name = "dt_s"});
+         "weight of align (the passage alignment; with align.enabled)", {.alias = "weights.epsilon"});
+  v.real(CHARGENAV_MEMBER(o, rollout.horizon_s), pos, "simulated time per candidate (s), a multiple of rollout.dt_s",
+         {.alias = "horizon_s"});
+  v.real(CHARGENAV_MEMBER(o, rollout.dt_s), pos, "rollout step (s)", {.alias = "dt_s"});
   v.choice(CHARGENAV_MEMBER(o, rollout.integrator),
            Names<Integrator>{{"euler", Integrator::euler}, {"exact", Integrator::exact}},
-           "rollout motion model: the SPEC's Euler steps or exact arcs", {.name = "integrator"});
+           "rollout motion model: the SPEC's Euler steps or exact arcs", {.alias = "integrator"});
   v.integer(CHARGENAV_MEMBER(o, samples.vx), 1, 1000, "vx values sampled over the window");
   v.integer(CHARGENAV_MEMBER(o, samples.vy), 1, 1000, "vy values (holonomic robots only)");
   v.integer(CHARGENAV_MEMBER(o, samples.wz), 1, 1000, "wz values");
@@ -59,17 +55,17 @@ template <class O>
 void visit_safety(OptionVisitor& v, O& o) {
   const OptionBounds nonneg = OptionBounds::non_negative();
   const OptionBounds pos = OptionBounds::positive();
-  v.real(CHARGENAV_MEMBER(o, safety.clearance_cap_m), pos, "cap (m) of the dist critic", {.name = "clearance_cap_m"});
+  v.real(CHARGENAV_MEMBER(o, safety.clearance_cap_m), pos, "cap (m) of the dist critic", {.alias = "clearance_cap_m"});
   v.real(CHARGENAV_MEMBER(o, safety.safety_margin_m), nonneg, "extra clearance (m) every rollout pose needs",
-         {.name = "safety_margin_m"});
+         {.alias = "safety_margin_m"});
   v.flag(CHARGENAV_MEMBER(o, safety.sweep_margin), "the clearance between rollout poses is bounded too (docs/dwa.md)",
-         {.name = "sweep_margin"});
+         {.alias = "sweep_margin"});
   v.flag(CHARGENAV_MEMBER(o, safety.outside_map_blocked), "the map's outer edge counts as an obstacle",
-         {.name = "outside_map_blocked"});
+         {.alias = "outside_map_blocked"});
   v.choice(CHARGENAV_MEMBER(o, safety.static_bound),
            Names<StaticBound>{{"half_diagonal", StaticBound::half_diagonal},
                               {"centre_offset", StaticBound::centre_offset}},
-           "the conservative bound of the clearance between cell centres (docs/dwa.md)", {.name = "static_bound"});
+           "the conservative bound of the clearance between cell centres (docs/dwa.md)", {.alias = "static_bound"});
 }
 
 /// Improvements 1 and 2: alpha(d) and the global guidance.
@@ -84,11 +80,11 @@ void visit_heading_and_guidance(OptionVisitor& v, O& o) {
            Names<HeadingDistanceTo>{{"goal", HeadingDistanceTo::goal},
                                     {"local_target", HeadingDistanceTo::local_target}},
            "what d of alpha(d) is measured to");
-  v.flag(CHARGENAV_MEMBER(o, guidance.enabled), "improvement 2: the global guidance term (weight weights.delta)");
+  v.flag(CHARGENAV_MEMBER(o, guidance.enabled), "improvement 2: the global guidance term (weight critics.goal.weight)");
   v.real(CHARGENAV_MEMBER(o, critics.goal.progress_weight), nonneg, "per metre of progress along the path",
-         {.name = "guidance.progress_weight"});
+         {.alias = "guidance.progress_weight"});
   v.real(CHARGENAV_MEMBER(o, critics.goal.deviation_weight), nonneg, "per metre of distance from the path",
-         {.name = "guidance.deviation_weight"});
+         {.alias = "guidance.deviation_weight"});
   v.real(CHARGENAV_MEMBER(o, guidance.lookback_m), nonneg,
          "trajectory ends are projected from this far behind the pose's projection (m)");
   v.real(CHARGENAV_MEMBER(o, guidance.lookahead_margin_m), nonneg,
@@ -103,12 +99,12 @@ void visit_passages_and_escape(OptionVisitor& v, O& o) {
   const OptionBounds nonneg = OptionBounds::non_negative();
   const OptionBounds pos = OptionBounds::positive();
   v.flag(CHARGENAV_MEMBER(o, align.enabled),
-         "passage alignment of a holonomic non-round base (weight weights.epsilon)");
+         "passage alignment of a holonomic non-round base (weight critics.align.weight)");
   v.real(CHARGENAV_MEMBER(o, critics.align.lookahead_m), nonneg,
-         "how far along the path past the trajectory's end (m)", {.name = "align.lookahead_m"});
-  v.real(CHARGENAV_MEMBER(o, critics.align.step_m), pos, "path sample spacing (m)", {.name = "align.step_m"});
+         "how far along the path past the trajectory's end (m)", {.alias = "align.lookahead_m"});
+  v.real(CHARGENAV_MEMBER(o, critics.align.step_m), pos, "path sample spacing (m)", {.alias = "align.step_m"});
   v.real(CHARGENAV_MEMBER(o, critics.align.cap_m), pos, "clearance (m) above which a heading counts as fitting",
-         {.name = "align.cap_m"});
+         {.alias = "align.cap_m"});
   v.flag(CHARGENAV_MEMBER(o, stand_still.only_when_blocked),
          "the zero twist is not chosen while a progressing sample is admissible");
   v.real(CHARGENAV_MEMBER(o, stand_still.min_progress_m), nonneg,
@@ -137,11 +133,11 @@ void visit_limits_and_choices(OptionVisitor& v, O& o) {
   v.choice(CHARGENAV_MEMBER(o, critics.head.reference),
            Names<HeadingReference>{{"velocity_direction", HeadingReference::velocity_direction},
                                    {"body_heading", HeadingReference::body_heading}},
-           "what the heading critic measures", {.name = "heading_reference"});
+           "what the heading critic measures", {.alias = "heading_reference"});
   v.choice(CHARGENAV_MEMBER(o, critics.vel.measure),
            Names<VelocityMeasure>{{"translational_speed", VelocityMeasure::translational_speed},
                                   {"forward_speed", VelocityMeasure::forward_speed}},
-           "what the vel critic measures", {.name = "velocity_measure"});
+           "what the vel critic measures", {.alias = "velocity_measure"});
   v.choice(CHARGENAV_MEMBER(o, stop_mode),
            Names<StopMode>{{"proportional", StopMode::proportional}, {"per_axis", StopMode::per_axis}},
            "the brake when nothing is admissible");

@@ -121,18 +121,18 @@ void visit_improved(OptionVisitor& v, O& o) {
   v.real(CHARGENAV_MEMBER(o, improved.w2_max), nonneg, "upper bound of w2");
   v.real(CHARGENAV_MEMBER(o, improved.density_radius_m), OptionBounds::positive(),
          "radius r (m) of the obstacle density E (Eq. 7)");
-  // NB: Ob's three options keep their flat names (improved.ob_*, as in docs/search.md and
-  // every scenario) over the ObOptions group the fields and the density take as one.
+  // NB: Ob's three options' old flat names (improved.ob_*) are aliases; the CLI flags
+  // keep their spelling (--ob-radius-m, OptionSpec::flag_leaf).
   v.real(CHARGENAV_MEMBER(o, improved.ob.truncation_radius_m), nonneg.or_infinity(),
          "Ob (Eq. 3) counts the obstacle cells within this radius (m); 0 or inf: all",
-         {.name = "improved.ob_radius_m"});
+         {.alias = "improved.ob_radius_m"});
   v.choice(CHARGENAV_MEMBER(o, improved.ob.scaling),
            std::vector<std::pair<std::string, ObScaling>>{{"per_cell", ObScaling::per_cell},
                                                           {"area_fraction", ObScaling::area_fraction}},
            "Ob per obstacle cell (literal Eq. 3) or as the weighted share of the disc's area",
-           {.name = "improved.ob_scaling"});
+           {.alias = "improved.ob_scaling"});
   v.flag(CHARGENAV_MEMBER(o, improved.ob.outside_is_obstacle),
-         "the cells beyond the map edge count as obstacles in Ob and E", {.name = "improved.ob_outside_is_obstacle"});
+         "the cells beyond the map edge count as obstacles in Ob and E", {.alias = "improved.ob_outside_is_obstacle"});
   v.choice(CHARGENAV_MEMBER(o, improved.ob_placement), choice_names({ObPlacement::heuristic, ObPlacement::cost}),
            "Ob in the heuristic (literal Eq. 4) or accumulated as a cost along G");
   v.real(CHARGENAV_MEMBER(o, improved.ob_scale), nonneg, "lambda: Ob enters as lambda Ob");
@@ -187,9 +187,9 @@ void visit_search(OptionVisitor& v, O& o) {
            choice_names({CornerRule::allow, CornerRule::need_both, CornerRule::need_one}),
            "when a diagonal move may pass next to obstacles");
   v.real(CHARGENAV_MEMBER(o, heuristic_weight), nonneg, "multiplier w on H (traditional, dijkstra, reference8)");
-  // NB: a top-level name (the CLI flag --guideline-weight) over reference8's own group.
+  // NB: the old top-level name guideline_weight is the alias (and the CLI flag --guideline-weight).
   v.real(CHARGENAV_MEMBER(o, reference8.guideline_weight), nonneg,
-         "reference8: weight k of the distance to the guideline", {.name = "guideline_weight"});
+         "reference8: weight k of the distance to the guideline", {.alias = "guideline_weight"});
   visit_improved(v, o);
   v.real(CHARGENAV_MEMBER(o, robot_radius_m), nonneg,
          "plan for a disc of this radius (m): the path keeps it from obstacles, unknown cells and the map edge",

@@ -68,15 +68,20 @@ void options_from_json(const OptionSet<T>& set, const nlohmann::json& j, T& o, c
   std::vector<OptionAssignment> given;
   for (const OptionSpec& f : set.fields()) {
     if (!f.on(kOptionJson)) continue;
-    const nlohmann::json* at = &j;
-    for (const std::string& part : detail::split_option_path(f.name)) {
-      if (!at->is_object() || !at->contains(part)) {
-        at = nullptr;
-        break;
+    // NB: the name or the alias (older traces); both is an error (OptionSet::apply).
+    for (const std::string* spelling : {&f.name, &f.alias}) {
+      if (spelling->empty()) continue;
+      const nlohmann::json* at = &j;
+      for (const std::string& part : detail::split_option_path(*spelling)) {
+        if (!at->is_object() || !at->contains(part)) {
+          at = nullptr;
+          break;
+        }
+        at = &(*at)[part];
       }
-      at = &(*at)[part];
+      if (at != nullptr)
+        given.emplace_back(*spelling, detail::option_value_from_json(f, *at, join_option_path(prefix, *spelling)));
     }
-    if (at != nullptr) given.emplace_back(f.name, detail::option_value_from_json(f, *at, join_option_path(prefix, f.name)));
   }
   set.apply_preset(o, given, prefix);
   set.apply(o, given, prefix);

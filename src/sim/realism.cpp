@@ -75,7 +75,7 @@ void visit_realism(OptionVisitor& v, O& o) {
            "ideal: sensed by radius, exact obstacle velocities; lidar: returns, marking and tracking");
   v.real(CHARGENAV_MEMBER(o, pose_noise_m), nonneg,
          "white noise of the pose estimate per cycle, x and y (m, standard deviation)");
-  // NB: angles written in deg over members in rad, and the slip group over flat members.
+  // NB: angles written in deg over members in rad (the name says the unit); slip.* are aliases.
   v.real(CHARGENAV_MEMBER(o, pose_noise_rad), nonneg,
          "white noise of the estimated heading per cycle (deg, standard deviation)",
          {.scale_num = 180.0, .scale_den = 3.14159265358979323846, .name = "pose_noise_deg"});
@@ -87,15 +87,15 @@ void visit_realism(OptionVisitor& v, O& o) {
   v.integer(CHARGENAV_MEMBER(o, latency_cycles), 0, 100,
             "control periods between computing a command and the motors receiving it");
   v.real(CHARGENAV_MEMBER(o, slip_scale_vx), OptionBounds::closed(0.0, 2.0),
-         "body vx = this x the wheels' vx (Mecanum slip)", {.name = "slip.scale_vx"});
+         "body vx = this x the wheels' vx (Mecanum slip)", {.alias = "slip.scale_vx"});
   v.real(CHARGENAV_MEMBER(o, slip_scale_vy), OptionBounds::closed(0.0, 2.0), "body vy = this x the wheels' vy",
-         {.name = "slip.scale_vy"});
+         {.alias = "slip.scale_vy"});
   v.real(CHARGENAV_MEMBER(o, slip_scale_wz), OptionBounds::closed(0.0, 2.0), "body wz = this x the wheels' wz",
-         {.name = "slip.scale_wz"});
+         {.alias = "slip.scale_wz"});
   v.real(CHARGENAV_MEMBER(o, slip_noise_mps), nonneg,
-         "noise of the body's vx and vy per period (m/s, standard deviation)", {.name = "slip.noise_mps"});
+         "noise of the body's vx and vy per period (m/s, standard deviation)", {.alias = "slip.noise_mps"});
   v.real(CHARGENAV_MEMBER(o, slip_noise_radps), nonneg, "noise of the body's wz per period (rad/s, standard deviation)",
-         {.name = "slip.noise_radps"});
+         {.alias = "slip.noise_radps"});
   v.flag(CHARGENAV_MEMBER(o, social_pedestrians), "pedestrians move by the social force model and react to the robot");
   v.flag(CHARGENAV_MEMBER(o, recovery), "turn the recovery behaviours on for both presets (fusion.recovery.enabled)");
   v.flag(CHARGENAV_MEMBER(o, compensate_latency),

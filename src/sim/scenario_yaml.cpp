@@ -166,6 +166,10 @@ void apply_setting(YAML::Node root, const std::string& setting, const std::strin
     start = dot + 1;
   }
   cur[name.substr(start)] = setting.substr(eq + 1);
+  // NB: marked, so that it overrides the file's key under the field's other name
+  //     (OptionSpec::alias) instead of counting as both given (YamlReader::declared).
+  YAML::Node set = cur[name.substr(start)];
+  set.SetTag(std::string(detail::kSettingTag));
 }
 
 // --- paths -----------------------------------------------------------------

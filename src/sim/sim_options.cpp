@@ -40,13 +40,12 @@ void visit_episode(OptionVisitor& v, O& o) {
           .name = "goal_heading_tolerance_deg"});
   v.choice(CHARGENAV_MEMBER(o, on_collision), choice_names({CollisionPolicy::stop, CollisionPolicy::count}),
            "stop at the first contact, or count contacts and go on");
-  // NB: the file's stuck group over two flat members, and the flat dwa_map_* names over
-  // the DwaMapOptions group below (the scenario files spell them so).
+  // NB: the old stuck.* and dwa_map_* names of the scenario files are aliases.
   v.real(CHARGENAV_MEMBER(o, stuck_time_s), pos,
          "outcome stuck when the goal distance has not improved by min_progress_m for this long (s)",
-         {.name = "stuck.time_s"});
+         {.alias = "stuck.time_s"});
   v.real(CHARGENAV_MEMBER(o, stuck_min_progress_m), nonneg, "the improvement (m) that counts",
-         {.name = "stuck.min_progress_m"});
+         {.alias = "stuck.min_progress_m"});
   v.real(CHARGENAV_MEMBER(o, contact_tolerance_m), nonneg, "a footprint-obstacle distance <= this (m) is a contact");
   v.real(CHARGENAV_MEMBER(o, sensor.range_m), pos, "sensing radius (m; docs/simulation.md, Sensing)");
   v.choice(CHARGENAV_MEMBER(o, world.outside),
@@ -56,11 +55,11 @@ void visit_episode(OptionVisitor& v, O& o) {
   v.real(CHARGENAV_MEMBER(o, world.clearance_cap_m), pos, "clearances are exact up to this distance (m)");
   v.real(CHARGENAV_MEMBER(o, dwa_map.resolution_m), nonneg,
          "the DWA reads a coarse known map split to about this resolution (m; 0 = the map's own)",
-         {.name = "dwa_map_resolution_m"});
+         {.alias = "dwa_map_resolution_m"});
   v.real(CHARGENAV_MEMBER(o, dwa_map.native_below_m), nonneg,
-         "maps with cells this small or smaller are read as they are (m)", {.name = "dwa_map_native_below_m"});
+         "maps with cells this small or smaller are read as they are (m)", {.alias = "dwa_map_native_below_m"});
   v.integer(CHARGENAV_MEMBER(o, dwa_map.max_cells), 1, kMax,
-            "cell budget of the DWA's finer copy (never past GridMap's 2^30 cells)", {.name = "dwa_map_max_cells"});
+            "cell budget of the DWA's finer copy (never past GridMap's 2^30 cells)", {.alias = "dwa_map_max_cells"});
   v.integer(CHARGENAV_MEMBER(o, limits.max_cycles), 1, kMax, "most control cycles (docs/scenarios.md, Limits)");
   v.integer(CHARGENAV_MEMBER(o, limits.max_physics_steps), 1, kMax, "most physics steps");
   v.include(realism_option_set(), CHARGENAV_MEMBER(o, realism));

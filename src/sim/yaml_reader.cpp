@@ -116,6 +116,23 @@ std::vector<double> YamlReader::numbers(const YAML::Node& n, const std::string& 
   return v;
 }
 
+namespace {
+
+/// The node at the dotted path `name` under `n` (each level a map), else an undefined node.
+YAML::Node node_at(const YAML::Node& n, const std::string& name) {
+  std::vector<YAML::Node> chain{n};  // NB: copies, never Node::operator= (it rewrites the tree)
+  for (const std::string& part : split_option_path(name)) {
+    const YAML::Node& cur = chain.back();
+    if (!cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node next = cur[part];
+    if (!next) return YAML::Node(YAML::NodeType::Undefined);
+    chain.push_back(next);
+  }
+  return chain.back();
+}
+
+}  // namespace
+
 std::vector<OptionAssignment> YamlReader::declared(const YAML::Node& n, const std::string& path,
                                                    const std::vector<const OptionSpec*>& specs,
                                                    const std::vector<std::string>& extra) const {
@@ -131,37 +148,38 @@ std::vector<OptionAssignment> YamlReader::declared(const YAML::Node& n, const st
     pending.pop_back();
     std::vector<std::string> allowed = lv.prefix.empty() ? extra : std::vector<std::string>{};
     std::vector<std::string> sublevels;
-    for (const OptionSpec* s : specs) {
-      if (!starts_with(s->name, lv.prefix)) continue;
-      const std::string rest = s->name.substr(lv.prefix.size());
-      const std::string key = rest.substr(0, rest.find('.'));
-      bool have = false;
-      for (const std::string& a : allowed) have = have || a == key;
-      if (!have) allowed.push_back(key);
-      if (rest.find('.') != std::string::npos) {
-        bool sub = false;
-        for (const std::string& a : sublevels) sub = sub || a == key;
-        if (!sub) sublevels.push_back(key);
+    for (const OptionSpec* s : specs)
+      for (const std::string* spelling : {&s->name, &s->alias}) {
+        if (spelling->empty() || !starts_with(*spelling, lv.prefix)) continue;
+        const std::string rest = spelling->substr(lv.prefix.size());
+        const std::string key = rest.substr(0, rest.find('.'));
+        bool have = false;
+        for (const std::string& a : allowed) have = have || a == key;
+        if (!have) allowed.push_back(key);
+        if (rest.find('.') != std::string::npos) {
+          bool sub = false;
+          for (const std::string& a : sublevels) sub = sub || a == key;
+          if (!sub) sublevels.push_back(key);
+        }
       }
-    }
     keys(lv.node, lv.path, allowed);
     for (const std::string& k : sublevels)
       if (const YAML::Node c = lv.node[k]) pending.push_back({c, join_option_path(lv.path, k), lv.prefix + k + "."});
   }
-  // 2. Each declared value present, parsed and checked at its own line.
+  // 2. Each declared value present (by its name or its alias, not both), parsed and
+  //    checked at its own line.
   std::vector<OptionAssignment> out;
   for (const OptionSpec* s : specs) {
-    std::vector<YAML::Node> chain{n};  // NB: copies, never Node::operator= (it rewrites the tree)
-    for (const std::string& part : split_option_path(s->name)) {
-      const YAML::Node& cur = chain.back();
-      if (!cur.IsMap()) break;
-      const YAML::Node next = cur[part];
-      if (!next) break;
-      chain.push_back(next);
-    }
-    if (chain.size() != split_option_path(s->name).size() + 1) continue;
-    const YAML::Node& leaf = chain.back();
-    const std::string full = join_option_path(path, s->name);
+    const YAML::Node by_name = node_at(n, s->name);
+    const YAML::Node by_alias = s->alias.empty() ? YAML::Node(YAML::NodeType::Undefined) : node_at(n, s->alias);
+    const bool name_set = by_name && by_name.Tag() == kSettingTag, alias_set = by_alias && by_alias.Tag() == kSettingTag;
+    if (by_name && by_alias && name_set == alias_set)
+      fail(by_alias, join_option_path(path, s->alias),
+           "expected either it or its other name " + join_option_path(path, s->name) + ", got both");
+    if (!by_name && !by_alias) continue;
+    const bool use_name = by_name && (!by_alias || name_set);
+    const YAML::Node& leaf = use_name ? by_name : by_alias;
+    const std::string full = join_option_path(path, use_name ? s->name : s->alias);
     const std::string text = scalar(leaf, full, s->expectation());
     try {
       OptionValue v = s->parse(text, full);

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "chargenav/core/error.hpp"
@@ -14,6 +15,11 @@
 #include "chargenav/core/options.hpp"
 
 namespace chargenav::detail {
+
+/// The tag of a value written by a `--set` setting (ScenarioLoadOptions::settings): when
+/// a field is given by its name and its alias and one of them is a setting, the setting
+/// wins (it overrides the file); otherwise both is an error.
+inline constexpr std::string_view kSettingTag = "!chargenav-setting";
 
 class YamlReader {
  public:

@@ -261,7 +261,9 @@ TEST(OptionNames, EveryFlagAndJsonKeyIsTheDeclaredName) {
   auto check_flags = [&](const auto& set, const std::string& prefix) {
     for (const auto& f : set.fields()) {
       if (!f.on(kOptionCli)) continue;
-      std::string want = "--" + prefix + f.leaf();
+      // NB: the flag keeps the alias's spelling where a field got its member path as its
+      // name (issue 24: --ob-radius-m over improved.ob.truncation_radius_m).
+      std::string want = "--" + prefix + f.flag_leaf();
       for (char& c : want) c = c == '_' ? '-' : c;
       EXPECT_EQ(f.cli_flag(prefix), want);
       EXPECT_NE(app.get_option_no_throw(want), nullptr) << want;

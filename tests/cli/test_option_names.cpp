@@ -1,13 +1,17 @@
-// Issue 24: every declared name is its member path (OptionSpec::path, recorded by the
-// visitor from CHARGENAV_MEMBER), except the exceptions listed here, each with an NB
+// Issue 24 item 5: every declared name is its member path (OptionSpec::path, recorded by
+// the visitor from CHARGENAV_MEMBER), except the exceptions listed here, each with an NB
 // beside its declaration saying why. A new field whose name and member differ fails
-// until it is listed (and explained).
+// until it is listed (and explained). The old names are aliases (OptionSpec::alias):
+// every alias sets what its name sets, and giving both is an error naming both.
 #include <gtest/gtest.h>
 
 #include <iterator>
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "chargenav/core/error.hpp"
 #include "chargenav/fusion/fusion.hpp"
 #include "chargenav/fusion/obstacle_tracking.hpp"
 #include "chargenav/fusion/recovery.hpp"
@@ -71,61 +75,115 @@ TEST(OptionNames, EveryDeclaredNameIsItsMemberPathButTheListedExceptions) {
     it = repeated ? got.erase(it) : std::next(it);
   }
   const std::map<std::string, std::string> expected = {
-      // DwaOptions (src/local/local_options.cpp): the rollout's and safety options' flat names.
-      {"dwa:horizon_s", "rollout.horizon_s"},
-      {"dwa:dt_s", "rollout.dt_s"},
-      {"dwa:integrator", "rollout.integrator"},
-      {"dwa:clearance_cap_m", "safety.clearance_cap_m"},
-      {"dwa:safety_margin_m", "safety.safety_margin_m"},
-      {"dwa:sweep_margin", "safety.sweep_margin"},
-      {"dwa:outside_map_blocked", "safety.outside_map_blocked"},
-      {"dwa:static_bound", "safety.static_bound"},
-      // ... and the five critics' weights and options under their names of issue 11.
-      {"dwa:weights.alpha", "critics.head.weight"},
-      {"dwa:weights.beta", "critics.dist.weight"},
-      {"dwa:weights.gamma", "critics.vel.weight"},
-      {"dwa:weights.delta", "critics.goal.weight"},
-      {"dwa:weights.epsilon", "critics.align.weight"},
-      {"dwa:heading_reference", "critics.head.reference"},
-      {"dwa:velocity_measure", "critics.vel.measure"},
-      {"dwa:guidance.progress_weight", "critics.goal.progress_weight"},
-      {"dwa:guidance.deviation_weight", "critics.goal.deviation_weight"},
-      {"dwa:align.lookahead_m", "critics.align.lookahead_m"},
-      {"dwa:align.step_m", "critics.align.step_m"},
-      {"dwa:align.cap_m", "critics.align.cap_m"},
-      // SearchOptions (src/search/search_options.cpp): Ob's options and reference8's weight.
-      {"search:guideline_weight", "reference8.guideline_weight"},
-      {"search:improved.ob_radius_m", "improved.ob.truncation_radius_m"},
-      {"search:improved.ob_scaling", "improved.ob.scaling"},
-      {"search:improved.ob_outside_is_obstacle", "improved.ob.outside_is_obstacle"},
-      // RealismOptions (src/sim/realism.cpp): angles in deg over members in rad; slip's group.
+      // A name in another unit than its member: a conversion, not a rename (the name says
+      // the file's unit; the member keeps the library's radians).
       {"realism:pose_noise_deg", "pose_noise_rad"},
       {"realism:drift_deg_per_m", "drift_rad_per_m"},
       {"realism:lidar.fov_deg", "lidar.fov_rad"},
-      {"realism:slip.scale_vx", "slip_scale_vx"},
-      {"realism:slip.scale_vy", "slip_scale_vy"},
-      {"realism:slip.scale_wz", "slip_scale_wz"},
-      {"realism:slip.noise_mps", "slip_noise_mps"},
-      {"realism:slip.noise_radps", "slip_noise_radps"},
-      // EpisodeOptions (src/sim/sim_options.cpp).
       {"episode:goal_heading_tolerance_deg", "goal_heading_tolerance_rad"},
-      {"episode:stuck.time_s", "stuck_time_s"},
-      {"episode:stuck.min_progress_m", "stuck_min_progress_m"},
-      {"episode:dwa_map_resolution_m", "dwa_map.resolution_m"},
-      {"episode:dwa_map_native_below_m", "dwa_map.native_below_m"},
-      {"episode:dwa_map_max_cells", "dwa_map.max_cells"},
-      // FusionOptions (src/fusion/fusion_options.cpp): the override block's flat keys.
+      // FusionOptions::smoothing, the flag: `smoothing` is the group of smooth's options
+      // in the override block, so the flag is that group's `enabled`.
       {"fusion:smoothing.enabled", "smoothing"},
-      {"fusion:fusion.key_turn_deg", "key_points.turn_deg"},
-      {"fusion:fusion.key_spacing_m", "key_points.spacing_m"},
-      {"fusion:fusion.inflation_radius_m", "inflation.radius_m"},
-      {"fusion:fusion.inflation_margin_m", "inflation.margin_m"},
-      {"fusion:fusion.inflation_fallback", "inflation.fallback"},
-      {"fusion:fusion.carve_endpoints", "inflation.carve_endpoints"},
   };
   EXPECT_EQ(got, expected);
   for (const auto& [name, path] : got)
     if (!expected.count(name)) ADD_FAILURE() << "not listed: {\"" << name << "\", \"" << path << "\"}";
+}
+
+/// A value of `f` other than `v` that `f` accepts.
+OptionValue another_value(const OptionSpec& f, const OptionValue& v) {
+  switch (f.kind) {
+    case OptionKind::boolean: return !std::get<bool>(v);
+    case OptionKind::choice:
+      for (const std::string& c : f.choices)
+        if (c != std::get<std::string>(v)) return c;
+      break;
+    case OptionKind::integer: {
+      const long long i = std::get<long long>(v);
+      return f.bounds.contains(static_cast<double>(i + 1)) ? i + 1 : i - 1;
+    }
+    case OptionKind::real: {
+      const double d = std::get<double>(v);
+      for (const double c : {d + 1.0, 0.5 * d, 0.5 * (f.bounds.lo + f.bounds.hi), 1.0, 0.5, 0.25})
+        if (c != d && f.bounds.contains(c)) return c;
+      break;
+    }
+  }
+  ADD_FAILURE() << f.name << ": no other value";
+  return v;
+}
+
+/// For every alias of `set`: the alias sets exactly what the name sets (and something
+/// other than the reference), and the two together are an error naming both.
+template <class T>
+int check_aliases(const OptionSet<T>& set) {
+  int n = 0;
+  const std::vector<std::optional<OptionValue>> ref = set.values(set.reference());
+  for (std::size_t i = 0; i < set.fields().size(); ++i) {
+    const OptionSpec& f = set.fields()[i];
+    if (f.alias.empty()) continue;
+    ++n;
+    if (!(f.has_member && ref[i])) {
+      ADD_FAILURE() << f.name << ": an alias without a member";
+      continue;
+    }
+    EXPECT_EQ(set.find(f.alias), &f) << f.alias;
+    const OptionValue v = another_value(f, *ref[i]);
+    T by_name = set.reference(), by_alias = set.reference();
+    set.apply(by_name, {{f.name, v}});
+    set.apply(by_alias, {{f.alias, v}});
+    EXPECT_NE(set.values(by_name), ref) << f.name << " changed nothing";
+    EXPECT_EQ(set.values(by_alias), set.values(by_name)) << f.alias << " is not " << f.name;
+    EXPECT_EQ(set.value(by_alias, f.name), v) << f.name;
+    T both = set.reference();
+    try {
+      set.apply(both, {{f.name, v}, {f.alias, v}}, "x");
+      ADD_FAILURE() << f.name << " and " << f.alias << " together: no error";
+    } catch (const InvalidInput& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("x." + f.name), std::string::npos) << what;
+      EXPECT_NE(what.find("x." + f.alias), std::string::npos) << what;
+    }
+  }
+  return n;
+}
+
+TEST(OptionNames, EveryAliasSetsWhatItsNameSetsAndBothTogetherAreAnError) {
+  // NB: every set with aliases, and the sets that include them (the aliases under the
+  // group prefixes: dwa.weights.alpha, global.guideline_weight, fusion.key_turn_deg, ...).
+  EXPECT_GT(check_aliases(dwa_option_set()), 0);
+  EXPECT_GT(check_aliases(search_option_set()), 0);
+  EXPECT_GT(check_aliases(realism_option_set()), 0);
+  EXPECT_GT(check_aliases(episode_option_set()), 0);
+  EXPECT_GT(check_aliases(fusion_option_set()), 0);
+  EXPECT_EQ(check_aliases(smooth_option_set()) + check_aliases(robot_option_set()) +
+                check_aliases(recovery_option_set()) + check_aliases(tracking_option_set()) +
+                check_aliases(goal_approach_option_set()),
+            0);
+}
+
+TEST(OptionNames, TheOldNamesOfIssue24AreTheAliases) {
+  EXPECT_EQ(dwa_option_set().find("weights.alpha")->name, "critics.head.weight");
+  EXPECT_EQ(dwa_option_set().find("horizon_s")->name, "rollout.horizon_s");
+  EXPECT_EQ(fusion_option_set().find("fusion.inflation_radius_m")->name, "fusion.inflation.radius_m");
+  EXPECT_EQ(fusion_option_set().find("fusion.key_turn_deg")->name, "fusion.key_points.turn_deg");
+  EXPECT_EQ(fusion_option_set().find("fusion.carve_endpoints")->name, "fusion.inflation.carve_endpoints");
+  EXPECT_EQ(fusion_option_set().find("global.improved.ob_radius_m")->name, "global.improved.ob.truncation_radius_m");
+  EXPECT_EQ(realism_option_set().find("slip.scale_vx")->name, "slip_scale_vx");
+  EXPECT_EQ(episode_option_set().find("stuck.time_s")->name, "stuck_time_s");
+  EXPECT_EQ(episode_option_set().find("dwa_map_max_cells")->name, "dwa_map.max_cells");
+  // The CLI flags and Python's short keywords keep their spelling.
+  EXPECT_EQ(search_option_set().find("improved.ob.truncation_radius_m")->cli_flag(""), "--ob-radius-m");
+  EXPECT_EQ(search_option_set().find("reference8.guideline_weight")->cli_flag(""), "--guideline-weight");
+}
+
+TEST(OptionNames, TheGeneratedDocsListEachAliasBesideItsName) {
+  const std::string dwa = options_markdown(dwa_option_set(), kOptionYaml, "dwa");
+  EXPECT_NE(dwa.find("| `dwa.critics.head.weight` (also: `dwa.weights.alpha`) |"), std::string::npos) << dwa;
+  const std::string fusion = options_markdown(fusion_option_set(), kOptionYaml, "");
+  for (const OptionSpec& f : fusion_option_set().fields())
+    if (!f.alias.empty() && f.on(kOptionYaml))
+      EXPECT_NE(fusion.find("| `" + f.name + "` (also: `" + f.alias + "`) |"), std::string::npos) << f.name;
 }
 
 TEST(OptionNames, TheDwaNamesOfIssue24AreTheirMembers) {

@@ -69,7 +69,7 @@ TEST(DwaOptions, PresetsAndValidation) {
     bad.validate();
     FAIL();
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("weights.beta"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("critics.dist.weight"), std::string::npos) << e.what();
   }
   bad = t;
   bad.dynamic_heading.decay_m = 0.0;
@@ -131,10 +131,10 @@ TEST(DwaCritics, OneListGivesIdsNamesSignsAndTheScoring) {
   for (const double w : set.weights()) EXPECT_EQ(w, 0.5);
   // The declared weights and options are the critics' own members (DwaOptions::critics).
   DwaOptions o = traditional_dwa();
-  dwa_option_set().apply(o, {{"weights.alpha", 0.3}, {"velocity_measure", std::string("forward_speed")}});
+  dwa_option_set().apply(o, {{"critics.head.weight", 0.3}, {"velocity_measure", std::string("forward_speed")}});  // a name and an alias
   EXPECT_EQ(o.critics.head.weight, 0.3);
   EXPECT_EQ(o.critics.vel.measure, VelocityMeasure::forward_speed);
-  EXPECT_EQ(std::get<double>(dwa_option_set().value(o, "weights.alpha")), 0.3);
+  EXPECT_EQ(std::get<double>(dwa_option_set().value(o, "critics.head.weight")), 0.3);
   EXPECT_TRUE(critic_option_set().fields().empty());  // no critic beyond the five yet
 }
 

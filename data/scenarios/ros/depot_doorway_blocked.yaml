@@ -6,7 +6,7 @@
 # than the 0.5 m wide footprint needs; the short-range sensor (1.2 m) sees it only from
 # inside the gap. Another way exists: around the west end of the row.
 #
-# NB: the planner inflates by 0.2 m only (fusion.inflation_radius_m; the automatic
+# NB: the planner inflates by 0.2 m only (fusion.inflation.radius_m; the automatic
 # radius is 0.34 m), as a tuning that threads tight gaps would: it then takes the
 # pallet gap, and after seeing the pallet the next rack gap east, which the rectangle
 # cannot get through either. The DWA stops there and the re-plans return to the same
@@ -43,6 +43,6 @@ unknown_obstacles:
 overrides:
   common:
     dwa: {samples: {vx: 7, vy: 5, wz: 7}}
-    fusion: {inflation_radius_m: 0.2, recovery: {enabled: true}}
+    fusion: {inflation: {radius_m: 0.2}, recovery: {enabled: true}}
   improved:
     smoothing: {collinear_nodes: merge}

@@ -43,10 +43,10 @@ overrides:
     # 7 x 5 x 7 velocity samples, as the parking scenario (docs/scenarios.md).
     # In the tight arena the sum-normalised clearance term makes standing still win
     # (docs/simulation.md, "Known limitations"): half its weight, twice the guidance's.
-    dwa: {samples: {vx: 7, vy: 5, wz: 7}, weights: {beta: 0.1, delta: 0.4}}
+    dwa: {samples: {vx: 7, vy: 5, wz: 7}, critics: {dist: {weight: 0.1}, goal: {weight: 0.4}}}
     # The aisles between the posts are 0.75 m wide: plan with 0.4 m where it fits; the
     # fallback ladder's 0.2 m leads through the wider diagonal gaps between the posts.
-    fusion: {inflation_radius_m: 0.4}
+    fusion: {inflation: {radius_m: 0.4}}
   improved:
     # NB: the improved planner plans with its default, the physical-units reading of
     # Eq. 3-8 (docs/search.md; the literal Eq. 3 would sum 400 obstacle cells per square

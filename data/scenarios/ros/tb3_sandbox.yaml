@@ -51,7 +51,7 @@ overrides:
     # The gaps between the posts are 0.75 m wide (cell-centre clearance 0.325 m): the
     # circumscribed disc (0.39 m) fits nowhere, so the route is planned for 0.304 m,
     # just above what the DWA's covering discs need (0.27 m + half a cell).
-    fusion: {inflation_radius_m: 0.304}
+    fusion: {inflation: {radius_m: 0.304}}
   improved:
     # NB: the improved planner plans with its default, the physical-units reading of
     # Eq. 3-8 (docs/search.md; the literal Eq. 3 would sum 400 obstacle cells per square
@@ -63,6 +63,6 @@ overrides:
     # and when nothing is admissible take the sample that keeps the most clearance.
     dwa:
       align: {enabled: true}
-      weights: {epsilon: 0.2}
+      critics: {align: {weight: 0.2}}
       stand_still: {only_when_blocked: true}
       escape: {enabled: true}

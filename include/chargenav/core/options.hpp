@@ -65,10 +65,13 @@ struct OptionBounds {
 
 /// The description of one option (everything but its member).
 struct OptionSpec {
-  std::string name;  ///< dotted path inside its set ("improved.w1_min")
+  std::string name;  ///< dotted path inside its set ("improved.w1_min"): what writers write
   /// The C++ member path it reaches ("improved.w1_min"; empty for a selector without a
   /// member). Equal to the name but for the exceptions OptionMore::name gives.
   std::string path;
+  /// The old name (issue 24: "weights.alpha" for critics.head.weight), accepted by every
+  /// reader exactly like the name; empty: none. Giving both in one input is an error.
+  std::string alias;
   bool has_member = true;  ///< false: a selector that only chooses the defaults
   OptionKind kind = OptionKind::real;
   std::string doc;   ///< one line
@@ -85,7 +88,12 @@ struct OptionSpec {
   bool on(unsigned s) const noexcept { return (surfaces & s) == s; }
   /// The last component of the name ("w1_min").
   std::string leaf() const;
-  /// "--" + prefix + the leaf with dashes ("--w1-min", "--smooth-sample-step-m").
+  /// `n` is the name or the alias.
+  bool named(std::string_view n) const noexcept { return n == name || (!alias.empty() && n == alias); }
+  /// The last component of the alias, else of the name: the CLI flag's and Python
+  /// keyword's spelling, kept as it was when a field got its member path as its name.
+  std::string flag_leaf() const;
+  /// "--" + prefix + flag_leaf() with dashes ("--w1-min", "--smooth-sample-step-m").
   std::string cli_flag(std::string_view prefix) const;
   /// What is accepted, as it follows "expected ": "a positive number", "an integer in
   /// 1..1000", "one of keep, merge", "true or false".
@@ -141,11 +149,15 @@ struct OptionMore {
   /// Real options: files show member * scale_num / scale_den (deg for a member in rad:
   /// 180, pi); the member is set to value * scale_den / scale_num.
   double scale_num = 1.0, scale_den = 1.0;
-  /// The declared name when it is not the member path. NB: each use is an exception
-  /// with its reason beside it; tests/cli/test_option_names.cpp lists them all.
+  /// The declared name when it is not the member path. NB: on a field, each use is an
+  /// exception with its reason beside it (a unit other than the member's);
+  /// tests/cli/test_option_names.cpp lists them all. On an include: the group's name.
   std::string_view name{};
-  /// include: the sub-struct's names without a prefix (its member path still has one).
-  bool flat = false;
+  /// The old name (OptionSpec::alias), relative like the name; on an include, the old
+  /// name of the group (the fields' aliases are under it).
+  std::string_view alias{};
+  /// include: the fields' old names had no group prefix (their aliases have none).
+  bool flat_alias = false;
 };
 
 /// A given value for a field, by name (what the readers collect before applying).
@@ -241,8 +253,11 @@ class OptionVisitor {
   bool recording() const noexcept { return mode_ == Mode::describe || mode_ == Mode::read; }
   OptionSpec spec(std::string_view path, OptionKind kind, std::string_view doc, const OptionMore& more) const {
     OptionSpec s;
-    s.name = join_option_path(prefix_, more.name.empty() ? path : more.name);
+    const std::string_view leaf = more.name.empty() ? path : more.name;
+    s.name = join_option_path(prefix_, leaf);
     s.path = join_option_path(path_prefix_, path);
+    s.alias = join_option_path(alias_prefix_, more.alias.empty() ? leaf : more.alias);
+    if (s.alias == s.name) s.alias.clear();
     s.kind = kind;
     s.what = std::string(more.what);
     s.surfaces = more.surfaces;
@@ -264,7 +279,7 @@ class OptionVisitor {
 
   Mode mode_;
   const std::vector<OptionAssignment>* given_;
-  std::string prefix_, path_prefix_;
+  std::string prefix_, path_prefix_, alias_prefix_;
   std::vector<OptionSpec> specs_;
   std::vector<std::optional<OptionValue>> values_;
 };
@@ -291,9 +306,10 @@ class OptionSet {
 
   const std::vector<OptionSpec>& fields() const noexcept { return fields_; }
   const T& reference() const noexcept { return reference_; }
+  /// The field named `name` or with the alias `name`.
   const OptionSpec* find(std::string_view name) const noexcept {
     for (const auto& f : fields_)
-      if (f.name == name) return &f;
+      if (f.named(name)) return &f;
     return nullptr;
   }
   /// `o`'s value of each field, in the order of fields() (none for a selector without a member).
@@ -306,15 +322,15 @@ class OptionSet {
   OptionValue value(const T& o, std::string_view name) const {
     const std::vector<std::optional<OptionValue>> all = values(o);
     for (std::size_t i = 0; i < fields_.size(); ++i)
-      if (fields_[i].name == name && all[i]) return *all[i];
+      if (fields_[i].named(name) && all[i]) return *all[i];
     option_error(name, "a declared option with a member", "an unknown name");
   }
 
   /// Step 1 of applying `given`: each value checked (OptionSpec::check, field named
   /// `prefix`.name), then the selectors among them reset `o` to the defaults they choose:
   /// this set's own preset first, then each included set's (with its prefix stripped).
-  void apply_preset(T& o, const std::vector<OptionAssignment>& given, std::string_view prefix = {}) const {
-    check_given(given, prefix);
+  void apply_preset(T& o, const std::vector<OptionAssignment>& given_any, std::string_view prefix = {}) const {
+    const std::vector<OptionAssignment> given = canonical(given_any, prefix);
     std::vector<OptionAssignment> own, all;
     for (const auto& a : given)
       if (find(a.first)->selector) (a.first.find('.') == std::string::npos ? own : all).push_back(a);
@@ -324,8 +340,8 @@ class OptionSet {
     visit_(v, o);
   }
   /// Step 2: each value checked, then every field but the selectors set to its value.
-  void apply(T& o, const std::vector<OptionAssignment>& given, std::string_view prefix = {}) const {
-    check_given(given, prefix);
+  void apply(T& o, const std::vector<OptionAssignment>& given_any, std::string_view prefix = {}) const {
+    const std::vector<OptionAssignment> given = canonical(given_any, prefix);
     OptionVisitor v(OptionVisitor::Mode::write, &given);
     visit_(v, o);
   }
@@ -341,12 +357,23 @@ class OptionSet {
   Preset preset_fn() const noexcept { return preset_; }
 
  private:
-  void check_given(const std::vector<OptionAssignment>& given, std::string_view prefix) const {
+  /// `given` with every alias replaced by its name, each value checked (the field named
+  /// as given); an unknown name, or a field given twice (by its name and its alias), throws.
+  std::vector<OptionAssignment> canonical(const std::vector<OptionAssignment>& given, std::string_view prefix) const {
+    std::vector<OptionAssignment> out;
+    std::vector<std::string> spelled;
     for (const auto& [n, v] : given) {
       const OptionSpec* f = find(n);
       if (f == nullptr) option_error(join_option_path(prefix, n), "a declared option", "an unknown name");
       f->check(v, join_option_path(prefix, n));
+      for (std::size_t i = 0; i < out.size(); ++i)
+        if (out[i].first == f->name && spelled[i] != n)
+          option_error(join_option_path(prefix, n), "either it or its other name " + join_option_path(prefix, spelled[i]),
+                       "both");
+      out.emplace_back(f->name, v);
+      spelled.push_back(n);
     }
+    return out;
   }
 
   T reference_;
@@ -359,7 +386,8 @@ class OptionSet {
 template <class S>
 void OptionVisitor::include(const OptionSet<std::remove_const_t<S>>& set, S& sub, std::string_view path,
                             const OptionMore& more) {
-  const std::string name = more.flat ? std::string() : more.name.empty() ? std::string(path) : std::string(more.name);
+  const std::string name = more.name.empty() ? std::string(path) : std::string(more.name);
+  const std::string alias = more.flat_alias ? std::string() : more.alias.empty() ? name : std::string(more.alias);
   if constexpr (!std::is_const_v<S>) {
     // NB: the included set's preset, for its selectors under this prefix (a set included
     // without a prefix has none to select).
@@ -372,9 +400,10 @@ void OptionVisitor::include(const OptionSet<std::remove_const_t<S>>& set, S& sub
       if (!sel.empty()) set.preset_fn()(sub, sel);
     }
   }
-  const std::string keep = prefix_, keep_path = path_prefix_;
+  const std::string keep = prefix_, keep_path = path_prefix_, keep_alias = alias_prefix_;
   prefix_ = join_option_path(prefix_, name);
   path_prefix_ = join_option_path(path_prefix_, path);
+  alias_prefix_ = join_option_path(alias_prefix_, alias);
   if constexpr (std::is_const_v<S>) {
     // NB: the const visit (describe, read) of the sub-struct, through the set's own
     // visit function for const objects.
@@ -384,11 +413,13 @@ void OptionVisitor::include(const OptionSet<std::remove_const_t<S>>& set, S& sub
   }
   prefix_ = keep;
   path_prefix_ = keep_path;
+  alias_prefix_ = keep_alias;
 }
 
 /// One row of a docs table (options_markdown).
 struct OptionDocRow {
   std::string name, accepts, doc;
+  std::string alias;  ///< the old name, shown as "also: <alias>" (empty: none)
   std::vector<std::string> defaults;
 };
 /// A GitHub Markdown table: | `name` | accepts | <one column per default> | meaning |.
@@ -414,6 +445,7 @@ std::string options_markdown(const OptionSet<T>& set, unsigned surface, const st
     if (!f.on(surface)) continue;
     OptionDocRow row;
     row.name = surface == kOptionCli ? f.cli_flag(cli_prefix) : join_option_path(name_prefix, f.name);
+    if (surface != kOptionCli && !f.alias.empty()) row.alias = join_option_path(name_prefix, f.alias);
     row.accepts = f.expectation();
     row.doc = f.doc;
     for (const auto& v : values) row.defaults.push_back(v[i] ? format_option_value(*v[i], true) : f.choices.front());
