@@ -241,7 +241,7 @@ std::string facility_scenario_yaml(const Facility& fac, const FacilityTraffic& t
     << "preset: improved\n"
     << "sensor: {range_m: 5.0}\n"
     << "control_period_s: 0.1\n"
-    << "dwa_map_resolution_m: 0.1\n"
+    << "dwa_map: {resolution_m: 0.1}\n"
     << "time_limit_s: " << fmt_trim(std::max(150.0, std::ceil(tr.route_length_m * 3.0 / 10.0) * 10.0)) << "\n"
     << "goal_tolerance_m: 0.2\n"
     << "on_collision: stop\n"
@@ -260,7 +260,7 @@ std::string facility_scenario_yaml(const Facility& fac, const FacilityTraffic& t
     << "    dwa: {samples: {vx: 7, vy: 5, wz: 7}}\n"
     << "  improved:\n"
     << "    global:\n"
-    << "      improved: {ob_radius_m: 1.0, ob_placement: cost}\n"
+    << "      improved: {ob: {truncation_radius_m: 1.0}, ob_placement: cost}\n"
     << "    smoothing: {collinear_nodes: merge}\n";
   return y.str();
 }

@@ -97,6 +97,12 @@ def test_dwa_and_robot_keywords_are_the_declared_names():
         cn.DwaPlanner(cn.Mecanum(), normalisation="max")
     with pytest.raises(ValueError, match="both"):
         cn.DwaPlanner(cn.Mecanum(), alpha=0.1, weights_alpha=0.2)
+    # Issue 24 item 5: the member path is the name, the old name its alias.
+    canonical = cn.DwaPlanner(cn.Mecanum(), "improved", samples_vx=7,
+                              critics_head_weight=0.4).step(*args, field=field)
+    assert canonical.command == new.command and np.array_equal(canonical.total, new.total)
+    with pytest.raises(ValueError, match="both"):
+        cn.DwaPlanner(cn.Mecanum(), critics_head_weight=0.1, weights_alpha=0.2)
     with pytest.raises(TypeError, match="'weights_alfa'"):
         cn.DwaPlanner(cn.Mecanum(), weights_alfa=0.1)
     # The robot: declared names, the older spellings, the kind's own wheels.

@@ -243,11 +243,11 @@ TEST(Planners, BadOptionsThrowNamingTheField) {
   EXPECT_NE(msg(o).find("improved.density_radius_m"), std::string::npos);
   o = default_options(PlannerKind::improved);
   o.improved.ob.truncation_radius_m = -1.0;
-  EXPECT_NE(msg(o).find("search.improved.ob_radius_m: expected a non-negative number or inf, got -1"), std::string::npos)
+  EXPECT_NE(msg(o).find("search.improved.ob.truncation_radius_m: expected a non-negative number or inf, got -1"), std::string::npos)
       << msg(o);  // the declared name (the scenario key), not the member path
   o = default_options(PlannerKind::reference8);
   o.reference8.guideline_weight = nan;
-  EXPECT_NE(msg(o).find("search.guideline_weight: expected a non-negative number, got nan"), std::string::npos) << msg(o);
+  EXPECT_NE(msg(o).find("search.reference8.guideline_weight: expected a non-negative number, got nan"), std::string::npos) << msg(o);
   o = default_options(PlannerKind::reference8);
   o.reference8.guideline = {{1.0, 1.0}};
   EXPECT_NE(msg(o).find("reference8.guideline"), std::string::npos);

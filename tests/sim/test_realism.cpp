@@ -65,7 +65,7 @@ TEST(Realism, LevelsSetEveryFieldAndLaterSettingsOverrideThem) {
     bad.validate();
     FAIL() << "no error";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("realism.slip.scale_vy"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("realism.slip_scale_vy"), std::string::npos) << e.what();
   }
 }
 

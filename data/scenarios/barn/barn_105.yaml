@@ -28,4 +28,4 @@ overrides:
   common:
     # The world is only 4.5 m long: a key point at least every metre keeps the DWA's
     # local target on the path's side of the obstacles (docs/scenarios.md, "BARN").
-    fusion: {key_spacing_m: 1.0}
+    fusion: {key_points: {spacing_m: 1.0}}

@@ -18,7 +18,7 @@ robot:
 preset: improved
 sensor: {range_m: 5.0}
 control_period_s: 0.1
-dwa_map_resolution_m: 0.1
+dwa_map: {resolution_m: 0.1}
 time_limit_s: 280
 goal_tolerance_m: 0.2
 on_collision: stop
@@ -37,5 +37,5 @@ overrides:
     dwa: {samples: {vx: 7, vy: 5, wz: 7}}
   improved:
     global:
-      improved: {ob_radius_m: 1.0, ob_placement: cost}
+      improved: {ob: {truncation_radius_m: 1.0}, ob_placement: cost}
     smoothing: {collinear_nodes: merge}
