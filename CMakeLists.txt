@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 # The version, declared here only (docs/versions.md): the CLI's --version, the Python
 # package's __version__, chargenavConfigVersion.cmake, the .deb and setup.py read it.
-project(chargenav VERSION 0.13.0 LANGUAGES CXX)
+project(chargenav VERSION 0.14.0 LANGUAGES CXX)
 include(cmake/version.cmake)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-find_package(chargenav 0.13 REQUIRED)
+find_package(chargenav 0.14 REQUIRED)
 
 # The third-party data (its ros/ folder has the ROS maps): the repository's
 # data/third_party next to this folder when there is one (docs/embedding.md).
