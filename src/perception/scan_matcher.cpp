@@ -6,33 +6,25 @@
 #include <limits>
 #include <string>
 
-#include "chargenav/core/error.hpp"
+#include "chargenav/core/options.hpp"
 
 namespace chargenav {
 
-namespace {
-
-void require_positive(double v, const char* name) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw InvalidInput(std::string("localisation.") + name + ": expected a finite number > 0, got " + std::to_string(v));
-}
-
-}  // namespace
-
 void ScanMatchOptions::validate() const {
-  require_positive(inlier_m, "inlier_m");
-  require_positive(huber_m, "huber_m");
-  require_positive(sigma_range_m, "sigma_range_m");
-  require_positive(prior_sigma_m, "prior_sigma_m");
-  require_positive(prior_sigma_rad, "prior_sigma_rad");
-  require_positive(anchor_sigma_m, "anchor_sigma_m");
-  require_positive(anchor_sigma_rad, "anchor_sigma_rad");
-  require_positive(max_correction_m, "max_correction_m");
-  require_positive(max_correction_rad, "max_correction_rad");
-  if (iterations < 1) throw InvalidInput("localisation.iterations: expected >= 1, got " + std::to_string(iterations));
-  if (min_inliers < 3) throw InvalidInput("localisation.min_inliers: expected >= 3, got " + std::to_string(min_inliers));
-  if (beam_stride < 1) throw InvalidInput("localisation.beam_stride: expected >= 1, got " + std::to_string(beam_stride));
-  if (!(gain > 0.0 && gain <= 1.0)) throw InvalidInput("localisation.gain: expected a number in (0, 1], got " + std::to_string(gain));
+  // NB: the one set of validation helpers (core/options.hpp), the one message form.
+  require_positive(inlier_m, "localisation.inlier_m");
+  require_positive(huber_m, "localisation.huber_m");
+  require_positive(sigma_range_m, "localisation.sigma_range_m");
+  require_positive(prior_sigma_m, "localisation.prior_sigma_m");
+  require_positive(prior_sigma_rad, "localisation.prior_sigma_rad");
+  require_positive(anchor_sigma_m, "localisation.anchor_sigma_m");
+  require_positive(anchor_sigma_rad, "localisation.anchor_sigma_rad");
+  require_positive(max_correction_m, "localisation.max_correction_m");
+  require_positive(max_correction_rad, "localisation.max_correction_rad");
+  require_count(iterations, 1, 100, "localisation.iterations");
+  require_count(min_inliers, 3, 100000, "localisation.min_inliers");
+  require_count(beam_stride, 1, 100000, "localisation.beam_stride");
+  require_bounds(gain, OptionBounds::open_closed(0.0, 1.0), "localisation.gain");
 }
 
 namespace {
