@@ -162,7 +162,7 @@ bool KnownMap::static_obstacle(Cell c) const noexcept {
 }
 
 bool KnownMap::explains(Vec2 p, double tol, double now, double min_mark_age_s) const noexcept {
-  if (!grid_.in_bounds(grid_.world_to_cell(p))) return true;
+  if (!grid_.in_bounds(grid_.world_to_cell(p)) || grid_.near_edge(p, tol)) return true;
   const bool any_marks = !marks_.empty();
   return any_cell_within_(p, tol, [&](Cell c, std::size_t j) {
     // NB: a mark younger than min_mark_age_s may be something moving: it does not count.

@@ -97,7 +97,8 @@ void unexplained_returns(std::span<const ScanPoint> in, const GridMap& static_ma
   for (const ScanPoint& sp : in) {
     const Vec2 p = sp.point;
     const Cell c = static_map.world_to_cell(p);
-    if (!static_map.in_bounds(c) || static_map.blocked(c)) continue;  // explained
+    if (!static_map.in_bounds(c) || static_map.blocked(c) || static_map.near_edge(p, tolerance_m))
+      continue;  // explained
     const double f = field.clearance(c);
     if (f > tolerance_m + half_diag) {  // +infinity (no obstacles) lands here too
       out.push_back(sp);

@@ -187,11 +187,14 @@ bool brute_unexplained(const GridMap& m, Vec2 p, double tol) {
   const Cell c = m.world_to_cell(p);
   if (!m.in_bounds(c) || m.blocked(c)) return false;
   const double r = m.resolution();
+  // The map's edge is an obstacle: a point within tol of the rectangle's boundary.
+  const Vec2 lo = m.origin(), hi = lo + Vec2{m.width() * r, m.height() * r};
+  if (std::min({p.x - lo.x, hi.x - p.x, p.y - lo.y, hi.y - p.y}) <= tol) return false;
   for (int y = 0; y < m.height(); ++y)
     for (int x = 0; x < m.width(); ++x) {
       if (!m.blocked(Cell{x, y})) continue;
-      const Vec2 lo{m.origin().x + x * r, m.origin().y + y * r};
-      if (point_box_distance(p, lo, lo + Vec2{r, r}) <= tol) return false;
+      const Vec2 b{m.origin().x + x * r, m.origin().y + y * r};
+      if (point_box_distance(p, b, b + Vec2{r, r}) <= tol) return false;
     }
   return true;
 }

@@ -144,5 +144,34 @@ TEST(MarkExplanation, AStandingBoxIsMarkedAndNotGivenToTheDwaTwice) {
   EXPECT_TRUE(km.scan_marked(m.world_to_cell({5.0, 4.76}))) << "the box's face is in the map";
 }
 
+// The map's edge is an obstacle (the planner and the DWA keep off it), and a beam that
+// leaves a map without walls returns from it: those returns are the map's, not objects
+// (before 0.15 they became standing tracks along the border, most of the discs the DWA
+// saw on paper_moving under realistic).
+TEST(MarkExplanation, ReturnsFromTheMapEdgeAreExplained) {
+  const GridMap m(80, 60, 0.05);  // 4 x 3 m, no walls
+  KnownMap km(m);
+  World w(m, {}, 1);
+  LidarOptions lo = exact_lidar();
+  lo.range_noise_m = 0.01;
+  SimulatedLidar lidar(lo, 2);
+  const Pose2 robot{2.0, 1.5, 0.3};
+  ObstacleTracking tracking;
+  LaserScan s;
+  int returns = 0;
+  for (int k = 0; k < 20; ++k) {
+    lidar.scan(w, robot, 0.1 * k, s);
+    for (const double r : s.ranges) returns += std::isfinite(r) ? 1 : 0;
+    tracking.process(s, robot, km);
+    (void)km.integrate_scan(s, robot, ObstacleTrackingOptions{}.marking, tracking.no_mark());
+    EXPECT_TRUE(tracking.tracker().tracks().empty()) << "a track at the map's edge at scan " << k;
+  }
+  ASSERT_GT(returns, 20 * 300) << "the lidar saw no edge: the check above saw nothing";
+  // Just inside the edge, within the tolerance: explained; farther in: not.
+  EXPECT_TRUE(km.explains({3.99, 1.5}, 0.15, 100.0, 0.0));
+  EXPECT_TRUE(km.explains({1.0, 0.1}, 0.15, 100.0, 0.0));
+  EXPECT_FALSE(km.explains({3.8, 1.5}, 0.15, 100.0, 0.0));
+}
+
 }  // namespace
 }  // namespace chargenav

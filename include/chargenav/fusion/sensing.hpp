@@ -178,7 +178,8 @@ class KnownMap {
   /// True when c is an obstacle of the static map (the map given to the constructor).
   bool static_obstacle(Cell c) const noexcept;
   /// True when an obstacle the map is sure of lies within `tol` of `p` (any point of a
-  /// blocked cell's square), or `p` is off the map: a cell of the static map, one from
+  /// blocked cell's square), or `p` is off the map or within `tol` of its edge (an
+  /// obstacle to the planner and the DWA): a cell of the static map, one from
   /// add_obstacles(), or a scan's mark at least `min_mark_age_s` old at time
   /// `now` (marked by a scan stamped <= now - min_mark_age_s and not cleared since).
   /// NB: a younger mark may be something moving that no track explains yet; it does not

@@ -100,6 +100,12 @@ class GridMap {
   bool contains(Vec2 p) const noexcept;
   /// Blocked test for a world point (outside the map counts as blocked).
   bool blocked_world(Vec2 p) const noexcept { return blocked(world_to_cell(p)); }
+  /// True when p lies within tol (m) of the edge of the map's rectangle, inside or out.
+  bool near_edge(Vec2 p, double tol) const noexcept {
+    const double w = width() * resolution(), h = height() * resolution();
+    return p.x - origin().x <= tol || origin().x + w - p.x <= tol || p.y - origin().y <= tol ||
+           origin().y + h - p.y <= tol;
+  }
 
   std::size_t obstacle_count() const noexcept;
   /// Share of in-map cells that are obstacles, in [0, 1].

@@ -58,7 +58,11 @@ void cluster_returns(std::span<const ScanPoint> points, const ClusterOptions& op
 /// The returns of `in` that the static map does not explain, in order, appended to
 /// `out` after clearing it: those whose Euclidean distance to the nearest blocked cell
 /// of `static_map` (to the closest point of the cell's square) is > tolerance_m. A
-/// return inside a blocked cell or off the map is explained (dropped).
+/// return inside a blocked cell, off the map or within tolerance_m of its edge is
+/// explained (dropped). NB: the edge is an obstacle to the planner and the DWA
+/// (SafetyOptions::outside_map_blocked), and a beam that leaves the map returns from
+/// it; unexplained, those returns became standing tracks along the border (paper_moving
+/// under realistic: most of the tracked discs the DWA saw).
 ///
 /// `field` must be DistanceField::compute(static_map) (or kept exact by its update()):
 /// it holds, per cell, the exact distance from the cell's centre to the nearest
