@@ -483,6 +483,7 @@ ControlStep FusedController::step_(double t, const Pose2& sensed, const Pose2& p
   // Sensed obstacles into the known map.
   const std::span<const Cell> revealed = perceive_(p, sensed);
   step_moving_ = moving_(t, p);
+  out.moving = step_moving_;
   out.new_obstacle_cells = static_cast<int>(revealed.size());
 
   // The recovery (recovery.hpp) runs its actions; otherwise the re-plan triggers.

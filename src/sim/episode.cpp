@@ -246,6 +246,7 @@ EpisodeResult run_episode(const Scenario& sc, const FusionVariant& variant, std:
     trace->reach_radius_m = ctl.reach_radius_m();
     trace->dwa_map_factor = dwa_factor;
     rec.emplace(*trace);
+    rec->record_tracked(eo.realism.perception == PerceptionMode::lidar);
     ctl.set_observer(&*rec);
   }
   const double range = eo.sensor.range_m;

@@ -129,6 +129,13 @@ json step_json(const TraceStep& st, const Rounder& r) {
     mv.push_back(json::array({r(o.position.x), r(o.position.y), r(o.velocity.x), r(o.velocity.y)}));
   s["moving"] = mv;
   s["seen"] = st.seen;
+  if (!st.tracked.empty()) {
+    json tr = json::array();
+    for (const MovingObstacle& o : st.tracked)
+      tr.push_back(json::array({r(o.position.x), r(o.position.y), r(o.velocity.x), r(o.velocity.y), r(o.size),
+                                r(o.growth_mps)}));
+    s["tracked"] = std::move(tr);
+  }
   if (!st.revealed.empty()) {
     json rc = json::array();
     for (const Cell& c : st.revealed) rc.push_back(json::array({c.x, c.y}));

@@ -86,6 +86,7 @@ void TraceRecorder::on_step(double t, const Pose2& pose, const Twist2& twist, co
   s.heading_weight = step.heading_weight;
   s.moving.assign(moving_.begin(), moving_.end());
   s.seen.assign(seen_.begin(), seen_.end());
+  if (record_tracked_) s.tracked.assign(step.moving.begin(), step.moving.end());
   s.revealed.assign(revealed_.begin(), revealed_.end());
   if (dr.chosen >= 0) s.chosen = kept_positions(dr.trajectory(dr.chosen), 1);
   for (const int i : pick_candidates(dr, trace_.options.max_candidates)) {

@@ -22,6 +22,9 @@ class TraceRecorder final : public FusedControllerObserver {
     seen_ = seen;
     revealed_ = revealed;
   }
+  /// Records, per step, the obstacles the controller's DWA judged (TraceStep::tracked):
+  /// set when they are the tracker's and not the truth (lidar perception).
+  void record_tracked(bool on) { record_tracked_ = on; }
   /// The true pose of the coming step (the controller is told an estimate).
   void set_truth(const Pose2& pose) { truth_ = pose; }
   /// The wall time of the last recorded step.
@@ -40,6 +43,7 @@ class TraceRecorder final : public FusedControllerObserver {
   std::span<const int> seen_{};
   std::span<const Cell> revealed_{};
   std::optional<Pose2> truth_;
+  bool record_tracked_ = false;
 };
 
 /// The candidates kept in a trace step: the chosen one, the best admissible ones, then

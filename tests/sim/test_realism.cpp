@@ -3,6 +3,8 @@
 // detections (positions only) instead of the true obstacles (docs/embedding.md).
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -274,6 +276,45 @@ TEST(Realism, LidarEpisodesSenseTrackAndRepeat) {
   EXPECT_LT(rmse, 0.45);
   std::printf("[ lidar episodes ] paper_moving realistic seeds 1-4: track velocity RMSE %.3f m/s (%d samples)\n", rmse,
               samples);
+}
+
+// The trace of a lidar episode records what the controller's DWA judged each cycle
+// (TraceStep::tracked, ControlStep::moving): the tracker's discs, near the true
+// walkers and never larger than the tracker's radius bound; an ideal trace has none.
+TEST(Realism, LidarTracesRecordTheTrackedObstacles) {
+  Scenario sc = test::load_shipped("paper_moving.yaml");
+  sc.episode.realism = realism_level(RealismLevel::realistic);
+  EpisodeTrace tr;
+  run_episode(sc, sc.options(Preset::improved), 3, &tr);
+  int steps_with = 0, near_truth = 0, total = 0;
+  for (const TraceStep& st : tr.steps) {
+    if (!st.tracked.empty()) ++steps_with;
+    for (const MovingObstacle& o : st.tracked) {
+      ++total;
+      EXPECT_GE(o.size, sc.options(Preset::improved).tracking.uncertainty.min_size_m);
+      EXPECT_GE(o.growth_mps, 0.0);
+      double best = 1e300;
+      for (const MovingObstacle& m : st.moving) best = std::min(best, distance(o.position, m.position));
+      if (best <= o.size + 0.5) ++near_truth;
+    }
+  }
+  ASSERT_GT(steps_with, 10);
+  // NB: most discs sit on a walker; the rest are tentative tracks of unmapped returns.
+  EXPECT_GT(near_truth, total / 2) << near_truth << " of " << total;
+  const nlohmann::json j = nlohmann::json::parse(episode_trace_json(tr));
+  int json_steps = 0;
+  for (const auto& s : j["steps"])
+    if (s.contains("tracked")) {
+      ++json_steps;
+      for (const auto& o : s["tracked"]) EXPECT_EQ(o.size(), 6u);
+    }
+  EXPECT_EQ(json_steps, steps_with);
+
+  Scenario ideal = test::load_shipped("paper_moving.yaml");
+  EpisodeTrace ti;
+  run_episode(ideal, ideal.options(Preset::improved), 3, &ti);
+  for (const TraceStep& st : ti.steps) EXPECT_TRUE(st.tracked.empty());
+  EXPECT_EQ(episode_trace_json(ti).find("\"tracked\""), std::string::npos);
 }
 
 }  // namespace

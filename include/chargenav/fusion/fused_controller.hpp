@@ -173,6 +173,11 @@ struct ControlStep {
   /// The recovery gave up (RecoveryOptions::max_attempts): the command brakes, and
   /// FusedController::recovery_message() says why. Every later step says so too.
   bool recovery_gave_up = false;
+  /// The moving obstacles the DWA judged this step, at time t: the perception's exact
+  /// ones, or the tracker's predicted discs (fusion/obstacle_tracking.hpp: grown by their
+  /// uncertainty; a track known to stand is the map's and is not among them). Valid
+  /// until the next step().
+  std::span<const MovingObstacle> moving{};
 };
 
 /// Sees what a FusedController does (traces, logs). Every hook has an empty default.

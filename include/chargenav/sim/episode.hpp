@@ -229,6 +229,9 @@ struct TraceStep {
   double heading_weight = 0.0;
   std::vector<MovingObstacle> moving;  ///< every moving obstacle, true state
   std::vector<int> seen;               ///< indices into `moving` of those within sensor range
+  /// Lidar perception: the tracker's obstacles the DWA judged (ControlStep::moving:
+  /// position, velocity, radius and growth as predicted); empty otherwise.
+  std::vector<MovingObstacle> tracked;
   std::vector<Cell> revealed;          ///< unknown obstacle cells sensed this cycle
   std::optional<std::vector<Vec2>> chosen;  ///< the chosen candidate's rollout positions (none: braking/escape)
   std::vector<TraceCandidate> candidates;
