@@ -103,7 +103,7 @@ class Mecanum(RobotModel):
     Keywords: the declared robot options (docs/scenarios.md, robot.*) with '_' for '.'
     (velocity_vx_max, accel_ax, footprint_radius_m, mecanum_wheel_radius_m, ...), or the
     shorter wheel_radius_m, half_length_m, half_width_m, vx_min, vx_max, vy_max, wz_max,
-    ax, ay, awz, covering_circles; footprint=(length, width) for a rectangle. TypeError
+    ax, ay, awz, covering_circles, covering_rows; footprint=(length, width) for a rectangle. TypeError
     for any other keyword, ValueError for an invalid robot (the library's message).
     """
 

@@ -27,7 +27,8 @@ RobotModel make_robot(const std::string& kind, const py::kwargs& kwargs) {
   KeywordAliases aliases = {{"vx_min", "velocity.vx_min"}, {"vx_max", "velocity.vx_max"},
                             {"vy_max", "velocity.vy_max"}, {"wz_max", "velocity.wz_max"},
                             {"ax", "accel.ax"},           {"ay", "accel.ay"},
-                            {"awz", "accel.awz"},         {"covering_circles", "footprint.covering_circles"}};
+                            {"awz", "accel.awz"},         {"covering_circles", "footprint.covering_circles"},
+                            {"covering_rows", "footprint.covering_rows"}};
   if (kind == "mecanum")
     aliases.insert(aliases.end(), {{"wheel_radius_m", "mecanum.wheel_radius_m"},
                                    {"half_length_m", "mecanum.half_length_m"},
@@ -168,7 +169,8 @@ A robot: drive kind, velocity and acceleration limits, wheel-speed limit and foo
 robots with the given fields changed), or RobotModel(kind, **fields).
 Fields: wheel_radius_m, half_length_m, half_width_m (Mecanum) or half_track_m
 (differential), vx_min, vx_max, vy_max, wz_max, ax, ay, awz, wheel_speed_max,
-footprint_radius_m (a disc) or footprint=(length, width) (a rectangle), covering_circles.
+footprint_radius_m (a disc) or footprint=(length, width) (a rectangle), covering_circles,
+covering_rows.
 )doc");
   rm.def(py::init(&make_robot), py::arg("kind") = "mecanum");
   rm.def_property_readonly("kind", [](const RobotModel& r) { return to_string(r.kind); });

@@ -84,8 +84,11 @@ std::vector<KeyPoint> extract_key_points(std::span<const Vec2> path, const KeyPo
 double inflation_radius(const RobotModel& robot, const InflationOptions& opt) {
   opt.validate();
   if (opt.radius_m >= 0.0) return opt.radius_m;
+  // NB: one row's slice discs (they bound the half width), however many rows the DWA's cover has.
+  Footprint one_row = robot.footprint;
+  one_row.covering_rows = 1;
   double r = 0.0;
-  for (const Circle& c : covering_circles(robot.footprint)) r = std::max(r, c.radius);
+  for (const Circle& c : covering_circles(one_row)) r = std::max(r, c.radius);
   return r + opt.margin_m;
 }
 

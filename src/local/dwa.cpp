@@ -81,6 +81,10 @@ DwaOptions improved_dwa() {
   // escape keeps clear of the walls first (0.14; under realistic, paper_moving 194 ->
   // 200/200 and no active contact; the ideal results unchanged).
   o.escape.static_first = true;
+  // NB: a start the robot's cover calls unsafe is tried again with two rows of discs
+  // (0.15; under realistic: map_circular 18 -> 24/50, tb3_sandbox 49 -> 50/50; no ideal
+  // episode changed: none starts a cycle unsafe).
+  o.safety.fine_rows = 2;
   return o;
 }
 
@@ -105,6 +109,12 @@ DwaPlanner::DwaPlanner(RobotModel robot, DwaOptions options)
   // The built-in critic set, each critic with its weight and options.
   critics_ = options_.critics;
   footprint_ = covering_circles(robot_.footprint);
+  if (options_.safety.fine_rows > 0 && robot_.footprint.shape == FootprintShape::rectangle) {
+    Footprint fine = robot_.footprint;
+    fine.covering_rows = options_.safety.fine_rows;
+    fine.covering_circles = 0;
+    fine_footprint_ = covering_circles(fine);
+  }
   // NB: alignment means something only for a base that can choose its heading
   // independently of its motion and a footprint whose extent depends on the heading.
   align_active_ = options_.align.enabled && robot_.holonomic() &&
@@ -135,8 +145,10 @@ CriticContext DwaPlanner::critic_context(const DwaContext& ctx, double& path_s0)
   const DynamicWindow w = dynamic_window(robot_, ctx.velocity, options_.control_period_s);
   const double horizon = options_.rollout.horizon_s;
   const double vmax = max_window_speed(w);
-  const double reach = vmax * horizon + bounding_radius(footprint_);
-  const double rot_step = std::max(std::abs(w.wz.lo), std::abs(w.wz.hi)) * bounding_radius(footprint_);
+  // NB: the larger of both covers' bounds, so the fine cover's cycles see the same obstacles.
+  const double fp_reach = std::max(bounding_radius(footprint_), bounding_radius(fine_footprint_));
+  const double reach = vmax * horizon + fp_reach;
+  const double rot_step = std::max(std::abs(w.wz.lo), std::abs(w.wz.hi)) * fp_reach;
   moving_.clear();
   for (const MovingObstacle& o : ctx.obstacles.moving) {
     const double o_speed = norm(o.velocity);
@@ -197,10 +209,24 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
   check_plan_context(ctx);
   DwaResult res;
   const CriticContext cc = critic_context(ctx, res.path_s0);
-  const Cycle cy = cycle(ctx, cc);
+  Cycle cy = cycle(ctx, cc);
+  // NB: an unsafe start is tried again with the fine cover (SafetyOptions::fine_rows);
+  // the escape, when nothing is admissible, still judges with the robot's own cover.
+  const bool unsafe_now = cy.unsafe_now;
+  CriticContext fine;
+  if (unsafe_now && !fine_footprint_.empty()) {
+    fine = cc;
+    fine.footprint = fine_footprint_;
+    fill_start_cache(fine, ctx.pose, fine_static_, fine_moving_, fine.start_cache);
+    if (!start_unsafe(ctx, fine)) {
+      cy.unsafe_now = false;
+      res.fine_cover = true;
+    }
+  }
+  const CriticContext& judged = res.fine_cover ? fine : cc;
   sample(ctx);
-  const bool batch = evaluate_samples(ctx, cc, cy);
-  score_user_critics(cc);
+  const bool batch = evaluate_samples(ctx, judged, cy);
+  score_user_critics(judged);
   const int best = normalise_and_select(cy);
   res.chosen = best;
   res.heading_weight = cy.alpha;
@@ -208,7 +234,7 @@ DwaResult DwaPlanner::plan(const DwaContext& ctx) {
     res.status = DwaStatus::ok;
     res.command = candidates_[static_cast<std::size_t>(best)].twist;
   } else {
-    fallback(ctx, cc, cy.unsafe_now, res);
+    fallback(ctx, cc, unsafe_now, res);
   }
   res.candidates = candidates_;
   res.user_raw = user_raw_;

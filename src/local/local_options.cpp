@@ -66,6 +66,8 @@ void visit_safety(OptionVisitor& v, O& o) {
            Names<StaticBound>{{"half_diagonal", StaticBound::half_diagonal},
                               {"centre_offset", StaticBound::centre_offset}},
            "the conservative bound of the clearance between cell centres (docs/dwa.md)", {.alias = "static_bound"});
+  v.integer(CHARGENAV_MEMBER(o, safety.fine_rows), 0, 8,
+            "rows of a finer cover of a rectangle, tried when the robot's cover calls the start unsafe (0: none)");
 }
 
 /// Improvements 1 and 2: alpha(d) and the global guidance.

@@ -16,6 +16,7 @@ void Footprint::validate() const {
     require_positive(length_m, "footprint.length_m");
     require_positive(width_m, "footprint.width_m");
     require_count(covering_circles, 0, 64, "footprint.covering_circles");
+    require_count(covering_rows, 1, 8, "footprint.covering_rows");
   }
 }
 
@@ -25,16 +26,21 @@ std::vector<Circle> covering_circles(const Footprint& f) {
   const bool along_x = f.length_m >= f.width_m;
   const double long_side = along_x ? f.length_m : f.width_m;
   const double short_side = along_x ? f.width_m : f.length_m;
+  const int m = f.covering_rows;
   const int n = f.covering_circles > 0
                     ? f.covering_circles
-                    : std::max(1, static_cast<int>(std::ceil(long_side / short_side - 1e-12)));
-  const double slice = long_side / n;
-  const double radius = std::hypot(slice / 2.0, short_side / 2.0);
+                    : std::max(1, static_cast<int>(std::ceil(m * long_side / short_side - 1e-12)));
+  const double slice = long_side / n, row = short_side / m;
+  const double radius = std::hypot(slice / 2.0, row / 2.0);
   std::vector<Circle> out;
-  out.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const double c = -long_side / 2.0 + (i + 0.5) * slice;
-    out.push_back(Circle{along_x ? Vec2{c, 0.0} : Vec2{0.0, c}, radius});
+  out.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(m));
+  for (int k = 0; k < m; ++k) {
+    // NB: one row lies on the axis exactly (0.0, not -W/2 + W/2).
+    const double b = m == 1 ? 0.0 : -short_side / 2.0 + (k + 0.5) * row;
+    for (int i = 0; i < n; ++i) {
+      const double c = -long_side / 2.0 + (i + 0.5) * slice;
+      out.push_back(Circle{along_x ? Vec2{c, b} : Vec2{b, c}, radius});
+    }
   }
   return out;
 }

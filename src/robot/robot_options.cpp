@@ -25,6 +25,8 @@ void visit_robot(OptionVisitor& v, O& o) {
   v.real(CHARGENAV_MEMBER(o, footprint.length_m), pos, "rectangle: extent along body x (m)");
   v.real(CHARGENAV_MEMBER(o, footprint.width_m), pos, "rectangle: extent along body y (m)");
   v.integer(CHARGENAV_MEMBER(o, footprint.covering_circles), 0, 64, "rectangle: covering discs (0 = automatic)");
+  v.integer(CHARGENAV_MEMBER(o, footprint.covering_rows), 1, 8,
+            "rectangle: rows of covering discs across the short side (robot/footprint.hpp)");
   v.real(CHARGENAV_MEMBER(o, velocity.vx_min), OptionBounds::any(), "m/s, <= 0 (negative: reversing)");
   v.real(CHARGENAV_MEMBER(o, velocity.vx_max), OptionBounds::any(), "m/s, >= 0");
   v.real(CHARGENAV_MEMBER(o, velocity.vy_max), nonneg, "m/s, |vy| <= vy_max (mecanum)");

@@ -133,7 +133,8 @@ RobotModel read_robot(const Reader& rd, const YAML::Node& n) {
     if (!f["shape"]) rd.fail(f, q + ".shape", "required: circle or rectangle");
     if (r.footprint.shape == FootprintShape::circle) {
       if (!f["radius_m"]) rd.fail(f, q + ".radius_m", "required for a circle footprint");
-      if (f["length_m"] || f["width_m"] || f["covering_circles"]) rd.fail(f, q, "a circle footprint takes radius_m only");
+      if (f["length_m"] || f["width_m"] || f["covering_circles"] || f["covering_rows"])
+        rd.fail(f, q, "a circle footprint takes radius_m only");
     } else {
       if (!f["length_m"] || !f["width_m"]) rd.fail(f, q, "a rectangle footprint needs length_m and width_m");
       if (f["radius_m"]) rd.fail(f["radius_m"], q + ".radius_m", "a rectangle footprint takes length_m and width_m");

@@ -109,7 +109,8 @@ class OptionAgreement : public ::testing::Test {
     if (field != "kind") p.emplace_back("kind", field.rfind("diff.", 0) == 0 ? "differential" : "mecanum");
     if (field == "footprint.radius_m") p.emplace_back("footprint.shape", "circle");
     const bool rect = field == "footprint.length_m" || field == "footprint.width_m" ||
-                      field == "footprint.covering_circles" || (field == "footprint.shape" && value == "rectangle");
+                      field == "footprint.covering_circles" || field == "footprint.covering_rows" ||
+                      (field == "footprint.shape" && value == "rectangle");
     if (rect && field != "footprint.shape") p.emplace_back("footprint.shape", "rectangle");
     if (rect && field != "footprint.length_m") p.emplace_back("footprint.length_m", "0.7");
     if (rect && field != "footprint.width_m") p.emplace_back("footprint.width_m", "0.55");

@@ -706,3 +706,53 @@ TEST(Dwa, EscapeExitFirstLeavesAWallItsDiscsOverlap) {
   EXPECT_LE(with, 5);
   EXPECT_LT(with, without);
 }
+
+// SafetyOptions::fine_rows: a 0.6 x 0.5 m rectangle whose front faces a wall 0.13 m away.
+// One row of two discs overhangs the front by 0.14 m, so its cover overlaps the wall
+// and the start is "in collision"; two rows overhang by 0.06 m and find it safe. The
+// cycle is then judged with the fine cover: every admissible sample keeps every fine
+// disc (so the rectangle) clear of the wall at every pose up to its safe time (the
+// robot can stop before any later pose: DWA admissibility), checked exactly.
+TEST(DwaFineCover, AStartTheCoarseCoverCallsUnsafeIsJudgedWithTheFineOne) {
+  GridMap m(60, 40, 0.05);
+  fill_rect(m, 2.0, 3.0, -1.0, 3.0);  // the wall: every cell centre east of x = 2
+  const DistanceField f = DistanceField::compute(m);
+  RobotModel robot = default_mecanum_robot();
+  robot.footprint.shape = FootprintShape::rectangle;
+  robot.footprint.length_m = 0.6;
+  robot.footprint.width_m = 0.5;
+  const Pose2 start{2.0 - 0.3 - 0.13, 1.0, 0.0};
+  const std::vector<Box> boxes = obstacle_boxes(m);
+  // NB: the premise: the coarse discs overlap the wall, the rectangle does not.
+  ASSERT_LT(exact_footprint_clearance(&m, boxes, true, covering_circles(robot.footprint), start, {}, {}), 0.0);
+  Footprint fine_fp = robot.footprint;
+  fine_fp.covering_rows = 2;
+  const std::vector<Circle> fine = covering_circles(fine_fp);
+  ASSERT_GT(exact_footprint_clearance(&m, boxes, true, fine, start, {}, {}), 0.0);
+
+  const DwaContext ctx = context(start, {}, Vec2{0.5, 1.6}, &m, &f);
+  DwaOptions coarse_only = improved_dwa();
+  coarse_only.safety.fine_rows = 0;
+  DwaPlanner coarse(robot, coarse_only);
+  const DwaResult rc = coarse.plan(ctx);
+  EXPECT_EQ(rc.status, DwaStatus::start_in_collision);
+  EXPECT_FALSE(rc.fine_cover);
+
+  ASSERT_EQ(improved_dwa().safety.fine_rows, 2);
+  DwaPlanner dwa(robot, improved_dwa());
+  const DwaResult r = dwa.plan(ctx);
+  EXPECT_EQ(r.status, DwaStatus::ok);
+  EXPECT_TRUE(r.fine_cover);
+  ASSERT_GE(r.chosen, 0);
+  int admissible = 0;
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    if (!r.candidates[i].admissible) continue;
+    ++admissible;
+    const Trajectory tr = r.trajectory(static_cast<int>(i));
+    for (std::size_t k = 0; k < tr.poses.size() && k * tr.dt <= r.candidates[i].safe_time + 1e-9; ++k)
+      ASSERT_GE(exact_footprint_clearance(&m, boxes, true, fine, tr.poses[k], {}, {}), 0.0) << "sample " << i << " pose " << k;
+  }
+  EXPECT_GT(admissible, 0);
+  // The chosen command does not drive the front into the wall.
+  EXPECT_LE(r.command.vx, 1e-9);
+}

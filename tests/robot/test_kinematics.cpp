@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "chargenav/core/error.hpp"
 #include "chargenav/core/random.hpp"
@@ -166,9 +167,11 @@ TEST(Footprint, CoveringCirclesCoverTheRectangle) {
     f.length_m = rng.uniform(0.2, 2.0);
     f.width_m = rng.uniform(0.2, 2.0);
     f.covering_circles = static_cast<int>(rng.uniform_int(0, 5));
+    f.covering_rows = static_cast<int>(rng.uniform_int(1, 3));
     const std::vector<Circle> cs = covering_circles(f);
     ASSERT_FALSE(cs.empty());
-    if (f.covering_circles > 0) EXPECT_EQ(static_cast<int>(cs.size()), f.covering_circles);
+    if (f.covering_circles > 0) EXPECT_EQ(static_cast<int>(cs.size()), f.covering_circles * f.covering_rows);
+    EXPECT_EQ(cs.size() % static_cast<std::size_t>(f.covering_rows), 0u);
     for (int i = 0; i < 500; ++i) {
       const Vec2 p{rng.uniform(-f.length_m / 2, f.length_m / 2), rng.uniform(-f.width_m / 2, f.width_m / 2)};
       const bool covered = std::any_of(cs.begin(), cs.end(), [&](const Circle& c) {
@@ -181,6 +184,39 @@ TEST(Footprint, CoveringCirclesCoverTheRectangle) {
     EXPECT_GE(bounding_radius(cs), half_diag - 1e-12);
     EXPECT_LE(bounding_radius(cs), half_diag + std::min(f.length_m, f.width_m));
   }
+  // NB: each disc circumscribes its cell: some corner of the rectangle lies on a disc
+  // of every row's outermost pair, so none is larger than it needs to be.
+  Footprint r2;
+  r2.shape = FootprintShape::rectangle;
+  r2.length_m = 0.6;
+  r2.width_m = 0.5;
+  r2.covering_rows = 2;
+  const std::vector<Circle> six = covering_circles(r2);
+  ASSERT_EQ(six.size(), 6u);  // ceil(2 x 0.6 / 0.5) = 3 per row
+  for (const Circle& d : six) EXPECT_NEAR(d.radius, std::hypot(0.1, 0.125), 1e-12);
+  EXPECT_NEAR(distance(six.back().center, Vec2{0.3, 0.25}), six.back().radius, 1e-12);
+  // The overhang beyond the ends: 2 rows 0.06 m, one row of 2 discs 0.14 m (footprint.hpp).
+  Footprint r1 = r2;
+  r1.covering_rows = 1;
+  auto overhang_x = [](const std::vector<Circle>& v) {
+    double o = 0.0;
+    for (const Circle& d : v) o = std::max(o, d.center.x + d.radius - 0.3);
+    return o;
+  };
+  EXPECT_NEAR(overhang_x(six), 0.2 + std::hypot(0.1, 0.125) - 0.3, 1e-12);
+  EXPECT_NEAR(overhang_x(covering_circles(r1)), 0.15 + std::hypot(0.15, 0.25) - 0.3, 1e-12);
+  // One row is the cover before rows existed: discs on the axis.
+  for (const Circle& d : covering_circles(r1)) EXPECT_EQ(d.center.y, 0.0);
+  r2.covering_rows = 0;
+  EXPECT_THROW(covering_circles(r2), InvalidInput);
+  r2.covering_rows = 9;
+  try {
+    r2.validate();
+    FAIL() << "covering_rows 9 accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("footprint.covering_rows"), std::string::npos) << e.what();
+  }
+
   Footprint c;  // default: one circle at the origin
   const auto one = covering_circles(c);
   ASSERT_EQ(one.size(), 1u);

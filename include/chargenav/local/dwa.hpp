@@ -49,6 +49,16 @@ struct SafetyOptions {
   /// The map's outer edge counts as an obstacle (the robot must stay on the map).
   bool outside_map_blocked = true;
   StaticBound static_bound = StaticBound::half_diagonal;
+  /// A second, finer cover of a rectangular footprint for the cycles whose start the
+  /// robot's own cover calls unsafe: `fine_rows` rows of discs (Footprint::covering_rows,
+  /// its automatic count), 0 = none. When the fine cover finds the start safe, the cycle
+  /// is judged with it. NB: each cover holds the rectangle, so a pose safe under either
+  /// is safe; one row of discs overhangs the rectangle's ends by 0.14-0.17 m (0.6 x 0.5 m),
+  /// two rows by 0.06 m, so a robot whose end faced a wall 0.1 m away was judged in
+  /// collision, every sample inadmissible, and it stood until the recovery gave up
+  /// (parking_garage under realistic). Only there: the fine cover everywhere let the DWA
+  /// drive closer to posts, into nooks it could not turn out of (tb3_sandbox 49 -> 24/50).
+  int fine_rows = 0;
 };
 
 /// What "the distance d to the target" of alpha(d) is measured to.
@@ -265,6 +275,9 @@ struct DwaResult {
   /// candidate, `escape_manoeuvre` set, its poses the manoeuvre's), else -1.
   int escape = -1;
   Twist2 escape_target{};  ///< the manoeuvre's target twist v* (when escape >= 0)
+  /// The robot's cover called the start unsafe and the cycle was judged with the fine
+  /// cover (SafetyOptions::fine_rows), which did not.
+  bool fine_cover = false;
   double heading_weight = 0.0;  ///< the alpha (or alpha(d)) used this cycle
   double path_s0 = 0.0;         ///< projection of the pose on the path (feed back as path_hint_s)
   std::span<const DwaCandidate> candidates{};
@@ -403,6 +416,8 @@ class DwaPlanner {
   std::vector<UserCritic> user_critics_;
   std::vector<double> user_raw_, user_normalised_;  ///< [u * samples + i]
   std::vector<Circle> footprint_;
+  std::vector<Circle> fine_footprint_;  ///< SafetyOptions::fine_rows' cover (empty: none)
+  std::vector<double> fine_static_, fine_moving_;  ///< its StartCache storage
   int steps_ = 0;  ///< rollout steps per trajectory
   bool align_active_ = false;  ///< align enabled, holonomic, footprint not one centred disc
   std::vector<Twist2> samples_;

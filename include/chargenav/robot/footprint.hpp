@@ -27,15 +27,25 @@ struct Footprint {
   /// rectangle: number of covering discs; 0 (default) = ceil(long side / short side),
   /// which keeps each disc's overhang beyond the rectangle below ~41 % of the short side.
   int covering_circles = 0;
+  /// rectangle: rows of covering discs across the short side, 1..8. With m rows the
+  /// discs circumscribe the cells of an n x m grid over the rectangle, and 0 covering
+  /// circles means n = ceil(m L / W) (near-square cells). NB: one row's discs overhang
+  /// the rectangle's ends far more than its sides (0.6 x 0.5 m, 2 discs: 0.14 m beyond
+  /// each end, 0.04 m beyond each side; 3 discs: 0.17 and 0.02 m); 2 rows (6 discs)
+  /// overhang by 0.06 and 0.035 m, at twice or three times the discs to check. Which
+  /// is better depends on the place: a finer model lets the DWA drive closer to posts,
+  /// into nooks it cannot turn out of (docs/robot.md, "Footprint").
+  int covering_rows = 1;
 
   /// Throws InvalidInput for non-positive / non-finite sizes or a negative count.
   void validate() const;
 };
 
 /// The body-frame discs covering the footprint: one disc for a circle; for an
-/// L x W rectangle (long side L along the axis a) n discs of radius
-/// sqrt((L/(2n))^2 + (W/2)^2) centred at -L/2 + (i + 1/2) L/n on that axis, each the
-/// circumscribed disc of one L/n x W slice (so the union covers the rectangle).
+/// L x W rectangle (long side L along the axis a) n x m discs (m = covering_rows) of
+/// radius sqrt((L/(2n))^2 + (W/(2m))^2) centred at (-L/2 + (i + 1/2) L/n,
+/// -W/2 + (k + 1/2) W/m), each the circumscribed disc of one L/n x W/m cell (so the
+/// union covers the rectangle); row after row (k), each along the axis (i).
 std::vector<Circle> covering_circles(const Footprint& f);
 
 /// Radius of the smallest origin-centred disc containing the covering discs
