@@ -54,3 +54,8 @@ overrides:
     # Control points at the grid path's turning nodes only: a fine grid path has
     # hundreds of collinear nodes, which as Bezier control points cost seconds.
     smoothing: {collinear_nodes: merge}
+    # Do not stand still while a progressing sample is admissible (docs/dwa.md, as on
+    # the TurtleBot3 sandbox): under realistic the robot stopped in the 1.1 m gap between
+    # the trolley and a wall, turning, and from there the recovery gave up (seeds
+    # 1001-1200: 193 -> 199/200, no active contact; ideal seeds 1-50: 50/50 either way).
+    dwa: {stand_still: {only_when_blocked: true}}
