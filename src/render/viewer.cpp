@@ -141,6 +141,10 @@ void check_step(const json& s, const std::string& key, long w, long h) {
     if (!it->is_array()) bad(key + ".moving", "expected an array of [x, y, vx, vy]");
     for (std::size_t j = 0; j < it->size(); ++j) check_numbers((*it)[j], key + ".moving[" + std::to_string(j) + "]", 2);
   }
+  if (const auto it = s.find("tracked"); it != s.end()) {
+    if (!it->is_array()) bad(key + ".tracked", "expected an array of [x, y, vx, vy, radius, growth]");
+    for (std::size_t j = 0; j < it->size(); ++j) check_numbers((*it)[j], key + ".tracked[" + std::to_string(j) + "]", 6);
+  }
   if (const auto it = s.find("seen"); it != s.end()) {
     if (!it->is_array()) bad(key + ".seen", "expected an array of moving-obstacle indices");
     for (const json& v : *it)

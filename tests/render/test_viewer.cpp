@@ -124,6 +124,8 @@ json synthetic_trace() {
     s["heading_weight"] = 0.2;
     s["moving"] = json::array({{6.0, 8.0 - 0.2 * k, 0.0, -2.0}, {9.5 - 0.1 * k, 3.5, -1.0, 0.0}});
     s["seen"] = k > 8 ? json::array({0}) : json::array();
+    // A lidar trace's tracker discs, from step 10 on.
+    if (k >= 10) s["tracked"] = json::array({{6.1, 8.0 - 0.2 * k, 0.0, -1.8, 0.4, 0.25}, {3.0, 3.0, 0.0, 0.0, 0.3, 0.15}});
     if (k == 5) s["revealed"] = json::array({{16, 3}, {16, 4}});
     // Candidates: arcs ahead of the robot, the straight one best; one inadmissible.
     json cands = json::array();
@@ -327,6 +329,11 @@ TEST(Viewer, BadTraceThrowsInvalidInputNamingTheKey) {
     json t = good;
     t["unknown_cells"][0] = {1.5, 2};
     cases.push_back({"trace.unknown_cells[0]", t});
+  }
+  {
+    json t = good;
+    t["steps"][12]["tracked"][1] = {3.0, 3.0, 0.0};
+    cases.push_back({"trace.steps[12].tracked[1]", t});
   }
   for (const Case& c : cases) {
     const std::string msg = error_of(c.trace);
@@ -551,6 +558,7 @@ TEST(ViewerChromium, DrawsTheRequestedStep) {
     ASSERT_TRUE(r.value("ok", false)) << "the page reported errors: " << r.dump();
     EXPECT_EQ(r.at("frame"), steps[i]);
     EXPECT_EQ(r.at("drawn").at("moving"), 2);
+    EXPECT_EQ(r.at("drawn").at("tracked"), steps[i] >= 10 ? 2 : 0);
     EXPECT_EQ(r.at("drawn").at("candidates"), 7);
     EXPECT_EQ(r.at("drawn").at("chosen"), 1);
     EXPECT_EQ(r.at("drawn").at("plan_index"), steps[i] >= 10 ? 1 : 0);

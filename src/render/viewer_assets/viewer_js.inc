@@ -39,6 +39,7 @@ var COL = {
   driven: '#0072bd', chosen: '#e4007c', inadmissible: 'rgba(105,105,105,0.55)',
   target: '#d62728', start: '#2ca02c', goal: '#d62728',
   moving: '#ffe600', movingEdge: '#d95319', movingSeenEdge: '#7a2500', track: 'rgba(217,83,25,0.80)',
+  tracked: '#8e24aa',
   sensor: 'rgba(30,136,229,0.55)', collision: '#c62828',
   robotRGB: [30, 136, 229], robotEdge: '#0d47a1', heading: '#ffffff', velocity: '#1d2430'
 };
@@ -167,7 +168,8 @@ function main() {
 
   // ---- layers the legend toggles
   var layers = { candidates: !!OPT.show_candidates, raw: !!OPT.show_raw_path, old: !!OPT.show_old_paths,
-                 sensor: !!OPT.show_sensor_range, tracks: !!OPT.show_tracks, global: true, driven: true, moving: true };
+                 sensor: !!OPT.show_sensor_range, tracks: !!OPT.show_tracks, global: true, driven: true, moving: true,
+                 tracked: true };
   var TRACK_WINDOW = isNum(OPT.track_window_s) ? OPT.track_window_s : 0;
 
   // ---- drawing primitives
@@ -262,7 +264,7 @@ function main() {
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.setLineDash([]);
     ctx.fillStyle = COL.outside; ctx.fillRect(0, 0, cw, ch);
-    stats = { candidates: 0, moving: 0, chosen: 0, collisions: 0 };
+    stats = { candidates: 0, moving: 0, tracked: 0, chosen: 0, collisions: 0 };
     var fr = frames[cur] || null, s = fr ? fr.s : null, st = stepOf(cur);
     var pose = s && isPt(s.pose) ? s.pose : START;
     if (follow && pose) { view.cx = pose[0]; view.cy = pose[1]; }
@@ -350,6 +352,23 @@ function main() {
       var seen = {};
       if (st && Array.isArray(st.seen)) st.seen.forEach(function (i) { seen[i] = true; });
       movingOf(cur).forEach(function (mv, j) { if (isPt(mv)) { drawMover(j, mv, !!seen[j]); stats.moving++; } });
+    }
+    // 5b. What the lidar's tracker gave the DWA (dashed: the disc now; dotted: grown over 2 s).
+    if (layers.tracked && st && Array.isArray(st.tracked)) {
+      st.tracked.forEach(function (o) {
+        if (!Array.isArray(o) || o.length < 6 || !isPt(o)) return;
+        var x = X(o[0]), y = Y(o[1]);
+        ctx.beginPath(); ctx.arc(x, y, Math.max(2, o[4] * view.s), 0, 2 * Math.PI);
+        ctx.strokeStyle = COL.tracked; ctx.lineWidth = 1.8; ctx.setLineDash([5, 3]); ctx.stroke();
+        if (isNum(o[5]) && o[5] > 0) {
+          ctx.beginPath(); ctx.arc(x, y, (o[4] + 2 * o[5]) * view.s, 0, 2 * Math.PI);
+          ctx.lineWidth = 1; ctx.setLineDash([1, 3]); ctx.stroke();
+        }
+        ctx.setLineDash([]);
+        if (isNum(o[2]) && isNum(o[3]) && Math.hypot(o[2], o[3]) * view.s > 3)
+          arrowPx(x, y, X(o[0] + o[2]), Y(o[1] + o[3]), COL.tracked, 1.3, 6);
+        stats.tracked++;
+      });
     }
     EVENTS.forEach(function (e) {
       if (e && e.type === 'collision' && isPt(e.pose) && isNum(e.t) && e.t <= tNow + 1e-9) {
@@ -442,6 +461,7 @@ function main() {
       if (isNum(s.path_s)) rows.push(['Path progress s', fmt(s.path_s, 2) + ' m']);
       if (isNum(planIndexOf(cur)) && plan) rows.push(['Global plan', '#' + planIndexOf(cur) + (plan.reason ? ' (' + plan.reason + ')' : '')]);
       if (Array.isArray(s.moving)) rows.push(['Moving seen', (Array.isArray(s.seen) ? s.seen.length : 0) + ' of ' + s.moving.length]);
+      if (Array.isArray(s.tracked)) rows.push(['Tracked (lidar)', String(s.tracked.length)]);
       if (Array.isArray(s.revealed)) rows.push(['Cells revealed', String(s.revealed.length)]);
       if (isNum(s.cycle_time_s)) rows.push(['Cycle time', fmt(s.cycle_time_s * 1000, 2) + ' ms']);
     }
@@ -557,6 +577,7 @@ function main() {
       [sw('<circle cx="15" cy="8" r="6" fill="none" stroke="' + COL.sensor + '" stroke-dasharray="3 3"/>'), 'Sensor range', 'sensor', 'the range within which obstacles are sensed'],
       [swRect(COL.moving, COL.movingEdge), 'Moving obstacle', 'moving', 'moving obstacles (bold outline: seen by the robot; arrow: velocity, 1 s)'],
       [swLine(COL.track, 1.6), 'Obstacle track', 'tracks', 'where the moving obstacles went'],
+      [sw('<circle cx="15" cy="8" r="5.5" fill="none" stroke="' + COL.tracked + '" stroke-width="1.8" stroke-dasharray="4 2"/>'), 'Tracked', 'tracked', 'lidar: the obstacles the tracker gave the DWA (dashed: now; dotted: grown over 2 s; arrow: velocity, 1 s)'],
       [sw('<path d="M15 1.5l6.5 11.5h-13z" fill="' + COL.start + '" stroke="#10361a"/>'), 'Start', null, 'the start pose'],
       [sw('<circle cx="15" cy="8" r="5.5" fill="' + COL.goal + '" stroke="#4a0b0b"/>'), 'Goal', null, 'the goal (dashed circle: the goal tolerance)'],
       [sw('<path d="M10 3l10 10M20 3l-10 10" stroke="' + COL.collision + '" stroke-width="2.4"/>'), 'Collision', null, 'where a contact began']
