@@ -20,7 +20,7 @@ function esc(s) {
 }
 function clamp(v, lo, hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
-// ---- URL fragment parameters: #step=N&speed=S&play&selftest&probe=x,y;x,y
+// ---- URL fragment parameters: #step=N&speed=S&play&zoom=Z&follow&selftest&probe=x,y;x,y
 var params = {};
 (location.hash || '').replace(/^#/, '').split('&').forEach(function (kv) {
   if (!kv) return;
@@ -711,6 +711,12 @@ function main() {
   if (params.step !== undefined && /^-?\d+$/.test(params.step)) init = parseInt(params.step, 10);
   setSpeed(params.speed !== undefined && isNum(parseFloat(params.speed)) ? parseFloat(params.speed) : OPT.speed);
   resize();
+  // #zoom=Z: Z times the fitted scale; #follow: centred on the robot (both keep to the view).
+  if (params.zoom !== undefined && isNum(parseFloat(params.zoom))) {
+    view.s *= clamp(parseFloat(params.zoom), 0.1, 1000);
+    userView = true;
+  }
+  if (Object.prototype.hasOwnProperty.call(params, 'follow')) setFollow(true);
   setFrame(init < 0 ? NF + init : init);  // NB: #step=-1 is the last frame
   $('b-play').addEventListener('click', function () { if (playing) pause(); else play(); });
   $('b-back').addEventListener('click', function () { pause(); setFrame(cur - 1); });
