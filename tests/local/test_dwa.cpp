@@ -629,6 +629,9 @@ TEST(Dwa, StandStillOnlyWhenBlocked) {
 TEST(Dwa, EscapeMovesAwayWhenNothingIsAdmissible) {
   DwaOptions o = parking_options();
   o.safety.safety_margin_m = 0.1;
+  // NB: the escape of the robot's own cover: the fine one (2 rows, 0.06 m beyond the
+  // front) finds this start safe and plans (DwaFineCover.*).
+  o.safety.fine_rows = 0;
   EXPECT_TRUE(o.escape.enabled);  // the improved preset's default
   o.escape.enabled = false;
   // 0.05 m from the front disc (the robot's covering discs reach 0.44 m ahead).

@@ -50,9 +50,9 @@ RefResult reference_plan(DwaPlanner& dwa, const DwaContext& ctx) {
   const DwaOptions& opt = dwa.options();
   const RobotModel& robot = dwa.robot();
   double s0 = 0.0;
-  const CriticContext cc = dwa.critic_context(ctx, s0);  // the static bound and the path window
+  CriticContext cc = dwa.critic_context(ctx, s0);  // the static bound and the path window
   const std::span<const MovingObstacle> all = ctx.obstacles.moving;
-  const std::span<const Circle> fp = dwa.footprint_circles();
+  std::vector<Circle> fp(dwa.footprint_circles().begin(), dwa.footprint_circles().end());
   const bool single = fp.size() == 1 && fp[0].center == Vec2{};
   const bool predict = opt.predict_moving;
   const bool sweep = opt.safety.sweep_margin;
@@ -103,7 +103,19 @@ RefResult reference_plan(DwaPlanner& dwa, const DwaContext& ctx) {
   };
 
   const Pose2 here = ctx.pose;
-  const bool unsafe_now = clearance(std::span<const Pose2>(&here, 1), Twist2{}).second == 0;
+  bool unsafe_now = clearance(std::span<const Pose2>(&here, 1), Twist2{}).second == 0;
+  // SafetyOptions::fine_rows: an unsafe start is tried again with the finer cover of the
+  // rectangle; when that finds it safe, the whole cycle is judged with it.
+  if (unsafe_now && opt.safety.fine_rows > 0 && robot.footprint.shape == FootprintShape::rectangle) {
+    Footprint fine = robot.footprint;
+    fine.covering_rows = opt.safety.fine_rows;
+    fine.covering_circles = 0;
+    const std::vector<Circle> coarse = fp;
+    fp = covering_circles(fine);
+    if (clearance(std::span<const Pose2>(&here, 1), Twist2{}).second == 0) fp = coarse;
+    else unsafe_now = false;
+  }
+  cc.footprint = fp;
   const DynamicWindow w = dynamic_window(robot, ctx.velocity, opt.control_period_s);
   std::vector<Twist2> samples;
   generate_samples(robot, w, opt.samples, ctx.velocity, opt.control_period_s, samples);

@@ -220,6 +220,9 @@ TEST(Realism, AUserLoopFeedingDetectionsReachesTheGoal) {
 // the command lands and the robot stalls in front of the first passage (5/50 seeds in
 // the robustness report); told the latency (fusion.command_latency_cycles, what
 // realism.compensate_latency sets), it plans from the predicted state and gets through.
+// NB: without the fine cover (dwa.safety.fine_rows), which since 0.15 gets the robot out of
+// many of those stalls by itself (latency alone, 50 seeds: 5 -> 44/50): this is about the
+// compensation.
 TEST(Realism, LatencyCompensationDrivesThroughTheSandboxsPassages) {
   ASSERT_FALSE(test::shared_data_or_fail().empty());
   Scenario sc = test::load_shipped("ros/tb3_sandbox.yaml");
@@ -227,6 +230,7 @@ TEST(Realism, LatencyCompensationDrivesThroughTheSandboxsPassages) {
   int with = 0, without = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     FusionOptions o = sc.options(Preset::improved);
+    o.dwa.safety.fine_rows = 0;
     without += run_episode(sc, o, seed).success;
     o.command_latency_cycles = 1;
     with += run_episode(sc, o, seed).success;
