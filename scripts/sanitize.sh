@@ -37,6 +37,10 @@ cmake --build "$BUILD_DIR" -j "$(nproc)"
 # `reproduce --quick` run and the report check on it (36-55 s under the sanitizers) test
 # that the committed report is what the code makes: a Release question; every part of
 # the pipeline it runs is in the sanitizer run through the sweep, ablation and episode tests.
+# OptionAgreement.ScenarioOptionsAgreeInYamlSetAndJson (224 s here: every declared option
+# loaded three ways, hundreds of scenario loads) checks that YAML, --set and JSON agree, a
+# question of logic; the parser's memory safety is fuzz_scenario's and fuzz_cli_parse's
+# below, and the other OptionAgreement tests stay.
 # SANITIZE_EXCLUDE='' runs everything.
-SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-^(Soak\.|Episode\.MovingObstaclesImprovedHasNoCollisionOver50Seeds|Maps/RosScenario\.ImprovedReaches|ViewerChromium\.|slurm\.|reproduce_quick_|ReproduceReport\.)}"
+SANITIZE_EXCLUDE="${SANITIZE_EXCLUDE-^(Soak\.|Episode\.MovingObstaclesImprovedHasNoCollisionOver50Seeds|Maps/RosScenario\.ImprovedReaches|ViewerChromium\.|slurm\.|reproduce_quick_|ReproduceReport\.|OptionAgreement\.ScenarioOptionsAgreeInYamlSetAndJson)}"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" --timeout 900 ${SANITIZE_EXCLUDE:+-E "$SANITIZE_EXCLUDE"}

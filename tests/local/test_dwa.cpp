@@ -725,7 +725,12 @@ TEST(DwaFineCover, AStartTheCoarseCoverCallsUnsafeIsJudgedWithTheFineOne) {
   robot.footprint.length_m = 0.6;
   robot.footprint.width_m = 0.5;
   const Pose2 start{2.0 - 0.3 - 0.13, 1.0, 0.0};
-  const std::vector<Box> boxes = obstacle_boxes(m);
+  // NB: the wall is the half-plane x > 2 on the map: its face column holds the nearest
+  // square to every point west of it, so the exact distances below need no others.
+  std::vector<Box> boxes;
+  for (const Box& b : obstacle_boxes(m))
+    if (b.lo.x < 2.0 + 0.5 * m.resolution()) boxes.push_back(b);
+  ASSERT_EQ(boxes.size(), static_cast<std::size_t>(m.height()));
   // NB: the premise: the coarse discs overlap the wall, the rectangle does not.
   ASSERT_LT(exact_footprint_clearance(&m, boxes, true, covering_circles(robot.footprint), start, {}, {}), 0.0);
   Footprint fine_fp = robot.footprint;
@@ -734,7 +739,7 @@ TEST(DwaFineCover, AStartTheCoarseCoverCallsUnsafeIsJudgedWithTheFineOne) {
   ASSERT_GT(exact_footprint_clearance(&m, boxes, true, fine, start, {}, {}), 0.0);
 
   const DwaContext ctx = context(start, {}, Vec2{0.5, 1.6}, &m, &f);
-  DwaOptions coarse_only = improved_dwa();
+  DwaOptions coarse_only = parking_options();  // the improved preset, the parking scenario's grid
   coarse_only.safety.fine_rows = 0;
   DwaPlanner coarse(robot, coarse_only);
   const DwaResult rc = coarse.plan(ctx);
@@ -742,7 +747,7 @@ TEST(DwaFineCover, AStartTheCoarseCoverCallsUnsafeIsJudgedWithTheFineOne) {
   EXPECT_FALSE(rc.fine_cover);
 
   ASSERT_EQ(improved_dwa().safety.fine_rows, 2);
-  DwaPlanner dwa(robot, improved_dwa());
+  DwaPlanner dwa(robot, parking_options());
   const DwaResult r = dwa.plan(ctx);
   EXPECT_EQ(r.status, DwaStatus::ok);
   EXPECT_TRUE(r.fine_cover);

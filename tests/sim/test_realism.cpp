@@ -288,6 +288,7 @@ TEST(Realism, LidarEpisodesSenseTrackAndRepeat) {
 TEST(Realism, LidarTracesRecordTheTrackedObstacles) {
   Scenario sc = test::load_shipped("paper_moving.yaml");
   sc.episode.realism = realism_level(RealismLevel::realistic);
+  sc.episode.time_limit_s = 20.0;  // NB: the walkers are in range well before (the whole episode: 43 s)
   EpisodeTrace tr;
   run_episode(sc, sc.options(Preset::improved), 3, &tr);
   int steps_with = 0, near_truth = 0, total = 0;
@@ -315,6 +316,7 @@ TEST(Realism, LidarTracesRecordTheTrackedObstacles) {
   EXPECT_EQ(json_steps, steps_with);
 
   Scenario ideal = test::load_shipped("paper_moving.yaml");
+  ideal.episode.time_limit_s = 5.0;  // NB: 50 cycles show it as well as 250
   EpisodeTrace ti;
   run_episode(ideal, ideal.options(Preset::improved), 3, &ti);
   for (const TraceStep& st : ti.steps) EXPECT_TRUE(st.tracked.empty());
