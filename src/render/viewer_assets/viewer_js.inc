@@ -171,6 +171,10 @@ function main() {
                  sensor: !!OPT.show_sensor_range, tracks: !!OPT.show_tracks, global: true, driven: true, moving: true,
                  tracked: true };
   var TRACK_WINDOW = isNum(OPT.track_window_s) ? OPT.track_window_s : 0;
+  var HORIZON = (function () {
+    var o = T.options && T.options.dwa && T.options.dwa.rollout;
+    return o && isNum(o.horizon_s) && o.horizon_s > 0 ? o.horizon_s : 2;
+  })();
 
   // ---- drawing primitives
   function polyline(pts, color, width, dash, alpha) {
@@ -353,7 +357,8 @@ function main() {
       if (st && Array.isArray(st.seen)) st.seen.forEach(function (i) { seen[i] = true; });
       movingOf(cur).forEach(function (mv, j) { if (isPt(mv)) { drawMover(j, mv, !!seen[j]); stats.moving++; } });
     }
-    // 5b. What the lidar's tracker gave the DWA (dashed: the disc now; dotted: grown over 2 s).
+    // 5b. What the lidar's tracker gave the DWA (dashed: the disc now; dotted: grown over
+    //     the DWA's horizon, the trace's options.dwa.rollout.horizon_s, else 2 s).
     if (layers.tracked && st && Array.isArray(st.tracked)) {
       st.tracked.forEach(function (o) {
         if (!Array.isArray(o) || o.length < 6 || !isPt(o)) return;
@@ -361,7 +366,7 @@ function main() {
         ctx.beginPath(); ctx.arc(x, y, Math.max(2, o[4] * view.s), 0, 2 * Math.PI);
         ctx.strokeStyle = COL.tracked; ctx.lineWidth = 1.8; ctx.setLineDash([5, 3]); ctx.stroke();
         if (isNum(o[5]) && o[5] > 0) {
-          ctx.beginPath(); ctx.arc(x, y, (o[4] + 2 * o[5]) * view.s, 0, 2 * Math.PI);
+          ctx.beginPath(); ctx.arc(x, y, (o[4] + HORIZON * o[5]) * view.s, 0, 2 * Math.PI);
           ctx.lineWidth = 1; ctx.setLineDash([1, 3]); ctx.stroke();
         }
         ctx.setLineDash([]);
@@ -577,7 +582,7 @@ function main() {
       [sw('<circle cx="15" cy="8" r="6" fill="none" stroke="' + COL.sensor + '" stroke-dasharray="3 3"/>'), 'Sensor range', 'sensor', 'the range within which obstacles are sensed'],
       [swRect(COL.moving, COL.movingEdge), 'Moving obstacle', 'moving', 'moving obstacles (bold outline: seen by the robot; arrow: velocity, 1 s)'],
       [swLine(COL.track, 1.6), 'Obstacle track', 'tracks', 'where the moving obstacles went'],
-      [sw('<circle cx="15" cy="8" r="5.5" fill="none" stroke="' + COL.tracked + '" stroke-width="1.8" stroke-dasharray="4 2"/>'), 'Tracked', 'tracked', 'lidar: the obstacles the tracker gave the DWA (dashed: now; dotted: grown over 2 s; arrow: velocity, 1 s)'],
+      [sw('<circle cx="15" cy="8" r="5.5" fill="none" stroke="' + COL.tracked + '" stroke-width="1.8" stroke-dasharray="4 2"/>'), 'Tracked', 'tracked', 'lidar: the obstacles the tracker gave the DWA (dashed: now; dotted: grown over the DWA horizon; arrow: velocity, 1 s)'],
       [sw('<path d="M15 1.5l6.5 11.5h-13z" fill="' + COL.start + '" stroke="#10361a"/>'), 'Start', null, 'the start pose'],
       [sw('<circle cx="15" cy="8" r="5.5" fill="' + COL.goal + '" stroke="#4a0b0b"/>'), 'Goal', null, 'the goal (dashed circle: the goal tolerance)'],
       [sw('<path d="M10 3l10 10M20 3l-10 10" stroke="' + COL.collision + '" stroke-width="2.4"/>'), 'Collision', null, 'where a contact began']
