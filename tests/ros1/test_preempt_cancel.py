@@ -49,13 +49,18 @@ def run(source_dir, build_dir):
         time.sleep(1.0)
         after = cmds.msgs[n_before:]
         assert after, "no /cmd_vel after the cancel"
-        zero = [(t, m) for t, _, m in after if m.linear.x == 0.0 and m.linear.y == 0.0 and m.angular.z == 0.0]
-        assert zero, "no zero twist after the cancel"
-        t_zero = zero[0][0]
+        def is_zero(m):
+            return m.linear.x == 0.0 and m.linear.y == 0.0 and m.angular.z == 0.0
+
+        # NB: by arrival order, not by stamp: the simulated clock advances in steps, so
+        # the last drive command before the cancel can arrive at the same simulated
+        # instant as the zero twist that follows it on the same connection.
+        first = next((i for i, (_, _, m) in enumerate(after) if is_zero(m)), None)
+        assert first is not None, "no zero twist after the cancel"
+        t_zero = after[first][0]
         assert t_zero - t_cancel <= PERIOD + 0.05, "the first zero twist came %.3f s after the cancel" % (t_zero - t_cancel)
-        for t, _, m in after:
-            if t >= t_zero:
-                assert m.linear.x == 0.0 and m.linear.y == 0.0 and m.angular.z == 0.0, "a command after the stop: %s" % m
+        for t, _, m in after[first:]:
+            assert is_zero(m), "a command %.3f s after the stop: %s" % (t - t_zero, m)
         print("preempted goal 1, cancel -> zero twist after %.3f s (simulated)" % (t_zero - t_cancel))
 
 
