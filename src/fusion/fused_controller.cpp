@@ -131,6 +131,8 @@ std::span<const Cell> FusedController::perceive_(const Perception& p, const Pose
   if (opt_.tracking.explain_mark_age_s > 0.0) tracking_.process(*p.scan, pose, map_, p.odom_pose);
   else tracking_.process(*p.scan, pose, map_.dwa_grid(), map_.dwa_field(), p.odom_pose);
   tracking_on_ = true;
+  // NB: the marks tracks left behind go first, so that this scan marks what is there.
+  if (!tracking_.released_marks().empty()) (void)map_.clear_cells(tracking_.released_marks());
   // NB: the scan's returns of moving (or not yet known) tracks are not marked.
   const ScanChanges ch = map_.integrate_scan(*p.scan, pose, opt_.tracking.marking, tracking_.no_mark());
   perceived_.assign(ch.marked.begin(), ch.marked.end());

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "chargenav/core/error.hpp"
 
@@ -43,10 +44,14 @@ void visit_tracking(OptionVisitor& v, O& o) {
          "a confirmed track faster than this (m/s) counts as moving (its returns are not marked)");
   v.real(CHARGENAV_MEMBER(o, explained_tolerance_m), nonneg,
          "a return this close (m) to a known obstacle cell is explained by the map");
+  v.real(CHARGENAV_MEMBER(o, explained_mark_tolerance_m), nonneg,
+         "a return this close (m) to an old enough scan mark is explained by it");
   v.real(CHARGENAV_MEMBER(o, explain_mark_age_s), nonneg.or_infinity(),
          "a scan's mark explains the returns near it once it is this old (s; 0: at once)");
   v.real(CHARGENAV_MEMBER(o, association_margin_m), nonneg,
          "a return within a track's radius plus this (m) belongs to it");
+  v.flag(CHARGENAV_MEMBER(o, tracks_own_marks),
+         "a confirmed track's returns are not explained by scan marks, and the marks it leaves behind are cleared");
   v.real(CHARGENAV_MEMBER(o, field_exact_below_m), pos,
          "with scans the known map's fields are exact below this distance (m)");
   v.real(CHARGENAV_MEMBER(o, marking.static_tolerance_m), nonneg,
@@ -112,6 +117,7 @@ bool ObstacleTracking::moving_or_unknown(const Track& t) const noexcept {
   return norm(t.velocity) > opt_.uncertainty.moving_speed_mps;
 }
 
+
 Frame2 Frame2::between(const Pose2& from, const Pose2& to) noexcept {
   Frame2 f;
   const double d = to.theta - from.theta;
@@ -138,20 +144,89 @@ void ObstacleTracking::process(const LaserScan& scan, const Pose2& pose, const G
   // 1. The returns the map does not explain, clustered (map frame).
   scan_points(scan, pose, points_);
   unexplained_returns(points_, known, field, opt_.explained_tolerance_m, unexplained_);
-  track_(scan, pose, odom);
+  track_(scan, pose, known, odom);
 }
 
 void ObstacleTracking::process(const LaserScan& scan, const Pose2& pose, const KnownMap& known, const Pose2* odom) {
   // 1. The returns the map does not explain (its young marks do not count).
+  //    NB: a return in a confirmed track's gate is explained by the starting map only
+  //    (tracks_own_marks): the track's own marks must not starve it.
   scan_points(scan, pose, points_);
+  if (odom != nullptr) set_frame(pose, *odom);
+  predict_gates_(scan.stamp);
   unexplained_.clear();
-  for (const ScanPoint& p : points_)
-    if (!known.explains(p.point, opt_.explained_tolerance_m, scan.stamp, opt_.explain_mark_age_s))
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  for (const ScanPoint& p : points_) {
+    const double age = in_gate_(p.point) ? kNever : opt_.explain_mark_age_s;
+    if (!known.explains(p.point, opt_.explained_tolerance_m, scan.stamp, age, opt_.explained_mark_tolerance_m))
       unexplained_.push_back(p);
-  track_(scan, pose, odom);
+  }
+  track_(scan, pose, known.grid(), odom);
 }
 
-void ObstacleTracking::track_(const LaserScan& scan, const Pose2& pose, const Pose2* odom) {
+void ObstacleTracking::predict_gates_(double stamp) {
+  gates_.clear();
+  if (!opt_.tracks_own_marks) return;
+  for (const Track& t : tracker_.tracks())
+    if (t.confirmed)
+      gates_.push_back(Gate{map_from_odom_.apply(tracker_.predict(t, std::max(stamp, tracker_.stamp())).position),
+                            t.radius + opt_.association_margin_m});
+}
+
+bool ObstacleTracking::in_gate_(Vec2 p) const noexcept {
+  for (const Gate& g : gates_)
+    if (distance(p, g.centre) <= g.radius) return true;
+  return false;
+}
+
+void ObstacleTracking::own_marks_(const GridMap& grid) {
+  released_.clear();
+  const std::size_t cells = static_cast<std::size_t>(grid.width()) * static_cast<std::size_t>(grid.height());
+  if (owner_.size() != cells) {  // the first scan, or a new map
+    owner_.assign(cells, -1);
+    owned_.clear();
+  }
+  auto find = [&](int id) -> const Track* {
+    for (const Track& t : tracker_.tracks())
+      if (t.id == id) return &t;
+    return nullptr;
+  };
+  // a. A mark whose track is gone is the map's now; one a live track left behind is
+  //    released (the caller clears it before this scan marks).
+  std::size_t k = 0;
+  for (const Cell& c : owned_) {
+    int& o = owner_[static_cast<std::size_t>(grid.index(c))];
+    const Track* t = find(o);
+    if (t == nullptr) {
+      o = -1;
+      continue;
+    }
+    const double r = t->radius + opt_.association_margin_m + grid.resolution();
+    if (distance(grid.cell_center(c), map_from_odom_.apply(t->position)) > r) {
+      o = -1;
+      released_.push_back(c);
+      continue;
+    }
+    owned_[k++] = c;
+  }
+  owned_.resize(k);
+  // b. The returns this scan marks that lie in a confirmed track's gate are its.
+  for (const ScanPoint& p : unexplained_) {
+    if (!no_mark_.empty() && no_mark_[p.beam]) continue;
+    const Cell c = grid.world_to_cell(p.point);
+    if (!grid.in_bounds(c)) continue;
+    for (const Track& t : tracker_.tracks()) {
+      if (!t.confirmed || distance(p.point, map_from_odom_.apply(t.position)) > t.radius + opt_.association_margin_m)
+        continue;
+      int& o = owner_[static_cast<std::size_t>(grid.index(c))];
+      if (o < 0) owned_.push_back(c);
+      o = t.id;
+      break;
+    }
+  }
+}
+
+void ObstacleTracking::track_(const LaserScan& scan, const Pose2& pose, const GridMap& grid, const Pose2* odom) {
   cluster_returns(unexplained_, opt_.cluster, scan.stamp, detections_, scan_wraps(scan));
   // 2. Tracking (odometry frame when given: the clusters through the odometry pose).
   if (odom != nullptr) set_frame(pose, *odom);
@@ -173,6 +248,7 @@ void ObstacleTracking::track_(const LaserScan& scan, const Pose2& pose, const Po
       }
     }
   }
+  if (opt_.tracks_own_marks) own_marks_(grid);
 }
 
 void ObstacleTracking::process(double stamp, std::span<const Detection> detections) {

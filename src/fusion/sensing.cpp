@@ -161,12 +161,13 @@ bool KnownMap::static_obstacle(Cell c) const noexcept {
   return grid_.in_bounds(c) && static_[static_cast<std::size_t>(grid_.index(c))] != 0;
 }
 
-bool KnownMap::explains(Vec2 p, double tol, double now, double min_mark_age_s) const noexcept {
+bool KnownMap::explains(Vec2 p, double tol, double now, double min_mark_age_s, double mark_tol) const noexcept {
   if (!grid_.in_bounds(grid_.world_to_cell(p)) || grid_.near_edge(p, tol)) return true;
-  const bool any_marks = !marks_.empty();
-  return any_cell_within_(p, tol, [&](Cell c, std::size_t j) {
-    // NB: a mark younger than min_mark_age_s may be something moving: it does not count.
-    return grid_.blocked(c) && !(any_marks && marks_[j] && now - mark_t_[j] < min_mark_age_s);
+  if (marks_.empty()) return any_cell_within_(p, tol, [&](Cell c, std::size_t) { return grid_.blocked(c); });
+  if (any_cell_within_(p, tol, [&](Cell c, std::size_t j) { return grid_.blocked(c) && !marks_[j]; })) return true;
+  // NB: a mark younger than min_mark_age_s may be something moving: it does not count.
+  return any_cell_within_(p, mark_tol < 0.0 ? tol : mark_tol, [&](Cell c, std::size_t j) {
+    return grid_.blocked(c) && marks_[j] && now - mark_t_[j] >= min_mark_age_s;
   });
 }
 
@@ -297,10 +298,30 @@ std::span<const Cell> KnownMap::clear_marks(Vec2 center, double radius) {
       const Vec2 a{grid_.origin().x + x * res, grid_.origin().y + y * res};
       // NB: a cell counts when any point of its square lies within the radius.
       if (!marks_[j] || point_box_distance(center, a, a + Vec2{res, res}) > radius) continue;
-      unblock_(c);
-      marks_[j] = 0;
-      cleared_.push_back(c);
+      unmark_(c, j);
     }
+  return finish_clearing_();
+}
+
+std::span<const Cell> KnownMap::clear_cells(std::span<const Cell> cells) {
+  cleared_.clear();
+  marked_.clear();
+  if (marks_.empty()) return cleared_;
+  for (const Cell& c : cells) {
+    if (!grid_.in_bounds(c)) continue;
+    const std::size_t j = static_cast<std::size_t>(grid_.index(c));
+    if (marks_[j]) unmark_(c, j);
+  }
+  return finish_clearing_();
+}
+
+void KnownMap::unmark_(Cell c, std::size_t j) {
+  unblock_(c);
+  marks_[j] = 0;
+  cleared_.push_back(c);
+}
+
+std::span<const Cell> KnownMap::finish_clearing_() {
   if (cleared_.empty()) return cleared_;
   if (factor_ > 1) {
     expand_(cleared_, fine_freed_);

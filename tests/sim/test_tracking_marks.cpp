@@ -3,7 +3,8 @@
 // a scan's mark only once it is old enough; a walker whose first returns were marked
 // (no track yet) is still tracked, with the right velocity, where explaining by every
 // mark (explain_mark_age_s = 0, the old behaviour) never made a track of it; a standing
-// box is marked into the map and not given to the DWA a second time.
+// box is marked into the map and not given to the DWA a second time; an object creeping
+// slower than moving_speed_mps leaves no trail of marks behind it (tracks own marks).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -142,6 +143,113 @@ TEST(MarkExplanation, AStandingBoxIsMarkedAndNotGivenToTheDwaTwice) {
   }
   EXPECT_GT(confirmed_scans, 0) << "the box was never tracked: the check above saw nothing";
   EXPECT_TRUE(km.scan_marked(m.world_to_cell({5.0, 4.76}))) << "the box's face is in the map";
+}
+
+struct CreepRun {
+  double trail_m = 0.0;  ///< the farthest scan mark from the creeper's centre at the end (m)
+  bool marked_near = false;  ///< some mark within 0.2 m of its face at the end
+  int marks = 0;             ///< scan-marked cells at the end
+  bool tracked = false;      ///< a confirmed track within 0.3 m of it at the end
+};
+
+/// A 0.1 m robot creeping at 0.12 m/s straight at a standing lidar for 12 s (slower than
+/// moving_speed_mps: its track reads "standing" and its returns are marked), through
+/// ObstacleTracking, clear_cells(released_marks()) and integrate_scan as
+/// FusedController does. The marks behind it are hidden from the beams by its body.
+CreepRun creep(bool own_marks, double mark_tolerance_m, int premarked_scans = 0) {
+  const GridMap m = room();
+  KnownMap km(m);
+  World w(m, {disc({5.0, 5.5}, 0.1, 0.12, -std::numbers::pi / 2)}, 1);
+  SimulatedLidar lidar(LidarOptions{}, 2);
+  const Pose2 robot{5.0, 1.0, std::numbers::pi / 2};
+  ObstacleTrackingOptions opt;
+  opt.tracks_own_marks = own_marks;
+  opt.explained_mark_tolerance_m = mark_tolerance_m;
+  ObstacleTracking tracking(opt);
+  LaserScan s;
+  for (int k = 0; k < 120; ++k) {
+    lidar.scan(w, robot, w.time(), s);
+    if (k < premarked_scans) {  // NB: marked before any track could be made of it
+      (void)km.integrate_scan(s, robot, opt.marking);
+      w.step(0.1);
+      continue;
+    }
+    tracking.process(s, robot, km);
+    (void)km.clear_cells(tracking.released_marks());
+    (void)km.integrate_scan(s, robot, opt.marking, tracking.no_mark());
+    w.step(0.1);
+  }
+  const Vec2 at = w.moving()[0].position;
+  CreepRun out;
+  for (const Track& t : tracking.tracker().tracks()) out.tracked = out.tracked || (t.confirmed && distance(t.position, at) < 0.3);
+  for (int y = 0; y < m.height(); ++y)
+    for (int x = 0; x < m.width(); ++x) {
+      if (!km.scan_marked(Cell{x, y})) continue;
+      const double d = distance(m.cell_center(Cell{x, y}), at);
+      out.trail_m = std::max(out.trail_m, d);
+      ++out.marks;
+      out.marked_near = out.marked_near || d < 0.1 + 0.2;
+    }
+  return out;
+}
+
+TEST(MarkExplanation, ASlowObjectLeavesNoTrailOfMarks) {
+  // Tracks own their marks: what is marked is where the creeper is (its track's radius
+  // + association margin + a cell of it), nothing behind.
+  const CreepRun now = creep(true, ObstacleTrackingOptions{}.explained_mark_tolerance_m);
+  EXPECT_TRUE(now.marked_near) << "the creeper is not in the map at all: the check below saw nothing";
+  EXPECT_LT(now.trail_m, 0.1 + ObstacleTrackingOptions{}.association_margin_m + 0.2) << now.trail_m;
+  // Before 0.15: its old marks explained its returns (0.15 m at 0.12 m/s in 1 s), the
+  // track starved, and 1.4 m of trail stood in the aisle behind it.
+  const CreepRun old = creep(false, 0.15);
+  EXPECT_GT(old.trail_m, 0.8) << old.trail_m;
+}
+
+TEST(MarkExplanation, ACreeperMarkedBeforeItWasTrackedIsStillTracked) {
+  // Its first second of returns is marked with no track to own them (say, too far for a
+  // cluster). A mark explains only within explained_mark_tolerance_m: the creeper, 0.12 m
+  // on after a second, is not its own old marks', and is tracked from then on.
+  const CreepRun now = creep(true, ObstacleTrackingOptions{}.explained_mark_tolerance_m, 10);
+  EXPECT_TRUE(now.tracked);
+  // With the static map's 0.15 m its returns stayed explained by its own marks: never
+  // tracked, and the marks chained behind it the whole way (three times as many cells).
+  const CreepRun old = creep(true, 0.15, 10);
+  EXPECT_FALSE(old.tracked);
+  EXPECT_GT(old.marks, 2 * now.marks) << old.marks << " vs " << now.marks;
+}
+
+TEST(MarkExplanation, AMarkExplainsOnlyWithinItsOwnTolerance) {
+  const GridMap m = room();
+  KnownMap km(m);
+  World w(m, {disc({5.0, 4.0}, 0.25, 0.0, 0.0)}, 1);
+  SimulatedLidar lidar(exact_lidar(), 2);
+  const Pose2 robot{2.0, 4.0, 0.0};
+  LaserScan s;
+  lidar.scan(w, robot, 0.0, s);
+  (void)km.integrate_scan(s, robot);
+  ASSERT_TRUE(km.scan_marked(m.world_to_cell({4.76, 4.0})));
+  // 0.1 m in front of the marked face: within the static tolerance, beyond the mark's.
+  const Vec2 p{4.65, 4.0};
+  EXPECT_TRUE(km.explains(p, 0.15, 10.0, 1.0));
+  EXPECT_FALSE(km.explains(p, 0.15, 10.0, 1.0, 0.05));
+  EXPECT_TRUE(km.explains({4.73, 4.0}, 0.15, 10.0, 1.0, 0.05));
+  // The static map's cells keep the full tolerance: 0.1 m off the west wall.
+  EXPECT_TRUE(km.explains({0.3, 4.0}, 0.15, 10.0, 1.0, 0.05));
+  // clear_cells forgets exactly the marks given (a free cell and a wall cell are skipped).
+  const Cell face = m.world_to_cell({4.76, 4.0}), wall = m.world_to_cell({0.1, 4.0});
+  const std::vector<Cell> cells{face, Cell{40, 80}, wall};
+  const std::span<const Cell> freed = km.clear_cells(cells);
+  ASSERT_EQ(freed.size(), 1u);
+  EXPECT_EQ(freed[0], face);
+  EXPECT_FALSE(km.scan_marked(face));
+  EXPECT_FALSE(km.grid().blocked(face));
+  EXPECT_TRUE(km.grid().blocked(wall));
+  // ... and the field knows: around it (below the exact cap) it equals a full compute.
+  const DistanceField fresh = DistanceField::compute(km.grid());
+  for (int y = face.y - 20; y <= face.y + 20; ++y)
+    for (int x = face.x - 20; x <= face.x + 20; ++x)
+      if (fresh.clearance(Cell{x, y}) < km.exact_below_m())
+        ASSERT_EQ(km.field().clearance(Cell{x, y}), fresh.clearance(Cell{x, y})) << x << "," << y;
 }
 
 // The map's edge is an obstacle (the planner and the DWA keep off it), and a beam that

@@ -74,8 +74,22 @@ struct ObstacleTrackingOptions {
   /// walker is tracked; an unknown box is tracked standing, its returns are marked, and
   /// once the marks are old it is the map's.
   double explain_mark_age_s = 1.0;
+  /// A return within this distance (m) of an old enough scan mark is explained by it
+  /// (the starting map's cells explain within explained_tolerance_m). NB: an object
+  /// slower than this over explain_mark_age_s is explained by its own marks and leaves a
+  /// trail; with the 0.15 m of the static map (before 0.15), everything below 0.15 m/s did.
+  double explained_mark_tolerance_m = 0.05;
   /// A return within a track's radius plus this (m) belongs to it (step 3).
   double association_margin_m = 0.2;
+  /// Tracks own the marks their returns leave (step 4): a confirmed track's returns are
+  /// explained by the starting map only, never by scan marks, and the marks it left are
+  /// cleared once it is farther than its radius + association_margin_m + a cell from
+  /// them. NB: without it (before 0.15) an object creeping slower than moving_speed_mps
+  /// was "standing", its returns were marked, the marks explained its next returns
+  /// within a second (explain_mark_age_s), the track starved, and the object drew a
+  /// trail of marks behind it that its own body hid from the beams that would clear it:
+  /// on map_circular the 0.1 m robots walled the robot in an aisle.
+  bool tracks_own_marks = true;
   /// How the scan marks and clears the known map (KnownMap::integrate_scan).
   ScanMarkingOptions marking{};
   /// With scans, the known map's fields are kept exact only below this distance (m;
@@ -138,16 +152,31 @@ class ObstacleTracking {
   std::span<const ScanPoint> returns() const noexcept { return points_; }
   /// True when the track moves, or its motion is not known yet (step 3).
   bool moving_or_unknown(const Track& t) const noexcept;
+  /// Step 4: the marked cells the last scan's tracks left behind, to be cleared from the
+  /// known map before this scan is integrated (empty unless tracks_own_marks).
+  std::span<const Cell> released_marks() const noexcept { return released_; }
 
  private:
   /// Steps 1 (clustering of unexplained_) to 3 for one scan.
-  void track_(const LaserScan& scan, const Pose2& pose, const Pose2* odom);
+  void track_(const LaserScan& scan, const Pose2& pose, const GridMap& grid, const Pose2* odom);
+  /// Step 4: releases the marks live tracks left behind, and owns this scan's marks.
+  void own_marks_(const GridMap& grid);
+  /// The confirmed tracks' positions (map frame) predicted to `stamp`, with their gates.
+  void predict_gates_(double stamp);
+  bool in_gate_(Vec2 p) const noexcept;
 
   ObstacleTrackingOptions opt_;
   MultiObjectTracker tracker_;
   std::vector<ScanPoint> points_, unexplained_;
   std::vector<Detection> detections_;
   std::vector<std::uint8_t> no_mark_;
+  struct Gate {
+    Vec2 centre;
+    double radius;
+  };
+  std::vector<Gate> gates_;
+  std::vector<int> owner_;          ///< per cell of the grid: the owning track's id, -1: none
+  std::vector<Cell> owned_, released_;
   std::vector<MovingObstacle> obstacles_;
   Frame2 map_from_odom_{};
 };

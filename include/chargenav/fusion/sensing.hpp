@@ -174,6 +174,10 @@ class KnownMap {
   /// mark what is really there again. Returns the freed cells (valid until the next
   /// call that changes the map). Throws InvalidInput for a negative radius.
   std::span<const Cell> clear_marks(Vec2 center, double radius);
+  /// Forgets the marks of the given cells (cells out of the map or not marked by a scan
+  /// are skipped), with both fields updated: the marks a slow object left where it no
+  /// longer is (ObstacleTracking::released_marks). Returns the freed cells as clear_marks.
+  std::span<const Cell> clear_cells(std::span<const Cell> cells);
   double exact_below_m() const noexcept { return exact_below_m_; }
   /// True when c is an obstacle of the static map (the map given to the constructor).
   bool static_obstacle(Cell c) const noexcept;
@@ -183,8 +187,11 @@ class KnownMap {
   /// add_obstacles(), or a scan's mark at least `min_mark_age_s` old at time
   /// `now` (marked by a scan stamped <= now - min_mark_age_s and not cleared since).
   /// NB: a younger mark may be something moving that no track explains yet; it does not
-  /// explain the returns near it (ObstacleTrackingOptions::explain_mark_age_s).
-  bool explains(Vec2 p, double tol, double now, double min_mark_age_s) const noexcept;
+  /// explain the returns near it (ObstacleTrackingOptions::explain_mark_age_s). A mark
+  /// explains within `mark_tol` (< 0: `tol`): an object creeping slower than
+  /// mark_tol / min_mark_age_s is explained by its own marks
+  /// (ObstacleTrackingOptions::explained_mark_tolerance_m).
+  bool explains(Vec2 p, double tol, double now, double min_mark_age_s, double mark_tol = -1.0) const noexcept;
 
  private:
   /// Blocks `c` in both grids and records it in revealed_.
@@ -226,6 +233,8 @@ class KnownMap {
   }
   /// Unblocks `c` in both grids.
   void unblock_(Cell c);
+  void unmark_(Cell c, std::size_t j);
+  std::span<const Cell> finish_clearing_();
   /// `cells` of the planning grid as the dwa_factor^2 cells of the fine copy each.
   void expand_(std::span<const Cell> cells, std::vector<Cell>& out) const;
   /// integrate_scan's clearing: the marks along every beam that saw something (up to
