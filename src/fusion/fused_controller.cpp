@@ -116,7 +116,18 @@ void FusedController::set_goal(const ControllerGoal& goal) {
   path_ = GlobalPath{};
 }
 
+void FusedController::journal_begin_() noexcept {
+  if (!mark_changes_sent_) return;
+  mark_changes_.clear();
+  mark_changes_sent_ = false;
+}
+
+void FusedController::journal_(std::span<const Cell> cells, bool marked) {
+  for (const Cell& c : cells) mark_changes_.push_back(MarkChange{c, marked});
+}
+
 std::span<const Cell> FusedController::perceive_(const Perception& p, const Pose2& pose) {
+  journal_begin_();
   // NB: the scan is tracked against the known map before its returns are marked in it.
   if (p.odom_pose != nullptr) tracking_.set_frame(pose, *p.odom_pose);
   if (p.scan == nullptr) {
@@ -132,9 +143,11 @@ std::span<const Cell> FusedController::perceive_(const Perception& p, const Pose
   else tracking_.process(*p.scan, pose, map_.dwa_grid(), map_.dwa_field(), p.odom_pose);
   tracking_on_ = true;
   // NB: the marks tracks left behind go first, so that this scan marks what is there.
-  if (!tracking_.released_marks().empty()) (void)map_.clear_cells(tracking_.released_marks());
+  if (!tracking_.released_marks().empty()) journal_(map_.clear_cells(tracking_.released_marks()), false);
   // NB: the scan's returns of moving (or not yet known) tracks are not marked.
   const ScanChanges ch = map_.integrate_scan(*p.scan, pose, opt_.tracking.marking, tracking_.no_mark());
+  journal_(ch.cleared, false);
+  journal_(ch.marked, true);
   perceived_.assign(ch.marked.begin(), ch.marked.end());
   const std::span<const Cell> added = map_.add_obstacles(p.obstacle_cells);
   perceived_.insert(perceived_.end(), added.begin(), added.end());
@@ -340,7 +353,7 @@ bool FusedController::begin_action_(double t, const Pose2& pose, const Twist2& t
         out.clear_radius_m = ro.clear_radius_m;
         // NB: the marks a lidar left near the robot are forgotten here (the next scans
         // mark what is really there); the ideal sensor's cells are the truth and stay.
-        (void)map_.clear_marks(pose.position(), ro.clear_radius_m);
+        journal_(map_.clear_marks(pose.position(), ro.clear_radius_m), false);
       }
       break;
     case RecoveryAction::back_up: {
@@ -539,6 +552,8 @@ ControlStep FusedController::step_(double t, const Pose2& sensed, const Pose2& p
   out.key_index = key_;
   out.target = plan_.key_points[key_].point;
   out.path_s = path_s_;
+  out.mark_changes = mark_changes_;
+  mark_changes_sent_ = true;
   obs.on_step(t, pose, twist, out, dr);
   return out;
 }

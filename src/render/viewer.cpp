@@ -78,6 +78,12 @@ void check_numbers(const json& a, const std::string& key, std::size_t min_size) 
     if (!number_or_null(v)) bad(key, "expected numbers (or null)");
 }
 
+void check_in_map(long x, long y, const std::string& k, long w, long h) {
+  if (x < 0 || y < 0 || x >= w || y >= h)
+    bad(k, "cell (" + std::to_string(x) + ", " + std::to_string(y) + ") is outside the " + std::to_string(w) + "x" +
+               std::to_string(h) + " map");
+}
+
 void check_cells(const json& a, const std::string& key, long w, long h) {
   if (!a.is_array()) bad(key, "expected an array of cells [x, y]");
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -85,10 +91,20 @@ void check_cells(const json& a, const std::string& key, long w, long h) {
     const std::string k = key + "[" + std::to_string(i) + "]";
     if (!c.is_array() || c.size() != 2 || !c[0].is_number_integer() || !c[1].is_number_integer())
       bad(k, "expected a cell [x, y] of two integers");
-    const long x = c[0].get<long>(), y = c[1].get<long>();
-    if (x < 0 || y < 0 || x >= w || y >= h)
-      bad(k, "cell (" + std::to_string(x) + ", " + std::to_string(y) + ") is outside the " + std::to_string(w) + "x" +
-                 std::to_string(h) + " map");
+    check_in_map(c[0].get<long>(), c[1].get<long>(), k, w, h);
+  }
+}
+
+/// A lidar trace's mark changes: [x, y, 1 marked | 0 cleared], cells of the map.
+void check_mark_changes(const json& a, const std::string& key, long w, long h) {
+  if (!a.is_array()) bad(key, "expected an array of mark changes [x, y, 1 | 0]");
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const json& c = a[i];
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    if (!c.is_array() || c.size() != 3 || !c[0].is_number_integer() || !c[1].is_number_integer() ||
+        !c[2].is_number_integer() || (c[2].get<long>() != 0 && c[2].get<long>() != 1))
+      bad(k, "expected a mark change [x, y, 1 (marked) or 0 (cleared)] of integers");
+    check_in_map(c[0].get<long>(), c[1].get<long>(), k, w, h);
   }
 }
 
@@ -137,6 +153,7 @@ void check_step(const json& s, const std::string& key, long w, long h) {
   if (const auto it = s.find("target"); it != s.end() && !it->is_null()) check_point(*it, key + ".target");
   if (const auto it = s.find("chosen"); it != s.end() && !it->is_null()) check_points(*it, key + ".chosen");
   if (const auto it = s.find("revealed"); it != s.end()) check_cells(*it, key + ".revealed", w, h);
+  if (const auto it = s.find("marks"); it != s.end()) check_mark_changes(*it, key + ".marks", w, h);
   if (const auto it = s.find("moving"); it != s.end()) {
     if (!it->is_array()) bad(key + ".moving", "expected an array of [x, y, vx, vy]");
     for (std::size_t j = 0; j < it->size(); ++j) check_numbers((*it)[j], key + ".moving[" + std::to_string(j) + "]", 2);

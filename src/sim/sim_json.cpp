@@ -141,6 +141,11 @@ json step_json(const TraceStep& st, const Rounder& r) {
     for (const Cell& c : st.revealed) rc.push_back(json::array({c.x, c.y}));
     s["revealed"] = rc;
   }
+  if (!st.marks.empty()) {
+    json mk = json::array();
+    for (const MarkChange& m : st.marks) mk.push_back(json::array({m.cell.x, m.cell.y, m.marked ? 1 : 0}));
+    s["marks"] = std::move(mk);
+  }
   s["chosen"] = st.chosen ? points_json(*st.chosen, r) : json(nullptr);
   json cands = json::array();
   for (const TraceCandidate& c : st.candidates) {

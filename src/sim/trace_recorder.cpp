@@ -88,6 +88,7 @@ void TraceRecorder::on_step(double t, const Pose2& pose, const Twist2& twist, co
   s.seen.assign(seen_.begin(), seen_.end());
   if (record_tracked_) s.tracked.assign(step.moving.begin(), step.moving.end());
   s.revealed.assign(revealed_.begin(), revealed_.end());
+  s.marks.assign(step.mark_changes.begin(), step.mark_changes.end());
   if (dr.chosen >= 0) s.chosen = kept_positions(dr.trajectory(dr.chosen), 1);
   for (const int i : pick_candidates(dr, trace_.options.max_candidates)) {
     const DwaCandidate& c = dr.candidates[static_cast<std::size_t>(i)];

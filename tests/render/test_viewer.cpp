@@ -127,6 +127,9 @@ json synthetic_trace() {
     // A lidar trace's tracker discs, from step 10 on.
     if (k >= 10) s["tracked"] = json::array({{6.1, 8.0 - 0.2 * k, 0.0, -1.8, 0.4, 0.25}, {3.0, 3.0, 0.0, 0.0, 0.3, 0.15}});
     if (k == 5) s["revealed"] = json::array({{16, 3}, {16, 4}});
+    // A lidar's marks: two cells marked at step 2, one of them cleared at step 12.
+    if (k == 2) s["marks"] = json::array({{18, 3, 1}, {19, 3, 1}});
+    if (k == 12) s["marks"] = json::array({{18, 3, 0}});
     // Candidates: arcs ahead of the robot, the straight one best; one inadmissible.
     json cands = json::array();
     json chosen = json::array();
@@ -334,6 +337,16 @@ TEST(Viewer, BadTraceThrowsInvalidInputNamingTheKey) {
     json t = good;
     t["steps"][12]["tracked"][1] = {3.0, 3.0, 0.0};
     cases.push_back({"trace.steps[12].tracked[1]", t});
+  }
+  {
+    json t = good;
+    t["steps"][12]["marks"][0] = {18, 3, 2};
+    cases.push_back({"trace.steps[12].marks[0]", t});
+  }
+  {
+    json t = good;
+    t["steps"][2]["marks"][1] = {100000, 3, 1};
+    cases.push_back({"trace.steps[2].marks[1]", t});
   }
   for (const Case& c : cases) {
     const std::string msg = error_of(c.trace);
@@ -559,6 +572,7 @@ TEST(ViewerChromium, DrawsTheRequestedStep) {
     EXPECT_EQ(r.at("frame"), steps[i]);
     EXPECT_EQ(r.at("drawn").at("moving"), 2);
     EXPECT_EQ(r.at("drawn").at("tracked"), steps[i] >= 10 ? 2 : 0);
+    EXPECT_EQ(r.at("drawn").at("marks"), steps[i] >= 12 ? 1 : 2);
     EXPECT_EQ(r.at("drawn").at("candidates"), 7);
     EXPECT_EQ(r.at("drawn").at("chosen"), 1);
     EXPECT_EQ(r.at("drawn").at("plan_index"), steps[i] >= 10 ? 1 : 0);

@@ -135,6 +135,12 @@ struct Perception {
   const Pose2* odom_pose = nullptr;
 };
 
+/// A cell whose scan mark changed (ControlStep::mark_changes).
+struct MarkChange {
+  Cell cell{};
+  bool marked = false;
+};
+
 /// The result of one control step.
 struct ControlStep {
   Twist2 command{};  ///< body twist to apply for the next control period
@@ -173,6 +179,13 @@ struct ControlStep {
   /// The recovery gave up (RecoveryOptions::max_attempts): the command brakes, and
   /// FusedController::recovery_message() says why. Every later step says so too.
   bool recovery_gave_up = false;
+  /// The known map's scan marks that changed since the previous step() returned (the
+  /// first step's include start()'s), in order: `marked` true for a cell a scan marked,
+  /// false for a mark cleared (by a beam, by a track that moved on, by the recovery's
+  /// clear). Replayed from none, they give known_map().scan_marked() after the step: what
+  /// the controller believes stands there. Empty for the ideal sensor. Valid until the
+  /// next step().
+  std::span<const MarkChange> mark_changes{};
   /// The moving obstacles the DWA judged this step, at time t: the perception's exact
   /// ones, or the tracker's predicted discs (fusion/obstacle_tracking.hpp: grown by their
   /// uncertainty; a track known to stand is the map's and is not among them). Valid
@@ -417,6 +430,10 @@ class FusedController {
   Pose2 loc_{};
   long long loc_matches_ = 0, loc_scans_ = 0;
   std::vector<ExclusionDisc> loc_exclude_;
+  std::vector<MarkChange> mark_changes_;  ///< since the previous step() returned
+  bool mark_changes_sent_ = false;        ///< mark_changes_ went out with a step: clear on the next
+  void journal_(std::span<const Cell> cells, bool marked);
+  void journal_begin_() noexcept;
   std::vector<Cell> perceived_;  ///< perceive_()'s cells: the perception's new ones and the scan's marks
   /// This step's moving obstacles for the DWA (moving_(), set once per step).
   std::span<const MovingObstacle> step_moving_{};

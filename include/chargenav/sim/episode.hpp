@@ -233,6 +233,9 @@ struct TraceStep {
   /// position, velocity, radius and growth as predicted); empty otherwise.
   std::vector<MovingObstacle> tracked;
   std::vector<Cell> revealed;          ///< unknown obstacle cells sensed this cycle
+  /// Lidar perception: the known map's scan marks that changed this cycle, in order
+  /// (ControlStep::mark_changes; JSON `marks`: [x, y, 1 marked | 0 cleared]).
+  std::vector<MarkChange> marks;
   std::optional<std::vector<Vec2>> chosen;  ///< the chosen candidate's rollout positions (none: braking/escape)
   std::vector<TraceCandidate> candidates;
   std::size_t candidate_count = 0;  ///< candidates the DWA scored

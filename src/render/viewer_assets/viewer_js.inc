@@ -33,7 +33,7 @@ var SELFTEST = Object.prototype.hasOwnProperty.call(params, 'selftest');
 // ---- palette (legend and selftest use the same constants)
 var COL = {
   outside: '#e3e7ed', frame: '#8a939f', grid: 'rgba(0,0,0,0.13)',
-  free: [255, 255, 255], obstacle: [0, 0, 0], hidden: [150, 156, 164],
+  free: [255, 255, 255], obstacle: [0, 0, 0], hidden: [150, 156, 164], marked: [239, 124, 0],
   justRevealed: '#e53935',
   global: '#7e2f8e', oldPlan: 'rgba(126,47,142,0.30)', raw: '#edb120', key: '#7e2f8e',
   driven: '#0072bd', chosen: '#e4007c', inadmissible: 'rgba(105,105,105,0.55)',
@@ -125,6 +125,23 @@ function main() {
   }
   STEPS.forEach(function (s, k) { if (Array.isArray(s.revealed)) s.revealed.forEach(function (c) { markRevealed(c, k); }); });
 
+  // ---- a lidar's marks: per cell, the steps at which its mark changed and to what
+  var markHist = new Map();
+  STEPS.forEach(function (s, k) {
+    if (!Array.isArray(s.marks)) return;
+    s.marks.forEach(function (m) {
+      if (!Array.isArray(m) || m.length !== 3 || m[0] < 0 || m[1] < 0 || m[0] >= MW || m[1] >= MH) return;
+      var key = m[1] * MW + m[0], h = markHist.get(key);
+      if (!h) { h = []; markHist.set(key, h); }
+      h.push([k, m[2] === 1]);
+    });
+  });
+  function markedAt(h, step) {  // NB: h is in step order; the last change at or before `step`
+    var on = false;
+    for (var i = 0; i < h.length && h[i][0] <= step; i++) on = h[i][1];
+    return on;
+  }
+
   // ---- the map raster: one pixel per cell, drawn scaled without smoothing
   var mapCanvas = document.createElement('canvas');
   mapCanvas.width = MW; mapCanvas.height = MH;
@@ -137,19 +154,27 @@ function main() {
     var row = M.rows[r];
     for (var x = 0; x < MW; x++) setCell(x, MH - 1 - r, row.charCodeAt(x) === 35 ? COL.obstacle : COL.free);
   }
-  var mapStep = null, mapCounts = { hidden: 0, shown: 0 };
+  var mapStep = null, mapCounts = { hidden: 0, shown: 0, marks: 0 };
   function updateMap(step) {
-    stats.hidden_cells = mapCounts.hidden; stats.revealed_cells = mapCounts.shown;
-    if (step === mapStep) return;
-    mapStep = step;
-    var hidden = 0, shown = 0;
+    stats.hidden_cells = mapCounts.hidden; stats.revealed_cells = mapCounts.shown; stats.marks = mapCounts.marks;
+    var key = step + (layers.marks ? ':m' : '');
+    if (key === mapStep) return;
+    mapStep = key;
+    var hidden = 0, shown = 0, marks = 0;
     revealAt.forEach(function (at, key) {
       var on = at <= step;
       if (on) shown++; else hidden++;
       setCell(key % MW, Math.floor(key / MW), on ? COL.obstacle : COL.hidden);
     });
-    mapCounts = { hidden: hidden, shown: shown };
-    stats.hidden_cells = hidden; stats.revealed_cells = shown;
+    markHist.forEach(function (h, key) {
+      var x = key % MW, y = Math.floor(key / MW), on = markedAt(h, step);
+      if (on) marks++;
+      var base = revealAt.has(key) ? (revealAt.get(key) <= step ? COL.obstacle : COL.hidden)
+                                   : (M.rows[MH - 1 - y].charCodeAt(x) === 35 ? COL.obstacle : COL.free);
+      setCell(x, y, on && layers.marks ? COL.marked : base);
+    });
+    mapCounts = { hidden: hidden, shown: shown, marks: marks };
+    stats.hidden_cells = hidden; stats.revealed_cells = shown; stats.marks = marks;
     mctx.putImageData(img, 0, 0);
   }
 
@@ -169,7 +194,7 @@ function main() {
   // ---- layers the legend toggles
   var layers = { candidates: !!OPT.show_candidates, raw: !!OPT.show_raw_path, old: !!OPT.show_old_paths,
                  sensor: !!OPT.show_sensor_range, tracks: !!OPT.show_tracks, global: true, driven: true, moving: true,
-                 tracked: true };
+                 tracked: true, marks: true };
   var TRACK_WINDOW = isNum(OPT.track_window_s) ? OPT.track_window_s : 0;
   var HORIZON = (function () {
     var o = T.options && T.options.dwa && T.options.dwa.rollout;
@@ -467,6 +492,7 @@ function main() {
       if (isNum(planIndexOf(cur)) && plan) rows.push(['Global plan', '#' + planIndexOf(cur) + (plan.reason ? ' (' + plan.reason + ')' : '')]);
       if (Array.isArray(s.moving)) rows.push(['Moving seen', (Array.isArray(s.seen) ? s.seen.length : 0) + ' of ' + s.moving.length]);
       if (Array.isArray(s.tracked)) rows.push(['Tracked (lidar)', String(s.tracked.length)]);
+      if (markHist.size) rows.push(['Lidar marks', String(mapCounts.marks)]);
       if (Array.isArray(s.revealed)) rows.push(['Cells revealed', String(s.revealed.length)]);
       if (isNum(s.cycle_time_s)) rows.push(['Cycle time', fmt(s.cycle_time_s * 1000, 2) + ' ms']);
     }
@@ -568,6 +594,7 @@ function main() {
       [swRect('#000', '#000'), 'Known obstacle', null, 'static obstacle of the known map'],
       [swRect(rgbs(COL.hidden), '#7d838b'), 'Unknown (hidden)', null, 'static obstacle missing from the known map, not yet sensed'],
       [swRect('#000', COL.justRevealed), 'Sensed this step', null, 'unknown obstacle cells the sensor revealed in this step'],
+      [swRect(rgbs(COL.marked), '#8a4700'), 'Lidar marks', 'marks', 'lidar: cells the controller marked from its scans, what it believes stands there (cleared when a beam passes through them)'],
       [swLine(COL.global, 2.2, '6 4'), 'Global path', 'global', 'the current global plan (dashed)'],
       [sw('<circle cx="15" cy="8" r="3.6" fill="' + COL.key + '" stroke="#fff"/>'), 'Key points', null, 'key points of the plan (faint: passed)'],
       [swLine(COL.oldPlan, 2, '6 4'), 'Earlier plans', 'old', 'global plans replaced by a re-plan'],
