@@ -181,9 +181,11 @@ bool ObstacleTracking::in_gate_(Vec2 p) const noexcept {
 
 void ObstacleTracking::own_marks_(const GridMap& grid) {
   released_.clear();
-  const std::size_t cells = static_cast<std::size_t>(grid.width()) * static_cast<std::size_t>(grid.height());
-  if (owner_.size() != cells) {  // the first scan, or a new map
-    owner_.assign(cells, -1);
+  // NB: GridMap::index is the padded index (GridMap::padded_size entries).
+  if (owner_.size() != grid.padded_size() || owner_w_ != grid.width() || owner_h_ != grid.height()) {
+    owner_.assign(grid.padded_size(), -1);  // the first scan, or a new map
+    owner_w_ = grid.width();
+    owner_h_ = grid.height();
     owned_.clear();
   }
   auto find = [&](int id) -> const Track* {

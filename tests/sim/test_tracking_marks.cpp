@@ -156,12 +156,19 @@ struct CreepRun {
 /// moving_speed_mps: its track reads "standing" and its returns are marked), through
 /// ObstacleTracking, clear_cells(released_marks()) and integrate_scan as
 /// FusedController does. The marks behind it are hidden from the beams by its body.
-CreepRun creep(bool own_marks, double mark_tolerance_m, int premarked_scans = 0) {
-  const GridMap m = room();
+struct CreepSetup {
+  GridMap map = room();
+  Vec2 from{5.0, 5.5};
+  double heading = -std::numbers::pi / 2;
+  Pose2 robot{5.0, 1.0, std::numbers::pi / 2};
+};
+
+CreepRun creep(bool own_marks, double mark_tolerance_m, int premarked_scans = 0, const CreepSetup& setup = {}) {
+  const GridMap& m = setup.map;
   KnownMap km(m);
-  World w(m, {disc({5.0, 5.5}, 0.1, 0.12, -std::numbers::pi / 2)}, 1);
+  World w(m, {disc(setup.from, 0.1, 0.12, setup.heading)}, 1);
   SimulatedLidar lidar(LidarOptions{}, 2);
-  const Pose2 robot{5.0, 1.0, std::numbers::pi / 2};
+  const Pose2 robot = setup.robot;
   ObstacleTrackingOptions opt;
   opt.tracks_own_marks = own_marks;
   opt.explained_mark_tolerance_m = mark_tolerance_m;
@@ -202,6 +209,26 @@ TEST(MarkExplanation, ASlowObjectLeavesNoTrailOfMarks) {
   // Before 0.15: its old marks explained its returns (0.15 m at 0.12 m/s in 1 s), the
   // track starved, and 1.4 m of trail stood in the aisle behind it.
   const CreepRun old = creep(false, 0.15);
+  EXPECT_GT(old.trail_m, 0.8) << old.trail_m;
+}
+
+TEST(MarkExplanation, ACreeperInTheMapsTopRowsLeavesNoTrailEither) {
+  // NB: the top rows have the largest padded cell indices (GridMap::index): the marks'
+  // owners are kept per padded cell (a buffer of width x height overflowed here).
+  // A 2 x 10 m corridor of 0.1 m cells: its top ten rows' padded indices lie past
+  // width x height, and the creeper starts there.
+  CreepSetup top;
+  top.map = GridMap(20, 100, 0.1);
+  block_rect(top.map, {0.0, 0.0}, {2.0, 0.1});
+  block_rect(top.map, {0.0, 9.9}, {2.0, 10.0});
+  block_rect(top.map, {0.0, 0.0}, {0.1, 10.0});
+  block_rect(top.map, {1.9, 0.0}, {2.0, 10.0});
+  top.from = {1.0, 9.5};
+  top.robot = Pose2{1.0, 6.0, std::numbers::pi / 2};
+  const CreepRun now = creep(true, ObstacleTrackingOptions{}.explained_mark_tolerance_m, 0, top);
+  EXPECT_TRUE(now.marked_near);
+  EXPECT_LT(now.trail_m, 0.1 + ObstacleTrackingOptions{}.association_margin_m + 0.2) << now.trail_m;
+  const CreepRun old = creep(false, 0.15, 0, top);
   EXPECT_GT(old.trail_m, 0.8) << old.trail_m;
 }
 

@@ -175,7 +175,8 @@ class ObstacleTracking {
     double radius;
   };
   std::vector<Gate> gates_;
-  std::vector<int> owner_;          ///< per cell of the grid: the owning track's id, -1: none
+  std::vector<int> owner_;          ///< per padded cell of the grid: the owning track's id, -1: none
+  int owner_w_ = 0, owner_h_ = 0;   ///< the grid owner_ is for
   std::vector<Cell> owned_, released_;
   std::vector<MovingObstacle> obstacles_;
   Frame2 map_from_odom_{};
