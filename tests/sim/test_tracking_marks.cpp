@@ -43,15 +43,25 @@ LidarOptions exact_lidar() {
   return o;
 }
 
-TEST(MarkExplanation, TheStaticMapAlwaysExplainsAScansMarkOnlyOnceItIsOld) {
-  const GridMap m = room();
-  KnownMap km(m);
-  World w(m, {disc({5.0, 4.0}, 0.25, 0.0, 0.0)}, 1);
-  SimulatedLidar lidar(exact_lidar(), 2);
-  const Pose2 robot{2.0, 4.0, 0.0};
+/// The room with a standing 0.25 m box at (5, 4), seen once from (2, 4) by an exact
+/// lidar at `stamp` and integrated into a known map of the room.
+struct BoxSeen {
+  GridMap m = room();
+  KnownMap km{m};
+  SimulatedLidar lidar{exact_lidar(), 2};
+  Pose2 robot{2.0, 4.0, 0.0};
   LaserScan s;
-  lidar.scan(w, robot, 3.0, s);  // stamped t = 3 s
-  (void)km.integrate_scan(s, robot);
+  explicit BoxSeen(double stamp) {
+    const World w(m, {disc({5.0, 4.0}, 0.25, 0.0, 0.0)}, 1);
+    lidar.scan(w, robot, stamp, s);
+    (void)km.integrate_scan(s, robot);
+  }
+};
+
+TEST(MarkExplanation, TheStaticMapAlwaysExplainsAScansMarkOnlyOnceItIsOld) {
+  BoxSeen b(3.0);  // stamped t = 3 s
+  const GridMap& m = b.m;
+  KnownMap& km = b.km;
   const Vec2 face{4.74, 4.0};  // just in front of the box's face, 1 cm off its mark
   ASSERT_TRUE(km.scan_marked(m.world_to_cell({4.76, 4.0})));
   EXPECT_FALSE(km.explains(face, 0.15, 3.0, 1.0)) << "a mark of this scan is not old enough";
@@ -66,8 +76,8 @@ TEST(MarkExplanation, TheStaticMapAlwaysExplainsAScansMarkOnlyOnceItIsOld) {
   EXPECT_FALSE(km.explains({4.5, 4.0}, 0.15, 100.0, 0.0));
   // The box leaves: a later scan clears its marks, which explain nothing after that.
   World empty(m, {}, 1);
-  lidar.scan(empty, robot, 5.0, s);
-  (void)km.integrate_scan(s, robot);
+  b.lidar.scan(empty, b.robot, 5.0, b.s);
+  (void)km.integrate_scan(b.s, b.robot);
   EXPECT_FALSE(km.scan_marked(m.world_to_cell({4.76, 4.0})));
   EXPECT_FALSE(km.explains(face, 0.15, 100.0, 0.0));
 }
@@ -246,14 +256,9 @@ TEST(MarkExplanation, ACreeperMarkedBeforeItWasTrackedIsStillTracked) {
 }
 
 TEST(MarkExplanation, AMarkExplainsOnlyWithinItsOwnTolerance) {
-  const GridMap m = room();
-  KnownMap km(m);
-  World w(m, {disc({5.0, 4.0}, 0.25, 0.0, 0.0)}, 1);
-  SimulatedLidar lidar(exact_lidar(), 2);
-  const Pose2 robot{2.0, 4.0, 0.0};
-  LaserScan s;
-  lidar.scan(w, robot, 0.0, s);
-  (void)km.integrate_scan(s, robot);
+  BoxSeen b(0.0);
+  const GridMap& m = b.m;
+  KnownMap& km = b.km;
   ASSERT_TRUE(km.scan_marked(m.world_to_cell({4.76, 4.0})));
   // 0.1 m in front of the marked face: within the static tolerance, beyond the mark's.
   const Vec2 p{4.65, 4.0};
