@@ -117,7 +117,6 @@ bool ObstacleTracking::moving_or_unknown(const Track& t) const noexcept {
   return norm(t.velocity) > opt_.uncertainty.moving_speed_mps;
 }
 
-
 Frame2 Frame2::between(const Pose2& from, const Pose2& to) noexcept {
   Frame2 f;
   const double d = to.theta - from.theta;
@@ -142,17 +141,20 @@ Frame2 Frame2::inverse() const noexcept {
 void ObstacleTracking::process(const LaserScan& scan, const Pose2& pose, const GridMap& known,
                                const DistanceField& field, const Pose2* odom) {
   // 1. The returns the map does not explain, clustered (map frame).
+  if (odom != nullptr) set_frame(pose, *odom);
   scan_points(scan, pose, points_);
   unexplained_returns(points_, known, field, opt_.explained_tolerance_m, unexplained_);
-  track_(scan, pose, known, odom);
+  // NB: no marks to own: they live in a KnownMap's planning grid, which this overload
+  // is not given (`known` may be its finer DWA copy).
+  track_(scan, nullptr);
 }
 
 void ObstacleTracking::process(const LaserScan& scan, const Pose2& pose, const KnownMap& known, const Pose2* odom) {
   // 1. The returns the map does not explain (its young marks do not count).
   //    NB: a return in a confirmed track's gate is explained by the starting map only
   //    (tracks_own_marks): the track's own marks must not starve it.
-  scan_points(scan, pose, points_);
   if (odom != nullptr) set_frame(pose, *odom);
+  scan_points(scan, pose, points_);
   predict_gates_(scan.stamp);
   unexplained_.clear();
   constexpr double kNever = std::numeric_limits<double>::infinity();
@@ -161,7 +163,7 @@ void ObstacleTracking::process(const LaserScan& scan, const Pose2& pose, const K
     if (!known.explains(p.point, opt_.explained_tolerance_m, scan.stamp, age, opt_.explained_mark_tolerance_m))
       unexplained_.push_back(p);
   }
-  track_(scan, pose, known.grid(), odom);
+  track_(scan, &known.grid());
 }
 
 void ObstacleTracking::predict_gates_(double stamp) {
@@ -228,10 +230,10 @@ void ObstacleTracking::own_marks_(const GridMap& grid) {
   }
 }
 
-void ObstacleTracking::track_(const LaserScan& scan, const Pose2& pose, const GridMap& grid, const Pose2* odom) {
+void ObstacleTracking::track_(const LaserScan& scan, const GridMap* mark_grid) {
   cluster_returns(unexplained_, opt_.cluster, scan.stamp, detections_, scan_wraps(scan));
-  // 2. Tracking (odometry frame when given: the clusters through the odometry pose).
-  if (odom != nullptr) set_frame(pose, *odom);
+  // 2. Tracking (odometry frame when given: the clusters through the odometry pose,
+  //    set_frame() by the caller).
   if (!map_from_odom_.identity()) {
     const Frame2 to_odom = map_from_odom_.inverse();
     for (Detection& d : detections_) d.position = to_odom.apply(d.position);
@@ -250,7 +252,7 @@ void ObstacleTracking::track_(const LaserScan& scan, const Pose2& pose, const Gr
       }
     }
   }
-  if (opt_.tracks_own_marks) own_marks_(grid);
+  if (opt_.tracks_own_marks && mark_grid != nullptr) own_marks_(*mark_grid);
 }
 
 void ObstacleTracking::process(double stamp, std::span<const Detection> detections) {

@@ -267,9 +267,10 @@ TEST(MarkExplanation, AMarkExplainsOnlyWithinItsOwnTolerance) {
   EXPECT_TRUE(km.explains({4.73, 4.0}, 0.15, 10.0, 1.0, 0.05));
   // The static map's cells keep the full tolerance: 0.1 m off the west wall.
   EXPECT_TRUE(km.explains({0.3, 4.0}, 0.15, 10.0, 1.0, 0.05));
-  // clear_cells forgets exactly the marks given (a free cell and a wall cell are skipped).
+  // clear_cells forgets exactly the marks given (a free cell, a wall cell and cells off
+  // the map are skipped).
   const Cell face = m.world_to_cell({4.76, 4.0}), wall = m.world_to_cell({0.1, 4.0});
-  const std::vector<Cell> cells{face, Cell{40, 80}, wall};
+  const std::vector<Cell> cells{face, Cell{40, 80}, wall, Cell{-1, 5}, Cell{m.width(), 5}};
   const std::span<const Cell> freed = km.clear_cells(cells);
   ASSERT_EQ(freed.size(), 1u);
   EXPECT_EQ(freed[0], face);

@@ -81,7 +81,8 @@ struct ObstacleTrackingOptions {
   double explained_mark_tolerance_m = 0.05;
   /// A return within a track's radius plus this (m) belongs to it (step 3).
   double association_margin_m = 0.2;
-  /// Tracks own the marks their returns leave (step 4): a confirmed track's returns are
+  /// Tracks own the marks their returns leave (step 4; with a KnownMap, process()'s
+  /// overload for explain_mark_age_s > 0): a confirmed track's returns are
   /// explained by the starting map only, never by scan marks, and the marks it left are
   /// cleared once it is farther than its radius + association_margin_m + a cell from
   /// them. NB: without it (before 0.15) an object creeping slower than moving_speed_mps
@@ -157,8 +158,9 @@ class ObstacleTracking {
   std::span<const Cell> released_marks() const noexcept { return released_; }
 
  private:
-  /// Steps 1 (clustering of unexplained_) to 3 for one scan.
-  void track_(const LaserScan& scan, const Pose2& pose, const GridMap& grid, const Pose2* odom);
+  /// Steps 1 (clustering of unexplained_) to 4 for one scan, the frame already set;
+  /// step 4 (marks owned) only with `mark_grid`, the KnownMap's planning grid.
+  void track_(const LaserScan& scan, const GridMap* mark_grid);
   /// Step 4: releases the marks live tracks left behind, and owns this scan's marks.
   void own_marks_(const GridMap& grid);
   /// The confirmed tracks' positions (map frame) predicted to `stamp`, with their gates.
