@@ -14,7 +14,11 @@ start: {x: 0.58, y: -1.9, theta_deg: 0}
 goal: {x: -2.0, y: 0.03, theta_deg: 180}
 robot:
   kind: mecanum
-  footprint: {shape: rectangle, length_m: 0.6, width_m: 0.5}
+  # Three rows of covering discs (12; docs/robot.md, "Footprint"): one row treats the
+  # body as 0.88 m long (0.14 m beyond each end), in cells between the posts of 0.75-0.8 m.
+  # Chosen on seeds 51-150 (improved; success with 1 / 2 / 3 / 4 rows): ideal 95 / 93 /
+  # 98 / 98, realistic 33 / 57 / 65 / 27 (docs/simulation.md, "map_circular").
+  footprint: {shape: rectangle, length_m: 0.6, width_m: 0.5, covering_rows: 3}
   velocity: {vx_min: -0.5, vx_max: 1.0, vy_max: 0.6, wz_max: 1.5}
   accel: {ax: 1.0, ay: 1.0, awz: 2.0}
   mecanum: {wheel_radius_m: 0.076, half_length_m: 0.25, half_width_m: 0.22}
@@ -30,8 +34,9 @@ seed: 1
 unknown_obstacles:
   - {name: box, box: [-1.3, -1.95, -1.0, -1.65]}
 moving_obstacles:
-  # Three small robots shuttling in the aisles between the posts (they turn round
-  # inside the post block, not where the route crosses the aisles).
+  # Three small robots shuttling in the aisles between the posts. NB: they turn round
+  # in the middle of the cells at the block's edge, and the route crosses robot_c's
+  # southern cell: its body reaches y = -0.55 there, and the route passes at y ~ -0.5.
   - {name: robot_a, shape: circle, size: 0.1, motion: ping_pong, speed: [0.1, 0.25], phase: random,
      waypoints: [[0.55, -0.45], [0.55, 0.45]]}
   - {name: robot_b, shape: circle, size: 0.1, motion: ping_pong, speed: [0.1, 0.25], phase: random,
